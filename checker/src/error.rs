@@ -1,0 +1,178 @@
+//! The checker's one error type: structured values naming the file, element or joint at fault.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while loading a robot or cameras, or answering a query.
+///
+/// Variants carry the offending names and numbers so a caller can print one clear line.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CheckerError {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
+    /// A URDF document did not parse.
+    #[error("URDF {path} does not parse: {message}")]
+    UrdfParse {
+        /// The URDF file (or `<string>`).
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A URDF is structurally invalid (no root, cycle, joint naming an unknown link, ...).
+    #[error("URDF {path}: {what}")]
+    UrdfStructure {
+        /// The URDF file.
+        path: PathBuf,
+        /// What is wrong, naming the element.
+        what: String,
+    },
+    /// Geometry the loader cannot represent (it is never skipped: a skipped link is a false "free").
+    #[error("link '{link}', {element}: {reason}")]
+    UnsupportedGeometry {
+        /// The link that owns the element.
+        link: String,
+        /// Which element, e.g. `visual[1]` or `attached[0]`.
+        element: String,
+        /// Why it cannot be represented.
+        reason: String,
+    },
+    /// A mesh file is missing or unreadable.
+    #[error("link '{link}': mesh {path}: {reason}")]
+    Mesh {
+        /// The link that references the mesh.
+        link: String,
+        /// The mesh file (resolved path, or the URI when it could not be resolved).
+        path: PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A joint name given by the user is not a movable joint of the robot.
+    #[error("unknown joint '{name}' (movable joints: {known})")]
+    UnknownJoint {
+        /// The name given.
+        name: String,
+        /// The movable joints of the robot, comma-separated.
+        known: String,
+    },
+    /// A link name given by the user is not a link of the robot.
+    #[error("unknown link '{name}'")]
+    UnknownLink {
+        /// The name given.
+        name: String,
+    },
+    /// A configuration has the wrong number of values.
+    #[error("configuration has {input} values, the robot has {required} joints")]
+    DofMismatch {
+        /// Values given.
+        input: usize,
+        /// Values required.
+        required: usize,
+    },
+    /// A configuration value is NaN or infinite.
+    #[error("joint '{joint}' value {value} is not finite")]
+    NotFinite {
+        /// The joint.
+        joint: String,
+        /// The value.
+        value: f64,
+    },
+    /// A configuration value is outside the joint's limits.
+    #[error("joint '{joint}' value {value} is outside its limits [{min}, {max}]")]
+    OutOfLimit {
+        /// The joint.
+        joint: String,
+        /// The value.
+        value: f64,
+        /// Lower limit.
+        min: f64,
+        /// Upper limit.
+        max: f64,
+    },
+    /// A numeric parameter is invalid (negative size, zero focal length, ...).
+    #[error("{what} = {value}: {reason}")]
+    InvalidParameter {
+        /// Which parameter, e.g. `camera 'cam0' fx` or `attached[0] size`.
+        what: String,
+        /// Its value, formatted.
+        value: String,
+        /// The rule it breaks.
+        reason: String,
+    },
+    /// Fewer than two cameras.
+    #[error("{count} camera(s) given; at least 2 are needed")]
+    TooFewCameras {
+        /// Cameras given.
+        count: usize,
+    },
+    /// θ must be smaller than the number of cameras.
+    #[error("theta = {theta} must be smaller than the number of cameras ({cameras})")]
+    ThetaTooLarge {
+        /// The θ given.
+        theta: usize,
+        /// Number of cameras.
+        cameras: usize,
+    },
+    /// A camera sees none of the workspace box.
+    #[error("camera '{camera}' sees none of the workspace box")]
+    CameraSeesNoWorkspace {
+        /// The camera.
+        camera: String,
+    },
+    /// An image does not have its camera's size.
+    #[error("{what}: image is {width}x{height}, camera '{camera}' is {expected_width}x{expected_height}")]
+    ImageSize {
+        /// Which image (file name or role).
+        what: String,
+        /// The camera.
+        camera: String,
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+        /// Camera width.
+        expected_width: u32,
+        /// Camera height.
+        expected_height: u32,
+    },
+    /// An image could not be decoded or encoded.
+    #[error("image {path}: {message}")]
+    Image {
+        /// The image file.
+        path: PathBuf,
+        /// The codec's message.
+        message: String,
+    },
+    /// A ROS camera_info file is malformed.
+    #[error("camera_info {path}: {message}")]
+    CameraInfo {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The number of per-camera inputs does not match the number of cameras.
+    #[error("{what}: {given} given for {cameras} cameras")]
+    CameraCountMismatch {
+        /// Which input (e.g. `current frames`).
+        what: String,
+        /// How many were given.
+        given: usize,
+        /// How many cameras there are.
+        cameras: usize,
+    },
+    /// A camera has no reference frame yet.
+    #[error("camera '{camera}' has no reference frame")]
+    MissingReference {
+        /// The camera.
+        camera: String,
+    },
+}
+
+/// Result with [`CheckerError`].
+pub type Result<T, E = CheckerError> = std::result::Result<T, E>;
