@@ -8,8 +8,28 @@
 //! whether a future configuration or a motion is free. It knows no scenario file format.
 #![warn(missing_docs)]
 
+pub mod camera;
+mod checker;
+mod config;
 mod error;
+pub mod frames;
 pub mod geometry;
 pub mod mask;
+mod motion;
+pub mod predicate;
+pub mod raster;
+pub mod reconstruct;
+mod reference;
+pub mod robot;
+pub mod scene;
+pub mod silhouette;
 
+pub use camera::Camera;
+pub use checker::{Checker, QueryScratch, Warning};
+pub use config::CheckerConfig;
 pub use error::{CheckerError, Result};
+pub use motion::MotionCheck;
+pub use reference::BuiltReference;
+pub use predicate::{CameraHit, Case, Reason, Verdict};
+pub use robot::{GeometrySource, RobotModel};
+pub use scene::{Scene, SceneCamera};

@@ -1,0 +1,416 @@
+//! The checker: robot, cameras and workspace set up once; scenes built per frame set;
+//! configurations and motions checked against a scene.
+
+use image::RgbImage;
+use nalgebra::Isometry3;
+use rayon::prelude::*;
+
+use crate::camera::{Camera, Rectifier, WorkspaceView};
+use crate::config::CheckerConfig;
+use crate::frames::{ReferenceBand, suppress_noise};
+use crate::geometry::WorkspaceBox;
+use crate::mask::{Mask, PixelRect};
+use crate::predicate::{CameraHit, Reason, Verdict, classify};
+use crate::reconstruct::{DepthMap, Reconstructor};
+use crate::robot::RobotModel;
+use crate::scene::{Scene, SceneCamera};
+use crate::silhouette::{RobotGeometry, SilhouetteScratch};
+use crate::{CheckerError, Result};
+
+/// Something worth telling the user that does not stop the checker.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Warning {
+    /// A camera sees only part of the workspace box; the out-of-view rule keeps it safe, but
+    /// the unseen part uses up θ.
+    PartialView {
+        /// The camera.
+        camera: String,
+        /// Fraction of the grown box it sees.
+        fraction: f64,
+    },
+    /// Foreground in a thin ring just outside the current robot image: calibration drift or a
+    /// joint-state offset (or something touching the robot).
+    CalibrationRing {
+        /// The camera.
+        camera: String,
+        /// Foreground pixels in the ring.
+        pixels: usize,
+        /// Pixels in the ring.
+        ring: usize,
+    },
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Warning::PartialView { camera, fraction } => write!(
+                f,
+                "camera '{camera}' sees only {:.1} % of the workspace box",
+                fraction * 100.0
+            ),
+            Warning::CalibrationRing { camera, pixels, ring } => write!(
+                f,
+                "camera '{camera}': {pixels} foreground pixels in the {ring}-pixel ring just outside the robot image (calibration drift or joint-state offset?)"
+            ),
+        }
+    }
+}
+
+/// Reusable buffers for queries: one per thread, no allocation per query.
+#[derive(Clone, Debug)]
+pub struct QueryScratch {
+    pub(crate) poses: Vec<Isometry3<f64>>,
+    pub(crate) silhouette: SilhouetteScratch,
+    pub(crate) q: Vec<f64>,
+    pub(crate) forced: Vec<bool>,
+}
+
+/// The multi-camera image-space collision checker.
+#[derive(Clone, Debug)]
+pub struct Checker {
+    pub(crate) robot: RobotModel,
+    pub(crate) geometry: RobotGeometry,
+    pub(crate) cameras: Vec<Camera>,
+    pub(crate) rectifiers: Vec<Rectifier>,
+    pub(crate) unseen: Vec<Mask>,
+    pub(crate) views: Vec<WorkspaceView>,
+    pub(crate) depth: Vec<DepthMap>,
+    pub(crate) reconstructor: Reconstructor,
+    pub(crate) references: Vec<Option<ReferenceBand>>,
+    pub(crate) workspace: WorkspaceBox,
+    pub(crate) config: CheckerConfig,
+    pub(crate) motion_bounds: Vec<f64>,
+}
+
+impl Checker {
+    /// Sets up the checker. Fails on fewer than 2 cameras, θ ≥ C, duplicate camera names, or a
+    /// camera that sees none of the workspace box; warns about partial views.
+    pub fn new(
+        robot: RobotModel,
+        cameras: Vec<Camera>,
+        workspace: WorkspaceBox,
+        config: CheckerConfig,
+    ) -> Result<(Self, Vec<Warning>)> {
+        config.validate(cameras.len())?;
+        for (k, c) in cameras.iter().enumerate() {
+            if cameras[..k].iter().any(|o| o.name() == c.name()) {
+                return Err(CheckerError::InvalidParameter {
+                    what: "camera name".into(),
+                    value: c.name().into(),
+                    reason: "camera names must be unique".into(),
+                });
+            }
+        }
+        let mut warnings = Vec::new();
+        let views: Vec<WorkspaceView> = cameras.iter().map(|c| c.workspace_view(&workspace)).collect();
+        for (c, v) in cameras.iter().zip(&views) {
+            if v.fraction_seen <= 0.0 {
+                return Err(CheckerError::CameraSeesNoWorkspace { camera: c.name().into() });
+            }
+            if v.fraction_seen < 1.0 {
+                warnings.push(Warning::PartialView { camera: c.name().into(), fraction: v.fraction_seen });
+            }
+        }
+        let geometry = RobotGeometry::new(&robot, config.geometry)?;
+        let motion_bounds = robot.motion_bounds(config.geometry);
+        let rectifiers: Vec<Rectifier> = cameras.iter().map(Rectifier::new).collect();
+        let unseen = rectifiers.iter().map(|r| r.valid().complement()).collect();
+        let depth = cameras.par_iter().map(|c| DepthMap::new(c, &workspace)).collect();
+        let references = vec![None; cameras.len()];
+        let reconstructor = Reconstructor::new(&cameras, config.epipolar_tolerance_px);
+        let checker = Checker {
+            robot,
+            geometry,
+            cameras,
+            rectifiers,
+            unseen,
+            views,
+            depth,
+            reconstructor,
+            references,
+            workspace,
+            config,
+            motion_bounds,
+        };
+        Ok((checker, warnings))
+    }
+
+    /// The robot model.
+    pub fn robot(&self) -> &RobotModel {
+        &self.robot
+    }
+
+    /// The compiled robot geometry the silhouettes are made of.
+    pub fn geometry(&self) -> &RobotGeometry {
+        &self.geometry
+    }
+
+    /// The cameras, in order.
+    pub fn cameras(&self) -> &[Camera] {
+        &self.cameras
+    }
+
+    /// The workspace box.
+    pub fn workspace(&self) -> &WorkspaceBox {
+        &self.workspace
+    }
+
+    /// The parameters.
+    pub fn config(&self) -> &CheckerConfig {
+        &self.config
+    }
+
+    /// What each camera sees of the workspace box.
+    pub fn views(&self) -> &[WorkspaceView] {
+        &self.views
+    }
+
+    /// Per-pixel depth ranges of the grown workspace box, per camera.
+    pub fn depth_maps(&self) -> &[DepthMap] {
+        &self.depth
+    }
+
+    /// Pixels of camera `cam` without a valid source after rectification.
+    pub fn unseen(&self, cam: usize) -> &Mask {
+        &self.unseen[cam]
+    }
+
+    /// Fresh query buffers.
+    pub fn scratch(&self) -> QueryScratch {
+        let (w, h) = self
+            .cameras
+            .iter()
+            .fold((1, 1), |(w, h), c| (w.max(c.width()), h.max(c.height())));
+        QueryScratch {
+            poses: Vec::with_capacity(self.robot.links().len()),
+            silhouette: self.geometry.scratch(w, h),
+            q: vec![0.0; self.robot.dof()],
+            forced: vec![false; self.cameras.len()],
+        }
+    }
+
+    fn check_image(&self, cam: usize, what: &str, img: &RgbImage) -> Result<()> {
+        let c = &self.cameras[cam];
+        if img.dimensions() != (c.width(), c.height()) {
+            return Err(CheckerError::ImageSize {
+                what: what.into(),
+                camera: c.name().into(),
+                width: img.width(),
+                height: img.height(),
+                expected_width: c.width(),
+                expected_height: c.height(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Rectifies a raw frame of camera `cam` (a copy when the camera has no distortion).
+    pub fn rectify(&self, cam: usize, raw: &RgbImage) -> Result<RgbImage> {
+        self.check_image(cam, "frame", raw)?;
+        Ok(self.rectifiers[cam].rectify(raw))
+    }
+
+    /// Sets the reference frames (raw, static environment only) of camera `cam`.
+    pub fn set_reference(&mut self, cam: usize, raw: &[RgbImage]) -> Result<()> {
+        let rect = raw
+            .iter()
+            .enumerate()
+            .map(|(k, r)| {
+                self.check_image(cam, &format!("reference frame {k}"), r)?;
+                Ok(self.rectifiers[cam].rectify(r))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        self.references[cam] = Some(ReferenceBand::new(self.cameras[cam].name(), &rect)?);
+        Ok(())
+    }
+
+    /// The foreground of a raw current frame of camera `cam` against its reference, with
+    /// noise suppression.
+    pub fn foreground(&self, cam: usize, raw: &RgbImage) -> Result<Mask> {
+        let reference = self.references[cam]
+            .as_ref()
+            .ok_or_else(|| CheckerError::MissingReference { camera: self.cameras[cam].name().into() })?;
+        let rect = self.rectify(cam, raw)?;
+        let mut fg = reference.foreground(&rect, self.config.threshold);
+        fg.and_not_assign(&self.unseen[cam]);
+        Ok(suppress_noise(&fg, self.config.opening_px, self.config.min_blob_px))
+    }
+
+    /// Builds the scene images from raw current frames (one per camera, in camera order) taken
+    /// at joint state `current`.
+    pub fn scene(&self, frames: &[RgbImage], current: &[f64]) -> Result<Scene> {
+        if frames.len() != self.cameras.len() {
+            return Err(CheckerError::CameraCountMismatch {
+                what: "current frames".into(),
+                given: frames.len(),
+                cameras: self.cameras.len(),
+            });
+        }
+        let fg = (0..frames.len())
+            .into_par_iter()
+            .map(|k| self.foreground(k, &frames[k]))
+            .collect::<Result<Vec<_>>>()?;
+        self.scene_from_foreground(fg, current)
+    }
+
+    /// Builds the scene images from foreground masks (one per camera) at joint state `current`.
+    pub fn scene_from_foreground(&self, foreground: Vec<Mask>, current: &[f64]) -> Result<Scene> {
+        if foreground.len() != self.cameras.len() {
+            return Err(CheckerError::CameraCountMismatch {
+                what: "foreground masks".into(),
+                given: foreground.len(),
+                cameras: self.cameras.len(),
+            });
+        }
+        for (k, f) in foreground.iter().enumerate() {
+            let c = &self.cameras[k];
+            if (f.width(), f.height()) != (c.width(), c.height()) {
+                return Err(CheckerError::ImageSize {
+                    what: "foreground mask".into(),
+                    camera: c.name().into(),
+                    width: f.width(),
+                    height: f.height(),
+                    expected_width: c.width(),
+                    expected_height: c.height(),
+                });
+            }
+        }
+        self.robot.validate_config(current)?;
+        let robot: Vec<Mask> = (0..self.cameras.len())
+            .into_par_iter()
+            .map(|k| self.robot_image_unchecked(k, current))
+            .collect();
+        let objects: Vec<Mask> = foreground
+            .iter()
+            .zip(&robot)
+            .map(|(f, r)| {
+                let mut o = f.clone();
+                o.and_not_assign(r);
+                o
+            })
+            .collect();
+        let pseudo = self.reconstructor.pseudo_obstacles(
+            &self.cameras,
+            &self.depth,
+            &robot,
+            &objects,
+            self.config.needed(self.cameras.len()),
+        );
+        let cameras = foreground
+            .into_iter()
+            .zip(robot)
+            .zip(pseudo)
+            .enumerate()
+            .map(|(k, ((f, r), p))| SceneCamera::new(f, r, p, &self.unseen[k]))
+            .collect();
+        Ok(Scene { cameras, current: current.to_vec() })
+    }
+
+    /// The robot image of camera `cam` at `q`, dilated by the robot margin.
+    pub fn robot_image(&self, cam: usize, q: &[f64]) -> Result<Mask> {
+        self.robot.validate_config(q)?;
+        Ok(self.robot_image_unchecked(cam, q))
+    }
+
+    fn robot_image_unchecked(&self, cam: usize, q: &[f64]) -> Mask {
+        let mut poses = Vec::new();
+        self.robot.link_poses(q, &mut poses);
+        let mut s = self.scratch();
+        let half = 0.5 + self.config.robot_margin_px as f64;
+        self.geometry.mask(&self.cameras[cam], &poses, half, &mut s.silhouette).0
+    }
+
+    /// Foreground left in a thin ring (3 px) just outside each current robot image.
+    pub fn calibration_check(&self, scene: &Scene) -> Vec<Warning> {
+        scene
+            .cameras
+            .iter()
+            .zip(&self.cameras)
+            .filter_map(|(sc, cam)| {
+                let mut ring = sc.robot.dilate_square(3);
+                ring.and_not_assign(&sc.robot);
+                let ring_px = ring.count();
+                let mut left = ring.clone();
+                left.and_assign(&sc.foreground);
+                let pixels = left.count();
+                (pixels > 0 && pixels * 50 >= ring_px.max(1)).then(|| Warning::CalibrationRing {
+                    camera: cam.name().into(),
+                    pixels,
+                    ring: ring_px,
+                })
+            })
+            .collect()
+    }
+
+    /// Full verdict for configuration `q`: every camera evaluated, with the Table 1 case.
+    pub fn check(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<Verdict> {
+        self.robot.validate_config(q)?;
+        self.robot.link_poses(q, &mut scratch.poses);
+        let inside = self.geometry.inside_box(&scratch.poses, &self.workspace, 0.0);
+        let half = 0.5 + self.config.robot_margin_px as f64;
+        let cameras: Vec<CameraHit> =
+            (0..self.cameras.len()).map(|k| self.camera_hit(scene, k, half, false, scratch)).collect();
+        let case = classify(&cameras, self.config.theta);
+        let (collision, reason) =
+            if inside { (case.is_collision(), Reason::Images) } else { (true, Reason::OutsideWorkspace) };
+        Ok(Verdict { collision, case, reason, cameras })
+    }
+
+    /// Whether configuration `q` is free; stops at the first camera that shows nothing.
+    pub fn is_free(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<bool> {
+        self.robot.validate_config(q)?;
+        self.robot.link_poses(q, &mut scratch.poses);
+        scratch.forced.iter_mut().for_each(|f| *f = false);
+        let half = 0.5 + self.config.robot_margin_px as f64;
+        Ok(self.free_at_poses(scene, half, 0.0, scratch))
+    }
+
+    /// The hot path on poses already in `scratch.poses`: box rule, then cameras in order with
+    /// early exit. Cameras flagged in `scratch.forced` count as hit by obstacles.
+    pub(crate) fn free_at_poses(&self, scene: &Scene, half: f64, box_extra: f64, scratch: &mut QueryScratch) -> bool {
+        if !self.geometry.inside_box(&scratch.poses, &self.workspace, box_extra) {
+            return false;
+        }
+        let mut with_obstacle = 0;
+        for k in 0..self.cameras.len() {
+            if scratch.forced[k] {
+                with_obstacle += 1;
+                continue;
+            }
+            let h = self.camera_hit(scene, k, half, true, scratch);
+            if !h.any() {
+                return true;
+            }
+            with_obstacle += usize::from(h.obstacle);
+        }
+        with_obstacle < self.config.needed(self.cameras.len())
+    }
+
+    /// What the robot image at `scratch.poses` (pixel half-size `half`) meets in camera `k`.
+    /// `fast`: stop at the first obstacle pixel (then `pseudo` may be incomplete).
+    pub(crate) fn camera_hit(&self, scene: &Scene, k: usize, half: f64, fast: bool, scratch: &mut QueryScratch) -> CameraHit {
+        let sc = &scene.cameras[k];
+        // With nothing to hit, only the out-of-view flags matter: a one-pixel region of
+        // interest lets pieces wholly inside the image be skipped.
+        let roi = sc.occupied.bbox().unwrap_or(PixelRect { x0: 0, y0: 0, x1: 0, y1: 0 });
+        let mut hit = CameraHit::default();
+        let rep = self.geometry.spans(&self.cameras[k], &scratch.poses, half, Some(roi), &mut scratch.silhouette, |y, a, b| {
+            if !sc.occupied.any_in_span(y, a, b) {
+                return false;
+            }
+            if !hit.obstacle && sc.obstacle.any_in_span(y, a, b) {
+                hit.obstacle = true;
+            }
+            if !hit.pseudo && sc.pseudo_or_unseen.any_in_span(y, a, b) {
+                hit.pseudo = true;
+            }
+            (fast && hit.obstacle) || (hit.obstacle && hit.pseudo)
+        });
+        if rep.unseen() {
+            hit.unseen = true;
+            hit.pseudo = true;
+        }
+        hit
+    }
+}

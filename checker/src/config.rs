@@ -1,0 +1,69 @@
+//! Checker parameters (the `[checker]` section of a scenario, in memory).
+
+use crate::robot::GeometrySource;
+use crate::{CheckerError, Result};
+
+/// Parameters of the difference images, silhouettes, reconstruction and predicate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CheckerConfig {
+    /// Occlusion threshold θ: the most cameras an obstacle may be masked in (0 ≤ θ < C).
+    pub theta: usize,
+    /// Difference threshold in grey levels: foreground where some channel differs by more.
+    pub threshold: u8,
+    /// Dilation of every generated robot image, in pixels (slack for calibration and model error).
+    pub robot_margin_px: u32,
+    /// Growth of epipolar regions, in pixels (calibration error between cameras).
+    pub epipolar_tolerance_px: f64,
+    /// Largest image motion between motion-check samples, in pixels.
+    pub motion_step_px: f64,
+    /// Opening radius of the foreground noise suppression (0: off).
+    pub opening_px: u32,
+    /// Smallest foreground blob kept, in pixels (0: off).
+    pub min_blob_px: u32,
+    /// Which URDF geometry the silhouettes use.
+    pub geometry: GeometrySource,
+}
+
+impl Default for CheckerConfig {
+    fn default() -> Self {
+        CheckerConfig {
+            theta: 1,
+            threshold: 25,
+            robot_margin_px: 2,
+            epipolar_tolerance_px: 1.0,
+            motion_step_px: 1.0,
+            opening_px: 0,
+            min_blob_px: 0,
+            geometry: GeometrySource::Visual,
+        }
+    }
+}
+
+impl CheckerConfig {
+    /// Checks the parameters against `cameras` cameras.
+    pub fn validate(&self, cameras: usize) -> Result<()> {
+        if cameras < 2 {
+            return Err(CheckerError::TooFewCameras { count: cameras });
+        }
+        if self.theta >= cameras {
+            return Err(CheckerError::ThetaTooLarge { theta: self.theta, cameras });
+        }
+        let bad = |what: &str, v: f64, reason: &str| CheckerError::InvalidParameter {
+            what: format!("checker {what}"),
+            value: format!("{v}"),
+            reason: reason.into(),
+        };
+        if !(self.epipolar_tolerance_px.is_finite() && self.epipolar_tolerance_px >= 0.0) {
+            return Err(bad("epipolar_tolerance_px", self.epipolar_tolerance_px, "must be finite and >= 0"));
+        }
+        if !(self.motion_step_px.is_finite() && self.motion_step_px > 0.0) {
+            return Err(bad("motion_step_px", self.motion_step_px, "must be finite and > 0"));
+        }
+        Ok(())
+    }
+
+    /// C − θ: how many cameras must see an obstacle for a collision.
+    pub fn needed(&self, cameras: usize) -> usize {
+        cameras - self.theta
+    }
+}

@@ -1,0 +1,161 @@
+//! Difference images: reference band per pixel, foreground, and noise suppression.
+
+use image::RgbImage;
+
+use crate::mask::Mask;
+use crate::{CheckerError, Result};
+
+/// The per-pixel, per-channel [min, max] band of one or more reference frames of a camera.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ReferenceBand {
+    width: u32,
+    height: u32,
+    lo: Vec<[u8; 3]>,
+    hi: Vec<[u8; 3]>,
+}
+
+impl ReferenceBand {
+    /// The band of `images` (all the same size; at least one). `camera` names errors.
+    pub fn new(camera: &str, images: &[RgbImage]) -> Result<Self> {
+        let first = images.first().ok_or_else(|| CheckerError::MissingReference { camera: camera.into() })?;
+        let (width, height) = first.dimensions();
+        let mut lo: Vec<[u8; 3]> = first.pixels().map(|p| p.0).collect();
+        let mut hi = lo.clone();
+        for (k, img) in images.iter().enumerate().skip(1) {
+            if img.dimensions() != (width, height) {
+                return Err(CheckerError::ImageSize {
+                    what: format!("reference frame {k}"),
+                    camera: camera.into(),
+                    width: img.width(),
+                    height: img.height(),
+                    expected_width: width,
+                    expected_height: height,
+                });
+            }
+            for ((l, h), p) in lo.iter_mut().zip(hi.iter_mut()).zip(img.pixels()) {
+                for c in 0..3 {
+                    l[c] = l[c].min(p.0[c]);
+                    h[c] = h[c].max(p.0[c]);
+                }
+            }
+        }
+        Ok(ReferenceBand { width, height, lo, hi })
+    }
+
+    /// Image size.
+    pub fn dimensions(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Foreground: pixels where, in some channel, `current` lies more than `threshold` outside
+    /// the band. `current` must have the band's size (checked by the caller).
+    pub fn foreground(&self, current: &RgbImage, threshold: u8) -> Mask {
+        let mut m = Mask::new(self.width, self.height);
+        let w = self.width as usize;
+        for (i, p) in current.pixels().enumerate() {
+            let (l, h) = (self.lo[i], self.hi[i]);
+            let mut d = 0u8;
+            for c in 0..3 {
+                let v = p.0[c];
+                d = d.max(l[c].saturating_sub(v)).max(v.saturating_sub(h[c]));
+            }
+            if d > threshold {
+                m.set((i % w) as u32, (i / w) as u32, true);
+            }
+        }
+        m.update_bbox();
+        m
+    }
+}
+
+/// Noise suppression: opening with a (2r+1)² square, then removal of 8-connected blobs
+/// smaller than `min_blob_px` pixels. Both 0: the mask is returned as it is.
+pub fn suppress_noise(mask: &Mask, opening_px: u32, min_blob_px: u32) -> Mask {
+    let mut m = if opening_px > 0 { mask.open_square(opening_px) } else { mask.clone() };
+    if min_blob_px > 1 {
+        m = remove_small_blobs(&m, min_blob_px as usize);
+    }
+    m
+}
+
+/// Removes 8-connected components with fewer than `min` pixels.
+pub fn remove_small_blobs(mask: &Mask, min: usize) -> Mask {
+    let (w, h) = (mask.width(), mask.height());
+    let mut seen = Mask::new(w, h);
+    let mut out = Mask::new(w, h);
+    let mut stack = Vec::new();
+    let mut blob = Vec::new();
+    for (x, y) in mask.iter_ones() {
+        if seen.get(x, y) {
+            continue;
+        }
+        seen.set(x, y, true);
+        stack.push((x, y));
+        blob.clear();
+        while let Some((cx, cy)) = stack.pop() {
+            blob.push((cx, cy));
+            for dy in -1i64..=1 {
+                for dx in -1i64..=1 {
+                    let (nx, ny) = (cx as i64 + dx, cy as i64 + dy);
+                    if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                        continue;
+                    }
+                    let (nx, ny) = (nx as u32, ny as u32);
+                    if mask.get(nx, ny) && !seen.get(nx, ny) {
+                        seen.set(nx, ny, true);
+                        stack.push((nx, ny));
+                    }
+                }
+            }
+        }
+        if blob.len() >= min {
+            for &(bx, by) in &blob {
+                out.set(bx, by, true);
+            }
+        }
+    }
+    out.update_bbox();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::Rgb;
+
+    #[test]
+    fn foreground_uses_largest_channel_difference_outside_the_band() {
+        let a = RgbImage::from_pixel(4, 1, Rgb([100, 100, 100]));
+        let b = RgbImage::from_pixel(4, 1, Rgb([120, 100, 100]));
+        let band = ReferenceBand::new("cam", &[a, b]).unwrap();
+        let mut cur = RgbImage::from_pixel(4, 1, Rgb([110, 100, 100]));
+        cur.put_pixel(1, 0, Rgb([146, 100, 100])); // 26 above the band
+        cur.put_pixel(2, 0, Rgb([145, 100, 100])); // 25: not more than the threshold
+        cur.put_pixel(3, 0, Rgb([110, 100, 60])); // 40 below in blue
+        let fg = band.foreground(&cur, 25);
+        assert_eq!((fg.get(0, 0), fg.get(1, 0), fg.get(2, 0), fg.get(3, 0)), (false, true, false, true));
+    }
+
+    #[test]
+    fn reference_sizes_must_agree() {
+        let a = RgbImage::new(4, 2);
+        let b = RgbImage::new(4, 3);
+        let e = ReferenceBand::new("cam1", &[a, b]).unwrap_err();
+        assert!(e.to_string().contains("cam1"), "{e}");
+        assert!(matches!(ReferenceBand::new("c", &[]), Err(CheckerError::MissingReference { .. })));
+    }
+
+    #[test]
+    fn small_blobs_go_large_ones_stay() {
+        let mut m = Mask::new(10, 10);
+        m.set(0, 0, true);
+        m.set(1, 1, true); // diagonal neighbour: one blob of 2
+        for y in 5..8 {
+            m.set_span(y, 5, 7);
+        }
+        m.update_bbox();
+        let r = remove_small_blobs(&m, 3);
+        assert_eq!(r.count(), 9);
+        assert_eq!(remove_small_blobs(&m, 2).count(), 11);
+    }
+}

@@ -1,0 +1,260 @@
+//! Conservative scan conversion of convex polygons.
+//!
+//! A pixel `(x, y)` is reported when its square grown to half-size `half`
+//! (`[x − half, x + half] × [y − half, y + half]`) touches the convex hull of the given points.
+//! With `half = ½` that is "the pixel square touches the polygon", the rule every silhouette
+//! uses; `half = ½ + m` is the same set dilated by an m-pixel square, exactly, so dilation costs
+//! nothing extra. The caller passes segments that include every edge of the hull (extra
+//! segments inside the hull are harmless): per row, the hull's extent inside the row's band is
+//! attained on a hull edge, so the min/max over the segments clipped to the band is exact.
+
+/// Slack added on both sides of every span and row range to absorb rounding.
+const EPS: f64 = 1e-7;
+
+/// Where a rasterized polygon went relative to the image.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RasterReport {
+    /// Some touched pixel lies outside the image (the spans delivered are clipped).
+    pub outside: bool,
+    /// At least one pixel inside the image was touched.
+    pub inside: bool,
+}
+
+/// Reusable per-row scratch for [`Rasterizer::raster`]; no allocation per polygon.
+#[derive(Clone, Debug)]
+pub struct Rasterizer {
+    width: u32,
+    height: u32,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl Rasterizer {
+    /// Scratch for images of `width` x `height`.
+    pub fn new(width: u32, height: u32) -> Self {
+        Rasterizer {
+            width,
+            height,
+            lo: vec![f64::INFINITY; height as usize],
+            hi: vec![f64::NEG_INFINITY; height as usize],
+        }
+    }
+
+    /// Rasterizes the convex hull of `points` (whose edges are among `segments`, index pairs
+    /// into `points`) with pixel half-size `half`, restricted to rows `rows.0..=rows.1`.
+    /// Calls `emit(y, x0, x1)` per row with an inclusive span clipped to the image, in row
+    /// order; `emit` returns `true` to stop early. Returns where the polygon went and whether
+    /// `emit` stopped it (`Err(report)` when stopped).
+    pub fn raster<F>(
+        &mut self,
+        points: &[[f64; 2]],
+        segments: impl Iterator<Item = [usize; 2]> + Clone,
+        half: f64,
+        rows: (u32, u32),
+        mut emit: F,
+    ) -> Result<RasterReport, RasterReport>
+    where
+        F: FnMut(u32, u32, u32) -> bool,
+    {
+        let mut report = RasterReport::default();
+        if points.is_empty() || self.height == 0 || self.width == 0 {
+            return Ok(report);
+        }
+        let (mut vmin, mut vmax, mut umin, mut umax) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for p in points {
+            vmin = vmin.min(p[1]);
+            vmax = vmax.max(p[1]);
+            umin = umin.min(p[0]);
+            umax = umax.max(p[0]);
+        }
+        let (r0, r1) = ((vmin - half - EPS).ceil(), (vmax + half + EPS).floor());
+        let (u0, u1) = ((umin - half - EPS).ceil(), (umax + half + EPS).floor());
+        if r0 < 0.0 || r1 > (self.height - 1) as f64 || u0 < 0.0 || u1 > (self.width - 1) as f64 {
+            report.outside = true;
+        }
+        let lo_row = r0.max(rows.0 as f64).max(0.0);
+        let hi_row = r1.min(rows.1 as f64).min((self.height - 1) as f64);
+        if lo_row > hi_row || u1 < 0.0 || u0 > (self.width - 1) as f64 {
+            return Ok(report);
+        }
+        let (lo_row, hi_row) = (lo_row as usize, hi_row as usize);
+        // A single point or a set of points on one row band is handled by the segment pass as
+        // long as every point is the end of some segment; points with no segment are added as
+        // degenerate segments by the caller when needed.
+        for [a, b] in segments.clone() {
+            let (pa, pb) = (points[a], points[b]);
+            let (pa, pb) = if pa[1] <= pb[1] { (pa, pb) } else { (pb, pa) };
+            let s0 = ((pa[1] - half - EPS).ceil().max(lo_row as f64)) as usize;
+            let s1f = (pb[1] + half + EPS).floor().min(hi_row as f64);
+            if s1f < s0 as f64 {
+                continue;
+            }
+            let s1 = s1f as usize;
+            let dv = pb[1] - pa[1];
+            for r in s0..=s1 {
+                let (ua, ub) = if dv <= 1e-12 {
+                    (pa[0].min(pb[0]), pa[0].max(pb[0]))
+                } else {
+                    let va = (r as f64 - half).max(pa[1]);
+                    let vb = (r as f64 + half).min(pb[1]);
+                    let ta = ((va - pa[1]) / dv).clamp(0.0, 1.0);
+                    let tb = ((vb - pa[1]) / dv).clamp(0.0, 1.0);
+                    let xa = pa[0] + ta * (pb[0] - pa[0]);
+                    let xb = pa[0] + tb * (pb[0] - pa[0]);
+                    (xa.min(xb), xa.max(xb))
+                };
+                if ua < self.lo[r] {
+                    self.lo[r] = ua;
+                }
+                if ub > self.hi[r] {
+                    self.hi[r] = ub;
+                }
+            }
+        }
+        let wmax = (self.width - 1) as f64;
+        let mut stopped = false;
+        for r in lo_row..=hi_row {
+            let (l, h) = (self.lo[r], self.hi[r]);
+            self.lo[r] = f64::INFINITY;
+            self.hi[r] = f64::NEG_INFINITY;
+            if stopped || l > h {
+                continue;
+            }
+            let x0 = (l - half - EPS).ceil();
+            let x1 = (h + half + EPS).floor();
+            if x0 < 0.0 || x1 > wmax {
+                report.outside = true;
+            }
+            let (x0, x1) = (x0.max(0.0), x1.min(wmax));
+            if x0 > x1 {
+                continue;
+            }
+            report.inside = true;
+            if emit(r as u32, x0 as u32, x1 as u32) {
+                stopped = true;
+            }
+        }
+        if stopped { Err(report) } else { Ok(report) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// 2-D convex hull (test oracle only), counter-clockwise.
+    fn hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+        p.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+            (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+        };
+        let mut h: Vec<[f64; 2]> = Vec::new();
+        for pass in 0..2 {
+            let start = h.len();
+            let it: Box<dyn Iterator<Item = &[f64; 2]>> =
+                if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+            for &q in it {
+                while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+                    h.pop();
+                }
+                h.push(q);
+            }
+            h.pop();
+        }
+        h
+    }
+
+    /// Separating-axis test: does the square of half-size `s` at `c` touch the convex polygon?
+    fn touches(poly: &[[f64; 2]], c: [f64; 2], s: f64) -> bool {
+        let sq = [[c[0] - s, c[1] - s], [c[0] + s, c[1] - s], [c[0] + s, c[1] + s], [c[0] - s, c[1] + s]];
+        let mut axes = vec![[1.0, 0.0], [0.0, 1.0]];
+        for k in 0..poly.len() {
+            let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+            axes.push([-(b[1] - a[1]), b[0] - a[0]]);
+        }
+        axes.iter().all(|ax| {
+            let proj = |p: &[f64; 2]| p[0] * ax[0] + p[1] * ax[1];
+            let (pa, pb) = poly.iter().map(proj).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+            let (sa, sb) = sq.iter().map(proj).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+            pa <= sb && sa <= pb
+        })
+    }
+
+    #[test]
+    fn matches_exact_square_polygon_touching() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (w, h) = (40u32, 30u32);
+        let mut r = Rasterizer::new(w, h);
+        for trial in 0..400 {
+            let n = rng.random_range(1..9);
+            let c = [rng.random_range(-5.0..45.0), rng.random_range(-5.0..35.0)];
+            let pts: Vec<[f64; 2]> = (0..n)
+                .map(|_| [c[0] + rng.random_range(-8.0..8.0), c[1] + rng.random_range(-8.0..8.0) * if trial % 5 == 0 { 0.05 } else { 1.0 }])
+                .collect();
+            let half = [0.5, 1.5, 2.5, 0.75][trial % 4];
+            let poly = if pts.len() >= 3 { hull(pts.clone()) } else { pts.clone() };
+            // All pairs include every hull edge.
+            let segs: Vec<[usize; 2]> = (0..pts.len()).flat_map(|a| (a..pts.len()).map(move |b| [a, b])).collect();
+            let mut got = vec![false; (w * h) as usize];
+            let rep = r.raster(&pts, segs.iter().copied(), half, (0, h - 1), |y, x0, x1| {
+                for x in x0..=x1 {
+                    got[(y * w + x) as usize] = true;
+                }
+                false
+            }).unwrap();
+            let mut any_outside = false;
+            for y in -3..h as i32 + 3 {
+                for x in -3..w as i32 + 3 {
+                    let exact = if poly.len() >= 3 { touches(&poly, [x as f64, y as f64], half) } else {
+                        // Segment or point: sample it densely.
+                        (0..=200).any(|k| {
+                            let t = k as f64 / 200.0;
+                            let (a, b) = (pts[0], *pts.last().unwrap());
+                            let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+                            (p[0] - x as f64).abs() <= half && (p[1] - y as f64).abs() <= half
+                        })
+                    };
+                    let inside = x >= 0 && y >= 0 && x < w as i32 && y < h as i32;
+                    if !inside {
+                        any_outside |= exact;
+                        continue;
+                    }
+                    let g = got[(y as u32 * w + x as u32) as usize];
+                    if exact {
+                        assert!(g, "trial {trial}: missed pixel ({x},{y})");
+                    } else if g {
+                        // Only pixels within rounding distance of touching may be extra.
+                        assert!(poly.len() < 3 || touches(&poly, [x as f64, y as f64], half + 1e-6), "trial {trial}: extra pixel ({x},{y})");
+                    }
+                }
+            }
+            if any_outside {
+                assert!(rep.outside, "trial {trial}: outside not reported");
+            }
+        }
+    }
+
+    #[test]
+    fn early_stop_and_row_restriction() {
+        let mut r = Rasterizer::new(20, 20);
+        let pts = [[2.0, 2.0], [15.0, 2.0], [15.0, 15.0], [2.0, 15.0]];
+        let segs = [[0, 1], [1, 2], [2, 3], [3, 0]];
+        let mut rows = Vec::new();
+        let res = r.raster(&pts, segs.iter().copied(), 0.5, (5, 7), |y, _, _| {
+            rows.push(y);
+            y == 6
+        });
+        assert!(res.is_err());
+        assert_eq!(rows, vec![5, 6]);
+        // The scratch is clean again: a second call sees only its own polygon.
+        let mut spans = Vec::new();
+        r.raster(&[[3.0, 3.0]], [[0usize, 0usize]].iter().copied(), 0.5, (0, 19), |y, a, b| {
+            spans.push((y, a, b));
+            false
+        })
+        .unwrap();
+        assert_eq!(spans, vec![(3, 3, 3)]);
+    }
+}

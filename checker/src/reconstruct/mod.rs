@@ -1,0 +1,12 @@
+//! Reconstruction of objects the robot may hide: pseudo-obstacle pixels from epipolar regions.
+
+mod depth;
+mod fast;
+mod oracle;
+mod region;
+
+pub use depth::DepthMap;
+pub use fast::Reconstructor;
+pub use oracle::pseudo_obstacles_naive;
+pub use region::{RegionScratch, frustum_points, region_hits};
+

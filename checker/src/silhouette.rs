@@ -1,0 +1,226 @@
+//! Generated robot images: the robot's convex pieces projected into a camera, conservatively.
+//!
+//! Each piece is a convex polytope containing part of the robot. Towards a viewpoint outside
+//! it, the outline of its projection is made of the edges between a face turned towards the
+//! camera and one turned away, so only those edges are scan-converted (no hull per query).
+
+use nalgebra::{Isometry3, Point3};
+
+use crate::camera::{Camera, NEAR_PLANE};
+use crate::geometry::{ConvexPiece, PlacedShape};
+use crate::mask::{Mask, PixelRect};
+use crate::raster::Rasterizer;
+use crate::robot::{GeometrySource, RobotModel};
+use crate::{CheckerError, Result};
+
+/// A convex piece fixed to a robot link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkPiece {
+    /// Index of the link in [`RobotModel::links`].
+    pub link: usize,
+    /// The piece in the link frame.
+    pub piece: ConvexPiece,
+}
+
+/// The robot's geometry compiled into convex pieces per link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotGeometry {
+    pieces: Vec<LinkPiece>,
+    max_vertices: usize,
+    max_faces: usize,
+}
+
+impl RobotGeometry {
+    /// Compiles the `source` geometry of `robot` (attached shapes included).
+    pub fn new(robot: &RobotModel, source: GeometrySource) -> Result<Self> {
+        let mut pieces = Vec::new();
+        for (link, shape) in robot.shapes(source) {
+            let name = &robot.links()[link].name;
+            for piece in compile(shape).map_err(|e| match e {
+                CheckerError::InvalidParameter { what, value, reason } => CheckerError::UnsupportedGeometry {
+                    link: name.clone(),
+                    element: what,
+                    reason: format!("{value}: {reason}"),
+                },
+                other => other,
+            })? {
+                pieces.push(LinkPiece { link, piece });
+            }
+        }
+        Ok(Self::from_pieces(pieces))
+    }
+
+    /// Geometry from pieces given directly.
+    pub fn from_pieces(pieces: Vec<LinkPiece>) -> Self {
+        let max_vertices = pieces.iter().map(|p| p.piece.vertices.len()).max().unwrap_or(0);
+        let max_faces = pieces.iter().map(|p| p.piece.faces.len()).max().unwrap_or(0);
+        RobotGeometry { pieces, max_vertices, max_faces }
+    }
+
+    /// The pieces.
+    pub fn pieces(&self) -> &[LinkPiece] {
+        &self.pieces
+    }
+
+    /// Scratch sized for this geometry and images up to `width` x `height`.
+    pub fn scratch(&self, width: u32, height: u32) -> SilhouetteScratch {
+        SilhouetteScratch {
+            pts: Vec::with_capacity(self.max_vertices),
+            front: Vec::with_capacity(self.max_faces),
+            raster: Rasterizer::new(width, height),
+        }
+    }
+
+    /// Whether every vertex of every piece at `poses` lies in the workspace box grown by its
+    /// tolerance plus `extra` (metres, may be negative).
+    pub fn inside_box(&self, poses: &[Isometry3<f64>], ws: &crate::geometry::WorkspaceBox, extra: f64) -> bool {
+        self.pieces.iter().all(|lp| {
+            let pose = &poses[lp.link];
+            let (c, r) = lp.piece.bounding_sphere;
+            let wc = pose * c;
+            if ws.contains_grown(&(wc + nalgebra::Vector3::repeat(r)), extra)
+                && ws.contains_grown(&(wc - nalgebra::Vector3::repeat(r)), extra)
+            {
+                return true;
+            }
+            lp.piece.vertices.iter().all(|v| ws.contains_grown(&(pose * v), extra))
+        })
+    }
+
+    /// Streams the spans of the robot's image in `camera` at link `poses`: each piece's pixels
+    /// whose square grown to half-size `half` touches the piece's projection, clipped to the
+    /// image and to `roi` when given (pieces that cannot touch `roi` and lie wholly inside the
+    /// image are skipped). `emit(y, x0, x1)` returns `true` to stop. Spans of different pieces
+    /// may overlap.
+    pub fn spans<F>(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        roi: Option<PixelRect>,
+        scratch: &mut SilhouetteScratch,
+        mut emit: F,
+    ) -> SilhouetteReport
+    where
+        F: FnMut(u32, u32, u32) -> bool,
+    {
+        let mut report = SilhouetteReport::default();
+        let k = camera.intrinsics();
+        let (w, h) = (camera.width() as f64, camera.height() as f64);
+        let rows = match roi {
+            Some(r) => (r.y0, r.y1),
+            None => (0, camera.height().saturating_sub(1)),
+        };
+        let centre = camera.center();
+        for lp in &self.pieces {
+            let optical_from_link = camera.optical_from_world() * poses[lp.link];
+            let piece = &lp.piece;
+            // Bounding-sphere rectangle: skip pieces that cannot reach the region of interest.
+            let (bc, br) = piece.bounding_sphere;
+            let c = optical_from_link * bc;
+            if c.z - br < NEAR_PLANE {
+                // Possibly at or behind the near plane: decided vertex by vertex below.
+            } else if let Some(roi) = roi {
+                let (zn, zf) = (c.z - br, c.z + br);
+                let xs = [(c.x - br) / zn, (c.x - br) / zf, (c.x + br) / zn, (c.x + br) / zf];
+                let ys = [(c.y - br) / zn, (c.y - br) / zf, (c.y + br) / zn, (c.y + br) / zf];
+                let fold = |a: [f64; 4]| a.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &v| (l.min(v), u.max(v)));
+                let ((xl, xu), (yl, yu)) = (fold(xs), fold(ys));
+                let (u0, u1) = (k.fx * xl + k.cx - half, k.fx * xu + k.cx + half);
+                let (v0, v1) = (k.fy * yl + k.cy - half, k.fy * yu + k.cy + half);
+                let in_image = u0 >= 0.0 && v0 >= 0.0 && u1 <= w - 1.0 && v1 <= h - 1.0;
+                let misses_roi = u1 < roi.x0 as f64 - 1e-6
+                    || u0 > roi.x1 as f64 + 1e-6
+                    || v1 < roi.y0 as f64 - 1e-6
+                    || v0 > roi.y1 as f64 + 1e-6;
+                if in_image && misses_roi {
+                    continue;
+                }
+            }
+            scratch.pts.clear();
+            let mut near = false;
+            for v in &piece.vertices {
+                let p = optical_from_link * v;
+                if p.z < NEAR_PLANE {
+                    near = true;
+                    break;
+                }
+                scratch.pts.push([k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy]);
+            }
+            if near {
+                report.near = true;
+                continue;
+            }
+            let eye: Point3<f64> = poses[lp.link].inverse_transform_point(&centre);
+            scratch.front.clear();
+            let scale = 1e-9 * (1.0 + eye.coords.norm());
+            for f in &piece.faces {
+                let s = f.normal.dot(&eye.coords) - f.offset;
+                // 1 = towards the camera, 0 = away, 2 = edge-on (its edges always count).
+                scratch.front.push(if s.abs() <= scale { 2 } else { u8::from(s > 0.0) });
+            }
+            let front = &scratch.front;
+            let segs = piece.edges.iter().filter_map(move |e| {
+                let (a, b) = (front[e.f[0] as usize], front[e.f[1] as usize]);
+                let silhouette = a != b || a == 2 || e.f[0] == e.f[1];
+                silhouette.then_some([e.v[0] as usize, e.v[1] as usize])
+            });
+            let res = scratch.raster.raster(&scratch.pts, segs, half, rows, &mut emit);
+            let (r, stopped) = match res {
+                Ok(r) => (r, false),
+                Err(r) => (r, true),
+            };
+            report.outside |= r.outside;
+            report.inside |= r.inside;
+            if stopped {
+                report.stopped = true;
+                return report;
+            }
+        }
+        report
+    }
+
+    /// The robot's image in `camera` at `poses` as a mask, pixels touched with half-size
+    /// `half` (½ + dilation).
+    pub fn mask(&self, camera: &Camera, poses: &[Isometry3<f64>], half: f64, scratch: &mut SilhouetteScratch) -> (Mask, SilhouetteReport) {
+        let mut m = Mask::new(camera.width(), camera.height());
+        let rep = self.spans(camera, poses, half, None, scratch, |y, a, b| {
+            m.set_span(y, a, b);
+            false
+        });
+        m.update_bbox();
+        (m, rep)
+    }
+}
+
+fn compile(shape: &PlacedShape) -> Result<Vec<ConvexPiece>> {
+    ConvexPiece::from_placed(shape)
+}
+
+/// Where a generated robot image went.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SilhouetteReport {
+    /// Some piece's image (with its dilation) reaches outside the image.
+    pub outside: bool,
+    /// Some piece reaches the camera's near plane (it cannot be projected).
+    pub near: bool,
+    /// Some pixel inside the image was touched.
+    pub inside: bool,
+    /// The consumer stopped the stream early.
+    pub stopped: bool,
+}
+
+impl SilhouetteReport {
+    /// Whether part of the image falls where this camera cannot vouch (outside or near plane).
+    pub fn unseen(&self) -> bool {
+        self.outside || self.near
+    }
+}
+
+/// Reusable buffers for [`RobotGeometry::spans`].
+#[derive(Clone, Debug)]
+pub struct SilhouetteScratch {
+    pts: Vec<[f64; 2]>,
+    front: Vec<u8>,
+    raster: Rasterizer,
+}

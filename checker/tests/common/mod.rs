@@ -1,0 +1,281 @@
+//! Shared fixtures for the checker's integration tests: a planar mobile robot in the ground
+//! plane (as in the paper's Figures 3–5), camera rigs, and foreground masks built with the
+//! checker's own silhouette code.
+#![allow(dead_code)]
+
+use std::path::Path;
+
+use argus_checker::camera::{Camera, Intrinsics};
+use argus_checker::geometry::{ConvexPiece, PlacedShape, Shape, WorkspaceBox};
+use argus_checker::mask::Mask;
+use argus_checker::robot::LoadOptions;
+use argus_checker::silhouette::{LinkPiece, RobotGeometry};
+use argus_checker::{Checker, CheckerConfig, RobotModel};
+use nalgebra::{Isometry3, Point3, Vector3};
+
+/// A mobile robot moving in the ground plane: x, y and yaw, with a tall box body.
+pub const PLANAR_URDF: &str = r#"<?xml version="1.0"?>
+<robot name="planar">
+  <link name="world"/>
+  <link name="carriage_x"/>
+  <link name="carriage_y"/>
+  <link name="body">
+    <visual>
+      <origin xyz="0 0 0.5" rpy="0 0 0"/>
+      <geometry><box size="0.3 0.3 1.0"/></geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0.5" rpy="0 0 0"/>
+      <geometry><box size="0.3 0.3 1.0"/></geometry>
+    </collision>
+  </link>
+  <joint name="x" type="prismatic">
+    <parent link="world"/><child link="carriage_x"/>
+    <axis xyz="1 0 0"/><limit lower="-1.2" upper="1.2" velocity="1" effort="1"/>
+  </joint>
+  <joint name="y" type="prismatic">
+    <parent link="carriage_x"/><child link="carriage_y"/>
+    <axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" velocity="1" effort="1"/>
+  </joint>
+  <joint name="yaw" type="revolute">
+    <parent link="carriage_y"/><child link="body"/>
+    <origin xyz="0 0 0.001"/>
+    <axis xyz="0 0 1"/><limit lower="-3.2" upper="3.2" velocity="1" effort="1"/>
+  </joint>
+</robot>
+"#;
+
+pub fn planar_robot() -> RobotModel {
+    RobotModel::from_urdf_str(PLANAR_URDF, Path::new("."), &LoadOptions::default()).expect("planar URDF loads")
+}
+
+pub fn workspace() -> WorkspaceBox {
+    WorkspaceBox::new(Point3::new(-1.5, -1.5, 0.0), Point3::new(1.5, 1.5, 1.2), 0.02).unwrap()
+}
+
+/// A camera at `position` looking at `target`, `w` x `h`, focal length `f`.
+pub fn camera(name: &str, position: [f64; 3], target: [f64; 3], w: u32, h: u32, f: f64) -> Camera {
+    let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
+    let k = Intrinsics { fx: f, fy: f, cx: (w as f64 - 1.0) / 2.0, cy: (h as f64 - 1.0) / 2.0, width: w, height: h };
+    Camera::new(name, k, None, pose).unwrap()
+}
+
+/// Two cameras 90° apart, as in the paper's top views: Camera 0 on −x, Camera 1 on −y.
+pub fn two_cameras() -> Vec<Camera> {
+    vec![
+        camera("cam0", [-4.0, 0.0, 2.0], [0.0, 0.0, 0.4], 320, 240, 260.0),
+        camera("cam1", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 320, 240, 260.0),
+    ]
+}
+
+pub fn planar_checker(cameras: Vec<Camera>, config: CheckerConfig) -> Checker {
+    Checker::new(planar_robot(), cameras, workspace(), config).expect("checker").0
+}
+
+/// An obstacle: a shape at a world pose.
+#[derive(Clone, Debug)]
+pub struct Obstacle {
+    pub shape: Shape,
+    pub pose: Isometry3<f64>,
+}
+
+pub fn cube_at(x: f64, y: f64, size: f64) -> Obstacle {
+    Obstacle {
+        shape: Shape::Box { size: Vector3::repeat(size) },
+        pose: Isometry3::translation(x, y, size / 2.0 + 0.001),
+    }
+}
+
+/// Silhouette of world-fixed obstacles in `cam` (pixel squares touching, no dilation).
+pub fn obstacle_mask(cam: &Camera, obstacles: &[Obstacle]) -> Mask {
+    let pieces: Vec<LinkPiece> = obstacles
+        .iter()
+        .flat_map(|o| {
+            ConvexPiece::from_placed(&PlacedShape { shape: o.shape.clone(), origin: o.pose })
+                .unwrap()
+                .into_iter()
+                .map(|piece| LinkPiece { link: 0, piece })
+        })
+        .collect();
+    let g = RobotGeometry::from_pieces(pieces);
+    let mut s = g.scratch(cam.width(), cam.height());
+    g.mask(cam, &[Isometry3::identity()], 0.5, &mut s).0
+}
+
+/// Foreground of every camera: the robot at `current` (undilated) and the obstacles.
+pub fn foreground(checker: &Checker, current: &[f64], obstacles: &[Obstacle]) -> Vec<Mask> {
+    let mut poses = Vec::new();
+    checker.robot().link_poses(current, &mut poses);
+    checker
+        .cameras()
+        .iter()
+        .map(|cam| {
+            let mut s = checker.geometry().scratch(cam.width(), cam.height());
+            let (mut m, _) = checker.geometry().mask(cam, &poses, 0.5, &mut s);
+            m.or_assign(&obstacle_mask(cam, obstacles));
+            m
+        })
+        .collect()
+}
+
+/// Pixel of a world point in a camera.
+pub fn pixel(cam: &Camera, p: [f64; 3]) -> (u32, u32) {
+    let q = cam.project(&Point3::new(p[0], p[1], p[2])).unwrap();
+    (q.x.round() as u32, q.y.round() as u32)
+}
+
+/// A random scene: cameras around the cell, obstacles inside the box, a current configuration.
+pub struct RandomScene {
+    pub checker: Checker,
+    pub current: Vec<f64>,
+    pub obstacles: Vec<Obstacle>,
+}
+
+/// Builds a random planar-robot scene from `seed` (small images keep the oracle fast).
+pub fn random_scene(seed: u64) -> RandomScene {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let c = rng.random_range(2..=4usize);
+    let base = rng.random_range(0.0..std::f64::consts::TAU);
+    let cameras: Vec<Camera> = (0..c)
+        .map(|k| {
+            let a = base + k as f64 * std::f64::consts::TAU / c as f64 + rng.random_range(-0.4..0.4);
+            let r = rng.random_range(3.5..4.5);
+            let pos = [r * a.cos(), r * a.sin(), rng.random_range(1.2..2.6)];
+            let target = [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), rng.random_range(0.2..0.6)];
+            camera(&format!("cam{k}"), pos, target, 160, 120, rng.random_range(90.0..130.0))
+        })
+        .collect();
+    let theta = rng.random_range(0..c);
+    let config = CheckerConfig {
+        theta,
+        robot_margin_px: rng.random_range(0..3),
+        epipolar_tolerance_px: [0.0, 0.5, 1.0, 1.5][rng.random_range(0..4)],
+        ..CheckerConfig::default()
+    };
+    let checker = planar_checker(cameras, config);
+    let current = vec![rng.random_range(-0.8..0.8), rng.random_range(-0.8..0.8), rng.random_range(-3.0..3.0)];
+    let n = rng.random_range(1..=4);
+    let mut obstacles = Vec::new();
+    while obstacles.len() < n {
+        let (x, y) = if rng.random_bool(0.5) {
+            // Near the robot, often hidden behind it from some camera.
+            (current[0] + rng.random_range(-0.6..0.6), current[1] + rng.random_range(-0.6..0.6))
+        } else {
+            (rng.random_range(-1.3..1.3), rng.random_range(-1.3..1.3))
+        };
+        let s = rng.random_range(0.06..0.3);
+        let shape = match rng.random_range(0..3) {
+            0 => Shape::Box { size: Vector3::new(s, rng.random_range(0.06..0.3), rng.random_range(0.06..0.5)) },
+            1 => Shape::Sphere { radius: s / 2.0 },
+            _ => Shape::Cylinder { radius: s / 2.0, length: rng.random_range(0.1..0.6) },
+        };
+        let zc = match &shape {
+            Shape::Box { size } => size.z / 2.0,
+            Shape::Sphere { radius } => *radius,
+            Shape::Cylinder { length, .. } => length / 2.0,
+            _ => 0.2,
+        } + 0.002;
+        let o = Obstacle { shape, pose: Isometry3::translation(x, y, zc) };
+        // Obstacles must not touch the robot where the frames were taken.
+        if truth::robot_distance(&checker, &current, std::slice::from_ref(&o)) > 0.02 {
+            obstacles.push(o);
+        }
+    }
+    RandomScene { checker, current, obstacles }
+}
+
+/// Exact 3-D ground truth with parry3d.
+pub mod truth {
+    use super::Obstacle;
+    use argus_checker::geometry::Shape;
+    use argus_checker::{Checker, GeometrySource};
+    use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+    use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
+
+    /// parry shape and the pose correction (parry's cylinders and capsules run along y).
+    pub fn parry(shape: &Shape) -> (SharedShape, Isometry3<f64>) {
+        let y_to_z = Isometry3::from_parts(
+            Default::default(),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        match shape {
+            Shape::Box { size } => (SharedShape::new(Cuboid::new(size / 2.0)), Isometry3::identity()),
+            Shape::Sphere { radius } => (SharedShape::new(Ball::new(*radius)), Isometry3::identity()),
+            Shape::Cylinder { radius, length } => (SharedShape::new(Cylinder::new(length / 2.0, *radius)), y_to_z),
+            Shape::Capsule { radius, length } => (SharedShape::new(Capsule::new_y(length / 2.0, *radius)), y_to_z),
+            Shape::Mesh(m) => (
+                SharedShape::convex_hull(&m.vertices).expect("mesh hull"),
+                Isometry3::identity(),
+            ),
+        }
+    }
+
+    fn robot_shapes(checker: &Checker, q: &[f64]) -> Vec<(SharedShape, Isometry3<f64>)> {
+        let mut poses = Vec::new();
+        checker.robot().link_poses(q, &mut poses);
+        checker
+            .robot()
+            .shapes(GeometrySource::Visual)
+            .into_iter()
+            .map(|(link, ps)| {
+                let (s, fix) = parry(&ps.shape);
+                (s, poses[link] * ps.origin * fix)
+            })
+            .collect()
+    }
+
+    /// Smallest distance between the robot at `q` and the obstacles (0 when intersecting).
+    pub fn robot_distance(checker: &Checker, q: &[f64], obstacles: &[Obstacle]) -> f64 {
+        let robot = robot_shapes(checker, q);
+        let mut d = f64::INFINITY;
+        for o in obstacles {
+            let (s, fix) = parry(&o.shape);
+            let po = o.pose * fix;
+            for (rs, rp) in &robot {
+                let dist = parry3d_f64::query::distance(rp, rs.as_ref(), &po, s.as_ref()).unwrap_or(0.0);
+                d = d.min(dist);
+            }
+        }
+        d
+    }
+
+    /// Whether the robot at `q` intersects any of `obstacles`.
+    pub fn robot_intersects(checker: &Checker, q: &[f64], obstacles: &[Obstacle]) -> bool {
+        let robot = robot_shapes(checker, q);
+        obstacles.iter().any(|o| {
+            let (s, fix) = parry(&o.shape);
+            let po = o.pose * fix;
+            robot.iter().any(|(rs, rp)| {
+                parry3d_f64::query::intersection_test(rp, rs.as_ref(), &po, s.as_ref()).unwrap_or(true)
+            })
+        })
+    }
+}
+
+/// In how many cameras each obstacle is masked at the scene's current configuration: some of
+/// its pixels are inside the (dilated) current robot image or outside the image.
+pub fn masked_counts(checker: &Checker, current: &[f64], obstacles: &[Obstacle]) -> Vec<usize> {
+    obstacles
+        .iter()
+        .map(|o| {
+            checker
+                .cameras()
+                .iter()
+                .enumerate()
+                .filter(|(k, cam)| {
+                    let pieces: Vec<LinkPiece> = ConvexPiece::from_placed(&PlacedShape { shape: o.shape.clone(), origin: o.pose })
+                        .unwrap()
+                        .into_iter()
+                        .map(|piece| LinkPiece { link: 0, piece })
+                        .collect();
+                    let g = RobotGeometry::from_pieces(pieces);
+                    let mut s = g.scratch(cam.width(), cam.height());
+                    let (m, rep) = g.mask(cam, &[Isometry3::identity()], 0.5, &mut s);
+                    let robot = checker.robot_image(*k, current).unwrap();
+                    rep.unseen() || m.intersects(&robot)
+                })
+                .count()
+        })
+        .collect()
+}

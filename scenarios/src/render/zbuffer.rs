@@ -1,0 +1,163 @@
+//! Flat-shaded z-buffer rendering of triangles into one camera, distortion included.
+//!
+//! The pinhole image is rendered (pixel centres sampled, nearest surface wins) on a canvas
+//! enlarged by a margin, then, for a camera with distortion, every raw pixel takes the colour
+//! at its undistorted position: the frames look like a real distorted camera's, so the
+//! checker's rectification is exercised.
+
+use image::{Rgb, RgbImage};
+use nalgebra::{Point2, Point3};
+
+use argus_checker::camera::{Camera, NEAR_PLANE};
+
+/// Triangles of one object with its flat colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderObject {
+    /// World-space triangles.
+    pub triangles: Vec<[Point3<f64>; 3]>,
+    /// RGB colour.
+    pub color: [u8; 3],
+}
+
+struct Canvas {
+    width: usize,
+    height: usize,
+    margin: f64,
+    depth: Vec<f64>,
+    color: Vec<[u8; 3]>,
+}
+
+/// Renders `objects` as seen by `cam` over a uniform `background`.
+pub fn render_view(cam: &Camera, objects: &[RenderObject], background: [u8; 3]) -> RgbImage {
+    let (w, h) = (cam.width(), cam.height());
+    let margin = distortion_margin(cam);
+    let cw = w as usize + 2 * margin;
+    let ch = h as usize + 2 * margin;
+    let mut canvas = Canvas {
+        width: cw,
+        height: ch,
+        margin: margin as f64,
+        depth: vec![f64::INFINITY; cw * ch],
+        color: vec![background; cw * ch],
+    };
+    for o in objects {
+        for t in &o.triangles {
+            draw_triangle(&mut canvas, cam, t, o.color);
+        }
+    }
+    let mut img = RgbImage::new(w, h);
+    let distorted = cam.distortion().is_some_and(|d| !d.is_zero());
+    for y in 0..h {
+        for x in 0..w {
+            let p = if distorted { cam.undistorted_pixel(x as f64, y as f64) } else { Point2::new(x as f64, y as f64) };
+            let (cx, cy) = ((p.x + canvas.margin).round(), (p.y + canvas.margin).round());
+            let c = if cx >= 0.0 && cy >= 0.0 && (cx as usize) < cw && (cy as usize) < ch {
+                canvas.color[cy as usize * cw + cx as usize]
+            } else {
+                background
+            };
+            img.put_pixel(x, y, Rgb(c));
+        }
+    }
+    img
+}
+
+/// Canvas margin (pixels) that covers every raw pixel's undistorted position.
+fn distortion_margin(cam: &Camera) -> usize {
+    if !cam.distortion().is_some_and(|d| !d.is_zero()) {
+        return 0;
+    }
+    let (w, h) = (cam.width() as f64, cam.height() as f64);
+    let mut m: f64 = 0.0;
+    let n = 32;
+    for k in 0..=n {
+        let t = k as f64 / n as f64;
+        for (u, v) in [(t * (w - 1.0), 0.0), (t * (w - 1.0), h - 1.0), (0.0, t * (h - 1.0)), (w - 1.0, t * (h - 1.0))] {
+            let p = cam.undistorted_pixel(u, v);
+            m = m.max(-p.x).max(-p.y).max(p.x - (w - 1.0)).max(p.y - (h - 1.0));
+        }
+    }
+    (m.max(0.0).ceil() as usize + 2).min(4 * cam.width().max(cam.height()) as usize)
+}
+
+fn draw_triangle(canvas: &mut Canvas, cam: &Camera, tri: &[Point3<f64>; 3], color: [u8; 3]) {
+    let ofw = cam.optical_from_world();
+    let p: [Point3<f64>; 3] = tri.map(|v| ofw * v);
+    // Clip against the near plane (Sutherland–Hodgman on one plane).
+    let mut poly: [Point3<f64>; 4] = [Point3::origin(); 4];
+    let mut n = 0;
+    for i in 0..3 {
+        let (a, b) = (p[i], p[(i + 1) % 3]);
+        let (ia, ib) = (a.z >= NEAR_PLANE, b.z >= NEAR_PLANE);
+        if ia {
+            poly[n] = a;
+            n += 1;
+        }
+        if ia != ib {
+            let t = (NEAR_PLANE - a.z) / (b.z - a.z);
+            poly[n] = a + (b - a) * t;
+            n += 1;
+        }
+    }
+    if n < 3 {
+        return;
+    }
+    let k = cam.intrinsics();
+    let m = canvas.margin;
+    let proj: [(f64, f64, f64); 4] =
+        poly.map(|q| (k.fx * q.x / q.z.max(1e-12) + k.cx + m, k.fy * q.y / q.z.max(1e-12) + k.cy + m, 1.0 / q.z.max(1e-12)));
+    for i in 1..n - 1 {
+        fill(canvas, proj[0], proj[i], proj[i + 1], color);
+    }
+}
+
+/// Fills a screen-space triangle (x, y, 1/z), sampling pixel centres.
+fn fill(canvas: &mut Canvas, a: (f64, f64, f64), b: (f64, f64, f64), c: (f64, f64, f64), color: [u8; 3]) {
+    let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+    if area.abs() < 1e-12 {
+        return;
+    }
+    let x0 = a.0.min(b.0).min(c.0).floor().max(0.0);
+    let x1 = a.0.max(b.0).max(c.0).ceil().min(canvas.width as f64 - 1.0);
+    let y0 = a.1.min(b.1).min(c.1).floor().max(0.0);
+    let y1 = a.1.max(b.1).max(c.1).ceil().min(canvas.height as f64 - 1.0);
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    let edge = |p: (f64, f64, f64), q: (f64, f64, f64), x: f64, y: f64| (q.0 - p.0) * (y - p.1) - (q.1 - p.1) * (x - p.0);
+    for y in y0 as usize..=y1 as usize {
+        let yf = y as f64;
+        for x in x0 as usize..=x1 as usize {
+            let xf = x as f64;
+            let (w0, w1, w2) = (edge(b, c, xf, yf) / area, edge(c, a, xf, yf) / area, edge(a, b, xf, yf) / area);
+            if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                continue;
+            }
+            let inv_z = w0 * a.2 + w1 * b.2 + w2 * c.2;
+            let z = 1.0 / inv_z;
+            let i = y * canvas.width + x;
+            if z < canvas.depth[i] {
+                canvas.depth[i] = z;
+                canvas.color[i] = color;
+            }
+        }
+    }
+}
+
+/// Adds Gaussian noise of standard deviation `sigma` (grey levels) to every channel,
+/// deterministically for `seed`.
+pub fn add_noise(img: &mut RgbImage, sigma: f64, seed: u64) {
+    use rand::{RngExt, SeedableRng};
+    if sigma <= 0.0 {
+        return;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for p in img.pixels_mut() {
+        for c in p.0.iter_mut() {
+            // Box–Muller.
+            let (u1, u2): (f64, f64) = (rng.random_range(f64::EPSILON..1.0), rng.random());
+            let g = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+            *c = (*c as f64 + sigma * g).round().clamp(0.0, 255.0) as u8;
+        }
+    }
+}
