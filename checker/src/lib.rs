@@ -8,8 +8,10 @@
 //! whether a future configuration or a motion is free. It knows no scenario file format.
 #![warn(missing_docs)]
 
+pub mod camera;
 mod error;
 pub mod geometry;
 pub mod mask;
 
+pub use camera::Camera;
 pub use error::{CheckerError, Result};

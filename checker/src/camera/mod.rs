@@ -1,0 +1,13 @@
+//! Calibrated cameras: pinhole model, `plumb_bob` distortion, ROS `camera_info` files, image
+//! rectification and two-view epipolar geometry.
+//!
+//! Conventions (fixed for the whole crate): SI units; world right-handed with z up; pixels as
+//! in OpenCV (origin top-left, u right, v down, pixel centres at integers). A camera's pose is
+//! `world_from_optical`; the optical frame has z forward, x right, y down. Everything after
+//! the rectifier works with the rectified pinhole camera (same `K`, no distortion).
+
+mod distortion;
+mod pinhole;
+
+pub use distortion::Distortion;
+pub use pinhole::{Camera, Intrinsics, NEAR_PLANE};
