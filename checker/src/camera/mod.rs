@@ -8,6 +8,8 @@
 
 mod distortion;
 mod pinhole;
+mod view;
 
 pub use distortion::Distortion;
 pub use pinhole::{Camera, Intrinsics, NEAR_PLANE};
+pub use view::WorkspaceView;

@@ -1,0 +1,138 @@
+//! How much of the grown workspace box a camera sees ([`Camera::workspace_view`]).
+
+use nalgebra::Point3;
+
+use super::pinhole::{Camera, NEAR_PLANE};
+use crate::geometry::WorkspaceBox;
+
+/// Samples per axis of the grid used for [`WorkspaceView::fraction_seen`].
+const SAMPLES: usize = 16;
+
+/// What a camera sees of the grown workspace box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorkspaceView {
+    /// Fraction of a regular 16³ grid over the grown box (corners included) that lies at
+    /// optical depth `>= NEAR_PLANE` and projects inside the image
+    /// (`[-0.5, width - 0.5] x [-0.5, height - 0.5]`).
+    pub fraction_seen: f64,
+    /// Smallest optical depth of the 8 grown-box corners.
+    pub z_min: f64,
+    /// Largest optical depth of the 8 grown-box corners.
+    pub z_max: f64,
+    /// Largest `|X / Z|` over the corners (normalized coordinates); `INFINITY` unless
+    /// `all_in_front`.
+    pub max_abs_x: f64,
+    /// Largest `|Y / Z|` over the corners (normalized coordinates); `INFINITY` unless
+    /// `all_in_front`.
+    pub max_abs_y: f64,
+    /// Whether every corner has optical depth `>= NEAR_PLANE`.
+    pub all_in_front: bool,
+}
+
+impl Camera {
+    /// How much of the box grown by its tolerance this camera sees (rectified pinhole model).
+    pub fn workspace_view(&self, ws: &WorkspaceBox) -> WorkspaceView {
+        let (lo, hi) = (ws.grown_min(), ws.grown_max());
+        let step = |k: usize| k as f64 / (SAMPLES - 1) as f64;
+        let mut seen = 0usize;
+        for i in 0..SAMPLES {
+            for j in 0..SAMPLES {
+                for k in 0..SAMPLES {
+                    let p = Point3::new(
+                        lo.x + (hi.x - lo.x) * step(i),
+                        lo.y + (hi.y - lo.y) * step(j),
+                        lo.z + (hi.z - lo.z) * step(k),
+                    );
+                    if let Some(px) = self.project(&p) {
+                        if self.intrinsics.contains(px.x, px.y) {
+                            seen += 1;
+                        }
+                    }
+                }
+            }
+        }
+        let corners = ws.grown_corners().map(|c| self.optical_from_world() * c);
+        let z_min = corners.iter().map(|c| c.z).fold(f64::INFINITY, f64::min);
+        let z_max = corners
+            .iter()
+            .map(|c| c.z)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let all_in_front = z_min >= NEAR_PLANE;
+        let (max_abs_x, max_abs_y) = if all_in_front {
+            corners.iter().fold((0.0_f64, 0.0_f64), |(mx, my), c| {
+                (mx.max((c.x / c.z).abs()), my.max((c.y / c.z).abs()))
+            })
+        } else {
+            (f64::INFINITY, f64::INFINITY)
+        };
+        WorkspaceView {
+            fraction_seen: seen as f64 / (SAMPLES * SAMPLES * SAMPLES) as f64,
+            z_min,
+            z_max,
+            max_abs_x,
+            max_abs_y,
+            all_in_front,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point3;
+
+    use super::*;
+    use crate::camera::Intrinsics;
+
+    fn camera(position: [f64; 3], target: [f64; 3]) -> Camera {
+        let k = Intrinsics {
+            fx: 500.0,
+            fy: 500.0,
+            cx: 319.5,
+            cy: 239.5,
+            width: 640,
+            height: 480,
+        };
+        let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
+        Camera::new("cam", k, None, pose).unwrap()
+    }
+
+    fn unit_box() -> WorkspaceBox {
+        WorkspaceBox::new(
+            Point3::new(-0.5, -0.5, 0.0),
+            Point3::new(0.5, 0.5, 1.0),
+            0.02,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn camera_looking_at_the_box_sees_all_of_it() {
+        let v = camera([4.0, -4.0, 3.0], [0.0, 0.0, 0.5]).workspace_view(&unit_box());
+        assert_eq!(v.fraction_seen, 1.0);
+        assert!(v.all_in_front);
+        assert!(v.z_min > 4.0 && v.z_max < 8.0, "{v:?}");
+        assert!(v.max_abs_x < 0.64 && v.max_abs_y < 0.48, "{v:?}");
+    }
+
+    #[test]
+    fn camera_turned_away_sees_nothing() {
+        let v = camera([4.0, -4.0, 3.0], [8.0, -8.0, 3.0]).workspace_view(&unit_box());
+        assert_eq!(v.fraction_seen, 0.0);
+        assert!(!v.all_in_front);
+        assert!(v.z_max < 0.0);
+        assert_eq!(v.max_abs_x, f64::INFINITY);
+    }
+
+    #[test]
+    fn camera_aimed_at_the_box_edge_sees_part_of_it() {
+        // Standing just in front of the box, aimed past its +x side: the box fills only the
+        // left part of the field of view, and only its farther part fits.
+        let v = camera([0.52, -1.0, 0.5], [0.52, 0.0, 0.5]).workspace_view(&unit_box());
+        assert!(v.all_in_front);
+        assert!(v.fraction_seen > 0.05 && v.fraction_seen < 0.95, "{v:?}");
+        // Camera inside the box: part of it is behind.
+        let v = camera([0.0, 0.0, 0.5], [1.0, 0.0, 0.5]).workspace_view(&unit_box());
+        assert!(!v.all_in_front);
+        assert!(v.fraction_seen > 0.0 && v.fraction_seen < 0.6, "{v:?}");
+    }
+}
