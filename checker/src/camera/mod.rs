@@ -7,9 +7,11 @@
 //! the rectifier works with the rectified pinhole camera (same `K`, no distortion).
 
 mod distortion;
+mod epipolar;
 mod pinhole;
 mod view;
 
 pub use distortion::Distortion;
+pub use epipolar::{epipole, fundamental_matrix};
 pub use pinhole::{Camera, Intrinsics, NEAR_PLANE};
 pub use view::WorkspaceView;
