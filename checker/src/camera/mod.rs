@@ -9,9 +9,11 @@
 mod distortion;
 mod epipolar;
 mod pinhole;
+mod rectify;
 mod view;
 
 pub use distortion::Distortion;
 pub use epipolar::{epipole, fundamental_matrix};
 pub use pinhole::{Camera, Intrinsics, NEAR_PLANE};
+pub use rectify::Rectifier;
 pub use view::WorkspaceView;
