@@ -4,14 +4,16 @@
 //! Conventions (fixed for the whole crate): SI units; world right-handed with z up; pixels as
 //! in OpenCV (origin top-left, u right, v down, pixel centres at integers). A camera's pose is
 //! `world_from_optical`; the optical frame has z forward, x right, y down. Everything after
-//! the rectifier works with the rectified pinhole camera (same `K`, no distortion).
+//! [`Rectifier`] works with the rectified pinhole camera (same `K`, no distortion).
 
+mod camera_info;
 mod distortion;
 mod epipolar;
 mod pinhole;
 mod rectify;
 mod view;
 
+pub use camera_info::CameraInfo;
 pub use distortion::Distortion;
 pub use epipolar::{epipole, fundamental_matrix};
 pub use pinhole::{Camera, Intrinsics, NEAR_PLANE};
