@@ -172,6 +172,18 @@ pub enum CheckerError {
         /// The camera.
         camera: String,
     },
+    /// A URDF joint type the robot model cannot represent (floating, planar, spherical).
+    ///
+    /// Such joints are never treated as fixed: that would place links where they are not.
+    #[error("URDF {path}: joint '{joint}' has unsupported type '{kind}'")]
+    UnsupportedJoint {
+        /// The URDF file (or `<string>`).
+        path: PathBuf,
+        /// The joint.
+        joint: String,
+        /// Its URDF type, e.g. `floating`.
+        kind: String,
+    },
 }
 
 /// Result with [`CheckerError`].
