@@ -11,5 +11,7 @@
 mod error;
 pub mod geometry;
 pub mod mask;
+pub mod robot;
 
 pub use error::{CheckerError, Result};
+pub use robot::RobotModel;

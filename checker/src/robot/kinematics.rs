@@ -1,0 +1,130 @@
+//! Forward kinematics and configuration-independent speed bounds.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
+use super::model::{GeometrySource, Joint, JointKind, LIMIT_SLACK, RobotModel, link_shapes};
+use crate::geometry::{ConvexPiece, PlacedShape};
+
+/// Parent-link-from-child-link transform of `joint` at `value`: `origin * motion(value)`.
+#[inline]
+pub(crate) fn joint_transform(joint: &Joint, value: f64) -> Isometry3<f64> {
+    match joint.kind {
+        JointKind::Revolute | JointKind::Continuous => {
+            joint.origin * UnitQuaternion::from_axis_angle(&joint.axis, value)
+        }
+        JointKind::Prismatic => joint.origin * Translation3::from(joint.axis.into_inner() * value),
+        JointKind::Fixed => joint.origin,
+    }
+}
+
+impl RobotModel {
+    /// World-from-link poses of every link for configuration `q` (index = [`RobotModel::links`]
+    /// index). `out` is resized only when its length differs, so repeated calls with the same
+    /// vector do not allocate. Joints outside the configuration are held, mimic joints follow
+    /// their drivers. `q` should have been checked by [`RobotModel::validate_config`].
+    pub fn link_poses(&self, q: &[f64], out: &mut Vec<Isometry3<f64>>) {
+        debug_assert_eq!(q.len(), self.dof(), "configuration length");
+        if out.len() != self.links.len() {
+            out.resize(self.links.len(), Isometry3::identity());
+        }
+        out[0] = self.base;
+        for (i, link) in self.links.iter().enumerate().skip(1) {
+            if let Some(j) = link.parent_joint {
+                let joint = &self.joints[j];
+                out[i] = out[joint.parent_link] * joint_transform(joint, self.rules[j].value(q));
+            }
+        }
+    }
+
+    /// Per configuration index `k`, a bound `r_k` (independent of the configuration) such
+    /// that along any linear joint-space motion every point of the `source` geometry
+    /// (attached shapes included) moves with speed at most `Σ_k |dq_k/dt| r_k`; hence a
+    /// straight step `Δq` moves every point by at most `Σ_k |Δq_k| r_k`.
+    ///
+    /// Derivation: a point `p` on link `L` has velocity `Σ_j c_j q̇_k (ω_j × (p - o_j))` over
+    /// the rotational joints `j` on the chain root → `L` driven by `k` (`c_j` = 1, or the
+    /// composed mimic multiplier), plus `Σ_j c_j q̇_k a_j` over the prismatic ones. So
+    /// `r_k = max over shapes of Σ_j |c_j| d_j`, with `d_j = 1` for prismatic `j` and, for
+    /// rotational `j`, `d_j` an upper bound on `|p - o_j|` (`o_j` the joint origin, on the
+    /// axis) by the triangle inequality along the chain: the norms of the joint-origin
+    /// translations between `j` and `L`, plus each prismatic joint's largest travel (from the
+    /// limits of the configuration value driving it, or its held value), plus the shape's
+    /// bound from the link origin: `|origin.translation| + bounding_radius()`, raised if
+    /// needed to cover the vertices of its [`ConvexPiece`]s (which circumscribe the shape).
+    /// Geometry upstream of a joint does not move with it. A prismatic mimic driven by an
+    /// unbounded (continuous) joint makes the bound infinite.
+    pub fn motion_bounds(&self, source: GeometrySource) -> Vec<f64> {
+        let n = self.dof();
+        let mut bounds = vec![0.0; n];
+        // Per link: r_k = fixed[k] + per_radius[k] * shape_bound.
+        let mut fixed = vec![0.0; n];
+        let mut per_radius = vec![0.0; n];
+        for link in &self.links {
+            let shapes = link_shapes(link, source);
+            if shapes.is_empty() {
+                continue;
+            }
+            fixed.iter_mut().for_each(|v| *v = 0.0);
+            per_radius.iter_mut().for_each(|v| *v = 0.0);
+            // Distance bound from the current joint's child-link origin to `link`'s origin.
+            let mut dist = 0.0;
+            let mut parent = link.parent_joint;
+            while let Some(j) = parent {
+                let joint = &self.joints[j];
+                let rule = &self.rules[j];
+                if let Some(k) = rule.config {
+                    let c = rule.coeff.abs();
+                    match joint.kind {
+                        JointKind::Revolute | JointKind::Continuous => {
+                            fixed[k] += c * dist;
+                            per_radius[k] += c;
+                        }
+                        JointKind::Prismatic => fixed[k] += c,
+                        JointKind::Fixed => {}
+                    }
+                }
+                dist += joint.origin.translation.vector.norm();
+                if joint.kind == JointKind::Prismatic {
+                    dist += self.max_travel(j);
+                }
+                parent = self.links[joint.parent_link].parent_joint;
+            }
+            for shape in shapes {
+                let b = shape_bound(shape);
+                for k in 0..n {
+                    bounds[k] = f64::max(bounds[k], fixed[k] + per_radius[k] * b);
+                }
+            }
+        }
+        bounds
+    }
+
+    /// Largest |value| joint `j` can take (with the validation slack on its driver).
+    fn max_travel(&self, j: usize) -> f64 {
+        let rule = &self.rules[j];
+        match rule.config {
+            None => rule.value(&[]).abs(),
+            Some(k) => {
+                let l = &self.active_joint(k).limits;
+                let at = |x: f64| (rule.coeff * x + rule.offset).abs();
+                f64::max(at(l.lower - LIMIT_SLACK), at(l.upper + LIMIT_SLACK))
+            }
+        }
+    }
+}
+
+/// Radius about the link origin containing the shape and its convex pieces.
+fn shape_bound(shape: &PlacedShape) -> f64 {
+    let analytic = shape.origin.translation.vector.norm() + shape.shape.bounding_radius();
+    let pieces = ConvexPiece::from_placed(shape).unwrap_or_default();
+    let from_pieces = pieces
+        .iter()
+        .flat_map(|p| p.vertices.iter())
+        .map(|v| v.coords.norm())
+        .fold(0.0, f64::max);
+    analytic.max(from_pieces) * (1.0 + 1e-12)
+}
+
+#[cfg(test)]
+#[path = "kinematics_tests.rs"]
+mod tests;

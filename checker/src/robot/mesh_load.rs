@@ -1,0 +1,312 @@
+//! Mesh files: STL (binary and ASCII) and Wavefront OBJ, scaled, cached by resolved path.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::Point3;
+
+use crate::geometry::TriMesh;
+use crate::{CheckerError, Result};
+
+/// A mesh file format the loader reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum MeshFormat {
+    /// STL, binary or ASCII.
+    Stl,
+    /// Wavefront OBJ (all objects merged, polygons triangulated).
+    Obj,
+}
+
+impl MeshFormat {
+    /// The format of a file name or URI by its extension (case-insensitive), if supported.
+    pub fn of(name: &str) -> Option<MeshFormat> {
+        let ext = Path::new(name).extension()?.to_str()?;
+        if ext.eq_ignore_ascii_case("stl") {
+            Some(MeshFormat::Stl)
+        } else if ext.eq_ignore_ascii_case("obj") {
+            Some(MeshFormat::Obj)
+        } else {
+            None
+        }
+    }
+}
+
+/// Meshes loaded so far: unscaled by path, and scaled by path and scale.
+#[derive(Debug, Default)]
+pub(crate) struct MeshCache {
+    raw: HashMap<PathBuf, Arc<TriMesh>>,
+    scaled: HashMap<(PathBuf, [u64; 3]), Arc<TriMesh>>,
+}
+
+impl MeshCache {
+    /// The mesh at `path` with `scale` applied to its vertices; each file is read once.
+    /// `link` and `element` name the referencing element in errors.
+    pub fn load(
+        &mut self,
+        path: &Path,
+        format: MeshFormat,
+        scale: [f64; 3],
+        link: &str,
+        element: &str,
+    ) -> Result<Arc<TriMesh>> {
+        let raw = match self.raw.get(path) {
+            Some(m) => Arc::clone(m),
+            None => {
+                let mesh = read_mesh(path, format).map_err(|reason| CheckerError::Mesh {
+                    link: link.to_string(),
+                    path: path.to_path_buf(),
+                    reason,
+                })?;
+                let mesh = Arc::new(mesh);
+                self.raw.insert(path.to_path_buf(), Arc::clone(&mesh));
+                mesh
+            }
+        };
+        if raw.vertices.is_empty() || raw.triangles.is_empty() {
+            return Err(CheckerError::UnsupportedGeometry {
+                link: link.to_string(),
+                element: element.to_string(),
+                reason: format!("mesh {} has no triangles", path.display()),
+            });
+        }
+        if scale == [1.0; 3] {
+            return Ok(raw);
+        }
+        let key = (path.to_path_buf(), scale.map(f64::to_bits));
+        if let Some(m) = self.scaled.get(&key) {
+            return Ok(Arc::clone(m));
+        }
+        let scaled = Arc::new(TriMesh {
+            vertices: raw
+                .vertices
+                .iter()
+                .map(|p| Point3::new(p.x * scale[0], p.y * scale[1], p.z * scale[2]))
+                .collect(),
+            triangles: raw.triangles.clone(),
+        });
+        self.scaled.insert(key, Arc::clone(&scaled));
+        Ok(scaled)
+    }
+}
+
+/// Reads a mesh file; the error is a human-readable reason.
+fn read_mesh(path: &Path, format: MeshFormat) -> std::result::Result<TriMesh, String> {
+    match format {
+        MeshFormat::Stl => read_stl(path),
+        MeshFormat::Obj => read_obj(path),
+    }
+}
+
+fn read_stl(path: &Path) -> std::result::Result<TriMesh, String> {
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut reader = std::io::BufReader::new(file);
+    let mesh = stl_io::read_stl(&mut reader).map_err(|e| format!("invalid STL: {e}"))?;
+    let vertices = mesh
+        .vertices
+        .iter()
+        .map(|v| Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])))
+        .collect();
+    let n = mesh.vertices.len();
+    let mut triangles = Vec::with_capacity(mesh.faces.len());
+    for f in &mesh.faces {
+        if f.vertices.iter().any(|&i| i >= n) {
+            return Err("invalid STL: triangle index out of range".into());
+        }
+        triangles.push(f.vertices.map(|i| i as u32));
+    }
+    Ok(TriMesh {
+        vertices,
+        triangles,
+    })
+}
+
+fn read_obj(path: &Path) -> std::result::Result<TriMesh, String> {
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: false,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    let (models, _materials) =
+        tobj::load_obj(path, &options).map_err(|e| format!("invalid OBJ: {e}"))?;
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for model in &models {
+        let m = &model.mesh;
+        let first = vertices.len();
+        let count = m.positions.len() / 3;
+        vertices.extend(
+            m.positions
+                .chunks_exact(3)
+                .map(|c| Point3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2]))),
+        );
+        for t in m.indices.chunks_exact(3) {
+            if t.iter().any(|&i| i as usize >= count) {
+                return Err(format!(
+                    "invalid OBJ: object '{}' index out of range",
+                    model.name
+                ));
+            }
+            let shift = |i: u32| (first + i as usize) as u32;
+            triangles.push([shift(t[0]), shift(t[1]), shift(t[2])]);
+        }
+    }
+    if vertices.len() > u32::MAX as usize {
+        return Err("too many vertices".into());
+    }
+    Ok(TriMesh {
+        vertices,
+        triangles,
+    })
+}
+
+#[cfg(test)]
+pub(crate) mod test_files {
+    //! Writers for the unit-cube mesh fixtures.
+    use std::path::Path;
+
+    /// The 12 triangles of the unit cube `[-0.5, 0.5]^3`.
+    pub fn cube_triangles() -> Vec<[[f32; 3]; 3]> {
+        let c = |k: usize| {
+            let b = |bit: usize| if k & bit == 0 { -0.5 } else { 0.5 };
+            [b(1), b(2), b(4)]
+        };
+        // Two triangles per face, vertex ids by bits (x = 1, y = 2, z = 4).
+        let quads = [
+            [0, 2, 6, 4],
+            [1, 5, 7, 3],
+            [0, 4, 5, 1],
+            [2, 3, 7, 6],
+            [0, 1, 3, 2],
+            [4, 6, 7, 5],
+        ];
+        quads
+            .iter()
+            .flat_map(|q| [[c(q[0]), c(q[1]), c(q[2])], [c(q[0]), c(q[2]), c(q[3])]])
+            .collect()
+    }
+
+    /// Writes the cube as binary STL.
+    pub fn write_binary_stl(path: &Path) {
+        let tris: Vec<stl_io::Triangle> = cube_triangles()
+            .into_iter()
+            .map(|t| stl_io::Triangle {
+                normal: stl_io::Normal::new([0.0, 0.0, 0.0]),
+                vertices: t.map(stl_io::Vertex::new),
+            })
+            .collect();
+        let mut file = std::fs::File::create(path).unwrap();
+        stl_io::write_stl(&mut file, tris.iter()).unwrap();
+    }
+
+    /// Writes the cube as ASCII STL.
+    pub fn write_ascii_stl(path: &Path) {
+        let mut s = String::from("solid cube\n");
+        for t in cube_triangles() {
+            s.push_str("  facet normal 0 0 0\n    outer loop\n");
+            for v in t {
+                s.push_str(&format!("      vertex {} {} {}\n", v[0], v[1], v[2]));
+            }
+            s.push_str("    endloop\n  endfacet\n");
+        }
+        s.push_str("endsolid cube\n");
+        std::fs::write(path, s).unwrap();
+    }
+
+    /// Writes the cube as OBJ with quad faces, split into two objects.
+    pub fn write_obj(path: &Path) {
+        let mut s = String::new();
+        for k in 0..8 {
+            let b = |bit: usize| if k & bit == 0 { -0.5 } else { 0.5 };
+            s.push_str(&format!("v {} {} {}\n", b(1), b(2), b(4)));
+        }
+        let quads = [
+            [0, 2, 6, 4],
+            [1, 5, 7, 3],
+            [0, 4, 5, 1],
+            [2, 3, 7, 6],
+            [0, 1, 3, 2],
+            [4, 6, 7, 5],
+        ];
+        for (i, q) in quads.iter().enumerate() {
+            if i % 3 == 0 {
+                s.push_str(&format!("o part{i}\n"));
+            }
+            s.push_str(&format!(
+                "f {} {} {} {}\n",
+                q[0] + 1,
+                q[1] + 1,
+                q[2] + 1,
+                q[3] + 1
+            ));
+        }
+        std::fs::write(path, s).unwrap();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_files::*;
+    use super::*;
+
+    fn extent(m: &TriMesh) -> [f64; 3] {
+        std::array::from_fn(|k| {
+            let hi = m.vertices.iter().map(|p| p[k]).fold(f64::MIN, f64::max);
+            let lo = m.vertices.iter().map(|p| p[k]).fold(f64::MAX, f64::min);
+            hi - lo
+        })
+    }
+
+    #[test]
+    fn reads_binary_ascii_stl_and_obj_and_scales() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (b, a, o) = (
+            tmp.path().join("b.stl"),
+            tmp.path().join("a.STL"),
+            tmp.path().join("c.obj"),
+        );
+        write_binary_stl(&b);
+        write_ascii_stl(&a);
+        write_obj(&o);
+        let mut cache = MeshCache::default();
+        for (p, f) in [
+            (&b, MeshFormat::Stl),
+            (&a, MeshFormat::Stl),
+            (&o, MeshFormat::Obj),
+        ] {
+            let m = cache.load(p, f, [1.0; 3], "l", "visual[0]").unwrap();
+            assert_eq!(m.triangles.len(), 12, "{}", p.display());
+            assert!(m.vertices.len() >= 8);
+            assert_eq!(extent(&m), [1.0; 3]);
+            let s = cache.load(p, f, [2.0, 1.0, 0.5], "l", "visual[0]").unwrap();
+            assert_eq!(extent(&s), [2.0, 1.0, 0.5]);
+            let again = cache.load(p, f, [2.0, 1.0, 0.5], "l", "visual[1]").unwrap();
+            assert!(Arc::ptr_eq(&s, &again));
+        }
+        assert_eq!(MeshFormat::of("x.OBJ"), Some(MeshFormat::Obj));
+        assert_eq!(MeshFormat::of("package://p/x.dae"), None);
+    }
+
+    #[test]
+    fn unreadable_and_empty_meshes_are_errors() {
+        let tmp = tempfile::tempdir().unwrap();
+        let mut cache = MeshCache::default();
+        let missing = tmp.path().join("missing.stl");
+        match cache.load(&missing, MeshFormat::Stl, [1.0; 3], "l", "visual[0]") {
+            Err(CheckerError::Mesh { link, path, .. }) => {
+                assert_eq!((link.as_str(), path), ("l", missing));
+            }
+            other => panic!("{other:?}"),
+        }
+        let empty = tmp.path().join("empty.obj");
+        std::fs::write(&empty, "# nothing\n").unwrap();
+        match cache.load(&empty, MeshFormat::Obj, [1.0; 3], "l", "collision[2]") {
+            Err(CheckerError::UnsupportedGeometry { link, element, .. }) => {
+                assert_eq!((link.as_str(), element.as_str()), ("l", "collision[2]"));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
