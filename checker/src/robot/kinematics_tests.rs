@@ -112,8 +112,8 @@ fn prismatic_continuous_and_mimic_joints() {
     // Finger: 0.3 + (0.1 s + 0.02) along the arm's x.
     let reach = 0.3 + 0.1 * s + 0.02;
     let dir = Vector3::new(
-        (1.5707963267948966f64 + t).cos(),
-        (1.5707963267948966f64 + t).sin(),
+        (std::f64::consts::FRAC_PI_2 + t).cos(),
+        (std::f64::consts::FRAC_PI_2 + t).sin(),
         0.0,
     );
     let expected = Vector3::new(0.0, s + 0.2, 1.0) + reach * dir;

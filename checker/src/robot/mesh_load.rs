@@ -127,7 +127,6 @@ fn read_obj(path: &Path) -> std::result::Result<TriMesh, String> {
         single_index: false,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let (models, _materials) =
         tobj::load_obj(path, &options).map_err(|e| format!("invalid OBJ: {e}"))?;

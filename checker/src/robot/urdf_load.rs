@@ -255,7 +255,7 @@ fn convert_joint(
             effort: 0.0,
         },
         JointKind::Revolute | JointKind::Prismatic => {
-            if !(l.lower <= l.upper) {
+            if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
                 return Err(structure(format!(
                     "joint '{}': lower limit {} is above upper limit {}",
                     j.name, l.lower, l.upper
