@@ -49,7 +49,11 @@ impl std::fmt::Display for Warning {
                 "camera '{camera}' sees only {:.1} % of the workspace box",
                 fraction * 100.0
             ),
-            Warning::CalibrationRing { camera, pixels, ring } => write!(
+            Warning::CalibrationRing {
+                camera,
+                pixels,
+                ring,
+            } => write!(
                 f,
                 "camera '{camera}': {pixels} foreground pixels in the {ring}-pixel ring just outside the robot image (calibration drift or joint-state offset?)"
             ),
@@ -103,20 +107,31 @@ impl Checker {
             }
         }
         let mut warnings = Vec::new();
-        let views: Vec<WorkspaceView> = cameras.iter().map(|c| c.workspace_view(&workspace)).collect();
+        let views: Vec<WorkspaceView> = cameras
+            .iter()
+            .map(|c| c.workspace_view(&workspace))
+            .collect();
         for (c, v) in cameras.iter().zip(&views) {
             if v.fraction_seen <= 0.0 {
-                return Err(CheckerError::CameraSeesNoWorkspace { camera: c.name().into() });
+                return Err(CheckerError::CameraSeesNoWorkspace {
+                    camera: c.name().into(),
+                });
             }
             if v.fraction_seen < 1.0 {
-                warnings.push(Warning::PartialView { camera: c.name().into(), fraction: v.fraction_seen });
+                warnings.push(Warning::PartialView {
+                    camera: c.name().into(),
+                    fraction: v.fraction_seen,
+                });
             }
         }
         let geometry = RobotGeometry::new(&robot, config.geometry)?;
         let motion_bounds = robot.motion_bounds(config.geometry);
         let rectifiers: Vec<Rectifier> = cameras.iter().map(Rectifier::new).collect();
         let unseen = rectifiers.iter().map(|r| r.valid().complement()).collect();
-        let depth = cameras.par_iter().map(|c| DepthMap::new(c, &workspace)).collect();
+        let depth = cameras
+            .par_iter()
+            .map(|c| DepthMap::new(c, &workspace))
+            .collect();
         let references = vec![None; cameras.len()];
         let reconstructor = Reconstructor::new(&cameras, config.epipolar_tolerance_px);
         let checker = Checker {
@@ -228,13 +243,20 @@ impl Checker {
     /// The foreground of a raw current frame of camera `cam` against its reference, with
     /// noise suppression.
     pub fn foreground(&self, cam: usize, raw: &RgbImage) -> Result<Mask> {
-        let reference = self.references[cam]
-            .as_ref()
-            .ok_or_else(|| CheckerError::MissingReference { camera: self.cameras[cam].name().into() })?;
+        let reference =
+            self.references[cam]
+                .as_ref()
+                .ok_or_else(|| CheckerError::MissingReference {
+                    camera: self.cameras[cam].name().into(),
+                })?;
         let rect = self.rectify(cam, raw)?;
         let mut fg = reference.foreground(&rect, self.config.threshold);
         fg.and_not_assign(&self.unseen[cam]);
-        Ok(suppress_noise(&fg, self.config.opening_px, self.config.min_blob_px))
+        Ok(suppress_noise(
+            &fg,
+            self.config.opening_px,
+            self.config.min_blob_px,
+        ))
     }
 
     /// Builds the scene images from raw current frames (one per camera, in camera order) taken
@@ -304,7 +326,10 @@ impl Checker {
             .enumerate()
             .map(|(k, ((f, r), p))| SceneCamera::new(f, r, p, &self.unseen[k]))
             .collect();
-        Ok(Scene { cameras, current: current.to_vec() })
+        Ok(Scene {
+            cameras,
+            current: current.to_vec(),
+        })
     }
 
     /// The robot image of camera `cam` at `q`, dilated by the robot margin.
@@ -318,7 +343,9 @@ impl Checker {
         self.robot.link_poses(q, &mut poses);
         let mut s = self.scratch();
         let half = 0.5 + self.config.robot_margin_px as f64;
-        self.geometry.mask(&self.cameras[cam], &poses, half, &mut s.silhouette).0
+        self.geometry
+            .mask(&self.cameras[cam], &poses, half, &mut s.silhouette)
+            .0
     }
 
     /// Foreground left in a thin ring (3 px) just outside each current robot image.
@@ -347,14 +374,25 @@ impl Checker {
     pub fn check(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<Verdict> {
         self.robot.validate_config(q)?;
         self.robot.link_poses(q, &mut scratch.poses);
-        let inside = self.geometry.inside_box(&scratch.poses, &self.workspace, 0.0);
+        let inside = self
+            .geometry
+            .inside_box(&scratch.poses, &self.workspace, 0.0);
         let half = 0.5 + self.config.robot_margin_px as f64;
-        let cameras: Vec<CameraHit> =
-            (0..self.cameras.len()).map(|k| self.camera_hit(scene, k, half, false, scratch)).collect();
+        let cameras: Vec<CameraHit> = (0..self.cameras.len())
+            .map(|k| self.camera_hit(scene, k, half, false, scratch))
+            .collect();
         let case = classify(&cameras, self.config.theta);
-        let (collision, reason) =
-            if inside { (case.is_collision(), Reason::Images) } else { (true, Reason::OutsideWorkspace) };
-        Ok(Verdict { collision, case, reason, cameras })
+        let (collision, reason) = if inside {
+            (case.is_collision(), Reason::Images)
+        } else {
+            (true, Reason::OutsideWorkspace)
+        };
+        Ok(Verdict {
+            collision,
+            case,
+            reason,
+            cameras,
+        })
     }
 
     /// Whether configuration `q` is free; stops at the first camera that shows nothing.
@@ -368,8 +406,17 @@ impl Checker {
 
     /// The hot path on poses already in `scratch.poses`: box rule, then cameras in order with
     /// early exit. Cameras flagged in `scratch.forced` count as hit by obstacles.
-    pub(crate) fn free_at_poses(&self, scene: &Scene, half: f64, box_extra: f64, scratch: &mut QueryScratch) -> bool {
-        if !self.geometry.inside_box(&scratch.poses, &self.workspace, box_extra) {
+    pub(crate) fn free_at_poses(
+        &self,
+        scene: &Scene,
+        half: f64,
+        box_extra: f64,
+        scratch: &mut QueryScratch,
+    ) -> bool {
+        if !self
+            .geometry
+            .inside_box(&scratch.poses, &self.workspace, box_extra)
+        {
             return false;
         }
         let mut with_obstacle = 0;
@@ -389,24 +436,43 @@ impl Checker {
 
     /// What the robot image at `scratch.poses` (pixel half-size `half`) meets in camera `k`.
     /// `fast`: stop at the first obstacle pixel (then `pseudo` may be incomplete).
-    pub(crate) fn camera_hit(&self, scene: &Scene, k: usize, half: f64, fast: bool, scratch: &mut QueryScratch) -> CameraHit {
+    pub(crate) fn camera_hit(
+        &self,
+        scene: &Scene,
+        k: usize,
+        half: f64,
+        fast: bool,
+        scratch: &mut QueryScratch,
+    ) -> CameraHit {
         let sc = &scene.cameras[k];
         // With nothing to hit, only the out-of-view flags matter: a one-pixel region of
         // interest lets pieces wholly inside the image be skipped.
-        let roi = sc.occupied.bbox().unwrap_or(PixelRect { x0: 0, y0: 0, x1: 0, y1: 0 });
-        let mut hit = CameraHit::default();
-        let rep = self.geometry.spans(&self.cameras[k], &scratch.poses, half, Some(roi), &mut scratch.silhouette, |y, a, b| {
-            if !sc.occupied.any_in_span(y, a, b) {
-                return false;
-            }
-            if !hit.obstacle && sc.obstacle.any_in_span(y, a, b) {
-                hit.obstacle = true;
-            }
-            if !hit.pseudo && sc.pseudo_or_unseen.any_in_span(y, a, b) {
-                hit.pseudo = true;
-            }
-            (fast && hit.obstacle) || (hit.obstacle && hit.pseudo)
+        let roi = sc.occupied.bbox().unwrap_or(PixelRect {
+            x0: 0,
+            y0: 0,
+            x1: 0,
+            y1: 0,
         });
+        let mut hit = CameraHit::default();
+        let rep = self.geometry.spans(
+            &self.cameras[k],
+            &scratch.poses,
+            half,
+            Some(roi),
+            &mut scratch.silhouette,
+            |y, a, b| {
+                if !sc.occupied.any_in_span(y, a, b) {
+                    return false;
+                }
+                if !hit.obstacle && sc.obstacle.any_in_span(y, a, b) {
+                    hit.obstacle = true;
+                }
+                if !hit.pseudo && sc.pseudo_or_unseen.any_in_span(y, a, b) {
+                    hit.pseudo = true;
+                }
+                hit.obstacle && (fast || hit.pseudo)
+            },
+        );
         if rep.unseen() {
             hit.unseen = true;
             hit.pseudo = true;

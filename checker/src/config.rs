@@ -46,7 +46,10 @@ impl CheckerConfig {
             return Err(CheckerError::TooFewCameras { count: cameras });
         }
         if self.theta >= cameras {
-            return Err(CheckerError::ThetaTooLarge { theta: self.theta, cameras });
+            return Err(CheckerError::ThetaTooLarge {
+                theta: self.theta,
+                cameras,
+            });
         }
         let bad = |what: &str, v: f64, reason: &str| CheckerError::InvalidParameter {
             what: format!("checker {what}"),
@@ -54,10 +57,18 @@ impl CheckerConfig {
             reason: reason.into(),
         };
         if !(self.epipolar_tolerance_px.is_finite() && self.epipolar_tolerance_px >= 0.0) {
-            return Err(bad("epipolar_tolerance_px", self.epipolar_tolerance_px, "must be finite and >= 0"));
+            return Err(bad(
+                "epipolar_tolerance_px",
+                self.epipolar_tolerance_px,
+                "must be finite and >= 0",
+            ));
         }
         if !(self.motion_step_px.is_finite() && self.motion_step_px > 0.0) {
-            return Err(bad("motion_step_px", self.motion_step_px, "must be finite and > 0"));
+            return Err(bad(
+                "motion_step_px",
+                self.motion_step_px,
+                "must be finite and > 0",
+            ));
         }
         Ok(())
     }

@@ -125,7 +125,9 @@ pub enum CheckerError {
         camera: String,
     },
     /// An image does not have its camera's size.
-    #[error("{what}: image is {width}x{height}, camera '{camera}' is {expected_width}x{expected_height}")]
+    #[error(
+        "{what}: image is {width}x{height}, camera '{camera}' is {expected_width}x{expected_height}"
+    )]
     ImageSize {
         /// Which image (file name or role).
         what: String,

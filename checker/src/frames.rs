@@ -17,7 +17,11 @@ pub struct ReferenceBand {
 impl ReferenceBand {
     /// The band of `images` (all the same size; at least one). `camera` names errors.
     pub fn new(camera: &str, images: &[RgbImage]) -> Result<Self> {
-        let first = images.first().ok_or_else(|| CheckerError::MissingReference { camera: camera.into() })?;
+        let first = images
+            .first()
+            .ok_or_else(|| CheckerError::MissingReference {
+                camera: camera.into(),
+            })?;
         let (width, height) = first.dimensions();
         let mut lo: Vec<[u8; 3]> = first.pixels().map(|p| p.0).collect();
         let mut hi = lo.clone();
@@ -39,7 +43,12 @@ impl ReferenceBand {
                 }
             }
         }
-        Ok(ReferenceBand { width, height, lo, hi })
+        Ok(ReferenceBand {
+            width,
+            height,
+            lo,
+            hi,
+        })
     }
 
     /// Image size.
@@ -71,7 +80,11 @@ impl ReferenceBand {
 /// Noise suppression: opening with a (2r+1)² square, then removal of 8-connected blobs
 /// smaller than `min_blob_px` pixels. Both 0: the mask is returned as it is.
 pub fn suppress_noise(mask: &Mask, opening_px: u32, min_blob_px: u32) -> Mask {
-    let mut m = if opening_px > 0 { mask.open_square(opening_px) } else { mask.clone() };
+    let mut m = if opening_px > 0 {
+        mask.open_square(opening_px)
+    } else {
+        mask.clone()
+    };
     if min_blob_px > 1 {
         m = remove_small_blobs(&m, min_blob_px as usize);
     }
@@ -133,7 +146,10 @@ mod tests {
         cur.put_pixel(2, 0, Rgb([145, 100, 100])); // 25: not more than the threshold
         cur.put_pixel(3, 0, Rgb([110, 100, 60])); // 40 below in blue
         let fg = band.foreground(&cur, 25);
-        assert_eq!((fg.get(0, 0), fg.get(1, 0), fg.get(2, 0), fg.get(3, 0)), (false, true, false, true));
+        assert_eq!(
+            (fg.get(0, 0), fg.get(1, 0), fg.get(2, 0), fg.get(3, 0)),
+            (false, true, false, true)
+        );
     }
 
     #[test]
@@ -142,7 +158,10 @@ mod tests {
         let b = RgbImage::new(4, 3);
         let e = ReferenceBand::new("cam1", &[a, b]).unwrap_err();
         assert!(e.to_string().contains("cam1"), "{e}");
-        assert!(matches!(ReferenceBand::new("c", &[]), Err(CheckerError::MissingReference { .. })));
+        assert!(matches!(
+            ReferenceBand::new("c", &[]),
+            Err(CheckerError::MissingReference { .. })
+        ));
     }
 
     #[test]

@@ -29,7 +29,7 @@ pub use checker::{Checker, QueryScratch, Warning};
 pub use config::CheckerConfig;
 pub use error::{CheckerError, Result};
 pub use motion::MotionCheck;
-pub use reference::BuiltReference;
 pub use predicate::{CameraHit, Case, Reason, Verdict};
+pub use reference::BuiltReference;
 pub use robot::{GeometrySource, RobotModel};
 pub use scene::{Scene, SceneCamera};

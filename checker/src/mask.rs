@@ -28,14 +28,25 @@ pub struct Mask {
 
 impl std::fmt::Debug for Mask {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Mask({}x{}, {} set, bbox {:?})", self.width, self.height, self.count(), self.bbox)
+        write!(
+            f,
+            "Mask({}x{}, {} set, bbox {:?})",
+            self.width,
+            self.height,
+            self.count(),
+            self.bbox
+        )
     }
 }
 
 /// Bits `a..=b` (both < 64) of a word.
 #[inline]
 fn bit_range(a: u32, b: u32) -> u64 {
-    let hi = if b >= 63 { u64::MAX } else { (1u64 << (b + 1)) - 1 };
+    let hi = if b >= 63 {
+        u64::MAX
+    } else {
+        (1u64 << (b + 1)) - 1
+    };
     hi & !((1u64 << a) - 1)
 }
 
@@ -43,7 +54,13 @@ impl Mask {
     /// An empty mask.
     pub fn new(width: u32, height: u32) -> Self {
         let stride = (width as usize).div_ceil(64);
-        Mask { width, height, stride, words: vec![0; stride * height as usize], bbox: None }
+        Mask {
+            width,
+            height,
+            stride,
+            words: vec![0; stride * height as usize],
+            bbox: None,
+        }
     }
 
     /// A mask with every pixel set.
@@ -156,40 +173,64 @@ impl Mask {
         let mut r: Option<PixelRect> = None;
         for y in 0..self.height {
             let row = self.row(y);
-            let Some(first) = row.iter().position(|&w| w != 0) else { continue };
+            let Some(first) = row.iter().position(|&w| w != 0) else {
+                continue;
+            };
             let last = row.iter().rposition(|&w| w != 0).unwrap_or(first);
             let x0 = first as u32 * 64 + row[first].trailing_zeros();
             let x1 = last as u32 * 64 + 63 - row[last].leading_zeros();
             r = Some(match r {
-                None => PixelRect { x0, y0: y, x1, y1: y },
-                Some(b) => PixelRect { x0: b.x0.min(x0), y0: b.y0, x1: b.x1.max(x1), y1: y },
+                None => PixelRect {
+                    x0,
+                    y0: y,
+                    x1,
+                    y1: y,
+                },
+                Some(b) => PixelRect {
+                    x0: b.x0.min(x0),
+                    y0: b.y0,
+                    x1: b.x1.max(x1),
+                    y1: y,
+                },
             });
         }
         self.bbox = r;
     }
 
     fn same_size(&self, other: &Mask) {
-        assert!(self.width == other.width && self.height == other.height, "mask sizes differ");
+        assert!(
+            self.width == other.width && self.height == other.height,
+            "mask sizes differ"
+        );
     }
 
     /// `self |= other`.
     pub fn or_assign(&mut self, other: &Mask) {
         self.same_size(other);
-        self.words.iter_mut().zip(&other.words).for_each(|(a, b)| *a |= b);
+        self.words
+            .iter_mut()
+            .zip(&other.words)
+            .for_each(|(a, b)| *a |= b);
         self.update_bbox();
     }
 
     /// `self &= other`.
     pub fn and_assign(&mut self, other: &Mask) {
         self.same_size(other);
-        self.words.iter_mut().zip(&other.words).for_each(|(a, b)| *a &= b);
+        self.words
+            .iter_mut()
+            .zip(&other.words)
+            .for_each(|(a, b)| *a &= b);
         self.update_bbox();
     }
 
     /// `self &= !other`.
     pub fn and_not_assign(&mut self, other: &Mask) {
         self.same_size(other);
-        self.words.iter_mut().zip(&other.words).for_each(|(a, b)| *a &= !b);
+        self.words
+            .iter_mut()
+            .zip(&other.words)
+            .for_each(|(a, b)| *a &= !b);
         self.update_bbox();
     }
 
@@ -325,7 +366,15 @@ mod tests {
         assert!(!m.any_in_span(1, 131, 199));
         assert!(!m.any_in_span(0, 0, 199));
         assert!(m.any_in_span(1, 100, 101));
-        assert_eq!(m.bbox(), Some(PixelRect { x0: 60, y0: 1, x1: 130, y1: 1 }));
+        assert_eq!(
+            m.bbox(),
+            Some(PixelRect {
+                x0: 60,
+                y0: 1,
+                x1: 130,
+                y1: 1
+            })
+        );
         assert_eq!(m.iter_ones().count(), 71);
         assert_eq!(m.iter_ones().next(), Some((60, 1)));
     }
@@ -337,7 +386,15 @@ mod tests {
         m.update_bbox();
         let d = m.dilate_square(2);
         assert_eq!(d.count(), 25);
-        assert_eq!(d.bbox(), Some(PixelRect { x0: 3, y0: 3, x1: 7, y1: 7 }));
+        assert_eq!(
+            d.bbox(),
+            Some(PixelRect {
+                x0: 3,
+                y0: 3,
+                x1: 7,
+                y1: 7
+            })
+        );
         assert_eq!(d.erode_square(2), m);
     }
 

@@ -35,7 +35,12 @@ pub struct MotionCheck {
 impl Checker {
     /// Number of segments the motion `a → b` is cut into, and the 3-D half-step bound (m).
     pub fn motion_resolution(&self, a: &[f64], b: &[f64]) -> (usize, f64) {
-        let d: f64 = a.iter().zip(b).zip(&self.motion_bounds).map(|((x, y), r)| (x - y).abs() * r).sum();
+        let d: f64 = a
+            .iter()
+            .zip(b)
+            .zip(&self.motion_bounds)
+            .map(|((x, y), r)| (x - y).abs() * r)
+            .sum();
         let factor = self
             .cameras
             .iter()
@@ -50,18 +55,31 @@ impl Checker {
         // Keep the 3-D half step within half the workspace tolerance (or 1 mm when it is 0).
         let n_box = (d / self.workspace.tolerance.max(0.002)).ceil();
         let n = n_img.max(n_box).max(1.0);
-        let n = if n.is_finite() && n < 1e7 { n as usize } else { 10_000_000 };
+        let n = if n.is_finite() && n < 1e7 {
+            n as usize
+        } else {
+            10_000_000
+        };
         (n, d / (2.0 * n as f64))
     }
 
     /// Checks the straight joint-space motion from `a` to `b` against `scene`: end points
     /// first, then by bisection (OMPL's discrete motion validator order), stopping at the first
     /// colliding sample. A motion reported free has no colliding configuration on it.
-    pub fn check_motion(&self, scene: &Scene, a: &[f64], b: &[f64], scratch: &mut QueryScratch) -> Result<MotionCheck> {
+    pub fn check_motion(
+        &self,
+        scene: &Scene,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut QueryScratch,
+    ) -> Result<MotionCheck> {
         self.robot.validate_config(a)?;
         self.robot.validate_config(b)?;
         if a.len() != b.len() {
-            return Err(CheckerError::DofMismatch { input: b.len(), required: a.len() });
+            return Err(CheckerError::DofMismatch {
+                input: b.len(),
+                required: a.len(),
+            });
         }
         let (n, delta) = self.motion_resolution(a, b);
         let half = 0.5 + self.config.robot_margin_px as f64 + 0.5 * self.config.motion_step_px;

@@ -121,7 +121,11 @@ mod tests {
     use super::*;
 
     fn hit(o: bool, p: bool) -> CameraHit {
-        CameraHit { obstacle: o, pseudo: p, unseen: false }
+        CameraHit {
+            obstacle: o,
+            pseudo: p,
+            unseen: false,
+        }
     }
 
     /// All 16 rows of Table 1 (C = 2, θ = 1), straight from the paper.
@@ -146,7 +150,11 @@ mod tests {
             (true, true, true, true, Case::D),
         ];
         for (o0, p0, o1, p1, case) in rows {
-            assert_eq!(classify(&[hit(o0, p0), hit(o1, p1)], 1), case, "row {o0} {p0} {o1} {p1}");
+            assert_eq!(
+                classify(&[hit(o0, p0), hit(o1, p1)], 1),
+                case,
+                "row {o0} {p0} {o1} {p1}"
+            );
         }
     }
 
@@ -154,8 +162,14 @@ mod tests {
     fn generalised_cases() {
         let h = |o| hit(o, !o);
         // C = 4, θ = 2: two obstacle cameras suffice.
-        assert_eq!(classify(&[h(true), h(true), h(false), h(false)], 2), Case::C);
-        assert_eq!(classify(&[h(true), h(false), h(false), h(false)], 2), Case::B);
+        assert_eq!(
+            classify(&[h(true), h(true), h(false), h(false)], 2),
+            Case::C
+        );
+        assert_eq!(
+            classify(&[h(true), h(false), h(false), h(false)], 2),
+            Case::B
+        );
         // θ = 0 is the visual hull: only all-obstacle is a collision.
         assert_eq!(classify(&[h(true), h(true), h(false)], 0), Case::B);
         assert_eq!(classify(&[h(true), h(true), h(true)], 0), Case::D);

@@ -60,8 +60,12 @@ impl Rasterizer {
         if points.is_empty() || self.height == 0 || self.width == 0 {
             return Ok(report);
         }
-        let (mut vmin, mut vmax, mut umin, mut umax) =
-            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        let (mut vmin, mut vmax, mut umin, mut umax) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
         for p in points {
             vmin = vmin.min(p[1]);
             vmax = vmax.max(p[1]);
@@ -153,8 +157,11 @@ mod tests {
         let mut h: Vec<[f64; 2]> = Vec::new();
         for pass in 0..2 {
             let start = h.len();
-            let it: Box<dyn Iterator<Item = &[f64; 2]>> =
-                if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+            let it: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+                Box::new(p.iter())
+            } else {
+                Box::new(p.iter().rev())
+            };
             for &q in it {
                 while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
                     h.pop();
@@ -168,7 +175,12 @@ mod tests {
 
     /// Separating-axis test: does the square of half-size `s` at `c` touch the convex polygon?
     fn touches(poly: &[[f64; 2]], c: [f64; 2], s: f64) -> bool {
-        let sq = [[c[0] - s, c[1] - s], [c[0] + s, c[1] - s], [c[0] + s, c[1] + s], [c[0] - s, c[1] + s]];
+        let sq = [
+            [c[0] - s, c[1] - s],
+            [c[0] + s, c[1] - s],
+            [c[0] + s, c[1] + s],
+            [c[0] - s, c[1] + s],
+        ];
         let mut axes = vec![[1.0, 0.0], [0.0, 1.0]];
         for k in 0..poly.len() {
             let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
@@ -176,8 +188,18 @@ mod tests {
         }
         axes.iter().all(|ax| {
             let proj = |p: &[f64; 2]| p[0] * ax[0] + p[1] * ax[1];
-            let (pa, pb) = poly.iter().map(proj).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
-            let (sa, sb) = sq.iter().map(proj).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+            let (pa, pb) = poly
+                .iter()
+                .map(proj)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                    (l.min(v), h.max(v))
+                });
+            let (sa, sb) = sq
+                .iter()
+                .map(proj)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                    (l.min(v), h.max(v))
+                });
             pa <= sb && sa <= pb
         })
     }
@@ -191,23 +213,39 @@ mod tests {
             let n = rng.random_range(1..9);
             let c = [rng.random_range(-5.0..45.0), rng.random_range(-5.0..35.0)];
             let pts: Vec<[f64; 2]> = (0..n)
-                .map(|_| [c[0] + rng.random_range(-8.0..8.0), c[1] + rng.random_range(-8.0..8.0) * if trial % 5 == 0 { 0.05 } else { 1.0 }])
+                .map(|_| {
+                    [
+                        c[0] + rng.random_range(-8.0..8.0),
+                        c[1] + rng.random_range(-8.0..8.0)
+                            * if trial % 5 == 0 { 0.05 } else { 1.0 },
+                    ]
+                })
                 .collect();
             let half = [0.5, 1.5, 2.5, 0.75][trial % 4];
-            let poly = if pts.len() >= 3 { hull(pts.clone()) } else { pts.clone() };
+            let poly = if pts.len() >= 3 {
+                hull(pts.clone())
+            } else {
+                pts.clone()
+            };
             // All pairs include every hull edge.
-            let segs: Vec<[usize; 2]> = (0..pts.len()).flat_map(|a| (a..pts.len()).map(move |b| [a, b])).collect();
+            let segs: Vec<[usize; 2]> = (0..pts.len())
+                .flat_map(|a| (a..pts.len()).map(move |b| [a, b]))
+                .collect();
             let mut got = vec![false; (w * h) as usize];
-            let rep = r.raster(&pts, segs.iter().copied(), half, (0, h - 1), |y, x0, x1| {
-                for x in x0..=x1 {
-                    got[(y * w + x) as usize] = true;
-                }
-                false
-            }).unwrap();
+            let rep = r
+                .raster(&pts, segs.iter().copied(), half, (0, h - 1), |y, x0, x1| {
+                    for x in x0..=x1 {
+                        got[(y * w + x) as usize] = true;
+                    }
+                    false
+                })
+                .unwrap();
             let mut any_outside = false;
             for y in -3..h as i32 + 3 {
                 for x in -3..w as i32 + 3 {
-                    let exact = if poly.len() >= 3 { touches(&poly, [x as f64, y as f64], half) } else {
+                    let exact = if poly.len() >= 3 {
+                        touches(&poly, [x as f64, y as f64], half)
+                    } else {
                         // Segment or point: sample it densely.
                         (0..=200).any(|k| {
                             let t = k as f64 / 200.0;
@@ -226,7 +264,10 @@ mod tests {
                         assert!(g, "trial {trial}: missed pixel ({x},{y})");
                     } else if g {
                         // Only pixels within rounding distance of touching may be extra.
-                        assert!(poly.len() < 3 || touches(&poly, [x as f64, y as f64], half + 1e-6), "trial {trial}: extra pixel ({x},{y})");
+                        assert!(
+                            poly.len() < 3 || touches(&poly, [x as f64, y as f64], half + 1e-6),
+                            "trial {trial}: extra pixel ({x},{y})"
+                        );
                     }
                 }
             }
@@ -250,10 +291,16 @@ mod tests {
         assert_eq!(rows, vec![5, 6]);
         // The scratch is clean again: a second call sees only its own polygon.
         let mut spans = Vec::new();
-        r.raster(&[[3.0, 3.0]], [[0usize, 0usize]].iter().copied(), 0.5, (0, 19), |y, a, b| {
-            spans.push((y, a, b));
-            false
-        })
+        r.raster(
+            &[[3.0, 3.0]],
+            [[0usize, 0usize]].iter().copied(),
+            0.5,
+            (0, 19),
+            |y, a, b| {
+                spans.push((y, a, b));
+                false
+            },
+        )
         .unwrap();
         assert_eq!(spans, vec![(3, 3, 3)]);
     }

@@ -22,11 +22,17 @@ impl Checker {
     /// Builds a robot-free reference for camera `cam` from raw `frames`, each taken at the joint
     /// state beside it. The robot image used for masking is the dilated one, grown by one more
     /// pixel to cover the resampling between raw and rectified geometry.
-    pub fn build_reference(&self, cam: usize, frames: &[(RgbImage, Vec<f64>)]) -> Result<BuiltReference> {
+    pub fn build_reference(
+        &self,
+        cam: usize,
+        frames: &[(RgbImage, Vec<f64>)],
+    ) -> Result<BuiltReference> {
         let camera = &self.cameras[cam];
         let (w, h) = (camera.width(), camera.height());
         if frames.is_empty() {
-            return Err(CheckerError::MissingReference { camera: camera.name().into() });
+            return Err(CheckerError::MissingReference {
+                camera: camera.name().into(),
+            });
         }
         let mut masks = Vec::with_capacity(frames.len());
         for (k, (img, q)) in frames.iter().enumerate() {

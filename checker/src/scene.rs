@@ -39,6 +39,13 @@ impl SceneCamera {
         pseudo_or_unseen.or_assign(unseen);
         let mut occupied = pseudo_or_unseen.clone();
         occupied.or_assign(&obstacle);
-        SceneCamera { foreground, robot, obstacle, pseudo, pseudo_or_unseen, occupied }
+        SceneCamera {
+            foreground,
+            robot,
+            obstacle,
+            pseudo,
+            pseudo_or_unseen,
+            occupied,
+        }
     }
 }

@@ -37,7 +37,11 @@ impl RobotGeometry {
         for (link, shape) in robot.shapes(source) {
             let name = &robot.links()[link].name;
             for piece in compile(shape).map_err(|e| match e {
-                CheckerError::InvalidParameter { what, value, reason } => CheckerError::UnsupportedGeometry {
+                CheckerError::InvalidParameter {
+                    what,
+                    value,
+                    reason,
+                } => CheckerError::UnsupportedGeometry {
                     link: name.clone(),
                     element: what,
                     reason: format!("{value}: {reason}"),
@@ -52,9 +56,21 @@ impl RobotGeometry {
 
     /// Geometry from pieces given directly.
     pub fn from_pieces(pieces: Vec<LinkPiece>) -> Self {
-        let max_vertices = pieces.iter().map(|p| p.piece.vertices.len()).max().unwrap_or(0);
-        let max_faces = pieces.iter().map(|p| p.piece.faces.len()).max().unwrap_or(0);
-        RobotGeometry { pieces, max_vertices, max_faces }
+        let max_vertices = pieces
+            .iter()
+            .map(|p| p.piece.vertices.len())
+            .max()
+            .unwrap_or(0);
+        let max_faces = pieces
+            .iter()
+            .map(|p| p.piece.faces.len())
+            .max()
+            .unwrap_or(0);
+        RobotGeometry {
+            pieces,
+            max_vertices,
+            max_faces,
+        }
     }
 
     /// The pieces.
@@ -73,7 +89,12 @@ impl RobotGeometry {
 
     /// Whether every vertex of every piece at `poses` lies in the workspace box grown by its
     /// tolerance plus `extra` (metres, may be negative).
-    pub fn inside_box(&self, poses: &[Isometry3<f64>], ws: &crate::geometry::WorkspaceBox, extra: f64) -> bool {
+    pub fn inside_box(
+        &self,
+        poses: &[Isometry3<f64>],
+        ws: &crate::geometry::WorkspaceBox,
+        extra: f64,
+    ) -> bool {
         self.pieces.iter().all(|lp| {
             let pose = &poses[lp.link];
             let (c, r) = lp.piece.bounding_sphere;
@@ -83,7 +104,10 @@ impl RobotGeometry {
             {
                 return true;
             }
-            lp.piece.vertices.iter().all(|v| ws.contains_grown(&(pose * v), extra))
+            lp.piece
+                .vertices
+                .iter()
+                .all(|v| ws.contains_grown(&(pose * v), extra))
         })
     }
 
@@ -122,9 +146,24 @@ impl RobotGeometry {
                 // Possibly at or behind the near plane: decided vertex by vertex below.
             } else if let Some(roi) = roi {
                 let (zn, zf) = (c.z - br, c.z + br);
-                let xs = [(c.x - br) / zn, (c.x - br) / zf, (c.x + br) / zn, (c.x + br) / zf];
-                let ys = [(c.y - br) / zn, (c.y - br) / zf, (c.y + br) / zn, (c.y + br) / zf];
-                let fold = |a: [f64; 4]| a.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &v| (l.min(v), u.max(v)));
+                let xs = [
+                    (c.x - br) / zn,
+                    (c.x - br) / zf,
+                    (c.x + br) / zn,
+                    (c.x + br) / zf,
+                ];
+                let ys = [
+                    (c.y - br) / zn,
+                    (c.y - br) / zf,
+                    (c.y + br) / zn,
+                    (c.y + br) / zf,
+                ];
+                let fold = |a: [f64; 4]| {
+                    a.iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &v| {
+                            (l.min(v), u.max(v))
+                        })
+                };
                 let ((xl, xu), (yl, yu)) = (fold(xs), fold(ys));
                 let (u0, u1) = (k.fx * xl + k.cx - half, k.fx * xu + k.cx + half);
                 let (v0, v1) = (k.fy * yl + k.cy - half, k.fy * yu + k.cy + half);
@@ -145,7 +184,9 @@ impl RobotGeometry {
                     near = true;
                     break;
                 }
-                scratch.pts.push([k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy]);
+                scratch
+                    .pts
+                    .push([k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy]);
             }
             if near {
                 report.near = true;
@@ -157,7 +198,11 @@ impl RobotGeometry {
             for f in &piece.faces {
                 let s = f.normal.dot(&eye.coords) - f.offset;
                 // 1 = towards the camera, 0 = away, 2 = edge-on (its edges always count).
-                scratch.front.push(if s.abs() <= scale { 2 } else { u8::from(s > 0.0) });
+                scratch.front.push(if s.abs() <= scale {
+                    2
+                } else {
+                    u8::from(s > 0.0)
+                });
             }
             let front = &scratch.front;
             let segs = piece.edges.iter().filter_map(move |e| {
@@ -165,7 +210,9 @@ impl RobotGeometry {
                 let silhouette = a != b || a == 2 || e.f[0] == e.f[1];
                 silhouette.then_some([e.v[0] as usize, e.v[1] as usize])
             });
-            let res = scratch.raster.raster(&scratch.pts, segs, half, rows, &mut emit);
+            let res = scratch
+                .raster
+                .raster(&scratch.pts, segs, half, rows, &mut emit);
             let (r, stopped) = match res {
                 Ok(r) => (r, false),
                 Err(r) => (r, true),
@@ -182,7 +229,13 @@ impl RobotGeometry {
 
     /// The robot's image in `camera` at `poses` as a mask, pixels touched with half-size
     /// `half` (½ + dilation).
-    pub fn mask(&self, camera: &Camera, poses: &[Isometry3<f64>], half: f64, scratch: &mut SilhouetteScratch) -> (Mask, SilhouetteReport) {
+    pub fn mask(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        scratch: &mut SilhouetteScratch,
+    ) -> (Mask, SilhouetteReport) {
         let mut m = Mask::new(camera.width(), camera.height());
         let rep = self.spans(camera, poses, half, None, scratch, |y, a, b| {
             m.set_span(y, a, b);

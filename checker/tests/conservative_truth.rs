@@ -10,14 +10,20 @@ use rand::{RngExt, SeedableRng};
 #[test]
 fn no_false_free_on_random_scenes() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    let (mut truly_colliding, mut far, mut false_positive, mut outside) = (0usize, 0usize, 0usize, 0usize);
+    let (mut truly_colliding, mut far, mut false_positive, mut outside) =
+        (0usize, 0usize, 0usize, 0usize);
     for seed in 0..30 {
         let sc = random_scene(3000 + seed);
         let ch = &sc.checker;
         let theta = ch.config().theta;
         let masked = masked_counts(ch, &sc.current, &sc.obstacles);
-        let assumed: Vec<_> =
-            sc.obstacles.iter().zip(&masked).filter(|(_, m)| **m <= theta).map(|(o, _)| o.clone()).collect();
+        let assumed: Vec<_> = sc
+            .obstacles
+            .iter()
+            .zip(&masked)
+            .filter(|(_, m)| **m <= theta)
+            .map(|(o, _)| o.clone())
+            .collect();
         let fg = foreground(ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let mut s = ch.scratch();
@@ -26,15 +32,26 @@ fn no_false_free_on_random_scenes() {
             let q = if k % 2 == 0 && !sc.obstacles.is_empty() {
                 let o = &sc.obstacles[rng.random_range(0..sc.obstacles.len())];
                 let t = o.pose.translation.vector;
-                [t.x + rng.random_range(-0.4..0.4), t.y + rng.random_range(-0.4..0.4), rng.random_range(-3.0..3.0)]
+                [
+                    t.x + rng.random_range(-0.4..0.4),
+                    t.y + rng.random_range(-0.4..0.4),
+                    rng.random_range(-3.0..3.0),
+                ]
             } else {
-                [rng.random_range(-1.2..1.2), rng.random_range(-1.2..1.2), rng.random_range(-3.0..3.0)]
+                [
+                    rng.random_range(-1.2..1.2),
+                    rng.random_range(-1.2..1.2),
+                    rng.random_range(-3.0..3.0),
+                ]
             };
             let q = [q[0].clamp(-1.2, 1.2), q[1].clamp(-1.2, 1.2), q[2]];
             let v = ch.check(&scene, &q, &mut s).unwrap();
             if truth::robot_intersects(ch, &q, &assumed) {
                 truly_colliding += 1;
-                assert!(v.collision, "seed {seed}: q {q:?} truly collides but was reported free: {v:?}");
+                assert!(
+                    v.collision,
+                    "seed {seed}: q {q:?} truly collides but was reported free: {v:?}"
+                );
             } else if v.reason == argus_checker::Reason::OutsideWorkspace {
                 outside += 1;
             } else if truth::robot_distance(ch, &q, &sc.obstacles) >= 0.05 {
@@ -47,7 +64,10 @@ fn no_false_free_on_random_scenes() {
         "random scenes: {truly_colliding} truly colliding configurations, all reported; false-positive rate {:.1} % ({false_positive}/{far}) among configurations >= 5 cm from every obstacle; {outside} outside the workspace",
         100.0 * false_positive as f64 / far.max(1) as f64
     );
-    assert!(truly_colliding > 20, "the sample must contain real collisions");
+    assert!(
+        truly_colliding > 20,
+        "the sample must contain real collisions"
+    );
 }
 
 #[test]
@@ -61,7 +81,11 @@ fn free_motions_have_no_colliding_configuration() {
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let mut s = ch.scratch();
         for _ in 0..20 {
-            let a = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-3.0..3.0)];
+            let a = [
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-3.0..3.0),
+            ];
             let b = [
                 (a[0] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
                 (a[1] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
@@ -78,7 +102,10 @@ fn free_motions_have_no_colliding_configuration() {
             for i in 0..=dense {
                 let t = (i as f64 + 0.37) / (dense as f64 + 1.0);
                 let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
-                assert!(ch.is_free(&scene, &q, &mut s).unwrap(), "seed {seed}: free motion {a:?} -> {b:?} collides at t = {t}");
+                assert!(
+                    ch.is_free(&scene, &q, &mut s).unwrap(),
+                    "seed {seed}: free motion {a:?} -> {b:?} collides at t = {t}"
+                );
             }
         }
     }

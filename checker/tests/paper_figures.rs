@@ -7,7 +7,10 @@ use argus_checker::{Case, CheckerConfig, Reason, Scene};
 use common::*;
 
 fn config() -> CheckerConfig {
-    CheckerConfig { theta: 1, ..CheckerConfig::default() }
+    CheckerConfig {
+        theta: 1,
+        ..CheckerConfig::default()
+    }
 }
 
 /// H0 hides behind the robot from Camera 0, H1 from Camera 1.
@@ -29,11 +32,20 @@ fn figure_3_occluded_object_is_reconstructed_in_camera_0() {
     let (checker, scene) = scene_with(&obstacles);
     let (c0, c1) = (&scene.cameras[0], &scene.cameras[1]);
     // Hidden behind the robot in Camera 0: no obstacle pixel there, but pseudo-obstacles.
-    assert!(c0.obstacle.is_empty(), "the object should be hidden in camera 0");
+    assert!(
+        c0.obstacle.is_empty(),
+        "the object should be hidden in camera 0"
+    );
     assert!(!c1.obstacle.is_empty(), "camera 1 sees the object");
-    assert!(!c0.pseudo.is_empty(), "camera 0 reconstructs the hidden object");
+    assert!(
+        !c0.pseudo.is_empty(),
+        "camera 0 reconstructs the hidden object"
+    );
     let (u, v) = pixel(&checker.cameras()[0], [0.6, 0.0, 0.075]);
-    assert!(c0.pseudo.get(u, v), "the hidden object's own pixel is pseudo-obstacle");
+    assert!(
+        c0.pseudo.get(u, v),
+        "the hidden object's own pixel is pseudo-obstacle"
+    );
     // Camera 1's scene holds only the obstacle: Camera 0 sees no object to reconstruct from.
     assert!(c1.pseudo.is_empty());
     // Pseudo-obstacles are a subset of the current robot image.
@@ -50,14 +62,29 @@ fn figure_3_occluded_object_is_reconstructed_in_camera_0() {
 #[test]
 fn figure_4_robot_next_to_pseudo_obstacles_is_not_immobile() {
     let (checker, scene) = scene_with(&hidden_objects());
-    assert!(!scene.cameras[0].pseudo.is_empty() && !scene.cameras[1].pseudo.is_empty(), "pseudo-obstacles in both cameras");
+    assert!(
+        !scene.cameras[0].pseudo.is_empty() && !scene.cameras[1].pseudo.is_empty(),
+        "pseudo-obstacles in both cameras"
+    );
     let mut s = checker.scratch();
     let here = [0.0, 0.0, 0.0];
     let v = checker.check(&scene, &here, &mut s).unwrap();
-    assert_eq!((v.collision, v.case), (false, Case::B), "current configuration: {v:?}");
+    assert_eq!(
+        (v.collision, v.case),
+        (false, Case::B),
+        "current configuration: {v:?}"
+    );
     assert!(checker.is_free(&scene, &here, &mut s).unwrap());
-    for target in [[0.05, 0.0, 0.0], [-0.05, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, -0.05, 0.0], [0.03, -0.03, 0.2]] {
-        let m = checker.check_motion(&scene, &here, &target, &mut s).unwrap();
+    for target in [
+        [0.05, 0.0, 0.0],
+        [-0.05, 0.0, 0.0],
+        [0.0, 0.05, 0.0],
+        [0.0, -0.05, 0.0],
+        [0.03, -0.03, 0.2],
+    ] {
+        let m = checker
+            .check_motion(&scene, &here, &target, &mut s)
+            .unwrap();
         assert!(m.free, "small motion to {target:?} must be free: {m:?}");
         assert!(m.samples > 2);
     }
@@ -78,15 +105,26 @@ fn figure_5_one_configuration_per_case() {
     ];
     for (q, case, collision) in cases {
         let v = checker.check(&scene, &q, &mut s).unwrap();
-        assert_eq!((v.case, v.collision, v.reason), (case, collision, Reason::Images), "q = {q:?}: {v:?}");
-        assert_eq!(checker.is_free(&scene, &q, &mut s).unwrap(), !collision, "hot path agrees at {q:?}");
+        assert_eq!(
+            (v.case, v.collision, v.reason),
+            (case, collision, Reason::Images),
+            "q = {q:?}: {v:?}"
+        );
+        assert_eq!(
+            checker.is_free(&scene, &q, &mut s).unwrap(),
+            !collision,
+            "hot path agrees at {q:?}"
+        );
     }
     // Leaving the workspace box is a collision whatever the images say.
-    let v = checker.check(&scene, &[1.2, 1.2, 0.7], &mut s).unwrap();
+    let v = checker.check(&scene, &[1.45, 1.45, 0.7], &mut s).unwrap();
     assert_eq!((v.collision, v.reason), (true, Reason::OutsideWorkspace));
     // A motion through the hidden object with free end points is not free.
-    let (a, b) = ([0.6, -0.9, 0.0], [0.6, 0.25, 0.0]);
-    assert!(checker.is_free(&scene, &a, &mut s).unwrap() && checker.is_free(&scene, &b, &mut s).unwrap());
+    let (a, b) = ([0.25, 0.0, 0.0], [1.1, 0.0, 0.0]);
+    for q in [a, b] {
+        let v = checker.check(&scene, &q, &mut s).unwrap();
+        assert!(!v.collision, "end point {q:?} must be free: {v:?}");
+    }
     let m = checker.check_motion(&scene, &a, &b, &mut s).unwrap();
     assert!(!m.free, "{m:?}");
     let t = m.invalid_at.unwrap();

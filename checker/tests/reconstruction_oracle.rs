@@ -28,15 +28,25 @@ fn fast_reconstruction_equals_the_naive_oracle() {
             ch.config().epipolar_tolerance_px,
         );
         for (k, (fast, slow)) in scene.cameras.iter().zip(&naive).enumerate() {
-            assert_eq!(&fast.pseudo, slow, "seed {seed} camera {k}: fast and naive pseudo-obstacles differ");
+            assert_eq!(
+                &fast.pseudo, slow,
+                "seed {seed} camera {k}: fast and naive pseudo-obstacles differ"
+            );
             total_pseudo += slow.count();
         }
     }
-    assert!(total_pseudo > 0, "the random scenes must exercise the reconstruction");
+    assert!(
+        total_pseudo > 0,
+        "the random scenes must exercise the reconstruction"
+    );
 }
 
 /// Pixel-by-pixel predicate: whole robot masks intersected with whole scene masks.
-fn naive_hits(ch: &argus_checker::Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<CameraHit> {
+fn naive_hits(
+    ch: &argus_checker::Checker,
+    scene: &argus_checker::Scene,
+    q: &[f64],
+) -> Vec<CameraHit> {
     (0..ch.cameras().len())
         .map(|k| {
             let t = ch.robot_image(k, q).unwrap();
@@ -67,14 +77,30 @@ fn hot_and_detailed_predicates_equal_the_naive_predicate() {
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let mut s = ch.scratch();
         for _ in 0..60 {
-            let q = [rng.random_range(-1.2..1.2), rng.random_range(-1.2..1.2), rng.random_range(-3.0..3.0)];
+            let q = [
+                rng.random_range(-1.2..1.2),
+                rng.random_range(-1.2..1.2),
+                rng.random_range(-3.0..3.0),
+            ];
             let naive = naive_hits(ch, &scene, &q);
             let v = ch.check(&scene, &q, &mut s).unwrap();
-            assert_eq!(v.case, classify(&naive, ch.config().theta), "seed {seed} q {q:?}");
+            assert_eq!(
+                v.case,
+                classify(&naive, ch.config().theta),
+                "seed {seed} q {q:?}"
+            );
             for (a, b) in v.cameras.iter().zip(&naive) {
-                assert_eq!((a.obstacle, a.pseudo), (b.obstacle, b.pseudo), "seed {seed} q {q:?}");
+                assert_eq!(
+                    (a.obstacle, a.pseudo),
+                    (b.obstacle, b.pseudo),
+                    "seed {seed} q {q:?}"
+                );
             }
-            assert_eq!(ch.is_free(&scene, &q, &mut s).unwrap(), !v.collision, "seed {seed} q {q:?}");
+            assert_eq!(
+                ch.is_free(&scene, &q, &mut s).unwrap(),
+                !v.collision,
+                "seed {seed} q {q:?}"
+            );
             collisions += usize::from(v.collision);
         }
     }

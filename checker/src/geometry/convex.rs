@@ -60,7 +60,10 @@ impl ConvexPiece {
             }
             Shape::Mesh(mesh) => vec![hull_piece(&mesh.vertices)?],
         };
-        Ok(local.into_iter().map(|p| p.transformed(&placed.origin)).collect())
+        Ok(local
+            .into_iter()
+            .map(|p| p.transformed(&placed.origin))
+            .collect())
     }
 
     /// This piece moved by `iso`.
@@ -71,16 +74,26 @@ impl ConvexPiece {
             .iter()
             .map(|f| {
                 let n = iso.rotation * f.normal;
-                Face { normal: n, offset: f.offset + n.dot(&iso.translation.vector) }
+                Face {
+                    normal: n,
+                    offset: f.offset + n.dot(&iso.translation.vector),
+                }
             })
             .collect();
         let (c, r) = self.bounding_sphere;
-        ConvexPiece { vertices, faces, edges: self.edges.clone(), bounding_sphere: (iso * c, r) }
+        ConvexPiece {
+            vertices,
+            faces,
+            edges: self.edges.clone(),
+            bounding_sphere: (iso * c, r),
+        }
     }
 
     /// Whether `p` is inside or on the piece, up to `slack`.
     pub fn contains(&self, p: &Point3<f64>, slack: f64) -> bool {
-        self.faces.iter().all(|f| f.normal.dot(&p.coords) <= f.offset + slack)
+        self.faces
+            .iter()
+            .all(|f| f.normal.dot(&p.coords) <= f.offset + slack)
     }
 
     /// Builds a piece from hull triangles (outward orientation is enforced here).
@@ -92,12 +105,17 @@ impl ConvexPiece {
                 reason: "too many vertices for one piece".into(),
             });
         }
-        let centroid =
-            Point3::from(vertices.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / vertices.len() as f64);
+        let centroid = Point3::from(
+            vertices.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / vertices.len() as f64,
+        );
         let mut faces = Vec::with_capacity(triangles.len());
         let mut edge_faces: std::collections::BTreeMap<(u16, u16), Vec<u16>> = Default::default();
         for (fi, t) in triangles.iter().enumerate() {
-            let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
+            let (a, b, c) = (
+                vertices[t[0] as usize],
+                vertices[t[1] as usize],
+                vertices[t[2] as usize],
+            );
             let mut n = (b - a).cross(&(c - a));
             let len = n.norm();
             if len < 1e-18 {
@@ -110,10 +128,16 @@ impl ConvexPiece {
             if n.dot(&(a - centroid)) < 0.0 {
                 n = -n;
             }
-            faces.push(Face { normal: n, offset: n.dot(&a.coords) });
+            faces.push(Face {
+                normal: n,
+                offset: n.dot(&a.coords),
+            });
             for k in 0..3 {
                 let (u, v) = (t[k] as u16, t[(k + 1) % 3] as u16);
-                edge_faces.entry((u.min(v), u.max(v))).or_default().push(fi as u16);
+                edge_faces
+                    .entry((u.min(v), u.max(v)))
+                    .or_default()
+                    .push(fi as u16);
             }
         }
         let edges = edge_faces
@@ -123,12 +147,23 @@ impl ConvexPiece {
                 // gets the same face twice, which makes the edge always a candidate below.
                 let f1 = fs[0];
                 let f2 = if fs.len() == 2 { fs[1] } else { f1 };
-                Edge { v: [u, v], f: [f1, f2] }
+                Edge {
+                    v: [u, v],
+                    f: [f1, f2],
+                }
             })
             .collect();
-        let mut piece = ConvexPiece { vertices, faces, edges, bounding_sphere: (centroid, 0.0) };
-        piece.bounding_sphere.1 =
-            piece.vertices.iter().map(|p| (p - centroid).norm()).fold(0.0, f64::max);
+        let mut piece = ConvexPiece {
+            vertices,
+            faces,
+            edges,
+            bounding_sphere: (centroid, 0.0),
+        };
+        piece.bounding_sphere.1 = piece
+            .vertices
+            .iter()
+            .map(|p| (p - centroid).norm())
+            .fold(0.0, f64::max);
         Ok(piece)
     }
 
@@ -179,7 +214,10 @@ fn box_piece(size: Vector3<f64>) -> ConvexPiece {
             let sign = if f % 2 == 0 { -1.0 } else { 1.0 };
             let mut n = Vector3::zeros();
             n[axis] = sign;
-            Face { normal: n, offset: h[axis] }
+            Face {
+                normal: n,
+                offset: h[axis],
+            }
         })
         .collect();
     let mut edges = Vec::with_capacity(12);
@@ -190,12 +228,20 @@ fn box_piece(size: Vector3<f64>) -> ConvexPiece {
                 let b = a | bit;
                 let (o1, o2) = ((axis + 1) % 3, (axis + 2) % 3);
                 let face = |o: usize| (2 * o + usize::from(a & (1 << o) != 0)) as u16;
-                edges.push(Edge { v: [a, b], f: [face(o1), face(o2)] });
+                edges.push(Edge {
+                    v: [a, b],
+                    f: [face(o1), face(o2)],
+                });
             }
         }
     }
     let r = h.norm();
-    ConvexPiece { vertices, faces, edges, bounding_sphere: (Point3::origin(), r) }
+    ConvexPiece {
+        vertices,
+        faces,
+        edges,
+        bounding_sphere: (Point3::origin(), r),
+    }
 }
 
 fn cylinder_piece(radius: f64, length: f64) -> ConvexPiece {
@@ -212,23 +258,46 @@ fn cylinder_piece(radius: f64, length: f64) -> ConvexPiece {
     let mut faces = Vec::with_capacity(n + 2);
     for k in 0..n {
         let a = 2.0 * std::f64::consts::PI * (k as f64 + 1.0) / n as f64;
-        faces.push(Face { normal: Vector3::new(a.cos(), a.sin(), 0.0), offset: radius });
+        faces.push(Face {
+            normal: Vector3::new(a.cos(), a.sin(), 0.0),
+            offset: radius,
+        });
     }
     let (bottom, top) = (n as u16, n as u16 + 1);
-    faces.push(Face { normal: -Vector3::z(), offset: hz });
-    faces.push(Face { normal: Vector3::z(), offset: hz });
+    faces.push(Face {
+        normal: -Vector3::z(),
+        offset: hz,
+    });
+    faces.push(Face {
+        normal: Vector3::z(),
+        offset: hz,
+    });
     let mut edges = Vec::with_capacity(3 * n);
     for k in 0..n {
         let k1 = (k + 1) % n;
         // Side face k lies between vertices k and k+1 (its normal at angle (k+1) * 2π/n).
         let side = k as u16;
         let prev_side = ((k + n - 1) % n) as u16;
-        edges.push(Edge { v: [k as u16, k1 as u16], f: [side, bottom] });
-        edges.push(Edge { v: [(n + k) as u16, (n + k1) as u16], f: [side, top] });
-        edges.push(Edge { v: [k as u16, (n + k) as u16], f: [prev_side, side] });
+        edges.push(Edge {
+            v: [k as u16, k1 as u16],
+            f: [side, bottom],
+        });
+        edges.push(Edge {
+            v: [(n + k) as u16, (n + k1) as u16],
+            f: [side, top],
+        });
+        edges.push(Edge {
+            v: [k as u16, (n + k) as u16],
+            f: [prev_side, side],
+        });
     }
     let r = (rc * rc + hz * hz).sqrt();
-    ConvexPiece { vertices, faces, edges, bounding_sphere: (Point3::origin(), r) }
+    ConvexPiece {
+        vertices,
+        faces,
+        edges,
+        bounding_sphere: (Point3::origin(), r),
+    }
 }
 
 /// Unit icosphere (icosahedron subdivided once, 42 vertices) and its inradius.
@@ -237,12 +306,23 @@ fn icosphere() -> &'static (Vec<Point3<f64>>, f64) {
     ICO.get_or_init(|| {
         let t = (1.0 + 5f64.sqrt()) / 2.0;
         let base = [
-            [-1.0, t, 0.0], [1.0, t, 0.0], [-1.0, -t, 0.0], [1.0, -t, 0.0],
-            [0.0, -1.0, t], [0.0, 1.0, t], [0.0, -1.0, -t], [0.0, 1.0, -t],
-            [t, 0.0, -1.0], [t, 0.0, 1.0], [-t, 0.0, -1.0], [-t, 0.0, 1.0],
+            [-1.0, t, 0.0],
+            [1.0, t, 0.0],
+            [-1.0, -t, 0.0],
+            [1.0, -t, 0.0],
+            [0.0, -1.0, t],
+            [0.0, 1.0, t],
+            [0.0, -1.0, -t],
+            [0.0, 1.0, -t],
+            [t, 0.0, -1.0],
+            [t, 0.0, 1.0],
+            [-t, 0.0, -1.0],
+            [-t, 0.0, 1.0],
         ];
-        let mut pts: Vec<Vector3<f64>> =
-            base.iter().map(|p| Vector3::new(p[0], p[1], p[2]).normalize()).collect();
+        let mut pts: Vec<Vector3<f64>> = base
+            .iter()
+            .map(|p| Vector3::new(p[0], p[1], p[2]).normalize())
+            .collect();
         // Subdivide once: add the normalized midpoint of every edge of the icosahedron
         // (edges are the vertex pairs at the minimal distance).
         let d_edge = (pts[0] - pts[1]).norm();
@@ -257,7 +337,11 @@ fn icosphere() -> &'static (Vec<Point3<f64>>, f64) {
         let pts: Vec<Point3<f64>> = pts.into_iter().map(Point3::from).collect();
         let (hv, ht) = parry3d_f64::transformation::convex_hull(&pts);
         let piece = ConvexPiece::from_triangles(hv, &ht).expect("icosphere hull is small");
-        let inradius = piece.faces.iter().map(|f| f.offset).fold(f64::INFINITY, f64::min);
+        let inradius = piece
+            .faces
+            .iter()
+            .map(|f| f.offset)
+            .fold(f64::INFINITY, f64::min);
         (pts, inradius)
     })
 }
@@ -266,8 +350,10 @@ fn icosphere() -> &'static (Vec<Point3<f64>>, f64) {
 fn sphere_hull(radius: f64, centres: &[Vector3<f64>]) -> Result<ConvexPiece> {
     let (unit, inradius) = icosphere();
     let scale = radius / inradius;
-    let pts: Vec<Point3<f64>> =
-        centres.iter().flat_map(|c| unit.iter().map(move |p| Point3::from(p.coords * scale + c))).collect();
+    let pts: Vec<Point3<f64>> = centres
+        .iter()
+        .flat_map(|c| unit.iter().map(move |p| Point3::from(p.coords * scale + c)))
+        .collect();
     hull_piece(&pts)
 }
 
@@ -301,8 +387,12 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         (0..n)
             .map(|_| {
-                Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
-                    .normalize()
+                Vector3::new(
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                )
+                .normalize()
             })
             .collect()
     }
@@ -326,7 +416,9 @@ mod tests {
             for f in e.f {
                 let f = p.faces[f as usize];
                 for v in e.v {
-                    assert!((f.normal.dot(&p.vertices[v as usize].coords) - f.offset).abs() < 1e-12);
+                    assert!(
+                        (f.normal.dot(&p.vertices[v as usize].coords) - f.offset).abs() < 1e-12
+                    );
                 }
             }
         }
@@ -340,7 +432,9 @@ mod tests {
             for f in e.f {
                 let f = p.faces[f as usize];
                 for v in e.v {
-                    assert!((f.normal.dot(&p.vertices[v as usize].coords) - f.offset).abs() < 1e-12);
+                    assert!(
+                        (f.normal.dot(&p.vertices[v as usize].coords) - f.offset).abs() < 1e-12
+                    );
                 }
             }
         }
@@ -356,7 +450,11 @@ mod tests {
     fn sphere_and_capsule_hulls_contain_the_solid() {
         let s = sphere_hull(0.25, &[Vector3::zeros()]).unwrap();
         check_closed(&s);
-        let c = sphere_hull(0.1, &[Vector3::new(0.0, 0.0, 0.4), Vector3::new(0.0, 0.0, -0.4)]).unwrap();
+        let c = sphere_hull(
+            0.1,
+            &[Vector3::new(0.0, 0.0, 0.4), Vector3::new(0.0, 0.0, -0.4)],
+        )
+        .unwrap();
         check_closed(&c);
         for d in unit_dirs(2000, 2) {
             assert!(s.contains(&Point3::from(d * 0.25), 1e-12));
@@ -372,7 +470,13 @@ mod tests {
     fn mesh_hull_contains_all_vertices() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let pts: Vec<_> = (0..300)
-            .map(|_| Point3::new(rng.random_range(-1.0..1.0), rng.random_range(-0.5..0.5), rng.random_range(0.0..2.0)))
+            .map(|_| {
+                Point3::new(
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-0.5..0.5),
+                    rng.random_range(0.0..2.0),
+                )
+            })
             .collect();
         let p = hull_piece(&pts).unwrap();
         check_closed(&p);

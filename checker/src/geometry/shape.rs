@@ -62,7 +62,11 @@ impl Shape {
             Shape::Sphere { radius } => *radius,
             Shape::Cylinder { radius, length } => (radius * radius + 0.25 * length * length).sqrt(),
             Shape::Capsule { radius, length } => 0.5 * length + radius,
-            Shape::Mesh(mesh) => mesh.vertices.iter().map(|p| p.coords.norm()).fold(0.0, f64::max),
+            Shape::Mesh(mesh) => mesh
+                .vertices
+                .iter()
+                .map(|p| p.coords.norm())
+                .fold(0.0, f64::max),
         }
     }
 
@@ -102,7 +106,11 @@ impl Shape {
                         reason: "a mesh needs at least 4 vertices and one triangle".into(),
                     });
                 }
-                if mesh.vertices.iter().any(|p| !p.coords.iter().all(|c| c.is_finite())) {
+                if mesh
+                    .vertices
+                    .iter()
+                    .any(|p| !p.coords.iter().all(|c| c.is_finite()))
+                {
                     return Err(crate::CheckerError::InvalidParameter {
                         what: format!("{what} mesh"),
                         value: "non-finite vertex".into(),

@@ -23,7 +23,11 @@ impl WorkspaceBox {
             if !(min[k].is_finite() && max[k].is_finite() && min[k] < max[k]) {
                 return Err(crate::CheckerError::InvalidParameter {
                     what: "workspace".into(),
-                    value: format!("min {:?} max {:?}", min.coords.as_slice(), max.coords.as_slice()),
+                    value: format!(
+                        "min {:?} max {:?}",
+                        min.coords.as_slice(),
+                        max.coords.as_slice()
+                    ),
                     reason: "min must be below max on every axis".into(),
                 });
             }
@@ -35,7 +39,11 @@ impl WorkspaceBox {
                 reason: "must be finite and >= 0".into(),
             });
         }
-        Ok(Self { min, max, tolerance })
+        Ok(Self {
+            min,
+            max,
+            tolerance,
+        })
     }
 
     /// Lower corner of the box grown by `tolerance`.

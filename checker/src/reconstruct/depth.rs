@@ -57,24 +57,38 @@ impl DepthMap {
                 if b == a {
                     continue;
                 }
-                let Some((pa, pb)) = clip_near(ofw * c[a], ofw * c[b]) else { continue };
+                let Some((pa, pb)) = clip_near(ofw * c[a], ofw * c[b]) else {
+                    continue;
+                };
                 let pts = [
                     [k.fx * pa.x / pa.z + k.cx, k.fy * pa.y / pa.z + k.cy],
                     [k.fx * pb.x / pb.z + k.cx, k.fy * pb.y / pb.z + k.cy],
                 ];
-                let _ = raster.raster(&pts, std::iter::once([0usize, 1]), 0.5, (0, h - 1), |y, x0, x1| {
-                    for x in x0..=x1 {
-                        if let Some((za, zb)) = clip_to_pixel_cone(&pa, &pb, x as f64, y as f64, k) {
-                            let cell = &mut z[(y * w + x) as usize];
-                            cell[0] = cell[0].min(za);
-                            cell[1] = cell[1].max(zb);
+                let _ = raster.raster(
+                    &pts,
+                    std::iter::once([0usize, 1]),
+                    0.5,
+                    (0, h - 1),
+                    |y, x0, x1| {
+                        for x in x0..=x1 {
+                            if let Some((za, zb)) =
+                                clip_to_pixel_cone(&pa, &pb, x as f64, y as f64, k)
+                            {
+                                let cell = &mut z[(y * w + x) as usize];
+                                cell[0] = cell[0].min(za);
+                                cell[1] = cell[1].max(zb);
+                            }
                         }
-                    }
-                    false
-                });
+                        false
+                    },
+                );
             }
         }
-        DepthMap { width: w, height: h, z }
+        DepthMap {
+            width: w,
+            height: h,
+            z,
+        }
     }
 
     /// The depth range of pixel `(x, y)`, if its cone meets the box.

@@ -16,7 +16,7 @@
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use super::{DepthMap, RegionScratch, region_hits};
+use super::{DepthMap, RegionScratch, RegionSource, region_hits};
 use crate::camera::Camera;
 use crate::mask::Mask;
 
@@ -32,7 +32,10 @@ struct BinRange {
     k1: u16,
 }
 
-const EMPTY: BinRange = BinRange { k0: u16::MAX, k1: u16::MAX };
+const EMPTY: BinRange = BinRange {
+    k0: u16::MAX,
+    k1: u16::MAX,
+};
 
 /// The angular filter of one ordered camera pair (robot pixels in `i`, objects in `j`).
 #[derive(Clone, Debug)]
@@ -52,10 +55,18 @@ struct Pencil {
 impl Pencil {
     fn new(b: Vector3<f64>, reference_dir: Vector3<f64>) -> Option<Pencil> {
         let b = b.try_normalize(1e-12)?;
-        let seed = if b.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let seed = if b.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
         let u1 = b.cross(&seed).normalize();
         let u2 = b.cross(&u1);
-        let mut p = Pencil { u1, u2, reference: 0.0 };
+        let mut p = Pencil {
+            u1,
+            u2,
+            reference: 0.0,
+        };
         p.reference = p.angle(&reference_dir);
         Some(p)
     }
@@ -97,7 +108,10 @@ impl Bins {
     /// The bins an interval touches (after wrapping into the covered range).
     fn range(&self, iv: Option<(f64, f64)>) -> BinRange {
         let Some((lo, hi)) = iv else {
-            return BinRange { k0: 0, k1: (self.count - 1) as u16 };
+            return BinRange {
+                k0: 0,
+                k1: (self.count - 1) as u16,
+            };
         };
         let n = self.count as f64;
         let top = self.lo + self.width * n;
@@ -117,11 +131,21 @@ impl Bins {
             (Some((k0, k1)), None) => BinRange { k0, k1 },
             // Two pieces only arise across the seam of a full circle: [a..end] and [0..b].
             (Some((a0, a1)), Some((b0, b1))) => {
-                let (first, second) = if a0 <= b0 { ((a0, a1), (b0, b1)) } else { ((b0, b1), (a0, a1)) };
-                if self.full && first.0 == 0 && second.1 as usize == self.count - 1 {
-                    BinRange { k0: second.0, k1: first.1 }
+                let (first, second) = if a0 <= b0 {
+                    ((a0, a1), (b0, b1))
                 } else {
-                    BinRange { k0: 0, k1: (self.count - 1) as u16 }
+                    ((b0, b1), (a0, a1))
+                };
+                if self.full && first.0 == 0 && second.1 as usize == self.count - 1 {
+                    BinRange {
+                        k0: second.0,
+                        k1: first.1,
+                    }
+                } else {
+                    BinRange {
+                        k0: 0,
+                        k1: (self.count - 1) as u16,
+                    }
                 }
             }
         }
@@ -140,7 +164,12 @@ fn pixel_intervals(cam: &Camera, pencil: &Pencil, half: f64) -> Vec<Option<(f64,
         (0..w * h)
             .map(|k| {
                 let (x, y) = (k % w, k / w);
-                corner_interval([grid[y * gw + x], grid[y * gw + x + 1], grid[(y + 1) * gw + x + 1], grid[(y + 1) * gw + x]])
+                corner_interval([
+                    grid[y * gw + x],
+                    grid[y * gw + x + 1],
+                    grid[(y + 1) * gw + x + 1],
+                    grid[(y + 1) * gw + x],
+                ])
             })
             .collect()
     } else {
@@ -160,24 +189,49 @@ impl PairFilter {
         let (wi, hi) = (cam_i.width() as f64, cam_i.height() as f64);
         let centre_ray = cam_i.pixel_ray(0.5 * (wi - 1.0), 0.5 * (hi - 1.0));
         let pencil = Pencil::new(cam_j.center() - cam_i.center(), centre_ray)?;
-        let corners = [(-0.5, -0.5), (wi - 0.5, -0.5), (wi - 0.5, hi - 0.5), (-0.5, hi - 0.5)]
-            .map(|(u, v)| pencil.angle(&cam_i.pixel_ray(u, v)));
+        let corners = [
+            (-0.5, -0.5),
+            (wi - 0.5, -0.5),
+            (wi - 0.5, hi - 0.5),
+            (-0.5, hi - 0.5),
+        ]
+        .map(|(u, v)| pencil.angle(&cam_i.pixel_ray(u, v)));
         // The image is a convex cone of directions: its angular range is its corners' unless
         // it surrounds the baseline (the other camera or its antipode is in view).
         let bins_target = 4 * cam_i.width().max(cam_i.height()) as usize;
         let bins = match corner_interval(corners) {
             Some((lo, hi)) => {
                 let count = bins_target.clamp(16, 8192);
-                Bins { lo, width: (hi - lo) / count as f64, count, full: false }
+                Bins {
+                    lo,
+                    width: (hi - lo) / count as f64,
+                    count,
+                    full: false,
+                }
             }
             None => {
                 let count = (2 * bins_target).clamp(16, 16384);
-                Bins { lo: -std::f64::consts::PI, width: std::f64::consts::TAU / count as f64, count, full: true }
+                Bins {
+                    lo: -std::f64::consts::PI,
+                    width: std::f64::consts::TAU / count as f64,
+                    count,
+                    full: true,
+                }
             }
         };
-        let robot = pixel_intervals(cam_i, &pencil, 0.5).into_iter().map(|iv| bins.range(iv)).collect();
-        let object = pixel_intervals(cam_j, &pencil, 0.5 + tolerance_px).into_iter().map(|iv| bins.range(iv)).collect();
-        Some(PairFilter { bins: bins.count, robot, object })
+        let robot = pixel_intervals(cam_i, &pencil, 0.5)
+            .into_iter()
+            .map(|iv| bins.range(iv))
+            .collect();
+        let object = pixel_intervals(cam_j, &pencil, 0.5 + tolerance_px)
+            .into_iter()
+            .map(|iv| bins.range(iv))
+            .collect();
+        Some(PairFilter {
+            bins: bins.count,
+            robot,
+            object,
+        })
     }
 
     /// Prefix counts of marked bins for the object pixels of `objects` (camera j).
@@ -239,10 +293,18 @@ impl Reconstructor {
             .into_par_iter()
             .map(|k| {
                 let (i, j) = (k / c, k % c);
-                if i == j { None } else { PairFilter::new(&cameras[i], &cameras[j], tolerance_px) }
+                if i == j {
+                    None
+                } else {
+                    PairFilter::new(&cameras[i], &cameras[j], tolerance_px)
+                }
             })
             .collect();
-        Reconstructor { cameras: c, tolerance_px, pairs }
+        Reconstructor {
+            cameras: c,
+            tolerance_px,
+            pairs,
+        }
     }
 
     /// Pseudo-obstacle pixels of every camera, identical to
@@ -264,7 +326,9 @@ impl Reconstructor {
                 if i == j || objects[j].bbox().is_none() {
                     return None;
                 }
-                self.pairs[k].as_ref().map(|f| f.marks(&objects[j], cameras[j].width()))
+                self.pairs[k]
+                    .as_ref()
+                    .map(|f| f.marks(&objects[j], cameras[j].width()))
             })
             .collect();
         let has_objects: Vec<bool> = objects.iter().map(|o| o.bbox().is_some()).collect();
@@ -274,12 +338,16 @@ impl Reconstructor {
                 let mut out = Mask::new(cameras[i].width(), cameras[i].height());
                 let others = (0..c).filter(|&j| j != i && has_objects[j]).count();
                 if needed == 0 || others >= needed {
-                    let mut scratch: Vec<RegionScratch> =
-                        cameras.iter().map(|cam| RegionScratch::new(cam.width(), cam.height())).collect();
+                    let mut scratch: Vec<RegionScratch> = cameras
+                        .iter()
+                        .map(|cam| RegionScratch::new(cam.width(), cam.height()))
+                        .collect();
                     let mut candidates = Vec::with_capacity(c);
                     let w = cameras[i].width();
                     for (x, y) in robot[i].iter_ones() {
-                        let Some(z) = depth[i].get(x, y) else { continue };
+                        let Some(z) = depth[i].get(x, y) else {
+                            continue;
+                        };
                         let pixel = (y * w + x) as usize;
                         candidates.clear();
                         for j in (0..c).filter(|&j| j != i && has_objects[j]) {
@@ -299,7 +367,18 @@ impl Reconstructor {
                             if hits + (candidates.len() - n) < needed {
                                 break;
                             }
-                            if region_hits(&cameras[i], x, y, z, &cameras[j], &objects[j], half, &mut scratch[j]) {
+                            if region_hits(
+                                &RegionSource {
+                                    camera: &cameras[i],
+                                    x,
+                                    y,
+                                    depth: z,
+                                },
+                                &cameras[j],
+                                &objects[j],
+                                half,
+                                &mut scratch[j],
+                            ) {
                                 hits += 1;
                                 if hits >= needed {
                                     break;

@@ -8,5 +8,4 @@ mod region;
 pub use depth::DepthMap;
 pub use fast::Reconstructor;
 pub use oracle::pseudo_obstacles_naive;
-pub use region::{RegionScratch, frustum_points, region_hits};
-
+pub use region::{RegionScratch, RegionSource, frustum_points, region_hits};

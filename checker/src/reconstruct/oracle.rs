@@ -1,6 +1,6 @@
 //! The naive reconstruction, pixel by pixel and region by region: the test oracle.
 
-use super::{DepthMap, RegionScratch, region_hits};
+use super::{DepthMap, RegionScratch, RegionSource, region_hits};
 use crate::camera::Camera;
 use crate::mask::Mask;
 
@@ -18,13 +18,30 @@ pub fn pseudo_obstacles_naive(
     (0..cameras.len())
         .map(|i| {
             let mut out = Mask::new(cameras[i].width(), cameras[i].height());
-            let mut scratch: Vec<RegionScratch> =
-                cameras.iter().map(|c| RegionScratch::new(c.width(), c.height())).collect();
+            let mut scratch: Vec<RegionScratch> = cameras
+                .iter()
+                .map(|c| RegionScratch::new(c.width(), c.height()))
+                .collect();
             for (x, y) in robot[i].iter_ones() {
-                let Some(z) = depth[i].get(x, y) else { continue };
+                let Some(z) = depth[i].get(x, y) else {
+                    continue;
+                };
                 let mut count = 0;
                 for j in 0..cameras.len() {
-                    if j != i && region_hits(&cameras[i], x, y, z, &cameras[j], &objects[j], half, &mut scratch[j]) {
+                    if j != i
+                        && region_hits(
+                            &RegionSource {
+                                camera: &cameras[i],
+                                x,
+                                y,
+                                depth: z,
+                            },
+                            &cameras[j],
+                            &objects[j],
+                            half,
+                            &mut scratch[j],
+                        )
+                    {
                         count += 1;
                     }
                 }

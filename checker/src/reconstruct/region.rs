@@ -14,8 +14,20 @@ use crate::mask::Mask;
 use crate::raster::Rasterizer;
 
 /// Edges of the truncated pyramid: near quad, far quad, the four corner rays.
-const FRUSTUM_EDGES: [[usize; 2]; 12] =
-    [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4], [0, 4], [1, 5], [2, 6], [3, 7]];
+const FRUSTUM_EDGES: [[usize; 2]; 12] = [
+    [0, 1],
+    [1, 2],
+    [2, 3],
+    [3, 0],
+    [4, 5],
+    [5, 6],
+    [6, 7],
+    [7, 4],
+    [0, 4],
+    [1, 5],
+    [2, 6],
+    [3, 7],
+];
 
 /// Scratch for [`region_hits`].
 #[derive(Clone, Debug)]
@@ -27,14 +39,35 @@ pub struct RegionScratch {
 impl RegionScratch {
     /// Scratch for target images up to `width` x `height`.
     pub fn new(width: u32, height: u32) -> Self {
-        RegionScratch { raster: Rasterizer::new(width, height), pts: Vec::with_capacity(32) }
+        RegionScratch {
+            raster: Rasterizer::new(width, height),
+            pts: Vec::with_capacity(32),
+        }
     }
+}
+
+/// The pixel whose epipolar region is wanted: camera, pixel, depth range.
+#[derive(Clone, Copy, Debug)]
+pub struct RegionSource<'a> {
+    /// The camera the pixel belongs to.
+    pub camera: &'a Camera,
+    /// Column.
+    pub x: u32,
+    /// Row.
+    pub y: u32,
+    /// The pixel's depth range in the workspace box.
+    pub depth: (f64, f64),
 }
 
 /// The 8 world points of the region of pixel `(x, y)` of `cam_i` with depth range `z`.
 pub fn frustum_points(cam_i: &Camera, x: u32, y: u32, z: (f64, f64)) -> [Point3<f64>; 8] {
     let (u, v) = (x as f64, y as f64);
-    let corners = [(u - 0.5, v - 0.5), (u + 0.5, v - 0.5), (u + 0.5, v + 0.5), (u - 0.5, v + 0.5)];
+    let corners = [
+        (u - 0.5, v - 0.5),
+        (u + 0.5, v - 0.5),
+        (u + 0.5, v + 0.5),
+        (u - 0.5, v + 0.5),
+    ];
     let c = cam_i.center();
     std::array::from_fn(|k| {
         let (cu, cv) = corners[k % 4];
@@ -47,16 +80,21 @@ pub fn frustum_points(cam_i: &Camera, x: u32, y: u32, z: (f64, f64)) -> [Point3<
 /// `objects_j` (a mask of `cam_j` with an up-to-date bounding box), with pixel half-size
 /// `half` = ½ + epipolar tolerance.
 pub fn region_hits(
-    cam_i: &Camera,
-    x: u32,
-    y: u32,
-    z: (f64, f64),
+    source: &RegionSource<'_>,
     cam_j: &Camera,
     objects_j: &Mask,
     half: f64,
     scratch: &mut RegionScratch,
 ) -> bool {
-    let Some(bbox) = objects_j.bbox() else { return false };
+    let RegionSource {
+        camera: cam_i,
+        x,
+        y,
+        depth: z,
+    } = *source;
+    let Some(bbox) = objects_j.bbox() else {
+        return false;
+    };
     let world = frustum_points(cam_i, x, y, z);
     let ofw = cam_j.optical_from_world();
     let opt: [Point3<f64>; 8] = std::array::from_fn(|k| ofw * world[k]);
@@ -76,7 +114,9 @@ pub fn region_hits(
             if (pa.z >= NEAR_PLANE) != (pb.z >= NEAR_PLANE) {
                 let t = (NEAR_PLANE - pa.z) / (pb.z - pa.z);
                 let m = pa + (pb - pa) * t;
-                scratch.pts.push(project(&Point3::new(m.x, m.y, NEAR_PLANE)));
+                scratch
+                    .pts
+                    .push(project(&Point3::new(m.x, m.y, NEAR_PLANE)));
             }
         }
         if scratch.pts.is_empty() {
@@ -85,9 +125,13 @@ pub fn region_hits(
     }
     let n = scratch.pts.len();
     let rows = (bbox.y0, bbox.y1);
-    let hit = |yy: u32, x0: u32, x1: u32| x1 >= bbox.x0 && x0 <= bbox.x1 && objects_j.any_in_span(yy, x0, x1);
+    let hit = |yy: u32, x0: u32, x1: u32| {
+        x1 >= bbox.x0 && x0 <= bbox.x1 && objects_j.any_in_span(yy, x0, x1)
+    };
     let res = if all_front {
-        scratch.raster.raster(&scratch.pts, FRUSTUM_EDGES.iter().copied(), half, rows, hit)
+        scratch
+            .raster
+            .raster(&scratch.pts, FRUSTUM_EDGES.iter().copied(), half, rows, hit)
     } else {
         let pairs = (0..n).flat_map(move |a| (a..n).map(move |b| [a, b]));
         scratch.raster.raster(&scratch.pts, pairs, half, rows, hit)

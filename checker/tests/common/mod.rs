@@ -31,11 +31,11 @@ pub const PLANAR_URDF: &str = r#"<?xml version="1.0"?>
   </link>
   <joint name="x" type="prismatic">
     <parent link="world"/><child link="carriage_x"/>
-    <axis xyz="1 0 0"/><limit lower="-1.2" upper="1.2" velocity="1" effort="1"/>
+    <axis xyz="1 0 0"/><limit lower="-1.45" upper="1.45" velocity="1" effort="1"/>
   </joint>
   <joint name="y" type="prismatic">
     <parent link="carriage_x"/><child link="carriage_y"/>
-    <axis xyz="0 1 0"/><limit lower="-1.2" upper="1.2" velocity="1" effort="1"/>
+    <axis xyz="0 1 0"/><limit lower="-1.45" upper="1.45" velocity="1" effort="1"/>
   </joint>
   <joint name="yaw" type="revolute">
     <parent link="carriage_y"/><child link="body"/>
@@ -46,17 +46,30 @@ pub const PLANAR_URDF: &str = r#"<?xml version="1.0"?>
 "#;
 
 pub fn planar_robot() -> RobotModel {
-    RobotModel::from_urdf_str(PLANAR_URDF, Path::new("."), &LoadOptions::default()).expect("planar URDF loads")
+    RobotModel::from_urdf_str(PLANAR_URDF, Path::new("."), &LoadOptions::default())
+        .expect("planar URDF loads")
 }
 
 pub fn workspace() -> WorkspaceBox {
-    WorkspaceBox::new(Point3::new(-1.5, -1.5, 0.0), Point3::new(1.5, 1.5, 1.2), 0.02).unwrap()
+    WorkspaceBox::new(
+        Point3::new(-1.5, -1.5, 0.0),
+        Point3::new(1.5, 1.5, 1.2),
+        0.02,
+    )
+    .unwrap()
 }
 
 /// A camera at `position` looking at `target`, `w` x `h`, focal length `f`.
 pub fn camera(name: &str, position: [f64; 3], target: [f64; 3], w: u32, h: u32, f: f64) -> Camera {
     let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
-    let k = Intrinsics { fx: f, fy: f, cx: (w as f64 - 1.0) / 2.0, cy: (h as f64 - 1.0) / 2.0, width: w, height: h };
+    let k = Intrinsics {
+        fx: f,
+        fy: f,
+        cx: (w as f64 - 1.0) / 2.0,
+        cy: (h as f64 - 1.0) / 2.0,
+        width: w,
+        height: h,
+    };
     Camera::new(name, k, None, pose).unwrap()
 }
 
@@ -69,7 +82,9 @@ pub fn two_cameras() -> Vec<Camera> {
 }
 
 pub fn planar_checker(cameras: Vec<Camera>, config: CheckerConfig) -> Checker {
-    Checker::new(planar_robot(), cameras, workspace(), config).expect("checker").0
+    Checker::new(planar_robot(), cameras, workspace(), config)
+        .expect("checker")
+        .0
 }
 
 /// An obstacle: a shape at a world pose.
@@ -81,7 +96,9 @@ pub struct Obstacle {
 
 pub fn cube_at(x: f64, y: f64, size: f64) -> Obstacle {
     Obstacle {
-        shape: Shape::Box { size: Vector3::repeat(size) },
+        shape: Shape::Box {
+            size: Vector3::repeat(size),
+        },
         pose: Isometry3::translation(x, y, size / 2.0 + 0.001),
     }
 }
@@ -91,10 +108,13 @@ pub fn obstacle_mask(cam: &Camera, obstacles: &[Obstacle]) -> Mask {
     let pieces: Vec<LinkPiece> = obstacles
         .iter()
         .flat_map(|o| {
-            ConvexPiece::from_placed(&PlacedShape { shape: o.shape.clone(), origin: o.pose })
-                .unwrap()
-                .into_iter()
-                .map(|piece| LinkPiece { link: 0, piece })
+            ConvexPiece::from_placed(&PlacedShape {
+                shape: o.shape.clone(),
+                origin: o.pose,
+            })
+            .unwrap()
+            .into_iter()
+            .map(|piece| LinkPiece { link: 0, piece })
         })
         .collect();
     let g = RobotGeometry::from_pieces(pieces);
@@ -139,11 +159,23 @@ pub fn random_scene(seed: u64) -> RandomScene {
     let base = rng.random_range(0.0..std::f64::consts::TAU);
     let cameras: Vec<Camera> = (0..c)
         .map(|k| {
-            let a = base + k as f64 * std::f64::consts::TAU / c as f64 + rng.random_range(-0.4..0.4);
+            let a =
+                base + k as f64 * std::f64::consts::TAU / c as f64 + rng.random_range(-0.4..0.4);
             let r = rng.random_range(3.5..4.5);
             let pos = [r * a.cos(), r * a.sin(), rng.random_range(1.2..2.6)];
-            let target = [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), rng.random_range(0.2..0.6)];
-            camera(&format!("cam{k}"), pos, target, 160, 120, rng.random_range(90.0..130.0))
+            let target = [
+                rng.random_range(-0.2..0.2),
+                rng.random_range(-0.2..0.2),
+                rng.random_range(0.2..0.6),
+            ];
+            camera(
+                &format!("cam{k}"),
+                pos,
+                target,
+                160,
+                120,
+                rng.random_range(90.0..130.0),
+            )
         })
         .collect();
     let theta = rng.random_range(0..c);
@@ -154,21 +186,33 @@ pub fn random_scene(seed: u64) -> RandomScene {
         ..CheckerConfig::default()
     };
     let checker = planar_checker(cameras, config);
-    let current = vec![rng.random_range(-0.8..0.8), rng.random_range(-0.8..0.8), rng.random_range(-3.0..3.0)];
+    let current = vec![
+        rng.random_range(-0.8..0.8),
+        rng.random_range(-0.8..0.8),
+        rng.random_range(-3.0..3.0),
+    ];
     let n = rng.random_range(1..=4);
     let mut obstacles = Vec::new();
     while obstacles.len() < n {
         let (x, y) = if rng.random_bool(0.5) {
             // Near the robot, often hidden behind it from some camera.
-            (current[0] + rng.random_range(-0.6..0.6), current[1] + rng.random_range(-0.6..0.6))
+            (
+                current[0] + rng.random_range(-0.6..0.6),
+                current[1] + rng.random_range(-0.6..0.6),
+            )
         } else {
             (rng.random_range(-1.3..1.3), rng.random_range(-1.3..1.3))
         };
         let s = rng.random_range(0.06..0.3);
         let shape = match rng.random_range(0..3) {
-            0 => Shape::Box { size: Vector3::new(s, rng.random_range(0.06..0.3), rng.random_range(0.06..0.5)) },
+            0 => Shape::Box {
+                size: Vector3::new(s, rng.random_range(0.06..0.3), rng.random_range(0.06..0.5)),
+            },
             1 => Shape::Sphere { radius: s / 2.0 },
-            _ => Shape::Cylinder { radius: s / 2.0, length: rng.random_range(0.1..0.6) },
+            _ => Shape::Cylinder {
+                radius: s / 2.0,
+                length: rng.random_range(0.1..0.6),
+            },
         };
         let zc = match &shape {
             Shape::Box { size } => size.z / 2.0,
@@ -176,13 +220,20 @@ pub fn random_scene(seed: u64) -> RandomScene {
             Shape::Cylinder { length, .. } => length / 2.0,
             _ => 0.2,
         } + 0.002;
-        let o = Obstacle { shape, pose: Isometry3::translation(x, y, zc) };
+        let o = Obstacle {
+            shape,
+            pose: Isometry3::translation(x, y, zc),
+        };
         // Obstacles must not touch the robot where the frames were taken.
         if truth::robot_distance(&checker, &current, std::slice::from_ref(&o)) > 0.02 {
             obstacles.push(o);
         }
     }
-    RandomScene { checker, current, obstacles }
+    RandomScene {
+        checker,
+        current,
+        obstacles,
+    }
 }
 
 /// Exact 3-D ground truth with parry3d.
@@ -200,10 +251,21 @@ pub mod truth {
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
         );
         match shape {
-            Shape::Box { size } => (SharedShape::new(Cuboid::new(size / 2.0)), Isometry3::identity()),
-            Shape::Sphere { radius } => (SharedShape::new(Ball::new(*radius)), Isometry3::identity()),
-            Shape::Cylinder { radius, length } => (SharedShape::new(Cylinder::new(length / 2.0, *radius)), y_to_z),
-            Shape::Capsule { radius, length } => (SharedShape::new(Capsule::new_y(length / 2.0, *radius)), y_to_z),
+            Shape::Box { size } => (
+                SharedShape::new(Cuboid::new(size / 2.0)),
+                Isometry3::identity(),
+            ),
+            Shape::Sphere { radius } => {
+                (SharedShape::new(Ball::new(*radius)), Isometry3::identity())
+            }
+            Shape::Cylinder { radius, length } => (
+                SharedShape::new(Cylinder::new(length / 2.0, *radius)),
+                y_to_z,
+            ),
+            Shape::Capsule { radius, length } => (
+                SharedShape::new(Capsule::new_y(length / 2.0, *radius)),
+                y_to_z,
+            ),
             Shape::Mesh(m) => (
                 SharedShape::convex_hull(&m.vertices).expect("mesh hull"),
                 Isometry3::identity(),
@@ -233,7 +295,8 @@ pub mod truth {
             let (s, fix) = parry(&o.shape);
             let po = o.pose * fix;
             for (rs, rp) in &robot {
-                let dist = parry3d_f64::query::distance(rp, rs.as_ref(), &po, s.as_ref()).unwrap_or(0.0);
+                let dist =
+                    parry3d_f64::query::distance(rp, rs.as_ref(), &po, s.as_ref()).unwrap_or(0.0);
                 d = d.min(dist);
             }
         }
@@ -247,7 +310,8 @@ pub mod truth {
             let (s, fix) = parry(&o.shape);
             let po = o.pose * fix;
             robot.iter().any(|(rs, rp)| {
-                parry3d_f64::query::intersection_test(rp, rs.as_ref(), &po, s.as_ref()).unwrap_or(true)
+                parry3d_f64::query::intersection_test(rp, rs.as_ref(), &po, s.as_ref())
+                    .unwrap_or(true)
             })
         })
     }
@@ -264,11 +328,14 @@ pub fn masked_counts(checker: &Checker, current: &[f64], obstacles: &[Obstacle])
                 .iter()
                 .enumerate()
                 .filter(|(k, cam)| {
-                    let pieces: Vec<LinkPiece> = ConvexPiece::from_placed(&PlacedShape { shape: o.shape.clone(), origin: o.pose })
-                        .unwrap()
-                        .into_iter()
-                        .map(|piece| LinkPiece { link: 0, piece })
-                        .collect();
+                    let pieces: Vec<LinkPiece> = ConvexPiece::from_placed(&PlacedShape {
+                        shape: o.shape.clone(),
+                        origin: o.pose,
+                    })
+                    .unwrap()
+                    .into_iter()
+                    .map(|piece| LinkPiece { link: 0, piece })
+                    .collect();
                     let g = RobotGeometry::from_pieces(pieces);
                     let mut s = g.scratch(cam.width(), cam.height());
                     let (m, rep) = g.mask(cam, &[Isometry3::identity()], 0.5, &mut s);
