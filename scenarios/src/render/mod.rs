@@ -5,3 +5,6 @@ mod zbuffer;
 
 pub use tessellate::tessellate;
 pub use zbuffer::{RenderObject, add_noise, render_view};
+
+#[cfg(test)]
+mod tests;

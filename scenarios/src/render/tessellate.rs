@@ -18,7 +18,11 @@ pub fn tessellate(shape: &Shape, pose: &Isometry3<f64>, out: &mut Vec<[Point3<f6
         Shape::Cylinder { radius, length } => cylinder_tris(*radius, *length / 2.0, &mut local),
         Shape::Mesh(m) => {
             for t in &m.triangles {
-                local.push([m.vertices[t[0] as usize], m.vertices[t[1] as usize], m.vertices[t[2] as usize]]);
+                local.push([
+                    m.vertices[t[0] as usize],
+                    m.vertices[t[1] as usize],
+                    m.vertices[t[2] as usize],
+                ]);
             }
         }
     }
@@ -33,7 +37,14 @@ fn box_tris(h: Vector3<f64>, out: &mut Vec<[Point3<f64>; 3]>) {
             if i & 4 == 0 { -h.z } else { h.z },
         )
     };
-    let quads = [[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]];
+    let quads = [
+        [0, 1, 3, 2],
+        [4, 6, 7, 5],
+        [0, 4, 5, 1],
+        [2, 3, 7, 6],
+        [0, 2, 6, 4],
+        [1, 5, 7, 3],
+    ];
     for q in quads {
         out.push([c(q[0]), c(q[1]), c(q[2])]);
         out.push([c(q[0]), c(q[2]), c(q[3])]);
@@ -67,7 +78,14 @@ fn capsule_tris(r: f64, hz: f64, out: &mut Vec<[Point3<f64>; 3]>) {
     let mut rings: Vec<Vec<Point3<f64>>> = Vec::new();
     for i in 0..=2 * lat {
         let phi = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / (2 * lat) as f64;
-        let z = r * phi.sin() + if i < lat { -hz } else if i > lat { hz } else { 0.0 };
+        let z = r * phi.sin()
+            + if i < lat {
+                -hz
+            } else if i > lat {
+                hz
+            } else {
+                0.0
+            };
         let rr = r * phi.cos();
         let ring: Vec<Point3<f64>> = (0..SEGMENTS)
             .map(|k| {

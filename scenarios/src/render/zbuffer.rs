@@ -49,7 +49,11 @@ pub fn render_view(cam: &Camera, objects: &[RenderObject], background: [u8; 3]) 
     let distorted = cam.distortion().is_some_and(|d| !d.is_zero());
     for y in 0..h {
         for x in 0..w {
-            let p = if distorted { cam.undistorted_pixel(x as f64, y as f64) } else { Point2::new(x as f64, y as f64) };
+            let p = if distorted {
+                cam.undistorted_pixel(x as f64, y as f64)
+            } else {
+                Point2::new(x as f64, y as f64)
+            };
             let (cx, cy) = ((p.x + canvas.margin).round(), (p.y + canvas.margin).round());
             let c = if cx >= 0.0 && cy >= 0.0 && (cx as usize) < cw && (cy as usize) < ch {
                 canvas.color[cy as usize * cw + cx as usize]
@@ -72,9 +76,18 @@ fn distortion_margin(cam: &Camera) -> usize {
     let n = 32;
     for k in 0..=n {
         let t = k as f64 / n as f64;
-        for (u, v) in [(t * (w - 1.0), 0.0), (t * (w - 1.0), h - 1.0), (0.0, t * (h - 1.0)), (w - 1.0, t * (h - 1.0))] {
+        for (u, v) in [
+            (t * (w - 1.0), 0.0),
+            (t * (w - 1.0), h - 1.0),
+            (0.0, t * (h - 1.0)),
+            (w - 1.0, t * (h - 1.0)),
+        ] {
             let p = cam.undistorted_pixel(u, v);
-            m = m.max(-p.x).max(-p.y).max(p.x - (w - 1.0)).max(p.y - (h - 1.0));
+            m = m
+                .max(-p.x)
+                .max(-p.y)
+                .max(p.x - (w - 1.0))
+                .max(p.y - (h - 1.0));
         }
     }
     (m.max(0.0).ceil() as usize + 2).min(4 * cam.width().max(cam.height()) as usize)
@@ -104,15 +117,26 @@ fn draw_triangle(canvas: &mut Canvas, cam: &Camera, tri: &[Point3<f64>; 3], colo
     }
     let k = cam.intrinsics();
     let m = canvas.margin;
-    let proj: [(f64, f64, f64); 4] =
-        poly.map(|q| (k.fx * q.x / q.z.max(1e-12) + k.cx + m, k.fy * q.y / q.z.max(1e-12) + k.cy + m, 1.0 / q.z.max(1e-12)));
+    let proj: [(f64, f64, f64); 4] = poly.map(|q| {
+        (
+            k.fx * q.x / q.z.max(1e-12) + k.cx + m,
+            k.fy * q.y / q.z.max(1e-12) + k.cy + m,
+            1.0 / q.z.max(1e-12),
+        )
+    });
     for i in 1..n - 1 {
         fill(canvas, proj[0], proj[i], proj[i + 1], color);
     }
 }
 
 /// Fills a screen-space triangle (x, y, 1/z), sampling pixel centres.
-fn fill(canvas: &mut Canvas, a: (f64, f64, f64), b: (f64, f64, f64), c: (f64, f64, f64), color: [u8; 3]) {
+fn fill(
+    canvas: &mut Canvas,
+    a: (f64, f64, f64),
+    b: (f64, f64, f64),
+    c: (f64, f64, f64),
+    color: [u8; 3],
+) {
     let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
     if area.abs() < 1e-12 {
         return;
@@ -124,12 +148,18 @@ fn fill(canvas: &mut Canvas, a: (f64, f64, f64), b: (f64, f64, f64), c: (f64, f6
     if x0 > x1 || y0 > y1 {
         return;
     }
-    let edge = |p: (f64, f64, f64), q: (f64, f64, f64), x: f64, y: f64| (q.0 - p.0) * (y - p.1) - (q.1 - p.1) * (x - p.0);
+    let edge = |p: (f64, f64, f64), q: (f64, f64, f64), x: f64, y: f64| {
+        (q.0 - p.0) * (y - p.1) - (q.1 - p.1) * (x - p.0)
+    };
     for y in y0 as usize..=y1 as usize {
         let yf = y as f64;
         for x in x0 as usize..=x1 as usize {
             let xf = x as f64;
-            let (w0, w1, w2) = (edge(b, c, xf, yf) / area, edge(c, a, xf, yf) / area, edge(a, b, xf, yf) / area);
+            let (w0, w1, w2) = (
+                edge(b, c, xf, yf) / area,
+                edge(c, a, xf, yf) / area,
+                edge(a, b, xf, yf) / area,
+            );
             if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
                 continue;
             }

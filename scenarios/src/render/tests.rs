@@ -1,0 +1,135 @@
+//! Renderer tests: projection agrees with the camera model; reference and current frames
+//! differ exactly where objects were added; rendered objects stay inside the checker's
+//! conservative silhouettes.
+
+use super::*;
+use argus_checker::camera::{Camera, Distortion, Intrinsics};
+use argus_checker::geometry::{ConvexPiece, PlacedShape, Shape};
+use argus_checker::silhouette::{LinkPiece, RobotGeometry};
+use nalgebra::{Isometry3, Point3, Vector3};
+
+fn cam(distortion: Option<Distortion>) -> Camera {
+    let pose = Camera::pose_look_at([3.0, 0.5, 1.5], [0.0, 0.0, 0.5], [0.0, 0.0, 1.0]).unwrap();
+    let k = Intrinsics {
+        fx: 300.0,
+        fy: 300.0,
+        cx: 159.5,
+        cy: 119.5,
+        width: 320,
+        height: 240,
+    };
+    Camera::new("c", k, distortion, pose).unwrap()
+}
+
+fn object(shape: Shape, pose: Isometry3<f64>, color: [u8; 3]) -> RenderObject {
+    let mut triangles = Vec::new();
+    tessellate(&shape, &pose, &mut triangles);
+    RenderObject { triangles, color }
+}
+
+#[test]
+fn a_known_point_lands_where_the_camera_model_says() {
+    let c = cam(None);
+    let shape = Shape::Sphere { radius: 0.1 };
+    let centre = Point3::new(0.2, -0.1, 0.6);
+    let img = render_view(
+        &c,
+        &[object(
+            shape,
+            Isometry3::translation(centre.x, centre.y, centre.z),
+            [200, 10, 10],
+        )],
+        [50, 50, 50],
+    );
+    let p = c.project(&centre).unwrap();
+    assert_eq!(
+        img.get_pixel(p.x.round() as u32, p.y.round() as u32).0,
+        [200, 10, 10]
+    );
+    // A distorted camera puts it at the distorted position of that pixel.
+    let d = cam(Some(Distortion {
+        k1: -0.25,
+        k2: 0.05,
+        p1: 0.001,
+        p2: -0.001,
+        k3: 0.0,
+    }));
+    let img = render_view(
+        &d,
+        &[object(
+            Shape::Sphere { radius: 0.1 },
+            Isometry3::translation(centre.x, centre.y, centre.z),
+            [200, 10, 10],
+        )],
+        [50, 50, 50],
+    );
+    let pd = d.distorted_pixel(p.x, p.y);
+    assert_eq!(
+        img.get_pixel(pd.x.round() as u32, pd.y.round() as u32).0,
+        [200, 10, 10]
+    );
+}
+
+#[test]
+fn reference_and_current_differ_exactly_where_objects_were_added() {
+    let c = cam(None);
+    let table = object(
+        Shape::Box {
+            size: Vector3::new(1.0, 1.0, 0.4),
+        },
+        Isometry3::translation(0.0, 0.0, 0.2),
+        [100, 100, 100],
+    );
+    // Partly behind the table, partly above it.
+    let added_shape = Shape::Cylinder {
+        radius: 0.15,
+        length: 0.9,
+    };
+    let added_pose = Isometry3::translation(-0.3, 0.2, 0.45);
+    let added = object(added_shape.clone(), added_pose, [30, 60, 220]);
+    let reference = render_view(&c, std::slice::from_ref(&table), [50, 50, 50]);
+    let current = render_view(&c, &[table, added], [50, 50, 50]);
+    let pieces: Vec<LinkPiece> = ConvexPiece::from_placed(&PlacedShape {
+        shape: added_shape,
+        origin: added_pose,
+    })
+    .unwrap()
+    .into_iter()
+    .map(|piece| LinkPiece { link: 0, piece })
+    .collect();
+    let g = RobotGeometry::from_pieces(pieces);
+    let mut s = g.scratch(320, 240);
+    let (bound, _) = g.mask(&c, &[Isometry3::identity()], 0.5, &mut s);
+    let mut changed = 0;
+    for (x, y, p) in current.enumerate_pixels() {
+        let differs = p.0 != reference.get_pixel(x, y).0;
+        assert_eq!(
+            differs,
+            p.0 == [30, 60, 220],
+            "pixel ({x},{y}) changed without the object there, or vice versa"
+        );
+        if differs {
+            changed += 1;
+            assert!(
+                bound.get(x, y),
+                "rendered object outside its conservative silhouette at ({x},{y})"
+            );
+        }
+    }
+    assert!(changed > 200);
+    // The part behind the table is hidden: fewer pixels changed than the silhouette holds.
+    assert!(changed < bound.count());
+}
+
+#[test]
+fn noise_is_seeded() {
+    let c = cam(None);
+    let mut a = render_view(&c, &[], [100, 100, 100]);
+    let mut b = a.clone();
+    add_noise(&mut a, 3.0, 7);
+    add_noise(&mut b, 3.0, 7);
+    assert_eq!(a, b);
+    let mut d = render_view(&c, &[], [100, 100, 100]);
+    add_noise(&mut d, 3.0, 8);
+    assert_ne!(a, d);
+}
