@@ -68,7 +68,7 @@ pub fn render_view(cam: &Camera, objects: &[RenderObject], background: [u8; 3]) 
 
 /// Canvas margin (pixels) that covers every raw pixel's undistorted position.
 fn distortion_margin(cam: &Camera) -> usize {
-    if !cam.distortion().is_some_and(|d| !d.is_zero()) {
+    if cam.distortion().is_none_or(|d| d.is_zero()) {
         return 0;
     }
     let (w, h) = (cam.width() as f64, cam.height() as f64);
