@@ -1,1 +1,22 @@
-//! placeholder
+//! # argus-scenarios
+//!
+//! Scenario files for argus: one TOML file describes a camera-supervised work cell (robot,
+//! attached tools, workspace box, checker parameters, cameras and their frames, static and
+//! synthetic obstacles, rendering, safety and planning parameters, and regression
+//! expectations).
+//!
+//! [`schema`] owns every key of that file (see `SCHEMA.md` beside this crate's `Cargo.toml`);
+//! [`parse_scenario`] and [`load_scenario_file`] turn text or a file into a validated
+//! [`Scenario`], and [`ScenarioError`] says what went wrong, naming the file and the field.
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod schema;
+
+pub use error::ScenarioError;
+pub use schema::{
+    Attached, CameraFrames, CameraOrientation, CameraSection, CheckCase, CheckSection,
+    CheckerSection, GeometryKind, Intrinsics, ObjectSection, PinholeIntrinsics, PlanSection,
+    PlannerKind, RenderSection, RobotSection, SafetySection, Scenario, ShapeSpec, WorkspaceSection,
+    load_scenario_file, parse_scenario,
+};

@@ -1,0 +1,61 @@
+//! The scenario crate's one error type: structured values naming the file and the field at fault.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while reading, parsing or validating a scenario file.
+///
+/// Every variant carries the scenario file's path, so the `Display` string alone tells the user
+/// which file to open; [`ScenarioError::Invalid`] also names the field, e.g. `camera[1].fx`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The scenario file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML, or does not match the schema: an unknown key, a wrong type,
+    /// a missing key, or keys that exclude each other (the message names them and the line).
+    #[error("{}: {message}", path.display())]
+    Toml {
+        /// The file.
+        path: PathBuf,
+        /// The TOML parser's message, with line, column and the offending key.
+        message: String,
+    },
+    /// The file parsed, but a value is out of range or inconsistent with another one.
+    #[error("{}: {field}: {reason}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The field at fault, as a path into the file: `camera[1].fx`, `obstacle[0].radius`,
+        /// `checker.theta`.
+        field: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+}
+
+/// Shorthand for results whose error is a [`ScenarioError`].
+pub type Result<T, E = ScenarioError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_names_path_and_field() {
+        let e = ScenarioError::Invalid {
+            path: PathBuf::from("cells/a.toml"),
+            field: "camera[1].fx".into(),
+            reason: "must be > 0, got -1".into(),
+        };
+        assert_eq!(
+            e.to_string(),
+            "cells/a.toml: camera[1].fx: must be > 0, got -1"
+        );
+    }
+}

@@ -1,0 +1,513 @@
+//! The `[[camera]]` section: intrinsics (inline or a ROS `camera_info` file), pose
+//! (`orientation` quaternion or `look_at` + `up`), and frames (files or rendered).
+//!
+//! Each entry is read into a private raw struct with `deny_unknown_fields`; keys that exclude
+//! each other (`camera_info` with `fx`, `orientation` with `look_at`, `reference` without
+//! `current`) are parse errors naming the camera and the keys. Ranges (fx > 0, width > 0,
+//! non-zero quaternion, ...) are checked in validation, naming e.g. `camera[1].fx`.
+//!
+//! Not checked here, because they need the camera model or the files: the contents of a
+//! `camera_info` file, that the frames exist and match `width` × `height`, and that every
+//! camera sees the whole workspace box (the loader checks those).
+
+use std::fmt;
+
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::{Deserialize, Serialize, Serializer};
+
+use super::rules::Rules;
+use crate::error::Result;
+
+/// One `[[camera]]` entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawCamera", into = "RawCamera")]
+pub struct CameraSection {
+    /// Unique camera name (`name`).
+    pub name: String,
+    /// Where the intrinsics come from.
+    pub intrinsics: Intrinsics,
+    /// Optical centre in the world frame, metres (`position`).
+    pub position: [f64; 3],
+    /// Which way the camera looks.
+    pub orientation: CameraOrientation,
+    /// Where the reference and current frames come from.
+    pub frames: CameraFrames,
+}
+
+/// A camera's intrinsics: inline keys, or a ROS `camera_info` YAML file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Intrinsics {
+    /// `width`, `height`, `fx`, `fy`, `cx`, `cy` and optional `distortion` in the section.
+    Inline(PinholeIntrinsics),
+    /// `camera_info = "file.yaml"`: a ROS camera_info file, relative to the scenario file.
+    CameraInfo(String),
+}
+
+/// Pinhole intrinsics with optional plumb_bob distortion (OpenCV pixel convention).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PinholeIntrinsics {
+    /// Image width in pixels, > 0.
+    pub width: u32,
+    /// Image height in pixels, > 0.
+    pub height: u32,
+    /// Focal length along u in pixels, > 0.
+    pub fx: f64,
+    /// Focal length along v in pixels, > 0.
+    pub fy: f64,
+    /// Principal point u in pixels (pixel centres at integers).
+    pub cx: f64,
+    /// Principal point v in pixels.
+    pub cy: f64,
+    /// Plumb_bob `[k1, k2, p1, p2, k3]`; `None` means no distortion.
+    pub distortion: Option<[f64; 5]>,
+}
+
+/// A camera's orientation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CameraOrientation {
+    /// `orientation = [qx, qy, qz, qw]` (ROS order), rotating optical-frame vectors (z
+    /// forward, x right, y down) into the world. Need not be normalised; must be non-zero.
+    Quaternion([f64; 4]),
+    /// `look_at` (a world point on the optical axis) and `up` (default `[0, 0, 1]`, a world
+    /// direction that appears upwards in the image; must not be parallel to the view axis).
+    LookAt {
+        /// The point the optical axis passes through.
+        target: [f64; 3],
+        /// The world "up" direction.
+        up: [f64; 3],
+    },
+}
+
+/// Where a camera's frames come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CameraFrames {
+    /// Both `reference` and `current` omitted: rendered from the scenario's scene.
+    Rendered,
+    /// PNG files, relative to the scenario file; gray, RGB or RGBA.
+    Files {
+        /// One or more reference frames (static environment only; no robot, no people).
+        reference: Vec<String>,
+        /// The current frame.
+        current: String,
+    },
+}
+
+impl CameraSection {
+    /// Checks names and ranges; `prefix` is e.g. `camera[1]`.
+    pub(crate) fn validate(&self, prefix: &str, r: &Rules<'_>) -> Result<()> {
+        let f = |key: &str| format!("{prefix}.{key}");
+        r.non_empty(&f("name"), &self.name)?;
+        match &self.intrinsics {
+            Intrinsics::CameraInfo(file) => r.non_empty(&f("camera_info"), file)?,
+            Intrinsics::Inline(k) => {
+                r.ensure(k.width > 0, &f("width"), || "must be > 0".into())?;
+                r.ensure(k.height > 0, &f("height"), || "must be > 0".into())?;
+                r.positive(&f("fx"), k.fx)?;
+                r.positive(&f("fy"), k.fy)?;
+                r.finite(&f("cx"), k.cx)?;
+                r.finite(&f("cy"), k.cy)?;
+                if let Some(d) = &k.distortion {
+                    r.all_finite(&f("distortion"), d)?;
+                }
+            }
+        }
+        r.all_finite(&f("position"), &self.position)?;
+        match self.orientation {
+            CameraOrientation::Quaternion(q) => {
+                r.all_finite(&f("orientation"), &q)?;
+                let norm2: f64 = q.iter().map(|x| x * x).sum();
+                r.ensure(norm2 > 1e-12, &f("orientation"), || {
+                    "quaternion must be non-zero".into()
+                })?;
+            }
+            CameraOrientation::LookAt { target, up } => {
+                r.all_finite(&f("look_at"), &target)?;
+                r.all_finite(&f("up"), &up)?;
+                let view = [0, 1, 2].map(|i| target[i] - self.position[i]);
+                let vn = norm(view);
+                r.ensure(vn > 1e-9, &f("look_at"), || {
+                    "must differ from `position`".into()
+                })?;
+                let un = norm(up);
+                r.ensure(un > 1e-12, &f("up"), || "must be non-zero".into())?;
+                let c = cross(view, up);
+                r.ensure(norm(c) > 1e-6 * vn * un, &f("up"), || {
+                    "must not be parallel to the viewing direction (look_at - position)".into()
+                })?;
+            }
+        }
+        if let CameraFrames::Files { reference, current } = &self.frames {
+            r.ensure(!reference.is_empty(), &f("reference"), || {
+                "needs at least one file".into()
+            })?;
+            for (i, file) in reference.iter().enumerate() {
+                r.non_empty(&format!("{prefix}.reference[{i}]"), file)?;
+            }
+            r.non_empty(&f("current"), current)?;
+        }
+        Ok(())
+    }
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// `reference`: one path or a list of paths.
+#[derive(Debug, Clone, PartialEq)]
+struct PathList(Vec<String>);
+
+impl<'de> Deserialize<'de> for PathList {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = PathList;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a path string or a list of path strings")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> std::result::Result<PathList, E> {
+                Ok(PathList(vec![s.to_string()]))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<PathList, A::Error> {
+                let mut out = Vec::new();
+                while let Some(s) = seq.next_element::<String>()? {
+                    out.push(s);
+                }
+                Ok(PathList(out))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Serialize for PathList {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self.0.as_slice() {
+            [one] => s.serialize_str(one),
+            many => many.serialize(s),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    width: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    height: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fx: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fy: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cx: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cy: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    distortion: Option<[f64; 5]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    camera_info: Option<String>,
+    position: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    orientation: Option<[f64; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    look_at: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    up: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    reference: Option<PathList>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    current: Option<String>,
+}
+
+/// The default `up` for `look_at`: world z.
+const DEFAULT_UP: [f64; 3] = [0.0, 0.0, 1.0];
+
+impl RawCamera {
+    fn intrinsics(&self) -> std::result::Result<Intrinsics, String> {
+        let inline = [
+            ("width", self.width.is_some()),
+            ("height", self.height.is_some()),
+            ("fx", self.fx.is_some()),
+            ("fy", self.fy.is_some()),
+            ("cx", self.cx.is_some()),
+            ("cy", self.cy.is_some()),
+            ("distortion", self.distortion.is_some()),
+        ];
+        let keys = |present: bool| -> Vec<String> {
+            inline
+                .iter()
+                .filter(|(_, p)| *p == present)
+                .map(|(k, _)| format!("`{k}`"))
+                .collect()
+        };
+        if let Some(file) = &self.camera_info {
+            let given = keys(true);
+            if !given.is_empty() {
+                return Err(format!(
+                    "`camera_info` and {} cannot both be given: the file supplies the intrinsics",
+                    given.join(", ")
+                ));
+            }
+            return Ok(Intrinsics::CameraInfo(file.clone()));
+        }
+        match (self.width, self.height, self.fx, self.fy, self.cx, self.cy) {
+            (Some(width), Some(height), Some(fx), Some(fy), Some(cx), Some(cy)) => {
+                Ok(Intrinsics::Inline(PinholeIntrinsics {
+                    width,
+                    height,
+                    fx,
+                    fy,
+                    cx,
+                    cy,
+                    distortion: self.distortion,
+                }))
+            }
+            _ => {
+                let missing: Vec<String> = keys(false)
+                    .into_iter()
+                    .filter(|k| k != "`distortion`")
+                    .collect();
+                Err(format!(
+                    "needs `camera_info` or all of `width`, `height`, `fx`, `fy`, `cx`, `cy` (missing {})",
+                    missing.join(", ")
+                ))
+            }
+        }
+    }
+
+    fn orientation(&self) -> std::result::Result<CameraOrientation, String> {
+        match (self.orientation, self.look_at, self.up) {
+            (Some(_), Some(_), _) => Err("`orientation` and `look_at` cannot both be given".into()),
+            (Some(_), None, Some(_)) => {
+                Err("`up` belongs to `look_at`, not to `orientation`".into())
+            }
+            (Some(q), None, None) => Ok(CameraOrientation::Quaternion(q)),
+            (None, Some(target), up) => Ok(CameraOrientation::LookAt {
+                target,
+                up: up.unwrap_or(DEFAULT_UP),
+            }),
+            (None, None, _) => Err("needs `orientation` or `look_at`".into()),
+        }
+    }
+
+    fn frames(&self) -> std::result::Result<CameraFrames, String> {
+        match (&self.reference, &self.current) {
+            (None, None) => Ok(CameraFrames::Rendered),
+            (Some(r), Some(c)) => Ok(CameraFrames::Files {
+                reference: r.0.clone(),
+                current: c.clone(),
+            }),
+            (Some(_), None) => {
+                Err("`reference` given without `current` (give both, or neither to render)".into())
+            }
+            (None, Some(_)) => {
+                Err("`current` given without `reference` (give both, or neither to render)".into())
+            }
+        }
+    }
+}
+
+impl TryFrom<RawCamera> for CameraSection {
+    type Error = String;
+
+    fn try_from(raw: RawCamera) -> std::result::Result<Self, String> {
+        let named = |e: String| format!("camera \"{}\": {e}", raw.name);
+        let intrinsics = raw.intrinsics().map_err(named)?;
+        let orientation = raw.orientation().map_err(named)?;
+        let frames = raw.frames().map_err(named)?;
+        Ok(Self {
+            name: raw.name,
+            intrinsics,
+            position: raw.position,
+            orientation,
+            frames,
+        })
+    }
+}
+
+impl From<CameraSection> for RawCamera {
+    fn from(c: CameraSection) -> Self {
+        let mut raw = RawCamera {
+            name: c.name,
+            width: None,
+            height: None,
+            fx: None,
+            fy: None,
+            cx: None,
+            cy: None,
+            distortion: None,
+            camera_info: None,
+            position: c.position,
+            orientation: None,
+            look_at: None,
+            up: None,
+            reference: None,
+            current: None,
+        };
+        match c.intrinsics {
+            Intrinsics::CameraInfo(file) => raw.camera_info = Some(file),
+            Intrinsics::Inline(k) => {
+                raw.width = Some(k.width);
+                raw.height = Some(k.height);
+                raw.fx = Some(k.fx);
+                raw.fy = Some(k.fy);
+                raw.cx = Some(k.cx);
+                raw.cy = Some(k.cy);
+                raw.distortion = k.distortion;
+            }
+        }
+        match c.orientation {
+            CameraOrientation::Quaternion(q) => raw.orientation = Some(q),
+            CameraOrientation::LookAt { target, up } => {
+                raw.look_at = Some(target);
+                raw.up = Some(up);
+            }
+        }
+        if let CameraFrames::Files { reference, current } = c.frames {
+            raw.reference = Some(PathList(reference));
+            raw.current = Some(current);
+        }
+        raw
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const INLINE: &str = "name = \"cam0\"\nwidth = 640\nheight = 480\nfx = 500.0\nfy = 500.0\n\
+                          cx = 319.5\ncy = 239.5\nposition = [2.0, 0.0, 1.5]\n";
+
+    fn camera(text: &str) -> std::result::Result<CameraSection, String> {
+        toml::from_str(text).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn look_at_defaults_up_and_frames_default_to_rendered() {
+        let c = camera(&format!("{INLINE}look_at = [0.0, 0.0, 0.5]")).unwrap();
+        assert_eq!(
+            c.orientation,
+            CameraOrientation::LookAt {
+                target: [0.0, 0.0, 0.5],
+                up: DEFAULT_UP
+            }
+        );
+        assert_eq!(c.frames, CameraFrames::Rendered);
+        assert!(
+            c.validate("camera[0]", &Rules::new(Path::new("s.toml")))
+                .is_ok()
+        );
+    }
+
+    #[test]
+    fn reference_single_and_list_forms() {
+        let one = camera(&format!(
+            "{INLINE}orientation = [0, 0, 0, 1]\nreference = \"r.png\"\ncurrent = \"c.png\""
+        ));
+        let want = CameraFrames::Files {
+            reference: vec!["r.png".into()],
+            current: "c.png".into(),
+        };
+        assert_eq!(one.unwrap().frames, want);
+        let many = camera(&format!(
+            "{INLINE}orientation = [0, 0, 0, 1]\nreference = [\"r0.png\", \"r1.png\"]\ncurrent = \"c.png\""
+        ));
+        let want = CameraFrames::Files {
+            reference: vec!["r0.png".into(), "r1.png".into()],
+            current: "c.png".into(),
+        };
+        assert_eq!(many.unwrap().frames, want);
+        let e = camera(&format!(
+            "{INLINE}orientation = [0, 0, 0, 1]\nreference = 3\ncurrent = \"c.png\""
+        ));
+        assert!(e.unwrap_err().contains("a path string or a list"));
+    }
+
+    #[test]
+    fn exclusive_and_missing_keys_name_the_camera() {
+        let both = camera(&format!(
+            "{INLINE}camera_info = \"cam0.yaml\"\norientation = [0, 0, 0, 1]"
+        ))
+        .unwrap_err();
+        assert!(
+            both.contains("cam0") && both.contains("camera_info") && both.contains("`fx`"),
+            "{both}"
+        );
+        let neither = camera("name = \"side\"\nposition = [0, 0, 0]\norientation = [0, 0, 0, 1]")
+            .unwrap_err();
+        assert!(
+            neither.contains("side") && neither.contains("`fx`"),
+            "{neither}"
+        );
+        let info = camera(
+            "name = \"c\"\ncamera_info = \"c.yaml\"\nposition = [0, 0, 0]\norientation = [0, 0, 0, 1]",
+        );
+        assert_eq!(
+            info.unwrap().intrinsics,
+            Intrinsics::CameraInfo("c.yaml".into())
+        );
+        let pose = camera(&format!(
+            "{INLINE}orientation = [0, 0, 0, 1]\nlook_at = [0, 0, 0]"
+        ))
+        .unwrap_err();
+        assert!(
+            pose.contains("cam0") && pose.contains("`orientation` and `look_at`"),
+            "{pose}"
+        );
+        let none = camera(INLINE).unwrap_err();
+        assert!(none.contains("needs `orientation` or `look_at`"), "{none}");
+        let half = camera(&format!(
+            "{INLINE}orientation = [0, 0, 0, 1]\ncurrent = \"c.png\""
+        ))
+        .unwrap_err();
+        assert!(half.contains("without `reference`"), "{half}");
+    }
+
+    #[test]
+    fn validation_names_fields() {
+        let r = Rules::new(Path::new("s.toml"));
+        let c = camera(&format!("{INLINE}orientation = [0, 0, 0, 0]")).unwrap();
+        let e = c.validate("camera[1]", &r).unwrap_err().to_string();
+        assert!(
+            e.contains("camera[1].orientation") && e.contains("non-zero"),
+            "{e}"
+        );
+        let c = camera(&(INLINE.replace("fx = 500.0", "fx = -1.0") + "orientation = [0, 0, 0, 1]"));
+        let e = c
+            .unwrap()
+            .validate("camera[1]", &r)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("camera[1].fx"), "{e}");
+        let c = camera(&format!("{INLINE}look_at = [2.0, 0.0, 0.0]")).unwrap();
+        let e = c.validate("camera[0]", &r).unwrap_err().to_string();
+        assert!(e.contains("camera[0].up") && e.contains("parallel"), "{e}");
+    }
+
+    #[test]
+    fn round_trips_through_toml() {
+        for extra in [
+            "orientation = [0, 0, 0, 1]\ndistortion = [0.1, 0, 0, 0, 0]\nreference = [\"a.png\", \"b.png\"]\ncurrent = \"c.png\"",
+            "look_at = [0, 0, 0]\nup = [0, 1, 0]\nreference = \"a.png\"\ncurrent = \"c.png\"",
+        ] {
+            let c = camera(&format!("{INLINE}{extra}")).unwrap();
+            let text = toml::to_string(&c).unwrap();
+            assert_eq!(camera(&text).unwrap(), c, "{text}");
+        }
+    }
+}

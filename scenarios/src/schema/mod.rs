@@ -1,0 +1,186 @@
+//! The scenario file schema: every key of a scenario TOML file, parsed with
+//! `deny_unknown_fields` everywhere and validated after parsing.
+//!
+//! [`parse_scenario`] parses and validates text, [`load_scenario_file`] reads a file first.
+//! Structural problems (unknown keys, wrong types, missing keys, keys that exclude each
+//! other) are [`ScenarioError::Toml`] with the parser's line and column; out-of-range or
+//! inconsistent values are [`ScenarioError::Invalid`] naming the field (`camera[1].fx`).
+//!
+//! Not checked here (the loader does it with the URDF, camera model and frames at hand): that
+//! the number of joint values matches the URDF's movable joints, that named links and joints
+//! exist, that files exist, and that every camera sees the workspace box. What is checked:
+//! ranges, unique camera (and obstacle) names, θ < number of cameras, and that all joint
+//! vectors of the file (`robot.current`, `plan.start`, `plan.goal`, `check[i].q`) have the
+//! same length.
+//!
+//! The keys and their defaults are listed in `SCHEMA.md` beside the crate's `Cargo.toml`.
+
+mod camera;
+mod cell;
+mod params;
+mod rules;
+mod shape;
+mod tasks;
+#[cfg(test)]
+mod tests;
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+pub use camera::{CameraFrames, CameraOrientation, CameraSection, Intrinsics, PinholeIntrinsics};
+pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
+pub use params::{CheckerSection, RenderSection, SafetySection};
+pub use shape::{Attached, ObjectSection, ShapeSpec};
+pub use tasks::{CheckCase, CheckSection, PlanSection, PlannerKind};
+
+use crate::error::{Result, ScenarioError};
+use rules::Rules;
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Scenario name (`name`).
+    pub name: String,
+    /// Free text (`description`, optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// `[robot]`.
+    pub robot: RobotSection,
+    /// `[[attached]]`: tools and workpieces fixed to robot links (default: none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub attached: Vec<Attached>,
+    /// `[workspace]`.
+    pub workspace: WorkspaceSection,
+    /// `[checker]` (defaults when missing).
+    #[serde(default)]
+    pub checker: CheckerSection,
+    /// `[[camera]]` entries, in file order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub camera: Vec<CameraSection>,
+    /// `[[static]]`: known fixed geometry, present in the reference frames.
+    #[serde(rename = "static", default, skip_serializing_if = "Vec::is_empty")]
+    pub static_objects: Vec<ObjectSection>,
+    /// `[[obstacle]]`: synthetic obstacles rendered into current frames; the ground truth.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacle: Vec<ObjectSection>,
+    /// `[render]` (optional; synthetic scenes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub render: Option<RenderSection>,
+    /// `[safety]` (optional; re-planning).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub safety: Option<SafetySection>,
+    /// `[plan]` (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<PlanSection>,
+    /// `[[check]]`: expected verdicts for the regression suite.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub check: Vec<CheckSection>,
+}
+
+impl Scenario {
+    /// Checks every value that can be checked without the URDF, camera files or frames;
+    /// errors name `path` and the field. [`parse_scenario`] calls this.
+    pub fn validate(&self, path: &Path) -> Result<()> {
+        let r = Rules::new(path);
+        r.non_empty("name", &self.name)?;
+        self.robot.validate(&r)?;
+        for (i, a) in self.attached.iter().enumerate() {
+            a.validate(&format!("attached[{i}]"), &r)?;
+        }
+        self.workspace.validate(&r)?;
+        self.checker.validate(self.camera.len(), &r)?;
+        for (i, c) in self.camera.iter().enumerate() {
+            c.validate(&format!("camera[{i}]"), &r)?;
+        }
+        r.unique(
+            self.camera.iter().map(|c| c.name.as_str()).enumerate(),
+            |i| format!("camera[{i}].name"),
+        )?;
+        for (i, o) in self.static_objects.iter().enumerate() {
+            o.validate(&format!("static[{i}]"), &r)?;
+        }
+        for (i, o) in self.obstacle.iter().enumerate() {
+            o.validate(&format!("obstacle[{i}]"), &r)?;
+        }
+        let named = self.obstacle.iter().enumerate();
+        r.unique(
+            named.filter_map(|(i, o)| Some((i, o.name.as_deref()?))),
+            |i| format!("obstacle[{i}].name"),
+        )?;
+        if let Some(render) = &self.render {
+            render.validate(&r)?;
+        }
+        if let Some(safety) = &self.safety {
+            safety.validate(&r)?;
+        }
+        if let Some(plan) = &self.plan {
+            plan.validate(&r)?;
+        }
+        for (i, c) in self.check.iter().enumerate() {
+            c.validate(&format!("check[{i}]"), &r)?;
+        }
+        self.validate_joint_vectors(&r)
+    }
+
+    /// All joint vectors of the file have as many entries as `robot.current`.
+    fn validate_joint_vectors(&self, r: &Rules<'_>) -> Result<()> {
+        let dof = self.robot.current.len();
+        let mut vectors: Vec<(String, usize)> = Vec::new();
+        if let Some(plan) = &self.plan {
+            vectors.push(("plan.start".into(), plan.start.len()));
+            vectors.push(("plan.goal".into(), plan.goal.len()));
+        }
+        for (i, c) in self.check.iter().enumerate() {
+            vectors.push((format!("check[{i}].q"), c.q.len()));
+        }
+        for (field, len) in vectors {
+            r.ensure(len == dof, &field, || {
+                format!("has {len} joint values but `robot.current` has {dof}")
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Resolves a path written in the scenario file: relative paths are taken relative to
+    /// `dir` (the folder of the scenario file, as returned by [`load_scenario_file`]);
+    /// absolute paths are kept.
+    pub fn resolve(&self, dir: &Path, rel: &str) -> PathBuf {
+        let p = Path::new(rel);
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            dir.join(p)
+        }
+    }
+}
+
+/// Parses and validates scenario text; `path` is used only in error messages.
+pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
+    let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Toml {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    scenario.validate(path)?;
+    Ok(scenario)
+}
+
+/// Reads, parses and validates a scenario file; returns it with the folder that relative
+/// paths in it are relative to (the file's parent, `.` for a bare file name).
+pub fn load_scenario_file(path: &Path) -> Result<(Scenario, PathBuf)> {
+    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let scenario = parse_scenario(&text, path)?;
+    Ok((scenario, folder_of(path)))
+}
+
+/// The folder of a file: its parent, or `.` for a bare file name.
+fn folder_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}

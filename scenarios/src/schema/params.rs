@@ -1,0 +1,226 @@
+//! The parameter sections: `[checker]` (image-space predicate), `[render]` (synthetic
+//! frames) and `[safety]` (re-planning on live frames). Every key has a documented default.
+
+use serde::{Deserialize, Serialize};
+
+use super::rules::Rules;
+use crate::error::Result;
+
+/// `[checker]`: parameters of the image-space collision predicate. Defaults apply when the
+/// section or a key is missing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CheckerSection {
+    /// θ, the number of cameras an obstacle may be masked in (`theta`, default 1);
+    /// 0 <= θ < number of cameras.
+    pub theta: u32,
+    /// Difference threshold in grey levels, 0..=255 (`threshold`, default 25): foreground
+    /// where max over channels |current − reference| > threshold.
+    pub threshold: u32,
+    /// Dilation of the robot silhouette in pixels (`robot_margin_px`, default 2).
+    pub robot_margin_px: u32,
+    /// Growth of epipolar regions for calibration error, pixels (`epipolar_tolerance_px`,
+    /// default 1.0, >= 0).
+    pub epipolar_tolerance_px: f64,
+    /// Largest image-space step between motion samples, pixels (`motion_step_px`, default
+    /// 1.0, > 0).
+    pub motion_step_px: f64,
+    /// Radius of the morphological opening of the difference image, pixels (`opening_px`,
+    /// default 0 = off).
+    pub opening_px: u32,
+    /// Foreground blobs smaller than this many pixels are removed (`min_blob_px`, default 0 =
+    /// off).
+    pub min_blob_px: u32,
+}
+
+impl Default for CheckerSection {
+    fn default() -> Self {
+        Self {
+            theta: 1,
+            threshold: 25,
+            robot_margin_px: 2,
+            epipolar_tolerance_px: 1.0,
+            motion_step_px: 1.0,
+            opening_px: 0,
+            min_blob_px: 0,
+        }
+    }
+}
+
+impl CheckerSection {
+    /// The threshold as a grey level (validation guarantees it fits).
+    pub fn threshold_level(&self) -> u8 {
+        u8::try_from(self.threshold).unwrap_or(u8::MAX)
+    }
+
+    /// Checks ranges; `cameras` is the number of `[[camera]]` entries (θ < C is checked only
+    /// when there is at least one camera).
+    pub(crate) fn validate(&self, cameras: usize, r: &Rules<'_>) -> Result<()> {
+        r.ensure(self.threshold <= 255, "checker.threshold", || {
+            format!("must be in 0..=255, got {}", self.threshold)
+        })?;
+        if cameras > 0 {
+            r.ensure((self.theta as usize) < cameras, "checker.theta", || {
+                format!(
+                    "must be less than the number of cameras ({cameras}), got {}",
+                    self.theta
+                )
+            })?;
+        }
+        r.non_negative("checker.epipolar_tolerance_px", self.epipolar_tolerance_px)?;
+        r.positive("checker.motion_step_px", self.motion_step_px)
+    }
+}
+
+/// `[render]`: synthetic frame rendering (synthetic scenes only).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RenderSection {
+    /// Standard deviation of Gaussian pixel noise in grey levels (`noise_sigma`, default 0,
+    /// >= 0).
+    pub noise_sigma: f64,
+    /// Seed of the noise generator (`seed`, default 1).
+    pub seed: u64,
+}
+
+impl Default for RenderSection {
+    fn default() -> Self {
+        Self {
+            noise_sigma: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+impl RenderSection {
+    /// Checks ranges.
+    pub(crate) fn validate(&self, r: &Rules<'_>) -> Result<()> {
+        r.non_negative("render.noise_sigma", self.noise_sigma)
+    }
+}
+
+/// `[safety]`: parameters for re-planning on live frames.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SafetySection {
+    /// Assumed top speed of people, m/s (`v_max`, default 2.0, > 0).
+    pub v_max: f64,
+    /// Reaction latency, seconds (`latency`, default 0.05, > 0).
+    pub latency: f64,
+    /// Oldest acceptable frame, seconds (`max_frame_age`, default 0.1, > 0).
+    pub max_frame_age: f64,
+}
+
+impl Default for SafetySection {
+    fn default() -> Self {
+        Self {
+            v_max: 2.0,
+            latency: 0.05,
+            max_frame_age: 0.1,
+        }
+    }
+}
+
+impl SafetySection {
+    /// Checks ranges.
+    pub(crate) fn validate(&self, r: &Rules<'_>) -> Result<()> {
+        r.positive("safety.v_max", self.v_max)?;
+        r.positive("safety.latency", self.latency)?;
+        r.positive("safety.max_frame_age", self.max_frame_age)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn defaults_apply_per_key() {
+        let c: CheckerSection = toml::from_str("theta = 0\nepipolar_tolerance_px = 2").unwrap();
+        assert_eq!(
+            c,
+            CheckerSection {
+                theta: 0,
+                epipolar_tolerance_px: 2.0,
+                ..Default::default()
+            }
+        );
+        assert_eq!(CheckerSection::default().theta, 1);
+        let s: SafetySection = toml::from_str("v_max = 1.6").unwrap();
+        assert_eq!(
+            s,
+            SafetySection {
+                v_max: 1.6,
+                latency: 0.05,
+                max_frame_age: 0.1
+            }
+        );
+        let r: RenderSection = toml::from_str("").unwrap();
+        assert_eq!(
+            r,
+            RenderSection {
+                noise_sigma: 0.0,
+                seed: 1
+            }
+        );
+    }
+
+    #[test]
+    fn ranges_name_the_field() {
+        let rules = Rules::new(Path::new("s.toml"));
+        let c = CheckerSection {
+            threshold: 256,
+            ..Default::default()
+        };
+        assert!(
+            c.validate(2, &rules)
+                .unwrap_err()
+                .to_string()
+                .contains("checker.threshold")
+        );
+        let c = CheckerSection {
+            theta: 2,
+            ..Default::default()
+        };
+        assert!(
+            c.validate(2, &rules)
+                .unwrap_err()
+                .to_string()
+                .contains("checker.theta")
+        );
+        assert!(c.validate(3, &rules).is_ok());
+        let c = CheckerSection {
+            motion_step_px: 0.0,
+            ..Default::default()
+        };
+        assert!(
+            c.validate(2, &rules)
+                .unwrap_err()
+                .to_string()
+                .contains("checker.motion_step_px")
+        );
+        assert!(toml::from_str::<CheckerSection>("robot_margin_px = -1").is_err());
+        let s = SafetySection {
+            latency: 0.0,
+            ..Default::default()
+        };
+        assert!(
+            s.validate(&rules)
+                .unwrap_err()
+                .to_string()
+                .contains("safety.latency")
+        );
+        let n = RenderSection {
+            noise_sigma: -1.0,
+            seed: 1,
+        };
+        assert!(
+            n.validate(&rules)
+                .unwrap_err()
+                .to_string()
+                .contains("render.noise_sigma")
+        );
+        assert_eq!(CheckerSection::default().threshold_level(), 25);
+    }
+}

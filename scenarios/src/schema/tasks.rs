@@ -1,0 +1,160 @@
+//! The task sections: `[plan]` (a planning query) and `[[check]]` (expected verdicts for the
+//! regression suite).
+
+use serde::{Deserialize, Serialize};
+
+use super::rules::Rules;
+use crate::error::Result;
+
+/// `[plan]`: a planning query from `start` to `goal`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanSection {
+    /// Start configuration, one value per joint (`start`).
+    pub start: Vec<f64>,
+    /// Goal configuration (`goal`).
+    pub goal: Vec<f64>,
+    /// Planner (`planner`, optional; the command chooses when missing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planner: Option<PlannerKind>,
+    /// Time budget in seconds (`time_limit`, optional, > 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_limit: Option<f64>,
+    /// Planner random seed (`seed`, optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+}
+
+/// The `planner` key: `"rrt-connect"`, `"prm"` or `"lazy-prm"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlannerKind {
+    /// `"rrt-connect"`: bidirectional RRT.
+    RrtConnect,
+    /// `"prm"`: probabilistic roadmap.
+    Prm,
+    /// `"lazy-prm"`: lazy PRM (keeps its roadmap, re-checks edges on new frames).
+    LazyPrm,
+}
+
+impl PlanSection {
+    /// Checks finiteness and the time limit.
+    pub(crate) fn validate(&self, r: &Rules<'_>) -> Result<()> {
+        r.all_finite("plan.start", &self.start)?;
+        r.all_finite("plan.goal", &self.goal)?;
+        if let Some(t) = self.time_limit {
+            r.positive("plan.time_limit", t)?;
+        }
+        Ok(())
+    }
+}
+
+/// A `[[check]]` entry: the expected verdict of the image predicate at configuration `q`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckSection {
+    /// The configuration (`q`).
+    pub q: Vec<f64>,
+    /// Expected verdict (`collision`): true = collision, false = free.
+    pub collision: bool,
+    /// Expected case of the predicate (`case`, optional): `"a"`..`"d"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<CheckCase>,
+}
+
+/// The cases of the predicate (the paper's Table 1, generalised to C cameras).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CheckCase {
+    /// Some camera has no intersection: free.
+    A,
+    /// Every camera intersects, fewer than C − θ of them with obstacle pixels: free.
+    B,
+    /// Every camera intersects, at least C − θ but not all with obstacle pixels: collision.
+    C,
+    /// Every camera intersects obstacle pixels: collision.
+    D,
+}
+
+impl CheckCase {
+    /// The verdict this case implies: `true` (collision) for c and d.
+    pub fn is_collision(self) -> bool {
+        matches!(self, Self::C | Self::D)
+    }
+}
+
+impl CheckSection {
+    /// Checks `q` and that `case` agrees with `collision`; `prefix` is e.g. `check[3]`.
+    pub(crate) fn validate(&self, prefix: &str, r: &Rules<'_>) -> Result<()> {
+        r.all_finite(&format!("{prefix}.q"), &self.q)?;
+        if let Some(case) = self.case {
+            r.ensure(
+                case.is_collision() == self.collision,
+                &format!("{prefix}.case"),
+                || {
+                    format!(
+                        "case {case:?} means {} but `collision = {}`",
+                        if case.is_collision() {
+                            "collision"
+                        } else {
+                            "free"
+                        },
+                        self.collision
+                    )
+                },
+            )?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn planner_and_case_names() {
+        let p: PlanSection =
+            toml::from_str("start = [0]\ngoal = [1]\nplanner = \"lazy-prm\"").unwrap();
+        assert_eq!(p.planner, Some(PlannerKind::LazyPrm));
+        assert!(p.time_limit.is_none() && p.seed.is_none());
+        let e = toml::from_str::<PlanSection>("start = [0]\ngoal = [1]\nplanner = \"rrt\"")
+            .unwrap_err();
+        assert!(e.to_string().contains("rrt"), "{e}");
+        let c: CheckSection = toml::from_str("q = [0]\ncollision = false\ncase = \"b\"").unwrap();
+        assert_eq!(c.case, Some(CheckCase::B));
+        assert!(
+            toml::from_str::<CheckSection>("q = [0]\ncollision = false\ncase = \"e\"").is_err()
+        );
+    }
+
+    #[test]
+    fn case_must_agree_with_verdict() {
+        let r = Rules::new(Path::new("s.toml"));
+        let c = CheckSection {
+            q: vec![0.0],
+            collision: true,
+            case: Some(CheckCase::A),
+        };
+        assert!(
+            c.validate("check[2]", &r)
+                .unwrap_err()
+                .to_string()
+                .contains("check[2].case")
+        );
+        let p = PlanSection {
+            start: vec![],
+            goal: vec![],
+            planner: None,
+            time_limit: Some(0.0),
+            seed: None,
+        };
+        assert!(
+            p.validate(&r)
+                .unwrap_err()
+                .to_string()
+                .contains("plan.time_limit")
+        );
+    }
+}

@@ -1,0 +1,420 @@
+//! Whole-file tests: the complete example with every key, defaults, and error messages that
+//! name the key, the field and the file.
+
+use std::path::{Path, PathBuf};
+
+use super::*;
+
+/// DESIGN.md's example, made consistent: two cameras (θ = 1 needs C >= 2), the second one
+/// posed with `look_at` + `up` and rendered frames, a list of reference frames on the first.
+const FULL: &str = r#"
+name = "full"
+description = "every key"
+[robot]
+urdf = "robots/arm.urdf"
+package_dirs = { mypkg = "dir" }
+base_position = [0.0, 0.0, 0.1]
+base_rpy = [0.0, 0.0, 0.5]
+joints = ["j1", "j2"]
+current = [0.0, 0.25]
+geometry = "collision"
+[[attached]]
+link = "tool0"
+shape = "box"
+size = [0.1, 0.1, 0.2]
+position = [0.0, 0.0, 0.1]
+rpy = [0.0, 0.0, 0.0]
+[workspace]
+min = [-1.0, -1.0, 0.0]
+max = [1.0, 1.0, 2.0]
+tolerance = 0.03
+[checker]
+theta = 1
+threshold = 30
+robot_margin_px = 3
+epipolar_tolerance_px = 1
+motion_step_px = 0.5
+opening_px = 1
+min_blob_px = 4
+[[camera]]
+name = "cam0"
+width = 640
+height = 480
+fx = 500.0
+fy = 501.0
+cx = 319.5
+cy = 239.5
+distortion = [0.1, 0.0, 0.0, 0.0, 0.0]
+position = [2.0, 0.0, 1.5]
+orientation = [0.0, 0.0, 0.0, 1.0]
+reference = ["frames/cam0_reference.png", "frames/cam0_reference2.png"]
+current = "frames/cam0_current.png"
+[[camera]]
+name = "cam1"
+camera_info = "cam1.yaml"
+position = [0.0, 2.0, 1.5]
+look_at = [0.0, 0.0, 0.5]
+up = [0.0, 0.0, 1.0]
+[[static]]
+shape = "box"
+size = [1.0, 0.6, 0.05]
+position = [0.6, 0.0, 0.7]
+rpy = [0.0, 0.0, 0.0]
+[[obstacle]]
+name = "person"
+shape = "capsule"
+radius = 0.2
+length = 1.4
+position = [0.5, 0.0, 0.9]
+rpy = [0.0, 0.0, 0.0]
+[[obstacle]]
+shape = "sphere"
+radius = 0.1
+position = [0.0, 0.5, 0.5]
+[render]
+noise_sigma = 1.5
+seed = 7
+[safety]
+v_max = 1.6
+latency = 0.04
+max_frame_age = 0.2
+[plan]
+start = [0.0, 0.0]
+goal = [1.0, 0.5]
+planner = "rrt-connect"
+time_limit = 1.0
+seed = 3
+[[check]]
+q = [0.3, 0.1]
+collision = true
+case = "c"
+[[check]]
+q = [0.0, 0.0]
+collision = false
+"#;
+
+/// The smallest valid file: only required keys.
+const MINIMAL: &str = r#"
+name = "min"
+[robot]
+urdf = "arm.urdf"
+current = [0.0]
+[workspace]
+min = [0, 0, 0]
+max = [1, 1, 1]
+"#;
+
+fn path() -> &'static Path {
+    Path::new("cells/test_scenario.toml")
+}
+
+fn err(text: &str) -> String {
+    match parse_scenario(text, path()) {
+        Ok(_) => panic!("expected an error for:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn full_example_parses_every_value() {
+    let s = parse_scenario(FULL, path()).unwrap();
+    assert_eq!(s.name, "full");
+    assert_eq!(s.description.as_deref(), Some("every key"));
+    assert_eq!(
+        s.robot.package_dirs.get("mypkg").map(String::as_str),
+        Some("dir")
+    );
+    assert_eq!(s.robot.base_position, [0.0, 0.0, 0.1]);
+    assert_eq!(s.robot.base_rpy, [0.0, 0.0, 0.5]);
+    assert_eq!(
+        s.robot.joints,
+        Some(vec!["j1".to_string(), "j2".to_string()])
+    );
+    assert_eq!(s.robot.current, vec![0.0, 0.25]);
+    assert_eq!(s.robot.geometry, GeometryKind::Collision);
+    assert_eq!(s.attached[0].link, "tool0");
+    assert_eq!(
+        s.attached[0].shape,
+        ShapeSpec::Box {
+            size: [0.1, 0.1, 0.2]
+        }
+    );
+    assert_eq!(s.attached[0].position, [0.0, 0.0, 0.1]);
+    assert_eq!(s.workspace.tolerance, 0.03);
+    let want = CheckerSection {
+        theta: 1,
+        threshold: 30,
+        robot_margin_px: 3,
+        epipolar_tolerance_px: 1.0,
+        motion_step_px: 0.5,
+        opening_px: 1,
+        min_blob_px: 4,
+    };
+    assert_eq!(s.checker, want);
+    let k = PinholeIntrinsics {
+        width: 640,
+        height: 480,
+        fx: 500.0,
+        fy: 501.0,
+        cx: 319.5,
+        cy: 239.5,
+        distortion: Some([0.1, 0.0, 0.0, 0.0, 0.0]),
+    };
+    assert_eq!(s.camera[0].intrinsics, Intrinsics::Inline(k));
+    assert_eq!(
+        s.camera[0].orientation,
+        CameraOrientation::Quaternion([0.0, 0.0, 0.0, 1.0])
+    );
+    let refs = vec![
+        "frames/cam0_reference.png".to_string(),
+        "frames/cam0_reference2.png".into(),
+    ];
+    let frames = CameraFrames::Files {
+        reference: refs,
+        current: "frames/cam0_current.png".into(),
+    };
+    assert_eq!(s.camera[0].frames, frames);
+    assert_eq!(
+        s.camera[1].intrinsics,
+        Intrinsics::CameraInfo("cam1.yaml".into())
+    );
+    let look = CameraOrientation::LookAt {
+        target: [0.0, 0.0, 0.5],
+        up: [0.0, 0.0, 1.0],
+    };
+    assert_eq!(s.camera[1].orientation, look);
+    assert_eq!(s.camera[1].frames, CameraFrames::Rendered);
+    assert_eq!(
+        s.static_objects[0].shape,
+        ShapeSpec::Box {
+            size: [1.0, 0.6, 0.05]
+        }
+    );
+    assert_eq!(s.static_objects[0].position, [0.6, 0.0, 0.7]);
+    assert_eq!(s.obstacle[0].name.as_deref(), Some("person"));
+    assert_eq!(
+        s.obstacle[0].shape,
+        ShapeSpec::Capsule {
+            radius: 0.2,
+            length: 1.4
+        }
+    );
+    assert_eq!(s.obstacle[1].name, None);
+    assert_eq!(s.obstacle[1].shape, ShapeSpec::Sphere { radius: 0.1 });
+    assert_eq!(
+        s.render,
+        Some(RenderSection {
+            noise_sigma: 1.5,
+            seed: 7
+        })
+    );
+    assert_eq!(
+        s.safety,
+        Some(SafetySection {
+            v_max: 1.6,
+            latency: 0.04,
+            max_frame_age: 0.2
+        })
+    );
+    let plan = s.plan.as_ref().unwrap();
+    assert_eq!(
+        (plan.start.clone(), plan.goal.clone()),
+        (vec![0.0, 0.0], vec![1.0, 0.5])
+    );
+    assert_eq!(
+        (plan.planner, plan.time_limit, plan.seed),
+        (Some(PlannerKind::RrtConnect), Some(1.0), Some(3))
+    );
+    assert_eq!(
+        s.check[0],
+        CheckSection {
+            q: vec![0.3, 0.1],
+            collision: true,
+            case: Some(CheckCase::C)
+        }
+    );
+    assert_eq!(s.check[1].case, None);
+}
+
+#[test]
+fn full_example_round_trips_through_toml() {
+    let s = parse_scenario(FULL, path()).unwrap();
+    let text = toml::to_string(&s).unwrap();
+    assert_eq!(parse_scenario(&text, path()).unwrap(), s, "{text}");
+    let m = parse_scenario(MINIMAL, path()).unwrap();
+    assert_eq!(
+        parse_scenario(&toml::to_string(&m).unwrap(), path()).unwrap(),
+        m
+    );
+}
+
+#[test]
+fn defaults_apply_when_sections_and_keys_are_missing() {
+    let s = parse_scenario(MINIMAL, path()).unwrap();
+    assert_eq!(s.description, None);
+    assert_eq!(s.checker, CheckerSection::default());
+    assert_eq!(s.checker.theta, 1);
+    assert_eq!(s.checker.threshold, 25);
+    assert_eq!(s.checker.robot_margin_px, 2);
+    assert_eq!(s.workspace.tolerance, 0.02);
+    assert_eq!(s.robot.geometry, GeometryKind::Visual);
+    assert!(s.attached.is_empty() && s.camera.is_empty() && s.static_objects.is_empty());
+    assert!(s.obstacle.is_empty() && s.check.is_empty());
+    assert!(s.render.is_none() && s.safety.is_none() && s.plan.is_none());
+    let s = parse_scenario(
+        &format!("{MINIMAL}[safety]\n[render]\n[checker]\nthreshold = 9"),
+        path(),
+    )
+    .unwrap();
+    assert_eq!(
+        s.safety,
+        Some(SafetySection {
+            v_max: 2.0,
+            latency: 0.05,
+            max_frame_age: 0.1
+        })
+    );
+    assert_eq!(
+        s.render,
+        Some(RenderSection {
+            noise_sigma: 0.0,
+            seed: 1
+        })
+    );
+    assert_eq!(s.checker.theta, 1);
+    assert_eq!(s.checker.threshold, 9);
+}
+
+#[test]
+fn unknown_keys_and_wrong_types_name_key_and_file() {
+    let e = err(&format!("colour = \"red\"\n{MINIMAL}"));
+    assert!(
+        e.contains("colour") && e.contains("test_scenario.toml"),
+        "{e}"
+    );
+    let cam_typo = FULL.replace("fy = 501.0", "fy = 501.0\nskew = 0.0");
+    let e = err(&cam_typo);
+    assert!(
+        e.contains("skew") && e.contains("test_scenario.toml"),
+        "{e}"
+    );
+    let e = err(&MINIMAL.replace("urdf = \"arm.urdf\"", "urdf = 3"));
+    assert!(
+        e.contains("urdf") && e.contains("test_scenario.toml") && e.contains("line"),
+        "{e}"
+    );
+    let e = err(&MINIMAL.replace("max = [1, 1, 1]", "max = [1, 1]"));
+    assert!(e.contains("max") && e.contains("test_scenario.toml"), "{e}");
+    let e = err(&format!(
+        "{MINIMAL}[plan]\nstart = [0]\ngoal = [0]\nplanner = \"astar\""
+    ));
+    assert!(e.contains("astar"), "{e}");
+}
+
+#[test]
+fn camera_conflicts_name_the_camera() {
+    let both = FULL.replace(
+        "camera_info = \"cam1.yaml\"",
+        "camera_info = \"cam1.yaml\"\nfx = 400.0",
+    );
+    let e = err(&both);
+    assert!(
+        e.contains("cam1") && e.contains("camera_info") && e.contains("fx"),
+        "{e}"
+    );
+    assert!(e.contains("test_scenario.toml"), "{e}");
+    let pose = FULL.replace(
+        "orientation = [0.0, 0.0, 0.0, 1.0]",
+        "orientation = [0, 0, 0, 1]\nlook_at = [0, 0, 0]",
+    );
+    let e = err(&pose);
+    assert!(
+        e.contains("cam0") && e.contains("orientation") && e.contains("look_at"),
+        "{e}"
+    );
+    let dup = FULL.replace("name = \"cam1\"", "name = \"cam0\"");
+    let e = err(&dup);
+    assert!(e.contains("camera[1].name") && e.contains("cam0"), "{e}");
+    let e = err(&FULL.replace("fy = 501.0", "fy = 0.0"));
+    assert!(e.contains("camera[0].fy"), "{e}");
+}
+
+#[test]
+fn shape_errors_name_key_or_field() {
+    let e = err(&FULL.replace("radius = 0.1\n", "radius = 0.1\nsize = [1.0, 1.0, 1.0]\n"));
+    assert!(
+        e.contains("`size`") && e.contains("sphere") && e.contains("test_scenario.toml"),
+        "{e}"
+    );
+    let e = err(&FULL.replace("radius = 0.2", "radius = -0.2"));
+    assert!(
+        e.contains("obstacle[0].radius") && e.contains("test_scenario.toml"),
+        "{e}"
+    );
+    let e = err(&FULL.replace("size = [1.0, 0.6, 0.05]", "size = [1.0, 0.6, inf]"));
+    assert!(e.contains("static[0].size"), "{e}");
+    let e = err(&FULL.replace(
+        "\n[[obstacle]]\nshape",
+        "\n[[obstacle]]\nname = \"person\"\nshape",
+    ));
+    assert!(e.contains("obstacle[1].name"), "{e}");
+}
+
+#[test]
+fn value_ranges_name_the_field() {
+    let e = err(&FULL.replace("threshold = 30", "threshold = 300"));
+    assert!(e.contains("checker.threshold"), "{e}");
+    let e = err(&FULL.replace("theta = 1", "theta = 2"));
+    assert!(e.contains("checker.theta"), "{e}");
+    let e = err(&FULL.replace("min = [-1.0, -1.0, 0.0]", "min = [-1.0, -1.0, 3.0]"));
+    assert!(e.contains("workspace.max") && e.contains("z:"), "{e}");
+    let e = err(&FULL.replace("case = \"c\"", "case = \"a\""));
+    assert!(e.contains("check[0].case"), "{e}");
+    let e = err(&FULL.replace("q = [0.0, 0.0]", "q = [0.0]"));
+    assert!(e.contains("check[1].q"), "{e}");
+    let e = err(&FULL.replace("v_max = 1.6", "v_max = 0"));
+    assert!(e.contains("safety.v_max"), "{e}");
+    let e = err(&FULL.replace("noise_sigma = 1.5", "noise_sigma = -1"));
+    assert!(e.contains("render.noise_sigma"), "{e}");
+}
+
+#[test]
+fn reference_single_path_form_parses() {
+    let single = FULL.replace(
+        "reference = [\"frames/cam0_reference.png\", \"frames/cam0_reference2.png\"]",
+        "reference = \"frames/cam0_reference.png\"",
+    );
+    let s = parse_scenario(&single, path()).unwrap();
+    let frames = CameraFrames::Files {
+        reference: vec!["frames/cam0_reference.png".into()],
+        current: "frames/cam0_current.png".into(),
+    };
+    assert_eq!(s.camera[0].frames, frames);
+}
+
+#[test]
+fn load_returns_the_folder_and_resolve_joins_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.toml");
+    std::fs::write(&file, FULL).unwrap();
+    let (s, folder) = load_scenario_file(&file).unwrap();
+    assert_eq!(folder, dir.path());
+    assert_eq!(
+        s.resolve(&folder, &s.robot.urdf),
+        dir.path().join("robots/arm.urdf")
+    );
+    let abs = if cfg!(windows) {
+        "C:\\x\\a.png"
+    } else {
+        "/x/a.png"
+    };
+    assert_eq!(s.resolve(&folder, abs), PathBuf::from(abs));
+    let missing = dir.path().join("nope.toml");
+    let e = load_scenario_file(&missing).unwrap_err();
+    assert!(
+        matches!(e, ScenarioError::Io { .. }) && e.to_string().contains("nope.toml"),
+        "{e}"
+    );
+    assert_eq!(folder_of(Path::new("s.toml")), PathBuf::from("."));
+    assert_eq!(folder_of(Path::new("a/s.toml")), PathBuf::from("a"));
+}
