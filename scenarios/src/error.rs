@@ -37,6 +37,50 @@ pub enum ScenarioError {
         /// What is wrong with it.
         reason: String,
     },
+    /// The checker refused what the scenario describes (robot, cameras, frames, parameters).
+    #[error("{}: {field}: {source}", path.display())]
+    Checker {
+        /// The scenario file.
+        path: PathBuf,
+        /// The part of the scenario it concerns, e.g. `robot.urdf` or `camera[0]`.
+        field: String,
+        /// The checker's error.
+        source: argus_checker::CheckerError,
+    },
+    /// A frame file could not be read or decoded, or written.
+    #[error("{}: {field}: image {}: {message}", path.display(), image.display())]
+    Image {
+        /// The scenario file.
+        path: PathBuf,
+        /// The key naming the image, e.g. `camera[1].reference[0]`.
+        field: String,
+        /// The image file.
+        image: PathBuf,
+        /// The codec's or the file system's message.
+        message: String,
+    },
+    /// An obstacle intersects the robot at its current configuration (frames cannot show that).
+    #[error("{}: obstacle[{index}] ('{name}') intersects the robot at its current configuration", path.display())]
+    ObstacleTouchesRobot {
+        /// The scenario file.
+        path: PathBuf,
+        /// Index in the `[[obstacle]]` list.
+        index: usize,
+        /// The obstacle's name (or `obstacle[index]`).
+        name: String,
+    },
+    /// A configuration in the scenario has the wrong number of joint values for the robot.
+    #[error("{}: {field} has {given} values, the robot has {required} joints", path.display())]
+    JointCount {
+        /// The scenario file.
+        path: PathBuf,
+        /// The field, e.g. `plan.start` or `check[2].q`.
+        field: String,
+        /// Values given.
+        given: usize,
+        /// Values required.
+        required: usize,
+    },
 }
 
 /// Shorthand for results whose error is a [`ScenarioError`].

@@ -11,10 +11,13 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod load;
 pub mod render;
 pub mod schema;
+pub mod truth;
 
 pub use error::ScenarioError;
+pub use load::{LoadedScenario, load};
 pub use schema::{
     Attached, CameraFrames, CameraOrientation, CameraSection, CheckCase, CheckSection,
     CheckerSection, GeometryKind, Intrinsics, ObjectSection, PinholeIntrinsics, PlanSection,

@@ -1,0 +1,278 @@
+//! From a scenario file to a ready checker: robot, cameras, workspace, parameters, and the
+//! frames (read from PNG files, or rendered from the scene when the scenario names none).
+
+use std::path::{Path, PathBuf};
+
+use image::RgbImage;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use argus_checker::camera::{Camera, CameraInfo, Distortion, Intrinsics as CamIntrinsics};
+use argus_checker::geometry::{PlacedShape, Shape, WorkspaceBox};
+use argus_checker::robot::LoadOptions;
+use argus_checker::{Checker, CheckerConfig, CheckerError, GeometrySource, RobotModel, Warning};
+
+use crate::error::{Result, ScenarioError};
+use crate::render::{RenderObject, add_noise, render_view, tessellate};
+use crate::schema::{
+    CameraFrames, CameraOrientation, CameraSection, GeometryKind, Intrinsics, ObjectSection, Scenario, ShapeSpec,
+};
+use crate::truth;
+
+/// A loaded scenario: the parsed file, a checker with its reference frames set, and the raw
+/// current frame of every camera.
+#[derive(Debug)]
+pub struct LoadedScenario {
+    /// The parsed, validated file.
+    pub scenario: Scenario,
+    /// The scenario file.
+    pub path: PathBuf,
+    /// Its folder (relative paths start here).
+    pub dir: PathBuf,
+    /// The checker, references set.
+    pub checker: Checker,
+    /// Warnings from setting the checker up (partial camera views).
+    pub warnings: Vec<Warning>,
+    /// Raw current frame per camera, in camera order.
+    pub current_frames: Vec<RgbImage>,
+}
+
+/// Colour of the empty scene (no object on the ray).
+pub const BACKGROUND: [u8; 3] = [40, 40, 40];
+/// Colour of the robot in rendered frames.
+pub const ROBOT_COLOR: [u8; 3] = [230, 140, 40];
+
+/// Colour of the k-th static object.
+pub fn static_color(k: usize) -> [u8; 3] {
+    let g = 90 + (k as u32 * 37 % 100) as u8;
+    [g, g, g]
+}
+
+/// Colour of the k-th obstacle.
+pub fn obstacle_color(k: usize) -> [u8; 3] {
+    [40 + (k as u32 * 53 % 120) as u8, 90 + (k as u32 * 31 % 60) as u8, 220]
+}
+
+/// World-from-object pose of `position` and fixed-axis `rpy`.
+pub fn pose(position: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(position[0], position[1], position[2]),
+        UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+    )
+}
+
+/// The checker's shape for a scenario shape.
+pub fn shape(spec: &ShapeSpec) -> Shape {
+    match *spec {
+        ShapeSpec::Box { size } => Shape::Box { size: Vector3::from(size) },
+        ShapeSpec::Sphere { radius } => Shape::Sphere { radius },
+        ShapeSpec::Cylinder { radius, length } => Shape::Cylinder { radius, length },
+        ShapeSpec::Capsule { radius, length } => Shape::Capsule { radius, length },
+    }
+}
+
+/// An object section as a placed shape in the world.
+pub fn placed(o: &ObjectSection) -> PlacedShape {
+    PlacedShape { shape: shape(&o.shape), origin: pose(o.position, o.rpy) }
+}
+
+fn checker_err(path: &Path, field: impl Into<String>) -> impl FnOnce(CheckerError) -> ScenarioError {
+    let (path, field) = (path.to_path_buf(), field.into());
+    move |source| ScenarioError::Checker { path, field, source }
+}
+
+/// Loads the robot of `scenario` (URDF, base pose, joint order, attached shapes).
+pub fn load_robot(scenario: &Scenario, path: &Path, dir: &Path) -> Result<RobotModel> {
+    let r = &scenario.robot;
+    let opts = LoadOptions {
+        package_dirs: r.package_dirs.iter().map(|(k, v)| (k.clone(), scenario.resolve(dir, v))).collect(),
+        joints: r.joints.clone(),
+        base: pose(r.base_position, r.base_rpy),
+    };
+    let urdf = scenario.resolve(dir, &r.urdf);
+    let mut robot = RobotModel::from_urdf_file(&urdf, &opts).map_err(checker_err(path, "robot.urdf"))?;
+    for (k, a) in scenario.attached.iter().enumerate() {
+        let shape = PlacedShape { shape: shape(&a.shape), origin: pose(a.position, a.rpy) };
+        robot.attach(&a.link, shape).map_err(checker_err(path, format!("attached[{k}]")))?;
+    }
+    Ok(robot)
+}
+
+/// Builds camera `k` of the scenario.
+pub fn load_camera(scenario: &Scenario, k: usize, c: &CameraSection, path: &Path, dir: &Path) -> Result<Camera> {
+    let field = format!("camera[{k}]");
+    let pose = match c.orientation {
+        CameraOrientation::Quaternion(q) => Camera::pose_from_position_quaternion(c.position, q),
+        CameraOrientation::LookAt { target, up } => Camera::pose_look_at(c.position, target, up),
+    }
+    .map_err(checker_err(path, &field))?;
+    let (intrinsics, distortion) = match &c.intrinsics {
+        Intrinsics::Inline(p) => (
+            CamIntrinsics { fx: p.fx, fy: p.fy, cx: p.cx, cy: p.cy, width: p.width, height: p.height },
+            p.distortion.map(|d| Distortion { k1: d[0], k2: d[1], p1: d[2], p2: d[3], k3: d[4] }),
+        ),
+        Intrinsics::CameraInfo(file) => {
+            let f = scenario.resolve(dir, file);
+            let info = CameraInfo::load(&f).map_err(checker_err(path, format!("{field}.camera_info")))?;
+            let d = info.distortion(&f).map_err(checker_err(path, format!("{field}.camera_info")))?;
+            (info.intrinsics(), d)
+        }
+    };
+    Camera::new(c.name.clone(), intrinsics, distortion, pose).map_err(checker_err(path, &field))
+}
+
+/// The checker parameters of the scenario.
+pub fn checker_config(scenario: &Scenario) -> CheckerConfig {
+    let c = &scenario.checker;
+    CheckerConfig {
+        theta: c.theta as usize,
+        threshold: c.threshold_level(),
+        robot_margin_px: c.robot_margin_px,
+        epipolar_tolerance_px: c.epipolar_tolerance_px,
+        motion_step_px: c.motion_step_px,
+        opening_px: c.opening_px,
+        min_blob_px: c.min_blob_px,
+        geometry: match scenario.robot.geometry {
+            GeometryKind::Visual => GeometrySource::Visual,
+            GeometryKind::Collision => GeometrySource::Collision,
+        },
+    }
+}
+
+fn read_png(path: &Path, field: &str, file: &Path) -> Result<RgbImage> {
+    image::open(file).map(|i| i.to_rgb8()).map_err(|e| ScenarioError::Image {
+        path: path.to_path_buf(),
+        field: field.into(),
+        image: file.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// Checks a configuration's length against the robot.
+pub fn check_len(path: &Path, field: &str, q: &[f64], robot: &RobotModel) -> Result<()> {
+    if q.len() != robot.dof() {
+        return Err(ScenarioError::JointCount {
+            path: path.to_path_buf(),
+            field: field.into(),
+            given: q.len(),
+            required: robot.dof(),
+        });
+    }
+    robot.validate_config(q).map_err(checker_err(path, field))
+}
+
+/// Renders camera `cam`'s reference (static objects) and current (static, robot at the
+/// scenario's current configuration, obstacles) frames, with the scenario's noise.
+pub fn render_frames(scenario: &Scenario, checker: &Checker, cam: usize) -> (RgbImage, RgbImage) {
+    let statics = static_objects(scenario);
+    let mut dynamic = statics.clone();
+    dynamic.push(robot_object(checker.robot(), &scenario.robot.current));
+    dynamic.extend(obstacle_objects(&scenario.obstacle));
+    let camera = &checker.cameras()[cam];
+    let mut reference = render_view(camera, &statics, BACKGROUND);
+    let mut current = render_view(camera, &dynamic, BACKGROUND);
+    if let Some(r) = &scenario.render {
+        add_noise(&mut reference, r.noise_sigma, r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64));
+        add_noise(&mut current, r.noise_sigma, r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64 + 1));
+    }
+    (reference, current)
+}
+
+/// The static objects as render objects.
+pub fn static_objects(scenario: &Scenario) -> Vec<RenderObject> {
+    scenario
+        .static_objects
+        .iter()
+        .enumerate()
+        .map(|(k, o)| object(&placed(o), static_color(k)))
+        .collect()
+}
+
+/// Obstacles as render objects.
+pub fn obstacle_objects(obstacles: &[ObjectSection]) -> Vec<RenderObject> {
+    obstacles.iter().enumerate().map(|(k, o)| object(&placed(o), obstacle_color(k))).collect()
+}
+
+/// The robot's visual geometry at `q` as one render object.
+pub fn robot_object(robot: &RobotModel, q: &[f64]) -> RenderObject {
+    let mut poses = Vec::new();
+    robot.link_poses(q, &mut poses);
+    let mut triangles = Vec::new();
+    for (link, s) in robot.shapes(GeometrySource::Visual) {
+        tessellate(&s.shape, &(poses[link] * s.origin), &mut triangles);
+    }
+    RenderObject { triangles, color: ROBOT_COLOR }
+}
+
+fn object(p: &PlacedShape, color: [u8; 3]) -> RenderObject {
+    let mut triangles = Vec::new();
+    tessellate(&p.shape, &p.origin, &mut triangles);
+    RenderObject { triangles, color }
+}
+
+/// Loads a scenario file into a checker with frames.
+pub fn load(path: &Path) -> Result<LoadedScenario> {
+    let (scenario, dir) = crate::schema::load_scenario_file(path)?;
+    let robot = load_robot(&scenario, path, &dir)?;
+    check_len(path, "robot.current", &scenario.robot.current, &robot)?;
+    if let Some(p) = &scenario.plan {
+        check_len(path, "plan.start", &p.start, &robot)?;
+        check_len(path, "plan.goal", &p.goal, &robot)?;
+    }
+    for (k, c) in scenario.check.iter().enumerate() {
+        check_len(path, &format!("check[{k}].q"), &c.q, &robot)?;
+    }
+    // An obstacle touching the robot where the frames were taken cannot be told apart.
+    let robot_now = truth::robot_solids(&robot, GeometrySource::Visual, &scenario.robot.current);
+    for (k, o) in scenario.obstacle.iter().enumerate() {
+        let p = placed(o);
+        if let Some(s) = truth::solid(&p.shape, &p.origin)
+            && truth::intersects(&robot_now, &[s])
+        {
+            return Err(ScenarioError::ObstacleTouchesRobot {
+                path: path.to_path_buf(),
+                index: k,
+                name: o.name.clone().unwrap_or_else(|| format!("obstacle[{k}]")),
+            });
+        }
+    }
+    let cameras = scenario
+        .camera
+        .iter()
+        .enumerate()
+        .map(|(k, c)| load_camera(&scenario, k, c, path, &dir))
+        .collect::<Result<Vec<_>>>()?;
+    let w = &scenario.workspace;
+    let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).map_err(checker_err(path, "workspace"))?;
+    let (mut checker, warnings) =
+        Checker::new(robot, cameras, ws, checker_config(&scenario)).map_err(checker_err(path, "camera"))?;
+    let mut current_frames = Vec::with_capacity(scenario.camera.len());
+    for (k, c) in scenario.camera.iter().enumerate() {
+        let field = format!("camera[{k}]");
+        let (refs, cur) = match &c.frames {
+            CameraFrames::Files { reference, current } => {
+                let refs = reference
+                    .iter()
+                    .enumerate()
+                    .map(|(i, f)| read_png(path, &format!("{field}.reference[{i}]"), &scenario.resolve(&dir, f)))
+                    .collect::<Result<Vec<_>>>()?;
+                (refs, read_png(path, &format!("{field}.current"), &scenario.resolve(&dir, current))?)
+            }
+            CameraFrames::Rendered => {
+                let (r, c) = render_frames(&scenario, &checker, k);
+                (vec![r], c)
+            }
+        };
+        checker.set_reference(k, &refs).map_err(checker_err(path, format!("{field}.reference")))?;
+        current_frames.push(cur);
+    }
+    Ok(LoadedScenario { scenario, path: path.to_path_buf(), dir, checker, warnings, current_frames })
+}
+
+impl LoadedScenario {
+    /// The scene images of the current frames at the scenario's current configuration.
+    pub fn scene(&self) -> Result<argus_checker::Scene> {
+        self.checker
+            .scene(&self.current_frames, &self.scenario.robot.current)
+            .map_err(checker_err(&self.path, "camera frames"))
+    }
+}
