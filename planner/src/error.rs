@@ -1,0 +1,91 @@
+//! The planner's one error type: structured values naming the joint, parameter or name at fault.
+
+/// Everything that can go wrong when building a joint space or planner, or asking a query.
+///
+/// Collision outcomes (start or goal in collision, no path, timeout) are *not* errors: they are
+/// reported through [`crate::PlannerStatus`]. Errors are reserved for malformed input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlannerError {
+    /// A configuration (or a per-joint vector) has the wrong number of entries.
+    #[error("configuration has {input} joints, the space has {required}")]
+    DofMismatch {
+        /// Length of the vector that was passed in.
+        input: usize,
+        /// Number of joints the space has.
+        required: usize,
+    },
+    /// A joint value lies outside the space's bounds.
+    #[error("joint {joint} = {value} is outside [{min}, {max}]")]
+    OutOfBounds {
+        /// Index of the joint.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+        /// Lower bound of the joint.
+        min: f64,
+        /// Upper bound of the joint.
+        max: f64,
+    },
+    /// A joint value (or bound, or weight) is NaN or infinite.
+    #[error("joint {joint} = {value} is not finite")]
+    NotFinite {
+        /// Index of the joint.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A joint's bounds are not ordered (`lower > upper`).
+    #[error("joint {joint} has lower bound {lower} above upper bound {upper}")]
+    InvertedBounds {
+        /// Index of the joint.
+        joint: usize,
+        /// The lower bound given.
+        lower: f64,
+        /// The upper bound given.
+        upper: f64,
+    },
+    /// A joint space with zero joints was requested.
+    #[error("a joint space needs at least one joint")]
+    EmptySpace,
+    /// A per-joint distance weight is negative, zero, or not finite.
+    #[error("weight of joint {joint} = {value} must be finite and positive")]
+    InvalidWeight {
+        /// Index of the joint.
+        joint: usize,
+        /// The offending weight.
+        value: f64,
+    },
+    /// A numeric planner parameter is out of its allowed range.
+    #[error("parameter {name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Name of the parameter, e.g. `range`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What the parameter must satisfy.
+        reason: &'static str,
+    },
+    /// A planner name did not match any known planner.
+    #[error("unknown planner '{name}' (expected rrt-connect, prm or lazy-prm)")]
+    UnknownPlanner {
+        /// The name that was given.
+        name: String,
+    },
+}
+
+/// Shorthand for results carrying a [`PlannerError`].
+pub type Result<T> = std::result::Result<T, PlannerError>;
+
+/// Checks that `value` is finite and strictly positive, naming it `name` otherwise.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(PlannerError::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite and positive",
+        })
+    }
+}

@@ -1,0 +1,235 @@
+//! Validity checking seen by the planners: a state predicate, a motion predicate, the discrete
+//! (bisection) motion validator built on a state predicate, and a call-counting wrapper.
+//!
+//! The traits are used through generics, never `dyn`, so the hot path is monomorphised.
+//! Checks take `&self`; planners that parallelise (PRM, Lazy PRM roadmap construction) also
+//! require the checker to be [`Sync`].
+
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::error::{Result, positive};
+use crate::space::JointSpace;
+
+/// Whether a single configuration is free (collision-free and otherwise admissible).
+pub trait StateValidity {
+    /// `true` if configuration `q` is valid. `q` has the joint space's length.
+    fn is_valid(&self, q: &[f64]) -> bool;
+}
+
+/// Whether the straight joint-space motion between two configurations is free.
+pub trait MotionValidity {
+    /// `true` if every configuration on the segment from `a` to `b`, end points included, is
+    /// valid (up to the implementation's resolution).
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool;
+}
+
+/// Everything a planner needs: state and motion validity together (blanket-implemented).
+pub trait Validity: StateValidity + MotionValidity {}
+
+impl<T: StateValidity + MotionValidity + ?Sized> Validity for T {}
+
+impl<T: StateValidity + ?Sized> StateValidity for &T {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        (**self).is_valid(q)
+    }
+}
+
+impl<T: MotionValidity + ?Sized> MotionValidity for &T {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        (**self).is_motion_valid(a, b)
+    }
+}
+
+/// Adapts a closure `Fn(&[f64]) -> bool` into a [`StateValidity`].
+#[derive(Debug, Clone, Copy)]
+pub struct FnValidity<F>(pub F);
+
+impl<F: Fn(&[f64]) -> bool> StateValidity for FnValidity<F> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        (self.0)(q)
+    }
+}
+
+/// A motion validator that samples the segment at a fixed joint-space resolution.
+///
+/// Order of checks follows OMPL's `DiscreteMotionValidator`: the end point `b` first (the most
+/// likely to fail when extending a tree), then the start `a`, then the interior points in
+/// bisection order (midpoint first, then the quarter points, ...), so that a collision in the
+/// middle of a segment is found after few checks. A segment of length `d` is split into
+/// `ceil(d / resolution)` pieces, so consecutive checked states are at most `resolution` apart.
+#[derive(Debug, Clone)]
+pub struct DiscreteMotion<S> {
+    space: JointSpace,
+    state: S,
+    resolution: f64,
+}
+
+impl<S: StateValidity> DiscreteMotion<S> {
+    /// Wraps state validity `state`; `resolution` is the largest joint-space distance between
+    /// two consecutive checked states (finite, positive).
+    pub fn new(space: JointSpace, state: S, resolution: f64) -> Result<Self> {
+        let resolution = positive("resolution", resolution)?;
+        Ok(Self {
+            space,
+            state,
+            resolution,
+        })
+    }
+
+    /// The wrapped state validity.
+    pub fn state(&self) -> &S {
+        &self.state
+    }
+
+    /// Mutable access to the wrapped state validity (e.g. to load new camera frames).
+    pub fn state_mut(&mut self) -> &mut S {
+        &mut self.state
+    }
+
+    /// The checking resolution in joint-space distance.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// The joint space used for distances and interpolation.
+    pub fn space(&self) -> &JointSpace {
+        &self.space
+    }
+}
+
+impl<S: StateValidity> StateValidity for DiscreteMotion<S> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.state.is_valid(q)
+    }
+}
+
+impl<S: StateValidity> MotionValidity for DiscreteMotion<S> {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        if !self.state.is_valid(b) || !self.state.is_valid(a) {
+            return false;
+        }
+        let d = self.space.distance(a, b);
+        // Number of pieces; at least 1. Guard against absurd counts from huge distances.
+        let pieces = (d / self.resolution).ceil();
+        if !(pieces.is_finite() && pieces > 1.0) {
+            return pieces.is_finite();
+        }
+        let n = pieces.min(u32::MAX as f64) as u64;
+        let mut q = vec![0.0; a.len()];
+        let mut queue = VecDeque::new();
+        queue.push_back((0u64, n));
+        while let Some((lo, hi)) = queue.pop_front() {
+            if hi - lo < 2 {
+                continue;
+            }
+            let mid = lo + (hi - lo) / 2;
+            self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
+            if !self.state.is_valid(&q) {
+                return false;
+            }
+            queue.push_back((lo, mid));
+            queue.push_back((mid, hi));
+        }
+        true
+    }
+}
+
+/// Wraps a checker and counts the state and motion checks made through it (thread-safe).
+///
+/// Wrap the *state* checker inside a [`DiscreteMotion`] to count individual state checks, or
+/// wrap the [`DiscreteMotion`] to count whole motion checks (or both).
+#[derive(Debug, Default)]
+pub struct Counted<V> {
+    inner: V,
+    states: AtomicU64,
+    motions: AtomicU64,
+}
+
+impl<V> Counted<V> {
+    /// Wraps `inner` with both counters at zero.
+    pub fn new(inner: V) -> Self {
+        Self {
+            inner,
+            states: AtomicU64::new(0),
+            motions: AtomicU64::new(0),
+        }
+    }
+
+    /// Number of [`StateValidity::is_valid`] calls made through this wrapper.
+    pub fn state_checks(&self) -> u64 {
+        self.states.load(Ordering::Relaxed)
+    }
+
+    /// Number of [`MotionValidity::is_motion_valid`] calls made through this wrapper.
+    pub fn motion_checks(&self) -> u64 {
+        self.motions.load(Ordering::Relaxed)
+    }
+
+    /// Sets both counters back to zero.
+    pub fn reset(&self) {
+        self.states.store(0, Ordering::Relaxed);
+        self.motions.store(0, Ordering::Relaxed);
+    }
+
+    /// The wrapped checker.
+    pub fn inner(&self) -> &V {
+        &self.inner
+    }
+
+    /// Mutable access to the wrapped checker.
+    pub fn inner_mut(&mut self) -> &mut V {
+        &mut self.inner
+    }
+
+    /// Unwraps the checker, dropping the counters.
+    pub fn into_inner(self) -> V {
+        self.inner
+    }
+}
+
+impl<V: StateValidity> StateValidity for Counted<V> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.states.fetch_add(1, Ordering::Relaxed);
+        self.inner.is_valid(q)
+    }
+}
+
+impl<V: MotionValidity> MotionValidity for Counted<V> {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.motions.fetch_add(1, Ordering::Relaxed);
+        self.inner.is_motion_valid(a, b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn space() -> JointSpace {
+        JointSpace::uniform(1, -10.0, 10.0).unwrap()
+    }
+
+    #[test]
+    fn bisection_checks_expected_states() {
+        let counted = Counted::new(FnValidity(|q: &[f64]| q[0].abs() > 0.05 || q[0] < -1.0));
+        let m = DiscreteMotion::new(space(), &counted, 0.1).unwrap();
+        // Free segment from 1 to 2: 10 pieces -> 2 end points + 9 interior states.
+        assert!(m.is_motion_valid(&[1.0], &[2.0]));
+        assert_eq!(counted.state_checks(), 11);
+        counted.reset();
+        // Segment -0.5..0.5 passes through the obstacle at 0: the midpoint is checked first.
+        assert!(!m.is_motion_valid(&[-0.5], &[0.5]));
+        assert_eq!(counted.state_checks(), 3);
+    }
+
+    #[test]
+    fn end_point_failure_short_circuits() {
+        let counted = Counted::new(FnValidity(|q: &[f64]| q[0] < 5.0));
+        let m = Counted::new(DiscreteMotion::new(space(), &counted, 0.1).unwrap());
+        assert!(!m.is_motion_valid(&[0.0], &[6.0]));
+        assert_eq!(counted.state_checks(), 1);
+        assert_eq!(m.motion_checks(), 1);
+        assert!(DiscreteMotion::new(space(), &counted, 0.0).is_err());
+    }
+}
