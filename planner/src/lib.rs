@@ -1,15 +1,58 @@
-//! placeholder
+//! # argus-planner
+//!
+//! Joint-space motion planning for camera-supervised work cells, modelled on OMPL's `base`
+//! split: a [`JointSpace`] (bounds, metric, sampling), validity traits ([`StateValidity`],
+//! [`MotionValidity`]) that any checker can implement — the argus multi-camera image-space
+//! predicate is one such checker, but this crate knows nothing of its internals — a
+//! [`Termination`] budget, and planners behind one [`Planner`] trait:
+//!
+//! * [`RrtConnect`] — bidirectional RRT, single query;
+//! * [`Prm`] — probabilistic roadmap, multi-query, parallel deterministic construction;
+//! * [`LazyPrm`] — lazy roadmap that survives world changes: verdicts are keyed by a
+//!   generation the caller bumps when new camera frames arrive, and only edges on candidate
+//!   paths are re-checked.
+//!
+//! Paths can be post-processed with [`simplify`](mod@simplify) (shortcutting, smoothing).
+//! Nearest neighbours come from an incremental k-d tree ([`KdTree`]).
+//!
+//! ```
+//! use argus_planner::{
+//!     DiscreteMotion, FnValidity, JointSpace, Planner, PlannerStatus, RrtConnect, Termination,
+//! };
+//!
+//! // The unit square with a disc obstacle of radius 0.25 in the middle.
+//! let space = JointSpace::uniform(2, 0.0, 1.0)?;
+//! let free = FnValidity(|q: &[f64]| (q[0] - 0.5).hypot(q[1] - 0.5) > 0.25);
+//! let validity = DiscreteMotion::new(space.clone(), free, 0.01)?;
+//! let mut planner = RrtConnect::new(space, validity, 0.1, 7)?;
+//! let solution = planner.solve(&[0.1, 0.5], &[0.9, 0.5], &Termination::iterations(10_000))?;
+//! assert_eq!(solution.status, PlannerStatus::Found);
+//! assert_eq!(solution.path.first().map(Vec::as_slice), Some(&[0.1, 0.5][..]));
+//! assert_eq!(solution.path.last().map(Vec::as_slice), Some(&[0.9, 0.5][..]));
+//! # Ok::<(), argus_planner::PlannerError>(())
+//! ```
 #![warn(missing_docs)]
 
 mod error;
+pub mod lazy_prm;
 pub mod nn;
+pub mod planner;
+pub mod prm;
+mod roadmap;
+pub mod rrt_connect;
+pub mod simplify;
 pub mod space;
 pub mod status;
 pub mod termination;
 pub mod validity;
 
 pub use error::{PlannerError, Result};
+pub use lazy_prm::{LazyPrm, LazyPrmStats};
 pub use nn::KdTree;
+pub use planner::{AnyPlanner, Planner, PlannerKind};
+pub use prm::{Prm, RoadmapConfig};
+pub use roadmap::{CheckState, Connection};
+pub use rrt_connect::RrtConnect;
 pub use space::JointSpace;
 pub use status::{PlannerStatus, Solution};
 pub use termination::Termination;

@@ -76,8 +76,12 @@ impl Termination {
 
     /// `true` once `iterations` reaches the iteration limit or the deadline has passed.
     pub fn should_stop(&self, iterations: u64) -> bool {
-        self.max_iterations.is_some_and(|m| iterations >= m)
-            || self.deadline.is_some_and(|d| Instant::now() >= d)
+        self.max_iterations.is_some_and(|m| iterations >= m) || self.deadline_passed()
+    }
+
+    /// `true` if a deadline is set and has passed (ignores the iteration limit).
+    pub fn deadline_passed(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
     /// How many more iterations are allowed after `iterations` (`u64::MAX` if unlimited).

@@ -1,0 +1,325 @@
+//! Lazy PRM (Bohlin & Kavraki, 2000) with a persistent roadmap and generation-keyed validity.
+//!
+//! Samples and edges are added unchecked. A query searches the roadmap with A*, then checks
+//! only the nodes and edges of the candidate path; invalid ones are marked and the search
+//! repeats. Verdicts are stored per node and edge as [`CheckState`] keyed by a *generation*
+//! number. When the world changes (new camera frames), the caller bumps the generation
+//! ([`LazyPrm::bump_generation`], [`LazyPrm::invalidate_all`] or [`LazyPrm::set_validity`]):
+//! all verdicts become stale and are re-checked lazily — again only on candidate paths — so
+//! a small change costs a handful of checks instead of a new roadmap.
+//!
+//! Search cost: an edge's length, except that edges found invalid in an *older* generation
+//! cost `length * stale_invalid_penalty`, so routes that were free before are tried first.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::error::{PlannerError, Result};
+use crate::planner::Planner;
+use crate::prm::RoadmapConfig;
+use crate::roadmap::{CheckState, Roadmap};
+use crate::space::JointSpace;
+use crate::status::{PlannerStatus, Solution};
+use crate::termination::Termination;
+use crate::validity::Validity;
+
+/// Counts of checks a [`LazyPrm`] has made since construction (or [`LazyPrm::reset_stats`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LazyPrmStats {
+    /// Node (state) checks.
+    pub node_checks: u64,
+    /// Edge (motion) checks.
+    pub edge_checks: u64,
+    /// Candidate paths rejected because a node or edge on them was invalid.
+    pub rejected_paths: u64,
+}
+
+/// The Lazy PRM planner; see the [module documentation](self).
+///
+/// A query reports [`PlannerStatus::NoPath`] when no candidate path survives and the budget
+/// (iterations/deadline, or `max_nodes`) does not allow more samples, and
+/// [`PlannerStatus::Timeout`] if the deadline passes while candidate paths are being checked.
+/// One iteration is one sample.
+#[derive(Debug, Clone)]
+pub struct LazyPrm<V> {
+    space: JointSpace,
+    validity: V,
+    config: RoadmapConfig,
+    stale_invalid_penalty: f64,
+    roadmap: Roadmap,
+    generation: u64,
+    stats: LazyPrmStats,
+    rng: ChaCha8Rng,
+}
+
+/// Outcome of validating one candidate path.
+enum Candidate {
+    Valid,
+    Rejected,
+}
+
+impl<V: Validity> LazyPrm<V> {
+    /// A planner with an empty roadmap, generation 0, stale-invalid penalty 10.
+    pub fn new(space: JointSpace, validity: V, config: RoadmapConfig, seed: u64) -> Result<Self> {
+        config.validate()?;
+        Ok(Self {
+            roadmap: Roadmap::new(&space),
+            space,
+            validity,
+            config,
+            stale_invalid_penalty: 10.0,
+            generation: 0,
+            stats: LazyPrmStats::default(),
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        })
+    }
+
+    /// Sets the cost multiplier (at least 1) for edges found invalid in an older generation.
+    pub fn with_stale_invalid_penalty(mut self, penalty: f64) -> Result<Self> {
+        if !(penalty.is_finite() && penalty >= 1.0) {
+            return Err(PlannerError::InvalidParameter {
+                name: "stale_invalid_penalty",
+                value: penalty,
+                reason: "must be finite and at least 1",
+            });
+        }
+        self.stale_invalid_penalty = penalty;
+        Ok(self)
+    }
+
+    /// The current world generation.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Declares that the world changed: every stored verdict becomes stale and will be re-checked
+    /// lazily when it lies on a candidate path. Returns the new generation.
+    pub fn bump_generation(&mut self) -> u64 {
+        self.generation += 1;
+        self.generation
+    }
+
+    /// Same as [`bump_generation`](Self::bump_generation): forget all validity verdicts while
+    /// keeping the roadmap's nodes and edges.
+    pub fn invalidate_all(&mut self) {
+        self.bump_generation();
+    }
+
+    /// Replaces the validity checker (e.g. one built from new camera frames) and bumps the
+    /// generation.
+    pub fn set_validity(&mut self, validity: V) {
+        self.validity = validity;
+        self.bump_generation();
+    }
+
+    /// The validity checker.
+    pub fn validity(&self) -> &V {
+        &self.validity
+    }
+
+    /// Mutable access to the checker. If you change what it answers, call
+    /// [`bump_generation`](Self::bump_generation) as well.
+    pub fn validity_mut(&mut self) -> &mut V {
+        &mut self.validity
+    }
+
+    /// Drops the roadmap entirely (keeps the generation and the random stream).
+    pub fn clear(&mut self) {
+        self.roadmap.clear();
+    }
+
+    /// Number of roadmap nodes.
+    pub fn roadmap_nodes(&self) -> usize {
+        self.roadmap.len()
+    }
+
+    /// Number of roadmap edges.
+    pub fn roadmap_edges(&self) -> usize {
+        self.roadmap.edges.len()
+    }
+
+    /// The stored verdict of edge `i` (`None` if there is no such edge).
+    pub fn edge_state(&self, i: usize) -> Option<CheckState> {
+        self.roadmap.edges.get(i).map(|e| e.state)
+    }
+
+    /// The stored verdict of node `i` (`None` if there is no such node).
+    pub fn node_state(&self, i: usize) -> Option<CheckState> {
+        self.roadmap.node_state.get(i).copied()
+    }
+
+    /// Checks made so far.
+    pub fn stats(&self) -> LazyPrmStats {
+        self.stats
+    }
+
+    /// Sets the check counters back to zero.
+    pub fn reset_stats(&mut self) {
+        self.stats = LazyPrmStats::default();
+    }
+
+    /// Adds `n` unchecked samples (each connected by unchecked edges). Deterministic.
+    pub fn grow(&mut self, n: usize) {
+        let mut q = vec![0.0; self.space.dof()];
+        for _ in 0..n {
+            self.space.sample(&mut self.rng, &mut q);
+            self.add_unchecked(&q, CheckState::Unknown);
+        }
+    }
+
+    fn add_unchecked(&mut self, q: &[f64], state: CheckState) -> usize {
+        let near = self.roadmap.candidates(q, self.config.connection);
+        let id = self.roadmap.add_node(q, state);
+        for (j, d) in near {
+            self.roadmap.add_edge(j, id, d, CheckState::Unknown);
+        }
+        id
+    }
+
+    /// A query endpoint: reuses an existing node at exactly `q`, else adds one.
+    fn endpoint(&mut self, q: &[f64]) -> usize {
+        let state = CheckState::Valid(self.generation);
+        match self.roadmap.nn.nearest(q) {
+            Some((i, 0.0)) => {
+                self.roadmap.node_state[i] = state;
+                i
+            }
+            _ => self.add_unchecked(q, state),
+        }
+    }
+
+    fn search(&self, s: usize, g: usize) -> Option<crate::roadmap::GraphPath> {
+        let gen_ = self.generation;
+        let penalty = self.stale_invalid_penalty;
+        let nn = &self.roadmap.nn;
+        let states = &self.roadmap.node_state;
+        let goal_q = nn.point(g);
+        self.roadmap.astar(
+            s,
+            g,
+            |e| {
+                if e.state.is_invalid_in(gen_) {
+                    None
+                } else if e.state.is_stale_invalid(gen_) {
+                    Some(e.length * penalty)
+                } else {
+                    Some(e.length)
+                }
+            },
+            |i| !states[i].is_invalid_in(gen_),
+            |i| self.space.distance(nn.point(i), goal_q),
+        )
+    }
+
+    /// Checks the unknown nodes, then the unknown edges, of a candidate path (start side first),
+    /// stopping at the first invalid one.
+    fn validate_candidate(&mut self, path: &crate::roadmap::GraphPath) -> Candidate {
+        let gen_ = self.generation;
+        for &i in &path.nodes {
+            if self.roadmap.node_state[i].is_valid_in(gen_) {
+                continue;
+            }
+            self.stats.node_checks += 1;
+            let ok = self.validity.is_valid(self.roadmap.nn.point(i));
+            self.roadmap.node_state[i] = if ok {
+                CheckState::Valid(gen_)
+            } else {
+                CheckState::Invalid(gen_)
+            };
+            if !ok {
+                return Candidate::Rejected;
+            }
+        }
+        for (k, &e) in path.edges.iter().enumerate() {
+            if self.roadmap.edges[e].state.is_valid_in(gen_) {
+                continue;
+            }
+            self.stats.edge_checks += 1;
+            let (from, to) = (path.nodes[k], path.nodes[k + 1]);
+            let nn = &self.roadmap.nn;
+            let ok = self.validity.is_motion_valid(nn.point(from), nn.point(to));
+            self.roadmap.edges[e].state = if ok {
+                CheckState::Valid(gen_)
+            } else {
+                CheckState::Invalid(gen_)
+            };
+            if !ok {
+                return Candidate::Rejected;
+            }
+        }
+        Candidate::Valid
+    }
+}
+
+impl<V: Validity> Planner for LazyPrm<V> {
+    fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
+        self.space.validate(start)?;
+        self.space.validate(goal)?;
+        self.stats.node_checks += 1;
+        if !self.validity.is_valid(start) {
+            return Ok(Solution::failed(
+                PlannerStatus::StartInCollision,
+                0,
+                self.roadmap.len(),
+            ));
+        }
+        self.stats.node_checks += 1;
+        if !self.validity.is_valid(goal) {
+            return Ok(Solution::failed(
+                PlannerStatus::GoalInCollision,
+                0,
+                self.roadmap.len(),
+            ));
+        }
+        let s = self.endpoint(start);
+        let g = self.endpoint(goal);
+        let mut iterations = 0u64;
+        loop {
+            // Try candidate paths until one is valid or none is left in the current roadmap.
+            while let Some(path) = self.search(s, g) {
+                match self.validate_candidate(&path) {
+                    Candidate::Valid => {
+                        let mut waypoints = self.roadmap.waypoints(&path);
+                        if waypoints.len() == 1 {
+                            waypoints.push(goal.to_vec());
+                        }
+                        return Ok(Solution {
+                            status: PlannerStatus::Found,
+                            path: waypoints,
+                            iterations,
+                            nodes: self.roadmap.len(),
+                        });
+                    }
+                    Candidate::Rejected => {
+                        self.stats.rejected_paths += 1;
+                        if term.deadline_passed() {
+                            return Ok(Solution::failed(
+                                PlannerStatus::Timeout,
+                                iterations,
+                                self.roadmap.len(),
+                            ));
+                        }
+                    }
+                }
+            }
+            if term.should_stop(iterations) || self.roadmap.len() >= self.config.max_nodes {
+                return Ok(Solution::failed(
+                    PlannerStatus::NoPath,
+                    iterations,
+                    self.roadmap.len(),
+                ));
+            }
+            let room = self.config.max_nodes.saturating_sub(self.roadmap.len());
+            let n = (self.config.batch as u64)
+                .min(term.remaining_iterations(iterations))
+                .min(room as u64)
+                .max(1) as usize;
+            self.grow(n);
+            iterations += n as u64;
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        "lazy-prm"
+    }
+}

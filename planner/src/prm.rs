@@ -1,0 +1,237 @@
+//! PRM (Kavraki et al., 1996): a roadmap of valid samples joined by valid straight motions,
+//! searched with A*. Multi-query: the roadmap persists across [`Planner::solve`] calls.
+//!
+//! Construction is deterministic for a seed even though checks run in parallel (rayon): each
+//! batch of samples is drawn sequentially, the samples are checked in parallel, valid ones are
+//! inserted in index order, their candidate edges are checked in parallel, and valid edges are
+//! added in index order.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use crate::error::{PlannerError, Result};
+use crate::planner::{Planner, check_query};
+use crate::roadmap::{CheckState, Connection, Roadmap};
+use crate::space::JointSpace;
+use crate::status::{PlannerStatus, Solution};
+use crate::termination::Termination;
+use crate::validity::Validity;
+
+/// Parameters shared by [`Prm`] and [`crate::LazyPrm`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadmapConfig {
+    /// How new nodes choose connection candidates.
+    pub connection: Connection,
+    /// Samples drawn per growth step (the unit of parallel checking). At least 1.
+    pub batch: usize,
+    /// The roadmap stops growing at this many nodes; a query then reports `NoPath`.
+    pub max_nodes: usize,
+}
+
+impl Default for RoadmapConfig {
+    /// 10 nearest neighbours, batches of 64 samples, at most 100 000 nodes.
+    fn default() -> Self {
+        Self {
+            connection: Connection::KNearest(10),
+            batch: 64,
+            max_nodes: 100_000,
+        }
+    }
+}
+
+impl RoadmapConfig {
+    pub(crate) fn validate(&self) -> Result<()> {
+        self.connection.validate()?;
+        if self.batch == 0 {
+            return Err(PlannerError::InvalidParameter {
+                name: "batch",
+                value: 0.0,
+                reason: "must be at least 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Union-find over roadmap nodes, to know when start and goal are connected.
+#[derive(Debug, Clone, Default)]
+struct Components {
+    parent: Vec<u32>,
+}
+
+impl Components {
+    fn push(&mut self) {
+        self.parent.push(self.parent.len() as u32);
+    }
+
+    fn find(&mut self, mut i: usize) -> usize {
+        while self.parent[i] as usize != i {
+            let gp = self.parent[self.parent[i] as usize];
+            self.parent[i] = gp;
+            i = gp as usize;
+        }
+        i
+    }
+
+    fn union(&mut self, a: usize, b: usize) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
+            self.parent[hi] = lo as u32;
+        }
+    }
+}
+
+/// The probabilistic roadmap planner. Every node and edge in the roadmap has been checked.
+///
+/// A query adds start and goal as roadmap nodes, then grows the roadmap in batches until they
+/// are in one connected component (then A* gives the shortest roadmap path), the termination
+/// condition holds, or the roadmap reaches `max_nodes` (both reported as
+/// [`PlannerStatus::NoPath`]). One iteration is one sample.
+#[derive(Debug, Clone)]
+pub struct Prm<V> {
+    space: JointSpace,
+    validity: V,
+    config: RoadmapConfig,
+    roadmap: Roadmap,
+    components: Components,
+    rng: ChaCha8Rng,
+}
+
+impl<V: Validity + Sync> Prm<V> {
+    /// A planner with an empty roadmap.
+    pub fn new(space: JointSpace, validity: V, config: RoadmapConfig, seed: u64) -> Result<Self> {
+        config.validate()?;
+        Ok(Self {
+            roadmap: Roadmap::new(&space),
+            space,
+            validity,
+            config,
+            components: Components::default(),
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        })
+    }
+
+    /// Number of roadmap nodes.
+    pub fn roadmap_nodes(&self) -> usize {
+        self.roadmap.len()
+    }
+
+    /// Number of roadmap edges.
+    pub fn roadmap_edges(&self) -> usize {
+        self.roadmap.edges.len()
+    }
+
+    /// Drops the roadmap (required after the world changes; see [`crate::LazyPrm`] for a
+    /// planner that re-checks lazily instead).
+    pub fn clear(&mut self) {
+        self.roadmap.clear();
+        self.components = Components::default();
+    }
+
+    /// Replaces the validity checker and drops the now-stale roadmap.
+    pub fn set_validity(&mut self, validity: V) {
+        self.validity = validity;
+        self.clear();
+    }
+
+    /// The validity checker.
+    pub fn validity(&self) -> &V {
+        &self.validity
+    }
+
+    /// Grows the roadmap by `n` samples (each one iteration). Returns nothing; deterministic.
+    pub fn grow(&mut self, n: usize) {
+        let dof = self.space.dof();
+        let mut samples = vec![vec![0.0; dof]; n];
+        for s in samples.iter_mut() {
+            self.space.sample(&mut self.rng, s);
+        }
+        let validity = &self.validity;
+        let ok: Vec<bool> = samples.par_iter().map(|q| validity.is_valid(q)).collect();
+        let valid: Vec<Vec<f64>> = samples
+            .into_iter()
+            .zip(ok)
+            .filter_map(|(q, ok)| ok.then_some(q))
+            .collect();
+        self.insert_checked(&valid);
+    }
+
+    /// Inserts already-valid configurations as nodes and connects them; returns their indices.
+    fn insert_checked(&mut self, qs: &[Vec<f64>]) -> Vec<usize> {
+        let mut ids = Vec::with_capacity(qs.len());
+        let mut candidates: Vec<(usize, usize, f64)> = Vec::new();
+        for q in qs {
+            let near = self.roadmap.candidates(q, self.config.connection);
+            let id = self.roadmap.add_node(q, CheckState::Valid(0));
+            self.components.push();
+            candidates.extend(near.into_iter().map(|(j, d)| (id, j, d)));
+            ids.push(id);
+        }
+        let validity = &self.validity;
+        let nn = &self.roadmap.nn;
+        let ok: Vec<bool> = candidates
+            .par_iter()
+            .map(|&(a, b, _)| validity.is_motion_valid(nn.point(b), nn.point(a)))
+            .collect();
+        for (&(a, b, d), ok) in candidates.iter().zip(ok) {
+            if ok {
+                self.roadmap.add_edge(a, b, d, CheckState::Valid(0));
+                self.components.union(a, b);
+            }
+        }
+        ids
+    }
+}
+
+impl<V: Validity + Sync> Planner for Prm<V> {
+    fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
+        if let Some(status) = check_query(&self.space, &self.validity, start, goal)? {
+            return Ok(Solution::failed(status, 0, self.roadmap.len()));
+        }
+        let ids = self.insert_checked(&[start.to_vec(), goal.to_vec()]);
+        let (s, g) = (ids[0], ids[1]);
+        let mut iterations = 0u64;
+        loop {
+            if self.components.find(s) == self.components.find(g) {
+                let space = &self.space;
+                let nn = &self.roadmap.nn;
+                let goal_q = nn.point(g);
+                let found = self.roadmap.astar(
+                    s,
+                    g,
+                    |e| Some(e.length),
+                    |_| true,
+                    |i| space.distance(nn.point(i), goal_q),
+                );
+                if let Some(p) = found {
+                    return Ok(Solution {
+                        status: PlannerStatus::Found,
+                        path: self.roadmap.waypoints(&p),
+                        iterations,
+                        nodes: self.roadmap.len(),
+                    });
+                }
+            }
+            if term.should_stop(iterations) || self.roadmap.len() >= self.config.max_nodes {
+                return Ok(Solution::failed(
+                    PlannerStatus::NoPath,
+                    iterations,
+                    self.roadmap.len(),
+                ));
+            }
+            let room = self.config.max_nodes.saturating_sub(self.roadmap.len());
+            let n = (self.config.batch as u64)
+                .min(term.remaining_iterations(iterations))
+                .min(room as u64)
+                .max(1) as usize;
+            self.grow(n);
+            iterations += n as u64;
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        "prm"
+    }
+}

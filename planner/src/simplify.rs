@@ -1,0 +1,108 @@
+//! Path post-processing: random shortcutting and a smoothing pass.
+//!
+//! Both only ever replace segments whose replacement passed [`MotionValidity`], so a valid
+//! input path yields a valid output path; neither lengthens the path.
+
+use rand::{Rng, RngExt};
+
+use crate::space::JointSpace;
+use crate::validity::MotionValidity;
+
+/// Total joint-space length of a path (0 for fewer than two waypoints).
+pub fn path_length(space: &JointSpace, path: &[Vec<f64>]) -> f64 {
+    path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum()
+}
+
+/// `true` if every segment of `path` passes `validity` (a single waypoint is checked as a
+/// zero-length motion; an empty path is invalid).
+pub fn path_is_valid<M: MotionValidity>(validity: &M, path: &[Vec<f64>]) -> bool {
+    match path {
+        [] => false,
+        [q] => validity.is_motion_valid(q, q),
+        _ => path
+            .windows(2)
+            .all(|w| validity.is_motion_valid(&w[0], &w[1])),
+    }
+}
+
+/// Random shortcutting: `attempts` times, pick two non-adjacent waypoints `i < j` at random and,
+/// if the straight motion between them is valid, drop the waypoints in between.
+///
+/// By the triangle inequality the result is never longer than the input. The input is assumed
+/// valid; only the new straight segments are checked.
+pub fn shortcut<M: MotionValidity, R: Rng + ?Sized>(
+    validity: &M,
+    path: &[Vec<f64>],
+    attempts: usize,
+    rng: &mut R,
+) -> Vec<Vec<f64>> {
+    let mut out = path.to_vec();
+    for _ in 0..attempts {
+        if out.len() < 3 {
+            break;
+        }
+        let n = out.len();
+        let i = rng.random_range(0..n - 2);
+        let j = rng.random_range(i + 2..n);
+        if validity.is_motion_valid(&out[i], &out[j]) {
+            out.drain(i + 1..j);
+        }
+    }
+    out
+}
+
+/// Smoothing: for `passes` sweeps over the interior waypoints, move each waypoint `q_i` toward
+/// the midpoint of its neighbours by `factor` (in `(0, 1]`) when both new segments are valid and
+/// the local length does not grow. Waypoints that become redundant are not removed (run
+/// [`shortcut`] afterwards for that).
+pub fn smooth<M: MotionValidity>(
+    space: &JointSpace,
+    validity: &M,
+    path: &[Vec<f64>],
+    passes: usize,
+    factor: f64,
+) -> Vec<Vec<f64>> {
+    let mut out = path.to_vec();
+    if out.len() < 3 || !(factor > 0.0 && factor <= 1.0) {
+        return out;
+    }
+    let dof = space.dof();
+    let mut mid = vec![0.0; dof];
+    let mut cand = vec![0.0; dof];
+    for _ in 0..passes {
+        let mut changed = false;
+        for i in 1..out.len() - 1 {
+            space.interpolate(&out[i - 1], &out[i + 1], 0.5, &mut mid);
+            space.interpolate(&out[i], &mid, factor, &mut cand);
+            let old = space.distance(&out[i - 1], &out[i]) + space.distance(&out[i], &out[i + 1]);
+            let new = space.distance(&out[i - 1], &cand) + space.distance(&cand, &out[i + 1]);
+            if new < old
+                && validity.is_motion_valid(&out[i - 1], &cand)
+                && validity.is_motion_valid(&cand, &out[i + 1])
+            {
+                out[i].copy_from_slice(&cand);
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    out
+}
+
+/// Shortcutting followed by smoothing and a final shortcut sweep, with the given budgets.
+///
+/// Never returns a path longer than the input; every modified segment was checked.
+pub fn simplify<M: MotionValidity, R: Rng + ?Sized>(
+    space: &JointSpace,
+    validity: &M,
+    path: &[Vec<f64>],
+    shortcut_attempts: usize,
+    smooth_passes: usize,
+    rng: &mut R,
+) -> Vec<Vec<f64>> {
+    let p = shortcut(validity, path, shortcut_attempts, rng);
+    let p = smooth(space, validity, &p, smooth_passes, 0.5);
+    shortcut(validity, &p, shortcut_attempts / 4 + 1, rng)
+}
