@@ -1,0 +1,183 @@
+//! End-to-end behaviour of all three planners on toy worlds (fixed seeds).
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use argus_planner::{
+    AnyPlanner, Connection, LazyPrm, Planner, PlannerError, PlannerKind, PlannerStatus, Prm,
+    RoadmapConfig, RrtConnect, Termination,
+};
+use common::*;
+
+fn config() -> RoadmapConfig {
+    RoadmapConfig {
+        connection: Connection::KNearest(10),
+        batch: 50,
+        max_nodes: 20_000,
+    }
+}
+
+fn make<'a>(
+    kind: PlannerKind,
+    space: &argus_planner::JointSpace,
+    checker: &'a Checker,
+    seed: u64,
+) -> AnyPlanner<&'a Checker> {
+    let space = space.clone();
+    match kind {
+        PlannerKind::RrtConnect => {
+            AnyPlanner::RrtConnect(RrtConnect::new(space, checker, 0.2, seed).unwrap())
+        }
+        PlannerKind::Prm => AnyPlanner::Prm(Prm::new(space, checker, config(), seed).unwrap()),
+        PlannerKind::LazyPrm => {
+            AnyPlanner::LazyPrm(LazyPrm::new(space, checker, config(), seed).unwrap())
+        }
+    }
+}
+
+type WorldFn = fn() -> (argus_planner::JointSpace, World, Vec<f64>, Vec<f64>);
+
+#[test]
+fn finds_valid_paths_in_2d_and_6d() {
+    let worlds: [(&str, WorldFn); 3] = [
+        ("discs_2d", discs_2d),
+        ("gap_2d", gap_2d),
+        ("boxes_6d", boxes_6d),
+    ];
+    for (name, world_fn) in worlds {
+        let (space, world, start, goal) = world_fn();
+        for kind in PlannerKind::ALL {
+            for seed in [1, 2, 3] {
+                let checker = checker(&space, &world);
+                let mut p = make(kind, &space, &checker, seed);
+                let sol = p
+                    .solve(&start, &goal, &Termination::iterations(20_000))
+                    .unwrap();
+                assert_eq!(
+                    sol.status,
+                    PlannerStatus::Found,
+                    "{kind} on {name}, seed {seed}"
+                );
+                assert_path_valid(&space, &world, &sol.path, &start, &goal);
+                assert!(sol.nodes >= 2);
+                assert!(checker.motion_checks() > 0);
+            }
+        }
+    }
+}
+
+#[test]
+fn separated_start_and_goal_terminate() {
+    for (world_fn, iters) in [(wall_2d as WorldFn, 3_000), (wall_6d as WorldFn, 3_000)] {
+        let (space, world, start, goal) = world_fn();
+        for kind in PlannerKind::ALL {
+            let checker = checker(&space, &world);
+            let mut p = make(kind, &space, &checker, 5);
+            let sol = p
+                .solve(&start, &goal, &Termination::iterations(iters))
+                .unwrap();
+            let want = match kind {
+                PlannerKind::RrtConnect => PlannerStatus::Timeout,
+                _ => PlannerStatus::NoPath,
+            };
+            assert_eq!(sol.status, want, "{kind}");
+            assert!(sol.path.is_empty());
+            assert_eq!(sol.iterations, iters);
+        }
+    }
+}
+
+#[test]
+fn time_limit_terminates() {
+    let (space, world, start, goal) = wall_2d();
+    for kind in PlannerKind::ALL {
+        let checker = checker(&space, &world);
+        let mut p = make(kind, &space, &checker, 5);
+        let t0 = Instant::now();
+        let sol = p
+            .solve(
+                &start,
+                &goal,
+                &Termination::time(Duration::from_millis(150)),
+            )
+            .unwrap();
+        assert!(
+            t0.elapsed() < Duration::from_secs(5),
+            "{kind} overran its deadline"
+        );
+        assert_ne!(sol.status, PlannerStatus::Found);
+    }
+}
+
+#[test]
+fn start_or_goal_in_collision() {
+    let (space, world, start, goal) = discs_2d();
+    let inside = vec![0.5, 0.5];
+    for kind in PlannerKind::ALL {
+        let checker = checker(&space, &world);
+        let mut p = make(kind, &space, &checker, 1);
+        let term = Termination::iterations(100);
+        assert_eq!(
+            p.solve(&inside, &goal, &term).unwrap().status,
+            PlannerStatus::StartInCollision
+        );
+        assert_eq!(
+            p.solve(&start, &inside, &term).unwrap().status,
+            PlannerStatus::GoalInCollision
+        );
+        assert_eq!(
+            PlannerStatus::StartInCollision.as_str(),
+            "start_in_collision"
+        );
+    }
+}
+
+#[test]
+fn same_seed_same_result_under_iteration_limit() {
+    for world_fn in [discs_2d as WorldFn, boxes_6d as WorldFn] {
+        let (space, world, start, goal) = world_fn();
+        for kind in PlannerKind::ALL {
+            let run = |seed| {
+                let checker = checker(&space, &world);
+                let mut p = make(kind, &space, &checker, seed);
+                let sol = p
+                    .solve(&start, &goal, &Termination::iterations(20_000))
+                    .unwrap();
+                (sol, checker.motion_checks())
+            };
+            let (a, ca) = run(11);
+            let (b, cb) = run(11);
+            assert_eq!(a, b, "{kind}");
+            assert_eq!(ca, cb, "{kind}");
+            assert_eq!(a.status, PlannerStatus::Found);
+        }
+    }
+}
+
+#[test]
+fn malformed_queries_are_errors() {
+    let (space, world, start, _) = discs_2d();
+    for kind in PlannerKind::ALL {
+        let checker = checker(&space, &world);
+        let mut p = make(kind, &space, &checker, 1);
+        let term = Termination::iterations(10);
+        assert_eq!(
+            p.solve(&start, &[0.5], &term),
+            Err(PlannerError::DofMismatch {
+                input: 1,
+                required: 2
+            })
+        );
+        assert!(matches!(
+            p.solve(&[f64::NAN, 0.5], &start, &term),
+            Err(PlannerError::NotFinite { joint: 0, .. })
+        ));
+        assert!(matches!(
+            p.solve(&start, &[0.5, 1.5], &term),
+            Err(PlannerError::OutOfBounds { joint: 1, .. })
+        ));
+        assert_eq!(p.name(), kind.as_str());
+    }
+    assert!(RrtConnect::new(space.clone(), checker(&space, &world), 0.0, 1).is_err());
+}
