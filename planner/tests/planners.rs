@@ -181,3 +181,40 @@ fn malformed_queries_are_errors() {
     }
     assert!(RrtConnect::new(space.clone(), checker(&space, &world), 0.0, 1).is_err());
 }
+
+#[test]
+fn prm_radius_connection_and_roadmap_reuse() {
+    let (space, world, start, goal) = discs_2d();
+    let checker = checker(&space, &world);
+    let cfg = RoadmapConfig {
+        connection: Connection::Radius(0.15),
+        ..config()
+    };
+    let mut p = Prm::new(space.clone(), &checker, cfg, 8).unwrap();
+    let a = p
+        .solve(&start, &goal, &Termination::iterations(20_000))
+        .unwrap();
+    assert_eq!(a.status, PlannerStatus::Found);
+    assert_path_valid(&space, &world, &a.path, &start, &goal);
+    let nodes = p.roadmap_nodes();
+    // The reverse query is answered from the same roadmap without new samples.
+    let b = p
+        .solve(&goal, &start, &Termination::iterations(20_000))
+        .unwrap();
+    assert_eq!(b.status, PlannerStatus::Found);
+    assert_eq!(b.iterations, 0);
+    assert_eq!(p.roadmap_nodes(), nodes + 2);
+    assert_path_valid(&space, &world, &b.path, &goal, &start);
+    assert!(
+        Prm::new(
+            space,
+            &checker,
+            RoadmapConfig {
+                connection: Connection::Radius(-1.0),
+                ..config()
+            },
+            1
+        )
+        .is_err()
+    );
+}
