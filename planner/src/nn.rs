@@ -15,7 +15,9 @@ pub const LINEAR_SCAN_MAX: usize = 16;
 /// An incremental k-d tree over points of fixed dimension, with optional per-axis weights
 /// (distance `sqrt(sum_i w_i (a_i - b_i)^2)`, matching [`crate::JointSpace::distance`]).
 ///
-/// Points are identified by their insertion index `0, 1, 2, ...`.
+/// Points are identified by their insertion index `0, 1, 2, ...`. Inserted points and query
+/// points must have at least `dim` coordinates (shorter slices panic); planners validate
+/// configurations against the [`crate::JointSpace`] before they reach the tree.
 #[derive(Debug, Clone)]
 pub struct KdTree {
     dim: usize,
