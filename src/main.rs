@@ -1,1 +1,44 @@
-fn main() {}
+//! `argus`: camera-supervised robot work cells from the command line.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cli;
+
+/// Multi-camera image-space collision checking and planning for robot work cells.
+#[derive(Parser, Debug)]
+#[command(name = "argus", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Check configurations against a scenario's camera frames.
+    Check(cli::check::CheckArgs),
+    /// Plan a transfer motion (default: the embedded default cell).
+    Plan(cli::plan::PlanArgs),
+    /// Render a scenario's reference and current frames as PNG files.
+    Render(cli::render::RenderArgs),
+    /// Build a robot-free reference frame from frames taken at known joint states.
+    Reference(cli::reference::ReferenceArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check(a) => cli::check::run(a),
+        Command::Plan(a) => cli::plan::run(a),
+        Command::Render(a) => cli::render::run(a),
+        Command::Reference(a) => cli::reference::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -88,6 +88,10 @@ pub struct Checker {
 }
 
 impl Checker {
+    /// A camera seeing at least this fraction of the box's sample points counts as seeing it
+    /// all (the sample grid includes the box's own corners and faces, where rounding decides).
+    pub const FULL_VIEW: f64 = 0.999;
+
     /// Sets up the checker. Fails on fewer than 2 cameras, θ ≥ C, duplicate camera names, or a
     /// camera that sees none of the workspace box; warns about partial views.
     pub fn new(
@@ -117,7 +121,7 @@ impl Checker {
                     camera: c.name().into(),
                 });
             }
-            if v.fraction_seen < 1.0 {
+            if v.fraction_seen < Self::FULL_VIEW {
                 warnings.push(Warning::PartialView {
                     camera: c.name().into(),
                     fraction: v.fraction_seen,
@@ -348,20 +352,29 @@ impl Checker {
             .0
     }
 
-    /// Foreground left in a thin ring (3 px) just outside each current robot image.
+    /// Calibration self-check: foreground left in a thin ring (3 px) just outside each current
+    /// robot image, where the next ring out (4–8 px) is background. A sliver hugging the
+    /// silhouette is what calibration drift or a joint-state offset leaves; an object that
+    /// merely touches the robot in the image extends into the outer ring too and is not
+    /// counted. Warns when the sliver covers at least 2 % of the ring (and 20 pixels).
     pub fn calibration_check(&self, scene: &Scene) -> Vec<Warning> {
         scene
             .cameras
             .iter()
             .zip(&self.cameras)
             .filter_map(|(sc, cam)| {
-                let mut ring = sc.robot.dilate_square(3);
+                let inner = sc.robot.dilate_square(3);
+                let mut ring = inner.clone();
                 ring.and_not_assign(&sc.robot);
-                let ring_px = ring.count();
-                let mut left = ring.clone();
-                left.and_assign(&sc.foreground);
-                let pixels = left.count();
-                (pixels > 0 && pixels * 50 >= ring_px.max(1)).then(|| Warning::CalibrationRing {
+                let mut outer = sc.robot.dilate_square(8);
+                outer.and_not_assign(&inner);
+                outer.and_assign(&sc.foreground);
+                let touching = outer.dilate_square(5);
+                let mut sliver = ring.clone();
+                sliver.and_assign(&sc.foreground);
+                sliver.and_not_assign(&touching);
+                let (pixels, ring_px) = (sliver.count(), ring.count());
+                (pixels >= 20 && pixels * 50 >= ring_px).then(|| Warning::CalibrationRing {
                     camera: cam.name().into(),
                     pixels,
                     ring: ring_px,
@@ -478,5 +491,79 @@ impl Checker {
             hit.pseudo = true;
         }
         hit
+    }
+}
+
+/// Which links and cameras take part in a collision verdict (for messages, not the hot path).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CollisionReport {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Names of the cameras whose robot image meets obstacle pixels.
+    pub cameras: Vec<String>,
+    /// Names of the links whose own image meets obstacle or pseudo-obstacle pixels in some
+    /// camera, those meeting obstacle pixels first.
+    pub links: Vec<String>,
+}
+
+impl Checker {
+    /// Explains the verdict for `q`: which cameras see obstacles and which links touch them.
+    pub fn explain(&self, scene: &Scene, q: &[f64]) -> Result<CollisionReport> {
+        let mut scratch = self.scratch();
+        let verdict = self.check(scene, q, &mut scratch)?;
+        let cameras = self
+            .cameras
+            .iter()
+            .zip(&verdict.cameras)
+            .filter(|(_, h)| h.obstacle)
+            .map(|(c, _)| c.name().to_string())
+            .collect();
+        let half = 0.5 + self.config.robot_margin_px as f64;
+        let (mut with_obstacle, mut with_pseudo) = (Vec::new(), Vec::new());
+        for (li, link) in self.robot.links().iter().enumerate() {
+            let pieces: Vec<_> = self
+                .geometry
+                .pieces()
+                .iter()
+                .filter(|p| p.link == li)
+                .cloned()
+                .collect();
+            if pieces.is_empty() {
+                continue;
+            }
+            let g = RobotGeometry::from_pieces(pieces);
+            let (mut obstacle, mut pseudo) = (false, false);
+            for (k, cam) in self.cameras.iter().enumerate() {
+                let sc = &scene.cameras[k];
+                let mut s = g.scratch(cam.width(), cam.height());
+                g.spans(cam, &scratch.poses, half, None, &mut s, |y, a, b| {
+                    obstacle |= sc.obstacle.any_in_span(y, a, b);
+                    pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
+                    obstacle
+                });
+            }
+            if obstacle {
+                with_obstacle.push(link.name.clone());
+            } else if pseudo {
+                with_pseudo.push(link.name.clone());
+            }
+        }
+        with_obstacle.extend(with_pseudo);
+        Ok(CollisionReport {
+            verdict,
+            cameras,
+            links: with_obstacle,
+        })
+    }
+
+    /// Whether `scratch` was made for a checker of this size (safe to reuse across checkers).
+    pub fn scratch_fits(&self, scratch: &QueryScratch) -> bool {
+        let (w, h) = self
+            .cameras
+            .iter()
+            .fold((1, 1), |(w, h), c| (w.max(c.width()), h.max(c.height())));
+        scratch.silhouette.fits(w, h, &self.geometry)
+            && scratch.q.len() == self.robot.dof()
+            && scratch.forced.len() == self.cameras.len()
     }
 }

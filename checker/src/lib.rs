@@ -25,7 +25,7 @@ pub mod scene;
 pub mod silhouette;
 
 pub use camera::Camera;
-pub use checker::{Checker, QueryScratch, Warning};
+pub use checker::{Checker, CollisionReport, QueryScratch, Warning};
 pub use config::CheckerConfig;
 pub use error::{CheckerError, Result};
 pub use motion::MotionCheck;

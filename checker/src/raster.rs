@@ -40,6 +40,11 @@ impl Rasterizer {
         }
     }
 
+    /// Whether the scratch serves images up to `width` x `height`.
+    pub fn fits(&self, width: u32, height: u32) -> bool {
+        self.width >= width && self.height >= height
+    }
+
     /// Rasterizes the convex hull of `points` (whose edges are among `segments`, index pairs
     /// into `points`) with pixel half-size `half`, restricted to rows `rows.0..=rows.1`.
     /// Calls `emit(y, x0, x1)` per row with an inclusive span clipped to the image, in row
@@ -47,6 +52,7 @@ impl Rasterizer {
     /// `emit` stopped it (`Err(report)` when stopped).
     pub fn raster<F>(
         &mut self,
+        size: (u32, u32),
         points: &[[f64; 2]],
         segments: impl Iterator<Item = [usize; 2]> + Clone,
         half: f64,
@@ -57,7 +63,12 @@ impl Rasterizer {
         F: FnMut(u32, u32, u32) -> bool,
     {
         let mut report = RasterReport::default();
-        if points.is_empty() || self.height == 0 || self.width == 0 {
+        let (width, height) = size;
+        assert!(
+            self.fits(width, height),
+            "rasterizer scratch is smaller than the image"
+        );
+        if points.is_empty() || height == 0 || width == 0 {
             return Ok(report);
         }
         let (mut vmin, mut vmax, mut umin, mut umax) = (
@@ -74,12 +85,12 @@ impl Rasterizer {
         }
         let (r0, r1) = ((vmin - half - EPS).ceil(), (vmax + half + EPS).floor());
         let (u0, u1) = ((umin - half - EPS).ceil(), (umax + half + EPS).floor());
-        if r0 < 0.0 || r1 > (self.height - 1) as f64 || u0 < 0.0 || u1 > (self.width - 1) as f64 {
+        if r0 < 0.0 || r1 > (height - 1) as f64 || u0 < 0.0 || u1 > (width - 1) as f64 {
             report.outside = true;
         }
         let lo_row = r0.max(rows.0 as f64).max(0.0);
-        let hi_row = r1.min(rows.1 as f64).min((self.height - 1) as f64);
-        if lo_row > hi_row || u1 < 0.0 || u0 > (self.width - 1) as f64 {
+        let hi_row = r1.min(rows.1 as f64).min((height - 1) as f64);
+        if lo_row > hi_row || u1 < 0.0 || u0 > (width - 1) as f64 {
             return Ok(report);
         }
         let (lo_row, hi_row) = (lo_row as usize, hi_row as usize);
@@ -116,7 +127,7 @@ impl Rasterizer {
                 }
             }
         }
-        let wmax = (self.width - 1) as f64;
+        let wmax = (width - 1) as f64;
         let mut stopped = false;
         for r in lo_row..=hi_row {
             let (l, h) = (self.lo[r], self.hi[r]);
@@ -233,12 +244,19 @@ mod tests {
                 .collect();
             let mut got = vec![false; (w * h) as usize];
             let rep = r
-                .raster(&pts, segs.iter().copied(), half, (0, h - 1), |y, x0, x1| {
-                    for x in x0..=x1 {
-                        got[(y * w + x) as usize] = true;
-                    }
-                    false
-                })
+                .raster(
+                    (w, h),
+                    &pts,
+                    segs.iter().copied(),
+                    half,
+                    (0, h - 1),
+                    |y, x0, x1| {
+                        for x in x0..=x1 {
+                            got[(y * w + x) as usize] = true;
+                        }
+                        false
+                    },
+                )
                 .unwrap();
             let mut any_outside = false;
             for y in -3..h as i32 + 3 {
@@ -283,15 +301,23 @@ mod tests {
         let pts = [[2.0, 2.0], [15.0, 2.0], [15.0, 15.0], [2.0, 15.0]];
         let segs = [[0, 1], [1, 2], [2, 3], [3, 0]];
         let mut rows = Vec::new();
-        let res = r.raster(&pts, segs.iter().copied(), 0.5, (5, 7), |y, _, _| {
-            rows.push(y);
-            y == 6
-        });
+        let res = r.raster(
+            (20, 20),
+            &pts,
+            segs.iter().copied(),
+            0.5,
+            (5, 7),
+            |y, _, _| {
+                rows.push(y);
+                y == 6
+            },
+        );
         assert!(res.is_err());
         assert_eq!(rows, vec![5, 6]);
         // The scratch is clean again: a second call sees only its own polygon.
         let mut spans = Vec::new();
         r.raster(
+            (20, 20),
             &[[3.0, 3.0]],
             [[0usize, 0usize]].iter().copied(),
             0.5,

@@ -210,9 +210,14 @@ impl RobotGeometry {
                 let silhouette = a != b || a == 2 || e.f[0] == e.f[1];
                 silhouette.then_some([e.v[0] as usize, e.v[1] as usize])
             });
-            let res = scratch
-                .raster
-                .raster(&scratch.pts, segs, half, rows, &mut emit);
+            let res = scratch.raster.raster(
+                (camera.width(), camera.height()),
+                &scratch.pts,
+                segs,
+                half,
+                rows,
+                &mut emit,
+            );
             let (r, stopped) = match res {
                 Ok(r) => (r, false),
                 Err(r) => (r, true),
@@ -276,4 +281,13 @@ pub struct SilhouetteScratch {
     pts: Vec<[f64; 2]>,
     front: Vec<u8>,
     raster: Rasterizer,
+}
+
+impl SilhouetteScratch {
+    /// Whether the buffers serve `geometry` in images up to `width` x `height`.
+    pub fn fits(&self, width: u32, height: u32, geometry: &RobotGeometry) -> bool {
+        self.raster.fits(width, height)
+            && self.pts.capacity() >= geometry.max_vertices
+            && self.front.capacity() >= geometry.max_faces
+    }
 }

@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 mod error;
+pub mod image_validity;
 pub mod lazy_prm;
 pub mod nn;
 pub mod planner;
@@ -47,6 +48,7 @@ pub mod termination;
 pub mod validity;
 
 pub use error::{PlannerError, Result};
+pub use image_validity::ImageValidity;
 pub use lazy_prm::{LazyPrm, LazyPrmStats};
 pub use nn::KdTree;
 pub use planner::{AnyPlanner, Planner, PlannerKind};

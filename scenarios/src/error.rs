@@ -45,7 +45,7 @@ pub enum ScenarioError {
         /// The part of the scenario it concerns, e.g. `robot.urdf` or `camera[0]`.
         field: String,
         /// The checker's error.
-        source: argus_checker::CheckerError,
+        source: Box<argus_checker::CheckerError>,
     },
     /// A frame file could not be read or decoded, or written.
     #[error("{}: {field}: image {}: {message}", path.display(), image.display())]

@@ -10,6 +10,7 @@
 //! [`Scenario`], and [`ScenarioError`] says what went wrong, naming the file and the field.
 #![warn(missing_docs)]
 
+pub mod embedded;
 pub mod error;
 pub mod load;
 pub mod render;

@@ -14,7 +14,8 @@ use argus_checker::{Checker, CheckerConfig, CheckerError, GeometrySource, RobotM
 use crate::error::{Result, ScenarioError};
 use crate::render::{RenderObject, add_noise, render_view, tessellate};
 use crate::schema::{
-    CameraFrames, CameraOrientation, CameraSection, GeometryKind, Intrinsics, ObjectSection, Scenario, ShapeSpec,
+    CameraFrames, CameraOrientation, CameraSection, GeometryKind, Intrinsics, ObjectSection,
+    Scenario, ShapeSpec,
 };
 use crate::truth;
 
@@ -49,7 +50,11 @@ pub fn static_color(k: usize) -> [u8; 3] {
 
 /// Colour of the k-th obstacle.
 pub fn obstacle_color(k: usize) -> [u8; 3] {
-    [40 + (k as u32 * 53 % 120) as u8, 90 + (k as u32 * 31 % 60) as u8, 220]
+    [
+        40 + (k as u32 * 53 % 120) as u8,
+        90 + (k as u32 * 31 % 60) as u8,
+        220,
+    ]
 }
 
 /// World-from-object pose of `position` and fixed-axis `rpy`.
@@ -63,7 +68,9 @@ pub fn pose(position: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
 /// The checker's shape for a scenario shape.
 pub fn shape(spec: &ShapeSpec) -> Shape {
     match *spec {
-        ShapeSpec::Box { size } => Shape::Box { size: Vector3::from(size) },
+        ShapeSpec::Box { size } => Shape::Box {
+            size: Vector3::from(size),
+        },
         ShapeSpec::Sphere { radius } => Shape::Sphere { radius },
         ShapeSpec::Cylinder { radius, length } => Shape::Cylinder { radius, length },
         ShapeSpec::Capsule { radius, length } => Shape::Capsule { radius, length },
@@ -72,33 +79,59 @@ pub fn shape(spec: &ShapeSpec) -> Shape {
 
 /// An object section as a placed shape in the world.
 pub fn placed(o: &ObjectSection) -> PlacedShape {
-    PlacedShape { shape: shape(&o.shape), origin: pose(o.position, o.rpy) }
+    PlacedShape {
+        shape: shape(&o.shape),
+        origin: pose(o.position, o.rpy),
+    }
 }
 
-fn checker_err(path: &Path, field: impl Into<String>) -> impl FnOnce(CheckerError) -> ScenarioError {
+fn checker_err(
+    path: &Path,
+    field: impl Into<String>,
+) -> impl FnOnce(CheckerError) -> ScenarioError {
     let (path, field) = (path.to_path_buf(), field.into());
-    move |source| ScenarioError::Checker { path, field, source }
+    move |source| ScenarioError::Checker {
+        path,
+        field,
+        source: Box::new(source),
+    }
 }
 
 /// Loads the robot of `scenario` (URDF, base pose, joint order, attached shapes).
 pub fn load_robot(scenario: &Scenario, path: &Path, dir: &Path) -> Result<RobotModel> {
     let r = &scenario.robot;
     let opts = LoadOptions {
-        package_dirs: r.package_dirs.iter().map(|(k, v)| (k.clone(), scenario.resolve(dir, v))).collect(),
+        package_dirs: r
+            .package_dirs
+            .iter()
+            .map(|(k, v)| (k.clone(), scenario.resolve(dir, v)))
+            .collect(),
         joints: r.joints.clone(),
         base: pose(r.base_position, r.base_rpy),
     };
     let urdf = scenario.resolve(dir, &r.urdf);
-    let mut robot = RobotModel::from_urdf_file(&urdf, &opts).map_err(checker_err(path, "robot.urdf"))?;
+    let mut robot =
+        RobotModel::from_urdf_file(&urdf, &opts).map_err(checker_err(path, "robot.urdf"))?;
     for (k, a) in scenario.attached.iter().enumerate() {
-        let shape = PlacedShape { shape: shape(&a.shape), origin: pose(a.position, a.rpy) };
-        robot.attach(&a.link, shape).map_err(checker_err(path, format!("attached[{k}]")))?;
+        let shape = PlacedShape {
+            shape: shape(&a.shape),
+            origin: pose(a.position, a.rpy),
+        };
+        robot
+            .attach(&a.link, shape)
+            .map_err(checker_err(path, format!("attached[{k}]")))?;
     }
     Ok(robot)
 }
 
 /// Builds camera `k` of the scenario.
-pub fn load_camera(scenario: &Scenario, k: usize, c: &CameraSection, path: &Path, dir: &Path) -> Result<Camera> {
+pub fn load_camera(
+    scenario: &Scenario,
+    k: usize,
+    c: &CameraSection,
+    path: &Path,
+    dir: &Path,
+) -> Result<Camera> {
     let field = format!("camera[{k}]");
     let pose = match c.orientation {
         CameraOrientation::Quaternion(q) => Camera::pose_from_position_quaternion(c.position, q),
@@ -107,13 +140,29 @@ pub fn load_camera(scenario: &Scenario, k: usize, c: &CameraSection, path: &Path
     .map_err(checker_err(path, &field))?;
     let (intrinsics, distortion) = match &c.intrinsics {
         Intrinsics::Inline(p) => (
-            CamIntrinsics { fx: p.fx, fy: p.fy, cx: p.cx, cy: p.cy, width: p.width, height: p.height },
-            p.distortion.map(|d| Distortion { k1: d[0], k2: d[1], p1: d[2], p2: d[3], k3: d[4] }),
+            CamIntrinsics {
+                fx: p.fx,
+                fy: p.fy,
+                cx: p.cx,
+                cy: p.cy,
+                width: p.width,
+                height: p.height,
+            },
+            p.distortion.map(|d| Distortion {
+                k1: d[0],
+                k2: d[1],
+                p1: d[2],
+                p2: d[3],
+                k3: d[4],
+            }),
         ),
         Intrinsics::CameraInfo(file) => {
             let f = scenario.resolve(dir, file);
-            let info = CameraInfo::load(&f).map_err(checker_err(path, format!("{field}.camera_info")))?;
-            let d = info.distortion(&f).map_err(checker_err(path, format!("{field}.camera_info")))?;
+            let info =
+                CameraInfo::load(&f).map_err(checker_err(path, format!("{field}.camera_info")))?;
+            let d = info
+                .distortion(&f)
+                .map_err(checker_err(path, format!("{field}.camera_info")))?;
             (info.intrinsics(), d)
         }
     };
@@ -139,12 +188,14 @@ pub fn checker_config(scenario: &Scenario) -> CheckerConfig {
 }
 
 fn read_png(path: &Path, field: &str, file: &Path) -> Result<RgbImage> {
-    image::open(file).map(|i| i.to_rgb8()).map_err(|e| ScenarioError::Image {
-        path: path.to_path_buf(),
-        field: field.into(),
-        image: file.to_path_buf(),
-        message: e.to_string(),
-    })
+    image::open(file)
+        .map(|i| i.to_rgb8())
+        .map_err(|e| ScenarioError::Image {
+            path: path.to_path_buf(),
+            field: field.into(),
+            image: file.to_path_buf(),
+            message: e.to_string(),
+        })
 }
 
 /// Checks a configuration's length against the robot.
@@ -171,8 +222,16 @@ pub fn render_frames(scenario: &Scenario, checker: &Checker, cam: usize) -> (Rgb
     let mut reference = render_view(camera, &statics, BACKGROUND);
     let mut current = render_view(camera, &dynamic, BACKGROUND);
     if let Some(r) = &scenario.render {
-        add_noise(&mut reference, r.noise_sigma, r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64));
-        add_noise(&mut current, r.noise_sigma, r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64 + 1));
+        add_noise(
+            &mut reference,
+            r.noise_sigma,
+            r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64),
+        );
+        add_noise(
+            &mut current,
+            r.noise_sigma,
+            r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64 + 1),
+        );
     }
     (reference, current)
 }
@@ -189,7 +248,11 @@ pub fn static_objects(scenario: &Scenario) -> Vec<RenderObject> {
 
 /// Obstacles as render objects.
 pub fn obstacle_objects(obstacles: &[ObjectSection]) -> Vec<RenderObject> {
-    obstacles.iter().enumerate().map(|(k, o)| object(&placed(o), obstacle_color(k))).collect()
+    obstacles
+        .iter()
+        .enumerate()
+        .map(|(k, o)| object(&placed(o), obstacle_color(k)))
+        .collect()
 }
 
 /// The robot's visual geometry at `q` as one render object.
@@ -200,7 +263,10 @@ pub fn robot_object(robot: &RobotModel, q: &[f64]) -> RenderObject {
     for (link, s) in robot.shapes(GeometrySource::Visual) {
         tessellate(&s.shape, &(poses[link] * s.origin), &mut triangles);
     }
-    RenderObject { triangles, color: ROBOT_COLOR }
+    RenderObject {
+        triangles,
+        color: ROBOT_COLOR,
+    }
 }
 
 fn object(p: &PlacedShape, color: [u8; 3]) -> RenderObject {
@@ -242,9 +308,10 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
         .map(|(k, c)| load_camera(&scenario, k, c, path, &dir))
         .collect::<Result<Vec<_>>>()?;
     let w = &scenario.workspace;
-    let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).map_err(checker_err(path, "workspace"))?;
-    let (mut checker, warnings) =
-        Checker::new(robot, cameras, ws, checker_config(&scenario)).map_err(checker_err(path, "camera"))?;
+    let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance)
+        .map_err(checker_err(path, "workspace"))?;
+    let (mut checker, warnings) = Checker::new(robot, cameras, ws, checker_config(&scenario))
+        .map_err(checker_err(path, "camera"))?;
     let mut current_frames = Vec::with_capacity(scenario.camera.len());
     for (k, c) in scenario.camera.iter().enumerate() {
         let field = format!("camera[{k}]");
@@ -253,19 +320,41 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
                 let refs = reference
                     .iter()
                     .enumerate()
-                    .map(|(i, f)| read_png(path, &format!("{field}.reference[{i}]"), &scenario.resolve(&dir, f)))
+                    .map(|(i, f)| {
+                        read_png(
+                            path,
+                            &format!("{field}.reference[{i}]"),
+                            &scenario.resolve(&dir, f),
+                        )
+                    })
                     .collect::<Result<Vec<_>>>()?;
-                (refs, read_png(path, &format!("{field}.current"), &scenario.resolve(&dir, current))?)
+                (
+                    refs,
+                    read_png(
+                        path,
+                        &format!("{field}.current"),
+                        &scenario.resolve(&dir, current),
+                    )?,
+                )
             }
             CameraFrames::Rendered => {
                 let (r, c) = render_frames(&scenario, &checker, k);
                 (vec![r], c)
             }
         };
-        checker.set_reference(k, &refs).map_err(checker_err(path, format!("{field}.reference")))?;
+        checker
+            .set_reference(k, &refs)
+            .map_err(checker_err(path, format!("{field}.reference")))?;
         current_frames.push(cur);
     }
-    Ok(LoadedScenario { scenario, path: path.to_path_buf(), dir, checker, warnings, current_frames })
+    Ok(LoadedScenario {
+        scenario,
+        path: path.to_path_buf(),
+        dir,
+        checker,
+        warnings,
+        current_frames,
+    })
 }
 
 impl LoadedScenario {

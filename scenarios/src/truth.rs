@@ -18,7 +18,12 @@ pub struct Solid {
 
 impl std::fmt::Debug for Solid {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Solid({:?} at {:?})", self.shape.shape_type(), self.pose.translation.vector)
+        write!(
+            f,
+            "Solid({:?} at {:?})",
+            self.shape.shape_type(),
+            self.pose.translation.vector
+        )
     }
 }
 
@@ -31,18 +36,33 @@ pub fn parry_shape(shape: &Shape) -> Option<(SharedShape, Isometry3<f64>)> {
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
     );
     Some(match shape {
-        Shape::Box { size } => (SharedShape::new(Cuboid::new(size / 2.0)), Isometry3::identity()),
+        Shape::Box { size } => (
+            SharedShape::new(Cuboid::new(size / 2.0)),
+            Isometry3::identity(),
+        ),
         Shape::Sphere { radius } => (SharedShape::new(Ball::new(*radius)), Isometry3::identity()),
-        Shape::Cylinder { radius, length } => (SharedShape::new(Cylinder::new(length / 2.0, *radius)), y_to_z),
-        Shape::Capsule { radius, length } => (SharedShape::new(Capsule::new_y(length / 2.0, *radius)), y_to_z),
-        Shape::Mesh(m) => (SharedShape::convex_hull(&m.vertices)?, Isometry3::identity()),
+        Shape::Cylinder { radius, length } => (
+            SharedShape::new(Cylinder::new(length / 2.0, *radius)),
+            y_to_z,
+        ),
+        Shape::Capsule { radius, length } => (
+            SharedShape::new(Capsule::new_y(length / 2.0, *radius)),
+            y_to_z,
+        ),
+        Shape::Mesh(m) => (
+            SharedShape::convex_hull(&m.vertices)?,
+            Isometry3::identity(),
+        ),
     })
 }
 
 /// `shape` at world `pose` as a [`Solid`].
 pub fn solid(shape: &Shape, pose: &Isometry3<f64>) -> Option<Solid> {
     let (s, fix) = parry_shape(shape)?;
-    Some(Solid { shape: s, pose: pose * fix })
+    Some(Solid {
+        shape: s,
+        pose: pose * fix,
+    })
 }
 
 /// The robot's `source` geometry at `q` as solids (attached shapes included).
@@ -60,8 +80,13 @@ pub fn robot_solids(robot: &RobotModel, source: GeometrySource, q: &[f64]) -> Ve
 pub fn intersects(a: &[Solid], b: &[Solid]) -> bool {
     a.iter().any(|x| {
         b.iter().any(|y| {
-            parry3d_f64::query::intersection_test(&x.pose, x.shape.as_ref(), &y.pose, y.shape.as_ref())
-                .unwrap_or(true)
+            parry3d_f64::query::intersection_test(
+                &x.pose,
+                x.shape.as_ref(),
+                &y.pose,
+                y.shape.as_ref(),
+            )
+            .unwrap_or(true)
         })
     })
 }
@@ -72,7 +97,9 @@ pub fn distance(a: &[Solid], b: &[Solid]) -> f64 {
     let mut d = f64::INFINITY;
     for x in a {
         for y in b {
-            let e = parry3d_f64::query::distance(&x.pose, x.shape.as_ref(), &y.pose, y.shape.as_ref()).unwrap_or(0.0);
+            let e =
+                parry3d_f64::query::distance(&x.pose, x.shape.as_ref(), &y.pose, y.shape.as_ref())
+                    .unwrap_or(0.0);
             d = d.min(e);
         }
     }

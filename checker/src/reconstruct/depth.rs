@@ -65,6 +65,7 @@ impl DepthMap {
                     [k.fx * pb.x / pb.z + k.cx, k.fy * pb.y / pb.z + k.cy],
                 ];
                 let _ = raster.raster(
+                    (w, h),
                     &pts,
                     std::iter::once([0usize, 1]),
                     0.5,

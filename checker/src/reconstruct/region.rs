@@ -129,12 +129,24 @@ pub fn region_hits(
         x1 >= bbox.x0 && x0 <= bbox.x1 && objects_j.any_in_span(yy, x0, x1)
     };
     let res = if all_front {
-        scratch
-            .raster
-            .raster(&scratch.pts, FRUSTUM_EDGES.iter().copied(), half, rows, hit)
+        scratch.raster.raster(
+            (cam_j.width(), cam_j.height()),
+            &scratch.pts,
+            FRUSTUM_EDGES.iter().copied(),
+            half,
+            rows,
+            hit,
+        )
     } else {
         let pairs = (0..n).flat_map(move |a| (a..n).map(move |b| [a, b]));
-        scratch.raster.raster(&scratch.pts, pairs, half, rows, hit)
+        scratch.raster.raster(
+            (cam_j.width(), cam_j.height()),
+            &scratch.pts,
+            pairs,
+            half,
+            rows,
+            hit,
+        )
     };
     res.is_err()
 }

@@ -172,8 +172,8 @@ pub fn random_scene(seed: u64) -> RandomScene {
                 &format!("cam{k}"),
                 pos,
                 target,
-                160,
-                120,
+                [160, 200, 120][k % 3],
+                [120, 150, 100][k % 3],
                 rng.random_range(90.0..130.0),
             )
         })

@@ -160,10 +160,28 @@ impl Scenario {
 pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
     let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Toml {
         path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
+        message: one_line(text, &e),
     })?;
     scenario.validate(path)?;
     Ok(scenario)
+}
+
+/// The parser's message on one line, with the line and column it points at.
+fn one_line(text: &str, e: &toml::de::Error) -> String {
+    let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let col = before
+                .rfind('\n')
+                .map_or(before.len(), |i| before.len() - i - 1)
+                + 1;
+            let src = text.lines().nth(line - 1).unwrap_or("").trim();
+            format!("line {line}, column {col} (`{src}`): {msg}")
+        }
+        None => msg,
+    }
 }
 
 /// Reads, parses and validates a scenario file; returns it with the folder that relative

@@ -1,0 +1,196 @@
+//! `argus check`: verdicts for configurations against a scenario's current frames.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use argus_checker::{Case, Verdict};
+use argus_scenarios::schema::CheckCase;
+use serde_json::json;
+
+use super::configs::{parse_q, read_configs};
+
+/// Arguments of `argus check`.
+#[derive(clap::Args, Debug)]
+pub struct CheckArgs {
+    /// The scenario file.
+    pub scenario: PathBuf,
+    /// A configuration to check, `q1,q2,...` in the order of `[robot] joints` (repeatable).
+    #[arg(long = "config", value_name = "Q", allow_hyphen_values = true)]
+    pub configs: Vec<String>,
+    /// A file with one configuration per line (comma-separated, `#` comments).
+    #[arg(long = "configs", value_name = "FILE")]
+    pub configs_file: Option<PathBuf>,
+    /// One JSON object per configuration and line.
+    #[arg(long)]
+    pub json: bool,
+}
+
+struct Entry {
+    q: Vec<f64>,
+    expected: Option<(bool, Option<CheckCase>)>,
+}
+
+fn case_of(c: CheckCase) -> Case {
+    match c {
+        CheckCase::A => Case::A,
+        CheckCase::B => Case::B,
+        CheckCase::C => Case::C,
+        CheckCase::D => Case::D,
+    }
+}
+
+/// Runs the command.
+pub fn run(args: CheckArgs) -> Result<ExitCode> {
+    let loaded = argus_scenarios::load(&args.scenario)?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut entries: Vec<Entry> = Vec::new();
+    for c in &args.configs {
+        entries.push(Entry {
+            q: parse_q(c, "--config")?,
+            expected: None,
+        });
+    }
+    if let Some(f) = &args.configs_file {
+        entries.extend(
+            read_configs(f)?
+                .into_iter()
+                .map(|q| Entry { q, expected: None }),
+        );
+    }
+    if args.configs.is_empty() && args.configs_file.is_none() {
+        entries.extend(loaded.scenario.check.iter().map(|c| Entry {
+            q: c.q.clone(),
+            expected: Some((c.collision, c.case)),
+        }));
+        if entries.is_empty() {
+            anyhow::bail!(
+                "{}: nothing to check: give --config q1,q2,... or --configs FILE, or add [[check]] entries",
+                args.scenario.display()
+            );
+        }
+    }
+    let checker = &loaded.checker;
+    let names = checker.robot().joint_names().join(", ");
+    for e in &entries {
+        checker
+            .robot()
+            .validate_config(&e.q)
+            .with_context(|| format!("configuration [{}] (joints: {names})", fmt_q(&e.q)))?;
+    }
+    let scene = loaded.scene()?;
+    for w in checker.calibration_check(&scene) {
+        eprintln!("warning: {w}");
+    }
+    let mut scratch = checker.scratch();
+    let mut disagree = 0;
+    if !args.json {
+        print_header(checker);
+    }
+    for e in &entries {
+        let v = checker.check(&scene, &e.q, &mut scratch)?;
+        let ok = e.expected.is_none_or(|(col, case)| {
+            col == v.collision && case.is_none_or(|c| case_of(c) == v.case)
+        });
+        disagree += usize::from(!ok);
+        if args.json {
+            println!("{}", json_line(checker, e, &v, ok));
+        } else {
+            print_row(e, &v, ok);
+        }
+    }
+    if disagree > 0 {
+        eprintln!(
+            "{disagree} of {} [[check]] expectations disagree",
+            entries.len()
+        );
+        return Ok(ExitCode::from(2));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn fmt_q(q: &[f64]) -> String {
+    q.iter()
+        .map(|v| format!("{v:.4}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn json_line(
+    checker: &argus_checker::Checker,
+    e: &Entry,
+    v: &Verdict,
+    ok: bool,
+) -> serde_json::Value {
+    let cameras: Vec<_> = checker
+        .cameras()
+        .iter()
+        .zip(&v.cameras)
+        .map(|(c, h)| json!({"name": c.name(), "obstacle": h.obstacle, "pseudo": h.pseudo}))
+        .collect();
+    let mut out = json!({
+        "q": e.q,
+        "collision": v.collision,
+        "case": v.case.as_str(),
+        "reason": v.reason.as_str(),
+        "cameras": cameras,
+    });
+    if let Some((col, case)) = e.expected {
+        out["expected"] = json!({"collision": col, "case": case.map(|c| case_of(c).as_str())});
+        out["ok"] = json!(ok);
+    }
+    out
+}
+
+fn print_header(checker: &argus_checker::Checker) {
+    let cams: Vec<String> = checker
+        .cameras()
+        .iter()
+        .map(|c| format!("{:>6}", c.name()))
+        .collect();
+    println!(
+        "{:<40} {:<9} {:<4} {:<17} {}",
+        "configuration",
+        "verdict",
+        "case",
+        "reason",
+        cams.join(" ")
+    );
+}
+
+fn print_row(e: &Entry, v: &Verdict, ok: bool) {
+    let cams: Vec<String> = v
+        .cameras
+        .iter()
+        .map(|h| {
+            let s = format!(
+                "{}{}",
+                if h.obstacle { "O" } else { "." },
+                if h.pseudo { "P" } else { "." }
+            );
+            format!("{s:>6}")
+        })
+        .collect();
+    let verdict = if v.collision { "collision" } else { "free" };
+    let mark = match e.expected {
+        None => String::new(),
+        Some(_) if ok => "  (as expected)".into(),
+        Some((col, case)) => format!(
+            "  EXPECTED {}{}",
+            if col { "collision" } else { "free" },
+            case.map(|c| format!(" case {}", case_of(c)))
+                .unwrap_or_default()
+        ),
+    };
+    println!(
+        "{:<40} {:<9} {:<4} {:<17} {}{}",
+        format!("[{}]", fmt_q(&e.q)),
+        verdict,
+        v.case.as_str(),
+        v.reason.as_str(),
+        cams.join(" "),
+        mark
+    );
+}

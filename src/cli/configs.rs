@@ -1,0 +1,59 @@
+//! Joint configurations from the command line and from CSV files.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+
+/// Parses `q1,q2,...` (`what` names the option in errors).
+pub fn parse_q(text: &str, what: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .map(|v| {
+            let v = v.trim();
+            v.parse::<f64>()
+                .with_context(|| format!("{what}: '{v}' is not a number"))
+        })
+        .collect()
+}
+
+/// Reads one configuration per line (comma-separated, no header, `#` starts a comment).
+pub fn read_configs(path: &Path) -> Result<Vec<Vec<f64>>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        out.push(parse_q(line, &format!("{}:{}", path.display(), n + 1))?);
+    }
+    if out.is_empty() {
+        bail!("{}: no configurations", path.display());
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_lists_and_files() {
+        assert_eq!(
+            parse_q("0.5, -1,2e-1", "--config").unwrap(),
+            vec![0.5, -1.0, 0.2]
+        );
+        let e = parse_q("0.5,x", "--config").unwrap_err().to_string();
+        assert!(e.contains("--config") && e.contains("'x'"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("q.csv");
+        std::fs::write(&f, "# header comment\n0,1\n\n2,3 # trailing\n").unwrap();
+        assert_eq!(
+            read_configs(&f).unwrap(),
+            vec![vec![0.0, 1.0], vec![2.0, 3.0]]
+        );
+        std::fs::write(&f, "0,1\n2,zz\n").unwrap();
+        let e = read_configs(&f).unwrap_err().to_string();
+        assert!(e.contains("q.csv:2"), "{e}");
+    }
+}

@@ -1,0 +1,7 @@
+//! The subcommands.
+
+pub mod check;
+pub mod configs;
+pub mod plan;
+pub mod reference;
+pub mod render;

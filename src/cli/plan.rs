@@ -1,0 +1,222 @@
+//! `argus plan`: a transfer motion from a start to a goal configuration that is free under the
+//! multi-camera predicate, time-parametrized under the joint limits.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use argus_planner::{
+    AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
+    Termination,
+};
+use rand::SeedableRng;
+use serde_json::json;
+
+use super::configs::parse_q;
+
+/// Arguments of `argus plan`.
+#[derive(clap::Args, Debug)]
+pub struct PlanArgs {
+    /// The scenario file (default: the embedded default cell).
+    pub scenario: Option<PathBuf>,
+    /// Start configuration `q1,q2,...` (default: the scenario's `[plan] start`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// Goal configuration (default: the scenario's `[plan] goal`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: Option<String>,
+    /// `rrt-connect`, `prm` or `lazy-prm` (default: the scenario's, else rrt-connect).
+    #[arg(long)]
+    pub planner: Option<String>,
+    /// Random seed (default: the scenario's, else 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Planning time limit in seconds (default: the scenario's, else 1).
+    #[arg(long)]
+    pub time_limit: Option<f64>,
+    /// Print JSON instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the result: JSON, or CSV of t,q,qd when the name ends in `.csv`.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs the command.
+pub fn run(args: PlanArgs) -> Result<ExitCode> {
+    let path = match &args.scenario {
+        Some(p) => p.clone(),
+        None => argus_scenarios::embedded::default_scenario()?,
+    };
+    let loaded = argus_scenarios::load(&path)?;
+    let checker = &loaded.checker;
+    let robot = checker.robot();
+    let plan = loaded.scenario.plan.as_ref();
+    let pick = |given: &Option<String>,
+                from_plan: Option<&Vec<f64>>,
+                what: &str|
+     -> Result<Vec<f64>> {
+        match (given, from_plan) {
+            (Some(s), _) => parse_q(s, &format!("--{what}")),
+            (None, Some(q)) => Ok(q.clone()),
+            (None, None) => bail!(
+                "{}: no {what} configuration: add a [plan] section with start = [..] and goal = [..], or give --start and --goal",
+                path.display()
+            ),
+        }
+    };
+    let start = pick(&args.start, plan.map(|p| &p.start), "start")?;
+    let goal = pick(&args.goal, plan.map(|p| &p.goal), "goal")?;
+    let names = robot.joint_names().join(", ");
+    robot
+        .validate_config(&start)
+        .with_context(|| format!("--start (joints: {names})"))?;
+    robot
+        .validate_config(&goal)
+        .with_context(|| format!("--goal (joints: {names})"))?;
+    let kind = match (&args.planner, plan.and_then(|p| p.planner)) {
+        (Some(s), _) => PlannerKind::parse(s)?,
+        (None, Some(k)) => match k {
+            argus_scenarios::PlannerKind::RrtConnect => PlannerKind::RrtConnect,
+            argus_scenarios::PlannerKind::Prm => PlannerKind::Prm,
+            argus_scenarios::PlannerKind::LazyPrm => PlannerKind::LazyPrm,
+        },
+        (None, None) => PlannerKind::RrtConnect,
+    };
+    let seed = args.seed.or(plan.and_then(|p| p.seed)).unwrap_or(1);
+    let time_limit = args
+        .time_limit
+        .or(plan.and_then(|p| p.time_limit))
+        .unwrap_or(1.0);
+    if !(time_limit.is_finite() && time_limit > 0.0) {
+        bail!("--time-limit {time_limit}: must be a positive number of seconds");
+    }
+    let scene = loaded.scene()?;
+    let t0 = Instant::now();
+    let validity = Counted::new(ImageValidity::new(checker, &scene));
+    let space = joint_space(robot)?;
+    // Start and goal first: a collision there is an answer with the camera and link at fault.
+    for (q, status) in [
+        (&start, PlannerStatus::StartInCollision),
+        (&goal, PlannerStatus::GoalInCollision),
+    ] {
+        let r = checker.explain(&scene, q)?;
+        if r.verdict.collision {
+            let elapsed = t0.elapsed().as_secs_f64();
+            let out = json!({
+                "status": status.as_str(), "path": [], "time_s": elapsed, "checks": 1,
+                "case": r.verdict.case.as_str(), "reason": r.verdict.reason.as_str(),
+                "camera": r.cameras.first(), "link": r.links.first(),
+                "cameras": r.cameras, "links": r.links,
+            });
+            emit(&args, &out, None)?;
+            return Ok(ExitCode::from(2));
+        }
+    }
+    let mut planner = AnyPlanner::new(kind, space.clone(), &validity, seed)?;
+    let term = Termination::time(Duration::from_secs_f64(time_limit));
+    let solution = planner.solve(&start, &goal, &term)?;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let path = if solution.is_found() {
+        argus_planner::simplify::simplify(&space, &validity, &solution.path, 100, 4, &mut rng)
+    } else {
+        Vec::new()
+    };
+    let planning_s = t0.elapsed().as_secs_f64();
+    let checks = validity.state_checks() + validity.motion_checks();
+    if !solution.is_found() {
+        let out = json!({"status": solution.status.as_str(), "path": [], "time_s": planning_s, "checks": checks});
+        emit(&args, &out, None)?;
+        return Ok(ExitCode::from(2));
+    }
+    let out = json!({
+        "status": "found",
+        "planner": kind.as_str(),
+        "seed": seed,
+        "path": path,
+        "time_s": planning_s,
+        "checks": checks,
+    });
+    emit(&args, &out, None)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The robot's joint space; unbounded (continuous) joints are sampled over one turn.
+fn joint_space(robot: &argus_checker::RobotModel) -> Result<JointSpace> {
+    let (mut lo, mut hi, mut names) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..robot.dof() {
+        let j = robot.active_joint(k);
+        let (a, b) = (j.limits.lower, j.limits.upper);
+        lo.push(if a.is_finite() {
+            a
+        } else {
+            -std::f64::consts::PI
+        });
+        hi.push(if b.is_finite() {
+            b
+        } else {
+            std::f64::consts::PI
+        });
+        names.push(j.name.clone());
+    }
+    Ok(JointSpace::new(lo, hi, names)?)
+}
+
+fn emit(args: &PlanArgs, out: &serde_json::Value, traj: Option<&String>) -> Result<()> {
+    if args.json {
+        println!("{out}");
+    } else {
+        print_summary(out);
+    }
+    if let Some(file) = &args.out {
+        let text = match (file.extension().and_then(|e| e.to_str()), traj) {
+            (Some("csv"), Some(t)) => t.clone(),
+            (Some("csv"), None) => bail!(
+                "{}: no trajectory to write (status {})",
+                file.display(),
+                out["status"]
+            ),
+            _ => serde_json::to_string_pretty(out)?,
+        };
+        let tmp = file.with_extension("partial");
+        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", file.display()))?;
+        std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))?;
+    }
+    Ok(())
+}
+
+fn print_summary(out: &serde_json::Value) {
+    let status = out["status"].as_str().unwrap_or("?");
+    println!("status: {status}");
+    if let Some(p) = out["path"].as_array().filter(|p| !p.is_empty()) {
+        println!("path: {} waypoints", p.len());
+        for q in p {
+            let v: Vec<String> = q
+                .as_array()
+                .into_iter()
+                .flatten()
+                .map(|x| format!("{:7.3}", x.as_f64().unwrap_or(f64::NAN)))
+                .collect();
+            println!("  [{}]", v.join(", "));
+        }
+    }
+    if let Some(d) = out["trajectory"]["duration_s"].as_f64() {
+        let n = out["trajectory"]["t"].as_array().map_or(0, |t| t.len());
+        println!(
+            "trajectory: {d:.3} s, {n} samples at {} Hz",
+            out["trajectory"]["rate_hz"]
+        );
+    }
+    if out.get("camera").is_some() {
+        println!(
+            "in collision: camera {}, link {}",
+            out["camera"], out["link"]
+        );
+    }
+    println!(
+        "planning time: {:.1} ms, {} checks",
+        out["time_s"].as_f64().unwrap_or(0.0) * 1e3,
+        out["checks"]
+    );
+}

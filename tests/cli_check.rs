@@ -1,0 +1,258 @@
+//! `argus check` end to end: rendered and file frames, JSON and table output, exit codes, and
+//! one clear line for every kind of bad input.
+
+mod common;
+
+use common::*;
+
+#[test]
+fn figure_5_expectations_hold_on_rendered_frames() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let o = argus(&["check", path.to_str().unwrap(), "--json"], dir.path());
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stdout {}\nstderr {}",
+        stdout(&o),
+        stderr(&o)
+    );
+    let lines: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4);
+    let cases: Vec<&str> = lines.iter().map(|l| l["case"].as_str().unwrap()).collect();
+    assert_eq!(cases, ["a", "b", "c", "d"]);
+    for l in &lines {
+        assert_eq!(l["reason"], "images");
+        assert_eq!(l["cameras"].as_array().unwrap().len(), 2);
+        assert_eq!(l["cameras"][0]["name"], "cam0");
+        assert!(l["cameras"][1]["obstacle"].is_boolean() && l["cameras"][1]["pseudo"].is_boolean());
+        assert_eq!(l["ok"], true);
+    }
+}
+
+#[test]
+fn configs_from_options_and_file_in_input_order() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let csv = dir.path().join("q.csv");
+    std::fs::write(&csv, "# x, y, yaw\n-0.7,0.7,0\n0.7,-0.8,0 # free\n").unwrap();
+    let o = argus(
+        &[
+            "check",
+            path.to_str().unwrap(),
+            "--config",
+            "0.6,0,0",
+            "--configs",
+            csv.to_str().unwrap(),
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let lines: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let got: Vec<(bool, &str)> = lines
+        .iter()
+        .map(|l| {
+            (
+                l["collision"].as_bool().unwrap(),
+                l["case"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(got, [(true, "c"), (true, "d"), (false, "a")]);
+    assert_eq!(lines[0]["q"], serde_json::json!([0.6, 0.0, 0.0]));
+    // The readable table has a header and one row per configuration.
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "0.6,0,0"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0));
+    let out = stdout(&o);
+    assert!(
+        out.lines().next().unwrap().contains("verdict") && out.contains("collision"),
+        "{out}"
+    );
+}
+
+#[test]
+fn frames_from_png_files_give_the_same_verdicts() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let frames = dir.path().join("frames");
+    let o = argus(
+        &[
+            "render",
+            path.to_str().unwrap(),
+            "--out",
+            frames.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let with_files = FIGURE5
+        .replace("look_at = [0.0, 0.0, 0.4]\n[[camera]]", "look_at = [0.0, 0.0, 0.4]\nreference = \"frames/cam0_reference.png\"\ncurrent = \"frames/cam0_current.png\"\n[[camera]]")
+        .replacen(
+            "look_at = [0.0, 0.0, 0.4]\n[[obstacle]]",
+            "look_at = [0.0, 0.0, 0.4]\nreference = [\"frames/cam1_reference.png\"]\ncurrent = \"frames/cam1_current.png\"\n[[obstacle]]",
+            1,
+        );
+    assert_eq!(
+        with_files.matches("current = \"frames").count(),
+        2,
+        "{with_files}"
+    );
+    let p2 = dir.path().join("files.toml");
+    std::fs::write(&p2, &with_files).unwrap();
+    let o = argus(&["check", p2.to_str().unwrap(), "--json"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn a_failed_expectation_exits_2() {
+    let wrong = FIGURE5.replacen(
+        "collision = false\ncase = \"a\"",
+        "collision = true\ncase = \"d\"",
+        1,
+    );
+    let (dir, path) = write_scenario(&wrong);
+    let o = argus(&["check", path.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stdout(&o).contains("EXPECTED"), "{}", stdout(&o));
+}
+
+/// Runs `check` on a broken variant and returns the one error line.
+fn error_of(scenario: &str, extra: &[&str], setup: impl FnOnce(&std::path::Path)) -> String {
+    let (dir, path) = write_scenario(scenario);
+    setup(dir.path());
+    let mut args = vec!["check", path.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = argus(&args, dir.path());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "expected exit 1, stderr: {err}");
+    let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(errors.len(), 1, "one error line: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    errors[0].to_string()
+}
+
+#[test]
+fn bad_input_gets_one_clear_line() {
+    let none = |_: &std::path::Path| {};
+    // Missing scenario file.
+    let e = error_of(FIGURE5, &[], |d| {
+        std::fs::remove_file(d.join("scenario.toml")).unwrap()
+    });
+    assert!(e.contains("scenario.toml"), "{e}");
+    // URDF that does not parse.
+    let e = error_of(FIGURE5, &[], |d| {
+        std::fs::write(d.join("planar.urdf"), "<robot><link").unwrap()
+    });
+    assert!(e.contains("planar.urdf") && e.contains("robot.urdf"), "{e}");
+    // Missing mesh.
+    let e = error_of(FIGURE5, &[], |d| {
+        let urdf = PLANAR_URDF.replacen(
+            "<box size=\"0.3 0.3 1.0\"/>",
+            "<mesh filename=\"body.stl\"/>",
+            1,
+        );
+        std::fs::write(d.join("planar.urdf"), urdf).unwrap();
+    });
+    assert!(e.contains("body.stl") && e.contains("'body'"), "{e}");
+    // Unknown joint names.
+    let e = error_of(
+        &FIGURE5.replace(
+            "current = [0.0, 0.0, 0.0]",
+            "joints = [\"x\", \"y\", \"roll\"]\ncurrent = [0.0, 0.0, 0.0]",
+        ),
+        &[],
+        none,
+    );
+    assert!(e.contains("'roll'"), "{e}");
+    // Configurations of the wrong length, with NaN, outside limits.
+    let e = error_of(FIGURE5, &["--config", "0.1,0.2"], none);
+    assert!(e.contains("2 values") && e.contains("3 joints"), "{e}");
+    let e = error_of(FIGURE5, &["--config", "0.1,NaN,0"], none);
+    assert!(e.contains("'y'") && e.contains("not finite"), "{e}");
+    let e = error_of(FIGURE5, &["--config", "3.0,0,0"], none);
+    assert!(e.contains("'x'") && e.contains("limits"), "{e}");
+    // theta >= C.
+    let e = error_of(&FIGURE5.replace("theta = 1", "theta = 2"), &[], none);
+    assert!(e.contains("theta"), "{e}");
+    // Fewer than 2 cameras.
+    let one = FIGURE5.replacen("theta = 1", "theta = 0", 1);
+    let cut = one.find("[[camera]]\nname = \"cam1\"").unwrap();
+    let rest = &one[cut..];
+    let end = rest.find("[[obstacle]]").unwrap();
+    let one = format!("{}{}", &one[..cut], &rest[end..]);
+    let e = error_of(&one, &[], none);
+    assert!(e.contains("camera") && e.contains("2"), "{e}");
+    // A camera that sees none of the workspace box.
+    let e = error_of(
+        &FIGURE5.replacen("look_at = [0.0, 0.0, 0.4]", "look_at = [-8.0, 0.0, 2.0]", 1),
+        &[],
+        none,
+    );
+    assert!(
+        e.contains("cam0") && e.contains("none of the workspace"),
+        "{e}"
+    );
+    // An image whose size differs from its camera.
+    let e = error_of(
+        &FIGURE5.replacen(
+            "look_at = [0.0, 0.0, 0.4]\n",
+            "look_at = [0.0, 0.0, 0.4]\nreference = \"r.png\"\ncurrent = \"c.png\"\n",
+            1,
+        ),
+        &[],
+        |d| {
+            image::RgbImage::new(320, 240)
+                .save(d.join("r.png"))
+                .unwrap();
+            image::RgbImage::new(100, 50).save(d.join("c.png")).unwrap();
+        },
+    );
+    assert!(
+        e.contains("cam0") && e.contains("100x50") && e.contains("320x240"),
+        "{e}"
+    );
+    // A missing frame file.
+    let e = error_of(
+        &FIGURE5.replacen(
+            "look_at = [0.0, 0.0, 0.4]\n",
+            "look_at = [0.0, 0.0, 0.4]\nreference = \"r.png\"\ncurrent = \"c.png\"\n",
+            1,
+        ),
+        &[],
+        none,
+    );
+    assert!(
+        e.contains("r.png") && e.contains("camera[0].reference[0]"),
+        "{e}"
+    );
+    // An unknown key.
+    let e = error_of(
+        &FIGURE5.replace("theta = 1", "theta = 1\nthetta = 2"),
+        &[],
+        none,
+    );
+    assert!(e.contains("thetta") && e.contains("scenario.toml"), "{e}");
+}
+
+#[test]
+fn a_camera_seeing_part_of_the_box_is_a_warning() {
+    let partial = FIGURE5.replacen("look_at = [0.0, 0.0, 0.4]", "look_at = [0.0, 1.2, 0.4]", 1);
+    let (dir, path) = write_scenario(&partial);
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "0,0,0"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: camera 'cam0' sees only"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -1,0 +1,118 @@
+//! Fixtures for the command-line tests: small scenario folders written into temporary dirs.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The planar mobile robot of the paper's figures (x, y, yaw; a tall box body).
+pub const PLANAR_URDF: &str = r#"<?xml version="1.0"?>
+<robot name="planar">
+  <link name="world"/>
+  <link name="carriage_x"/>
+  <link name="carriage_y"/>
+  <link name="body">
+    <visual><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></visual>
+    <collision><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></collision>
+  </link>
+  <joint name="x" type="prismatic"><parent link="world"/><child link="carriage_x"/>
+    <axis xyz="1 0 0"/><limit lower="-1.45" upper="1.45" velocity="1" effort="1"/></joint>
+  <joint name="y" type="prismatic"><parent link="carriage_x"/><child link="carriage_y"/>
+    <axis xyz="0 1 0"/><limit lower="-1.45" upper="1.45" velocity="1" effort="1"/></joint>
+  <joint name="yaw" type="revolute"><parent link="carriage_y"/><child link="body"/>
+    <origin xyz="0 0 0.001"/><axis xyz="0 0 1"/><limit lower="-3.2" upper="3.2" velocity="1" effort="1"/></joint>
+</robot>
+"#;
+
+/// Figure 5's scene: two cameras 90° apart, objects hidden behind the robot from each camera,
+/// one visible in both; [[check]] entries for cases a–d.
+pub const FIGURE5: &str = r#"
+name = "figure5"
+description = "Paper Figure 5: one configuration per case"
+[robot]
+urdf = "planar.urdf"
+current = [0.0, 0.0, 0.0]
+[workspace]
+min = [-1.5, -1.5, 0.0]
+max = [1.5, 1.5, 1.2]
+[checker]
+theta = 1
+[[camera]]
+name = "cam0"
+width = 320
+height = 240
+fx = 260.0
+fy = 260.0
+cx = 159.5
+cy = 119.5
+position = [-4.0, 0.0, 2.0]
+look_at = [0.0, 0.0, 0.4]
+[[camera]]
+name = "cam1"
+width = 320
+height = 240
+fx = 260.0
+fy = 260.0
+cx = 159.5
+cy = 119.5
+position = [0.0, -4.0, 2.0]
+look_at = [0.0, 0.0, 0.4]
+[[obstacle]]
+name = "hidden_from_cam0"
+shape = "box"
+size = [0.15, 0.15, 0.15]
+position = [0.6, 0.0, 0.076]
+[[obstacle]]
+name = "hidden_from_cam1"
+shape = "box"
+size = [0.15, 0.15, 0.15]
+position = [0.0, 0.6, 0.076]
+[[obstacle]]
+name = "visible"
+shape = "box"
+size = [0.15, 0.15, 0.15]
+position = [-0.7, 0.7, 0.076]
+[[check]]
+q = [0.7, -0.8, 0.0]
+collision = false
+case = "a"
+[[check]]
+q = [0.0, 0.0, 0.0]
+collision = false
+case = "b"
+[[check]]
+q = [0.6, 0.0, 0.0]
+collision = true
+case = "c"
+[[check]]
+q = [-0.7, 0.7, 0.0]
+collision = true
+case = "d"
+"#;
+
+/// Writes `scenario` (and the planar URDF) into a fresh temporary folder.
+pub fn write_scenario(scenario: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("planar.urdf"), PLANAR_URDF).unwrap();
+    let path = dir.path().join("scenario.toml");
+    std::fs::write(&path, scenario).unwrap();
+    (dir, path)
+}
+
+/// Runs the `argus` binary.
+pub fn argus(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_argus"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("argus runs")
+}
+
+/// stdout as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// stderr as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
