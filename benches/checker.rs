@@ -1,0 +1,78 @@
+//! Checker speed on the default cell (UR5, 4 cameras, 640x480, a person and a box):
+//! per-configuration predicate, per-frame scene update (1 thread and all threads), motion
+//! check, and rendering a frame set.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+
+fn setup() -> argus_scenarios::LoadedScenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library/default_cell/scenario.toml");
+    argus_scenarios::load(&path).expect("default cell loads")
+}
+
+fn random_configs(l: &argus_scenarios::LoadedScenario, n: usize) -> Vec<Vec<f64>> {
+    let robot = l.checker.robot();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    (0..n)
+        .map(|_| {
+            (0..robot.dof())
+                .map(|k| {
+                    let j = robot.active_joint(k);
+                    rng.random_range(j.limits.lower.max(-3.2)..j.limits.upper.min(3.2))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn predicate(c: &mut Criterion) {
+    let l = setup();
+    let scene = l.scene().unwrap();
+    let configs = random_configs(&l, 1024);
+    let mut s = l.checker.scratch();
+    let mut k = 0;
+    c.bench_function("predicate/is_free (default cell, random q)", |b| {
+        b.iter(|| {
+            k = (k + 1) % configs.len();
+            black_box(l.checker.is_free(&scene, &configs[k], &mut s).unwrap())
+        })
+    });
+    c.bench_function("predicate/check detailed (default cell, random q)", |b| {
+        b.iter(|| {
+            k = (k + 1) % configs.len();
+            black_box(l.checker.check(&scene, &configs[k], &mut s).unwrap())
+        })
+    });
+    let plan = l.scenario.plan.clone().unwrap();
+    c.bench_function("motion/check_motion start->goal (default cell)", |b| {
+        b.iter(|| black_box(l.checker.check_motion(&scene, &plan.start, &plan.goal, &mut s).unwrap()))
+    });
+}
+
+fn scene_update(c: &mut Criterion) {
+    let l = setup();
+    let q = l.scenario.robot.current.clone();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let mut g = c.benchmark_group("scene");
+    g.sample_size(20);
+    g.bench_function("update 4 cameras, 1 thread", |b| {
+        b.iter(|| one.install(|| black_box(l.checker.scene(&l.current_frames, &q).unwrap())))
+    });
+    g.bench_function("update 4 cameras, all threads", |b| {
+        b.iter(|| black_box(l.checker.scene(&l.current_frames, &q).unwrap()))
+    });
+    g.bench_function("foreground 1 camera", |b| b.iter(|| black_box(l.checker.foreground(0, &l.current_frames[0]).unwrap())));
+    g.bench_function("render 4 cameras 640x480", |b| {
+        b.iter(|| {
+            for k in 0..4 {
+                black_box(argus_scenarios::load::render_frames(&l.scenario, &l.checker, k));
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, predicate, scene_update);
+criterion_main!(benches);
