@@ -72,6 +72,27 @@ pub enum PlannerError {
         /// The name that was given.
         name: String,
     },
+    /// A link name (e.g. in a list of disabled collision pairs) is not a link of the robot.
+    #[error("unknown link '{name}'")]
+    UnknownLink {
+        /// The name that was given.
+        name: String,
+    },
+    /// An object name (e.g. in a list of ignored contacts) is not a known static object.
+    #[error("unknown static object '{name}'")]
+    UnknownObject {
+        /// The name that was given.
+        name: String,
+    },
+    /// Collision geometry that cannot be used: invalid sizes, a non-finite pose, a mesh whose
+    /// convex hull is degenerate, or a duplicated object name.
+    #[error("geometry of {owner}: {reason}")]
+    InvalidGeometry {
+        /// The owner, e.g. `link 'forearm'` or `object 'table'`.
+        owner: String,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 /// Shorthand for results carrying a [`PlannerError`].

@@ -12,6 +12,10 @@
 //!   generation the caller bumps when new camera frames arrive, and only edges on candidate
 //!   paths are re-checked.
 //!
+//! Known geometry — joint limits, self-collision, modelled static obstacles such as tables —
+//! is checked exactly by [`KnownGeometry`] (module [`collision`]) and combined with any other
+//! checker by [`And`].
+//!
 //! Paths can be post-processed with [`simplify`](mod@simplify) (shortcutting, smoothing).
 //! Nearest neighbours come from an incremental k-d tree ([`KdTree`]).
 //!
@@ -33,6 +37,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod collision;
 mod error;
 pub mod lazy_prm;
 pub mod nn;
@@ -46,6 +51,7 @@ pub mod status;
 pub mod termination;
 pub mod validity;
 
+pub use collision::{And, KnownGeometry, SelfCollision, StaticGeometry};
 pub use error::{PlannerError, Result};
 pub use lazy_prm::{LazyPrm, LazyPrmStats};
 pub use nn::KdTree;

@@ -1,0 +1,336 @@
+//! [`KnownGeometry`] — joint limits ∧ no self-collision ∧ no static obstacle hit — as a
+//! planner validity, its conservative motion check, and the [`And`] combinator.
+
+use std::sync::Arc;
+
+use argus_checker::geometry::Shape;
+use argus_checker::{CheckerError, GeometrySource, RobotModel};
+use nalgebra::Isometry3;
+
+use super::bodies::RobotBodies;
+use super::sampling::{ContactSampling, Scratch, with_scratch};
+use super::self_collision::SelfCollision;
+use super::static_geometry::StaticGeometry;
+use crate::error::{Result, positive};
+use crate::validity::{MotionValidity, StateValidity};
+
+/// Default largest displacement of any robot point between two motion samples, in metres.
+pub const DEFAULT_MAX_STEP_M: f64 = 0.005;
+
+/// Largest number of pieces a motion is split into; longer motions are reported invalid.
+const MAX_PIECES: f64 = (1u64 << 32) as f64;
+
+/// What makes a configuration invalid, with names for messages.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CollisionKind {
+    /// Two links of the robot intersect.
+    SelfCollision {
+        /// Name of the first link (lower index).
+        a: String,
+        /// Name of the second link.
+        b: String,
+    },
+    /// A link intersects a static object.
+    Static {
+        /// Name of the link.
+        link: String,
+        /// Name of the object.
+        object: String,
+    },
+    /// A joint value is outside its limits or not finite.
+    Limits {
+        /// Name of the joint.
+        joint: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// The configuration is malformed otherwise (e.g. wrong length).
+    Invalid {
+        /// The robot model's description of the problem.
+        reason: String,
+    },
+}
+
+/// Why [`KnownGeometry::explain`] found a configuration invalid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Collision {
+    /// The first failing check, in checking order (limits, self, static).
+    pub kind: CollisionKind,
+}
+
+impl std::fmt::Display for Collision {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.kind {
+            CollisionKind::SelfCollision { a, b } => {
+                write!(f, "self-collision between links '{a}' and '{b}'")
+            }
+            CollisionKind::Static { link, object } => {
+                write!(f, "link '{link}' hits static object '{object}'")
+            }
+            CollisionKind::Limits { joint, value } => {
+                write!(f, "joint '{joint}' value {value} is outside its limits")
+            }
+            CollisionKind::Invalid { reason } => write!(f, "invalid configuration: {reason}"),
+        }
+    }
+}
+
+/// Which check failed, by index.
+enum Hit {
+    SelfPair(usize, usize),
+    Static(usize, usize),
+}
+
+/// Validity from the known geometry: `q` is valid when it is within the joint limits, the
+/// robot is free of itself (if a [`SelfCollision`] is set) and of the static objects (if a
+/// [`StaticGeometry`] is set). All tests are exact (parry3d) on the `<collision>` geometry.
+///
+/// As a [`MotionValidity`] it **samples** the straight joint-space segment, at a resolution
+/// derived from [`RobotModel::motion_bounds`]: between consecutive samples no robot point
+/// moves more than `max_step_m` (bound `Σ_k |Δq_k| r_k`). Since each sample is exact but the
+/// motion in between is not seen, every sample (end points included) must keep the robot
+/// `max_step_m / 2` away from the static objects and two checked links `max_step_m` apart
+/// (every shape grown by `max_step_m / 2`). Then any configuration between two samples lies
+/// within `max_step_m / 2` of one of them, so a motion reported free has no colliding
+/// configuration anywhere on it. The price: motions starting or ending closer than that to an
+/// obstacle are rejected. Joint limits are checked at the end points (the box is convex).
+///
+/// `Sync`; checks allocate nothing (per-thread scratch buffers).
+#[derive(Debug, Clone)]
+pub struct KnownGeometry {
+    robot: Arc<RobotModel>,
+    bodies: RobotBodies,
+    self_collision: Option<SelfCollision>,
+    statics: Option<StaticGeometry>,
+    bounds: Vec<f64>,
+    max_step_m: f64,
+}
+
+impl KnownGeometry {
+    /// Joint limits of `robot` only; add checks with [`KnownGeometry::with_self_collision`] and
+    /// [`KnownGeometry::with_statics`]. `max_step_m` starts at [`DEFAULT_MAX_STEP_M`].
+    ///
+    /// # Errors
+    /// [`PlannerError::InvalidGeometry`](crate::PlannerError::InvalidGeometry) for collision
+    /// geometry that cannot be converted.
+    pub fn new(robot: Arc<RobotModel>) -> Result<Self> {
+        let bodies = RobotBodies::new(&robot)?;
+        let bounds = robot.motion_bounds(GeometrySource::Collision);
+        Ok(Self {
+            robot,
+            bodies,
+            self_collision: None,
+            statics: None,
+            bounds,
+            max_step_m: DEFAULT_MAX_STEP_M,
+        })
+    }
+
+    /// Adds (or replaces) the self-collision check; see [`SelfCollision::with_sampling`].
+    pub fn with_self_collision(
+        mut self,
+        disabled: &[(String, String)],
+        sampling: &ContactSampling,
+    ) -> Result<Self> {
+        self.self_collision = Some(SelfCollision::with_sampling(
+            &self.robot,
+            disabled,
+            sampling,
+        )?);
+        Ok(self)
+    }
+
+    /// Adds (or replaces) the static objects; `ignored` lists `(link, object)` name pairs not
+    /// to check, and contacts present in every configuration of `sampling` are ignored too
+    /// (see [`StaticGeometry::ignore_contacts`]).
+    pub fn with_statics(
+        mut self,
+        objects: Vec<(String, Shape, Isometry3<f64>)>,
+        ignored: &[(String, String)],
+        sampling: &ContactSampling,
+    ) -> Result<Self> {
+        let mut statics = StaticGeometry::new(objects)?;
+        statics.ignore_contacts(&self.robot, &self.bodies, ignored, sampling)?;
+        self.statics = Some(statics);
+        Ok(self)
+    }
+
+    /// Sets the largest displacement of any robot point between motion samples, in metres
+    /// (finite, positive).
+    pub fn with_max_step(mut self, max_step_m: f64) -> Result<Self> {
+        self.max_step_m = positive("max_step_m", max_step_m)?;
+        Ok(self)
+    }
+
+    /// The robot model.
+    pub fn robot(&self) -> &Arc<RobotModel> {
+        &self.robot
+    }
+
+    /// The self-collision check, if set.
+    pub fn self_collision(&self) -> Option<&SelfCollision> {
+        self.self_collision.as_ref()
+    }
+
+    /// The static objects, if set.
+    pub fn statics(&self) -> Option<&StaticGeometry> {
+        self.statics.as_ref()
+    }
+
+    /// The motion sampling step in metres.
+    pub fn max_step_m(&self) -> f64 {
+        self.max_step_m
+    }
+
+    /// The first geometric hit with links at `poses`: self pairs within `self_margin`, then
+    /// link–object pairs within `static_margin`.
+    fn first_hit(
+        &self,
+        poses: &[Isometry3<f64>],
+        self_margin: f64,
+        static_margin: f64,
+    ) -> Option<Hit> {
+        if let Some((a, b)) = self
+            .self_collision
+            .as_ref()
+            .and_then(|s| s.colliding_pair_within(poses, self_margin))
+        {
+            return Some(Hit::SelfPair(a, b));
+        }
+        self.statics
+            .as_ref()
+            .and_then(|s| s.colliding_within(poses, &self.bodies, static_margin))
+            .map(|(l, o)| Hit::Static(l, o))
+    }
+
+    /// Whether there is any geometric check at all.
+    fn has_geometry_checks(&self) -> bool {
+        self.self_collision.is_some() || self.statics.as_ref().is_some_and(|s| !s.is_empty())
+    }
+
+    /// Why `q` is invalid (the first failing check, with link, object and joint names), or
+    /// `None` if it is valid. Allocates; meant for messages, not the planning loop.
+    pub fn explain(&self, q: &[f64]) -> Option<Collision> {
+        if let Err(e) = self.robot.validate_config(q) {
+            let kind = match e {
+                CheckerError::OutOfLimit { joint, value, .. }
+                | CheckerError::NotFinite { joint, value } => {
+                    CollisionKind::Limits { joint, value }
+                }
+                other => CollisionKind::Invalid {
+                    reason: other.to_string(),
+                },
+            };
+            return Some(Collision { kind });
+        }
+        let mut poses = Vec::new();
+        self.robot.link_poses(q, &mut poses);
+        let kind = match self.first_hit(&poses, 0.0, 0.0)? {
+            Hit::SelfPair(a, b) => CollisionKind::SelfCollision {
+                a: self.bodies.link_name(a).to_string(),
+                b: self.bodies.link_name(b).to_string(),
+            },
+            Hit::Static(l, o) => CollisionKind::Static {
+                link: self.bodies.link_name(l).to_string(),
+                object: self
+                    .statics
+                    .as_ref()
+                    .and_then(|s| s.names().get(o))
+                    .cloned()
+                    .unwrap_or_default(),
+            },
+        };
+        Some(Collision { kind })
+    }
+
+    /// Whether sample `i` of `n` on the segment `a → b` keeps the motion margins.
+    fn sample_clear(&self, s: &mut Scratch, a: &[f64], b: &[f64], i: u64, n: u64) -> bool {
+        let t = i as f64 / n as f64;
+        s.q.clear();
+        s.q.extend(a.iter().zip(b).map(|(x, y)| x + t * (y - x)));
+        self.robot.link_poses(&s.q, &mut s.poses);
+        let step = self.max_step_m;
+        self.first_hit(&s.poses, step, 0.5 * step).is_none()
+    }
+}
+
+impl StateValidity for KnownGeometry {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        if self.robot.validate_config(q).is_err() {
+            return false;
+        }
+        if !self.has_geometry_checks() {
+            return true;
+        }
+        with_scratch(|s| {
+            self.robot.link_poses(q, &mut s.poses);
+            self.first_hit(&s.poses, 0.0, 0.0).is_none()
+        })
+    }
+}
+
+impl MotionValidity for KnownGeometry {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        if self.robot.validate_config(a).is_err() || self.robot.validate_config(b).is_err() {
+            return false;
+        }
+        if !self.has_geometry_checks() {
+            return true;
+        }
+        let travel: f64 = self
+            .bounds
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(r, (x, y))| r * (y - x).abs())
+            .sum();
+        let pieces = (travel / self.max_step_m).ceil().max(1.0);
+        if !(pieces.is_finite() && pieces <= MAX_PIECES) {
+            return false;
+        }
+        let n = pieces as u64;
+        with_scratch(|s| {
+            if !self.sample_clear(s, a, b, n, n) || !self.sample_clear(s, a, b, 0, n) {
+                return false;
+            }
+            // Interior samples coarse to fine (odd multiples of decreasing powers of two), so
+            // a collision mid-segment is found early, without a queue.
+            let mut stride = if n < 2 {
+                0
+            } else {
+                1u64 << (63 - (n - 1).leading_zeros())
+            };
+            while stride > 0 {
+                let mut i = stride;
+                while i < n {
+                    if !self.sample_clear(s, a, b, i, n) {
+                        return false;
+                    }
+                    i += 2 * stride;
+                }
+                stride /= 2;
+            }
+            true
+        })
+    }
+}
+
+/// Both checkers must accept: `And(a, b)` is valid when `a` and `b` are (checked in that
+/// order, so put the cheaper one first — usually [`KnownGeometry`] before the image
+/// predicate). Motions are checked by each side's own [`MotionValidity`]: e.g.
+/// [`KnownGeometry`]'s conservative sampling and a
+/// [`DiscreteMotion`](crate::DiscreteMotion) around the image predicate.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct And<A, B>(pub A, pub B);
+
+impl<A: StateValidity, B: StateValidity> StateValidity for And<A, B> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.0.is_valid(q) && self.1.is_valid(q)
+    }
+}
+
+impl<A: MotionValidity, B: MotionValidity> MotionValidity for And<A, B> {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.0.is_motion_valid(a, b) && self.1.is_motion_valid(a, b)
+    }
+}
