@@ -1,0 +1,451 @@
+//! Known-geometry validity on a small arm: self-collision pair exclusions (adjacent, rigid,
+//! always colliding, user), a table and a floor as static objects, conservative motions,
+//! explanations, and determinism for a seed.
+
+use std::f64::consts::FRAC_PI_2;
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+
+use argus_checker::RobotModel;
+use argus_checker::geometry::{PlacedShape, Shape, TriMesh};
+use argus_checker::robot::LoadOptions;
+use argus_planner::collision::{
+    CollisionKind, ContactSampling, DisableReason, KnownGeometry, SelfCollision, StaticGeometry,
+};
+use argus_planner::{
+    And, DiscreteMotion, FnValidity, JointSpace, MotionValidity, PlannerError, StateValidity,
+};
+use nalgebra::{Isometry3, Point3, Vector3};
+
+/// A base box standing on z = 0; `link0` a vertical column (yaw `j0`); `link1` a short
+/// horizontal capsule at the column's top (pitch `j1`, about y); `link2` a 0.5 m capsule
+/// (pitch `j2`). Folding `j2` towards ±2.8 swings `link2` back into the column `link0`.
+const ARM: &str = r#"
+<robot name="arm3">
+  <link name="base">
+    <collision><origin xyz="0 0 0.05"/><geometry><box size="0.2 0.2 0.1"/></geometry></collision>
+  </link>
+  <link name="link0">
+    <collision><origin xyz="0 0 0.3"/><geometry><cylinder radius="0.04" length="0.6"/></geometry></collision>
+  </link>
+  <link name="link1">
+    <collision><origin xyz="0.1 0 0" rpy="0 1.5707963267948966 0"/><geometry><capsule radius="0.04" length="0.2"/></geometry></collision>
+  </link>
+  <link name="link2">
+    <collision><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/><geometry><capsule radius="0.04" length="0.5"/></geometry></collision>
+  </link>
+  <joint name="j0" type="revolute">
+    <parent link="base"/><child link="link0"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14159" upper="3.14159" velocity="1" effort="1"/>
+  </joint>
+  <joint name="j1" type="revolute">
+    <parent link="link0"/><child link="link1"/><origin xyz="0 0 0.6"/><axis xyz="0 1 0"/>
+    <limit lower="-1.57" upper="1.57" velocity="1" effort="1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="link1"/><child link="link2"/><origin xyz="0.2 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-2.8" upper="2.8" velocity="1" effort="1"/>
+  </joint>
+EXTRA
+</robot>
+"#;
+
+/// A `shroud` sphere around joint `j1` on a joint mimicking `j0` (so it is not rigid with
+/// `link0`, yet `link1` always starts inside it), and a `tool` with a `tip` fixed to `link2`.
+const EXTRA: &str = r#"
+  <link name="shroud">
+    <collision><geometry><sphere radius="0.1"/></geometry></collision>
+  </link>
+  <joint name="j_shroud" type="revolute">
+    <parent link="link0"/><child link="shroud"/><origin xyz="0 0 0.6"/><axis xyz="0 0 1"/>
+    <limit lower="-3.2" upper="3.2" velocity="1" effort="1"/><mimic joint="j0"/>
+  </joint>
+  <link name="tool">
+    <collision><geometry><sphere radius="0.03"/></geometry></collision>
+  </link>
+  <joint name="tool_joint" type="fixed">
+    <parent link="link2"/><child link="tool"/><origin xyz="0.5 0 0"/>
+  </joint>
+  <link name="tip">
+    <collision><geometry><box size="0.02 0.02 0.02"/></geometry></collision>
+  </link>
+  <joint name="tip_joint" type="fixed">
+    <parent link="tool"/><child link="tip"/><origin xyz="0.03 0 0"/>
+  </joint>
+"#;
+
+const STRAIGHT: [f64; 3] = [0.0, 0.0, 0.0];
+const FOLDED: [f64; 3] = [0.0, 0.0, 2.5];
+const REACH_DOWN: [f64; 3] = [0.0, 0.5, 0.5];
+
+fn sampling() -> ContactSampling {
+    ContactSampling {
+        samples: argus_planner::collision::DEFAULT_SAMPLES,
+        seed: 11,
+    }
+}
+
+fn load(extra: &str) -> RobotModel {
+    let xml = ARM.replace("EXTRA", extra);
+    match RobotModel::from_urdf_str(&xml, Path::new("."), &LoadOptions::default()) {
+        Ok(r) => r,
+        Err(e) => panic!("test URDF does not load: {e}"),
+    }
+}
+
+fn names(robot: &RobotModel, (a, b): (usize, usize)) -> (String, String) {
+    let n = |i: usize| robot.links()[i].name.clone();
+    (n(a), n(b))
+}
+
+fn pair(robot: &RobotModel, a: &str, b: &str) -> (usize, usize) {
+    let (a, b) = (robot.link_index(a).unwrap(), robot.link_index(b).unwrap());
+    (a.min(b), a.max(b))
+}
+
+fn reason(sc: &SelfCollision, robot: &RobotModel, a: &str, b: &str) -> Option<DisableReason> {
+    let (a, b) = pair(robot, a, b);
+    sc.disabled_pairs()
+        .iter()
+        .find(|d| (d.a, d.b) == (a, b))
+        .map(|d| d.reason)
+}
+
+fn strings(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
+    pairs
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect()
+}
+
+/// The floor (top at z = 0.005, so the base sinks 5 mm into it) and a table in front of the
+/// arm (x 0.3..0.7, top at z = 0.5).
+fn cell() -> Vec<(String, Shape, Isometry3<f64>)> {
+    vec![
+        (
+            "floor".into(),
+            Shape::Box {
+                size: Vector3::new(3.0, 3.0, 0.02),
+            },
+            Isometry3::translation(0.0, 0.0, -0.005),
+        ),
+        (
+            "table".into(),
+            Shape::Box {
+                size: Vector3::new(0.4, 0.6, 0.5),
+            },
+            Isometry3::translation(0.5, 0.0, 0.25),
+        ),
+    ]
+}
+
+fn known(robot: RobotModel) -> KnownGeometry {
+    KnownGeometry::new(Arc::new(robot))
+        .and_then(|k| k.with_self_collision(&[], &sampling()))
+        .and_then(|k| k.with_statics(cell(), &[], &sampling()))
+        .unwrap()
+}
+
+#[test]
+fn adjacent_pairs_excluded_and_folding_detected() {
+    let robot = load("");
+    let sc = SelfCollision::with_sampling(&robot, &[], &sampling()).unwrap();
+    for (a, b) in [("base", "link0"), ("link0", "link1"), ("link1", "link2")] {
+        assert_eq!(
+            reason(&sc, &robot, a, b),
+            Some(DisableReason::Adjacent),
+            "{a}-{b}"
+        );
+    }
+    let mut checked: Vec<_> = sc
+        .checked_pairs()
+        .iter()
+        .map(|&p| names(&robot, p))
+        .collect();
+    checked.sort();
+    let expected = strings(&[("base", "link1"), ("base", "link2"), ("link0", "link2")]);
+    assert_eq!(checked, expected);
+    assert!(sc.is_free(&robot, &STRAIGHT));
+    assert!(!sc.is_free(&robot, &FOLDED));
+    assert!(!sc.is_free(&robot, &[0.0, 0.0]), "wrong length is not free");
+    let mut poses = Vec::new();
+    robot.link_poses(&FOLDED, &mut poses);
+    let hit = sc.colliding_pair(&poses).map(|p| names(&robot, p));
+    assert_eq!(hit, Some(("link0".into(), "link2".into())));
+    // The same through KnownGeometry, with names.
+    let k = known(robot);
+    assert!(k.is_valid(&STRAIGHT));
+    assert!(!k.is_valid(&FOLDED));
+    let why = k.explain(&FOLDED).unwrap();
+    assert_eq!(
+        why.kind,
+        CollisionKind::SelfCollision {
+            a: "link0".into(),
+            b: "link2".into()
+        }
+    );
+    assert!(why.to_string().contains("link2"));
+    assert_eq!(k.explain(&STRAIGHT), None);
+}
+
+#[test]
+fn always_colliding_rigid_and_adjacent_through_fixed_joints() {
+    let robot = load(EXTRA);
+    let sc = SelfCollision::with_sampling(&robot, &[], &sampling()).unwrap();
+    let r = |a, b| reason(&sc, &robot, a, b);
+    assert_eq!(r("shroud", "link1"), Some(DisableReason::AlwaysColliding));
+    assert_eq!(r("shroud", "link0"), Some(DisableReason::Adjacent));
+    assert_eq!(r("link2", "tool"), Some(DisableReason::Adjacent));
+    assert_eq!(r("tool", "tip"), Some(DisableReason::Adjacent));
+    assert_eq!(r("link2", "tip"), Some(DisableReason::Rigid));
+    // link1 is adjacent to the rigid body {link2, tool, tip} as a whole.
+    assert_eq!(r("link1", "tool"), Some(DisableReason::Adjacent));
+    assert_eq!(r("link1", "tip"), Some(DisableReason::Adjacent));
+    // Sometimes free, sometimes not: checked.
+    assert!(
+        sc.checked_pairs()
+            .contains(&pair(&robot, "shroud", "link2"))
+    );
+    assert!(sc.checked_pairs().contains(&pair(&robot, "link0", "tool")));
+    assert!(
+        sc.is_free(&robot, &STRAIGHT),
+        "the always-colliding pair is not checked"
+    );
+    assert_eq!(
+        SelfCollision::with_sampling(
+            &robot,
+            &[],
+            &ContactSampling {
+                samples: 0,
+                seed: 1
+            }
+        )
+        .err(),
+        Some(PlannerError::InvalidParameter {
+            name: "samples",
+            value: 0.0,
+            reason: "at least one configuration is needed to call a pair always colliding",
+        })
+    );
+}
+
+#[test]
+fn user_disabled_pairs_are_honoured_and_unknown_names_rejected() {
+    let robot = load("");
+    let sc =
+        SelfCollision::with_sampling(&robot, &strings(&[("link2", "link0")]), &sampling()).unwrap();
+    assert_eq!(
+        reason(&sc, &robot, "link0", "link2"),
+        Some(DisableReason::User)
+    );
+    let d = sc
+        .disabled_pairs()
+        .iter()
+        .find(|d| d.reason == DisableReason::User)
+        .unwrap();
+    assert_eq!((d.a_name.as_str(), d.b_name.as_str()), ("link0", "link2"));
+    assert!(!sc.checked_pairs().contains(&pair(&robot, "link0", "link2")));
+    assert!(sc.is_free(&robot, &FOLDED));
+    let err = SelfCollision::new(&robot, &strings(&[("link0", "nope")])).err();
+    assert_eq!(
+        err,
+        Some(PlannerError::UnknownLink {
+            name: "nope".into()
+        })
+    );
+}
+
+#[test]
+fn table_hit_reaching_down_free_above_and_base_on_floor_ignored() {
+    let k = known(load(""));
+    assert!(k.is_valid(&STRAIGHT));
+    assert!(!k.is_valid(&REACH_DOWN));
+    assert_eq!(
+        k.explain(&REACH_DOWN).map(|c| c.kind),
+        Some(CollisionKind::Static {
+            link: "link2".into(),
+            object: "table".into()
+        })
+    );
+    // The base stands in the floor in every configuration: ignored automatically, reported.
+    let statics = k.statics().unwrap();
+    let ignored: Vec<_> = statics
+        .ignored()
+        .iter()
+        .map(|c| (c.link_name.as_str(), c.object_name.as_str(), c.reason))
+        .collect();
+    assert_eq!(ignored, [("base", "floor", DisableReason::AlwaysColliding)]);
+    // Standalone StaticGeometry gives indices.
+    let robot = k.robot();
+    let mut poses = Vec::new();
+    robot.link_poses(&REACH_DOWN, &mut poses);
+    let bodies = k.self_collision().unwrap().bodies();
+    let hit = statics.colliding(&poses, bodies);
+    assert_eq!(hit, Some((robot.link_index("link2").unwrap(), 1)));
+    // Without the automatic exclusion, the base hits the floor everywhere.
+    let raw = StaticGeometry::new(cell()).unwrap();
+    robot.link_poses(&STRAIGHT, &mut poses);
+    assert_eq!(raw.colliding(&poses, bodies), Some((0, 0)));
+}
+
+#[test]
+fn user_ignored_contacts_and_unknown_names() {
+    let robot = Arc::new(load(""));
+    let with = |ignored: &[(&str, &str)]| {
+        KnownGeometry::new(robot.clone())
+            .and_then(|k| k.with_statics(cell(), &strings(ignored), &sampling()))
+    };
+    let k = with(&[("link2", "table")]).unwrap();
+    assert!(k.is_valid(&REACH_DOWN));
+    let reasons: Vec<_> = k
+        .statics()
+        .unwrap()
+        .ignored()
+        .iter()
+        .map(|c| c.reason)
+        .collect();
+    assert!(reasons.contains(&DisableReason::User));
+    assert_eq!(
+        with(&[("link2", "fence")]).err(),
+        Some(PlannerError::UnknownObject {
+            name: "fence".into()
+        })
+    );
+    assert_eq!(
+        with(&[("arm", "table")]).err(),
+        Some(PlannerError::UnknownLink { name: "arm".into() })
+    );
+    let mut twice = cell();
+    twice.push(twice[1].clone());
+    assert!(matches!(
+        with_objects(&robot, twice),
+        Err(PlannerError::InvalidGeometry { owner, .. }) if owner == "object 'table'"
+    ));
+}
+
+fn with_objects(
+    robot: &Arc<RobotModel>,
+    objects: Vec<(String, Shape, Isometry3<f64>)>,
+) -> Result<KnownGeometry, PlannerError> {
+    KnownGeometry::new(robot.clone()).and_then(|k| k.with_statics(objects, &[], &sampling()))
+}
+
+#[test]
+fn motion_through_the_table_is_invalid_even_with_free_end_points() {
+    let k = known(load(""));
+    // Yawing from one side to the other sweeps the lowered link2 through the table.
+    let a = [FRAC_PI_2, 0.5, 0.5];
+    let b = [-FRAC_PI_2, 0.5, 0.5];
+    assert!(k.is_valid(&a) && k.is_valid(&b));
+    assert!(!k.is_motion_valid(&a, &b));
+    // Above the table the same yaw is free.
+    assert!(k.is_motion_valid(&[FRAC_PI_2, 0.0, 0.0], &[-FRAC_PI_2, 0.0, 0.0]));
+    // And: the other side's own motion check is used too.
+    let space = JointSpace::uniform(3, -3.2, 3.2).unwrap();
+    let everything =
+        DiscreteMotion::new(space.clone(), FnValidity(|_: &[f64]| true), 0.01).unwrap();
+    let both = And(&k, &everything);
+    assert!(!both.is_motion_valid(&a, &b));
+    assert!(both.is_motion_valid(&STRAIGHT, &[0.3, 0.0, 0.0]));
+    let no_positive_yaw =
+        DiscreteMotion::new(space, FnValidity(|q: &[f64]| q[0] < 0.2), 0.01).unwrap();
+    let both = And(&k, &no_positive_yaw);
+    assert!(both.is_valid(&STRAIGHT));
+    assert!(!both.is_motion_valid(&STRAIGHT, &[0.3, 0.0, 0.0]));
+    assert!(!And(&k, &no_positive_yaw).is_valid(&REACH_DOWN));
+}
+
+#[test]
+fn motion_samples_keep_half_a_step_of_clearance() {
+    // A shelf 2 mm under link2 in the straight configuration (link2's bottom is at 0.66).
+    let shelf = (
+        "shelf".to_string(),
+        Shape::Box {
+            size: Vector3::new(0.4, 0.6, 0.1),
+        },
+        Isometry3::translation(0.5, 0.0, 0.658 - 0.05),
+    );
+    let robot = Arc::new(load(""));
+    let k = with_objects(&robot, vec![shelf]).unwrap();
+    assert!(k.is_valid(&STRAIGHT));
+    // 2 mm < max_step_m / 2 = 2.5 mm: not certifiable as a motion.
+    assert!(!k.is_motion_valid(&STRAIGHT, &STRAIGHT));
+    let fine = k.clone().with_max_step(0.002).unwrap();
+    assert!(fine.is_motion_valid(&STRAIGHT, &STRAIGHT));
+    assert!(k.clone().with_max_step(0.0).is_err());
+}
+
+#[test]
+fn explain_reports_limits_and_malformed_configurations() {
+    let k = known(load(""));
+    assert_eq!(
+        k.explain(&[0.0, 2.0, 0.0]).map(|c| c.kind),
+        Some(CollisionKind::Limits {
+            joint: "j1".into(),
+            value: 2.0
+        })
+    );
+    assert!(!k.is_valid(&[0.0, 2.0, 0.0]));
+    assert!(matches!(
+        k.explain(&[0.0]).map(|c| c.kind),
+        Some(CollisionKind::Invalid { .. })
+    ));
+    assert!(!k.is_valid(&[0.0]));
+    assert!(!k.is_motion_valid(&STRAIGHT, &[0.0, 2.0, 0.0]));
+}
+
+#[test]
+fn degenerate_mesh_hull_is_an_error_naming_the_link() {
+    let mut robot = load("");
+    let p = Point3::new(0.1, 0.0, 0.0);
+    let flat = TriMesh {
+        vertices: vec![p; 4],
+        triangles: vec![[0, 1, 2]],
+    };
+    robot
+        .attach(
+            "link2",
+            PlacedShape {
+                shape: Shape::Mesh(Arc::new(flat)),
+                origin: Isometry3::identity(),
+            },
+        )
+        .unwrap();
+    match SelfCollision::new(&robot, &[]) {
+        Err(PlannerError::InvalidGeometry { owner, .. }) => assert_eq!(owner, "link 'link2'"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn same_seed_same_exclusions_and_checks_are_sync() {
+    fn assert_sync<T: Sync + Send>() {}
+    assert_sync::<KnownGeometry>();
+    assert_sync::<SelfCollision>();
+    assert_sync::<StaticGeometry>();
+    let robot = load(EXTRA);
+    let one = SelfCollision::with_sampling(&robot, &[], &sampling()).unwrap();
+    let two = SelfCollision::with_sampling(&robot, &[], &sampling()).unwrap();
+    assert_eq!(one.checked_pairs(), two.checked_pairs());
+    assert_eq!(one.disabled_pairs(), two.disabled_pairs());
+    let (k1, k2) = (known(robot.clone()), known(robot));
+    assert_eq!(
+        k1.statics().unwrap().ignored(),
+        k2.statics().unwrap().ignored()
+    );
+    // Checks from several threads agree with the single-threaded answers.
+    let configs = [STRAIGHT, FOLDED, REACH_DOWN, [1.0, -0.3, 1.2]];
+    let expected: Vec<bool> = configs.iter().map(|q| k1.is_valid(q)).collect();
+    let results = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                let got: Vec<bool> = configs.iter().map(|q| k1.is_valid(q)).collect();
+                results.lock().unwrap().push(got);
+            });
+        }
+    });
+    for got in results.into_inner().unwrap() {
+        assert_eq!(got, expected);
+    }
+}
