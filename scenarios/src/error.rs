@@ -81,6 +81,16 @@ pub enum ScenarioError {
         /// Values required.
         required: usize,
     },
+    /// The planner refused what the scenario describes (geometry it cannot check, ...).
+    #[error("{}: {field}: {message}", path.display())]
+    Planner {
+        /// The scenario file.
+        path: PathBuf,
+        /// The part of the scenario it concerns.
+        field: String,
+        /// The planner's message.
+        message: String,
+    },
 }
 
 /// Shorthand for results whose error is a [`ScenarioError`].

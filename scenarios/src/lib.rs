@@ -16,6 +16,7 @@ pub mod load;
 pub mod render;
 pub mod schema;
 pub mod truth;
+pub mod validity;
 
 pub use error::ScenarioError;
 pub use load::{LoadedScenario, load};

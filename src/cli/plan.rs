@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use argus_planner::{
-    AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
+    And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
     Termination,
 };
 use rand::SeedableRng;
@@ -94,7 +94,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     }
     let scene = loaded.scene()?;
     let t0 = Instant::now();
-    let validity = Counted::new(ImageValidity::new(checker, &scene));
+    let known = loaded.known_geometry()?;
+    let validity = Counted::new(And(&known, ImageValidity::new(checker, &scene)));
     let space = joint_space(robot)?;
     // Start and goal first: a collision there is an answer with the camera and link at fault.
     for (q, status) in [
@@ -140,6 +141,16 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     });
     emit(&args, &out, None)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The robot link named in a known-geometry collision.
+fn known_link(c: &argus_planner::collision::Collision) -> Option<String> {
+    use argus_planner::collision::CollisionKind;
+    match &c.kind {
+        CollisionKind::SelfCollision { a, .. } => Some(a.clone()),
+        CollisionKind::Static { link, .. } => Some(link.clone()),
+        _ => None,
+    }
 }
 
 /// The robot's joint space; unbounded (continuous) joints are sampled over one turn.

@@ -1,0 +1,41 @@
+//! The planners' full validity for a loaded scenario: joint limits, self-collision and the
+//! known static objects (parry3d), and the multi-camera image predicate.
+
+use std::sync::Arc;
+
+use argus_planner::collision::{ContactSampling, KnownGeometry};
+use argus_planner::{And, ImageValidity};
+
+use crate::error::{Result, ScenarioError};
+use crate::load::{LoadedScenario, placed};
+
+/// Known geometry, then the image predicate (the cheaper test first).
+pub type ScenarioValidity<'a> = And<&'a KnownGeometry, ImageValidity<'a>>;
+
+impl LoadedScenario {
+    /// Self-collision (adjacent, rigidly joined and always-touching link pairs excluded) and
+    /// the `[[static]]` objects (contacts present in every sampled configuration, such as the
+    /// base on its pedestal, excluded), with the robot's collision geometry.
+    pub fn known_geometry(&self) -> Result<KnownGeometry> {
+        let planner_err = |e: argus_planner::PlannerError| ScenarioError::Planner {
+            path: self.path.clone(),
+            field: "robot".into(),
+            message: e.to_string(),
+        };
+        let objects = self
+            .scenario
+            .static_objects
+            .iter()
+            .enumerate()
+            .map(|(k, o)| {
+                let p = placed(o);
+                (o.name.clone().unwrap_or_else(|| format!("static[{k}]")), p.shape, p.origin)
+            })
+            .collect();
+        let sampling = ContactSampling::default();
+        KnownGeometry::new(Arc::new(self.checker.robot().clone()))
+            .and_then(|g| g.with_self_collision(&[], &sampling))
+            .and_then(|g| g.with_statics(objects, &[], &sampling))
+            .map_err(planner_err)
+    }
+}
