@@ -72,6 +72,47 @@ pub enum PlannerError {
         /// The name that was given.
         name: String,
     },
+    /// A joint's velocity or acceleration limit is zero, negative, or not finite.
+    #[error("{kind} limit of joint {joint} = {value} must be finite and positive")]
+    InvalidLimit {
+        /// Index of the joint.
+        joint: usize,
+        /// Which limit: `velocity` or `acceleration`.
+        kind: &'static str,
+        /// The offending limit.
+        value: f64,
+    },
+    /// A path to be timed has no waypoints.
+    #[error("the path has no waypoints")]
+    EmptyPath,
+    /// A path waypoint has the wrong number of joints.
+    #[error("waypoint {waypoint} has {input} joints, expected {required}")]
+    WaypointDofMismatch {
+        /// Index of the waypoint in the path as given.
+        waypoint: usize,
+        /// Number of joints the waypoint has.
+        input: usize,
+        /// Number of joints expected (that of the limits).
+        required: usize,
+    },
+    /// A path waypoint has a NaN or infinite joint value.
+    #[error("waypoint {waypoint}, joint {joint} = {value} is not finite")]
+    NonFiniteWaypoint {
+        /// Index of the waypoint in the path as given.
+        waypoint: usize,
+        /// Index of the joint.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The time-optimal trajectory solver did not produce a usable solution.
+    #[error("time-optimal solver failed: {status} after {iterations} iterations")]
+    TimingSolverFailed {
+        /// The solver's final status (or the reason the problem could not be set up).
+        status: String,
+        /// Number of interior-point iterations that were run.
+        iterations: u32,
+    },
 }
 
 /// Shorthand for results carrying a [`PlannerError`].
