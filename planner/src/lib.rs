@@ -12,7 +12,9 @@
 //!   generation the caller bumps when new camera frames arrive, and only edges on candidate
 //!   paths are re-checked.
 //!
-//! Paths can be post-processed with [`simplify`](mod@simplify) (shortcutting, smoothing).
+//! Paths can be post-processed with [`simplify`](mod@simplify) (shortcutting, smoothing) and
+//! turned into time-optimal trajectories under joint velocity and acceleration limits with
+//! [`time_optimal`] (see [`timing`]).
 //! Nearest neighbours come from an incremental k-d tree ([`KdTree`]).
 //!
 //! ```
@@ -44,6 +46,7 @@ pub mod simplify;
 pub mod space;
 pub mod status;
 pub mod termination;
+pub mod timing;
 pub mod validity;
 
 pub use error::{PlannerError, Result};
@@ -56,4 +59,7 @@ pub use rrt_connect::RrtConnect;
 pub use space::JointSpace;
 pub use status::{PlannerStatus, Solution};
 pub use termination::Termination;
+pub use timing::{
+    JointLimits, TimingOptions, TimingStats, Trajectory, time_optimal, time_optimal_with_stats,
+};
 pub use validity::{Counted, DiscreteMotion, FnValidity, MotionValidity, StateValidity, Validity};

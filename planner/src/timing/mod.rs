@@ -1,0 +1,101 @@
+//! Time-optimal trajectory generation along joint-space paths.
+//!
+//! [`time_optimal`] turns a piecewise-linear path (the waypoints a planner returns) into the
+//! fastest trajectory that tracks it exactly under per-joint velocity and acceleration limits
+//! ([`JointLimits`]), sampled at a fixed rate ([`Trajectory`]).
+//!
+//! The path is parameterised by joint-space arc length `s`, and the optimal `ṡ(s)` is found with
+//! the second-order-cone program of Verscheure et al. (2009), solved by Clarabel. The direction
+//! of a polyline changes abruptly at interior waypoints, so tracking it exactly requires
+//! **ṡ = 0 at every interior waypoint: the robot comes to rest at each waypoint** (and at both
+//! ends). Smooth blends through waypoints are future work.
+//!
+//! The output never exceeds the limits: the solver's answer is made conservative (relative
+//! margin `1e-9`) and checked interval by interval before sampling; see the `profile` module.
+//! The [`reference`](mod@reference) module gives solver-free time-optimal durations to compare against.
+//!
+//! ```
+//! use argus_planner::{time_optimal, JointLimits, TimingOptions};
+//!
+//! let limits = JointLimits::new(vec![1.0, 1.0], vec![2.0, 2.0])?;
+//! let path = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0]];
+//! let traj = time_optimal(&path, &limits, &TimingOptions::default())?;
+//! assert_eq!(traj.q.first(), path.first());
+//! assert_eq!(traj.q.last(), path.last());
+//! // Each 1 rad segment: 0.5 s up to 1 rad/s, 0.5 s coasting, 0.5 s braking.
+//! assert!((traj.duration_s - 3.0).abs() < 0.03);
+//! # Ok::<(), argus_planner::PlannerError>(())
+//! ```
+
+mod limits;
+mod path;
+mod profile;
+pub mod reference;
+mod sample;
+mod socp;
+
+pub use limits::{JointLimits, TimingOptions};
+pub use sample::Trajectory;
+
+use crate::error::Result;
+
+/// The fastest trajectory tracking the polyline `path` within `limits`, sampled at
+/// `opts.rate_hz`.
+///
+/// Consecutive duplicate waypoints (closer than `1e-12`) are removed. The trajectory starts at
+/// `path[0]`, ends at the last waypoint, and is at rest at both ends and at every interior
+/// waypoint (see the module docs). A single-point path gives a zero-duration trajectory with one
+/// sample.
+///
+/// # Errors
+///
+/// [`EmptyPath`](crate::PlannerError::EmptyPath), waypoint errors
+/// ([`WaypointDofMismatch`](crate::PlannerError::WaypointDofMismatch),
+/// [`NonFiniteWaypoint`](crate::PlannerError::NonFiniteWaypoint)), limit errors
+/// ([`DofMismatch`](crate::PlannerError::DofMismatch),
+/// [`InvalidLimit`](crate::PlannerError::InvalidLimit)), option errors
+/// ([`InvalidParameter`](crate::PlannerError::InvalidParameter)), and
+/// [`TimingSolverFailed`](crate::PlannerError::TimingSolverFailed) if the cone program is not
+/// solved.
+pub fn time_optimal(
+    path: &[Vec<f64>],
+    limits: &JointLimits,
+    opts: &TimingOptions,
+) -> Result<Trajectory> {
+    time_optimal_with_stats(path, limits, opts).map(|(trajectory, _)| trajectory)
+}
+
+/// Solver statistics of one [`time_optimal_with_stats`] call.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TimingStats {
+    /// Number of path-parameter grid points in the cone program (0 for a single-point path).
+    pub grid_points: usize,
+    /// Clarabel's solve time in seconds (0 for a single-point path).
+    pub solve_time_s: f64,
+    /// Clarabel's interior-point iterations (0 for a single-point path).
+    pub iterations: u32,
+}
+
+/// [`time_optimal`], also returning the solver's statistics.
+pub fn time_optimal_with_stats(
+    path: &[Vec<f64>],
+    limits: &JointLimits,
+    opts: &TimingOptions,
+) -> Result<(Trajectory, TimingStats)> {
+    opts.validate()?;
+    limits.validate(limits.dof())?;
+    let poly = path::Polyline::new(path, limits.dof())?;
+    if poly.segments() == 0 {
+        let trajectory = sample::stationary(&poly.waypoints[0], opts.rate_hz);
+        return Ok((trajectory, TimingStats::default()));
+    }
+    let grid = path::Grid::new(&poly, opts.grid_per_segment);
+    let solution = socp::solve(&grid, limits)?;
+    let profile = profile::repair(&grid, limits, &solution.b)?;
+    let stats = TimingStats {
+        grid_points: grid.points(),
+        solve_time_s: solution.solve_time_s,
+        iterations: solution.iterations,
+    };
+    Ok((sample::sample(&poly, &grid, &profile, opts.rate_hz), stats))
+}
