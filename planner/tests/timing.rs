@@ -203,7 +203,7 @@ fn limits_path_and_optimality_on_fixed_paths() {
         let err = (traj.duration_s - numerical) / numerical;
         eprintln!(
             "{}: T = {:.6} s, numerical ref {:.6} s ({:+.4}%), closed form {:.6} s \
-             (ref {:.2e} rel), {} grid points, {} iterations, solve {:.2} ms, {} samples",
+             (ref {:.2e} rel), {} grid points, {} iterations{}, solve {:.2} ms, {} samples",
             case.name,
             traj.duration_s,
             numerical,
@@ -212,6 +212,11 @@ fn limits_path_and_optimality_on_fixed_paths() {
             ref_err,
             stats.grid_points,
             stats.iterations,
+            if stats.reduced_accuracy {
+                " (reduced accuracy)"
+            } else {
+                ""
+            },
             1e3 * stats.solve_time_s,
             traj.len()
         );
@@ -372,4 +377,47 @@ fn csv_has_header_and_one_line_per_sample() {
             required: 2
         })
     );
+}
+
+#[test]
+fn badly_scaled_limits_and_segments() {
+    let opts = TimingOptions {
+        rate_hz: 20.0,
+        ..TimingOptions::default()
+    };
+    for (v, a, scale) in [
+        (1e-3, 1e3, 1.0),
+        (50.0, 0.01, 1.0),
+        (1.0, 1.0, 1e-4),
+        (1.0, 1.0, 100.0),
+    ] {
+        let path: Vec<Vec<f64>> = (0..12)
+            .map(|k| {
+                let x = k as f64;
+                vec![
+                    scale * (0.3 * x).sin(),
+                    scale * (0.17 * x).cos(),
+                    scale * 0.01 * x,
+                ]
+            })
+            .collect();
+        let case = Case {
+            name: "badly scaled",
+            path,
+            limits: limits(&[v, v, v], &[a, a, a]),
+        };
+        let (traj, stats) = time_optimal_with_stats(&case.path, &case.limits, &opts).unwrap();
+        check(&traj, &case);
+        let closed = reference::closed_form_duration(&case.path, &case.limits).unwrap();
+        let err = traj.duration_s / closed - 1.0;
+        eprintln!(
+            "vmax {v}, amax {a}, path scale {scale}: T = {} s, closed form {closed} s ({:+.4}%), \
+             {} iterations",
+            traj.duration_s,
+            100.0 * err,
+            stats.iterations
+        );
+        assert!((-1e-6..=0.02).contains(&err), "{v} {a} {scale}: {err}");
+        assert!(!stats.reduced_accuracy);
+    }
 }

@@ -70,10 +70,11 @@ pub struct TimingOptions {
     pub rate_hz: f64,
     /// Number of path-parameter grid intervals per straight segment (at least 2). Default 100.
     ///
-    /// The discretised problem is exact for the piecewise-constant path acceleration it
-    /// represents, so a finer grid only recovers the time lost where the optimal profile
-    /// switches between accelerating, coasting and braking inside a grid interval (roughly
-    /// `1 / grid_per_segment` of one interval's time per switch).
+    /// Grid points are spaced as Chebyshev–Lobatto points `s_m = L sin²(π m / 2N)`, finer near
+    /// the segment ends where the path speed leaves and returns to rest. The discretised problem
+    /// is exact for the piecewise-constant path acceleration it represents, so a finer grid only
+    /// recovers the time lost where the optimal profile switches between accelerating, coasting
+    /// and braking inside a grid interval (a fraction of that interval's time per switch).
     pub grid_per_segment: usize,
 }
 

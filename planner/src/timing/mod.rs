@@ -74,6 +74,8 @@ pub struct TimingStats {
     pub solve_time_s: f64,
     /// Clarabel's interior-point iterations (0 for a single-point path).
     pub iterations: u32,
+    /// Whether Clarabel stopped at reduced accuracy; the output still respects the limits.
+    pub reduced_accuracy: bool,
 }
 
 /// [`time_optimal`], also returning the solver's statistics.
@@ -96,6 +98,7 @@ pub fn time_optimal_with_stats(
         grid_points: grid.points(),
         solve_time_s: solution.solve_time_s,
         iterations: solution.iterations,
+        reduced_accuracy: solution.reduced_accuracy,
     };
     Ok((sample::sample(&poly, &grid, &profile, opts.rate_hz), stats))
 }

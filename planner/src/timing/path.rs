@@ -128,20 +128,30 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
-    /// Lays `per_segment` equal intervals on each segment of `poly`; neighbouring segments
-    /// share their corner grid point. `poly` must have at least one segment.
+    /// Lays `per_segment` intervals on each segment of `poly` (Chebyshev–Lobatto spacing);
+    /// neighbouring segments share their corner grid point. `poly` must have at least one segment.
     pub fn new(poly: &Polyline, per_segment: usize) -> Self {
         let mut intervals = Vec::with_capacity(poly.segments() * per_segment);
         let mut rest = vec![0];
         for (seg, &length) in poly.lengths.iter().enumerate() {
             let dir = &poly.directions[seg];
             let zero = vec![0.0; dir.len()];
-            let ds = length / per_segment as f64;
+            // Chebyshev–Lobatto spacing s_m = L sin²(π m / 2N): fine near the segment ends,
+            // where the path speed starts from and returns to rest.
+            let point = |m: usize| {
+                let x = (std::f64::consts::FRAC_PI_2 * m as f64 / per_segment as f64).sin();
+                if m == per_segment {
+                    length
+                } else {
+                    length * x * x
+                }
+            };
             for m in 0..per_segment {
+                let (s_start, s_end) = (point(m), point(m + 1));
                 intervals.push(Interval {
                     segment: seg,
-                    s_start: length * (m as f64 / per_segment as f64),
-                    ds,
+                    s_start,
+                    ds: s_end - s_start,
                     dq_start: dir.clone(),
                     dq_end: dir.clone(),
                     dq_mid: dir.clone(),

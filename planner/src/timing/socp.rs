@@ -16,6 +16,13 @@
 //!   (`‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k`), minimising `Σ 2Δs_k d_k`.
 //!
 //! Clarabel's form is `min ½xᵀPx + qᵀx` subject to `Ax + s = b`, `s ∈ K`.
+//!
+//! Segments of very different length and limits would make the cones badly scaled (the cone
+//! `c² ≤ b` has a unit offset), so the program is posed in per-segment units: with `V`, `A`
+//! the segment's path-speed and path-acceleration limits and `L` its length,
+//! `β = min(V², A L)` (the largest reachable `ṡ²`), the solver's variables are `b̃ = b / β`,
+//! `ã = a / A`, `c̃ = c / √β` and `d̃ = √β d`, every row is divided by its bound, and the
+//! objective is normalised to order one.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -33,6 +40,8 @@ pub(crate) struct SocpSolution {
     pub solve_time_s: f64,
     /// Interior-point iterations.
     pub iterations: u32,
+    /// Whether the solver stopped at its reduced accuracy (`AlmostSolved`).
+    pub reduced_accuracy: bool,
 }
 
 /// Constraint rows in triplet form, appended block by block in cone order.
@@ -63,11 +72,49 @@ impl Rows {
     }
 }
 
+/// Per-segment scales `(β, A)` of `grid` under `limits` (see the module docs).
+fn segment_scales(grid: &Grid, limits: &JointLimits) -> Vec<(f64, f64)> {
+    let segments = grid.intervals.last().map_or(0, |iv| iv.segment + 1);
+    // (V, A, L) per segment, accumulated over its intervals.
+    let mut acc = vec![(f64::INFINITY, f64::INFINITY, 0.0); segments];
+    for iv in &grid.intervals {
+        let bound = |max: &[f64]| {
+            iv.dq_mid
+                .iter()
+                .zip(max)
+                .filter(|(g, _)| **g != 0.0)
+                .map(|(g, m)| m / g.abs())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let e = &mut acc[iv.segment];
+        e.0 = e.0.min(bound(&limits.velocity));
+        e.1 = e.1.min(bound(&limits.acceleration));
+        e.2 += iv.ds;
+    }
+    acc.into_iter()
+        .map(|(v, a, l)| ((v * v).min(a * l), a))
+        .collect()
+}
+
 /// Builds and solves the SOCP on `grid` under `limits`.
 pub(crate) fn solve(grid: &Grid, limits: &JointLimits) -> Result<SocpSolution> {
     let kk = grid.intervals.len();
     let points = grid.points();
-    // Variable layout: b (K+1) | a (K) | c (K+1) | d (K).
+    let scales = segment_scales(grid, limits);
+    // Scale of b at each grid point: that of the interval it starts (the last point: ends).
+    let beta: Vec<f64> = (0..points)
+        .map(|k| scales[grid.intervals[k.min(kk - 1)].segment].0)
+        .collect();
+    if let Some(bad) = scales
+        .iter()
+        .find(|(b, a)| !(b.is_finite() && *b > 0.0 && a.is_finite()))
+    {
+        return Err(PlannerError::TimingSolverFailed {
+            status: format!("degenerate segment scale {bad:?}"),
+            iterations: 0,
+        });
+    }
+    // Variable layout (scaled): b̃ (K+1) | ã (K) | c̃ (K+1) | d̃ (K).
     let b = |k: usize| k;
     let a = |k: usize| points + k;
     let c = |k: usize| points + kk + k;
@@ -77,70 +124,95 @@ pub(crate) fn solve(grid: &Grid, limits: &JointLimits) -> Result<SocpSolution> {
     let mut rows = Rows::default();
     let mut cones = Vec::new();
 
-    // Zero cone: dynamics and rest conditions.
+    // Zero cone: dynamics b_{k+1} − b_k − 2Δs a_k = 0 (divided by β), and rest conditions.
     for (k, iv) in grid.intervals.iter().enumerate() {
-        rows.push(&[(b(k + 1), 1.0), (b(k), -1.0), (a(k), -2.0 * iv.ds)], 0.0);
+        let (beta_iv, acc) = scales[iv.segment];
+        rows.push(
+            &[
+                (b(k + 1), beta[k + 1] / beta_iv),
+                (b(k), -beta[k] / beta_iv),
+                (a(k), -2.0 * iv.ds * acc / beta_iv),
+            ],
+            0.0,
+        );
     }
+    // At rest points b = c = 0 is known; leaving those points out of the `b ≥ 0` rows and the
+    // cones keeps the solution away from cone apexes, where interior-point methods stall.
+    let mut at_rest = vec![false; points];
     for &k in &grid.rest {
+        at_rest[k] = true;
         rows.push(&[(b(k), 1.0)], 0.0);
+        rows.push(&[(c(k), 1.0)], 0.0);
     }
     cones.push(SupportedConeT::ZeroConeT(rows.len()));
 
-    // Nonnegative cone: b ≥ 0, velocity and acceleration bounds.
+    // Nonnegative cone: b ≥ 0, velocity and acceleration bounds (each divided by its bound).
     let start = rows.len();
-    for k in 0..points {
+    for k in (0..points).filter(|&k| !at_rest[k]) {
         rows.push(&[(b(k), -1.0)], 0.0);
     }
     for (k, iv) in grid.intervals.iter().enumerate() {
+        let acc = scales[iv.segment].1;
         for (joint, &vmax) in limits.velocity.iter().enumerate() {
             for (point, dq) in [(k, &iv.dq_start), (k + 1, &iv.dq_end)] {
-                let g = dq[joint] * dq[joint];
-                if g > 0.0 {
-                    rows.push(&[(b(point), g)], vmax * vmax);
+                let g = dq[joint] / vmax;
+                if g != 0.0 {
+                    rows.push(&[(b(point), g * g * beta[point])], 1.0);
                 }
             }
         }
         for (joint, &amax) in limits.acceleration.iter().enumerate() {
-            let (dq, ddq) = (iv.dq_mid[joint], 0.5 * iv.ddq_mid[joint]);
+            let (dq, ddq) = (iv.dq_mid[joint] / amax, 0.5 * iv.ddq_mid[joint] / amax);
             if dq == 0.0 && ddq == 0.0 {
                 continue;
             }
             for sign in [1.0, -1.0] {
                 rows.push(
                     &[
-                        (a(k), sign * dq),
-                        (b(k), sign * ddq),
-                        (b(k + 1), sign * ddq),
+                        (a(k), sign * dq * acc),
+                        (b(k), sign * ddq * beta[k]),
+                        (b(k + 1), sign * ddq * beta[k + 1]),
                     ],
-                    amax,
+                    1.0,
                 );
             }
         }
     }
     cones.push(SupportedConeT::NonnegativeConeT(rows.len() - start));
 
-    // Second-order cones: c_k² ≤ b_k, then d_k (c_k + c_{k+1}) ≥ 1.
-    for k in 0..points {
+    // Second-order cones: c̃_k² ≤ b̃_k, then d̃_k (r_k c̃_k + r_{k+1} c̃_{k+1}) ≥ 1 with
+    // r = √(β_point / β_interval), i.e. d_k (c_k + c_{k+1}) ≥ 1 in unscaled units.
+    for k in (0..points).filter(|&k| !at_rest[k]) {
         rows.push(&[(b(k), -1.0)], 1.0);
         rows.push(&[(c(k), -2.0)], 0.0);
         rows.push(&[(b(k), -1.0)], -1.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
     }
-    for k in 0..kk {
-        rows.push(&[(c(k), -1.0), (c(k + 1), -1.0), (d(k), -1.0)], 0.0);
+    let mut q = vec![0.0; n];
+    for (k, iv) in grid.intervals.iter().enumerate() {
+        let beta_iv = scales[iv.segment].0;
+        let r = |k: usize| {
+            if at_rest[k] {
+                0.0
+            } else {
+                (beta[k] / beta_iv).sqrt()
+            }
+        };
+        let (r0, r1) = (r(k), r(k + 1));
+        rows.push(&[(c(k), -r0), (c(k + 1), -r1), (d(k), -1.0)], 0.0);
         rows.push(&[], 2.0);
-        rows.push(&[(c(k), -1.0), (c(k + 1), -1.0), (d(k), 1.0)], 0.0);
+        rows.push(&[(c(k), -r0), (c(k + 1), -r1), (d(k), 1.0)], 0.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
+        // Time of interval k is 2Δs d_k = (2Δs / √β) d̃_k.
+        q[d(k)] = 2.0 * iv.ds / beta_iv.sqrt();
     }
+    let total: f64 = q.iter().sum();
+    q.iter_mut().for_each(|w| *w /= total);
 
     let m = rows.len();
     let Rows { i, j, v, rhs } = rows;
     let a_mat = CscMatrix::new_from_triplets(m, n, i, j, v);
     let p_mat = CscMatrix::zeros((n, n));
-    let mut q = vec![0.0; n];
-    for (k, iv) in grid.intervals.iter().enumerate() {
-        q[d(k)] = 2.0 * iv.ds;
-    }
     let settings = DefaultSettings {
         verbose: false,
         ..DefaultSettings::default()
@@ -156,7 +228,12 @@ pub(crate) fn solve(grid: &Grid, limits: &JointLimits) -> Result<SocpSolution> {
     let solution = &solver.solution;
     match solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(SocpSolution {
-            b: solution.x[..points].to_vec(),
+            reduced_accuracy: solution.status == SolverStatus::AlmostSolved,
+            b: solution.x[..points]
+                .iter()
+                .zip(&beta)
+                .map(|(b, beta)| b * beta)
+                .collect(),
             solve_time_s: solution.solve_time,
             iterations: solution.iterations,
         }),
