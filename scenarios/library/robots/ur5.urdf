@@ -65,12 +65,12 @@
       <geometry><cylinder radius="0.045" length="0.39225"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0.03 0.39225" rpy="-1.570796 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.12"/></geometry>
+      <origin xyz="0 0.01 0.39225" rpy="-1.570796 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.08"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0.03 0.39225" rpy="-1.570796 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.12"/></geometry>
+      <origin xyz="0 0.01 0.39225" rpy="-1.570796 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.08"/></geometry>
     </collision>
   </link>
   <link name="wrist_1_link">
