@@ -8,7 +8,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 
 fn setup() -> argus_scenarios::LoadedScenario {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library/default_cell/scenario.toml");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/library/default_cell/scenario.toml");
     argus_scenarios::load(&path).expect("default cell loads")
 }
 
@@ -47,14 +48,23 @@ fn predicate(c: &mut Criterion) {
     });
     let plan = l.scenario.plan.clone().unwrap();
     c.bench_function("motion/check_motion start->goal (default cell)", |b| {
-        b.iter(|| black_box(l.checker.check_motion(&scene, &plan.start, &plan.goal, &mut s).unwrap()))
+        b.iter(|| {
+            black_box(
+                l.checker
+                    .check_motion(&scene, &plan.start, &plan.goal, &mut s)
+                    .unwrap(),
+            )
+        })
     });
 }
 
 fn scene_update(c: &mut Criterion) {
     let l = setup();
     let q = l.scenario.robot.current.clone();
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let mut g = c.benchmark_group("scene");
     g.sample_size(20);
     g.bench_function("update 4 cameras, 1 thread", |b| {
@@ -63,11 +73,17 @@ fn scene_update(c: &mut Criterion) {
     g.bench_function("update 4 cameras, all threads", |b| {
         b.iter(|| black_box(l.checker.scene(&l.current_frames, &q).unwrap()))
     });
-    g.bench_function("foreground 1 camera", |b| b.iter(|| black_box(l.checker.foreground(0, &l.current_frames[0]).unwrap())));
+    g.bench_function("foreground 1 camera", |b| {
+        b.iter(|| black_box(l.checker.foreground(0, &l.current_frames[0]).unwrap()))
+    });
     g.bench_function("render 4 cameras 640x480", |b| {
         b.iter(|| {
             for k in 0..4 {
-                black_box(argus_scenarios::load::render_frames(&l.scenario, &l.checker, k));
+                black_box(argus_scenarios::load::render_frames(
+                    &l.scenario,
+                    &l.checker,
+                    k,
+                ));
             }
         })
     });

@@ -61,15 +61,25 @@ impl ReferenceBand {
     pub fn foreground(&self, current: &RgbImage, threshold: u8) -> Mask {
         let mut m = Mask::new(self.width, self.height);
         let w = self.width as usize;
-        for (i, p) in current.pixels().enumerate() {
-            let (l, h) = (self.lo[i], self.hi[i]);
-            let mut d = 0u8;
-            for c in 0..3 {
-                let v = p.0[c];
-                d = d.max(l[c].saturating_sub(v)).max(v.saturating_sub(h[c]));
-            }
-            if d > threshold {
-                m.set((i % w) as u32, (i / w) as u32, true);
+        let raw = current.as_raw();
+        for y in 0..self.height as usize {
+            let row = m.row_mut(y as u32);
+            let (lo, hi) = (&self.lo[y * w..(y + 1) * w], &self.hi[y * w..(y + 1) * w]);
+            let px = &raw[3 * y * w..3 * (y + 1) * w];
+            for (k, word) in row.iter_mut().enumerate() {
+                let mut bits = 0u64;
+                for b in 0..64.min(w - 64 * k) {
+                    let x = 64 * k + b;
+                    let (l, h, p) = (lo[x], hi[x], &px[3 * x..3 * x + 3]);
+                    let mut d = 0u8;
+                    for c in 0..3 {
+                        d = d
+                            .max(l[c].saturating_sub(p[c]))
+                            .max(p[c].saturating_sub(h[c]));
+                    }
+                    bits |= u64::from(d > threshold) << b;
+                }
+                *word = bits;
             }
         }
         m.update_bbox();

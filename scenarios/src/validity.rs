@@ -29,7 +29,11 @@ impl LoadedScenario {
             .enumerate()
             .map(|(k, o)| {
                 let p = placed(o);
-                (o.name.clone().unwrap_or_else(|| format!("static[{k}]")), p.shape, p.origin)
+                (
+                    o.name.clone().unwrap_or_else(|| format!("static[{k}]")),
+                    p.shape,
+                    p.origin,
+                )
             })
             .collect();
         let sampling = ContactSampling::default();

@@ -8,7 +8,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use argus_planner::timing::{JointLimits, TimingOptions, Trajectory, time_optimal};
 use argus_planner::{
-    And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus, Termination,
+    And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
+    Termination,
 };
 use rand::SeedableRng;
 use serde_json::json;
@@ -53,7 +54,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let checker = &loaded.checker;
     let robot = checker.robot();
     let plan = loaded.scenario.plan.as_ref();
-    let pick = |given: &Option<String>, from_plan: Option<&Vec<f64>>, what: &str| -> Result<Vec<f64>> {
+    let pick = |given: &Option<String>,
+                from_plan: Option<&Vec<f64>>,
+                what: &str|
+     -> Result<Vec<f64>> {
         match (given, from_plan) {
             (Some(s), _) => parse_q(s, &format!("--{what}")),
             (None, Some(q)) => Ok(q.clone()),
@@ -66,8 +70,12 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let start = pick(&args.start, plan.map(|p| &p.start), "start")?;
     let goal = pick(&args.goal, plan.map(|p| &p.goal), "goal")?;
     let names = robot.joint_names().join(", ");
-    robot.validate_config(&start).with_context(|| format!("--start (joints: {names})"))?;
-    robot.validate_config(&goal).with_context(|| format!("--goal (joints: {names})"))?;
+    robot
+        .validate_config(&start)
+        .with_context(|| format!("--start (joints: {names})"))?;
+    robot
+        .validate_config(&goal)
+        .with_context(|| format!("--goal (joints: {names})"))?;
     let kind = match (&args.planner, plan.and_then(|p| p.planner)) {
         (Some(s), _) => PlannerKind::parse(s)?,
         (None, Some(k)) => match k {
@@ -78,7 +86,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         (None, None) => PlannerKind::RrtConnect,
     };
     let seed = args.seed.or(plan.and_then(|p| p.seed)).unwrap_or(1);
-    let time_limit = args.time_limit.or(plan.and_then(|p| p.time_limit)).unwrap_or(1.0);
+    let time_limit = args
+        .time_limit
+        .or(plan.and_then(|p| p.time_limit))
+        .unwrap_or(1.0);
     if !(time_limit.is_finite() && time_limit > 0.0) {
         bail!("--time-limit {time_limit}: must be a positive number of seconds");
     }
@@ -88,7 +99,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let validity = Counted::new(And(&known, ImageValidity::new(checker, &scene)));
     let space = joint_space(robot)?;
     // Start and goal first: a collision there is an answer with the camera and link at fault.
-    for (q, status) in [(&start, PlannerStatus::StartInCollision), (&goal, PlannerStatus::GoalInCollision)] {
+    for (q, status) in [
+        (&start, PlannerStatus::StartInCollision),
+        (&goal, PlannerStatus::GoalInCollision),
+    ] {
         if let Some(c) = known.explain(q) {
             let elapsed = t0.elapsed().as_secs_f64();
             let out = json!({
@@ -129,8 +143,12 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         return Ok(ExitCode::from(2));
     }
     let limits = JointLimits {
-        velocity: (0..robot.dof()).map(|k| robot.active_joint(k).limits.velocity).collect(),
-        acceleration: (0..robot.dof()).map(|k| default_acceleration(robot.active_joint(k).limits.velocity)).collect(),
+        velocity: (0..robot.dof())
+            .map(|k| robot.active_joint(k).limits.velocity)
+            .collect(),
+        acceleration: (0..robot.dof())
+            .map(|k| default_acceleration(robot.active_joint(k).limits.velocity))
+            .collect(),
     };
     let traj = time_optimal(&path, &limits, &TimingOptions::default())?;
     let out = json!({
@@ -171,8 +189,16 @@ fn joint_space(robot: &argus_checker::RobotModel) -> Result<JointSpace> {
     for k in 0..robot.dof() {
         let j = robot.active_joint(k);
         let (a, b) = (j.limits.lower, j.limits.upper);
-        lo.push(if a.is_finite() { a } else { -std::f64::consts::PI });
-        hi.push(if b.is_finite() { b } else { std::f64::consts::PI });
+        lo.push(if a.is_finite() {
+            a
+        } else {
+            -std::f64::consts::PI
+        });
+        hi.push(if b.is_finite() {
+            b
+        } else {
+            std::f64::consts::PI
+        });
         names.push(j.name.clone());
     }
     Ok(JointSpace::new(lo, hi, names)?)
@@ -187,7 +213,11 @@ fn emit(args: &PlanArgs, out: &serde_json::Value, traj: Option<&Trajectory>) -> 
     if let Some(file) = &args.out {
         let text = match (file.extension().and_then(|e| e.to_str()), traj) {
             (Some("csv"), Some(t)) => t.to_csv(),
-            (Some("csv"), None) => bail!("{}: no trajectory to write (status {})", file.display(), out["status"]),
+            (Some("csv"), None) => bail!(
+                "{}: no trajectory to write (status {})",
+                file.display(),
+                out["status"]
+            ),
             _ => serde_json::to_string_pretty(out)?,
         };
         let tmp = file.with_extension("partial");
@@ -203,19 +233,33 @@ fn print_summary(out: &serde_json::Value) {
     if let Some(p) = out["path"].as_array().filter(|p| !p.is_empty()) {
         println!("path: {} waypoints", p.len());
         for q in p {
-            let v: Vec<String> =
-                q.as_array().into_iter().flatten().map(|x| format!("{:7.3}", x.as_f64().unwrap_or(f64::NAN))).collect();
+            let v: Vec<String> = q
+                .as_array()
+                .into_iter()
+                .flatten()
+                .map(|x| format!("{:7.3}", x.as_f64().unwrap_or(f64::NAN)))
+                .collect();
             println!("  [{}]", v.join(", "));
         }
     }
     if let Some(d) = out["trajectory"]["duration_s"].as_f64() {
         let n = out["trajectory"]["t"].as_array().map_or(0, |t| t.len());
-        println!("trajectory: {d:.3} s, {n} samples at {} Hz", out["trajectory"]["rate_hz"]);
+        println!(
+            "trajectory: {d:.3} s, {n} samples at {} Hz",
+            out["trajectory"]["rate_hz"]
+        );
     }
     if let Some(m) = out["message"].as_str() {
         println!("in collision: {m}");
     } else if out.get("camera").is_some() {
-        println!("in collision: camera {}, link {}", out["camera"], out["link"]);
+        println!(
+            "in collision: camera {}, link {}",
+            out["camera"], out["link"]
+        );
     }
-    println!("planning time: {:.1} ms, {} checks", out["time_s"].as_f64().unwrap_or(0.0) * 1e3, out["checks"]);
+    println!(
+        "planning time: {:.1} ms, {} checks",
+        out["time_s"].as_f64().unwrap_or(0.0) * 1e3,
+        out["checks"]
+    );
 }

@@ -16,7 +16,8 @@
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use super::{DepthMap, RegionScratch, RegionSource, region_hits};
+use super::region::{coarse_mask, region_hits_with};
+use super::{DepthMap, RegionScratch, RegionSource};
 use crate::camera::Camera;
 use crate::mask::Mask;
 
@@ -332,6 +333,7 @@ impl Reconstructor {
             })
             .collect();
         let has_objects: Vec<bool> = objects.iter().map(|o| o.bbox().is_some()).collect();
+        let coarse: Vec<Mask> = objects.par_iter().map(coarse_mask).collect();
         (0..c)
             .into_par_iter()
             .map(|i| {
@@ -343,6 +345,7 @@ impl Reconstructor {
                         .map(|cam| RegionScratch::new(cam.width(), cam.height()))
                         .collect();
                     let mut candidates = Vec::with_capacity(c);
+                    let mut hints: Vec<Option<f64>> = vec![None; c];
                     let w = cameras[i].width();
                     for (x, y) in robot[i].iter_ones() {
                         let Some(z) = depth[i].get(x, y) else {
@@ -367,7 +370,7 @@ impl Reconstructor {
                             if hits + (candidates.len() - n) < needed {
                                 break;
                             }
-                            if region_hits(
+                            if region_hits_with(
                                 &RegionSource {
                                     camera: &cameras[i],
                                     x,
@@ -376,8 +379,10 @@ impl Reconstructor {
                                 },
                                 &cameras[j],
                                 &objects[j],
+                                Some(&coarse[j]),
                                 half,
                                 &mut scratch[j],
+                                &mut hints[j],
                             ) {
                                 hits += 1;
                                 if hits >= needed {

@@ -8,4 +8,6 @@ mod region;
 pub use depth::DepthMap;
 pub use fast::Reconstructor;
 pub use oracle::pseudo_obstacles_naive;
-pub use region::{RegionScratch, RegionSource, frustum_points, region_hits};
+pub use region::{
+    COARSE, RegionScratch, RegionSource, coarse_mask, frustum_points, region_hits, region_hits_with,
+};
