@@ -68,6 +68,9 @@ pub struct QueryScratch {
     pub(crate) silhouette: SilhouetteScratch,
     pub(crate) q: Vec<f64>,
     pub(crate) forced: Vec<bool>,
+    pub(crate) intervals: Vec<(f64, f64)>,
+    pub(crate) next_intervals: Vec<(f64, f64)>,
+    pub(crate) order: Vec<usize>,
 }
 
 /// The multi-camera image-space collision checker.
@@ -206,6 +209,9 @@ impl Checker {
             silhouette: self.geometry.scratch(w, h),
             q: vec![0.0; self.robot.dof()],
             forced: vec![false; self.cameras.len()],
+            intervals: Vec::with_capacity(64),
+            next_intervals: Vec::with_capacity(64),
+            order: (0..self.cameras.len()).collect(),
         }
     }
 
@@ -432,14 +438,19 @@ impl Checker {
         {
             return false;
         }
+        // Cameras in the order of `scratch.order`; the camera that last showed nothing moves to
+        // the front, since neighbouring queries (motion samples) tend to be free in the same
+        // camera. The order changes only the work, not the verdict.
         let mut with_obstacle = 0;
-        for k in 0..self.cameras.len() {
+        for n in 0..self.cameras.len() {
+            let k = scratch.order[n];
             if scratch.forced[k] {
                 with_obstacle += 1;
                 continue;
             }
             let h = self.camera_hit(scene, k, half, true, scratch);
             if !h.any() {
+                scratch.order[..=n].rotate_right(1);
                 return true;
             }
             with_obstacle += usize::from(h.obstacle);
@@ -565,5 +576,6 @@ impl Checker {
         scratch.silhouette.fits(w, h, &self.geometry)
             && scratch.q.len() == self.robot.dof()
             && scratch.forced.len() == self.cameras.len()
+            && scratch.order.len() == self.cameras.len()
     }
 }

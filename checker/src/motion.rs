@@ -1,17 +1,28 @@
 //! Conservative motion checks in image space.
 //!
-//! Along the straight joint-space segment from `a` to `b`, samples are spaced so that no point
-//! of the robot's geometry moves more than `s = motion_step_px` pixels between neighbouring
-//! samples in any camera, using `d = Σ_k |Δq_k| r_k` ([`RobotModel::motion_bounds`]) and
-//! the image-speed bound `max(fx, fy) · √(1 + x̄² + ȳ²) / z_min` of the grown workspace box in
-//! that camera (x̄, ȳ bound the box corners' normalised coordinates, so they hold wherever the
-//! robot may be). Every configuration on the segment lies within half a step of some sample, so
-//! it moves at most s/2 pixels from that sample's image in every camera at once; each sample's
-//! image is therefore grown by s/2 (on top of the robot margin) and checked with the ordinary
-//! predicate, which is monotone in the images. Likewise each sample must stay inside the box
-//! shrunk by the half-step 3-D bound. A camera for which no image-speed bound exists (part of
-//! the grown box at or behind its near plane) is counted as seeing an obstacle at every
-//! sample: it cannot make a motion free, only the others can.
+//! On the straight joint-space segment from `a` to `b`, no point of the robot's geometry
+//! moves faster than `d = Σ_k |Δq_k| r_k` per unit of the segment parameter
+//! ([`RobotModel::motion_bounds`]), and its image in a camera no faster than `d` times
+//! `max(fx, fy) · √(1 + x̄² + ȳ²) / z_min`, where z_min is the nearest depth of the grown
+//! workspace box in that camera and x̄, ȳ bound the box corners' normalised coordinates (so the
+//! bound holds wherever the robot may be). Hence every configuration of a parameter interval
+//! whose image travel is at most L pixels (3-D travel at most ℓ metres) lies within L/2 pixels
+//! of the interval's midpoint image in every camera at once (and within ℓ/2 metres in space).
+//! The midpoint's images grown by L/2 on top of the robot margin therefore cover the swept
+//! images of the whole interval, and since the predicate is monotone in the images, a free
+//! verdict for that grown midpoint (with the workspace box shrunk by ℓ/2) makes the whole
+//! interval free.
+//!
+//! The check uses this at every scale: end points first (plain predicate), then
+//! intervals of 16 finest steps, each by its midpoint grown accordingly, and any interval that is not certified that way
+//! is halved, breadth first (OMPL's discrete motion validator order), down to intervals of at
+//! most `motion_step_px` pixels and half the workspace tolerance — DESIGN's spacing and its
+//! growth by s/2. An interval still not free at that size, or whose midpoint is itself in
+//! collision, makes the motion invalid. Free space
+//! is certified with few samples; near obstacles it costs at most about twice the flat
+//! spacing. A camera for which no image-speed bound exists (part of the grown box at or
+//! behind its near plane) is counted as seeing an obstacle in every sample: it cannot make a
+//! motion free, only the others can.
 //!
 //! [`RobotModel::motion_bounds`]: crate::robot::RobotModel::motion_bounds
 
@@ -26,15 +37,18 @@ pub struct MotionCheck {
     pub free: bool,
     /// Parameter in [0, 1] of a colliding sample found (not necessarily the first).
     pub invalid_at: Option<f64>,
-    /// Samples evaluated.
+    /// Predicate evaluations made.
     pub samples_checked: usize,
-    /// Samples the segment needs (segments + 1).
+    /// Intervals of the finest level the segment needs (the flat check's sample count − 1).
     pub samples: usize,
 }
 
+/// Finest steps per interval at the coarsest level of the motion check.
+const COARSE_STEPS: f64 = 16.0;
+
 impl Checker {
-    /// Number of segments the motion `a → b` is cut into, and the 3-D half-step bound (m).
-    pub fn motion_resolution(&self, a: &[f64], b: &[f64]) -> (usize, f64) {
+    /// Image travel bound (pixels) and 3-D travel bound (metres) of the motion `a → b`.
+    pub fn motion_travel(&self, a: &[f64], b: &[f64]) -> (f64, f64) {
         let d: f64 = a
             .iter()
             .zip(b)
@@ -51,21 +65,11 @@ impl Checker {
                 k.fx.max(k.fy) * (1.0 + v.max_abs_x.powi(2) + v.max_abs_y.powi(2)).sqrt() / v.z_min
             })
             .fold(0.0, f64::max);
-        let n_img = (d * factor / self.config.motion_step_px).ceil();
-        // Keep the 3-D half step within half the workspace tolerance (or 1 mm when it is 0).
-        let n_box = (d / self.workspace.tolerance.max(0.002)).ceil();
-        let n = n_img.max(n_box).max(1.0);
-        let n = if n.is_finite() && n < 1e7 {
-            n as usize
-        } else {
-            10_000_000
-        };
-        (n, d / (2.0 * n as f64))
+        (d * factor, d)
     }
 
-    /// Checks the straight joint-space motion from `a` to `b` against `scene`: end points
-    /// first, then by bisection (OMPL's discrete motion validator order), stopping at the first
-    /// colliding sample. A motion reported free has no colliding configuration on it.
+    /// Checks the straight joint-space motion from `a` to `b` against `scene` (see the module
+    /// docs). A motion reported free has no colliding configuration on it.
     pub fn check_motion(
         &self,
         scene: &Scene,
@@ -81,46 +85,75 @@ impl Checker {
                 required: a.len(),
             });
         }
-        let (n, delta) = self.motion_resolution(a, b);
-        let half = 0.5 + self.config.robot_margin_px as f64 + 0.5 * self.config.motion_step_px;
+        let (px, metres) = self.motion_travel(a, b);
+        let step = self.config.motion_step_px;
+        let box_step = self.workspace.tolerance.max(0.002);
+        let leaves = (px / step).max(metres / box_step).ceil().max(1.0);
+        let leaves = if leaves.is_finite() {
+            leaves.min(1e9) as usize
+        } else {
+            1_000_000_000
+        };
+        let margin = 0.5 + self.config.robot_margin_px as f64;
+        let mut checked = 0;
+        let result = |free: bool, at: Option<f64>, checked: usize| MotionCheck {
+            free,
+            invalid_at: at,
+            samples_checked: checked,
+            samples: leaves,
+        };
+        // End points: the plain predicate.
+        scratch.forced.iter_mut().for_each(|f| *f = false);
+        for (t, q) in [(0.0, a), (1.0, b)] {
+            checked += 1;
+            self.robot.link_poses(q, &mut scratch.poses);
+            if !self.free_at_poses(scene, margin, 0.0, scratch) {
+                return Ok(result(false, Some(t), checked));
+            }
+        }
         for (f, v) in scratch.forced.iter_mut().zip(&self.views) {
             *f = !v.all_in_front;
         }
-        let mut checked = 0;
-        let mut sample = |i: usize, scratch: &mut QueryScratch| -> bool {
-            let t = i as f64 / n as f64;
-            for ((q, x), y) in scratch.q.iter_mut().zip(a).zip(b) {
-                *q = x + t * (y - x);
-            }
-            let q = std::mem::take(&mut scratch.q);
-            self.robot.link_poses(&q, &mut scratch.poses);
-            scratch.q = q;
-            checked += 1;
-            self.free_at_poses(scene, half, -delta, scratch)
-        };
-        let result = |free: bool, at: Option<usize>, checked: usize| MotionCheck {
-            free,
-            invalid_at: at.map(|i| i as f64 / n as f64),
-            samples_checked: checked,
-            samples: n + 1,
-        };
-        for i in [0, n] {
-            if !sample(i, scratch) {
-                return Ok(result(false, Some(i), checked));
-            }
-        }
-        let mut step = n.next_power_of_two();
-        while step > 1 {
-            let h = step / 2;
-            let mut i = h;
-            while i < n {
-                if !sample(i, scratch) {
-                    return Ok(result(false, Some(i), checked));
+        let mut level = std::mem::take(&mut scratch.intervals);
+        let mut next = std::mem::take(&mut scratch.next_intervals);
+        // Start at intervals of at most COARSE_STEPS finest steps: coarser samples, grown by
+        // hundreds of pixels, would touch something anyway and only cost time.
+        level.clear();
+        let first = (leaves as f64 / COARSE_STEPS).ceil().max(1.0) as usize;
+        level.extend((0..first).map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)));
+        let mut outcome = None;
+        'levels: while !level.is_empty() {
+            next.clear();
+            for &(t0, t1) in &level {
+                let w = t1 - t0;
+                let (lp, lm) = (px * w, metres * w);
+                let mid = 0.5 * (t0 + t1);
+                for ((q, x), y) in scratch.q.iter_mut().zip(a).zip(b) {
+                    *q = x + mid * (y - x);
                 }
-                i += step;
+                let q = std::mem::take(&mut scratch.q);
+                self.robot.link_poses(&q, &mut scratch.poses);
+                scratch.q = q;
+                checked += 1;
+                if self.free_at_poses(scene, margin + 0.5 * lp, -0.5 * lm, scratch) {
+                    continue;
+                }
+                // Not certified: is the midpoint itself in collision? Then so is the motion,
+                // without refining further (this finds blocked motions early).
+                checked += 1;
+                if (lp <= step && lm <= box_step)
+                    || !self.free_at_poses(scene, margin, 0.0, scratch)
+                {
+                    outcome = Some(mid);
+                    break 'levels;
+                }
+                next.push((t0, mid));
+                next.push((mid, t1));
             }
-            step = h;
+            std::mem::swap(&mut level, &mut next);
         }
-        Ok(result(true, None, checked))
+        scratch.intervals = level;
+        scratch.next_intervals = next;
+        Ok(result(outcome.is_none(), outcome, checked))
     }
 }

@@ -107,24 +107,22 @@ impl Rasterizer {
             }
             let s1 = s1f as usize;
             let dv = pb[1] - pa[1];
+            if dv <= 1e-12 {
+                let (ua, ub) = (pa[0].min(pb[0]), pa[0].max(pb[0]));
+                for r in s0..=s1 {
+                    self.lo[r] = self.lo[r].min(ua);
+                    self.hi[r] = self.hi[r].max(ub);
+                }
+                continue;
+            }
+            let slope = (pb[0] - pa[0]) / dv;
             for r in s0..=s1 {
-                let (ua, ub) = if dv <= 1e-12 {
-                    (pa[0].min(pb[0]), pa[0].max(pb[0]))
-                } else {
-                    let va = (r as f64 - half).max(pa[1]);
-                    let vb = (r as f64 + half).min(pb[1]);
-                    let ta = ((va - pa[1]) / dv).clamp(0.0, 1.0);
-                    let tb = ((vb - pa[1]) / dv).clamp(0.0, 1.0);
-                    let xa = pa[0] + ta * (pb[0] - pa[0]);
-                    let xb = pa[0] + tb * (pb[0] - pa[0]);
-                    (xa.min(xb), xa.max(xb))
-                };
-                if ua < self.lo[r] {
-                    self.lo[r] = ua;
-                }
-                if ub > self.hi[r] {
-                    self.hi[r] = ub;
-                }
+                let va = (r as f64 - half).clamp(pa[1], pb[1]);
+                let vb = (r as f64 + half).clamp(pa[1], pb[1]);
+                let xa = pa[0] + (va - pa[1]) * slope;
+                let xb = pa[0] + (vb - pa[1]) * slope;
+                self.lo[r] = self.lo[r].min(xa.min(xb));
+                self.hi[r] = self.hi[r].max(xa.max(xb));
             }
         }
         let wmax = (width - 1) as f64;

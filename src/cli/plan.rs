@@ -126,12 +126,22 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
             return Ok(ExitCode::from(2));
         }
     }
-    let mut planner = AnyPlanner::new(kind, space.clone(), &validity, seed)?;
+    let mut planner = match kind {
+        // Short extensions: every one is a conservative image-space motion check, whose cost
+        // grows with its length and which fails more often the longer it is.
+        PlannerKind::RrtConnect => AnyPlanner::RrtConnect(argus_planner::RrtConnect::new(
+            space.clone(),
+            &validity,
+            rrt_range(),
+            seed,
+        )?),
+        _ => AnyPlanner::new(kind, space.clone(), &validity, seed)?,
+    };
     let term = Termination::time(Duration::from_secs_f64(time_limit));
     let solution = planner.solve(&start, &goal, &term)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let path = if solution.is_found() {
-        argus_planner::simplify::simplify(&space, &validity, &solution.path, 100, 4, &mut rng)
+        argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng)
     } else {
         Vec::new()
     };
@@ -171,6 +181,14 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
 /// i.e. full speed in half a second) is what the trajectory uses unless overridden.
 fn default_acceleration(velocity: f64) -> f64 {
     2.0 * velocity
+}
+
+/// RRT-Connect's extension step in joint space (radians): `ARGUS_RRT_RANGE` or 0.5.
+fn rrt_range() -> f64 {
+    std::env::var("ARGUS_RRT_RANGE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.5)
 }
 
 /// The robot link named in a known-geometry collision.
