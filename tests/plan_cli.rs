@@ -1,0 +1,180 @@
+//! `argus plan` end to end on the default cell: the path is free against the exact 3-D truth
+//! (obstacles and static objects), the trajectory keeps the limits, and bad input is refused.
+
+mod common;
+
+use argus_scenarios::truth;
+use common::*;
+
+fn default_cell() -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
+    std::fs::create_dir_all(dir.path().join("default_cell")).unwrap();
+    std::fs::create_dir_all(dir.path().join("robots")).unwrap();
+    std::fs::copy(
+        root.join("default_cell/scenario.toml"),
+        dir.path().join("default_cell/scenario.toml"),
+    )
+    .unwrap();
+    std::fs::copy(
+        root.join("robots/ur5.urdf"),
+        dir.path().join("robots/ur5.urdf"),
+    )
+    .unwrap();
+    let p = dir.path().join("default_cell/scenario.toml");
+    (dir, p)
+}
+
+#[test]
+fn the_default_cell_plan_is_free_against_the_truth_and_keeps_the_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("traj.csv");
+    // No arguments: the embedded default cell.
+    let o = argus(
+        &[
+            "plan",
+            "--json",
+            "--seed",
+            "3",
+            "--out",
+            csv.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
+    let out: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(out["status"], "found");
+    let path: Vec<Vec<f64>> = serde_json::from_value(out["path"].clone()).unwrap();
+    let (_d, scenario) = default_cell();
+    let loaded = argus_scenarios::load(&scenario).unwrap();
+    let plan = loaded.scenario.plan.clone().unwrap();
+    assert_eq!(path.first().unwrap(), &plan.start);
+    assert_eq!(path.last().unwrap(), &plan.goal);
+    // Dense re-validation against the exact geometry: obstacles and static objects (the base
+    // stands on its pedestal, which is the one contact allowed).
+    let robot = loaded.checker.robot();
+    let obstacles: Vec<_> = loaded
+        .scenario
+        .obstacle
+        .iter()
+        .map(|o| {
+            let p = argus_scenarios::load::placed(o);
+            truth::solid(&p.shape, &p.origin).unwrap()
+        })
+        .collect();
+    let table = {
+        let t = loaded
+            .scenario
+            .static_objects
+            .iter()
+            .find(|s| s.name.as_deref() == Some("table"))
+            .unwrap();
+        let p = argus_scenarios::load::placed(t);
+        truth::solid(&p.shape, &p.origin).unwrap()
+    };
+    let mut samples = 0;
+    for w in path.windows(2) {
+        for k in 0..=400 {
+            let t = k as f64 / 400.0;
+            let q: Vec<f64> = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| a + t * (b - a))
+                .collect();
+            let solids = truth::robot_solids(robot, argus_checker::GeometrySource::Visual, &q);
+            assert!(
+                !truth::intersects(&solids, &obstacles),
+                "path hits an obstacle at {q:?}"
+            );
+            assert!(
+                !truth::intersects(&solids, std::slice::from_ref(&table)),
+                "path hits the table at {q:?}"
+            );
+            samples += 1;
+        }
+    }
+    assert!(samples > 400);
+    // The trajectory: limits at every sample, starts and ends at rest on the path's ends.
+    let traj = &out["trajectory"];
+    assert_eq!(traj["rate_hz"], 125.0);
+    let qd: Vec<Vec<f64>> = serde_json::from_value(traj["qd"].clone()).unwrap();
+    let q: Vec<Vec<f64>> = serde_json::from_value(traj["q"].clone()).unwrap();
+    for v in &qd {
+        for (k, x) in v.iter().enumerate() {
+            assert!(
+                x.abs() <= robot.active_joint(k).limits.velocity * (1.0 + 1e-9),
+                "joint {k} speed {x}"
+            );
+        }
+    }
+    for (a, b) in q.first().unwrap().iter().zip(&plan.start) {
+        assert!((a - b).abs() < 1e-9);
+    }
+    for (a, b) in q.last().unwrap().iter().zip(&plan.goal) {
+        assert!((a - b).abs() < 1e-9);
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        text.lines().count(),
+        q.len() + 1,
+        "CSV: header and one line per sample"
+    );
+}
+
+#[test]
+fn bad_start_and_goal_are_refused() {
+    let (dir, p) = default_cell();
+    let p = p.to_str().unwrap();
+    let cases: [(&[&str], &[&str]); 4] = [
+        (&["--start", "0,0,0"], &["3 values", "6 joints"]),
+        (
+            &["--goal", "0,NaN,0,0,0,0"],
+            &["not finite", "shoulder_lift_joint"],
+        ),
+        (&["--start", "0,0,9,0,0,0"], &["elbow_joint", "limits"]),
+        (&["--planner", "astar"], &["astar"]),
+    ];
+    for (extra, needles) in cases {
+        let mut args = vec!["plan", p];
+        args.extend_from_slice(extra);
+        let o = argus(&args, dir.path());
+        assert_eq!(o.status.code(), Some(1), "{extra:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert_eq!(e.lines().count(), 1, "one line: {e}");
+        for n in needles {
+            assert!(e.contains(n), "{extra:?}: '{n}' not in: {e}");
+        }
+    }
+}
+
+#[test]
+fn a_start_in_collision_names_camera_and_link() {
+    let (dir, p) = default_cell();
+    // The arm stretched into the person standing at the table.
+    let o = argus(
+        &[
+            "plan",
+            p.to_str().unwrap(),
+            "--start",
+            "0.6,-1.2,1.4,-1.8,-1.5708,0",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let out: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(out["status"], "start_in_collision");
+    assert!(
+        out["camera"].is_string() && out["link"].is_string(),
+        "{out}"
+    );
+}
+
+#[test]
+fn a_scenario_without_a_plan_section_says_what_to_add() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let o = argus(&["plan", path.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(e.contains("[plan]") && e.contains("--start"), "{e}");
+}

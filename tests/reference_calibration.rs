@@ -1,0 +1,161 @@
+//! `argus reference` (a robot-free reference from frames with the robot in them) and the
+//! calibration self-check (foreground hugging the robot image when the joint state is off).
+
+mod common;
+
+use argus_scenarios::load::{BACKGROUND, robot_object};
+use argus_scenarios::render::render_view;
+use common::*;
+
+const EMPTY_CELL: &str = r#"
+name = "empty"
+[robot]
+urdf = "planar.urdf"
+current = [0.0, 0.0, 0.0]
+[workspace]
+min = [-1.5, -1.5, 0.0]
+max = [1.5, 1.5, 1.2]
+[[camera]]
+name = "cam0"
+width = 320
+height = 240
+fx = 260.0
+fy = 260.0
+cx = 159.5
+cy = 119.5
+position = [-4.0, 0.0, 2.0]
+look_at = [0.0, 0.0, 0.4]
+[[camera]]
+name = "cam1"
+width = 320
+height = 240
+fx = 260.0
+fy = 260.0
+cx = 159.5
+cy = 119.5
+position = [0.0, -4.0, 2.0]
+look_at = [0.0, 0.0, 0.4]
+"#;
+
+#[test]
+fn reference_from_frames_with_the_robot_in_them() {
+    let (dir, path) = write_scenario(EMPTY_CELL);
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let cam = &loaded.checker.cameras()[0];
+    let states = [[-0.8, 0.0, 0.0], [0.0, 0.9, 0.3], [0.9, -0.6, 1.0]];
+    let mut csv = String::from("# frame, x, y, yaw\n");
+    for (k, q) in states.iter().enumerate() {
+        let img = render_view(cam, &[robot_object(loaded.checker.robot(), q)], BACKGROUND);
+        let name = format!("f{k}.png");
+        img.save(dir.path().join(&name)).unwrap();
+        csv.push_str(&format!("{name},{},{},{}\n", q[0], q[1], q[2]));
+    }
+    std::fs::write(dir.path().join("frames.csv"), csv).unwrap();
+    let out = dir.path().join("ref.png");
+    let mask = dir.path().join("never.png");
+    let o = argus(
+        &[
+            "reference",
+            path.to_str().unwrap(),
+            "--camera",
+            "cam0",
+            "--frames",
+            "frames.csv",
+            "--out",
+            "ref.png",
+            "--never-free",
+            "never.png",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let built = image::open(&out).unwrap().to_rgb8();
+    let never = image::open(&mask).unwrap().to_luma8();
+    let mut robot_free = 0;
+    for (x, y, p) in built.enumerate_pixels() {
+        if never.get_pixel(x, y).0[0] == 0 {
+            assert_eq!(
+                p.0, BACKGROUND,
+                "pixel ({x},{y}) seen free somewhere must be background"
+            );
+            robot_free += 1;
+        }
+    }
+    assert_eq!(
+        robot_free,
+        320 * 240,
+        "three spread-out states leave no pixel unseen"
+    );
+    // Two frames at the same place leave the robot's pixels unseen, and say so.
+    let csv = "f0.png,-0.8,0,0\nf0.png,-0.8,0,0\n";
+    std::fs::write(dir.path().join("same.csv"), csv).unwrap();
+    let o = argus(
+        &[
+            "reference",
+            path.to_str().unwrap(),
+            "--camera",
+            "cam0",
+            "--frames",
+            "same.csv",
+            "--out",
+            "ref2.png",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0));
+    assert!(
+        stderr(&o).contains("hidden by the robot in every frame"),
+        "{}",
+        stderr(&o)
+    );
+    // An unknown camera is named.
+    let o = argus(
+        &[
+            "reference",
+            path.to_str().unwrap(),
+            "--camera",
+            "camX",
+            "--frames",
+            "same.csv",
+            "--out",
+            "r.png",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("camX") && stderr(&o).contains("cam0"));
+}
+
+#[test]
+fn calibration_self_check_warns_about_a_joint_state_offset() {
+    let (_dir, path) = write_scenario(EMPTY_CELL);
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let ch = &loaded.checker;
+    let render = |q: &[f64]| -> Vec<image::RgbImage> {
+        ch.cameras()
+            .iter()
+            .map(|c| render_view(c, &[robot_object(ch.robot(), q)], BACKGROUND))
+            .collect()
+    };
+    // Frames taken where the joint state says: no warning.
+    let good = ch
+        .scene(&render(&[0.0, 0.0, 0.0]), &[0.0, 0.0, 0.0])
+        .unwrap();
+    assert!(
+        ch.calibration_check(&good).is_empty(),
+        "{:?}",
+        ch.calibration_check(&good)
+    );
+    // 2.5 cm (about 1.6 px here) stays inside the 2-px robot margin: nothing to report.
+    let small = ch
+        .scene(&render(&[0.0, 0.025, 0.0]), &[0.0, 0.0, 0.0])
+        .unwrap();
+    assert!(ch.calibration_check(&small).is_empty());
+    // The robot really stands 6 cm further along y than its joint state says.
+    let off = ch
+        .scene(&render(&[0.0, 0.06, 0.0]), &[0.0, 0.0, 0.0])
+        .unwrap();
+    let w = ch.calibration_check(&off);
+    assert!(!w.is_empty(), "an offset robot must be reported");
+    assert!(w[0].to_string().contains("foreground pixels"), "{}", w[0]);
+}
