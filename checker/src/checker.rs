@@ -259,11 +259,18 @@ impl Checker {
                 .ok_or_else(|| CheckerError::MissingReference {
                     camera: self.cameras[cam].name().into(),
                 })?;
-        let rect = self.rectify(cam, raw)?;
-        let mut fg = reference.foreground(&rect, self.config.threshold);
-        fg.and_not_assign(&self.unseen[cam]);
+        self.check_image(cam, "frame", raw)?;
+        let rectifier = &self.rectifiers[cam];
+        let mut fg = if rectifier.is_identity() {
+            reference.foreground(raw, self.config.threshold)
+        } else {
+            reference.foreground(&rectifier.rectify(raw), self.config.threshold)
+        };
+        if self.unseen[cam].bbox().is_some() {
+            fg.and_not_assign(&self.unseen[cam]);
+        }
         Ok(suppress_noise(
-            &fg,
+            fg,
             self.config.opening_px,
             self.config.min_blob_px,
         ))

@@ -62,22 +62,26 @@ impl ReferenceBand {
         let mut m = Mask::new(self.width, self.height);
         let w = self.width as usize;
         let raw = current.as_raw();
+        // Per byte: outside [lo − t, hi + t]? (saturating bounds make impossible sides false.)
+        let mut out = vec![0u8; 3 * w];
         for y in 0..self.height as usize {
-            let row = m.row_mut(y as u32);
             let (lo, hi) = (&self.lo[y * w..(y + 1) * w], &self.hi[y * w..(y + 1) * w]);
             let px = &raw[3 * y * w..3 * (y + 1) * w];
+            let lo = lo.as_flattened();
+            let hi = hi.as_flattened();
+            for (((o, &p), &l), &h) in out.iter_mut().zip(px).zip(lo).zip(hi) {
+                *o = u8::from(p < l.saturating_sub(threshold))
+                    | u8::from(p > h.saturating_add(threshold));
+            }
+            let row = m.row_mut(y as u32);
             for (k, word) in row.iter_mut().enumerate() {
                 let mut bits = 0u64;
-                for b in 0..64.min(w - 64 * k) {
-                    let x = 64 * k + b;
-                    let (l, h, p) = (lo[x], hi[x], &px[3 * x..3 * x + 3]);
-                    let mut d = 0u8;
-                    for c in 0..3 {
-                        d = d
-                            .max(l[c].saturating_sub(p[c]))
-                            .max(p[c].saturating_sub(h[c]));
-                    }
-                    bits |= u64::from(d > threshold) << b;
+                let n = 64.min(w - 64 * k);
+                for (b, t) in out[3 * 64 * k..3 * (64 * k + n)]
+                    .chunks_exact(3)
+                    .enumerate()
+                {
+                    bits |= u64::from(t[0] | t[1] | t[2]) << b;
                 }
                 *word = bits;
             }
@@ -89,11 +93,11 @@ impl ReferenceBand {
 
 /// Noise suppression: opening with a (2r+1)² square, then removal of 8-connected blobs
 /// smaller than `min_blob_px` pixels. Both 0: the mask is returned as it is.
-pub fn suppress_noise(mask: &Mask, opening_px: u32, min_blob_px: u32) -> Mask {
+pub fn suppress_noise(mask: Mask, opening_px: u32, min_blob_px: u32) -> Mask {
     let mut m = if opening_px > 0 {
         mask.open_square(opening_px)
     } else {
-        mask.clone()
+        mask
     };
     if min_blob_px > 1 {
         m = remove_small_blobs(&m, min_blob_px as usize);

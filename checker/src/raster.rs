@@ -8,6 +8,20 @@
 //! segments inside the hull are harmless): per row, the hull's extent inside the row's band is
 //! attained on a hull edge, so the min/max over the segments clipped to the band is exact.
 
+/// `x.floor()` without a libm call on baseline x86-64 (saturating for huge values).
+#[inline]
+pub(crate) fn floor(x: f64) -> f64 {
+    let i = x as i64 as f64;
+    if i > x { i - 1.0 } else { i }
+}
+
+/// `x.ceil()` without a libm call on baseline x86-64 (saturating for huge values).
+#[inline]
+pub(crate) fn ceil(x: f64) -> f64 {
+    let i = x as i64 as f64;
+    if i < x { i + 1.0 } else { i }
+}
+
 /// Slack added on both sides of every span and row range to absorb rounding.
 const EPS: f64 = 1e-7;
 
@@ -100,8 +114,8 @@ impl Rasterizer {
         for [a, b] in segments.clone() {
             let (pa, pb) = (points[a], points[b]);
             let (pa, pb) = if pa[1] <= pb[1] { (pa, pb) } else { (pb, pa) };
-            let s0 = ((pa[1] - half - EPS).ceil().max(lo_row as f64)) as usize;
-            let s1f = (pb[1] + half + EPS).floor().min(hi_row as f64);
+            let s0 = ceil(pa[1] - half - EPS).max(lo_row as f64) as usize;
+            let s1f = floor(pb[1] + half + EPS).min(hi_row as f64);
             if s1f < s0 as f64 {
                 continue;
             }
@@ -134,8 +148,8 @@ impl Rasterizer {
             if stopped || l > h {
                 continue;
             }
-            let x0 = (l - half - EPS).ceil();
-            let x1 = (h + half + EPS).floor();
+            let x0 = ceil(l - half - EPS);
+            let x1 = floor(h + half + EPS);
             if x0 < 0.0 || x1 > wmax {
                 report.outside = true;
             }

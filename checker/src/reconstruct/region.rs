@@ -11,7 +11,7 @@ use nalgebra::Point3;
 
 use crate::camera::{Camera, NEAR_PLANE};
 use crate::mask::Mask;
-use crate::raster::Rasterizer;
+use crate::raster::{Rasterizer, ceil, floor};
 
 /// Edges of the truncated pyramid: near quad, far quad, the four corner rays.
 const FRUSTUM_EDGES: [[usize; 2]; 12] = [
@@ -177,7 +177,7 @@ fn centre_ray_hits(
             );
             (u.min(w), u.max(w))
         };
-        let (u0, u1) = ((xa - 0.5).ceil().max(0.0), (xb + 0.5).floor());
+        let (u0, u1) = (ceil(xa - 0.5).max(0.0), floor(xb + 0.5));
         if u1 >= u0 && objects_j.any_in_span(r as u32, u0 as u32, u1 as u32) {
             // Remember the depth of this hit: 2-D parameter t along pa→pb maps to the 3-D
             // parameter λ = t·w_a / (w_b − t·(w_b − w_a)) along the ray segment.
