@@ -245,6 +245,11 @@ pub fn region_hits_with(
     let Some(bbox) = objects_j.bbox() else {
         return false;
     };
+    // Sufficient test first: walk the projection of p's centre ray (inside the region) through
+    // the object pixels' bounding box; the pixel containing any point of it is touched.
+    if centre_ray_hits(source, cam_j, objects_j, bbox, hint) {
+        return true;
+    }
     let world = frustum_points(cam_i, x, y, z);
     let ofw = cam_j.optical_from_world();
     let opt: [Point3<f64>; 8] = std::array::from_fn(|k| ofw * world[k]);
@@ -272,11 +277,6 @@ pub fn region_hits_with(
         if scratch.pts.is_empty() {
             return false;
         }
-    }
-    // Sufficient test first: walk the projection of p's centre ray (inside the region) through
-    // the object pixels' bounding box; the pixel containing any point of it is touched.
-    if all_front && centre_ray_hits(source, cam_j, objects_j, bbox, hint) {
-        return true;
     }
     if let Some(coarse) = coarse_j {
         let Some(cb) = coarse.bbox() else {
