@@ -13,7 +13,7 @@
 //! vectors of the file (`robot.current`, `plan.start`, `plan.goal`, `check[i].q`) have the
 //! same length.
 //!
-//! The keys and their defaults are listed in `SCHEMA.md` beside the crate's `Cargo.toml`.
+//! The keys and their defaults are documented in the repository README ("Scenario format").
 
 mod camera;
 mod cell;
