@@ -7,39 +7,15 @@ use argus_scenarios::load::{BACKGROUND, robot_object};
 use argus_scenarios::render::render_view;
 use common::*;
 
-const EMPTY_CELL: &str = r#"
-name = "empty"
-[robot]
-urdf = "planar.urdf"
-current = [0.0, 0.0, 0.0]
-[workspace]
-min = [-1.5, -1.5, 0.0]
-max = [1.5, 1.5, 1.2]
-[[camera]]
-name = "cam0"
-width = 320
-height = 240
-fx = 260.0
-fy = 260.0
-cx = 159.5
-cy = 119.5
-position = [-4.0, 0.0, 2.0]
-look_at = [0.0, 0.0, 0.4]
-[[camera]]
-name = "cam1"
-width = 320
-height = 240
-fx = 260.0
-fy = 260.0
-cx = 159.5
-cy = 119.5
-position = [0.0, -4.0, 2.0]
-look_at = [0.0, 0.0, 0.4]
-"#;
+/// Figure 5's cell without its obstacles and expectations.
+fn empty_cell() -> String {
+    let cut = FIGURE5.find("[[obstacle]]").expect("FIGURE5 has obstacles");
+    FIGURE5[..cut].replace("name = \"figure5\"", "name = \"empty\"")
+}
 
 #[test]
 fn reference_from_frames_with_the_robot_in_them() {
-    let (dir, path) = write_scenario(EMPTY_CELL);
+    let (dir, path) = write_scenario(&empty_cell());
     let loaded = argus_scenarios::load(&path).unwrap();
     let cam = &loaded.checker.cameras()[0];
     let states = [[-0.8, 0.0, 0.0], [0.0, 0.9, 0.3], [0.9, -0.6, 1.0]];
@@ -128,7 +104,7 @@ fn reference_from_frames_with_the_robot_in_them() {
 
 #[test]
 fn calibration_self_check_warns_about_a_joint_state_offset() {
-    let (_dir, path) = write_scenario(EMPTY_CELL);
+    let (_dir, path) = write_scenario(&empty_cell());
     let loaded = argus_scenarios::load(&path).unwrap();
     let ch = &loaded.checker;
     let render = |q: &[f64]| -> Vec<image::RgbImage> {

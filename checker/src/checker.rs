@@ -14,7 +14,7 @@ use crate::predicate::{CameraHit, Reason, Verdict, classify};
 use crate::reconstruct::{DepthMap, Reconstructor};
 use crate::robot::RobotModel;
 use crate::scene::{Scene, SceneCamera};
-use crate::silhouette::{RobotGeometry, SilhouetteScratch};
+use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch};
 use crate::{CheckerError, Result};
 
 /// Something worth telling the user that does not stop the checker.
@@ -478,12 +478,15 @@ impl Checker {
         let sc = &scene.cameras[k];
         // With nothing to hit, only the out-of-view flags matter: a one-pixel region of
         // interest lets pieces wholly inside the image be skipped.
-        let roi = sc.occupied.bbox().unwrap_or(PixelRect {
-            x0: 0,
-            y0: 0,
-            x1: 0,
-            y1: 0,
-        });
+        let roi = Roi {
+            rect: sc.occupied.bbox().unwrap_or(PixelRect {
+                x0: 0,
+                y0: 0,
+                x1: 0,
+                y1: 0,
+            }),
+            blocks: Some(&sc.occupied_blocks),
+        };
         let mut hit = CameraHit::default();
         let rep = self.geometry.spans(
             &self.cameras[k],

@@ -1,6 +1,36 @@
 //! Scene images per camera: labels, obstacle and pseudo-obstacle pixels for one frame set.
 
 use crate::mask::Mask;
+use crate::silhouette::ROI_BLOCK;
+
+/// One pixel per [`ROI_BLOCK`]² block, set when any pixel of the block is.
+fn blocks(m: &Mask) -> Mask {
+    let mut b = Mask::new(
+        m.width().div_ceil(ROI_BLOCK),
+        m.height().div_ceil(ROI_BLOCK),
+    );
+    if let Some(r) = m.bbox() {
+        for y in r.y0..=r.y1 {
+            for (k, &w) in m.row(y).iter().enumerate() {
+                let mut w = w;
+                while w != 0 {
+                    let x = k as u32 * 64 + w.trailing_zeros();
+                    b.set(x / ROI_BLOCK, y / ROI_BLOCK, true);
+                    // Skip the rest of this block within the word.
+                    let next = ((x / ROI_BLOCK) + 1) * ROI_BLOCK;
+                    let bit = next.saturating_sub(k as u32 * 64);
+                    w = if bit >= 64 {
+                        0
+                    } else {
+                        w & !((1u64 << bit) - 1)
+                    };
+                }
+            }
+        }
+    }
+    b.update_bbox();
+    b
+}
 
 /// One camera's labelled images for one frame set.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -17,6 +47,8 @@ pub struct SceneCamera {
     pub pseudo_or_unseen: Mask,
     /// O ∪ P ∪ unseen: everything a generated robot image must avoid in this camera.
     pub occupied: Mask,
+    /// `occupied` at one pixel per [`ROI_BLOCK`]² block (set when any pixel of the block is).
+    pub occupied_blocks: Mask,
 }
 
 /// The scene images of every camera for one frame set, with the joint state at capture.
@@ -39,6 +71,7 @@ impl SceneCamera {
         pseudo_or_unseen.or_assign(unseen);
         let mut occupied = pseudo_or_unseen.clone();
         occupied.or_assign(&obstacle);
+        let occupied_blocks = blocks(&occupied);
         SceneCamera {
             foreground,
             robot,
@@ -46,6 +79,37 @@ impl SceneCamera {
             pseudo,
             pseudo_or_unseen,
             occupied,
+            occupied_blocks,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_mark_every_block_with_a_set_pixel() {
+        let mut m = Mask::new(100, 40);
+        for (x, y) in [
+            (0, 0),
+            (15, 0),
+            (16, 0),
+            (99, 39),
+            (63, 20),
+            (64, 20),
+            (40, 17),
+        ] {
+            m.set(x, y, true);
+        }
+        m.update_bbox();
+        let b = blocks(&m);
+        assert_eq!((b.width(), b.height()), (7, 3));
+        let mut want = Mask::new(7, 3);
+        for (x, y) in [(0, 0), (1, 0), (6, 2), (3, 1), (4, 1), (2, 1)] {
+            want.set(x, y, true);
+        }
+        want.update_bbox();
+        assert_eq!(b, want);
     }
 }

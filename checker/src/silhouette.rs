@@ -121,7 +121,7 @@ impl RobotGeometry {
         camera: &Camera,
         poses: &[Isometry3<f64>],
         half: f64,
-        roi: Option<PixelRect>,
+        roi: Option<Roi<'_>>,
         scratch: &mut SilhouetteScratch,
         mut emit: F,
     ) -> SilhouetteReport
@@ -132,7 +132,7 @@ impl RobotGeometry {
         let k = camera.intrinsics();
         let (w, h) = (camera.width() as f64, camera.height() as f64);
         let rows = match roi {
-            Some(r) => (r.y0, r.y1),
+            Some(r) => (r.rect.y0, r.rect.y1),
             None => (0, camera.height().saturating_sub(1)),
         };
         let centre = camera.center();
@@ -168,11 +168,12 @@ impl RobotGeometry {
                 let (u0, u1) = (k.fx * xl + k.cx - half, k.fx * xu + k.cx + half);
                 let (v0, v1) = (k.fy * yl + k.cy - half, k.fy * yu + k.cy + half);
                 let in_image = u0 >= 0.0 && v0 >= 0.0 && u1 <= w - 1.0 && v1 <= h - 1.0;
-                let misses_roi = u1 < roi.x0 as f64 - 1e-6
-                    || u0 > roi.x1 as f64 + 1e-6
-                    || v1 < roi.y0 as f64 - 1e-6
-                    || v0 > roi.y1 as f64 + 1e-6;
-                if in_image && misses_roi {
+                let r = roi.rect;
+                let misses_roi = u1 < r.x0 as f64 - 1e-6
+                    || u0 > r.x1 as f64 + 1e-6
+                    || v1 < r.y0 as f64 - 1e-6
+                    || v0 > r.y1 as f64 + 1e-6;
+                if in_image && (misses_roi || !roi.blocks_touched(u0, v0, u1, v1)) {
                     continue;
                 }
             }
@@ -253,6 +254,33 @@ impl RobotGeometry {
 
 fn compile(shape: &PlacedShape) -> Result<Vec<ConvexPiece>> {
     ConvexPiece::from_placed(shape)
+}
+
+/// Side of the blocks of [`Roi::blocks`], pixels.
+pub const ROI_BLOCK: u32 = 16;
+
+/// Where a consumer of [`RobotGeometry::spans`] can be hit: a bounding rectangle and,
+/// optionally, a coarse mask with one pixel per [`ROI_BLOCK`]² block (set when any pixel of
+/// the block can be hit). Pieces wholly inside the image that touch neither are skipped.
+#[derive(Clone, Copy, Debug)]
+pub struct Roi<'a> {
+    /// Bounding rectangle of what can be hit.
+    pub rect: PixelRect,
+    /// Coarse occupancy, if known.
+    pub blocks: Option<&'a Mask>,
+}
+
+impl Roi<'_> {
+    /// Whether a block under the real rectangle `[u0, u1] × [v0, v1]` is set (true without
+    /// blocks).
+    fn blocks_touched(&self, u0: f64, v0: f64, u1: f64, v1: f64) -> bool {
+        let Some(b) = self.blocks else { return true };
+        let bx0 = (u0.max(0.0) as u32) / ROI_BLOCK;
+        let by0 = (v0.max(0.0) as u32) / ROI_BLOCK;
+        let bx1 = (u1.max(0.0).ceil() as u32) / ROI_BLOCK;
+        let by1 = (v1.max(0.0).ceil() as u32) / ROI_BLOCK;
+        (by0..=by1.min(b.height().saturating_sub(1))).any(|y| b.any_in_span(y, bx0, bx1))
+    }
 }
 
 /// Where a generated robot image went.

@@ -356,7 +356,7 @@ fn motion_through_the_table_is_invalid_even_with_free_end_points() {
 }
 
 #[test]
-fn motion_samples_keep_half_a_step_of_clearance() {
+fn motion_margins_scale_with_travel() {
     // A shelf 2 mm under link2 in the straight configuration (link2's bottom is at 0.66).
     let shelf = (
         "shelf".to_string(),
@@ -368,10 +368,12 @@ fn motion_samples_keep_half_a_step_of_clearance() {
     let robot = Arc::new(load(""));
     let k = with_objects(&robot, vec![shelf]).unwrap();
     assert!(k.is_valid(&STRAIGHT));
-    // 2 mm < max_step_m / 2 = 2.5 mm: not certifiable as a motion.
-    assert!(!k.is_motion_valid(&STRAIGHT, &STRAIGHT));
-    let fine = k.clone().with_max_step(0.002).unwrap();
-    assert!(fine.is_motion_valid(&STRAIGHT, &STRAIGHT));
+    // A motion that does not move is its configuration: free, 2 mm clearance is enough.
+    assert!(k.is_motion_valid(&STRAIGHT, &STRAIGHT));
+    // Lowering link2 onto the shelf: the motion is refused.
+    let down = [0.0, 0.05, 0.0];
+    assert!(!k.is_valid(&down));
+    assert!(!k.is_motion_valid(&STRAIGHT, &down));
     assert!(k.clone().with_max_step(0.0).is_err());
 }
 
@@ -448,4 +450,36 @@ fn same_seed_same_exclusions_and_checks_are_sync() {
     for got in results.into_inner().unwrap() {
         assert_eq!(got, expected);
     }
+}
+
+#[test]
+fn motions_reported_free_are_free_when_sampled_densely() {
+    use rand::{RngExt, SeedableRng};
+    let k = known(load(""));
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+    let (mut free, mut blocked) = (0, 0);
+    for _ in 0..300 {
+        let a: Vec<f64> = (0..3).map(|_| rng.random_range(-1.5..1.5)).collect();
+        let b: Vec<f64> = a
+            .iter()
+            .map(|x| (x + rng.random_range(-1.0..1.0f64)).clamp(-3.0, 3.0))
+            .collect();
+        if !(k.is_valid(&a) && k.is_valid(&b)) {
+            continue;
+        }
+        if !k.is_motion_valid(&a, &b) {
+            blocked += 1;
+            continue;
+        }
+        free += 1;
+        for i in 0..=500 {
+            let t = (i as f64 + 0.5) / 501.0;
+            let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+            assert!(
+                k.is_valid(&q),
+                "free motion {a:?} -> {b:?} collides at t = {t}"
+            );
+        }
+    }
+    assert!(free > 20 && blocked > 5, "free {free}, blocked {blocked}");
 }

@@ -1,10 +1,10 @@
 //! Exact 3-D ground truth with parry3d: the robot's geometry (primitives and meshes, any
 //! configuration) against obstacle shapes, intersection and distance.
 
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
+use nalgebra::Isometry3;
+use parry3d_f64::shape::SharedShape;
 
-use argus_checker::geometry::Shape;
+use argus_checker::geometry::{Shape, to_parry};
 use argus_checker::{GeometrySource, RobotModel};
 
 /// A shape placed in the world, ready for parry queries.
@@ -27,33 +27,9 @@ impl std::fmt::Debug for Solid {
     }
 }
 
-/// The parry shape of `shape` and the correction from parry's frame (cylinders and capsules
-/// run along parry's y axis, ours along z). Meshes become their convex hull (`None` if
-/// degenerate).
+/// The parry shape of `shape` and its frame correction (see [`to_parry`]).
 pub fn parry_shape(shape: &Shape) -> Option<(SharedShape, Isometry3<f64>)> {
-    let y_to_z = Isometry3::from_parts(
-        Default::default(),
-        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
-    );
-    Some(match shape {
-        Shape::Box { size } => (
-            SharedShape::new(Cuboid::new(size / 2.0)),
-            Isometry3::identity(),
-        ),
-        Shape::Sphere { radius } => (SharedShape::new(Ball::new(*radius)), Isometry3::identity()),
-        Shape::Cylinder { radius, length } => (
-            SharedShape::new(Cylinder::new(length / 2.0, *radius)),
-            y_to_z,
-        ),
-        Shape::Capsule { radius, length } => (
-            SharedShape::new(Capsule::new_y(length / 2.0, *radius)),
-            y_to_z,
-        ),
-        Shape::Mesh(m) => (
-            SharedShape::convex_hull(&m.vertices)?,
-            Isometry3::identity(),
-        ),
-    })
+    to_parry(shape)
 }
 
 /// `shape` at world `pose` as a [`Solid`].

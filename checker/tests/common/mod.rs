@@ -241,36 +241,12 @@ pub mod truth {
     use super::Obstacle;
     use argus_checker::geometry::Shape;
     use argus_checker::{Checker, GeometrySource};
-    use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-    use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
+    use nalgebra::Isometry3;
+    use parry3d_f64::shape::SharedShape;
 
-    /// parry shape and the pose correction (parry's cylinders and capsules run along y).
+    /// parry shape and the pose correction (the checker's one conversion).
     pub fn parry(shape: &Shape) -> (SharedShape, Isometry3<f64>) {
-        let y_to_z = Isometry3::from_parts(
-            Default::default(),
-            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
-        );
-        match shape {
-            Shape::Box { size } => (
-                SharedShape::new(Cuboid::new(size / 2.0)),
-                Isometry3::identity(),
-            ),
-            Shape::Sphere { radius } => {
-                (SharedShape::new(Ball::new(*radius)), Isometry3::identity())
-            }
-            Shape::Cylinder { radius, length } => (
-                SharedShape::new(Cylinder::new(length / 2.0, *radius)),
-                y_to_z,
-            ),
-            Shape::Capsule { radius, length } => (
-                SharedShape::new(Capsule::new_y(length / 2.0, *radius)),
-                y_to_z,
-            ),
-            Shape::Mesh(m) => (
-                SharedShape::convex_hull(&m.vertices).expect("mesh hull"),
-                Isometry3::identity(),
-            ),
-        }
+        argus_checker::geometry::to_parry(shape).expect("test shapes are not degenerate")
     }
 
     fn robot_shapes(checker: &Checker, q: &[f64]) -> Vec<(SharedShape, Isometry3<f64>)> {

@@ -5,11 +5,11 @@
 //! a +90° rotation about x (as in the scenarios' ground truth). Meshes become their convex
 //! hull.
 
-use argus_checker::geometry::Shape;
+use argus_checker::geometry::{Shape, to_parry};
 use argus_checker::{GeometrySource, RobotModel};
-use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::query;
-use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
+use parry3d_f64::shape::SharedShape;
 
 use crate::error::{PlannerError, Result};
 
@@ -49,33 +49,9 @@ impl Part {
         if !finite {
             return Err(invalid(format!("pose {origin:?} is not finite")));
         }
-        let y_to_z = Isometry3::from_parts(
-            Default::default(),
-            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
-        );
-        let (parry, fix) = match shape {
-            Shape::Box { size } => (
-                SharedShape::new(Cuboid::new(size / 2.0)),
-                Isometry3::identity(),
-            ),
-            Shape::Sphere { radius } => {
-                (SharedShape::new(Ball::new(*radius)), Isometry3::identity())
-            }
-            Shape::Cylinder { radius, length } => (
-                SharedShape::new(Cylinder::new(length / 2.0, *radius)),
-                y_to_z,
-            ),
-            Shape::Capsule { radius, length } => (
-                SharedShape::new(Capsule::new_y(length / 2.0, *radius)),
-                y_to_z,
-            ),
-            Shape::Mesh(mesh) => {
-                let hull = SharedShape::convex_hull(&mesh.vertices).ok_or_else(|| {
-                    invalid("the mesh's convex hull is degenerate (flat or too few points)".into())
-                })?;
-                (hull, Isometry3::identity())
-            }
-        };
+        let (parry, fix) = to_parry(shape).ok_or_else(|| {
+            invalid("the mesh's convex hull is degenerate (flat or too few points)".into())
+        })?;
         Ok(Self {
             shape: parry,
             local: origin * fix,

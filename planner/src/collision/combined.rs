@@ -244,14 +244,22 @@ impl KnownGeometry {
         Some(Collision { kind })
     }
 
-    /// Whether sample `i` of `n` on the segment `a → b` keeps the motion margins.
-    fn sample_clear(&self, s: &mut Scratch, a: &[f64], b: &[f64], i: u64, n: u64) -> bool {
-        let t = i as f64 / n as f64;
+    /// Whether the configuration at parameter `t` of `a → b` keeps `self_margin` between
+    /// checked link pairs and `static_margin` to static objects.
+    fn clear_at(
+        &self,
+        s: &mut Scratch,
+        a: &[f64],
+        b: &[f64],
+        t: f64,
+        self_margin: f64,
+        static_margin: f64,
+    ) -> bool {
         s.q.clear();
         s.q.extend(a.iter().zip(b).map(|(x, y)| x + t * (y - x)));
         self.robot.link_poses(&s.q, &mut s.poses);
-        let step = self.max_step_m;
-        self.first_hit(&s.poses, step, 0.5 * step).is_none()
+        self.first_hit(&s.poses, self_margin, static_margin)
+            .is_none()
     }
 }
 
@@ -289,28 +297,44 @@ impl MotionValidity for KnownGeometry {
             return false;
         }
         let n = pieces as u64;
+        let step = self.max_step_m;
         with_scratch(|s| {
-            if !self.sample_clear(s, a, b, n, n) || !self.sample_clear(s, a, b, 0, n) {
+            // End points as states (no margin needed for a configuration itself).
+            if !self.clear_at(s, a, b, 1.0, 0.0, 0.0) || !self.clear_at(s, a, b, 0.0, 0.0, 0.0) {
                 return false;
             }
-            // Interior samples coarse to fine (odd multiples of decreasing powers of two), so
-            // a collision mid-segment is found early, without a queue.
-            let mut stride = if n < 2 {
-                0
-            } else {
-                1u64 << (63 - (n - 1).leading_zeros())
-            };
-            while stride > 0 {
-                let mut i = stride;
-                while i < n {
-                    if !self.sample_clear(s, a, b, i, n) {
-                        return false;
+            // Intervals of travel ℓ are certified by their midpoint with margins ℓ (self pairs:
+            // both links move up to ℓ/2) and ℓ/2 (static objects); intervals that are not are
+            // halved, down to ℓ <= max_step (the flat sampling's spacing and margins). Start
+            // at 16 steps; a midpoint that is itself in collision ends the check.
+            let mut level = std::mem::take(&mut s.level);
+            let mut next = std::mem::take(&mut s.next);
+            level.clear();
+            let first = n.div_ceil(16).max(1);
+            level.extend(
+                (0..first).map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)),
+            );
+            let mut free = true;
+            'levels: while !level.is_empty() {
+                next.clear();
+                for &(t0, t1) in &level {
+                    let ell = travel * (t1 - t0);
+                    let mid = 0.5 * (t0 + t1);
+                    if self.clear_at(s, a, b, mid, ell, 0.5 * ell) {
+                        continue;
                     }
-                    i += 2 * stride;
+                    if ell <= step || !self.clear_at(s, a, b, mid, 0.0, 0.0) {
+                        free = false;
+                        break 'levels;
+                    }
+                    next.push((t0, mid));
+                    next.push((mid, t1));
                 }
-                stride /= 2;
+                std::mem::swap(&mut level, &mut next);
             }
-            true
+            s.level = level;
+            s.next = next;
+            free
         })
     }
 }

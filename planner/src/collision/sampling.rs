@@ -93,6 +93,10 @@ pub(crate) struct Scratch {
     pub poses: Vec<Isometry3<f64>>,
     /// An interpolated configuration.
     pub q: Vec<f64>,
+    /// Parameter intervals of the current level of a motion check.
+    pub level: Vec<(f64, f64)>,
+    /// Those of the next level.
+    pub next: Vec<(f64, f64)>,
 }
 
 thread_local! {

@@ -34,15 +34,17 @@ pub struct CheckerSection {
 }
 
 impl Default for CheckerSection {
+    /// The checker's own defaults ([`argus_checker::CheckerConfig::default`]).
     fn default() -> Self {
+        let c = argus_checker::CheckerConfig::default();
         Self {
-            theta: 1,
-            threshold: 25,
-            robot_margin_px: 2,
-            epipolar_tolerance_px: 1.0,
-            motion_step_px: 1.0,
-            opening_px: 0,
-            min_blob_px: 0,
+            theta: c.theta as u32,
+            threshold: u32::from(c.threshold),
+            robot_margin_px: c.robot_margin_px,
+            epipolar_tolerance_px: c.epipolar_tolerance_px,
+            motion_step_px: c.motion_step_px,
+            opening_px: c.opening_px,
+            min_blob_px: c.min_blob_px,
         }
     }
 }
