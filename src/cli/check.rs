@@ -86,8 +86,14 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     }
     let mut scratch = checker.scratch();
     let mut disagree = 0;
+    let width = entries
+        .iter()
+        .map(|e| fmt_q(&e.q).len() + 2)
+        .max()
+        .unwrap_or(0)
+        .max("configuration".len());
     if !args.json {
-        print_header(checker);
+        print_header(checker, width);
     }
     for e in &entries {
         let v = checker.check(&scene, &e.q, &mut scratch)?;
@@ -98,7 +104,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         if args.json {
             println!("{}", json_line(checker, e, &v, ok));
         } else {
-            print_row(e, &v, ok);
+            print_row(e, &v, ok, width);
         }
     }
     if disagree > 0 {
@@ -144,14 +150,14 @@ fn json_line(
     out
 }
 
-fn print_header(checker: &argus_checker::Checker) {
+fn print_header(checker: &argus_checker::Checker, width: usize) {
     let cams: Vec<String> = checker
         .cameras()
         .iter()
         .map(|c| format!("{:>6}", c.name()))
         .collect();
     println!(
-        "{:<40} {:<9} {:<4} {:<17} {}",
+        "{:<width$} {:<9} {:<4} {:<17} {}",
         "configuration",
         "verdict",
         "case",
@@ -160,7 +166,7 @@ fn print_header(checker: &argus_checker::Checker) {
     );
 }
 
-fn print_row(e: &Entry, v: &Verdict, ok: bool) {
+fn print_row(e: &Entry, v: &Verdict, ok: bool, width: usize) {
     let cams: Vec<String> = v
         .cameras
         .iter()
@@ -185,7 +191,7 @@ fn print_row(e: &Entry, v: &Verdict, ok: bool) {
         ),
     };
     println!(
-        "{:<40} {:<9} {:<4} {:<17} {}{}",
+        "{:<width$} {:<9} {:<4} {:<17} {}{}",
         format!("[{}]", fmt_q(&e.q)),
         verdict,
         v.case.as_str(),
