@@ -398,6 +398,7 @@ impl Checker {
 
     /// Full verdict for configuration `q`: every camera evaluated, with the Table 1 case.
     pub fn check(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<Verdict> {
+        self.prepare(scene, scratch)?;
         self.robot.validate_config(q)?;
         self.robot.link_poses(q, &mut scratch.poses);
         let inside = self
@@ -423,6 +424,7 @@ impl Checker {
 
     /// Whether configuration `q` is free; stops at the first camera that shows nothing.
     pub fn is_free(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<bool> {
+        self.prepare(scene, scratch)?;
         self.robot.validate_config(q)?;
         self.robot.link_poses(q, &mut scratch.poses);
         scratch.forced.iter_mut().for_each(|f| *f = false);
@@ -575,6 +577,35 @@ impl Checker {
             cameras,
             links: with_obstacle,
         })
+    }
+
+    /// Checks that `scene` was built for these cameras, and replaces a `scratch` made for a
+    /// different checker (cheap: a few comparisons).
+    pub(crate) fn prepare(&self, scene: &Scene, scratch: &mut QueryScratch) -> Result<()> {
+        if scene.cameras.len() != self.cameras.len() {
+            return Err(CheckerError::CameraCountMismatch {
+                what: "scene cameras".into(),
+                given: scene.cameras.len(),
+                cameras: self.cameras.len(),
+            });
+        }
+        for (sc, c) in scene.cameras.iter().zip(&self.cameras) {
+            let (w, h) = (sc.occupied.width(), sc.occupied.height());
+            if (w, h) != (c.width(), c.height()) {
+                return Err(CheckerError::ImageSize {
+                    what: "scene".into(),
+                    camera: c.name().into(),
+                    width: w,
+                    height: h,
+                    expected_width: c.width(),
+                    expected_height: c.height(),
+                });
+            }
+        }
+        if !self.scratch_fits(scratch) {
+            *scratch = self.scratch();
+        }
+        Ok(())
     }
 
     /// Whether `scratch` was made for a checker of this size (safe to reuse across checkers).

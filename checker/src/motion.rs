@@ -77,6 +77,7 @@ impl Checker {
         b: &[f64],
         scratch: &mut QueryScratch,
     ) -> Result<MotionCheck> {
+        self.prepare(scene, scratch)?;
         self.robot.validate_config(a)?;
         self.robot.validate_config(b)?;
         if a.len() != b.len() {
