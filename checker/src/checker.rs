@@ -489,6 +489,29 @@ impl Checker {
             }),
             blocks: Some(&sc.occupied_blocks),
         };
+        // Block level first: if the robot image meets no occupied block, it meets nothing.
+        let blocks = &sc.occupied_blocks;
+        let mut any_block = false;
+        let coarse = self.geometry.block_spans(
+            &self.cameras[k],
+            &scratch.poses,
+            half,
+            Some(roi),
+            (blocks.width(), blocks.height()),
+            &mut scratch.silhouette,
+            |y, a, b| {
+                any_block = blocks.any_in_span(y, a, b);
+                any_block
+            },
+        );
+        if !any_block {
+            let unseen = coarse.unseen();
+            return CameraHit {
+                obstacle: false,
+                pseudo: unseen,
+                unseen,
+            };
+        }
         let mut hit = CameraHit::default();
         let rep = self.geometry.spans(
             &self.cameras[k],

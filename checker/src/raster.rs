@@ -25,6 +25,27 @@ pub(crate) fn ceil(x: f64) -> f64 {
 /// Slack added on both sides of every span and row range to absorb rounding.
 const EPS: f64 = 1e-7;
 
+/// Whether the convex hull of `points`, with pixel half-size `half`, touches pixels outside a
+/// `width` x `height` image (the rule [`Rasterizer::raster`] reports as `outside`).
+pub fn reaches_outside(points: &[[f64; 2]], half: f64, (width, height): (u32, u32)) -> bool {
+    let (mut vmin, mut vmax, mut umin, mut umax) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in points {
+        vmin = vmin.min(p[1]);
+        vmax = vmax.max(p[1]);
+        umin = umin.min(p[0]);
+        umax = umax.max(p[0]);
+    }
+    ceil(vmin - half - EPS) < 0.0
+        || floor(vmax + half + EPS) > height as f64 - 1.0
+        || ceil(umin - half - EPS) < 0.0
+        || floor(umax + half + EPS) > width as f64 - 1.0
+}
+
 /// Where a rasterized polygon went relative to the image.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RasterReport {

@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Point3};
 use crate::camera::{Camera, NEAR_PLANE};
 use crate::geometry::{ConvexPiece, PlacedShape};
 use crate::mask::{Mask, PixelRect};
-use crate::raster::Rasterizer;
+use crate::raster::{Rasterizer, reaches_outside};
 use crate::robot::{GeometrySource, RobotModel};
 use crate::{CheckerError, Result};
 
@@ -123,6 +123,44 @@ impl RobotGeometry {
         half: f64,
         roi: Option<Roi<'_>>,
         scratch: &mut SilhouetteScratch,
+        emit: F,
+    ) -> SilhouetteReport
+    where
+        F: FnMut(u32, u32, u32) -> bool,
+    {
+        self.spans_impl(camera, poses, half, roi, None, scratch, emit)
+    }
+
+    /// [`RobotGeometry::spans`] at block resolution: emits the [`ROI_BLOCK`]² blocks (rows and
+    /// columns of `blocks`-sized coarse images) that contain a pixel the fine call would emit
+    /// (each block's square grown by `(half − ½) / ROI_BLOCK` on top of ½), so "no block
+    /// emitted" proves "no pixel emitted". `outside` and `near` are reported as the fine call
+    /// would.
+    pub fn block_spans<F>(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        roi: Option<Roi<'_>>,
+        blocks: (u32, u32),
+        scratch: &mut SilhouetteScratch,
+        emit: F,
+    ) -> SilhouetteReport
+    where
+        F: FnMut(u32, u32, u32) -> bool,
+    {
+        self.spans_impl(camera, poses, half, roi, Some(blocks), scratch, emit)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn spans_impl<F>(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        roi: Option<Roi<'_>>,
+        coarse: Option<(u32, u32)>,
+        scratch: &mut SilhouetteScratch,
         mut emit: F,
     ) -> SilhouetteReport
     where
@@ -134,6 +172,14 @@ impl RobotGeometry {
         let rows = match roi {
             Some(r) => (r.rect.y0, r.rect.y1),
             None => (0, camera.height().saturating_sub(1)),
+        };
+        let (rows, size, raster_half) = match coarse {
+            None => (rows, (camera.width(), camera.height()), half),
+            Some(size) => (
+                (rows.0 / ROI_BLOCK, rows.1 / ROI_BLOCK),
+                size,
+                0.5 + (half - 0.5) / ROI_BLOCK as f64,
+            ),
         };
         let centre = camera.center();
         for lp in &self.pieces {
@@ -211,19 +257,30 @@ impl RobotGeometry {
                 let silhouette = a != b || a == 2 || e.f[0] == e.f[1];
                 silhouette.then_some([e.v[0] as usize, e.v[1] as usize])
             });
-            let res = scratch.raster.raster(
-                (camera.width(), camera.height()),
-                &scratch.pts,
-                segs,
-                half,
-                rows,
-                &mut emit,
-            );
+            let fine_outside = match coarse {
+                None => false,
+                Some(_) => {
+                    let out =
+                        reaches_outside(&scratch.pts, half, (camera.width(), camera.height()));
+                    let s = 1.0 / ROI_BLOCK as f64;
+                    for p in scratch.pts.iter_mut() {
+                        *p = [(p[0] + 0.5) * s - 0.5, (p[1] + 0.5) * s - 0.5];
+                    }
+                    out
+                }
+            };
+            let res = scratch
+                .raster
+                .raster(size, &scratch.pts, segs, raster_half, rows, &mut emit);
             let (r, stopped) = match res {
                 Ok(r) => (r, false),
                 Err(r) => (r, true),
             };
-            report.outside |= r.outside;
+            report.outside |= if coarse.is_some() {
+                fine_outside
+            } else {
+                r.outside
+            };
             report.inside |= r.inside;
             if stopped {
                 report.stopped = true;
