@@ -497,7 +497,6 @@ impl Checker {
             &scratch.poses,
             half,
             Some(roi),
-            (blocks.width(), blocks.height()),
             &mut scratch.silhouette,
             |y, a, b| {
                 any_block = blocks.any_in_span(y, a, b);

@@ -134,7 +134,8 @@ impl RobotGeometry {
     /// [`RobotGeometry::spans`] at block resolution: emits the [`ROI_BLOCK`]² blocks (rows and
     /// columns of `blocks`-sized coarse images) that contain a pixel the fine call would emit
     /// (each block's square grown by `(half − ½) / ROI_BLOCK` on top of ½), so "no block
-    /// emitted" proves "no pixel emitted". `outside` and `near` are reported as the fine call
+    /// emitted" proves "no pixel emitted". Block images are the camera's size divided by
+    /// [`ROI_BLOCK`], rounded up. `outside` and `near` are reported as the fine call
     /// would.
     pub fn block_spans<F>(
         &self,
@@ -142,13 +143,16 @@ impl RobotGeometry {
         poses: &[Isometry3<f64>],
         half: f64,
         roi: Option<Roi<'_>>,
-        blocks: (u32, u32),
         scratch: &mut SilhouetteScratch,
         emit: F,
     ) -> SilhouetteReport
     where
         F: FnMut(u32, u32, u32) -> bool,
     {
+        let blocks = (
+            camera.width().div_ceil(ROI_BLOCK),
+            camera.height().div_ceil(ROI_BLOCK),
+        );
         self.spans_impl(camera, poses, half, roi, Some(blocks), scratch, emit)
     }
 
