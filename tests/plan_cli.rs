@@ -36,6 +36,9 @@ fn the_default_cell_plan_is_free_against_the_truth_and_keeps_the_limits() {
             "--json",
             "--seed",
             "3",
+            // Generous: the result must depend on the seed only, not on machine speed.
+            "--time-limit",
+            "60",
             "--out",
             csv.to_str().unwrap(),
         ],
