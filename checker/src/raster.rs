@@ -28,22 +28,24 @@ const EPS: f64 = 1e-7;
 /// Whether the convex hull of `points`, with pixel half-size `half`, touches pixels outside a
 /// `width` x `height` image (the rule [`Rasterizer::raster`] reports as `outside`).
 pub fn reaches_outside(points: &[[f64; 2]], half: f64, (width, height): (u32, u32)) -> bool {
-    let (mut vmin, mut vmax, mut umin, mut umax) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for p in points {
-        vmin = vmin.min(p[1]);
-        vmax = vmax.max(p[1]);
-        umin = umin.min(p[0]);
-        umax = umax.max(p[0]);
-    }
+    let (umin, umax, vmin, vmax) = extents(points);
     ceil(vmin - half - EPS) < 0.0
         || floor(vmax + half + EPS) > height as f64 - 1.0
         || ceil(umin - half - EPS) < 0.0
         || floor(umax + half + EPS) > width as f64 - 1.0
+}
+
+/// `(umin, umax, vmin, vmax)` of `points`.
+fn extents(points: &[[f64; 2]]) -> (f64, f64, f64, f64) {
+    points.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), p| (a.min(p[0]), b.max(p[0]), c.min(p[1]), d.max(p[1])),
+    )
 }
 
 /// Where a rasterized polygon went relative to the image.
@@ -106,18 +108,7 @@ impl Rasterizer {
         if points.is_empty() || height == 0 || width == 0 {
             return Ok(report);
         }
-        let (mut vmin, mut vmax, mut umin, mut umax) = (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for p in points {
-            vmin = vmin.min(p[1]);
-            vmax = vmax.max(p[1]);
-            umin = umin.min(p[0]);
-            umax = umax.max(p[0]);
-        }
+        let (umin, umax, vmin, vmax) = extents(points);
         let (r0, r1) = ((vmin - half - EPS).ceil(), (vmax + half + EPS).floor());
         let (u0, u1) = ((umin - half - EPS).ceil(), (umax + half + EPS).floor());
         if r0 < 0.0 || r1 > (height - 1) as f64 || u0 < 0.0 || u1 > (width - 1) as f64 {

@@ -302,18 +302,13 @@ impl<V: Validity> Planner for LazyPrm<V> {
                     }
                 }
             }
-            if term.should_stop(iterations) || self.roadmap.len() >= self.config.max_nodes {
+            let Some(n) = self.config.next_batch(term, iterations, self.roadmap.len()) else {
                 return Ok(Solution::failed(
                     PlannerStatus::NoPath,
                     iterations,
                     self.roadmap.len(),
                 ));
-            }
-            let room = self.config.max_nodes.saturating_sub(self.roadmap.len());
-            let n = (self.config.batch as u64)
-                .min(term.remaining_iterations(iterations))
-                .min(room as u64)
-                .max(1) as usize;
+            };
             self.grow(n);
             iterations += n as u64;
         }

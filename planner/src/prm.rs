@@ -41,6 +41,26 @@ impl Default for RoadmapConfig {
 }
 
 impl RoadmapConfig {
+    /// Samples the next growth step draws, or `None` when the budget `term` or the node cap
+    /// is reached (then the query ends with no path).
+    pub(crate) fn next_batch(
+        &self,
+        term: &Termination,
+        iterations: u64,
+        nodes: usize,
+    ) -> Option<usize> {
+        if term.should_stop(iterations) || nodes >= self.max_nodes {
+            return None;
+        }
+        let room = self.max_nodes.saturating_sub(nodes);
+        Some(
+            (self.batch as u64)
+                .min(term.remaining_iterations(iterations))
+                .min(room as u64)
+                .max(1) as usize,
+        )
+    }
+
     pub(crate) fn validate(&self) -> Result<()> {
         self.connection.validate()?;
         if self.batch == 0 {
@@ -214,18 +234,13 @@ impl<V: Validity + Sync> Planner for Prm<V> {
                     });
                 }
             }
-            if term.should_stop(iterations) || self.roadmap.len() >= self.config.max_nodes {
+            let Some(n) = self.config.next_batch(term, iterations, self.roadmap.len()) else {
                 return Ok(Solution::failed(
                     PlannerStatus::NoPath,
                     iterations,
                     self.roadmap.len(),
                 ));
-            }
-            let room = self.config.max_nodes.saturating_sub(self.roadmap.len());
-            let n = (self.config.batch as u64)
-                .min(term.remaining_iterations(iterations))
-                .min(room as u64)
-                .max(1) as usize;
+            };
             self.grow(n);
             iterations += n as u64;
         }

@@ -105,6 +105,13 @@ pub fn cube_at(x: f64, y: f64, size: f64) -> Obstacle {
 
 /// Silhouette of world-fixed obstacles in `cam` (pixel squares touching, no dilation).
 pub fn obstacle_mask(cam: &Camera, obstacles: &[Obstacle]) -> Mask {
+    let g = obstacle_geometry(obstacles);
+    let mut s = g.scratch(cam.width(), cam.height());
+    g.mask(cam, &[Isometry3::identity()], 0.5, &mut s).0
+}
+
+/// World-fixed obstacles as one geometry (all pieces on "link" 0, posed by the identity).
+pub fn obstacle_geometry(obstacles: &[Obstacle]) -> RobotGeometry {
     let pieces: Vec<LinkPiece> = obstacles
         .iter()
         .flat_map(|o| {
@@ -117,9 +124,7 @@ pub fn obstacle_mask(cam: &Camera, obstacles: &[Obstacle]) -> Mask {
             .map(|piece| LinkPiece { link: 0, piece })
         })
         .collect();
-    let g = RobotGeometry::from_pieces(pieces);
-    let mut s = g.scratch(cam.width(), cam.height());
-    g.mask(cam, &[Isometry3::identity()], 0.5, &mut s).0
+    RobotGeometry::from_pieces(pieces)
 }
 
 /// Foreground of every camera: the robot at `current` (undilated) and the obstacles.
@@ -304,15 +309,7 @@ pub fn masked_counts(checker: &Checker, current: &[f64], obstacles: &[Obstacle])
                 .iter()
                 .enumerate()
                 .filter(|(k, cam)| {
-                    let pieces: Vec<LinkPiece> = ConvexPiece::from_placed(&PlacedShape {
-                        shape: o.shape.clone(),
-                        origin: o.pose,
-                    })
-                    .unwrap()
-                    .into_iter()
-                    .map(|piece| LinkPiece { link: 0, piece })
-                    .collect();
-                    let g = RobotGeometry::from_pieces(pieces);
+                    let g = obstacle_geometry(std::slice::from_ref(o));
                     let mut s = g.scratch(cam.width(), cam.height());
                     let (m, rep) = g.mask(cam, &[Isometry3::identity()], 0.5, &mut s);
                     let robot = checker.robot_image(*k, current).unwrap();
