@@ -181,3 +181,33 @@ fn a_scenario_without_a_plan_section_says_what_to_add() {
     let e = stderr(&o);
     assert!(e.contains("[plan]") && e.contains("--start"), "{e}");
 }
+
+#[test]
+fn disabled_collision_pairs_are_read_and_checked() {
+    let (dir, p) = default_cell();
+    let text = std::fs::read_to_string(&p).unwrap();
+    let bad = text.replacen(
+        "[robot]\n",
+        "[robot]\ndisabled_collisions = [[\"base_link\", \"no_such_link\"]]\n",
+        1,
+    );
+    std::fs::write(&p, bad).unwrap();
+    let o = argus(&["plan", p.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no_such_link"), "{}", stderr(&o));
+    let good = text.replacen(
+        "[robot]\n",
+        "[robot]\ndisabled_collisions = [[\"upper_arm_link\", \"wrist_3_link\"]]\n",
+        1,
+    );
+    std::fs::write(&p, good).unwrap();
+    let loaded = argus_scenarios::load(&p).unwrap();
+    let known = loaded.known_geometry().unwrap();
+    let pairs = known.self_collision().unwrap().disabled_pairs();
+    assert!(
+        pairs
+            .iter()
+            .any(|d| d.a_name == "upper_arm_link" && d.b_name == "wrist_3_link"),
+        "{pairs:?}"
+    );
+}

@@ -19,7 +19,7 @@ impl LoadedScenario {
     pub fn known_geometry(&self) -> Result<KnownGeometry> {
         let planner_err = |e: argus_planner::PlannerError| ScenarioError::Planner {
             path: self.path.clone(),
-            field: "robot".into(),
+            field: "robot (collision geometry, disabled_collisions)".into(),
             message: e.to_string(),
         };
         let objects = self
@@ -37,8 +37,15 @@ impl LoadedScenario {
             })
             .collect();
         let sampling = ContactSampling::default();
+        let disabled: Vec<(String, String)> = self
+            .scenario
+            .robot
+            .disabled_collisions
+            .iter()
+            .map(|[a, b]| (a.clone(), b.clone()))
+            .collect();
         KnownGeometry::new(Arc::new(self.checker.robot().clone()))
-            .and_then(|g| g.with_self_collision(&[], &sampling))
+            .and_then(|g| g.with_self_collision(&disabled, &sampling))
             .and_then(|g| g.with_statics(objects, &[], &sampling))
             .map_err(planner_err)
     }

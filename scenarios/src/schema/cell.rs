@@ -38,6 +38,11 @@ pub struct RobotSection {
     /// Which URDF geometry makes the robot's silhouettes (`geometry`, default `"visual"`).
     #[serde(default)]
     pub geometry: GeometryKind,
+    /// Link pairs never checked for self-collision, like an SRDF's disabled collisions
+    /// (`disabled_collisions = [["link_a", "link_b"], ...]`, default none). Adjacent, rigidly
+    /// joined and always-touching pairs are excluded automatically.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub disabled_collisions: Vec<[String; 2]>,
 }
 
 /// Which URDF geometry elements to use: `"visual"` or `"collision"`.
@@ -61,6 +66,10 @@ impl RobotSection {
         r.all_finite("robot.base_position", &self.base_position)?;
         r.all_finite("robot.base_rpy", &self.base_rpy)?;
         r.all_finite("robot.current", &self.current)?;
+        for (i, [a, b]) in self.disabled_collisions.iter().enumerate() {
+            r.non_empty(&format!("robot.disabled_collisions[{i}][0]"), a)?;
+            r.non_empty(&format!("robot.disabled_collisions[{i}][1]"), b)?;
+        }
         if let Some(joints) = &self.joints {
             for (i, j) in joints.iter().enumerate() {
                 r.non_empty(&format!("robot.joints[{i}]"), j)?;
