@@ -15,6 +15,7 @@ pub mod error;
 pub mod load;
 pub mod render;
 pub mod schema;
+pub mod suite;
 pub mod truth;
 pub mod validity;
 
@@ -26,3 +27,4 @@ pub use schema::{
     PlannerKind, RenderSection, RobotSection, SafetySection, Scenario, ShapeSpec, WorkspaceSection,
     load_scenario_file, parse_scenario,
 };
+pub use suite::{ScenarioReport, run_scenario, run_scenario_with};

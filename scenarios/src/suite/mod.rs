@@ -1,0 +1,238 @@
+//! The scenario regression suite: a loaded scenario's `[[check]]` expectations, and a seeded
+//! sample of configurations graded against exact 3-D ground truth.
+//!
+//! A **false negative** is a sampled configuration that truly intersects an obstacle masked in
+//! at most θ cameras, yet the checker answers free — a breach of the safety property. A
+//! **false positive** is a collision answer for a configuration at least
+//! [`FP_CLEARANCE`] from every obstacle and inside the workspace box (answered by the
+//! images). Obstacles masked in more than θ cameras are outside the θ assumption; they are
+//! left out of the false-negative truth and counted per scenario.
+
+mod masked;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use argus_checker::{Case, CheckerError, GeometrySource, Reason, Scene};
+
+use crate::error::{Result, ScenarioError};
+use crate::load::{LoadedScenario, placed};
+use crate::schema::CheckCase;
+use crate::truth::{self, Solid};
+
+pub use masked::is_masked;
+
+/// Smallest distance to every obstacle for a configuration to count towards the
+/// false-positive rate, m.
+pub const FP_CLEARANCE: f64 = 0.05;
+
+/// One `[[check]]` entry: expected and actual verdicts.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CheckOutcome {
+    /// The configuration.
+    pub q: Vec<f64>,
+    /// Expected verdict (true = collision).
+    pub expected_collision: bool,
+    /// Expected case (`"a"`..`"d"`), if given.
+    pub expected_case: Option<String>,
+    /// The checker's verdict.
+    pub collision: bool,
+    /// The checker's case.
+    pub case: String,
+    /// What decided: `"images"` or `"outside_workspace"`.
+    pub reason: String,
+    /// Whether the verdict (and the case, when given) matches.
+    pub ok: bool,
+}
+
+/// The suite's result for one scenario.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScenarioReport {
+    /// Scenario name.
+    pub name: String,
+    /// The `[[check]]` entries, in file order.
+    pub checks: Vec<CheckOutcome>,
+    /// Configurations sampled.
+    pub samples: usize,
+    /// The seed of the sample.
+    pub seed: u64,
+    /// Sampled configurations truly intersecting an obstacle masked in at most θ cameras.
+    pub true_collisions: usize,
+    /// Of those, the ones the checker answered free (each a safety breach).
+    pub false_negatives: usize,
+    /// The false-negative configurations.
+    pub false_negative_configs: Vec<Vec<f64>>,
+    /// Sampled configurations at least [`FP_CLEARANCE`] from every obstacle, inside the box.
+    pub clear_samples: usize,
+    /// Of those, the ones the checker answered collision.
+    pub false_positives: usize,
+    /// `false_positives / clear_samples` (0 when there are none).
+    pub false_positive_rate: f64,
+    /// Obstacles masked in more than θ cameras (left out of the false-negative truth).
+    pub excluded_obstacles: Vec<String>,
+}
+
+impl ScenarioReport {
+    /// `[[check]]` entries that matched.
+    pub fn checks_ok(&self) -> usize {
+        self.checks.iter().filter(|c| c.ok).count()
+    }
+
+    /// `[[check]]` entries that did not match.
+    pub fn checks_failed(&self) -> usize {
+        self.checks.len() - self.checks_ok()
+    }
+
+    /// No false negative and every expectation met.
+    pub fn passed(&self) -> bool {
+        self.false_negatives == 0 && self.checks_failed() == 0
+    }
+}
+
+/// Runs the suite on `loaded`: its `[[check]]` entries and `samples` configurations drawn
+/// uniformly in the joint limits with `seed` (infinite limits clamped to ±π).
+pub fn run_scenario(loaded: &LoadedScenario, samples: usize, seed: u64) -> Result<ScenarioReport> {
+    run_scenario_with(loaded, samples, seed, &|_| {})
+}
+
+fn case_str(c: Case) -> &'static str {
+    c.as_str()
+}
+
+fn check_case(c: CheckCase) -> Case {
+    match c {
+        CheckCase::A => Case::A,
+        CheckCase::B => Case::B,
+        CheckCase::C => Case::C,
+        CheckCase::D => Case::D,
+    }
+}
+
+/// [`run_scenario`] with `hook` applied to the scene before any check (to test the suite
+/// itself with a deliberately wrong checker).
+pub fn run_scenario_with(
+    loaded: &LoadedScenario,
+    samples: usize,
+    seed: u64,
+    hook: &dyn Fn(&mut Scene),
+) -> Result<ScenarioReport> {
+    let path = &loaded.path;
+    let err = |field: String| {
+        move |e: CheckerError| ScenarioError::Checker {
+            path: path.clone(),
+            field,
+            source: Box::new(e),
+        }
+    };
+    let checker = &loaded.checker;
+    let scenario = &loaded.scenario;
+    let mut scene = loaded.scene()?;
+    // Masking is a property of the real scene, judged before the hook changes anything.
+    let theta = checker.config().theta;
+    let mut covered: Vec<Solid> = Vec::new();
+    let mut all: Vec<Solid> = Vec::new();
+    let mut excluded = Vec::new();
+    for (k, o) in scenario.obstacle.iter().enumerate() {
+        let p = placed(o);
+        let name = o.name.clone().unwrap_or_else(|| format!("obstacle[{k}]"));
+        let solid = truth::solid(&p.shape, &p.origin).ok_or_else(|| ScenarioError::Invalid {
+            path: path.clone(),
+            field: format!("obstacle[{k}]"),
+            reason: "shape has no exact ground-truth geometry".into(),
+        })?;
+        let mut masked = 0;
+        for cam in 0..checker.cameras().len() {
+            if is_masked(checker, &scene, cam, k, o, path)? {
+                masked += 1;
+            }
+        }
+        all.push(solid.clone());
+        if masked <= theta {
+            covered.push(solid);
+        } else {
+            excluded.push(name);
+        }
+    }
+    hook(&mut scene);
+    let mut scratch = checker.scratch();
+    let mut checks = Vec::with_capacity(scenario.check.len());
+    for (k, c) in scenario.check.iter().enumerate() {
+        let v = checker
+            .check(&scene, &c.q, &mut scratch)
+            .map_err(err(format!("check[{k}].q")))?;
+        let ok = v.collision == c.collision && c.case.is_none_or(|e| check_case(e) == v.case);
+        checks.push(CheckOutcome {
+            q: c.q.clone(),
+            expected_collision: c.collision,
+            expected_case: c.case.map(|e| case_str(check_case(e)).to_string()),
+            collision: v.collision,
+            case: case_str(v.case).into(),
+            reason: v.reason.as_str().into(),
+            ok,
+        });
+    }
+    let robot = checker.robot();
+    let limits: Vec<(f64, f64)> = (0..robot.dof())
+        .map(|k| {
+            let l = &robot.active_joint(k).limits;
+            let lo = if l.lower.is_finite() {
+                l.lower
+            } else {
+                -std::f64::consts::PI
+            };
+            let hi = if l.upper.is_finite() {
+                l.upper
+            } else {
+                std::f64::consts::PI
+            };
+            (lo, hi)
+        })
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut report = ScenarioReport {
+        name: scenario.name.clone(),
+        checks,
+        samples,
+        seed,
+        true_collisions: 0,
+        false_negatives: 0,
+        false_negative_configs: Vec::new(),
+        clear_samples: 0,
+        false_positives: 0,
+        false_positive_rate: 0.0,
+        excluded_obstacles: excluded,
+    };
+    for _ in 0..samples {
+        let q: Vec<f64> = limits
+            .iter()
+            .map(|&(lo, hi)| {
+                if hi > lo {
+                    rng.random_range(lo..=hi)
+                } else {
+                    lo
+                }
+            })
+            .collect();
+        let v = checker
+            .check(&scene, &q, &mut scratch)
+            .map_err(err("sampled configuration".into()))?;
+        let body = truth::robot_solids(robot, GeometrySource::Visual, &q);
+        if truth::intersects(&body, &covered) {
+            report.true_collisions += 1;
+            if !v.collision {
+                report.false_negatives += 1;
+                report.false_negative_configs.push(q);
+            }
+        } else if v.reason == Reason::Images && truth::distance(&body, &all) >= FP_CLEARANCE {
+            report.clear_samples += 1;
+            if v.collision {
+                report.false_positives += 1;
+            }
+        }
+    }
+    if report.clear_samples > 0 {
+        report.false_positive_rate = report.false_positives as f64 / report.clear_samples as f64;
+    }
+    Ok(report)
+}
