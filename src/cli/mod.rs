@@ -5,3 +5,4 @@ pub mod configs;
 pub mod plan;
 pub mod reference;
 pub mod render;
+pub mod scenarios;

@@ -1,0 +1,125 @@
+//! `argus scenarios`: the regression suite over a folder of scenarios (one subfolder with a
+//! `scenario.toml` each), in parallel across scenarios.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use argus_scenarios::ScenarioReport;
+use rayon::prelude::*;
+
+/// Arguments of `argus scenarios`.
+#[derive(clap::Args, Debug)]
+pub struct ScenariosArgs {
+    /// The library folder (default: `scenarios/library` here, else the one shipped with argus).
+    pub dir: Option<PathBuf>,
+    /// One JSON object per scenario and line.
+    #[arg(long)]
+    pub json: bool,
+    /// Run only scenarios whose folder name contains NAME.
+    #[arg(long, value_name = "NAME")]
+    pub filter: Option<String>,
+    /// Sampled configurations per scenario.
+    #[arg(long, default_value_t = 100)]
+    pub samples: usize,
+    /// Seed of the samples.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// The default library folder.
+fn default_dir() -> PathBuf {
+    let here = PathBuf::from("scenarios/library");
+    if here.is_dir() {
+        here
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library")
+    }
+}
+
+/// Subfolders of `dir` holding a `scenario.toml` (not `robots/`), sorted by name.
+fn scenario_files(dir: &Path, filter: Option<&str>) -> Result<Vec<(String, PathBuf)>> {
+    let mut out = Vec::new();
+    let entries =
+        std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?;
+    for e in entries {
+        let e = e.with_context(|| format!("cannot read {}", dir.display()))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        let file = e.path().join("scenario.toml");
+        if name == "robots" || !file.is_file() {
+            continue;
+        }
+        if filter.is_some_and(|f| !name.contains(f)) {
+            continue;
+        }
+        out.push((name, file));
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Runs the command: exit 1 on any false negative or failed expectation, else 0.
+pub fn run(args: ScenariosArgs) -> Result<ExitCode> {
+    let dir = args.dir.clone().unwrap_or_else(default_dir);
+    let files = scenario_files(&dir, args.filter.as_deref())?;
+    if files.is_empty() {
+        anyhow::bail!("{}: no scenario folders found", dir.display());
+    }
+    let reports: Vec<ScenarioReport> = files
+        .par_iter()
+        .map(|(_, file)| {
+            let loaded = argus_scenarios::load(file)?;
+            Ok(argus_scenarios::run_scenario(
+                &loaded,
+                args.samples,
+                args.seed,
+            )?)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    if args.json {
+        for r in &reports {
+            println!("{}", serde_json::to_string(r)?);
+        }
+    } else {
+        print_table(&reports);
+    }
+    let failed = reports.iter().filter(|r| !r.passed()).count();
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn print_table(reports: &[ScenarioReport]) {
+    let w = reports
+        .iter()
+        .map(|r| r.name.len())
+        .max()
+        .unwrap_or(8)
+        .max(8);
+    println!(
+        "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>7}  {:>8}  result",
+        "scenario", "checks ok", "failed", "sample", "FN", "FP rate", "excluded"
+    );
+    for r in reports {
+        println!(
+            "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>6.1}%  {:>8}  {}",
+            r.name,
+            r.checks_ok(),
+            r.checks_failed(),
+            r.samples,
+            r.false_negatives,
+            100.0 * r.false_positive_rate,
+            r.excluded_obstacles.len(),
+            if r.passed() { "ok" } else { "FAIL" }
+        );
+    }
+    let passed = reports.iter().filter(|r| r.passed()).count();
+    let fns: usize = reports.iter().map(|r| r.false_negatives).sum();
+    let failed: usize = reports.iter().map(|r| r.checks_failed()).sum();
+    println!(
+        "{passed} of {} scenarios passed; {fns} false negatives, {failed} failed expectations",
+        reports.len()
+    );
+}
