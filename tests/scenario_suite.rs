@@ -106,6 +106,8 @@ fn a_checker_without_pseudo_obstacles_fails_the_suite() {
         };
         let r = run_scenario_with(&loaded, 100, 100, &hook).unwrap();
         assert!(r.false_negatives > 0, "{name}: {r:?}");
+        // The hidden object's own [[check]] entry (case c) is answered free, too.
+        assert!(r.checks_failed() > 0, "{name}: {:?}", r.checks);
         assert!(!r.passed());
     }
 }
