@@ -253,6 +253,13 @@ impl Checker {
     /// The foreground of a raw current frame of camera `cam` against its reference, with
     /// noise suppression.
     pub fn foreground(&self, cam: usize, raw: &RgbImage) -> Result<Mask> {
+        Ok(self.foreground_and_removed(cam, raw)?.0)
+    }
+
+    /// The suppressed foreground and the foreground pixels noise suppression removed. Removed
+    /// pixels are "masked" (an obstacle there is not seen as object): the scene counts them
+    /// with the pixels this camera cannot vouch for.
+    fn foreground_and_removed(&self, cam: usize, raw: &RgbImage) -> Result<(Mask, Mask)> {
         let reference =
             self.references[cam]
                 .as_ref()
@@ -269,11 +276,14 @@ impl Checker {
         if self.unseen[cam].bbox().is_some() {
             fg.and_not_assign(&self.unseen[cam]);
         }
-        Ok(suppress_noise(
-            fg,
-            self.config.opening_px,
-            self.config.min_blob_px,
-        ))
+        if self.config.opening_px == 0 && self.config.min_blob_px <= 1 {
+            let none = Mask::new(fg.width(), fg.height());
+            return Ok((fg, none));
+        }
+        let kept = suppress_noise(fg.clone(), self.config.opening_px, self.config.min_blob_px);
+        let mut removed = fg;
+        removed.and_not_assign(&kept);
+        Ok((kept, removed))
     }
 
     /// Builds the scene images from raw current frames (one per camera, in camera order) taken
@@ -286,15 +296,27 @@ impl Checker {
                 cameras: self.cameras.len(),
             });
         }
-        let fg = (0..frames.len())
+        let (fg, removed): (Vec<Mask>, Vec<Mask>) = (0..frames.len())
             .into_par_iter()
-            .map(|k| self.foreground(k, &frames[k]))
-            .collect::<Result<Vec<_>>>()?;
-        self.scene_from_foreground(fg, current)
+            .map(|k| self.foreground_and_removed(k, &frames[k]))
+            .collect::<Result<Vec<_>>>()?
+            .into_iter()
+            .unzip();
+        self.scene_from_parts(fg, Some(removed), current)
     }
 
     /// Builds the scene images from foreground masks (one per camera) at joint state `current`.
     pub fn scene_from_foreground(&self, foreground: Vec<Mask>, current: &[f64]) -> Result<Scene> {
+        self.scene_from_parts(foreground, None, current)
+    }
+
+    /// The scene from foreground masks and, optionally, the pixels noise suppression removed.
+    fn scene_from_parts(
+        &self,
+        foreground: Vec<Mask>,
+        removed: Option<Vec<Mask>>,
+        current: &[f64],
+    ) -> Result<Scene> {
         if foreground.len() != self.cameras.len() {
             return Err(CheckerError::CameraCountMismatch {
                 what: "foreground masks".into(),
@@ -341,7 +363,20 @@ impl Checker {
             .zip(robot)
             .zip(pseudo)
             .enumerate()
-            .map(|(k, ((f, r), p))| SceneCamera::new(f, r, p, &self.unseen[k]))
+            .map(|(k, ((f, r), p))| {
+                match removed
+                    .as_ref()
+                    .map(|m| &m[k])
+                    .filter(|m| m.bbox().is_some())
+                {
+                    None => SceneCamera::new(f, r, p, &self.unseen[k]),
+                    Some(gone) => {
+                        let mut unseen = self.unseen[k].clone();
+                        unseen.or_assign(gone);
+                        SceneCamera::new(f, r, p, &unseen)
+                    }
+                }
+            })
             .collect();
         Ok(Scene {
             cameras,

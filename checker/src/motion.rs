@@ -43,6 +43,9 @@ pub struct MotionCheck {
     pub samples: usize,
 }
 
+/// Most finest-level steps a motion check certifies (about 10⁷ pixels of image travel).
+const MAX_LEAVES: f64 = 1e7;
+
 /// Finest steps per interval at the coarsest level of the motion check.
 const COARSE_STEPS: f64 = 16.0;
 
@@ -90,11 +93,17 @@ impl Checker {
         let step = self.config.motion_step_px;
         let box_step = self.workspace.tolerance.max(0.002);
         let leaves = (px / step).max(metres / box_step).ceil().max(1.0);
-        let leaves = if leaves.is_finite() {
-            leaves.min(1e9) as usize
-        } else {
-            1_000_000_000
-        };
+        // A motion needing more finest steps than this is not certified (reported not free)
+        // rather than sampled for minutes: split it.
+        if !(leaves.is_finite() && leaves <= MAX_LEAVES) {
+            return Ok(MotionCheck {
+                free: false,
+                invalid_at: None,
+                samples_checked: 0,
+                samples: usize::MAX,
+            });
+        }
+        let leaves = leaves as usize;
         let margin = 0.5 + self.config.robot_margin_px as f64;
         let mut checked = 0;
         let result = |free: bool, at: Option<f64>, checked: usize| MotionCheck {

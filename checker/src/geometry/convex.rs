@@ -359,6 +359,42 @@ fn sphere_hull(radius: f64, centres: &[Vector3<f64>]) -> Result<ConvexPiece> {
 
 /// The convex hull of `points` as a piece, inflated if the hull routine lost any point.
 fn hull_piece(points: &[Point3<f64>]) -> Result<ConvexPiece> {
+    let piece = raw_hull(points)?;
+    // A flat (or nearly flat) point set gives a two-sided polygon whose faces have no
+    // reliable outward direction, which would break the front/back silhouette test and the
+    // inflation. Thicken it into a thin slab along its plane normal (conservative: larger).
+    let size = piece.bounding_sphere.1.max(1e-9);
+    let c = piece.bounding_sphere.0;
+    let thinnest = piece
+        .faces
+        .iter()
+        .map(|f| (f.offset - f.normal.dot(&c.coords)).abs())
+        .fold(f64::INFINITY, f64::min);
+    let mut piece = if thinnest < 1e-6 * size {
+        let normal = piece
+            .faces
+            .iter()
+            .min_by(|a, b| {
+                let ha = (a.offset - a.normal.dot(&c.coords)).abs();
+                let hb = (b.offset - b.normal.dot(&c.coords)).abs();
+                ha.total_cmp(&hb)
+            })
+            .map_or(Vector3::z(), |f| f.normal);
+        let eps = (1e-3 * size).max(1e-4);
+        let slab: Vec<Point3<f64>> = points
+            .iter()
+            .flat_map(|p| [p + normal * eps, p - normal * eps])
+            .collect();
+        raw_hull(&slab)?
+    } else {
+        piece
+    };
+    piece.inflate_to_contain(points);
+    Ok(piece)
+}
+
+/// The convex hull of `points` as a piece, without any containment repair.
+fn raw_hull(points: &[Point3<f64>]) -> Result<ConvexPiece> {
     let (hv, ht) = parry3d_f64::transformation::try_convex_hull(points).map_err(|e| {
         CheckerError::InvalidParameter {
             what: "convex hull".into(),
@@ -373,9 +409,7 @@ fn hull_piece(points: &[Point3<f64>]) -> Result<ConvexPiece> {
             reason: "degenerate (all points on a line)".into(),
         });
     }
-    let mut piece = ConvexPiece::from_triangles(hv, &ht)?;
-    piece.inflate_to_contain(points);
-    Ok(piece)
+    ConvexPiece::from_triangles(hv, &ht)
 }
 
 #[cfg(test)]
@@ -482,6 +516,36 @@ mod tests {
         check_closed(&p);
         for q in &pts {
             assert!(p.contains(q, 1e-9));
+        }
+    }
+
+    #[test]
+    fn flat_meshes_become_thin_closed_slabs() {
+        // A tilted square plate: every point must be inside, every edge between two faces
+        // with well-defined outward normals (the silhouette test depends on them).
+        let rot = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 0.2);
+        let pts: Vec<_> = [
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, 1.0),
+            (0.3, 0.2),
+        ]
+        .iter()
+        .map(|&(x, y)| {
+            Point3::from(rot * Vector3::new(x * 0.1, y * 0.05, 0.0)) + Vector3::new(0.4, 0.0, 1.0)
+        })
+        .collect();
+        let p = hull_piece(&pts).unwrap();
+        check_closed(&p);
+        for q in &pts {
+            assert!(p.contains(q, 1e-12));
+        }
+        // Not absurdly inflated.
+        assert!(p.bounding_sphere.1 < 0.2, "{}", p.bounding_sphere.1);
+        for f in &p.faces {
+            let h = f.offset - f.normal.dot(&p.bounding_sphere.0.coords);
+            assert!(h > 1e-7, "face through the centroid: {h}");
         }
     }
 

@@ -85,6 +85,14 @@ impl DepthMap {
                 );
             }
         }
+        // Box edges were clipped at the near plane above; if part of the box is that close to
+        // (or behind) the camera, the nearest depth inside a cone may be lost: start every
+        // cone that sees the box at the camera centre instead.
+        if c.iter().any(|p| (ofw * p).z < NEAR_PLANE) {
+            for cell in z.iter_mut().filter(|c| c[0] <= c[1]) {
+                cell[0] = 0.0;
+            }
+        }
         DepthMap {
             width: w,
             height: h,

@@ -18,7 +18,7 @@ use crate::validity::{MotionValidity, StateValidity};
 pub const DEFAULT_MAX_STEP_M: f64 = 0.005;
 
 /// Largest number of pieces a motion is split into; longer motions are reported invalid.
-const MAX_PIECES: f64 = (1u64 << 32) as f64;
+const MAX_PIECES: f64 = 1e7;
 
 /// What makes a configuration invalid, with names for messages.
 #[derive(Debug, Clone, PartialEq)]
