@@ -215,7 +215,7 @@ impl Checker {
         }
     }
 
-    fn check_image(&self, cam: usize, what: &str, img: &RgbImage) -> Result<()> {
+    pub(crate) fn check_image(&self, cam: usize, what: &str, img: &RgbImage) -> Result<()> {
         let c = &self.cameras[cam];
         if img.dimensions() != (c.width(), c.height()) {
             return Err(CheckerError::ImageSize {
@@ -259,7 +259,7 @@ impl Checker {
     /// The suppressed foreground and the foreground pixels noise suppression removed. Removed
     /// pixels are "masked" (an obstacle there is not seen as object): the scene counts them
     /// with the pixels this camera cannot vouch for.
-    fn foreground_and_removed(&self, cam: usize, raw: &RgbImage) -> Result<(Mask, Mask)> {
+    pub(crate) fn foreground_and_removed(&self, cam: usize, raw: &RgbImage) -> Result<(Mask, Mask)> {
         let reference =
             self.references[cam]
                 .as_ref()
@@ -302,21 +302,26 @@ impl Checker {
             .collect::<Result<Vec<_>>>()?
             .into_iter()
             .unzip();
-        self.scene_from_parts(fg, Some(removed), current)
+        self.scene_from_parts(fg, Some(removed), current, &[])
     }
 
     /// Builds the scene images from foreground masks (one per camera) at joint state `current`.
     pub fn scene_from_foreground(&self, foreground: Vec<Mask>, current: &[f64]) -> Result<Scene> {
-        self.scene_from_parts(foreground, None, current)
+        self.scene_from_parts(foreground, None, current, &[])
     }
 
     /// The scene from foreground masks and, optionally, the pixels noise suppression removed.
-    fn scene_from_parts(
+    /// Cameras flagged in `untrusted` (missing entries: trusted) vouch for nothing: their
+    /// objects count as everywhere in the reconstruction and every pixel as obstacle and
+    /// pseudo-obstacle in the scene.
+    pub(crate) fn scene_from_parts(
         &self,
         foreground: Vec<Mask>,
         removed: Option<Vec<Mask>>,
         current: &[f64],
+        untrusted: &[bool],
     ) -> Result<Scene> {
+        let untrusted_at = |k: usize| untrusted.get(k).copied().unwrap_or(false);
         if foreground.len() != self.cameras.len() {
             return Err(CheckerError::CameraCountMismatch {
                 what: "foreground masks".into(),
@@ -345,7 +350,11 @@ impl Checker {
         let objects: Vec<Mask> = foreground
             .iter()
             .zip(&robot)
-            .map(|(f, r)| {
+            .enumerate()
+            .map(|(k, (f, r))| {
+                if untrusted_at(k) {
+                    return Mask::full(f.width(), f.height());
+                }
                 let mut o = f.clone();
                 o.and_not_assign(r);
                 o
@@ -364,6 +373,9 @@ impl Checker {
             .zip(pseudo)
             .enumerate()
             .map(|(k, ((f, r), p))| {
+                if untrusted_at(k) {
+                    return SceneCamera::untrusted(r);
+                }
                 match removed
                     .as_ref()
                     .map(|m| &m[k])

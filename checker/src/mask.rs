@@ -281,17 +281,36 @@ impl Mask {
                 h.set_span(y, s.saturating_sub(r), e + r);
             }
         }
+        // Vertical pass: OR over the window [y − r, y + r] for every word column, in O(height)
+        // per column whatever r is (van Herk / Gil–Werman: prefix ORs within blocks of the
+        // window length, suffix ORs within the same blocks, one OR of each per row).
+        let (stride, height) = (self.stride, self.height as usize);
+        let r = r as usize;
+        let window = 2 * r + 1;
+        let mut prefix = vec![0u64; height];
+        let mut suffix = vec![0u64; height];
         let mut out = Mask::new(self.width, self.height);
-        for y in 0..self.height as i64 {
-            let lo = (y - r as i64).max(0) as u32;
-            let hi = (y + r as i64).min(self.height as i64 - 1) as u32;
-            let stride = self.stride;
-            for yy in lo..=hi {
-                let src = yy as usize * stride;
-                let dst = y as usize * stride;
-                for k in 0..stride {
-                    out.words[dst + k] |= h.words[src + k];
-                }
+        for k in 0..stride {
+            let at = |y: usize| h.words[y * stride + k];
+            for y in 0..height {
+                prefix[y] = if y % window == 0 { at(y) } else { prefix[y - 1] | at(y) };
+            }
+            for y in (0..height).rev() {
+                let block_end = y % window == window - 1 || y == height - 1;
+                suffix[y] = if block_end { at(y) } else { suffix[y + 1] | at(y) };
+            }
+            for y in 0..height {
+                let lo = y.saturating_sub(r);
+                let hi = (y + r).min(height - 1);
+                // [lo, hi] spans at most two blocks: suffix of lo's block, prefix up to hi.
+                out.words[y * stride + k] = if lo / window == hi / window {
+                    // One block: only when clipped at the top (lo starts the block) or the
+                    // bottom (hi ends the last, shorter block).
+                    debug_assert!(lo % window == 0 || hi == height - 1);
+                    if lo % window == 0 { prefix[hi] } else { suffix[lo] }
+                } else {
+                    suffix[lo] | prefix[hi]
+                };
             }
         }
         out.update_bbox();
@@ -348,6 +367,45 @@ impl Mask {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod dilate_tests {
+    use super::*;
+
+    /// The definition: a pixel is set when any pixel within Chebyshev distance r is.
+    fn naive(m: &Mask, r: u32) -> Mask {
+        let mut out = Mask::new(m.width(), m.height());
+        for (x, y) in m.iter_ones() {
+            for yy in y.saturating_sub(r)..=(y + r).min(m.height() - 1) {
+                out.set_span(yy, x.saturating_sub(r), (x + r).min(m.width() - 1));
+            }
+        }
+        out.update_bbox();
+        out
+    }
+
+    #[test]
+    fn dilation_matches_the_definition_for_small_and_large_radii() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for (w, h) in [(1, 1), (7, 3), (64, 9), (130, 77), (200, 31)] {
+            let mut m = Mask::new(w, h);
+            for _ in 0..(w * h / 40).max(1) {
+                let (x, y) = ((next() % w as u64) as u32, (next() % h as u64) as u32);
+                m.set(x, y, true);
+            }
+            m.update_bbox();
+            for r in [0, 1, 2, 3, 5, 8, 13, 40, 100, 300] {
+                assert_eq!(m.dilate_square(r), naive(&m, r), "{w}x{h} r={r}");
+            }
+        }
     }
 }
 

@@ -84,6 +84,46 @@ impl SceneCamera {
     }
 }
 
+impl SceneCamera {
+    /// A camera that cannot vouch for anything (failed frame health): every pixel is obstacle
+    /// and pseudo-obstacle, so every generated robot image hits it and counts as seeing an
+    /// obstacle there.
+    pub fn untrusted(robot: Mask) -> Self {
+        let (w, h) = (robot.width(), robot.height());
+        let full = Mask::full(w, h);
+        SceneCamera {
+            foreground: full.clone(),
+            robot,
+            obstacle: full.clone(),
+            pseudo: full.clone(),
+            pseudo_or_unseen: full.clone(),
+            occupied: full,
+            occupied_blocks: Mask::full(w.div_ceil(ROI_BLOCK), h.div_ceil(ROI_BLOCK)),
+        }
+    }
+
+    /// Grows obstacle and pseudo-obstacle pixels by `px` pixels (square structuring element)
+    /// for motion between frames; `None` means unbounded (any pixel may be reached), which
+    /// turns a non-empty mask into the whole image. The grown pseudo-obstacles may leave the
+    /// robot image: a hidden object can come out from behind the robot.
+    pub fn grow(&mut self, px: Option<u32>) {
+        let grow = |m: &Mask| match px {
+            _ if m.bbox().is_none() => m.clone(),
+            Some(r) => m.dilate_square(r),
+            None => Mask::full(m.width(), m.height()),
+        };
+        if px == Some(0) {
+            return;
+        }
+        self.obstacle = grow(&self.obstacle);
+        self.pseudo = grow(&self.pseudo);
+        self.pseudo_or_unseen.or_assign(&self.pseudo);
+        self.occupied = self.pseudo_or_unseen.clone();
+        self.occupied.or_assign(&self.obstacle);
+        self.occupied_blocks = blocks(&self.occupied);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -111,5 +151,43 @@ mod tests {
         }
         want.update_bbox();
         assert_eq!(b, want);
+    }
+
+    #[test]
+    fn growing_covers_every_pixel_within_reach_and_nothing_else() {
+        let (w, h) = (50, 40);
+        let mut robot = Mask::new(w, h);
+        for y in 10..20 {
+            robot.set_span(y, 10, 20);
+        }
+        robot.update_bbox();
+        let mut fg = robot.clone();
+        fg.set(40, 30, true);
+        fg.update_bbox();
+        let mut pseudo = Mask::new(w, h);
+        pseudo.set(12, 12, true);
+        pseudo.update_bbox();
+        let unseen = Mask::new(w, h);
+        let mut cam = SceneCamera::new(fg, robot, pseudo, &unseen);
+        cam.grow(Some(3));
+        for (x, y) in [(37, 27), (43, 33), (40, 30)] {
+            assert!(cam.obstacle.get(x, y), "({x}, {y})");
+        }
+        assert!(!cam.obstacle.get(36, 30) && !cam.obstacle.get(40, 34));
+        // Grown pseudo-obstacles leave the robot image when they reach past it.
+        assert!(cam.pseudo.get(9, 9) && !cam.pseudo.get(8, 12));
+        assert!(cam.occupied.get(9, 9) && cam.occupied.get(43, 33));
+        assert_eq!(cam.occupied_blocks, blocks(&cam.occupied));
+        let mut unbounded = cam.clone();
+        unbounded.grow(None);
+        assert_eq!(unbounded.occupied.count(), (w * h) as usize);
+    }
+
+    #[test]
+    fn an_untrusted_camera_is_hit_everywhere() {
+        let cam = SceneCamera::untrusted(Mask::new(33, 17));
+        assert_eq!(cam.obstacle.count(), 33 * 17);
+        assert_eq!(cam.pseudo_or_unseen.count(), 33 * 17);
+        assert_eq!(cam.occupied_blocks, blocks(&cam.occupied));
     }
 }
