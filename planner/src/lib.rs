@@ -46,6 +46,7 @@ pub mod lazy_prm;
 pub mod nn;
 pub mod planner;
 pub mod prm;
+pub mod replan;
 mod roadmap;
 pub mod rrt_connect;
 pub mod simplify;

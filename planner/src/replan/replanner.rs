@@ -1,0 +1,358 @@
+//! [`Replanner`]: on every frame set, keep the commanded motion if what is left of it is still
+//! valid, re-plan from where the robot can be after the reaction latency if not, and stop it
+//! safely along its path when no new plan comes; resume once one does.
+//!
+//! The replanner is generic over the validity of one frame set (`V`), so it knows nothing of
+//! cameras: [`ImageReplanner`](super::ImageReplanner) builds that validity from live frames.
+//! Decisions are made in the frame's time: the robot keeps executing the old motion for the
+//! reaction latency `latency` after the capture time `t`, so a new motion starts from the state
+//! at `t + latency` at the earliest:
+//!
+//! * if the first invalid segment of the remaining path begins at a waypoint the robot reaches
+//!   (and rests at) no earlier than `t + latency`, the old motion is kept up to that waypoint
+//!   and the new plan starts there;
+//! * otherwise the robot brakes along its current segment from `t + latency` and the new plan
+//!   starts where it comes to rest ([`TimedMotion::brake_at`]).
+//!
+//! If the stretch the robot cannot avoid (from `t` to the start of the new plan) is not free in
+//! this frame's world, the decision says so (`unavoidable`). That is not by itself a collision:
+//! the stretch was certified by the previous frame against everything that could reach it
+//! until the robot is at rest (that is what the growth for motion between frames is for), and
+//! this frame's world is grown for a later window; but it means the margin is used up. With a planner limited by iterations the decisions
+//! are deterministic for a seed; with a time budget they depend on the machine's speed.
+
+use rand::SeedableRng;
+
+use super::motion::TimedMotion;
+use crate::error::Result;
+use crate::planner::{AnyPlanner, Planner, PlannerKind};
+use crate::prm::RoadmapConfig;
+use crate::space::JointSpace;
+use crate::status::PlannerStatus;
+use crate::termination::Termination;
+use crate::timing::JointLimits;
+use crate::validity::Validity;
+use crate::{LazyPrm, RrtConnect, simplify};
+
+/// Parameters of the [`Replanner`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplanConfig {
+    /// Reaction latency, seconds: from frame capture to the robot following a new command.
+    pub latency: f64,
+    /// Which planner re-plans (Lazy PRM keeps its roadmap across frames).
+    pub planner: PlannerKind,
+    /// Seed of the first plan; later plans use `seed + n`.
+    pub seed: u64,
+    /// Iteration budget of each planning attempt.
+    pub iterations: u64,
+    /// Wall-time budget of each planning attempt (`None`: iterations only, deterministic).
+    pub time_limit: Option<std::time::Duration>,
+    /// RRT-Connect extension range, radians.
+    pub rrt_range: f64,
+    /// Shortcut attempts on each new path (0: none).
+    pub shortcut_attempts: usize,
+    /// A motion ending within this joint-space distance of the goal has arrived.
+    pub goal_tolerance: f64,
+    /// Lazy PRM roadmap parameters.
+    pub roadmap: RoadmapConfig,
+}
+
+impl Default for ReplanConfig {
+    fn default() -> Self {
+        ReplanConfig {
+            latency: 0.05,
+            planner: PlannerKind::LazyPrm,
+            seed: 1,
+            iterations: 2_000,
+            time_limit: None,
+            rrt_range: 0.5,
+            shortcut_attempts: 10,
+            goal_tolerance: 1e-6,
+            roadmap: RoadmapConfig::default(),
+        }
+    }
+}
+
+/// What the replanner did with one frame set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    /// The rest of the motion is still valid and is kept.
+    Kept,
+    /// The rest of the motion was invalid; a new plan replaces it.
+    Replanned,
+    /// The rest of the motion was invalid and no plan was found: the robot stops safely.
+    Stopped,
+    /// The robot is (coming to) rest and still has no valid plan.
+    Waiting,
+    /// The robot was stopped and a plan was found: it moves again.
+    Resumed,
+    /// The robot is at the goal.
+    Arrived,
+}
+
+impl Action {
+    /// Lower-case name for logs: `kept`, `replanned`, `stopped`, `waiting`, `resumed`, `arrived`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Action::Kept => "kept",
+            Action::Replanned => "replanned",
+            Action::Stopped => "stopped",
+            Action::Waiting => "waiting",
+            Action::Resumed => "resumed",
+            Action::Arrived => "arrived",
+        }
+    }
+}
+
+/// The decision for one frame set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decision {
+    /// Capture time of the frame set.
+    pub t: f64,
+    /// What was done.
+    pub action: Action,
+    /// Status of the planning attempt, if one was made.
+    pub plan_status: Option<PlannerStatus>,
+    /// Where and when the new plan (or the attempt) started.
+    pub plan_start: Option<(f64, Vec<f64>)>,
+    /// The stretch executed before a new command can act is not free in this frame's world
+    /// (see the module docs).
+    pub unavoidable: bool,
+    /// Segments of the remaining path checked (0 when nothing was left).
+    pub segments_checked: usize,
+}
+
+/// Keeps a robot's commanded motion valid as the world changes (see the module docs).
+pub struct Replanner<V> {
+    space: JointSpace,
+    limits: JointLimits,
+    goal: Vec<f64>,
+    config: ReplanConfig,
+    motion: TimedMotion,
+    lazy: Option<LazyPrm<V>>,
+    validity: Option<V>,
+    attempts: u64,
+    moving: bool,
+}
+
+impl<V: Validity + Sync> Replanner<V> {
+    /// A replanner for a robot at rest at `start` at time `t0` that is to reach `goal`. No plan
+    /// exists yet: the first frame set's decision makes one (action `resumed`).
+    ///
+    /// # Errors
+    ///
+    /// Start or goal outside the space, invalid limits or parameters.
+    pub fn new(
+        space: JointSpace,
+        limits: JointLimits,
+        start: &[f64],
+        goal: &[f64],
+        t0: f64,
+        config: ReplanConfig,
+    ) -> Result<Self> {
+        space.validate(start)?;
+        space.validate(goal)?;
+        limits.validate(space.dof())?;
+        crate::error::positive("latency", config.latency)?;
+        Ok(Replanner {
+            space,
+            limits,
+            goal: goal.to_vec(),
+            config,
+            motion: TimedMotion::stationary(start, t0),
+            lazy: None,
+            validity: None,
+            attempts: 0,
+            moving: false,
+        })
+    }
+
+    /// The commanded motion (absolute time).
+    pub fn motion(&self) -> &TimedMotion {
+        &self.motion
+    }
+
+    /// The goal.
+    pub fn goal(&self) -> &[f64] {
+        &self.goal
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ReplanConfig {
+        &self.config
+    }
+
+    /// Whether the commanded motion ends at the goal.
+    pub fn heads_for_goal(&self) -> bool {
+        self.space.distance(&self.motion.end(), &self.goal) <= self.config.goal_tolerance
+    }
+
+    /// Whether the robot is at the goal at time `t`.
+    pub fn arrived(&self, t: f64) -> bool {
+        self.heads_for_goal() && t >= self.motion.t_end()
+    }
+
+    /// Lazy PRM roadmap size (nodes, edges), when that planner is used and has been built.
+    pub fn roadmap_size(&self) -> Option<(usize, usize)> {
+        self.lazy
+            .as_ref()
+            .map(|l| (l.roadmap_nodes(), l.roadmap_edges()))
+    }
+
+    /// Replaces the commanded motion by standing still at `q` from `t` (e.g. when the measured
+    /// joint state shows the robot did something else).
+    pub fn reanchor(&mut self, q: &[f64], t: f64) -> Result<()> {
+        self.space.validate(q)?;
+        self.motion = TimedMotion::stationary(q, t);
+        self.moving = false;
+        Ok(())
+    }
+
+    /// Installs the validity of a new frame set.
+    fn install(&mut self, validity: V) -> Result<()> {
+        if self.config.planner == PlannerKind::LazyPrm {
+            match &mut self.lazy {
+                Some(l) => {
+                    l.set_validity(validity);
+                    l.bump_generation();
+                }
+                None => {
+                    self.lazy = Some(LazyPrm::new(
+                        self.space.clone(),
+                        validity,
+                        self.config.roadmap,
+                        self.config.seed,
+                    )?);
+                }
+            }
+        } else {
+            self.validity = Some(validity);
+        }
+        Ok(())
+    }
+
+    fn current(&self) -> Option<&V> {
+        self.lazy
+            .as_ref()
+            .map(LazyPrm::validity)
+            .or(self.validity.as_ref())
+    }
+
+    /// Index of the first invalid segment of `path` (a lone point: its state).
+    fn first_invalid(v: &V, path: &[Vec<f64>]) -> Option<usize> {
+        if path.len() == 1 {
+            return (!v.is_valid(&path[0])).then_some(0);
+        }
+        path.windows(2).position(|w| !v.is_motion_valid(&w[0], &w[1]))
+    }
+
+    /// Decides what to do with the frame set captured at `t`, whose world `validity` describes.
+    ///
+    /// # Errors
+    ///
+    /// Planner errors (invalid parameters); a failed search is a decision, not an error.
+    pub fn step(&mut self, t: f64, validity: V) -> Result<Decision> {
+        self.install(validity)?;
+        let Some(v) = self.current() else {
+            unreachable!("install always sets a validity")
+        };
+        let remaining = self.motion.rests_from(t);
+        let path: Vec<Vec<f64>> = remaining.iter().map(|(_, q)| q.clone()).collect();
+        let bad = Self::first_invalid(v, &path);
+        let segments_checked = bad.map_or(path.len().saturating_sub(1), |k| k + 1);
+        let mut decision = Decision {
+            t,
+            action: Action::Kept,
+            plan_status: None,
+            plan_start: None,
+            unavoidable: false,
+            segments_checked,
+        };
+        if self.heads_for_goal() && bad.is_none() {
+            decision.action = if self.arrived(t) {
+                Action::Arrived
+            } else {
+                Action::Kept
+            };
+            self.moving = !self.arrived(t);
+            return Ok(decision);
+        }
+        let t_react = t + self.config.latency;
+        // Where the new plan can start: a waypoint ahead of the trouble reached after t_react,
+        // else the end of a safe stop from t_react.
+        let hold = bad.and_then(|k| {
+            (k >= 1 && remaining[k].0 >= t_react).then(|| remaining[k].clone())
+        });
+        let prefix = match &hold {
+            Some((t_rest, _)) => self.motion.hold_at(*t_rest),
+            None => self.motion.brake_at(t_react),
+        };
+        let q_start = prefix.end();
+        let t_start = prefix.t_end().max(t_react);
+        // The stretch from t to q_start is executed whatever we decide now.
+        let forced: Vec<Vec<f64>> = prefix.path_from(t);
+        decision.unavoidable = Self::first_invalid(v, &forced).is_some();
+        decision.plan_start = Some((t_start, q_start.clone()));
+        let was_moving = self.moving;
+        let (status, path) = self.plan(&q_start)?;
+        decision.plan_status = Some(status);
+        match path {
+            Some(path) => {
+                let next = TimedMotion::rest_to_rest(&path, &self.limits, t_start)?;
+                self.motion = prefix.then(next)?;
+                self.moving = true;
+                decision.action = if was_moving {
+                    Action::Replanned
+                } else {
+                    Action::Resumed
+                };
+            }
+            None => {
+                self.motion = prefix;
+                self.moving = false;
+                decision.action = if was_moving {
+                    Action::Stopped
+                } else {
+                    Action::Waiting
+                };
+            }
+        }
+        Ok(decision)
+    }
+
+    /// One planning attempt from `start` to the goal under the current validity.
+    fn plan(&mut self, start: &[f64]) -> Result<(PlannerStatus, Option<Vec<Vec<f64>>>)> {
+        let seed = self.config.seed.wrapping_add(self.attempts);
+        self.attempts += 1;
+        let mut term = Termination::iterations(self.config.iterations);
+        if let Some(limit) = self.config.time_limit {
+            term = term.with_time(limit);
+        }
+        let goal = self.goal.clone();
+        let solution = match (&mut self.lazy, &self.validity) {
+            (Some(lazy), _) => lazy.solve(start, &goal, &term)?,
+            (None, Some(v)) => match self.config.planner {
+                PlannerKind::RrtConnect => {
+                    RrtConnect::new(self.space.clone(), v, self.config.rrt_range, seed)?
+                        .solve(start, &goal, &term)?
+                }
+                kind => AnyPlanner::new(kind, self.space.clone(), v, seed)?
+                    .solve(start, &goal, &term)?,
+            },
+            (None, None) => unreachable!("install always sets a validity"),
+        };
+        if !solution.is_found() {
+            return Ok((solution.status, None));
+        }
+        let Some(v) = self.current() else {
+            unreachable!("install always sets a validity")
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let path = if self.config.shortcut_attempts > 0 {
+            simplify::shortcut(v, &solution.path, self.config.shortcut_attempts, &mut rng)
+        } else {
+            solution.path
+        };
+        Ok((PlannerStatus::Found, Some(path)))
+    }
+}

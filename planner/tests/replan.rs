@@ -1,0 +1,202 @@
+//! The replanner in a 2-D world with a moving disc: kept, re-planned, stopped, resumed,
+//! arrived; the executed motion never touches the disc; same seed, same decisions.
+
+use argus_planner::replan::{Action, ReplanConfig, Replanner, TimedMotion};
+use argus_planner::{DiscreteMotion, FnValidity, JointLimits, JointSpace, MotionValidity, PlannerKind, StateValidity};
+
+const PERIOD: f64 = 1.0 / 30.0;
+const LATENCY: f64 = 0.05;
+const BODY: f64 = 0.05;
+
+/// A disc obstacle moving along `track` (time → centre), radius `r`.
+struct Disc {
+    r: f64,
+    track: fn(f64) -> [f64; 2],
+}
+
+/// The world seen at time `t`: the disc grown by the distance it can cover before the robot
+/// can have reacted to the next frame and stopped.
+fn world(
+    disc: &Disc,
+    t: f64,
+    reach: f64,
+) -> DiscreteMotion<FnValidity<impl Fn(&[f64]) -> bool + Sync + use<>>> {
+    let c = (disc.track)(t);
+    let r = disc.r + BODY + reach;
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    DiscreteMotion::new(
+        space,
+        FnValidity(move |q: &[f64]| (q[0] - c[0]).hypot(q[1] - c[1]) > r),
+        0.002,
+    )
+    .unwrap()
+}
+
+fn limits() -> JointLimits {
+    JointLimits::new(vec![0.5, 0.5], vec![2.0, 2.0]).unwrap()
+}
+
+struct Run {
+    decisions: Vec<Action>,
+    motion: TimedMotion,
+    min_clearance: f64,
+    arrived_at: Option<f64>,
+}
+
+fn run(disc: &Disc, speed: f64, kind: PlannerKind, seed: u64, frames: usize) -> Run {
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    let config = ReplanConfig {
+        latency: LATENCY,
+        planner: kind,
+        seed,
+        iterations: 3_000,
+        ..ReplanConfig::default()
+    };
+    let (start, goal) = ([0.1, 0.5], [0.9, 0.5]);
+    let mut rp = Replanner::new(space, limits(), &start, &goal, 0.0, config).unwrap();
+    // Path speed up to 0.5·√2 ≈ 0.71; braking at 2 takes at most 0.36 s.
+    let stop = 0.5_f64.hypot(0.5) / 2.0;
+    let reach = speed * (PERIOD + LATENCY + stop);
+    let mut decisions = Vec::new();
+    let mut min_clearance = f64::INFINITY;
+    let mut arrived_at = None;
+    for k in 0..frames {
+        let t = k as f64 * PERIOD;
+        let d = rp.step(t, world(disc, t, reach)).unwrap();
+        decisions.push(d.action);
+        // Execute until the next frame, checking against the true disc.
+        for i in 0..=20 {
+            let tau = t + PERIOD * i as f64 / 20.0;
+            let (q, _) = rp.motion().state(tau);
+            let c = (disc.track)(tau);
+            min_clearance = min_clearance.min((q[0] - c[0]).hypot(q[1] - c[1]) - disc.r - BODY);
+        }
+        if d.action == Action::Arrived && arrived_at.is_none() {
+            arrived_at = Some(t);
+        }
+    }
+    Run {
+        decisions,
+        motion: rp.motion().clone(),
+        min_clearance,
+        arrived_at,
+    }
+}
+
+fn count(r: &Run, a: Action) -> usize {
+    r.decisions.iter().filter(|&&x| x == a).count()
+}
+
+#[test]
+fn free_world_plans_once_keeps_and_arrives() {
+    let away = Disc {
+        r: 0.05,
+        track: |_| [5.0, 5.0],
+    };
+    let r = run(&away, 0.0, PlannerKind::RrtConnect, 3, 150);
+    assert_eq!(r.decisions[0], Action::Resumed);
+    assert_eq!(count(&r, Action::Replanned) + count(&r, Action::Stopped), 0);
+    assert!(r.arrived_at.is_some(), "{:?}", r.decisions);
+    assert!(r.motion.end().iter().zip([0.9, 0.5]).all(|(a, b)| (a - b).abs() < 1e-9));
+}
+
+/// A person-like disc walks across the straight line from start to goal and away again.
+fn crossing() -> Disc {
+    Disc {
+        r: 0.08,
+        track: |t| {
+            // Enters at t = 0.3 from below, stands on the line 0.9–1.6 s, leaves upward.
+            let y = if t < 0.9 {
+                -0.4 + (t * 1.0)
+            } else if t < 1.6 {
+                0.5
+            } else {
+                0.5 + (t - 1.6) * 1.0
+            };
+            [0.5, y]
+        },
+    }
+}
+
+#[test]
+fn a_disc_walking_into_the_path_is_avoided_and_the_goal_reached() {
+    for kind in [PlannerKind::RrtConnect, PlannerKind::LazyPrm, PlannerKind::Prm] {
+        let r = run(&crossing(), 1.0, kind, 11, 240);
+        assert!(r.min_clearance > 0.0, "{kind}: touched the disc ({})", r.min_clearance);
+        assert!(
+            count(&r, Action::Replanned) + count(&r, Action::Stopped) > 0,
+            "{kind}: the disc must force a change: {:?}",
+            r.decisions
+        );
+        assert!(r.arrived_at.is_some(), "{kind}: never arrived: {:?}", r.decisions);
+    }
+}
+
+#[test]
+fn a_blocked_goal_stops_the_robot_until_it_clears() {
+    // The disc sits on the goal from 0.2 s to 2.0 s, then leaves.
+    let on_goal = Disc {
+        r: 0.08,
+        track: |t| if (0.2..2.0).contains(&t) { [0.9, 0.5] } else { [5.0, 5.0] },
+    };
+    let r = run(&on_goal, 0.5, PlannerKind::LazyPrm, 5, 200);
+    assert!(r.min_clearance > 0.0);
+    let stopped = r.decisions.iter().position(|&a| a == Action::Stopped);
+    let resumed = r.decisions.iter().rposition(|&a| a == Action::Resumed);
+    assert!(stopped.is_some() && resumed > stopped, "{:?}", r.decisions);
+    assert!(count(&r, Action::Waiting) > 10, "waits while the goal is blocked");
+    let arrived = r.arrived_at.expect("arrives after the goal clears");
+    assert!(arrived > 2.0);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run() {
+    for kind in [PlannerKind::RrtConnect, PlannerKind::LazyPrm] {
+        let a = run(&crossing(), 1.0, kind, 7, 120);
+        let b = run(&crossing(), 1.0, kind, 7, 120);
+        assert_eq!(a.decisions, b.decisions);
+        assert_eq!(a.motion, b.motion);
+    }
+}
+
+#[test]
+fn lazy_prm_keeps_its_roadmap_across_frames() {
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    let config = ReplanConfig {
+        planner: PlannerKind::LazyPrm,
+        ..ReplanConfig::default()
+    };
+    let mut rp = Replanner::new(space, limits(), &[0.1, 0.5], &[0.9, 0.5], 0.0, config).unwrap();
+    let disc = crossing();
+    rp.step(0.0, world(&disc, 0.0, 0.1)).unwrap();
+    let (n0, _) = rp.roadmap_size().unwrap();
+    assert!(n0 > 0);
+    for k in 1..40 {
+        let t = k as f64 * PERIOD;
+        rp.step(t, world(&disc, t, 0.1)).unwrap();
+        let (n, _) = rp.roadmap_size().unwrap();
+        assert!(n >= n0, "roadmap shrank: {n} < {n0}");
+    }
+}
+
+#[test]
+fn every_kept_motion_is_valid_in_the_world_that_kept_it() {
+    // Differential check of the decision rule: whenever a frame keeps the motion, the whole
+    // remaining path passes the validity of that frame, segment by segment.
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    let disc = crossing();
+    let mut rp =
+        Replanner::new(space, limits(), &[0.1, 0.5], &[0.9, 0.5], 0.0, ReplanConfig::default()).unwrap();
+    for k in 0..120 {
+        let t = k as f64 * PERIOD;
+        let d = rp.step(t, world(&disc, t, 0.2)).unwrap();
+        let v = world(&disc, t, 0.2);
+        if matches!(d.action, Action::Kept | Action::Replanned | Action::Resumed) {
+            let path = rp.motion().path_from(t + LATENCY);
+            for w in path.windows(2) {
+                assert!(v.is_motion_valid(&w[0], &w[1]), "frame {k}: {:?} kept invalid", d.action);
+            }
+            assert!(v.is_valid(&path[0]));
+        }
+    }
+}
