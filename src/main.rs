@@ -24,6 +24,8 @@ enum Command {
     Render(cli::render::RenderArgs),
     /// Build a robot-free reference frame from frames taken at known joint states.
     Reference(cli::reference::ReferenceArgs),
+    /// Re-plan over time: a synthetic timed scenario or a recorded sequence.
+    Run(cli::run::RunArgs),
     /// Run the scenario regression suite over a library folder.
     Scenarios(cli::scenarios::ScenariosArgs),
 }
@@ -35,6 +37,7 @@ fn main() -> ExitCode {
         Command::Plan(a) => cli::plan::run(a),
         Command::Render(a) => cli::render::run(a),
         Command::Reference(a) => cli::reference::run(a),
+        Command::Run(a) => cli::run::run(a),
         Command::Scenarios(a) => cli::scenarios::run(a),
     };
     match result {

@@ -259,7 +259,11 @@ impl Checker {
     /// The suppressed foreground and the foreground pixels noise suppression removed. Removed
     /// pixels are "masked" (an obstacle there is not seen as object): the scene counts them
     /// with the pixels this camera cannot vouch for.
-    pub(crate) fn foreground_and_removed(&self, cam: usize, raw: &RgbImage) -> Result<(Mask, Mask)> {
+    pub(crate) fn foreground_and_removed(
+        &self,
+        cam: usize,
+        raw: &RgbImage,
+    ) -> Result<(Mask, Mask)> {
         let reference =
             self.references[cam]
                 .as_ref()

@@ -293,11 +293,19 @@ impl Mask {
         for k in 0..stride {
             let at = |y: usize| h.words[y * stride + k];
             for y in 0..height {
-                prefix[y] = if y % window == 0 { at(y) } else { prefix[y - 1] | at(y) };
+                prefix[y] = if y % window == 0 {
+                    at(y)
+                } else {
+                    prefix[y - 1] | at(y)
+                };
             }
             for y in (0..height).rev() {
                 let block_end = y % window == window - 1 || y == height - 1;
-                suffix[y] = if block_end { at(y) } else { suffix[y + 1] | at(y) };
+                suffix[y] = if block_end {
+                    at(y)
+                } else {
+                    suffix[y + 1] | at(y)
+                };
             }
             for y in 0..height {
                 let lo = y.saturating_sub(r);
@@ -307,7 +315,11 @@ impl Mask {
                     // One block: only when clipped at the top (lo starts the block) or the
                     // bottom (hi ends the last, shorter block).
                     debug_assert!(lo % window == 0 || hi == height - 1);
-                    if lo % window == 0 { prefix[hi] } else { suffix[lo] }
+                    if lo % window == 0 {
+                        prefix[hi]
+                    } else {
+                        suffix[lo]
+                    }
                 } else {
                     suffix[lo] | prefix[hi]
                 };

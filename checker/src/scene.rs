@@ -115,8 +115,20 @@ impl SceneCamera {
         if px == Some(0) {
             return;
         }
-        self.obstacle = grow(&self.obstacle);
-        self.pseudo = grow(&self.pseudo);
+        let (o, p) = (grow(&self.obstacle), grow(&self.pseudo));
+        self.set_grown(o, p);
+    }
+
+    /// Replaces obstacle and pseudo-obstacle pixels by grown versions (each must contain the
+    /// one it replaces) and updates the derived masks.
+    pub fn set_grown(&mut self, obstacle: Mask, pseudo: Mask) {
+        debug_assert!({
+            let mut lost = self.obstacle.clone();
+            lost.and_not_assign(&obstacle);
+            lost.is_empty()
+        });
+        self.obstacle = obstacle;
+        self.pseudo = pseudo;
         self.pseudo_or_unseen.or_assign(&self.pseudo);
         self.occupied = self.pseudo_or_unseen.clone();
         self.occupied.or_assign(&self.obstacle);

@@ -4,7 +4,9 @@
 mod common;
 
 use argus_checker::mask::Mask;
-use argus_checker::{CameraHealth, Case, Checker, CheckerConfig, HealthConfig, HealthMonitor, LiveFrame};
+use argus_checker::{
+    CameraHealth, Case, Checker, CheckerConfig, HealthConfig, HealthMonitor, LiveFrame,
+};
 use common::*;
 use image::{Rgb, RgbImage};
 use nalgebra::{Point3, Vector3};
@@ -66,9 +68,20 @@ fn healthy_frames_give_the_plain_scene() {
     let (checker, current, images) = setup();
     let mut monitor = HealthMonitor::new(3);
     let live_scene = checker
-        .live_scene(&live(&images, 1.0), 1.0, &current, 0.0, &HealthConfig::default(), &mut monitor)
+        .live_scene(
+            &live(&images, 1.0),
+            1.0,
+            &current,
+            0.0,
+            &HealthConfig::default(),
+            &mut monitor,
+        )
         .unwrap();
-    assert!(live_scene.health.iter().all(CameraHealth::is_ok), "{:?}", live_scene.health);
+    assert!(
+        live_scene.health.iter().all(CameraHealth::is_ok),
+        "{:?}",
+        live_scene.health
+    );
     assert_eq!(live_scene.scene, checker.scene(&images, &current).unwrap());
 }
 
@@ -86,7 +99,14 @@ fn a_failed_camera_vouches_for_nothing() {
         img.get_pixel_mut(0, 0).0[0] ^= 1;
     }
     let frozen = checker
-        .live_scene(&live(&next, 1.033), 1.033, &current, 0.0, &cfg, &mut monitor)
+        .live_scene(
+            &live(&next, 1.033),
+            1.033,
+            &current,
+            0.0,
+            &cfg,
+            &mut monitor,
+        )
         .unwrap();
     assert_eq!(frozen.health[..2], [CameraHealth::Ok, CameraHealth::Ok]);
     assert_eq!(frozen.health[2], CameraHealth::Frozen);
@@ -102,14 +122,20 @@ fn a_failed_camera_vouches_for_nothing() {
     assert!(!still.collision, "{still:?}");
     assert!(still.cameras[2].obstacle && still.cameras[2].pseudo);
     // Driving onto the cube (seen by cam0 and cam1): a collision, whatever cam2 would say.
-    let onto = checker.check(&frozen.scene, &[0.5, 0.5, 0.0], &mut s).unwrap();
+    let onto = checker
+        .check(&frozen.scene, &[0.5, 0.5, 0.0], &mut s)
+        .unwrap();
     assert!(onto.collision, "{onto:?}");
     assert_eq!(onto.case, Case::D);
 
     // Missing, stale, dark and blinded frames fail as well.
     let white: Vec<RgbImage> = images
         .iter()
-        .map(|i| RgbImage::from_fn(i.width(), i.height(), |x, y| Rgb([255, (x % 200) as u8, (y % 200) as u8])))
+        .map(|i| {
+            RgbImage::from_fn(i.width(), i.height(), |x, y| {
+                Rgb([255, (x % 200) as u8, (y % 200) as u8])
+            })
+        })
         .collect();
     let black = RgbImage::new(320, 240);
     let cases: [(usize, Option<&RgbImage>, f64, &str); 4] = [
@@ -150,7 +176,10 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
     let hidden = obstacle_mask(&checker.cameras()[0], std::slice::from_ref(&cube));
     let mut behind = hidden.clone();
     behind.and_not_assign(&plain.cameras[0].obstacle);
-    assert!(!behind.is_empty(), "the cube must be (partly) hidden in cam0");
+    assert!(
+        !behind.is_empty(),
+        "the cube must be (partly) hidden in cam0"
+    );
     assert!(!plain.cameras[0].pseudo.is_empty());
     let mut monitor = HealthMonitor::new(3);
     let mut set = live(&images, 1.0);
@@ -159,27 +188,43 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
         stamp: 1.0,
     };
     let got = checker
-        .live_scene(&set, 1.0, &current, 0.0, &HealthConfig::default(), &mut monitor)
+        .live_scene(
+            &set,
+            1.0,
+            &current,
+            0.0,
+            &HealthConfig::default(),
+            &mut monitor,
+        )
         .unwrap();
     let mut lost = plain.cameras[0].pseudo.clone();
     lost.and_not_assign(&got.scene.cameras[0].pseudo);
-    assert!(lost.is_empty(), "cam0 lost {} pseudo-obstacle pixels", lost.count());
+    assert!(
+        lost.is_empty(),
+        "cam0 lost {} pseudo-obstacle pixels",
+        lost.count()
+    );
     let mut s = checker.scratch();
-    assert!(!checker.is_free(&got.scene, &[0.2, 0.0, 0.0], &mut s).unwrap());
+    assert!(
+        !checker
+            .is_free(&got.scene, &[0.2, 0.0, 0.0], &mut s)
+            .unwrap()
+    );
 }
 
 #[test]
-fn growth_bounds_the_image_motion_of_any_reachable_point() {
+fn growth_bounds_the_image_motion_of_any_point_moving_in_the_box() {
     let (checker, ..) = setup();
     let ws = checker.workspace();
+    let (lo, hi) = (ws.grown_min(), ws.grown_max());
+    let inside = |p: &Point3<f64>| (0..3).all(|j| p[j] >= lo[j] && p[j] <= hi[j]);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut tested = 0;
     for reach in [0.05, 0.2, 0.6] {
         let growth = checker.growth_px(reach);
         for (k, cam) in checker.cameras().iter().enumerate() {
             let g = growth[k].expect("cameras far from the box have a finite bound") as f64;
-            for _ in 0..2000 {
-                let lo = ws.grown_min();
-                let hi = ws.grown_max();
+            for _ in 0..3000 {
                 let end = Point3::new(
                     rng.random_range(lo.x..hi.x),
                     rng.random_range(lo.y..hi.y),
@@ -192,20 +237,38 @@ fn growth_bounds_the_image_motion_of_any_reachable_point() {
                 )
                 .normalize();
                 let start = end + dir * reach * rng.random_range(0.0..=1.0);
+                if !inside(&start) {
+                    continue;
+                }
                 let (Some(a), Some(b)) = (cam.project(&start), cam.project(&end)) else {
                     panic!("both points lie in front of {}", cam.name());
                 };
+                let in_image = |p: &nalgebra::Point2<f64>| {
+                    p.x >= -0.5
+                        && p.y >= -0.5
+                        && p.x <= cam.width() as f64 - 0.5
+                        && p.y <= cam.height() as f64 - 0.5
+                };
+                if !(in_image(&a) && in_image(&b)) {
+                    continue;
+                }
+                tested += 1;
                 let moved = (a.x - b.x).abs().max((a.y - b.y).abs());
-                assert!(moved <= g, "{}: {moved} px > growth {g} for reach {reach}", cam.name());
+                assert!(
+                    moved <= g,
+                    "{}: {moved} px > growth {g} for reach {reach}",
+                    cam.name()
+                );
             }
         }
         let inf = |g: &Option<u32>| g.map_or(f64::INFINITY, f64::from);
         let wider = checker.growth_px(reach * 2.0);
         assert!(wider.iter().zip(&growth).all(|(a, b)| inf(a) >= inf(b)));
     }
+    assert!(tested > 10_000, "{tested}");
     assert!(checker.growth_px(0.0).iter().all(|g| *g == Some(0)));
-    // A reach that brings the box to a camera has no finite bound.
-    assert!(checker.growth_px(3.5).iter().any(Option::is_none));
+    // A reach whose growth passes the image diagonal has no finite bound.
+    assert!(checker.growth_px(50.0).iter().all(Option::is_none));
 }
 
 #[test]

@@ -134,6 +134,38 @@ pub enum PlannerError {
         /// Number of interior-point iterations that were run.
         iterations: u32,
     },
+    /// The image checker refused its input (frames, joint state) while re-planning.
+    #[error("checker: {0}")]
+    Checker(#[source] SharedCheckerError),
+}
+
+/// A [`CheckerError`](argus_checker::CheckerError) shared so that [`PlannerError`] stays
+/// `Clone`; two are equal when they are the same error.
+#[derive(Debug, Clone)]
+pub struct SharedCheckerError(pub std::sync::Arc<argus_checker::CheckerError>);
+
+impl PartialEq for SharedCheckerError {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl std::fmt::Display for SharedCheckerError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for SharedCheckerError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0.source()
+    }
+}
+
+impl From<argus_checker::CheckerError> for PlannerError {
+    fn from(e: argus_checker::CheckerError) -> Self {
+        PlannerError::Checker(SharedCheckerError(std::sync::Arc::new(e)))
+    }
 }
 
 /// Shorthand for results carrying a [`PlannerError`].

@@ -58,7 +58,7 @@ pub mod validity;
 
 pub use collision::{And, KnownGeometry, SelfCollision, StaticGeometry};
 pub use error::{PlannerError, Result};
-pub use image_validity::ImageValidity;
+pub use image_validity::{ImageValidity, SharedImageValidity};
 pub use lazy_prm::{LazyPrm, LazyPrmStats};
 pub use nn::KdTree;
 pub use planner::{AnyPlanner, Planner, PlannerKind};

@@ -41,6 +41,18 @@ impl<T: MotionValidity + ?Sized> MotionValidity for &T {
     }
 }
 
+impl<T: StateValidity + ?Sized> StateValidity for std::sync::Arc<T> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        (**self).is_valid(q)
+    }
+}
+
+impl<T: MotionValidity + ?Sized> MotionValidity for std::sync::Arc<T> {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        (**self).is_motion_valid(a, b)
+    }
+}
+
 /// Adapts a closure `Fn(&[f64]) -> bool` into a [`StateValidity`].
 #[derive(Debug, Clone, Copy)]
 pub struct FnValidity<F>(pub F);

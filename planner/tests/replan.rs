@@ -2,7 +2,9 @@
 //! arrived; the executed motion never touches the disc; same seed, same decisions.
 
 use argus_planner::replan::{Action, ReplanConfig, Replanner, TimedMotion};
-use argus_planner::{DiscreteMotion, FnValidity, JointLimits, JointSpace, MotionValidity, PlannerKind, StateValidity};
+use argus_planner::{
+    DiscreteMotion, FnValidity, JointLimits, JointSpace, MotionValidity, PlannerKind, StateValidity,
+};
 
 const PERIOD: f64 = 1.0 / 30.0;
 const LATENCY: f64 = 0.05;
@@ -97,7 +99,13 @@ fn free_world_plans_once_keeps_and_arrives() {
     assert_eq!(r.decisions[0], Action::Resumed);
     assert_eq!(count(&r, Action::Replanned) + count(&r, Action::Stopped), 0);
     assert!(r.arrived_at.is_some(), "{:?}", r.decisions);
-    assert!(r.motion.end().iter().zip([0.9, 0.5]).all(|(a, b)| (a - b).abs() < 1e-9));
+    assert!(
+        r.motion
+            .end()
+            .iter()
+            .zip([0.9, 0.5])
+            .all(|(a, b)| (a - b).abs() < 1e-9)
+    );
 }
 
 /// A person-like disc walks across the straight line from start to goal and away again.
@@ -120,15 +128,27 @@ fn crossing() -> Disc {
 
 #[test]
 fn a_disc_walking_into_the_path_is_avoided_and_the_goal_reached() {
-    for kind in [PlannerKind::RrtConnect, PlannerKind::LazyPrm, PlannerKind::Prm] {
+    for kind in [
+        PlannerKind::RrtConnect,
+        PlannerKind::LazyPrm,
+        PlannerKind::Prm,
+    ] {
         let r = run(&crossing(), 1.0, kind, 11, 240);
-        assert!(r.min_clearance > 0.0, "{kind}: touched the disc ({})", r.min_clearance);
+        assert!(
+            r.min_clearance > 0.0,
+            "{kind}: touched the disc ({})",
+            r.min_clearance
+        );
         assert!(
             count(&r, Action::Replanned) + count(&r, Action::Stopped) > 0,
             "{kind}: the disc must force a change: {:?}",
             r.decisions
         );
-        assert!(r.arrived_at.is_some(), "{kind}: never arrived: {:?}", r.decisions);
+        assert!(
+            r.arrived_at.is_some(),
+            "{kind}: never arrived: {:?}",
+            r.decisions
+        );
     }
 }
 
@@ -137,14 +157,23 @@ fn a_blocked_goal_stops_the_robot_until_it_clears() {
     // The disc sits on the goal from 0.2 s to 2.0 s, then leaves.
     let on_goal = Disc {
         r: 0.08,
-        track: |t| if (0.2..2.0).contains(&t) { [0.9, 0.5] } else { [5.0, 5.0] },
+        track: |t| {
+            if (0.2..2.0).contains(&t) {
+                [0.9, 0.5]
+            } else {
+                [5.0, 5.0]
+            }
+        },
     };
     let r = run(&on_goal, 0.5, PlannerKind::LazyPrm, 5, 200);
     assert!(r.min_clearance > 0.0);
     let stopped = r.decisions.iter().position(|&a| a == Action::Stopped);
     let resumed = r.decisions.iter().rposition(|&a| a == Action::Resumed);
     assert!(stopped.is_some() && resumed > stopped, "{:?}", r.decisions);
-    assert!(count(&r, Action::Waiting) > 10, "waits while the goal is blocked");
+    assert!(
+        count(&r, Action::Waiting) > 10,
+        "waits while the goal is blocked"
+    );
     let arrived = r.arrived_at.expect("arrives after the goal clears");
     assert!(arrived > 2.0);
 }
@@ -185,8 +214,15 @@ fn every_kept_motion_is_valid_in_the_world_that_kept_it() {
     // remaining path passes the validity of that frame, segment by segment.
     let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
     let disc = crossing();
-    let mut rp =
-        Replanner::new(space, limits(), &[0.1, 0.5], &[0.9, 0.5], 0.0, ReplanConfig::default()).unwrap();
+    let mut rp = Replanner::new(
+        space,
+        limits(),
+        &[0.1, 0.5],
+        &[0.9, 0.5],
+        0.0,
+        ReplanConfig::default(),
+    )
+    .unwrap();
     for k in 0..120 {
         let t = k as f64 * PERIOD;
         let d = rp.step(t, world(&disc, t, 0.2)).unwrap();
@@ -194,7 +230,11 @@ fn every_kept_motion_is_valid_in_the_world_that_kept_it() {
         if matches!(d.action, Action::Kept | Action::Replanned | Action::Resumed) {
             let path = rp.motion().path_from(t + LATENCY);
             for w in path.windows(2) {
-                assert!(v.is_motion_valid(&w[0], &w[1]), "frame {k}: {:?} kept invalid", d.action);
+                assert!(
+                    v.is_motion_valid(&w[0], &w[1]),
+                    "frame {k}: {:?} kept invalid",
+                    d.action
+                );
             }
             assert!(v.is_valid(&path[0]));
         }

@@ -91,6 +91,16 @@ pub enum ScenarioError {
         /// The planner's message.
         message: String,
     },
+    /// A recorded sequence (`run.recording`) is malformed.
+    #[error("{}: recording {}: {reason}", path.display(), file.display())]
+    Recording {
+        /// The scenario file.
+        path: PathBuf,
+        /// The file or folder of the recording at fault.
+        file: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 /// Shorthand for results whose error is a [`ScenarioError`].

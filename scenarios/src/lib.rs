@@ -14,6 +14,7 @@ pub mod embedded;
 pub mod error;
 pub mod load;
 pub mod render;
+pub mod run;
 pub mod schema;
 pub mod suite;
 pub mod truth;

@@ -231,7 +231,9 @@ mod tests {
     use image::Rgb;
 
     fn textured(w: u32, h: u32) -> RgbImage {
-        RgbImage::from_fn(w, h, |x, y| Rgb([(x * 7 % 200) as u8, (y * 5 % 180) as u8, 90]))
+        RgbImage::from_fn(w, h, |x, y| {
+            Rgb([(x * 7 % 200) as u8, (y * 5 % 180) as u8, 90])
+        })
     }
 
     #[test]
@@ -240,12 +242,18 @@ mod tests {
         let mut m = HealthMonitor::new(1);
         let img = textured(40, 30);
         let frame = |image, stamp| LiveFrame { image, stamp };
-        assert_eq!(m.check_raw(0, &frame(None, 1.0), 1.0, &cfg), CameraHealth::Missing);
+        assert_eq!(
+            m.check_raw(0, &frame(None, 1.0), 1.0, &cfg),
+            CameraHealth::Missing
+        );
         assert!(matches!(
             m.check_raw(0, &frame(Some(&img), 0.5), 1.0, &cfg),
             CameraHealth::Stale { .. }
         ));
-        assert_eq!(m.check_raw(0, &frame(Some(&img), 1.0), 1.0, &cfg), CameraHealth::Ok);
+        assert_eq!(
+            m.check_raw(0, &frame(Some(&img), 1.0), 1.0, &cfg),
+            CameraHealth::Ok
+        );
         // The same bytes again: frozen.
         assert_eq!(
             m.check_raw(0, &frame(Some(&img), 1.03), 1.03, &cfg),
@@ -254,7 +262,10 @@ mod tests {
         // One byte changed by 1 level is no longer frozen at tolerance 0 ...
         let mut moved = img.clone();
         moved.get_pixel_mut(3, 3).0[0] += 1;
-        assert_eq!(m.check_raw(0, &frame(Some(&moved), 1.06), 1.06, &cfg), CameraHealth::Ok);
+        assert_eq!(
+            m.check_raw(0, &frame(Some(&moved), 1.06), 1.06, &cfg),
+            CameraHealth::Ok
+        );
         // ... but is within tolerance 2.
         let loose = HealthConfig {
             frozen_tolerance: Some(2),
@@ -275,8 +286,14 @@ mod tests {
             frozen_tolerance: None,
             ..cfg
         };
-        assert_eq!(m.check_raw(0, &frame(Some(&img), 1.2), 1.2, &off), CameraHealth::Ok);
-        assert_eq!(m.check_raw(0, &frame(Some(&img), 1.3), 1.3, &off), CameraHealth::Ok);
+        assert_eq!(
+            m.check_raw(0, &frame(Some(&img), 1.2), 1.2, &off),
+            CameraHealth::Ok
+        );
+        assert_eq!(
+            m.check_raw(0, &frame(Some(&img), 1.3), 1.3, &off),
+            CameraHealth::Ok
+        );
     }
 
     #[test]
@@ -288,12 +305,17 @@ mod tests {
             image: Some(&img),
             stamp: 2.0,
         };
-        assert!(matches!(m.check_raw(0, &f, 1.0, &cfg), CameraHealth::Stale { age_s } if age_s < 0.0));
+        assert!(
+            matches!(m.check_raw(0, &f, 1.0, &cfg), CameraHealth::Stale { age_s } if age_s < 0.0)
+        );
         let nan = LiveFrame {
             image: Some(&img),
             stamp: f64::NAN,
         };
-        assert!(matches!(m.check_raw(0, &nan, 1.0, &cfg), CameraHealth::Stale { .. }));
+        assert!(matches!(
+            m.check_raw(0, &nan, 1.0, &cfg),
+            CameraHealth::Stale { .. }
+        ));
     }
 
     #[test]

@@ -7,14 +7,16 @@
 //!    epipolar region hits it) and all its pixels as obstacle and pseudo-obstacle, so every
 //!    generated robot image collides there and the predicate rests on the other cameras;
 //! 2. after the reconstruction, obstacle and pseudo-obstacle pixels of the healthy cameras are
-//!    grown by the image motion of a point moving `reach` metres ([`Checker::growth_px`]), the
-//!    distance a person covers until the robot can have reacted to the next frame and stopped.
+//!    grown by the image motion of a point moving `reach` metres inside the workspace box, the
+//!    distance a person covers until the robot can have reacted to the next frame and stopped;
+//!    each pixel by its own bound from the box's nearest depth in its cone (module `growth`),
+//!    never more than the global bound [`Checker::growth_px`].
 
+mod growth;
 pub mod health;
 
 use rayon::prelude::*;
 
-use crate::geometry::WorkspaceBox;
 use crate::mask::Mask;
 use crate::scene::Scene;
 use crate::{Checker, CheckerError, Result};
@@ -27,7 +29,9 @@ pub struct LiveScene {
     pub scene: Scene,
     /// Health of each camera's frame.
     pub health: Vec<CameraHealth>,
-    /// Growth applied per camera in pixels (`None`: unbounded; 0 for untrusted cameras).
+    /// Largest growth applied per camera in pixels (`None`: unbounded; 0 for untrusted
+    /// cameras). Pixels grow by their own radius (see the `growth` module), at most
+    /// [`Checker::growth_px`].
     pub growth_px: Vec<Option<u32>>,
 }
 
@@ -43,33 +47,44 @@ impl LiveScene {
 }
 
 impl Checker {
-    /// Per camera, an upper bound in pixels on the image motion of any point that moves at most
-    /// `reach` metres and ends inside the grown workspace box:
-    /// `reach · max(fx, fy) · √(1 + x̄² + ȳ²) / z_min`, rounded up, with z_min, x̄, ȳ taken over
-    /// the box grown by `reach` as well (the point may start outside the box, nearer the
-    /// camera). `None` when that larger box reaches the camera's near plane (no finite bound).
+    /// Per camera, the growth in pixels for a point moving at most `reach` metres inside the
+    /// grown workspace box (DESIGN's formula): `reach · max(fx, fy) · √(1 + x̄² + ȳ²) / z_min`,
+    /// rounded up, with z_min the nearest depth of the grown box and x̄, ȳ the largest
+    /// normalised image coordinates of the image corners. It bounds the image motion of any
+    /// such point that stays in view. `None` (no finite bound) when the box reaches the
+    /// camera's near plane or the growth exceeds the image diagonal.
+    ///
+    /// Not covered, by design: an object entering a camera's view from outside the image or
+    /// from behind a static object during the window, and an object passing between a camera
+    /// and the box. The cell must be laid out so that people reach the robot only through the
+    /// watched box (see README, "Re-planning").
     pub fn growth_px(&self, reach: f64) -> Vec<Option<u32>> {
-        if reach.is_nan() || reach <= 0.0 {
-            return vec![Some(0); self.cameras.len()];
-        }
-        let ws = &self.workspace;
-        let grown = WorkspaceBox::new(ws.min, ws.max, ws.tolerance + reach);
         self.cameras
             .iter()
-            .map(|c| {
-                let grown = grown.as_ref().ok()?;
-                let v = c.workspace_view(grown);
+            .zip(&self.views)
+            .enumerate()
+            .map(|(k, (c, v))| {
+                if reach.is_nan() || reach <= 0.0 {
+                    return Some(0);
+                }
                 if !v.all_in_front {
                     return None;
                 }
-                let k = c.intrinsics();
-                let px = reach * k.fx.max(k.fy) * (1.0 + v.max_abs_x.powi(2) + v.max_abs_y.powi(2)).sqrt()
-                    / v.z_min;
+                let px = reach * self.image_factor(k) / v.z_min;
                 let diagonal = f64::from(c.width()).hypot(f64::from(c.height()));
                 // Past the image diagonal every pixel is reached anyway.
                 (px.is_finite() && px < diagonal).then(|| px.ceil() as u32)
             })
             .collect()
+    }
+
+    /// `max(fx, fy) · √(1 + x̄² + ȳ²)` of camera `k`, x̄ and ȳ at the image corners.
+    fn image_factor(&self, k: usize) -> f64 {
+        let c = &self.cameras[k];
+        let i = c.intrinsics();
+        let x = (i.cx + 0.5).max(f64::from(c.width()) - 0.5 - i.cx) / i.fx;
+        let y = (i.cy + 0.5).max(f64::from(c.height()) - 0.5 - i.cy) / i.fy;
+        i.fx.max(i.fy) * (1.0 + x * x + y * y).sqrt()
     }
 
     /// Builds the scene from one live frame set: `frames` (one per camera, camera order)
@@ -139,13 +154,28 @@ impl Checker {
         }
         let untrusted: Vec<bool> = status.iter().map(|h| !h.is_ok()).collect();
         let mut scene = self.scene_from_parts(foreground, Some(removed), current, &untrusted)?;
-        let mut growth = self.growth_px(reach);
+        let mut growth = vec![Some(0); scene.cameras.len()];
         for (k, cam) in scene.cameras.iter_mut().enumerate() {
-            if untrusted[k] {
-                growth[k] = Some(0);
-            } else {
-                cam.grow(growth[k]);
+            if untrusted[k] || reach <= 0.0 {
+                continue;
             }
+            let c = &self.cameras[k];
+            let v = &self.views[k];
+            if !v.all_in_front {
+                cam.grow(None);
+                growth[k] = None;
+                continue;
+            }
+            let g = growth::Growth {
+                scale: reach * self.image_factor(k),
+                reach,
+                z_min: v.z_min,
+                diagonal: f64::from(c.width()).hypot(f64::from(c.height())),
+            };
+            let (o, ro) = g.apply(&cam.obstacle, &self.depth[k]);
+            let (p, rp) = g.apply(&cam.pseudo, &self.depth[k]);
+            cam.set_grown(o, p);
+            growth[k] = ro.zip(rp).map(|(a, b)| a.max(b));
         }
         Ok(LiveScene {
             scene,

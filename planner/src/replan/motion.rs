@@ -196,11 +196,13 @@ impl TimedMotion {
     pub fn state(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
         let zero = vec![0.0; self.start.len()];
         let Some(k) = self.piece_at(t) else {
-            let q = if t < self.t_start {
-                self.start.clone()
-            } else {
-                self.end()
-            };
+            // At rest: at the end of the last piece finished by t, else at the start.
+            let q = self
+                .pieces
+                .iter()
+                .rev()
+                .find(|p| p.t1() <= t)
+                .map_or_else(|| self.start.clone(), Piece::end);
             return (q, zero);
         };
         let p = &self.pieces[k];
@@ -277,7 +279,9 @@ impl TimedMotion {
         }
         let stop = v / p.brake;
         // Braking at A from the profile stops no later than the segment's own profile does.
-        let length = (v * stop - 0.5 * p.brake * stop * stop).min(p.length - s).max(0.0);
+        let length = (v * stop - 0.5 * p.brake * stop * stop)
+            .min(p.length - s)
+            .max(0.0);
         out.pieces.push(Piece {
             t0: t,
             from: p.point(s),

@@ -8,7 +8,13 @@ fn limits() -> JointLimits {
 }
 
 fn path() -> Vec<Vec<f64>> {
-    vec![vec![0.0, 0.0], vec![1.0, 0.5], vec![1.2, -0.4], vec![1.2, -0.4], vec![-0.5, 0.0]]
+    vec![
+        vec![0.0, 0.0],
+        vec![1.0, 0.5],
+        vec![1.2, -0.4],
+        vec![1.2, -0.4],
+        vec![-0.5, 0.0],
+    ]
 }
 
 /// Largest |q̇_j| / vmax_j and |q̈_j| / amax_j over a fine sampling (finite differences for q̈).
@@ -34,7 +40,11 @@ fn rest_to_rest_is_the_closed_form_optimum_and_stays_within_limits() {
     let l = limits();
     let m = TimedMotion::rest_to_rest(&path(), &l, 2.0).unwrap();
     let want = closed_form_duration(&path(), &l).unwrap();
-    assert!((m.t_end() - 2.0 - want).abs() < 1e-6, "{} vs {want}", m.t_end() - 2.0);
+    assert!(
+        (m.t_end() - 2.0 - want).abs() < 1e-6,
+        "{} vs {want}",
+        m.t_end() - 2.0
+    );
     let (v, a) = usage(&m, &l, 1.9, m.t_end() + 0.1);
     assert!(v <= 1.0 + 1e-9, "velocity use {v}");
     // Finite differences straddle the switch instants: allow the one-step smear only.
@@ -43,7 +53,11 @@ fn rest_to_rest_is_the_closed_form_optimum_and_stays_within_limits() {
     // Exact at the ends and at rest at every waypoint.
     assert_eq!(m.state(0.0).0, path()[0]);
     let end = m.end();
-    assert!(end.iter().zip(&path()[4]).all(|(a, b)| (a - b).abs() < 1e-12));
+    assert!(
+        end.iter()
+            .zip(&path()[4])
+            .all(|(a, b)| (a - b).abs() < 1e-12)
+    );
     for (t, q) in m.rests_from(2.0).into_iter().skip(1) {
         let (at, qd) = m.state(t);
         assert!(qd.iter().all(|v| v.abs() < 1e-6), "{qd:?} at {t}");
@@ -66,7 +80,10 @@ fn every_state_lies_on_the_path() {
                 return false;
             }
             let s = ((0..2).map(|j| (q[j] - w[0][j]) * d[j]).sum::<f64>() / len2).clamp(0.0, 1.0);
-            (0..2).map(|j| (w[0][j] + s * d[j] - q[j]).powi(2)).sum::<f64>() < 1e-18
+            (0..2)
+                .map(|j| (w[0][j] + s * d[j] - q[j]).powi(2))
+                .sum::<f64>()
+                < 1e-18
         });
         assert!(on, "{q:?} at {t} is off the path");
         t += 0.0137;
@@ -103,10 +120,26 @@ fn holding_at_a_waypoint_and_appending_a_new_plan() {
     let (t1, w1) = m.rests_from(0.0)[1].clone();
     let held = m.hold_at(t1);
     assert_eq!(held.t_end(), t1);
-    assert!(held.end().iter().zip(&w1).all(|(a, b)| (a - b).abs() < 1e-12));
+    assert!(
+        held.end()
+            .iter()
+            .zip(&w1)
+            .all(|(a, b)| (a - b).abs() < 1e-12)
+    );
     let next = TimedMotion::rest_to_rest(&[held.end(), vec![0.0, 1.0]], &l, t1 + 0.5).unwrap();
     let joined = held.clone().then(next).unwrap();
-    assert!(joined.state(t1 + 0.25).1.iter().all(|v| *v == 0.0), "rests in the gap");
+    let (q_gap, qd_gap) = joined.state(t1 + 0.25);
+    assert!(qd_gap.iter().all(|v| *v == 0.0), "rests in the gap");
+    assert!(
+        q_gap.iter().zip(&w1).all(|(a, b)| (a - b).abs() < 1e-12),
+        "at the waypoint in the gap: {q_gap:?}"
+    );
+    // Before the first piece: at the start.
+    let late = TimedMotion::stationary(&[0.0, 0.0], 0.0)
+        .then(TimedMotion::rest_to_rest(&[vec![0.0, 0.0], vec![1.0, 0.0]], &l, 2.0).unwrap())
+        .unwrap();
+    assert_eq!(late.state(1.0).0, vec![0.0, 0.0]);
+    assert_eq!(late.state(100.0).0, vec![1.0, 0.0]);
     assert!((joined.end()[1] - 1.0).abs() < 1e-12);
     // A plan that starts elsewhere or earlier is refused.
     let elsewhere = TimedMotion::rest_to_rest(&[vec![5.0, 5.0], vec![0.0, 0.0]], &l, t1).unwrap();

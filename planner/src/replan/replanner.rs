@@ -243,7 +243,8 @@ impl<V: Validity + Sync> Replanner<V> {
         if path.len() == 1 {
             return (!v.is_valid(&path[0])).then_some(0);
         }
-        path.windows(2).position(|w| !v.is_motion_valid(&w[0], &w[1]))
+        path.windows(2)
+            .position(|w| !v.is_motion_valid(&w[0], &w[1]))
     }
 
     /// Decides what to do with the frame set captured at `t`, whose world `validity` describes.
@@ -280,9 +281,8 @@ impl<V: Validity + Sync> Replanner<V> {
         let t_react = t + self.config.latency;
         // Where the new plan can start: a waypoint ahead of the trouble reached after t_react,
         // else the end of a safe stop from t_react.
-        let hold = bad.and_then(|k| {
-            (k >= 1 && remaining[k].0 >= t_react).then(|| remaining[k].clone())
-        });
+        let hold =
+            bad.and_then(|k| (k >= 1 && remaining[k].0 >= t_react).then(|| remaining[k].clone()));
         let prefix = match &hold {
             Some((t_rest, _)) => self.motion.hold_at(*t_rest),
             None => self.motion.brake_at(t_react),

@@ -17,6 +17,7 @@
 
 mod camera;
 mod cell;
+mod dynamic;
 mod params;
 mod rules;
 mod shape;
@@ -30,6 +31,7 @@ use serde::{Deserialize, Serialize};
 
 pub use camera::{CameraFrames, CameraOrientation, CameraSection, Intrinsics, PinholeIntrinsics};
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
+pub use dynamic::{FaultKind, FaultSection, KeyframeSection, LimitsSection, RunSection};
 pub use params::{CheckerSection, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
 pub use tasks::{CheckCase, CheckSection, PlanSection, PlannerKind};
@@ -77,6 +79,18 @@ pub struct Scenario {
     /// `[[check]]`: expected verdicts for the regression suite.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub check: Vec<CheckSection>,
+    /// `[limits]`: joint velocity and acceleration limits (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsSection>,
+    /// `[run]`: a run over time for `argus run` (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run: Option<RunSection>,
+    /// `[[keyframe]]`: timed obstacle poses of a synthetic run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub keyframe: Vec<KeyframeSection>,
+    /// `[[fault]]`: camera failures injected into a synthetic run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fault: Vec<FaultSection>,
 }
 
 impl Scenario {
@@ -121,7 +135,67 @@ impl Scenario {
         for (i, c) in self.check.iter().enumerate() {
             c.validate(&format!("check[{i}]"), &r)?;
         }
+        self.validate_dynamic(&r)?;
         self.validate_joint_vectors(&r)
+    }
+
+    /// `[limits]`, `[run]`, keyframes (named obstacles, increasing times, speeds no faster
+    /// than `safety.v_max`: the guarantee assumes it) and faults (named cameras).
+    fn validate_dynamic(&self, r: &Rules<'_>) -> Result<()> {
+        if let Some(l) = &self.limits {
+            l.validate(self.robot.current.len(), r)?;
+        }
+        if let Some(run) = &self.run {
+            run.validate(r)?;
+        }
+        let v_max = self.safety.unwrap_or_default().v_max;
+        for (i, k) in self.keyframe.iter().enumerate() {
+            let field = format!("keyframe[{i}]");
+            k.validate(&field, r)?;
+            let Some(o) = self
+                .obstacle
+                .iter()
+                .find(|o| o.name.as_deref() == Some(k.obstacle.as_str()))
+            else {
+                return Err(r.fail(
+                    format!("{field}.obstacle"),
+                    format!("no [[obstacle]] is named '{}'", k.obstacle),
+                ));
+            };
+            // The previous keyframe of the same obstacle, or its [[obstacle]] pose at t = 0.
+            let prev = self.keyframe[..i]
+                .iter()
+                .rev()
+                .find(|p| p.obstacle == k.obstacle)
+                .map_or((0.0, o.position), |p| (p.t, p.position));
+            r.ensure(k.t >= prev.0, &format!("{field}.t"), || {
+                format!(
+                    "must not be before the previous keyframe of '{}' ({} s)",
+                    k.obstacle, prev.0
+                )
+            })?;
+            let dist = (0..3)
+                .map(|j| (k.position[j] - prev.1[j]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let dt = k.t - prev.0;
+            r.ensure(dist <= v_max * dt + 1e-9, &format!("{field}.position"), || {
+                format!(
+                    "'{}' would move {dist:.3} m in {dt:.3} s, faster than safety.v_max = {v_max} m/s",
+                    k.obstacle
+                )
+            })?;
+        }
+        for (i, f) in self.fault.iter().enumerate() {
+            let field = format!("fault[{i}]");
+            f.validate(&field, r)?;
+            r.ensure(
+                self.camera.iter().any(|c| c.name == f.camera),
+                &format!("{field}.camera"),
+                || format!("no [[camera]] is named '{}'", f.camera),
+            )?;
+        }
+        Ok(())
     }
 
     /// All joint vectors of the file have as many entries as `robot.current`.

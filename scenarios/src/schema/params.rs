@@ -111,6 +111,12 @@ pub struct SafetySection {
     pub latency: f64,
     /// Oldest acceptable frame, seconds (`max_frame_age`, default 0.1, > 0).
     pub max_frame_age: f64,
+    /// Flag a camera whose frame is byte-identical to its previous one as frozen
+    /// (`frozen_check`, default true; turn off only for noise-free synthetic frames).
+    pub frozen_check: bool,
+    /// A frame with more than this fraction foreground is blinded (`blinded_fraction`,
+    /// default 0.9, in (0, 1]).
+    pub blinded_fraction: f64,
 }
 
 impl Default for SafetySection {
@@ -119,6 +125,8 @@ impl Default for SafetySection {
             v_max: 2.0,
             latency: 0.05,
             max_frame_age: 0.1,
+            frozen_check: true,
+            blinded_fraction: 0.9,
         }
     }
 }
@@ -128,6 +136,11 @@ impl SafetySection {
     pub(crate) fn validate(&self, r: &Rules<'_>) -> Result<()> {
         r.positive("safety.v_max", self.v_max)?;
         r.positive("safety.latency", self.latency)?;
+        r.ensure(
+            self.blinded_fraction > 0.0 && self.blinded_fraction <= 1.0,
+            "safety.blinded_fraction",
+            || format!("must lie in (0, 1], got {}", self.blinded_fraction),
+        )?;
         r.positive("safety.max_frame_age", self.max_frame_age)
     }
 }
@@ -155,7 +168,8 @@ mod tests {
             SafetySection {
                 v_max: 1.6,
                 latency: 0.05,
-                max_frame_age: 0.1
+                max_frame_age: 0.1,
+                ..SafetySection::default()
             }
         );
         let r: RenderSection = toml::from_str("").unwrap();

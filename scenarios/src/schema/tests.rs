@@ -213,7 +213,8 @@ fn full_example_parses_every_value() {
         Some(SafetySection {
             v_max: 1.6,
             latency: 0.04,
-            max_frame_age: 0.2
+            max_frame_age: 0.2,
+            ..SafetySection::default()
         })
     );
     let plan = s.plan.as_ref().unwrap();
@@ -271,7 +272,8 @@ fn defaults_apply_when_sections_and_keys_are_missing() {
         Some(SafetySection {
             v_max: 2.0,
             latency: 0.05,
-            max_frame_age: 0.1
+            max_frame_age: 0.1,
+            ..SafetySection::default()
         })
     );
     assert_eq!(

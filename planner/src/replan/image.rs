@@ -1,0 +1,219 @@
+//! [`ImageReplanner`]: the [`Replanner`] fed by live camera frames.
+//!
+//! Per frame set: the commanded motion gives the joint state at capture (or a measured one is
+//! given); the live scene is built with frame health and growth for the distance a person
+//! moving at `v_max` covers until the robot can have reacted to the *next* frame and stopped,
+//! `v_max · (frame period + latency + stopping time)`. The stopping time is the longest safe
+//! stop of any motion within the limits, `max_j vmax_j / amax_j` (a straight segment's path
+//! limits satisfy `V/A ≤ max_j vmax_j/amax_j`), the same for every frame: a bound that depended
+//! on the commanded motion would validate a new plan with less growth than the next frame
+//! needs for it, and the robot would start and stop on alternate frames. Validity = known
+//! geometry (limits, self-collision, static objects) ∧ the image predicate over that scene.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use argus_checker::{CameraHealth, Checker, HealthConfig, HealthMonitor, LiveFrame};
+
+use super::replanner::{Decision, ReplanConfig, Replanner};
+use crate::collision::{And, KnownGeometry};
+use crate::error::{Result, positive};
+use crate::image_validity::SharedImageValidity;
+use crate::space::JointSpace;
+use crate::timing::JointLimits;
+
+/// The validity of one frame set: known geometry ∧ the image predicate.
+pub type FrameValidity = And<Arc<KnownGeometry>, SharedImageValidity>;
+
+/// Safety parameters of re-planning on live frames.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SafetyConfig {
+    /// Assumed top speed of people, m/s.
+    pub v_max: f64,
+    /// Time between frame sets, seconds.
+    pub frame_period: f64,
+    /// Frame health thresholds.
+    pub health: HealthConfig,
+    /// A measured joint state farther than this (joint-space norm) from the commanded one
+    /// re-anchors the plan at the measured state.
+    pub tracking_tolerance: f64,
+}
+
+impl Default for SafetyConfig {
+    fn default() -> Self {
+        SafetyConfig {
+            v_max: 2.0,
+            frame_period: 1.0 / 30.0,
+            health: HealthConfig::default(),
+            tracking_tolerance: 1e-3,
+        }
+    }
+}
+
+/// The robot's task: its joint limits and where it starts (at rest, at time `t0`) and goes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplanTask {
+    /// Joint velocity and acceleration limits of the trajectories.
+    pub limits: JointLimits,
+    /// Start configuration (at rest).
+    pub start: Vec<f64>,
+    /// Goal configuration.
+    pub goal: Vec<f64>,
+    /// Time the robot is at `start`, seconds.
+    pub t0: f64,
+}
+
+/// What happened with one frame set.
+#[derive(Debug, Clone)]
+pub struct FrameReport {
+    /// The replanner's decision.
+    pub decision: Decision,
+    /// Health of each camera's frame.
+    pub health: Vec<CameraHealth>,
+    /// Distance a person may cover before the robot can be at rest, metres.
+    pub reach_m: f64,
+    /// Growth applied per camera, pixels (`None`: unbounded).
+    pub growth_px: Vec<Option<u32>>,
+    /// Joint state the scene was built at.
+    pub q_capture: Vec<f64>,
+    /// Wall time of the scene update, seconds.
+    pub scene_s: f64,
+    /// Wall time of validation and (re-)planning, seconds.
+    pub decide_s: f64,
+}
+
+impl FrameReport {
+    /// Frame arrival to decision, seconds (scene update + decision).
+    pub fn latency_s(&self) -> f64 {
+        self.scene_s + self.decide_s
+    }
+}
+
+/// The replanner over live frames (see the module docs).
+pub struct ImageReplanner {
+    checker: Arc<Checker>,
+    known: Arc<KnownGeometry>,
+    core: Replanner<FrameValidity>,
+    monitor: HealthMonitor,
+    safety: SafetyConfig,
+    stop_time: f64,
+    last: Option<FrameValidity>,
+}
+
+impl ImageReplanner {
+    /// A replanner for the robot of `checker` doing `task`.
+    ///
+    /// # Errors
+    ///
+    /// Invalid start, goal, limits or parameters.
+    pub fn new(
+        checker: Arc<Checker>,
+        known: Arc<KnownGeometry>,
+        task: ReplanTask,
+        config: ReplanConfig,
+        safety: SafetyConfig,
+    ) -> Result<Self> {
+        positive("v_max", safety.v_max)?;
+        positive("frame_period", safety.frame_period)?;
+        safety.health.validate()?;
+        let space = JointSpace::from_robot(checker.robot())?;
+        let cameras = checker.cameras().len();
+        let stop_time = task
+            .limits
+            .velocity
+            .iter()
+            .zip(&task.limits.acceleration)
+            .map(|(v, a)| v / a)
+            .fold(0.0, f64::max);
+        let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
+        Ok(ImageReplanner {
+            checker,
+            known,
+            core,
+            monitor: HealthMonitor::new(cameras),
+            safety,
+            stop_time,
+            last: None,
+        })
+    }
+
+    /// The underlying replanner (its commanded motion, goal, roadmap).
+    pub fn replanner(&self) -> &Replanner<FrameValidity> {
+        &self.core
+    }
+
+    /// The validity of the last frame set, if any.
+    pub fn last_validity(&self) -> Option<&FrameValidity> {
+        self.last.as_ref()
+    }
+
+    /// The longest safe stop, seconds (see the module docs).
+    pub fn stopping_time(&self) -> f64 {
+        self.stop_time
+    }
+
+    /// The checker.
+    pub fn checker(&self) -> &Arc<Checker> {
+        &self.checker
+    }
+
+    /// Handles the frame set captured at `t` (one entry per camera). `measured` is the robot's
+    /// joint state at capture when known (recorded runs); otherwise the commanded motion's.
+    ///
+    /// # Errors
+    ///
+    /// Frames of the wrong number or size, a camera without reference, an invalid measured
+    /// state, planner parameter errors.
+    pub fn on_frames(
+        &mut self,
+        t: f64,
+        frames: &[LiveFrame<'_>],
+        measured: Option<&[f64]>,
+    ) -> Result<FrameReport> {
+        let t_scene = Instant::now();
+        let commanded = self.core.motion().state(t).0;
+        let q_capture = match measured {
+            Some(q) => {
+                let off: f64 = q
+                    .iter()
+                    .zip(&commanded)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                if q.len() != commanded.len() || off > self.safety.tracking_tolerance {
+                    self.core.reanchor(q, t)?;
+                }
+                q.to_vec()
+            }
+            None => commanded,
+        };
+        let latency = self.core.config().latency;
+        let period = self.safety.frame_period;
+        let reach_m = self.safety.v_max * (period + latency + self.stop_time);
+        let live = self.checker.live_scene(
+            frames,
+            t,
+            &q_capture,
+            reach_m,
+            &self.safety.health,
+            &mut self.monitor,
+        )?;
+        let scene_s = t_scene.elapsed().as_secs_f64();
+        let t_decide = Instant::now();
+        let validity = And(
+            self.known.clone(),
+            SharedImageValidity::new(self.checker.clone(), Arc::new(live.scene)),
+        );
+        self.last = Some(validity.clone());
+        let decision = self.core.step(t, validity)?;
+        Ok(FrameReport {
+            decision,
+            health: live.health,
+            reach_m,
+            growth_px: live.growth_px,
+            q_capture,
+            scene_s,
+            decide_s: t_decide.elapsed().as_secs_f64(),
+        })
+    }
+}

@@ -1,0 +1,166 @@
+//! Runs over time (`argus run`): a synthetic timed scenario rendered frame by frame, or a
+//! recorded sequence played back, fed to the [`ImageReplanner`]; the result is an event log per
+//! frame set and the executed trajectory, graded against the 3-D ground truth when there is
+//! one.
+
+mod recorded;
+mod synthetic;
+
+use std::sync::Arc;
+
+use argus_planner::replan::{FrameReport, ImageReplanner, ReplanConfig, ReplanTask, SafetyConfig};
+use argus_planner::timing::{JointLimits, Trajectory};
+use argus_planner::{PlannerKind, RoadmapConfig};
+
+use crate::error::{Result, ScenarioError};
+use crate::load::LoadedScenario;
+use crate::schema::RunSection;
+
+pub use recorded::{RecordedFrameSet, Recording, read_recording};
+pub use synthetic::obstacles_at;
+
+/// One frame set of a run, as logged.
+#[derive(Debug, Clone)]
+pub struct RunEvent {
+    /// Frame index.
+    pub frame: usize,
+    /// What the replanner reported.
+    pub report: FrameReport,
+    /// Ground-truth smallest distance between the robot and any obstacle from this frame to
+    /// the next (synthetic runs), metres; negative never: 0 means touching.
+    pub truth_distance: Option<f64>,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct RunLog {
+    /// One entry per frame set.
+    pub events: Vec<RunEvent>,
+    /// The executed trajectory (synthetic: the commanded motion; recorded: the recorded joint
+    /// states), from time 0.
+    pub executed: Trajectory,
+    /// When the robot reached the goal, if it did.
+    pub arrived_at: Option<f64>,
+    /// Ground-truth smallest robot–obstacle distance over the run (synthetic runs).
+    pub truth_min_distance: Option<f64>,
+    /// Ground truth: first time the robot touched an obstacle (synthetic runs).
+    pub truth_collision_at: Option<f64>,
+}
+
+/// Options of a run that are not in the scenario file.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Override of the scenario's `[run] duration`.
+    pub duration: Option<f64>,
+    /// Override of the planner.
+    pub planner: Option<PlannerKind>,
+    /// Override of the seed.
+    pub seed: Option<u64>,
+    /// Stop the run this long after the robot arrives (default 0.5 s).
+    pub linger: Option<f64>,
+}
+
+/// The joint limits for trajectories: `[limits]`, else the URDF velocity limits and twice
+/// those per second as accelerations.
+pub fn joint_limits(loaded: &LoadedScenario) -> Result<JointLimits> {
+    let robot = loaded.checker.robot();
+    let urdf: Vec<f64> = (0..robot.dof())
+        .map(|k| robot.active_joint(k).limits.velocity)
+        .collect();
+    let limits = loaded.scenario.limits.clone().unwrap_or_default();
+    let velocity = limits.velocity.unwrap_or(urdf);
+    let acceleration = limits
+        .acceleration
+        .unwrap_or_else(|| velocity.iter().map(|v| 2.0 * v).collect());
+    JointLimits::new(velocity, acceleration).map_err(|e| planner_err(loaded, "limits", e))
+}
+
+fn planner_err(
+    loaded: &LoadedScenario,
+    field: &str,
+    e: argus_planner::PlannerError,
+) -> ScenarioError {
+    ScenarioError::Planner {
+        path: loaded.path.clone(),
+        field: field.into(),
+        message: e.to_string(),
+    }
+}
+
+/// The `[run]` section or its defaults.
+pub fn run_section(loaded: &LoadedScenario) -> RunSection {
+    loaded.scenario.run.clone().unwrap_or_default()
+}
+
+/// The replanner for a loaded scenario: start and goal from `[plan]`, parameters from `[run]`
+/// and `[safety]`.
+pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageReplanner> {
+    let plan = loaded
+        .scenario
+        .plan
+        .as_ref()
+        .ok_or_else(|| ScenarioError::Invalid {
+            path: loaded.path.clone(),
+            field: "plan".into(),
+            reason: "argus run needs a [plan] section with start = [..] and goal = [..]".into(),
+        })?;
+    let run = run_section(loaded);
+    let safety = loaded.scenario.safety.unwrap_or_default();
+    let planner = opts.planner.unwrap_or(match run.planner.or(plan.planner) {
+        Some(crate::PlannerKind::RrtConnect) => PlannerKind::RrtConnect,
+        Some(crate::PlannerKind::Prm) => PlannerKind::Prm,
+        Some(crate::PlannerKind::LazyPrm) | None => PlannerKind::LazyPrm,
+    });
+    let config = ReplanConfig {
+        latency: safety.latency,
+        planner,
+        seed: opts.seed.or(plan.seed).unwrap_or(1),
+        iterations: run.iterations,
+        time_limit: run.time_limit.map(std::time::Duration::from_secs_f64),
+        shortcut_attempts: run.shortcut,
+        roadmap: RoadmapConfig::default(),
+        ..ReplanConfig::default()
+    };
+    let health = argus_checker::HealthConfig {
+        max_frame_age: safety.max_frame_age,
+        frozen_tolerance: safety.frozen_check.then_some(0),
+        blinded_fraction: safety.blinded_fraction,
+        ..argus_checker::HealthConfig::default()
+    };
+    let safety = SafetyConfig {
+        v_max: safety.v_max,
+        frame_period: 1.0 / run.frame_rate,
+        health,
+        ..SafetyConfig::default()
+    };
+    let known = Arc::new(loaded.known_geometry()?);
+    ImageReplanner::new(
+        Arc::new(loaded.checker.clone()),
+        known,
+        ReplanTask {
+            limits: joint_limits(loaded)?,
+            start: plan.start.clone(),
+            goal: plan.goal.clone(),
+            t0: 0.0,
+        },
+        config,
+        safety,
+    )
+    .map_err(|e| planner_err(loaded, "plan", e))
+}
+
+/// Runs a loaded scenario: its recording when `[run] recording` is set, else the synthetic
+/// sequence. `progress(done, total)` is called after every frame set.
+pub fn run(
+    loaded: &LoadedScenario,
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<RunLog> {
+    match &run_section(loaded).recording {
+        Some(dir) => {
+            let rec = read_recording(loaded, &loaded.scenario.resolve(&loaded.dir, dir))?;
+            recorded::play(loaded, &rec, opts, progress)
+        }
+        None => synthetic::simulate(loaded, opts, progress),
+    }
+}

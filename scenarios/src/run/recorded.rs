@@ -1,0 +1,239 @@
+//! Recorded sequences: per-camera folders of PNG frames named by capture time in milliseconds
+//! (`cam0/001033.png` was captured at 1.033 s), and `joints.csv` with header
+//! `t,<joint names>` and one row per frame set. Each row's frame set holds, per camera, the
+//! newest frame captured no later than the row's time (none: missing; too old: stale, by the
+//! health check). The recorded robot did what it did: argus reports per frame set what it would
+//! command from the recorded joint state, and the executed trajectory is the recorded one.
+
+use std::path::{Path, PathBuf};
+
+use argus_checker::LiveFrame;
+use argus_planner::timing::Trajectory;
+use image::RgbImage;
+
+use super::{RunEvent, RunLog, RunOptions};
+use crate::error::{Result, ScenarioError};
+use crate::load::LoadedScenario;
+
+/// One row of `joints.csv` with the frame chosen per camera.
+#[derive(Debug, Clone)]
+pub struct RecordedFrameSet {
+    /// Frame-set time, seconds.
+    pub t: f64,
+    /// Recorded joint state.
+    pub q: Vec<f64>,
+    /// Per camera: capture time and file of the newest frame not after `t`.
+    pub frames: Vec<Option<(f64, PathBuf)>>,
+}
+
+/// A recorded sequence, indexed.
+#[derive(Debug, Clone)]
+pub struct Recording {
+    /// The recording folder.
+    pub dir: PathBuf,
+    /// The frame sets in time order.
+    pub sets: Vec<RecordedFrameSet>,
+}
+
+fn bad(loaded: &LoadedScenario, file: &Path, reason: impl Into<String>) -> ScenarioError {
+    ScenarioError::Recording {
+        path: loaded.path.clone(),
+        file: file.to_path_buf(),
+        reason: reason.into(),
+    }
+}
+
+/// Reads and indexes the recording in `dir` for the scenario's cameras and joints.
+pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> {
+    let robot = loaded.checker.robot();
+    let csv_path = dir.join("joints.csv");
+    let text =
+        std::fs::read_to_string(&csv_path).map_err(|e| bad(loaded, &csv_path, e.to_string()))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or_else(|| {
+        bad(
+            loaded,
+            &csv_path,
+            "is empty (expected a header t,<joint names>)",
+        )
+    })?;
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let names = robot.joint_names();
+    if cols.first() != Some(&"t") || cols[1..] != names[..] {
+        return Err(bad(
+            loaded,
+            &csv_path,
+            format!("header must be t,{}", names.join(",")),
+        ));
+    }
+    // Frames per camera: (capture time, file), sorted.
+    let mut frames: Vec<Vec<(f64, PathBuf)>> = Vec::new();
+    for cam in &loaded.scenario.camera {
+        let folder = dir.join(&cam.name);
+        let entries =
+            std::fs::read_dir(&folder).map_err(|e| bad(loaded, &folder, e.to_string()))?;
+        let mut list = Vec::new();
+        for entry in entries {
+            let p = entry
+                .map_err(|e| bad(loaded, &folder, e.to_string()))?
+                .path();
+            if p.extension().and_then(|e| e.to_str()) != Some("png") {
+                continue;
+            }
+            let ms: u64 = p
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| {
+                    bad(
+                        loaded,
+                        &p,
+                        "frame file names must be capture times in milliseconds, e.g. 001033.png",
+                    )
+                })?;
+            list.push((ms as f64 / 1000.0, p));
+        }
+        list.sort_by(|a, b| a.0.total_cmp(&b.0));
+        frames.push(list);
+    }
+    let mut sets = Vec::new();
+    let mut last_t = f64::NEG_INFINITY;
+    for (n, line) in lines {
+        let values: Vec<f64> = line
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| bad(loaded, &csv_path, format!("line {}: not a number", n + 1)))?;
+        if values.len() != cols.len() || values.iter().any(|v| !v.is_finite()) {
+            return Err(bad(
+                loaded,
+                &csv_path,
+                format!("line {}: needs {} finite values", n + 1, cols.len()),
+            ));
+        }
+        let t = values[0];
+        if t <= last_t {
+            return Err(bad(
+                loaded,
+                &csv_path,
+                format!("line {}: times must increase", n + 1),
+            ));
+        }
+        last_t = t;
+        let q = values[1..].to_vec();
+        robot
+            .validate_config(&q)
+            .map_err(|e| bad(loaded, &csv_path, format!("line {}: {e}", n + 1)))?;
+        let chosen = frames
+            .iter()
+            .map(|list| {
+                let k = list.partition_point(|(s, _)| *s <= t + 1e-9);
+                (k > 0).then(|| list[k - 1].clone())
+            })
+            .collect();
+        sets.push(RecordedFrameSet {
+            t,
+            q,
+            frames: chosen,
+        });
+    }
+    if sets.is_empty() {
+        return Err(bad(loaded, &csv_path, "has no frame sets"));
+    }
+    Ok(Recording {
+        dir: dir.to_path_buf(),
+        sets,
+    })
+}
+
+/// Plays a recording through the replanner.
+pub(super) fn play(
+    loaded: &LoadedScenario,
+    rec: &Recording,
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<RunLog> {
+    let mut rp = super::replanner(loaded, opts)?;
+    let mut events = Vec::with_capacity(rec.sets.len());
+    let mut arrived_at = None;
+    for (frame, set) in rec.sets.iter().enumerate() {
+        let images: Vec<Option<(f64, RgbImage)>> = set
+            .frames
+            .iter()
+            .map(|f| {
+                f.as_ref()
+                    .map(|(stamp, file)| {
+                        image::open(file)
+                            .map(|i| (*stamp, i.to_rgb8()))
+                            .map_err(|e| bad(loaded, file, e.to_string()))
+                    })
+                    .transpose()
+            })
+            .collect::<Result<_>>()?;
+        let live: Vec<LiveFrame<'_>> = images
+            .iter()
+            .map(|f| match f {
+                Some((stamp, img)) => LiveFrame {
+                    image: Some(img),
+                    stamp: *stamp,
+                },
+                None => LiveFrame {
+                    image: None,
+                    stamp: set.t,
+                },
+            })
+            .collect();
+        let report = rp
+            .on_frames(set.t, &live, Some(&set.q))
+            .map_err(|e| super::planner_err(loaded, "run.recording", e))?;
+        if report.decision.action == argus_planner::replan::Action::Arrived && arrived_at.is_none()
+        {
+            arrived_at = Some(set.t);
+        }
+        events.push(RunEvent {
+            frame,
+            report,
+            truth_distance: None,
+        });
+        progress(frame + 1, rec.sets.len());
+    }
+    let t0 = rec.sets[0].t;
+    let executed = Trajectory {
+        duration_s: rec.sets.last().map_or(0.0, |s| s.t - t0),
+        rate_hz: if rec.sets.len() > 1 {
+            (rec.sets.len() - 1) as f64 / (rec.sets[rec.sets.len() - 1].t - t0)
+        } else {
+            0.0
+        },
+        t: rec.sets.iter().map(|s| s.t - t0).collect(),
+        q: rec.sets.iter().map(|s| s.q.clone()).collect(),
+        qd: rec
+            .sets
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let (a, b) = if k + 1 < rec.sets.len() {
+                    (s, &rec.sets[k + 1])
+                } else if k > 0 {
+                    (&rec.sets[k - 1], s)
+                } else {
+                    return vec![0.0; s.q.len()];
+                };
+                a.q.iter()
+                    .zip(&b.q)
+                    .map(|(x, y)| (y - x) / (b.t - a.t))
+                    .collect()
+            })
+            .collect(),
+    };
+    Ok(RunLog {
+        events,
+        executed,
+        arrived_at,
+        truth_min_distance: None,
+        truth_collision_at: None,
+    })
+}

@@ -1,0 +1,207 @@
+//! Synthetic runs: obstacles move along their `[[keyframe]]`s, every frame set is rendered
+//! with the robot where its commanded motion has it, camera `[[fault]]`s are applied, and the
+//! executed motion is graded against the moving obstacles with parry3d.
+
+use argus_checker::{GeometrySource, LiveFrame};
+use image::{Rgb, RgbImage};
+
+use super::{RunEvent, RunLog, RunOptions, run_section};
+use crate::error::{Result, ScenarioError};
+use crate::load::{
+    BACKGROUND, LoadedScenario, obstacle_color, placed, robot_object, static_objects,
+};
+use crate::render::{RenderObject, add_noise, render_view, tessellate};
+use crate::schema::{FaultKind, ObjectSection};
+use crate::truth;
+
+/// Ground-truth samples per frame period.
+const TRUTH_STEPS: usize = 8;
+
+/// The obstacles at time `t`: each named one moved along its keyframes (linear interpolation
+/// of position and, per component, of roll-pitch-yaw).
+pub fn obstacles_at(loaded: &LoadedScenario, t: f64) -> Vec<ObjectSection> {
+    let s = &loaded.scenario;
+    s.obstacle
+        .iter()
+        .map(|o| {
+            let Some(name) = &o.name else {
+                return o.clone();
+            };
+            let mut prev = (0.0, o.position, o.rpy);
+            let mut out = o.clone();
+            for k in s.keyframe.iter().filter(|k| &k.obstacle == name) {
+                let next = (k.t, k.position, k.rpy.unwrap_or(prev.2));
+                if t <= next.0 {
+                    let span = next.0 - prev.0;
+                    let f = if span > 0.0 {
+                        ((t - prev.0) / span).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
+                    for j in 0..3 {
+                        out.position[j] = prev.1[j] + f * (next.1[j] - prev.1[j]);
+                        out.rpy[j] = prev.2[j] + f * (next.2[j] - prev.2[j]);
+                    }
+                    return out;
+                }
+                prev = next;
+            }
+            out.position = prev.1;
+            out.rpy = prev.2;
+            out
+        })
+        .collect()
+}
+
+fn render_obstacles(obstacles: &[ObjectSection]) -> Vec<RenderObject> {
+    obstacles
+        .iter()
+        .enumerate()
+        .map(|(k, o)| {
+            let p = placed(o);
+            let mut triangles = Vec::new();
+            tessellate(&p.shape, &p.origin, &mut triangles);
+            RenderObject {
+                triangles,
+                color: obstacle_color(k),
+            }
+        })
+        .collect()
+}
+
+fn obstacle_solids(obstacles: &[ObjectSection]) -> Vec<truth::Solid> {
+    obstacles
+        .iter()
+        .filter_map(|o| {
+            let p = placed(o);
+            truth::solid(&p.shape, &p.origin)
+        })
+        .collect()
+}
+
+/// Simulates the scenario's run (see the module docs).
+pub(super) fn simulate(
+    loaded: &LoadedScenario,
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<RunLog> {
+    let run = run_section(loaded);
+    let duration = opts.duration.unwrap_or(run.duration);
+    let period = 1.0 / run.frame_rate;
+    let frames = (duration * run.frame_rate).floor() as usize + 1;
+    let mut rp = super::replanner(loaded, opts)?;
+    let checker = &loaded.checker;
+    let robot = checker.robot();
+    let statics = static_objects(&loaded.scenario);
+    let render = loaded.scenario.render.unwrap_or_default();
+    let linger = opts.linger.unwrap_or(0.5);
+    let names: Vec<&str> = loaded
+        .scenario
+        .camera
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    let mut previous: Vec<Option<RgbImage>> = vec![None; names.len()];
+    let mut events = Vec::with_capacity(frames);
+    let mut arrived_at = None;
+    let mut min_distance = f64::INFINITY;
+    let mut collision_at = None;
+    let mut last_t = 0.0;
+    for frame in 0..frames {
+        let t = frame as f64 * period;
+        last_t = t;
+        let q = rp.replanner().motion().state(t).0;
+        let mut objects = statics.clone();
+        objects.push(robot_object(robot, &q));
+        objects.extend(render_obstacles(&obstacles_at(loaded, t)));
+        let mut images: Vec<Option<RgbImage>> = Vec::with_capacity(names.len());
+        let mut stamps = vec![t; names.len()];
+        for (k, cam) in checker.cameras().iter().enumerate() {
+            let fault = loaded
+                .scenario
+                .fault
+                .iter()
+                .find(|f| f.camera == names[k] && f.active(t));
+            let (w, h) = (cam.width(), cam.height());
+            let image = match fault.map(|f| f.kind) {
+                Some(FaultKind::Drop) => None,
+                Some(FaultKind::Freeze) if previous[k].is_some() => previous[k].clone(),
+                Some(FaultKind::Dark) => Some(RgbImage::new(w, h)),
+                Some(FaultKind::Blind) => Some(RgbImage::from_pixel(w, h, Rgb([255; 3]))),
+                other => {
+                    if let (Some(FaultKind::Delay), Some(f)) = (other, fault) {
+                        stamps[k] = t - f.delay;
+                    }
+                    let mut img = render_view(cam, &objects, BACKGROUND);
+                    let seed = render
+                        .seed
+                        .wrapping_mul(1_000_003)
+                        .wrapping_add((frame as u64) * 64 + k as u64 + 7);
+                    add_noise(&mut img, render.noise_sigma, seed);
+                    Some(img)
+                }
+            };
+            if let Some(img) = &image {
+                previous[k] = Some(img.clone());
+            }
+            images.push(image);
+        }
+        let live: Vec<LiveFrame<'_>> = images
+            .iter()
+            .zip(&stamps)
+            .map(|(image, &stamp)| LiveFrame {
+                image: image.as_ref(),
+                stamp,
+            })
+            .collect();
+        let report = rp
+            .on_frames(t, &live, None)
+            .map_err(|e| super::planner_err(loaded, "run", e))?;
+        // Ground truth until the next frame set: the commanded motion against the moving
+        // obstacles.
+        let mut frame_min = f64::INFINITY;
+        for i in 0..TRUTH_STEPS {
+            let tau = t + period * i as f64 / TRUTH_STEPS as f64;
+            let q = rp.replanner().motion().state(tau).0;
+            let robot_now = truth::robot_solids(robot, GeometrySource::Collision, &q);
+            let obstacles = obstacle_solids(&obstacles_at(loaded, tau));
+            if obstacles.is_empty() {
+                continue;
+            }
+            let d = truth::distance(&robot_now, &obstacles).max(0.0);
+            if truth::intersects(&robot_now, &obstacles) && collision_at.is_none() {
+                collision_at = Some(tau);
+            }
+            frame_min = frame_min.min(d);
+        }
+        min_distance = min_distance.min(frame_min);
+        let arrived = report.decision.action == argus_planner::replan::Action::Arrived;
+        events.push(RunEvent {
+            frame,
+            report,
+            truth_distance: frame_min.is_finite().then_some(frame_min),
+        });
+        progress(frame + 1, frames);
+        if arrived && arrived_at.is_none() {
+            arrived_at = Some(t);
+        }
+        if arrived_at.is_some_and(|a| t >= a + linger) {
+            break;
+        }
+    }
+    if events.is_empty() {
+        return Err(ScenarioError::Invalid {
+            path: loaded.path.clone(),
+            field: "run.duration".into(),
+            reason: "gives no frame set".into(),
+        });
+    }
+    let executed = rp.replanner().motion().sample(0.0, last_t, 125.0);
+    Ok(RunLog {
+        events,
+        executed,
+        arrived_at,
+        truth_min_distance: min_distance.is_finite().then_some(min_distance),
+        truth_collision_at: collision_at,
+    })
+}

@@ -1,0 +1,218 @@
+//! `argus run`: re-planning over time — a synthetic timed scenario rendered frame by frame, or
+//! a recorded sequence — with an event log per frame set and the executed trajectory.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use argus_planner::PlannerKind;
+use argus_scenarios::run::{RunLog, RunOptions};
+use serde_json::json;
+
+/// Arguments of `argus run`.
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// The scenario file (with [plan], and [run] / [[keyframe]] / [[fault]] for a synthetic
+    /// run or `[run] recording` for a recorded one).
+    pub scenario: PathBuf,
+    /// Simulated seconds (default: the scenario's `[run] duration`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+    /// `rrt-connect`, `prm` or `lazy-prm` (default: the scenario's, else lazy-prm).
+    #[arg(long)]
+    pub planner: Option<String>,
+    /// Random seed (default: the scenario's `[plan] seed`, else 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Print the whole log as JSON instead of one line per event.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the result: JSON, or CSV of the executed t,q,qd when the name ends in `.csv`.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Runs the command: exit 0 when the robot reached the goal (and, with ground truth, never
+/// touched an obstacle), 2 when it did not reach the goal, 3 on a ground-truth collision.
+pub fn run(args: RunArgs) -> Result<ExitCode> {
+    if let Some(d) = args.duration
+        && !(d.is_finite() && d > 0.0)
+    {
+        bail!("--duration {d}: must be a positive number of seconds");
+    }
+    let planner = args
+        .planner
+        .as_deref()
+        .map(PlannerKind::parse)
+        .transpose()?;
+    let loaded = argus_scenarios::load(&args.scenario)?;
+    let opts = RunOptions {
+        duration: args.duration,
+        planner,
+        seed: args.seed,
+        linger: None,
+    };
+    let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar.set_message("run");
+        bar
+    });
+    let mut progress = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    };
+    let log = argus_scenarios::run::run(&loaded, &opts, &mut progress)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let names: Vec<String> = loaded
+        .checker
+        .cameras()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    let out = to_json(&log, &names);
+    if args.json {
+        println!("{out}");
+    } else {
+        print_log(&log, &names);
+    }
+    if let Some(file) = &args.out {
+        let text = match file.extension().and_then(|e| e.to_str()) {
+            Some("csv") => log.executed.to_csv(),
+            _ => serde_json::to_string_pretty(&out)?,
+        };
+        let tmp = file.with_extension("partial");
+        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", file.display()))?;
+        std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))?;
+    }
+    Ok(if log.truth_collision_at.is_some() {
+        ExitCode::from(3)
+    } else if log.arrived_at.is_some() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(2)
+    })
+}
+
+/// Latency percentile (nearest rank) of `values`, seconds.
+fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let k = ((p * values.len() as f64).ceil() as usize).clamp(1, values.len()) - 1;
+    Some(values[k])
+}
+
+fn to_json(log: &RunLog, cameras: &[String]) -> serde_json::Value {
+    let events: Vec<serde_json::Value> = log
+        .events
+        .iter()
+        .map(|e| {
+            let r = &e.report;
+            let unhealthy: Vec<serde_json::Value> = r
+                .health
+                .iter()
+                .enumerate()
+                .filter(|(_, h)| !h.is_ok())
+                .map(|(k, h)| json!({"camera": cameras[k], "health": h.as_str(), "detail": h.to_string()}))
+                .collect();
+            json!({
+                "frame": e.frame,
+                "t": r.decision.t,
+                "action": r.decision.action.as_str(),
+                "plan_status": r.decision.plan_status.map(|s| s.as_str()),
+                "unavoidable": r.decision.unavoidable,
+                "latency_s": r.latency_s(),
+                "scene_s": r.scene_s,
+                "decide_s": r.decide_s,
+                "reach_m": r.reach_m,
+                "unhealthy": unhealthy,
+                "q": r.q_capture,
+                "truth_distance_m": e.truth_distance,
+            })
+        })
+        .collect();
+    let mut latencies: Vec<f64> = log.events.iter().map(|e| e.report.latency_s()).collect();
+    json!({
+        "arrived_at_s": log.arrived_at,
+        "truth_min_distance_m": log.truth_min_distance,
+        "truth_collision_at_s": log.truth_collision_at,
+        "latency_median_s": percentile(&mut latencies, 0.5),
+        "latency_p95_s": percentile(&mut latencies, 0.95),
+        "events": events,
+        "executed": {
+            "duration_s": log.executed.duration_s, "rate_hz": log.executed.rate_hz,
+            "t": log.executed.t, "q": log.executed.q, "qd": log.executed.qd,
+        },
+    })
+}
+
+/// One line per frame set whose action or camera health changed, then a summary.
+fn print_log(log: &RunLog, cameras: &[String]) {
+    let mut last: Option<(String, Vec<bool>)> = None;
+    for e in &log.events {
+        let r = &e.report;
+        let action = r.decision.action.as_str().to_string();
+        let health: Vec<bool> = r.health.iter().map(|h| h.is_ok()).collect();
+        let key = (action.clone(), health);
+        if last.as_ref() == Some(&key)
+            && r.decision.action != argus_planner::replan::Action::Replanned
+        {
+            continue;
+        }
+        let bad: Vec<String> = r
+            .health
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| !h.is_ok())
+            .map(|(k, h)| format!("{} {}", cameras[k], h))
+            .collect();
+        let mut line = format!(
+            "frame {:4}  t {:6.3} s  {:9}  latency {:5.1} ms",
+            e.frame,
+            r.decision.t,
+            action,
+            r.latency_s() * 1e3
+        );
+        if let Some(d) = e.truth_distance {
+            line.push_str(&format!("  truth distance {d:.3} m"));
+        }
+        if !bad.is_empty() {
+            line.push_str(&format!("  cameras: {}", bad.join(", ")));
+        }
+        if r.decision.unavoidable {
+            line.push_str("  (stopping path not free in this frame)");
+        }
+        println!("{line}");
+        last = Some(key);
+    }
+    let mut latencies: Vec<f64> = log.events.iter().map(|e| e.report.latency_s()).collect();
+    let median = percentile(&mut latencies, 0.5).unwrap_or(0.0);
+    println!(
+        "{} frame sets, latency median {:.1} ms; {}",
+        log.events.len(),
+        median * 1e3,
+        match log.arrived_at {
+            Some(t) => format!("arrived at {t:.3} s"),
+            None => "did not reach the goal".into(),
+        }
+    );
+    if let Some(d) = log.truth_min_distance {
+        match log.truth_collision_at {
+            Some(t) => println!("ground truth: COLLISION at {t:.3} s"),
+            None => println!("ground truth: never touched an obstacle (closest {d:.3} m)"),
+        }
+    }
+}

@@ -1,0 +1,272 @@
+//! Re-planning over time on the scenario library's dynamic scenarios: a person walking into
+//! the UR5's sweep and out again, a camera going dark mid-run, a recorded sequence with a
+//! camera whose frames stop, and `argus run` on the command line.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use argus_planner::replan::Action;
+use argus_scenarios::load::{BACKGROUND, robot_object, static_objects};
+use argus_scenarios::render::render_view;
+use argus_scenarios::run::{RunLog, RunOptions, obstacles_at};
+
+fn library(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/library")
+        .join(name)
+        .join("scenario.toml")
+}
+
+fn run(name: &str) -> RunLog {
+    let loaded = argus_scenarios::load(&library(name)).unwrap();
+    argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap()
+}
+
+fn actions(log: &RunLog) -> Vec<(f64, Action)> {
+    log.events
+        .iter()
+        .map(|e| (e.report.decision.t, e.report.decision.action))
+        .collect()
+}
+
+#[test]
+fn a_person_walking_into_the_sweep_is_avoided_and_the_goal_reached_after_they_leave() {
+    let log = run("person_walks_in");
+    let acts = actions(&log);
+    assert!(
+        log.truth_collision_at.is_none(),
+        "collision at {:?}",
+        log.truth_collision_at
+    );
+    assert!(log.truth_min_distance.is_some_and(|d| d > 0.0));
+    // The person reaches the table at 1.7 s: the robot must have re-planned or stopped.
+    let changed = acts
+        .iter()
+        .filter(|(t, a)| *t < 3.2 && matches!(a, Action::Replanned | Action::Stopped))
+        .count();
+    assert!(changed > 0, "{acts:?}");
+    // It arrives, after the person has started to leave (3.2 s).
+    let arrived = log.arrived_at.expect("reaches the goal");
+    assert!(arrived > 3.2, "arrived at {arrived}");
+    // The executed trajectory starts at the start and ends at the goal within the limits.
+    let loaded = argus_scenarios::load(&library("person_walks_in")).unwrap();
+    let plan = loaded.scenario.plan.as_ref().unwrap();
+    let last = log.executed.q.last().unwrap();
+    assert!(
+        last.iter()
+            .zip(&plan.goal)
+            .all(|(a, b)| (a - b).abs() < 1e-6)
+    );
+    assert_eq!(log.executed.q[0], plan.start);
+    let limits = argus_scenarios::run::joint_limits(&loaded).unwrap();
+    for qd in &log.executed.qd {
+        for (v, max) in qd.iter().zip(&limits.velocity) {
+            assert!(v.abs() <= max * (1.0 + 1e-9), "{v} > {max}");
+        }
+    }
+}
+
+#[test]
+fn a_camera_going_dark_stops_the_robot_until_it_is_back() {
+    let log = run("camera_fails");
+    assert!(log.truth_collision_at.is_none());
+    let cam1_bad = |e: &argus_scenarios::run::RunEvent| !e.report.health[1].is_ok();
+    // Every frame set in the fault window reports cam1, none outside it.
+    for e in &log.events {
+        let t = e.report.decision.t;
+        assert_eq!(
+            cam1_bad(e),
+            (0.3..2.0).contains(&t),
+            "t = {t}: {:?}",
+            e.report.health
+        );
+    }
+    // While cam1 is dark the robot comes to a stop and stays there; it resumes after.
+    let during: Vec<Action> = log
+        .events
+        .iter()
+        .filter(|e| cam1_bad(e))
+        .map(|e| e.report.decision.action)
+        .collect();
+    assert!(during.contains(&Action::Stopped), "{during:?}");
+    assert!(!during.contains(&Action::Resumed) && !during.contains(&Action::Replanned));
+    let stop_t = log
+        .events
+        .iter()
+        .find(|e| e.report.decision.action == Action::Stopped)
+        .map(|e| e.report.decision.t)
+        .unwrap();
+    // At rest from shortly after the stop (a safe stop takes at most 0.2 s here) until 2.0 s.
+    let at = |t: f64| {
+        let k = log.executed.t.iter().position(|&s| s >= t).unwrap();
+        log.executed.qd[k]
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, f64::max)
+    };
+    let mut t = stop_t + 0.3;
+    while t < 2.0 {
+        assert_eq!(at(t), 0.0, "moving at {t}");
+        t += 0.05;
+    }
+    assert!(log.arrived_at.is_some_and(|a| a > 2.0));
+}
+
+/// Writes a recording of the person_walks_in cell with the robot standing at its start:
+/// `frames` frame sets at 30 Hz; cam2's frames stop after `cam2_frames`.
+fn write_recording(dir: &Path, frames: usize, cam2_frames: usize) {
+    let loaded = argus_scenarios::load(&library("person_walks_in")).unwrap();
+    let start = loaded.scenario.plan.as_ref().unwrap().start.clone();
+    let mut csv = format!("t,{}\n", loaded.checker.robot().joint_names().join(","));
+    for k in 0..frames {
+        let t = k as f64 / 30.0;
+        let ms = (t * 1000.0).round() as u64;
+        let mut objects = static_objects(&loaded.scenario);
+        objects.push(robot_object(loaded.checker.robot(), &start));
+        let obstacles = obstacles_at(&loaded, t);
+        objects.extend(argus_scenarios::load::obstacle_objects(&obstacles));
+        for (c, cam) in loaded.checker.cameras().iter().enumerate() {
+            if c == 2 && k >= cam2_frames {
+                continue;
+            }
+            let mut img = render_view(cam, &objects, BACKGROUND);
+            argus_scenarios::render::add_noise(&mut img, 1.5, (k * 8 + c) as u64);
+            let folder = dir.join(cam.name());
+            std::fs::create_dir_all(&folder).unwrap();
+            img.save(folder.join(format!("{ms:06}.png"))).unwrap();
+        }
+        let q: Vec<String> = start.iter().map(|v| v.to_string()).collect();
+        csv.push_str(&format!("{},{}\n", ms as f64 / 1000.0, q.join(",")));
+    }
+    std::fs::write(dir.join("joints.csv"), csv).unwrap();
+}
+
+fn recorded_scenario(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(library("person_walks_in")).unwrap();
+    let text = text
+        .replace(
+            "urdf = \"../robots/ur5.urdf\"",
+            &format!(
+                "urdf = {:?}",
+                library("robots").parent().unwrap().join("ur5.urdf")
+            ),
+        )
+        .replace(
+            "iterations = 1500",
+            "iterations = 1500\nrecording = \"rec\"",
+        );
+    let path = dir.join("scenario.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_recorded_sequence_is_played_back_and_a_camera_whose_frames_stop_is_stale() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_recording(&tmp.path().join("rec"), 12, 6);
+    let path = recorded_scenario(tmp.path());
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
+    assert_eq!(log.events.len(), 12);
+    assert_eq!(log.events[0].report.decision.action, Action::Resumed);
+    for e in &log.events {
+        let stale = e.report.health[2].as_str() == "stale";
+        // cam2's last frame is 5/30 s old at frame 8 (> max_frame_age 0.1 s).
+        assert_eq!(
+            stale,
+            e.frame >= 9,
+            "frame {}: {:?}",
+            e.frame,
+            e.report.health
+        );
+        assert!(
+            e.report
+                .health
+                .iter()
+                .enumerate()
+                .all(|(k, h)| k == 2 || h.is_ok())
+        );
+    }
+    // The recorded robot stood still: the executed trajectory is the recorded one.
+    assert!(log.executed.qd.iter().flatten().all(|v| *v == 0.0));
+    assert_eq!(log.executed.q.len(), 12);
+}
+
+#[test]
+fn a_malformed_recording_is_an_error_naming_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_recording(&tmp.path().join("rec"), 2, 2);
+    std::fs::write(tmp.path().join("rec/joints.csv"), "time,a,b\n0,1,2\n").unwrap();
+    let path = recorded_scenario(tmp.path());
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let err =
+        argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("joints.csv") && msg.contains("header must be t,"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn argus_run_prints_the_event_log_and_writes_the_executed_trajectory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("executed.csv");
+    let scenario = library("camera_fails");
+    let o = common::argus(
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        tmp.path(),
+    );
+    let text = common::stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{text}{}", common::stderr(&o));
+    assert!(
+        text.contains("stopped") && text.contains("resumed") && text.contains("arrived"),
+        "{text}"
+    );
+    assert!(text.contains("cam1 no contrast"), "{text}");
+    assert!(text.contains("never touched an obstacle"), "{text}");
+    let csv = std::fs::read_to_string(&out).unwrap();
+    assert!(csv.starts_with("t,q0,"), "{}", &csv[..40.min(csv.len())]);
+    // JSON has one event per frame set with the fields the report needs.
+    let o = common::argus(
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--json",
+            "--duration",
+            "0.5",
+        ],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(2), "not at the goal after 0.5 s");
+    let v: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
+    let events = v["events"].as_array().unwrap();
+    assert_eq!(events.len(), 16);
+    for key in [
+        "frame",
+        "t",
+        "action",
+        "latency_s",
+        "unhealthy",
+        "truth_distance_m",
+    ] {
+        assert!(events[10].get(key).is_some(), "{key}");
+    }
+    assert_eq!(events[10]["unhealthy"][0]["camera"], "cam1");
+    // Bad input: one line, exit 1.
+    let o = common::argus(
+        &["run", scenario.to_str().unwrap(), "--duration", "-1"],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(common::stderr(&o).lines().count(), 1);
+    let o = common::argus(&["run", "no/such/file.toml"], tmp.path());
+    assert_eq!(o.status.code(), Some(1));
+}
