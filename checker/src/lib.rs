@@ -11,6 +11,7 @@
 pub mod camera;
 mod checker;
 mod config;
+pub mod coverage;
 mod error;
 pub mod frames;
 pub mod geometry;
@@ -27,6 +28,7 @@ pub mod silhouette;
 pub use camera::Camera;
 pub use checker::{Checker, CollisionReport, QueryScratch, Warning};
 pub use config::CheckerConfig;
+pub use coverage::Coverage;
 pub use error::{CheckerError, Result};
 pub use motion::MotionCheck;
 pub use predicate::{CameraHit, Case, Reason, Verdict};
