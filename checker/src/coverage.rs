@@ -15,7 +15,7 @@
 //! out of every fraction.
 
 use nalgebra::{Point3, Vector3};
-use parry3d_f64::query::{Ray, RayCast};
+use parry3d_f64::query::Ray;
 use parry3d_f64::shape::SharedShape;
 
 use crate::camera::{Camera, NEAR_PLANE, Rectifier};

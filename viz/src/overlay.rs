@@ -1,0 +1,174 @@
+//! Per-camera pictures in the style of the paper's Figure 3: the current (rectified) frame
+//! dimmed, obstacle pixels O blue, pseudo-obstacle pixels P orange, pixels the camera cannot
+//! vouch for dark purple, the current robot image R outlined white, and generated robot images
+//! T of queried configurations outlined (green when free, magenta in collision) with their
+//! intersections T ∩ (O ∪ P ∪ unseen) red, drawn last.
+
+use argus_checker::mask::Mask;
+use argus_checker::{Checker, Scene, Verdict};
+use image::RgbImage;
+
+use crate::draw::{
+    COLLISION, CURRENT_ROBOT, FREE, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN, blend, dim, fill,
+    outline,
+};
+use crate::error::Result;
+
+/// The colour a configuration's outline gets.
+pub fn verdict_color(v: &Verdict) -> [u8; 3] {
+    if v.collision { COLLISION } else { FREE }
+}
+
+/// The scene layers shared by every overlay: dimmed rectified frame, unseen, O, P, R outline.
+fn scene_layers(checker: &Checker, scene: &Scene, cam: usize, raw: &RgbImage) -> Result<RgbImage> {
+    let sc = scene.cameras.get(cam).ok_or_else(|| {
+        argus_checker::CheckerError::CameraCountMismatch {
+            what: "overlay camera index".into(),
+            given: cam + 1,
+            cameras: scene.cameras.len(),
+        }
+    })?;
+    let mut img = dim(&checker.rectify(cam, raw)?);
+    let mut unseen = sc.pseudo_or_unseen.clone();
+    unseen.and_not_assign(&sc.pseudo);
+    fill(&mut img, &unseen, UNSEEN);
+    fill(&mut img, &sc.obstacle, OBSTACLE);
+    fill(&mut img, &sc.pseudo, PSEUDO);
+    fill(&mut img, &outline(&sc.robot), CURRENT_ROBOT);
+    Ok(img)
+}
+
+/// The generated robot image of `q` in camera `cam` and its intersections with what it must
+/// avoid there (O ∪ P ∪ unseen).
+pub fn robot_image_and_hits(
+    checker: &Checker,
+    scene: &Scene,
+    cam: usize,
+    q: &[f64],
+) -> Result<(Mask, Mask)> {
+    let t = checker.robot_image(cam, q)?;
+    let mut hits = t.clone();
+    hits.and_assign(&scene.cameras[cam].occupied);
+    Ok((t, hits))
+}
+
+/// Camera `cam`'s picture for `argus check`: the scene layers, then per configuration its
+/// generated robot image outlined in [`verdict_color`], then every intersection red. `raw` is
+/// the camera's current frame as captured (it is rectified here); the picture has the camera's
+/// size.
+pub fn check_overlay(
+    checker: &Checker,
+    scene: &Scene,
+    cam: usize,
+    raw: &RgbImage,
+    configs: &[(Vec<f64>, Verdict)],
+) -> Result<RgbImage> {
+    let mut img = scene_layers(checker, scene, cam, raw)?;
+    let mut all_hits = Mask::new(img.width(), img.height());
+    for (q, v) in configs {
+        let (t, hits) = robot_image_and_hits(checker, scene, cam, q)?;
+        fill(&mut img, &outline(&t), verdict_color(v));
+        all_hits.or_assign(&hits);
+    }
+    fill(&mut img, &all_hits, INTERSECTION);
+    Ok(img)
+}
+
+/// Colour of sample `k` of `n` along a path: green at the start to yellow at the goal.
+pub fn path_color(k: usize, n: usize) -> [u8; 3] {
+    let t = if n <= 1 { 0.0 } else { k as f32 / (n - 1) as f32 };
+    let (a, b) = (FREE, [255u8, 220, 40]);
+    std::array::from_fn(|c| (a[c] as f32 * (1.0 - t) + b[c] as f32 * t).round() as u8)
+}
+
+/// Opacity of a path sample's filled silhouette ("faded").
+pub const PATH_FILL_ALPHA: f32 = 0.2;
+
+/// Camera `cam`'s picture for `argus plan`: the scene layers, the silhouettes of `samples`
+/// (configurations along the path) filled faintly and outlined in [`path_color`], the first
+/// and last outlined solid, and their intersections red.
+pub fn path_overlay(
+    checker: &Checker,
+    scene: &Scene,
+    cam: usize,
+    raw: &RgbImage,
+    samples: &[Vec<f64>],
+) -> Result<RgbImage> {
+    let mut img = scene_layers(checker, scene, cam, raw)?;
+    let mut all_hits = Mask::new(img.width(), img.height());
+    let n = samples.len();
+    let mut ends = Vec::new();
+    for (k, q) in samples.iter().enumerate() {
+        let (t, hits) = robot_image_and_hits(checker, scene, cam, q)?;
+        let c = path_color(k, n);
+        blend(&mut img, &t, c, PATH_FILL_ALPHA);
+        let o = outline(&t);
+        if k == 0 || k + 1 == n {
+            ends.push((o, c));
+        } else {
+            blend(&mut img, &o, c, 0.6);
+        }
+        all_hits.or_assign(&hits);
+    }
+    for (o, c) in &ends {
+        fill(&mut img, o, *c);
+    }
+    fill(&mut img, &all_hits, INTERSECTION);
+    Ok(img)
+}
+
+/// `n` configurations evenly spaced by joint-space arc length along the polyline `path`
+/// (its first and last waypoints included; fewer when the path has fewer distinct points).
+pub fn samples_along(path: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
+    let dist = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt()
+    };
+    if path.len() < 2 || n < 2 {
+        return path.first().cloned().into_iter().collect();
+    }
+    let seg: Vec<f64> = path.windows(2).map(|w| dist(&w[0], &w[1])).collect();
+    let total: f64 = seg.iter().sum();
+    if total <= 0.0 {
+        return vec![path[0].clone()];
+    }
+    (0..n)
+        .map(|k| {
+            let mut s = total * k as f64 / (n - 1) as f64;
+            for (i, &l) in seg.iter().enumerate() {
+                if s <= l || i + 1 == seg.len() {
+                    let t = if l > 0.0 { (s / l).min(1.0) } else { 0.0 };
+                    return path[i]
+                        .iter()
+                        .zip(&path[i + 1])
+                        .map(|(a, b)| a + (b - a) * t)
+                        .collect();
+                }
+                s -= l;
+            }
+            unreachable!("the loop returns on its last segment")
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_are_even_in_arc_length() {
+        let path = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 3.0]];
+        let s = samples_along(&path, 5);
+        assert_eq!(s.len(), 5);
+        assert_eq!(s[0], vec![0.0, 0.0]);
+        assert_eq!(s[1], vec![1.0, 0.0]);
+        assert_eq!(s[2], vec![1.0, 1.0]);
+        assert_eq!(s[4], vec![1.0, 3.0]);
+        assert_eq!(samples_along(&path[..1], 5).len(), 1);
+        assert_eq!(path_color(0, 3), FREE);
+        assert_eq!(path_color(2, 3), [255, 220, 40]);
+    }
+}
