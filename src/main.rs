@@ -18,6 +18,8 @@ struct Cli {
 enum Command {
     /// Check configurations against a scenario's camera frames.
     Check(cli::check::CheckArgs),
+    /// How many cameras see each part of the workspace, and where the guarantee holds.
+    Coverage(cli::coverage::CoverageArgs),
     /// Plan a transfer motion (default: the embedded default cell).
     Plan(cli::plan::PlanArgs),
     /// Render a scenario's reference and current frames as PNG files.
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Check(a) => cli::check::run(a),
+        Command::Coverage(a) => cli::coverage::run(a),
         Command::Plan(a) => cli::plan::run(a),
         Command::Render(a) => cli::render::run(a),
         Command::Reference(a) => cli::reference::run(a),

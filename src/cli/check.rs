@@ -24,6 +24,9 @@ pub struct CheckArgs {
     /// One JSON object per configuration and line.
     #[arg(long)]
     pub json: bool,
+    /// Also write pictures into DIR: per camera CAMERA.png (Figure 3 style) and montage.png.
+    #[arg(long, value_name = "DIR")]
+    pub viz: Option<PathBuf>,
 }
 
 struct Entry {
@@ -43,6 +46,11 @@ fn case_of(c: CheckCase) -> Case {
 /// Runs the command.
 pub fn run(args: CheckArgs) -> Result<ExitCode> {
     let loaded = argus_scenarios::load(&args.scenario)?;
+    let viz = args
+        .viz
+        .as_deref()
+        .map(argus_viz::StagedDir::new)
+        .transpose()?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
     }
@@ -86,6 +94,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     }
     let mut scratch = checker.scratch();
     let mut disagree = 0;
+    let mut checked = Vec::new();
     let width = entries
         .iter()
         .map(|e| fmt_q(&e.q).len() + 2)
@@ -106,6 +115,10 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         } else {
             print_row(e, &v, ok, width);
         }
+        checked.push((e.q.clone(), v));
+    }
+    if let Some(out) = viz {
+        super::viz::write_check(out, &loaded, &scene, &checked)?;
     }
     if disagree > 0 {
         eprintln!(

@@ -2,7 +2,9 @@
 
 pub mod check;
 pub mod configs;
+pub mod coverage;
 pub mod plan;
 pub mod reference;
 pub mod render;
 pub mod scenarios;
+pub mod viz;

@@ -42,6 +42,10 @@ pub struct PlanArgs {
     /// Also write the result: JSON, or CSV of t,q,qd when the name ends in `.csv`.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write pictures into DIR: per camera CAMERA.png (the path's silhouettes),
+    /// montage.png, and trajectory.svg (joint positions and velocities over time).
+    #[arg(long, value_name = "DIR")]
+    pub viz: Option<PathBuf>,
 }
 
 /// Runs the command.
@@ -51,6 +55,11 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         None => argus_scenarios::embedded::default_scenario()?,
     };
     let loaded = argus_scenarios::load(&path)?;
+    let mut viz = args
+        .viz
+        .as_deref()
+        .map(argus_viz::StagedDir::new)
+        .transpose()?;
     let checker = &loaded.checker;
     let robot = checker.robot();
     let plan = loaded.scenario.plan.as_ref();
@@ -111,6 +120,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "camera": null, "link": known_link(&c),
             });
             emit(&args, &out, None)?;
+            if let Some(v) = viz.take() {
+                let ends = [start.clone(), goal.clone()];
+                super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
+            }
             return Ok(ExitCode::from(2));
         }
         let r = checker.explain(&scene, q)?;
@@ -123,6 +136,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "cameras": r.cameras, "links": r.links,
             });
             emit(&args, &out, None)?;
+            if let Some(v) = viz.take() {
+                let ends = [start.clone(), goal.clone()];
+                super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
+            }
             return Ok(ExitCode::from(2));
         }
     }
@@ -150,6 +167,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     if !solution.is_found() {
         let out = json!({"status": solution.status.as_str(), "path": [], "time_s": planning_s, "checks": checks});
         emit(&args, &out, None)?;
+        if let Some(v) = viz {
+            let ends = [start.clone(), goal.clone()];
+            super::viz::write_plan(v, &loaded, &scene, &ends, None, solution.status.as_str())?;
+        }
         return Ok(ExitCode::from(2));
     }
     let limits = JointLimits {
@@ -174,6 +195,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         "checks": checks,
     });
     emit(&args, &out, Some(&traj))?;
+    if let Some(v) = viz {
+        super::viz::write_plan(v, &loaded, &scene, &path, Some(&traj), "found")?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -137,7 +137,14 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
     draw_text(&mut img, 2, y0 as i64, &format!("{b_hi:.1}"), 1, INK);
     draw_text(&mut img, 2, gy1 as i64 - 7, &format!("{b_lo:.1}"), 1, INK);
     draw_text(&mut img, 8, (y0 + gy1) as i64 / 2, b_name, 2, INK);
-    draw_text(&mut img, x0 as i64, gy1 as i64 + 4, &format!("{:.1}", lo.x), 1, INK);
+    draw_text(
+        &mut img,
+        x0 as i64,
+        gy1 as i64 + 4,
+        &format!("{:.1}", lo.x),
+        1,
+        INK,
+    );
     let xr = format!("{:.1}", hi[0]);
     draw_text(
         &mut img,
@@ -147,7 +154,14 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
         1,
         INK,
     );
-    draw_text(&mut img, (x0 + grid_w / 2) as i64, gy1 as i64 + 4, "X", 2, INK);
+    draw_text(
+        &mut img,
+        (x0 + grid_w / 2) as i64,
+        gy1 as i64 + 4,
+        "X",
+        2,
+        INK,
+    );
     // Legend: one swatch per camera count, then the failure mark.
     let ly = gy1 + 24;
     let mut x = 8u32;

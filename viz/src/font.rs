@@ -100,11 +100,7 @@ pub fn glyph(c: char) -> [u8; 7] {
 /// Width in image pixels of `text` drawn at `scale` (no trailing spacing column).
 pub fn text_width(text: &str, scale: u32) -> u32 {
     let n = text.chars().count() as u32;
-    if n == 0 {
-        0
-    } else {
-        (n * ADVANCE - 1) * scale
-    }
+    if n == 0 { 0 } else { (n * ADVANCE - 1) * scale }
 }
 
 /// Height in image pixels of one line at `scale`.

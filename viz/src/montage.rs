@@ -78,7 +78,14 @@ pub fn montage(header: &[Line], tiles: &[(String, RgbImage)]) -> RgbImage {
         let (x, y) = tile_origin(header, tiles, k);
         rect(&mut img, x, y, tile.width(), tile.height(), [0, 0, 0]);
         blit(&mut img, tile, x, y);
-        draw_text(&mut img, x as i64, (y - LINE) as i64 + 2, caption, SCALE, INK);
+        draw_text(
+            &mut img,
+            x as i64,
+            (y - LINE) as i64 + 2,
+            caption,
+            SCALE,
+            INK,
+        );
     }
     img
 }
@@ -102,7 +109,10 @@ mod tests {
         assert_eq!(grid(4), (2, 2));
         assert_eq!(grid(5), (3, 2));
         // Width: the header line (7 chars: 41 · 2 = 82 px + 16) beats the grid (8 + 2 · 38).
-        assert_eq!(montage_size(&header, &tiles), (98, 16 + 18 + 2 * (18 + 20 + 8)));
+        assert_eq!(
+            montage_size(&header, &tiles),
+            (98, 16 + 18 + 2 * (18 + 20 + 8))
+        );
         let m = montage(&header, &tiles);
         assert_eq!(m.dimensions(), (98, 126));
         for k in 0..3 {

@@ -21,13 +21,15 @@ pub fn verdict_color(v: &Verdict) -> [u8; 3] {
 
 /// The scene layers shared by every overlay: dimmed rectified frame, unseen, O, P, R outline.
 fn scene_layers(checker: &Checker, scene: &Scene, cam: usize, raw: &RgbImage) -> Result<RgbImage> {
-    let sc = scene.cameras.get(cam).ok_or_else(|| {
-        argus_checker::CheckerError::CameraCountMismatch {
-            what: "overlay camera index".into(),
-            given: cam + 1,
-            cameras: scene.cameras.len(),
-        }
-    })?;
+    let sc =
+        scene
+            .cameras
+            .get(cam)
+            .ok_or_else(|| argus_checker::CheckerError::CameraCountMismatch {
+                what: "overlay camera index".into(),
+                given: cam + 1,
+                cameras: scene.cameras.len(),
+            })?;
     let mut img = dim(&checker.rectify(cam, raw)?);
     let mut unseen = sc.pseudo_or_unseen.clone();
     unseen.and_not_assign(&sc.pseudo);
@@ -76,7 +78,11 @@ pub fn check_overlay(
 
 /// Colour of sample `k` of `n` along a path: green at the start to yellow at the goal.
 pub fn path_color(k: usize, n: usize) -> [u8; 3] {
-    let t = if n <= 1 { 0.0 } else { k as f32 / (n - 1) as f32 };
+    let t = if n <= 1 {
+        0.0
+    } else {
+        k as f32 / (n - 1) as f32
+    };
     let (a, b) = (FREE, [255u8, 220, 40]);
     std::array::from_fn(|c| (a[c] as f32 * (1.0 - t) + b[c] as f32 * t).round() as u8)
 }

@@ -58,7 +58,9 @@ pub fn trajectory_svg(traj: &Trajectory, joint_names: &[&str]) -> Result<String>
                 .map_err(|x| e(x.to_string()))?;
             for j in 0..traj.dof() {
                 let color = Palette99::pick(j).to_rgba();
-                let name = joint_names.get(j).map_or(format!("joint {j}"), |s| s.to_string());
+                let name = joint_names
+                    .get(j)
+                    .map_or(format!("joint {j}"), |s| s.to_string());
                 chart
                     .draw_series(LineSeries::new(
                         traj.t.iter().zip(data).map(|(t, q)| (*t, q[j])),
@@ -104,7 +106,13 @@ mod tests {
             let stroke = format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
             assert_eq!(svg.matches(&stroke).count(), 4, "{stroke}");
         }
-        for label in ["joint positions", "joint velocities", "shoulder", "elbow", "t [s]"] {
+        for label in [
+            "joint positions",
+            "joint velocities",
+            "shoulder",
+            "elbow",
+            "t [s]",
+        ] {
             assert!(svg.contains(label), "{label}");
         }
     }
