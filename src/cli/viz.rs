@@ -123,9 +123,6 @@ pub fn write_check(
     Ok(())
 }
 
-/// How many configurations along a path `argus plan --viz` draws.
-pub const PATH_SAMPLES: usize = 8;
-
 /// Writes `CAMERA.png` per camera, `montage.png`, and with a trajectory `trajectory.svg`, for
 /// `argus plan`. `status` goes into the header.
 pub fn write_plan(
@@ -137,7 +134,7 @@ pub fn write_plan(
     status: &str,
 ) -> Result<()> {
     let checker = &loaded.checker;
-    let samples = overlay::samples_along(path, PATH_SAMPLES);
+    let samples = overlay::samples_along(path, overlay::PATH_SAMPLES);
     let mut tiles = Vec::new();
     for (k, cam) in checker.cameras().iter().enumerate() {
         let img = overlay::path_overlay(checker, scene, k, &loaded.current_frames[k], &samples)?;

@@ -87,6 +87,9 @@ pub fn path_color(k: usize, n: usize) -> [u8; 3] {
     std::array::from_fn(|c| (a[c] as f32 * (1.0 - t) + b[c] as f32 * t).round() as u8)
 }
 
+/// How many configurations along a path `argus plan --viz` draws.
+pub const PATH_SAMPLES: usize = 8;
+
 /// Opacity of a path sample's filled silhouette ("faded").
 pub const PATH_FILL_ALPHA: f32 = 0.2;
 

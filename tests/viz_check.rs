@@ -1,0 +1,224 @@
+//! `argus check --viz DIR`: the pictures exist with the cameras' sizes, their colours sit where
+//! the checker's masks say, the montage shows every camera, and a folder that cannot be
+//! written is one clear error with nothing left behind.
+
+mod common;
+
+use argus_checker::mask::Mask;
+use argus_viz::draw::{self, outline};
+use common::*;
+
+fn png(path: &std::path::Path) -> image::RgbImage {
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8()
+}
+
+fn entries(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Pixels of `m` as a list.
+fn ones(m: &Mask) -> Vec<(u32, u32)> {
+    m.iter_ones().collect()
+}
+
+#[test]
+fn overlays_put_each_label_where_the_masks_say() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let out = dir.path().join("viz");
+    // One free configuration (case a) and one in collision (case d).
+    let configs = [vec![0.7, -0.8, 0.0], vec![-0.7, 0.7, 0.0]];
+    let o = argus(
+        &[
+            "check",
+            path.to_str().unwrap(),
+            "--config",
+            "0.7,-0.8,0",
+            "--config",
+            "-0.7,0.7,0",
+            "--viz",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(entries(&out), ["cam0.png", "cam1.png", "montage.png"]);
+    assert_eq!(entries(dir.path()), ["planar.urdf", "scenario.toml", "viz"]);
+
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let checker = &loaded.checker;
+    let scene = loaded.scene().unwrap();
+    let (mut blue, mut orange, mut red, mut outlined, mut background) = (0, 0, 0, 0, 0);
+    for (k, cam) in checker.cameras().iter().enumerate() {
+        let img = png(&out.join(format!("{}.png", cam.name())));
+        assert_eq!(img.dimensions(), (cam.width(), cam.height()));
+        let sc = &scene.cameras[k];
+        let t: Vec<Mask> = configs
+            .iter()
+            .map(|q| checker.robot_image(k, q).unwrap())
+            .collect();
+        let mut any_t = Mask::new(cam.width(), cam.height());
+        let mut hits = any_t.clone();
+        for m in &t {
+            any_t.or_assign(m);
+            let mut h = m.clone();
+            h.and_assign(&sc.occupied);
+            hits.or_assign(&h);
+        }
+        // Intersections are red.
+        for (x, y) in ones(&hits) {
+            assert_eq!(
+                img.get_pixel(x, y).0,
+                draw::INTERSECTION,
+                "{} ({x}, {y})",
+                cam.name()
+            );
+            red += 1;
+        }
+        // Obstacle pixels away from every generated robot image are blue.
+        let mut o_only = sc.obstacle.clone();
+        o_only.and_not_assign(&any_t);
+        for (x, y) in ones(&o_only) {
+            assert_eq!(
+                img.get_pixel(x, y).0,
+                draw::OBSTACLE,
+                "{} ({x}, {y})",
+                cam.name()
+            );
+            blue += 1;
+        }
+        // Pseudo-obstacle pixels off the outlines and generated images are orange.
+        let mut p_only = sc.pseudo.clone();
+        p_only.and_not_assign(&any_t);
+        p_only.and_not_assign(&outline(&sc.robot));
+        for (x, y) in ones(&p_only) {
+            assert_eq!(
+                img.get_pixel(x, y).0,
+                draw::PSEUDO,
+                "{} ({x}, {y})",
+                cam.name()
+            );
+            orange += 1;
+        }
+        // Outlines: green for the free configuration, magenta for the collision (off the red).
+        for (m, color) in t.iter().zip([draw::FREE, draw::COLLISION]) {
+            let mut o = outline(m);
+            o.and_not_assign(&hits);
+            for other in t.iter().filter(|x| *x != m) {
+                o.and_not_assign(&outline(other));
+            }
+            for (x, y) in ones(&o) {
+                assert_eq!(img.get_pixel(x, y).0, color, "{} ({x}, {y})", cam.name());
+                outlined += 1;
+            }
+        }
+        // Everywhere else: the frame, dimmed.
+        let mut rest = Mask::full(cam.width(), cam.height());
+        for m in [&any_t, &sc.occupied, &sc.robot] {
+            rest.and_not_assign(m);
+        }
+        let frame = &loaded.current_frames[k];
+        for (x, y) in ones(&rest) {
+            let want = frame
+                .get_pixel(x, y)
+                .0
+                .map(|c| (c as f32 * draw::DIM).round() as u8);
+            assert_eq!(img.get_pixel(x, y).0, want, "{} ({x}, {y})", cam.name());
+            background += 1;
+        }
+    }
+    for (what, n) in [
+        ("blue", blue),
+        ("orange", orange),
+        ("red", red),
+        ("outline", outlined),
+    ] {
+        assert!(n > 0, "no {what} pixel was checked");
+    }
+    assert!(background > 100_000, "{background}");
+
+    // The montage: two 320x240 tiles side by side under 4 header lines (title, legend, two
+    // verdicts), each tile exactly the camera's picture.
+    let m = png(&out.join("montage.png"));
+    assert_eq!(m.height(), 2 * 8 + 4 * 18 + (18 + 240 + 8));
+    assert!(m.width() >= 8 + 2 * (320 + 8), "{}", m.width());
+    for (k, name) in ["cam0", "cam1"].iter().enumerate() {
+        let tile = png(&out.join(format!("{name}.png")));
+        let (x0, y0) = (8 + k as u32 * (320 + 8), 2 * 8 + 4 * 18 + 18);
+        for (x, y, p) in tile.enumerate_pixels() {
+            assert_eq!(m.get_pixel(x0 + x, y0 + y), p, "{name} tile at ({x}, {y})");
+        }
+    }
+    // The verdict lines are written in the verdicts' colours (some text pixels of each).
+    let count = |row: u32, color: [u8; 3]| {
+        (row..row + 18)
+            .flat_map(|y| (0..m.width()).map(move |x| (x, y)))
+            .filter(|&(x, y)| m.get_pixel(x, y).0 == color)
+            .count()
+    };
+    assert!(count(8 + 2 * 18, draw::FREE) > 100);
+    assert!(count(8 + 3 * 18, draw::COLLISION) > 100);
+    assert_eq!(count(8 + 2 * 18, draw::COLLISION), 0);
+}
+
+#[test]
+fn viz_into_an_existing_folder_keeps_its_files() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let out = dir.path().join("viz");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = argus(
+        &[
+            "check",
+            path.to_str().unwrap(),
+            "--viz",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        entries(&out),
+        ["cam0.png", "cam1.png", "montage.png", "notes.txt"]
+    );
+    // [[check]] entries: title, legend and four verdict lines.
+    assert_eq!(
+        png(&out.join("montage.png")).height(),
+        2 * 8 + 6 * 18 + (18 + 240 + 8)
+    );
+}
+
+#[test]
+fn an_unwritable_viz_folder_is_one_error_and_leaves_nothing() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "").unwrap();
+    for target in [file.join("viz"), file.clone()] {
+        let o = argus(
+            &[
+                "check",
+                path.to_str().unwrap(),
+                "--viz",
+                target.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+        assert_eq!(lines.len(), 1, "{err}");
+        assert!(lines[0].contains(target.to_str().unwrap()), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(stdout(&o).is_empty(), "nothing checked before the error");
+        assert_eq!(
+            entries(dir.path()),
+            ["planar.urdf", "scenario.toml", "taken"]
+        );
+    }
+}
