@@ -6,6 +6,65 @@
 //! The crate takes a robot description (URDF), calibrated cameras, and camera frames in
 //! memory; it builds per-camera scene images (obstacle and pseudo-obstacle pixels) and answers
 //! whether a future configuration or a motion is free. It knows no scenario file format.
+//!
+//! A box sliding along x, two cameras, and one small object seen by both: the configuration
+//! that puts the box onto the object is a collision seen in every camera (Table 1 case d),
+//! one far from it is free (case a). Real frames go through [`Checker::set_reference`] and
+//! [`Checker::scene`]; here the foreground masks are drawn directly.
+//!
+//! ```
+//! use std::path::Path;
+//! use argus_checker::camera::{Camera, Intrinsics};
+//! use argus_checker::geometry::WorkspaceBox;
+//! use argus_checker::mask::Mask;
+//! use argus_checker::robot::LoadOptions;
+//! use argus_checker::{Case, Checker, CheckerConfig, RobotModel};
+//! use nalgebra::Point3;
+//!
+//! let urdf = r#"<robot name="slider">
+//!   <link name="base"/>
+//!   <link name="body"><visual><geometry><box size="0.2 0.2 0.4"/></geometry></visual></link>
+//!   <joint name="x" type="prismatic">
+//!     <parent link="base"/><child link="body"/><origin xyz="0 0 0.2"/><axis xyz="1 0 0"/>
+//!     <limit lower="-0.8" upper="0.8" velocity="1" effort="1"/>
+//!   </joint>
+//! </robot>"#;
+//! let robot = RobotModel::from_urdf_str(urdf, Path::new("."), &LoadOptions::default())?;
+//! let k = Intrinsics { fx: 300.0, fy: 300.0, cx: 159.5, cy: 119.5, width: 320, height: 240 };
+//! let camera = |name: &str, position: [f64; 3]| {
+//!     let pose = Camera::pose_look_at(position, [0.0, 0.0, 0.3], [0.0, 0.0, 1.0])?;
+//!     Camera::new(name, k, None, pose)
+//! };
+//! let cameras = vec![camera("front", [0.0, -3.0, 1.5])?, camera("left", [-1.5, -2.6, 1.5])?];
+//! let workspace = WorkspaceBox::new(Point3::new(-1.0, -1.0, 0.0), Point3::new(1.0, 1.0, 1.0), 0.02)?;
+//! let (checker, warnings) = Checker::new(robot, cameras, workspace, CheckerConfig::default())?;
+//! assert!(warnings.is_empty());
+//!
+//! // Foreground: the robot where it stands (x = 0) and a 7x7-pixel object at (0.6, 0, 0.2).
+//! let current = [0.0];
+//! let object = Point3::new(0.6, 0.0, 0.2);
+//! let mut foreground = Vec::new();
+//! for cam in 0..2 {
+//!     let mut f: Mask = checker.robot_image(cam, &current)?;
+//!     let p = checker.cameras()[cam].project(&object).expect("in front of the camera");
+//!     let (u, v) = (p.x.round() as u32, p.y.round() as u32);
+//!     for y in v - 3..=v + 3 {
+//!         f.set_span(y, u - 3, u + 3);
+//!     }
+//!     f.update_bbox();
+//!     foreground.push(f);
+//! }
+//! let scene = checker.scene_from_foreground(foreground, &current)?;
+//!
+//! let mut scratch = checker.scratch(); // one per thread, reused across queries
+//! let onto = checker.check(&scene, &[0.6], &mut scratch)?;
+//! assert!(onto.collision);
+//! assert_eq!(onto.case, Case::D);
+//! let away = checker.check(&scene, &[-0.6], &mut scratch)?;
+//! assert_eq!((away.collision, away.case), (false, Case::A));
+//! assert!(checker.is_free(&scene, &[-0.6], &mut scratch)?);
+//! # Ok::<(), argus_checker::CheckerError>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod camera;

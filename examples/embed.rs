@@ -1,0 +1,108 @@
+//! A minimal embedding of argus: load a scenario, feed frame sets from PNG files in a loop,
+//! and ask for a plan after each one.
+//!
+//! ```sh
+//! cargo run --release --example embed                      # the default cell, frames it renders
+//! cargo run --release --example embed -- CELL.toml FRAMES  # FRAMES/NNN/CAMERA.png per frame set
+//! ```
+//!
+//! A frame set is a folder with one `CAMERA.png` per camera (the camera names of the
+//! scenario), all taken at the scenario's `robot.current` joint state; frame sets are read in
+//! the order of their folder names. Without a FRAMES folder the example writes three frame
+//! sets of the scenario's own (rendered or file) current frames into a temporary folder and
+//! reads those, so it runs anywhere.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use argus_planner::{And, ImageValidity, JointSpace, Planner, RrtConnect, Termination};
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let scenario = match args.first() {
+        Some(p) => PathBuf::from(p),
+        None => argus_scenarios::embedded::default_scenario()?,
+    };
+    // Robot, cameras, workspace, parameters and reference frames, all from one file.
+    let loaded = argus_scenarios::load(&scenario)?;
+    let checker = &loaded.checker;
+    let known = loaded.known_geometry()?; // joint limits, self-collision, static objects
+    let plan = loaded
+        .scenario
+        .plan
+        .clone()
+        .context("the scenario has no [plan] start and goal")?;
+    let frames_dir = match args.get(1) {
+        Some(d) => PathBuf::from(d),
+        None => write_demo_frames(&loaded)?,
+    };
+    let mut sets: Vec<PathBuf> = std::fs::read_dir(&frames_dir)
+        .with_context(|| format!("cannot read {}", frames_dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    sets.sort();
+    if sets.is_empty() {
+        bail!("{}: no frame-set folders", frames_dir.display());
+    }
+    let space = joint_space(checker.robot())?;
+    for (n, set) in sets.iter().enumerate() {
+        // One frame per camera, in camera order.
+        let frames = checker
+            .cameras()
+            .iter()
+            .map(|c| read_png(&set.join(format!("{}.png", c.name()))))
+            .collect::<Result<Vec<_>>>()?;
+        let scene = checker.scene(&frames, &loaded.scenario.robot.current)?;
+        let validity = And(&known, ImageValidity::new(checker, &scene));
+        let mut planner = RrtConnect::new(space.clone(), &validity, 0.5, n as u64 + 1)?;
+        let solution = planner.solve(&plan.start, &plan.goal, &Termination::iterations(20_000))?;
+        println!(
+            "frame set {}: {} ({} waypoints)",
+            set.display(),
+            solution.status.as_str(),
+            solution.path.len()
+        );
+    }
+    Ok(())
+}
+
+/// The robot's joint space; unbounded joints sampled over one turn.
+fn joint_space(robot: &argus_checker::RobotModel) -> Result<JointSpace> {
+    let pi = std::f64::consts::PI;
+    let (mut lo, mut hi, mut names) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..robot.dof() {
+        let j = robot.active_joint(k);
+        lo.push(if j.limits.lower.is_finite() {
+            j.limits.lower
+        } else {
+            -pi
+        });
+        hi.push(if j.limits.upper.is_finite() {
+            j.limits.upper
+        } else {
+            pi
+        });
+        names.push(j.name.clone());
+    }
+    Ok(JointSpace::new(lo, hi, names)?)
+}
+
+fn read_png(path: &Path) -> Result<image::RgbImage> {
+    Ok(image::open(path)
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .to_rgb8())
+}
+
+/// Three frame sets of the scenario's current frames under the system's temporary folder.
+fn write_demo_frames(loaded: &argus_scenarios::LoadedScenario) -> Result<PathBuf> {
+    let root = std::env::temp_dir().join(format!("argus-embed-{}", std::process::id()));
+    for n in 0..3 {
+        let set = root.join(format!("{n:03}"));
+        std::fs::create_dir_all(&set)?;
+        for (cam, frame) in loaded.checker.cameras().iter().zip(&loaded.current_frames) {
+            frame.save(set.join(format!("{}.png", cam.name())))?;
+        }
+    }
+    Ok(root)
+}
