@@ -34,6 +34,14 @@ pub enum VizError {
         /// The name.
         name: String,
     },
+    /// A camera index beyond the checker's (or the scene's) cameras.
+    #[error("camera index {index}: there are {cameras} cameras")]
+    CameraIndex {
+        /// The index given.
+        index: usize,
+        /// How many cameras there are.
+        cameras: usize,
+    },
     /// plotters failed to draw a chart.
     #[error("plot '{what}': {message}")]
     Plot {

@@ -12,24 +12,44 @@ use crate::draw::{
     COLLISION, CURRENT_ROBOT, FREE, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN, blend, dim, fill,
     outline,
 };
-use crate::error::Result;
+use crate::error::{Result, VizError};
 
 /// The colour a configuration's outline gets.
 pub fn verdict_color(v: &Verdict) -> [u8; 3] {
     if v.collision { COLLISION } else { FREE }
 }
 
+/// Camera `cam`'s scene images, checked against the checker (index, sizes).
+fn scene_camera<'s>(
+    checker: &Checker,
+    scene: &'s Scene,
+    cam: usize,
+) -> Result<&'s argus_checker::SceneCamera> {
+    let cameras = checker.cameras().len();
+    let (Some(c), Some(sc)) = (checker.cameras().get(cam), scene.cameras.get(cam)) else {
+        return Err(VizError::CameraIndex {
+            index: cam,
+            cameras: cameras.min(scene.cameras.len()),
+        });
+    };
+    let (w, h) = (sc.occupied.width(), sc.occupied.height());
+    if (w, h) != (c.width(), c.height()) {
+        return Err(argus_checker::CheckerError::ImageSize {
+            what: "scene".into(),
+            camera: c.name().into(),
+            width: w,
+            height: h,
+            expected_width: c.width(),
+            expected_height: c.height(),
+        }
+        .into());
+    }
+    Ok(sc)
+}
+
 /// The scene layers shared by every overlay: dimmed rectified frame, unseen, O, P, R outline.
 fn scene_layers(checker: &Checker, scene: &Scene, cam: usize, raw: &RgbImage) -> Result<RgbImage> {
-    let sc =
-        scene
-            .cameras
-            .get(cam)
-            .ok_or_else(|| argus_checker::CheckerError::CameraCountMismatch {
-                what: "overlay camera index".into(),
-                given: cam + 1,
-                cameras: scene.cameras.len(),
-            })?;
+    let sc = scene_camera(checker, scene, cam)?;
     let mut img = dim(&checker.rectify(cam, raw)?);
     let mut unseen = sc.pseudo_or_unseen.clone();
     unseen.and_not_assign(&sc.pseudo);
@@ -48,9 +68,10 @@ pub fn robot_image_and_hits(
     cam: usize,
     q: &[f64],
 ) -> Result<(Mask, Mask)> {
+    let sc = scene_camera(checker, scene, cam)?;
     let t = checker.robot_image(cam, q)?;
     let mut hits = t.clone();
-    hits.and_assign(&scene.cameras[cam].occupied);
+    hits.and_assign(&sc.occupied);
     Ok((t, hits))
 }
 
@@ -166,6 +187,55 @@ pub fn samples_along(path: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_wrong_camera_index_is_an_error() {
+        use argus_checker::camera::{Camera, Intrinsics};
+        use argus_checker::geometry::WorkspaceBox;
+        use argus_checker::robot::LoadOptions;
+        use argus_checker::{CheckerConfig, RobotModel};
+        let urdf = r#"<robot name="r"><link name="b"><visual><geometry><box size="0.2 0.2 0.2"/></geometry></visual></link></robot>"#;
+        let robot =
+            RobotModel::from_urdf_str(urdf, std::path::Path::new("."), &LoadOptions::default())
+                .unwrap();
+        let k = Intrinsics {
+            fx: 100.0,
+            fy: 100.0,
+            cx: 31.5,
+            cy: 23.5,
+            width: 64,
+            height: 48,
+        };
+        let cam = |name: &str, p: [f64; 3]| {
+            Camera::new(
+                name,
+                k,
+                None,
+                Camera::pose_look_at(p, [0.0; 3], [0.0, 0.0, 1.0]).unwrap(),
+            )
+            .unwrap()
+        };
+        let cams = vec![cam("c", [3.0, 0.0, 1.0]), cam("d", [0.0, 3.0, 1.0])];
+        let ws = WorkspaceBox::new([-0.5; 3].into(), [0.5; 3].into(), 0.0).unwrap();
+        let (checker, _) = Checker::new(robot, cams, ws, CheckerConfig::default()).unwrap();
+        let fg = (0..2).map(|_| Mask::new(64, 48)).collect();
+        let scene = checker.scene_from_foreground(fg, &[]).unwrap();
+        let raw = RgbImage::new(64, 48);
+        assert!(check_overlay(&checker, &scene, 1, &raw, &[]).is_ok());
+        let e = check_overlay(&checker, &scene, 2, &raw, &[]).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                VizError::CameraIndex {
+                    index: 2,
+                    cameras: 2
+                }
+            ),
+            "{e}"
+        );
+        let e = check_overlay(&checker, &scene, 0, &RgbImage::new(10, 10), &[]).unwrap_err();
+        assert!(e.to_string().contains("10x10"), "{e}");
+    }
 
     #[test]
     fn samples_are_even_in_arc_length() {
