@@ -4,6 +4,7 @@ pub mod check;
 pub mod configs;
 pub mod coverage;
 pub mod plan;
+pub mod progress;
 pub mod reference;
 pub mod render;
 pub mod scenarios;

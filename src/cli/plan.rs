@@ -46,6 +46,9 @@ pub struct PlanArgs {
     /// montage.png, and trajectory.svg (joint positions and velocities over time).
     #[arg(long, value_name = "DIR")]
     pub viz: Option<PathBuf>,
+    /// No progress on stderr (it is shown only on a terminal anyway).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs the command.
@@ -155,10 +158,19 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         _ => AnyPlanner::new(kind, space.clone(), &validity, seed)?,
     };
     let term = Termination::time(Duration::from_secs_f64(time_limit));
-    let solution = planner.solve(&start, &goal, &term)?;
+    let checks = || {
+        let (s, m) = (validity.state_checks(), validity.motion_checks());
+        format!("{s} state and {m} motion checks")
+    };
+    let label = format!("planning ({})", kind.as_str());
+    let solution = super::progress::spinner(args.quiet, &label, checks, || {
+        planner.solve(&start, &goal, &term)
+    })?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let path = if solution.is_found() {
-        argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng)
+        super::progress::spinner(args.quiet, "shortening the path", checks, || {
+            argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng)
+        })
     } else {
         Vec::new()
     };
