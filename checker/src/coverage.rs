@@ -333,11 +333,14 @@ impl Coverage {
     /// of radius r keeps only blobs containing a (2r+1)² square), and enough that the whole
     /// pixels it covers reach `min_blob_px`. `None` when no camera sees anything.
     pub fn smallest_object(&self, opening_px: u32, min_blob_px: u32) -> Option<SmallestObject> {
-        let weakest = self
-            .cameras
-            .iter()
-            .filter(|c| c.far_depth > 0.0)
-            .max_by(|a, b| a.far_metres_per_pixel.total_cmp(&b.far_metres_per_pixel))?;
+        // The first of equally weak cameras, in camera order.
+        let weakest = self.cameras.iter().filter(|c| c.far_depth > 0.0).fold(
+            None,
+            |best: Option<&CameraCoverage>, c| match best {
+                Some(b) if b.far_metres_per_pixel >= c.far_metres_per_pixel => Some(b),
+                _ => Some(c),
+            },
+        )?;
         let blob_side = (min_blob_px as f64).sqrt().ceil() as u32 + 1;
         let pixels = (2 + 2 * opening_px).max(blob_side);
         Some(SmallestObject {
@@ -408,6 +411,13 @@ mod tests {
         assert!((a.far_metres_per_pixel - a.far_depth / 300.0).abs() < 1e-12);
         let s = c.smallest_object(0, 0).unwrap();
         assert_eq!(s.pixels, 2);
+        // The weakest camera is the one with the larger far-side pixel.
+        let weak = if c.cameras[0].far_metres_per_pixel >= c.cameras[1].far_metres_per_pixel {
+            "a"
+        } else {
+            "b"
+        };
+        assert_eq!(s.camera, weak);
         assert!((s.size - 2.0 * s.metres_per_pixel).abs() < 1e-12);
         assert_eq!(c.smallest_object(1, 0).unwrap().pixels, 4);
         assert_eq!(c.smallest_object(0, 20).unwrap().pixels, 6);
