@@ -2,8 +2,11 @@
 
 pub mod check;
 pub mod configs;
+pub mod coverage;
 pub mod plan;
+pub mod progress;
 pub mod reference;
 pub mod render;
 pub mod run;
 pub mod scenarios;
+pub mod viz;

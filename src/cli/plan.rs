@@ -42,6 +42,13 @@ pub struct PlanArgs {
     /// Also write the result: JSON, or CSV of t,q,qd when the name ends in `.csv`.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write pictures into DIR: per camera CAMERA.png (the path's silhouettes),
+    /// montage.png, and trajectory.svg (joint positions and velocities over time).
+    #[arg(long, value_name = "DIR")]
+    pub viz: Option<PathBuf>,
+    /// No progress on stderr (it is shown only on a terminal anyway).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs the command.
@@ -51,6 +58,11 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         None => argus_scenarios::embedded::default_scenario()?,
     };
     let loaded = argus_scenarios::load(&path)?;
+    let mut viz = args
+        .viz
+        .as_deref()
+        .map(argus_viz::StagedDir::new)
+        .transpose()?;
     let checker = &loaded.checker;
     let robot = checker.robot();
     let plan = loaded.scenario.plan.as_ref();
@@ -111,6 +123,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "camera": null, "link": known_link(&c),
             });
             emit(&args, &out, None)?;
+            if let Some(v) = viz.take() {
+                let ends = [start.clone(), goal.clone()];
+                super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
+            }
             return Ok(ExitCode::from(2));
         }
         let r = checker.explain(&scene, q)?;
@@ -123,6 +139,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "cameras": r.cameras, "links": r.links,
             });
             emit(&args, &out, None)?;
+            if let Some(v) = viz.take() {
+                let ends = [start.clone(), goal.clone()];
+                super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
+            }
             return Ok(ExitCode::from(2));
         }
     }
@@ -138,10 +158,19 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         _ => AnyPlanner::new(kind, space.clone(), &validity, seed)?,
     };
     let term = Termination::time(Duration::from_secs_f64(time_limit));
-    let solution = planner.solve(&start, &goal, &term)?;
+    let checks = || {
+        let (s, m) = (validity.state_checks(), validity.motion_checks());
+        format!("{s} state and {m} motion checks")
+    };
+    let label = format!("planning ({})", kind.as_str());
+    let solution = super::progress::spinner(args.quiet, &label, checks, || {
+        planner.solve(&start, &goal, &term)
+    })?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let path = if solution.is_found() {
-        argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng)
+        super::progress::spinner(args.quiet, "shortening the path", checks, || {
+            argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng)
+        })
     } else {
         Vec::new()
     };
@@ -150,6 +179,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     if !solution.is_found() {
         let out = json!({"status": solution.status.as_str(), "path": [], "time_s": planning_s, "checks": checks});
         emit(&args, &out, None)?;
+        if let Some(v) = viz {
+            let ends = [start.clone(), goal.clone()];
+            super::viz::write_plan(v, &loaded, &scene, &ends, None, solution.status.as_str())?;
+        }
         return Ok(ExitCode::from(2));
     }
     let limits = JointLimits {
@@ -174,6 +207,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         "checks": checks,
     });
     emit(&args, &out, Some(&traj))?;
+    if let Some(v) = viz {
+        super::viz::write_plan(v, &loaded, &scene, &path, Some(&traj), "found")?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 
