@@ -73,11 +73,80 @@ pub fn distance(a: &[Solid], b: &[Solid]) -> f64 {
     let mut d = f64::INFINITY;
     for x in a {
         for y in b {
-            let e =
-                parry3d_f64::query::distance(&x.pose, x.shape.as_ref(), &y.pose, y.shape.as_ref())
-                    .unwrap_or(0.0);
-            d = d.min(e);
+            d = d.min(pair_distance(x, y));
         }
     }
     d
+}
+
+/// Distance between two solids (0 when they intersect or the query fails).
+///
+/// parry3d 0.25's `query::distance` overestimates the gap between two cuboids (its
+/// cuboid–cuboid special case; dimforge/parry#431, fixed only in releases built on glam), while
+/// `query::closest_points` gets it right. The smaller of the two is taken: an
+/// underestimate only makes the suite stricter (less clearance for a path, fewer
+/// configurations counted as clear), an overestimate would hide contacts.
+pub fn pair_distance(x: &Solid, y: &Solid) -> f64 {
+    use parry3d_f64::query::{self, ClosestPoints};
+    let (sx, sy) = (x.shape.as_ref(), y.shape.as_ref());
+    let direct = query::distance(&x.pose, sx, &y.pose, sy).unwrap_or(0.0);
+    let closest = match query::closest_points(&x.pose, sx, &y.pose, sy, f64::MAX) {
+        Ok(ClosestPoints::WithinMargin(p, q)) => (p - q).norm(),
+        Ok(ClosestPoints::Disjoint) => direct,
+        Ok(ClosestPoints::Intersecting) | Err(_) => 0.0,
+    };
+    direct.min(closest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{UnitQuaternion, Vector3};
+    use parry3d_f64::shape::Cuboid;
+    use rand::{RngExt, SeedableRng};
+
+    fn cuboid(h: [f64; 3], pose: Isometry3<f64>) -> Solid {
+        Solid {
+            shape: SharedShape::new(Cuboid::new(Vector3::from(h))),
+            pose,
+        }
+    }
+
+    #[test]
+    fn cuboid_gaps_are_not_overestimated() {
+        // The case parry 0.25's cuboid distance gets wrong: a tall box 1 cm beside a small one
+        // (it answers 0.93 m).
+        let a = cuboid([0.15, 0.15, 0.5], Isometry3::translation(0.4, 0.2, 0.501));
+        let b = cuboid([0.04, 0.04, 0.04], Isometry3::translation(0.4, 0.0, 0.041));
+        assert!((pair_distance(&a, &b) - 0.01).abs() < 1e-9);
+        assert!((pair_distance(&b, &a) - 0.01).abs() < 1e-9);
+        // Random rotated pairs against GJK on the same shapes as plain support maps.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut r = |lo: f64, hi: f64| rng.random_range(lo..hi);
+        for _ in 0..500 {
+            let ha = [r(0.01, 0.5), r(0.01, 0.5), r(0.01, 0.5)];
+            let hb = [r(0.01, 0.5), r(0.01, 0.5), r(0.01, 0.5)];
+            let pa = Isometry3::from_parts(
+                Vector3::new(r(-1.0, 1.0), r(-1.0, 1.0), r(-1.0, 1.0)).into(),
+                UnitQuaternion::from_euler_angles(r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0)),
+            );
+            let pb = Isometry3::from_parts(
+                Vector3::new(r(-1.0, 1.0), r(-1.0, 1.0), r(-1.0, 1.0)).into(),
+                UnitQuaternion::from_euler_angles(r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0)),
+            );
+            let (a, b) = (cuboid(ha, pa), cuboid(hb, pb));
+            let (ca, cb) = (
+                Cuboid::new(Vector3::from(ha)),
+                Cuboid::new(Vector3::from(hb)),
+            );
+            let gjk = parry3d_f64::query::details::distance_support_map_support_map(
+                &(pa.inverse() * pb),
+                &ca,
+                &cb,
+            );
+            let d = pair_distance(&a, &b);
+            assert!(d <= gjk + 1e-6, "{d} > GJK {gjk}");
+            assert!(d >= gjk - 1e-6, "{d} < GJK {gjk}");
+        }
+    }
 }

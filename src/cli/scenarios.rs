@@ -99,12 +99,12 @@ fn print_table(reports: &[ScenarioReport]) {
         .unwrap_or(8)
         .max(8);
     println!(
-        "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>7}  {:>8}  result",
-        "scenario", "checks ok", "failed", "sample", "FN", "FP rate", "excluded"
+        "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>7}  {:>8}  {:<24}  result",
+        "scenario", "checks ok", "failed", "sample", "FN", "FP rate", "excluded", "plan"
     );
     for r in reports {
         println!(
-            "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>6.1}%  {:>8}  {}",
+            "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>6.1}%  {:>8}  {:<24}  {}",
             r.name,
             r.checks_ok(),
             r.checks_failed(),
@@ -112,14 +112,31 @@ fn print_table(reports: &[ScenarioReport]) {
             r.false_negatives,
             100.0 * r.false_positive_rate,
             r.excluded_obstacles.len(),
+            plan_cell(r),
             if r.passed() { "ok" } else { "FAIL" }
         );
     }
     let passed = reports.iter().filter(|r| r.passed()).count();
+    let hits: usize = reports
+        .iter()
+        .filter_map(|r| r.plan.as_ref())
+        .map(|p| p.collisions)
+        .sum();
     let fns: usize = reports.iter().map(|r| r.false_negatives).sum();
     let failed: usize = reports.iter().map(|r| r.checks_failed()).sum();
     println!(
-        "{passed} of {} scenarios passed; {fns} false negatives, {failed} failed expectations",
+        "{passed} of {} scenarios passed; {fns} false negatives, {failed} failed expectations, {hits} path collisions",
         reports.len()
     );
+}
+
+/// The plan column: status, and for a found path its collisions against the truth.
+fn plan_cell(r: &ScenarioReport) -> String {
+    match &r.plan {
+        None => "-".into(),
+        Some(p) if p.status == "found" => {
+            format!("found, {} hits/{} q", p.collisions, p.validated_samples)
+        }
+        Some(p) => format!("{} (want {})", p.status, p.expected),
+    }
 }

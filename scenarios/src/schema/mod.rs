@@ -32,7 +32,7 @@ pub use camera::{CameraFrames, CameraOrientation, CameraSection, Intrinsics, Pin
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use params::{CheckerSection, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
-pub use tasks::{CheckCase, CheckSection, PlanSection, PlannerKind};
+pub use tasks::{CheckCase, CheckSection, PlanExpect, PlanSection, PlannerKind};
 
 use crate::error::{Result, ScenarioError};
 use rules::Rules;

@@ -23,6 +23,41 @@ pub struct PlanSection {
     /// Planner random seed (`seed`, optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    /// Iteration budget (`max_iterations`, optional, > 0): samples the planner may draw. The
+    /// scenario suite plans under this limit alone, so its result depends on the seed only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_iterations: Option<u64>,
+    /// What the scenario suite expects of the query (`expect`, optional, default `"found"`).
+    #[serde(default, skip_serializing_if = "PlanExpect::is_found")]
+    pub expect: PlanExpect,
+}
+
+/// The `expect` key of `[plan]`: `"found"` (default) or `"no_path"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanExpect {
+    /// `"found"`: the planner must find a path, and the path must be free against the truth.
+    #[default]
+    Found,
+    /// `"no_path"`: no free path exists; the planner must end its budget without one (status
+    /// `no_path`, or `timeout` for RRT-Connect, which cannot tell the two apart), with start and
+    /// goal themselves valid.
+    NoPath,
+}
+
+impl PlanExpect {
+    /// `true` for [`PlanExpect::Found`] (the default, left out when serializing).
+    pub fn is_found(&self) -> bool {
+        *self == Self::Found
+    }
+
+    /// The key's value: `"found"` or `"no_path"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Found => "found",
+            Self::NoPath => "no_path",
+        }
+    }
 }
 
 /// The `planner` key: `"rrt-connect"`, `"prm"` or `"lazy-prm"`.
@@ -44,6 +79,9 @@ impl PlanSection {
         r.all_finite("plan.goal", &self.goal)?;
         if let Some(t) = self.time_limit {
             r.positive("plan.time_limit", t)?;
+        }
+        if let Some(n) = self.max_iterations {
+            r.ensure(n > 0, "plan.max_iterations", || "must be > 0, got 0".into())?;
         }
         Ok(())
     }
@@ -119,6 +157,15 @@ mod tests {
             toml::from_str("start = [0]\ngoal = [1]\nplanner = \"lazy-prm\"").unwrap();
         assert_eq!(p.planner, Some(PlannerKind::LazyPrm));
         assert!(p.time_limit.is_none() && p.seed.is_none());
+        assert!(p.max_iterations.is_none() && p.expect == PlanExpect::Found);
+        let p: PlanSection =
+            toml::from_str("start = [0]\ngoal = [1]\nmax_iterations = 500\nexpect = \"no_path\"")
+                .unwrap();
+        assert_eq!(p.max_iterations, Some(500));
+        assert_eq!(p.expect, PlanExpect::NoPath);
+        let e = toml::from_str::<PlanSection>("start = [0]\ngoal = [1]\nexpect = \"nopath\"")
+            .unwrap_err();
+        assert!(e.to_string().contains("nopath"), "{e}");
         let e = toml::from_str::<PlanSection>("start = [0]\ngoal = [1]\nplanner = \"rrt\"")
             .unwrap_err();
         assert!(e.to_string().contains("rrt"), "{e}");
@@ -149,12 +196,25 @@ mod tests {
             planner: None,
             time_limit: Some(0.0),
             seed: None,
+            max_iterations: None,
+            expect: PlanExpect::Found,
         };
         assert!(
             p.validate(&r)
                 .unwrap_err()
                 .to_string()
                 .contains("plan.time_limit")
+        );
+        let p = PlanSection {
+            time_limit: None,
+            max_iterations: Some(0),
+            ..p
+        };
+        assert!(
+            p.validate(&r)
+                .unwrap_err()
+                .to_string()
+                .contains("plan.max_iterations")
         );
     }
 }

@@ -7,8 +7,13 @@
 //! [`FP_CLEARANCE`] from every obstacle and inside the workspace box (answered by the
 //! images). Obstacles masked in more than θ cameras are outside the θ assumption; they are
 //! left out of the false-negative truth and counted per scenario.
+//!
+//! When the scenario has a `[plan]`, the planner runs on it (see [`plan`]) and the path is
+//! certified free against the truth; a collision, or an outcome other than the expected one
+//! (`expect`), fails the scenario.
 
 mod masked;
+pub mod plan;
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -22,6 +27,7 @@ use crate::schema::CheckCase;
 use crate::truth::{self, Solid};
 
 pub use masked::is_masked;
+pub use plan::PlanOutcome;
 
 /// Smallest distance to every obstacle for a configuration to count towards the
 /// false-positive rate, m.
@@ -71,6 +77,8 @@ pub struct ScenarioReport {
     pub false_positive_rate: f64,
     /// Obstacles masked in more than θ cameras (left out of the false-negative truth).
     pub excluded_obstacles: Vec<String>,
+    /// The `[plan]` query and its path's validation (none without `[plan]`).
+    pub plan: Option<PlanOutcome>,
 }
 
 impl ScenarioReport {
@@ -84,9 +92,11 @@ impl ScenarioReport {
         self.checks.len() - self.checks_ok()
     }
 
-    /// No false negative and every expectation met.
+    /// No false negative, every expectation met, and the plan (if any) as expected and free.
     pub fn passed(&self) -> bool {
-        self.false_negatives == 0 && self.checks_failed() == 0
+        self.false_negatives == 0
+            && self.checks_failed() == 0
+            && self.plan.as_ref().is_none_or(|p| p.ok)
     }
 }
 
@@ -133,6 +143,7 @@ pub fn run_scenario_with(
     let mut covered: Vec<Solid> = Vec::new();
     let mut all: Vec<Solid> = Vec::new();
     let mut excluded = Vec::new();
+    let mut excluded_solids: Vec<Solid> = Vec::new();
     for (k, o) in scenario.obstacle.iter().enumerate() {
         let p = placed(o);
         let name = o.name.clone().unwrap_or_else(|| format!("obstacle[{k}]"));
@@ -152,6 +163,7 @@ pub fn run_scenario_with(
             covered.push(solid);
         } else {
             excluded.push(name);
+            excluded_solids.push(solid);
         }
     }
     hook(&mut scene);
@@ -202,6 +214,7 @@ pub fn run_scenario_with(
         false_positives: 0,
         false_positive_rate: 0.0,
         excluded_obstacles: excluded,
+        plan: None,
     };
     for _ in 0..samples {
         let q: Vec<f64> = limits
@@ -233,6 +246,13 @@ pub fn run_scenario_with(
     }
     if report.clear_samples > 0 {
         report.false_positive_rate = report.false_positives as f64 / report.clear_samples as f64;
+    }
+    if let Some(p) = &scenario.plan {
+        let truth = plan::PathTruth {
+            covered: &covered,
+            excluded: &excluded_solids,
+        };
+        report.plan = Some(plan::run_plan(loaded, &scene, p, &truth)?);
     }
     Ok(report)
 }

@@ -1,0 +1,399 @@
+//! The `[plan]` query of a scenario, planned and graded: the planner runs with the scenario's
+//! seed under an iteration limit (so the result depends on the seed only) against the same
+//! validity `argus plan` uses (known geometry ∧ image predicate), the path is shortcut and
+//! smoothed like `argus plan` does, and every segment of the result is validated against the
+//! exact 3-D truth.
+//!
+//! Validation is a certificate, not only sampling: each segment is cut into pieces of at most
+//! [`MAX_JOINT_STEP`] per joint; a piece from `a` to `b` is free when the robot's clearances
+//! at its ends add up to at least the piece's travel bound `Σ_k |Δq_k| r_k`
+//! ([`argus_checker::RobotModel::motion_bounds`]): no robot point moves further than that, so
+//! at every instant the robot is clear either from `a` or from `b`. A piece that fails the
+//! bound is bisected; a piece shorter than [`MIN_TRAVEL`] that still fails it is counted as a
+//! collision (a contact closer than that is one).
+
+use argus_checker::GeometrySource;
+use argus_planner::{
+    And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
+    RrtConnect, Termination,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::error::{Result, ScenarioError};
+use crate::load::{LoadedScenario, placed};
+use crate::schema::{PlanExpect, PlanSection};
+use crate::truth::{self, Solid};
+
+/// Largest joint-space step between validated configurations, rad (0.5°).
+pub const MAX_JOINT_STEP: f64 = 0.5 * std::f64::consts::PI / 180.0;
+/// A piece whose travel bound is below this (m) and still cannot be certified is a collision.
+pub const MIN_TRAVEL: f64 = 1e-4;
+/// Iteration budget when `[plan]` gives no `max_iterations`.
+pub const DEFAULT_ITERATIONS: u64 = 2000;
+/// RRT-Connect's extension step (rad), the same as `argus plan`'s default.
+pub const RRT_RANGE: f64 = 0.5;
+/// Collision configurations kept in a report.
+const KEEP: usize = 10;
+
+/// The planned path of a scenario and its validation against the truth.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlanOutcome {
+    /// Planner used.
+    pub planner: String,
+    /// Planner seed.
+    pub seed: u64,
+    /// Iteration budget.
+    pub max_iterations: u64,
+    /// What the scenario expects: `"found"` or `"no_path"`.
+    pub expected: String,
+    /// The planner's status (`found`, `no_path`, `timeout`, `start_in_collision`, ...).
+    pub status: String,
+    /// Iterations the planner used.
+    pub iterations: u64,
+    /// Waypoints of the (simplified) path; 0 without a path.
+    pub waypoints: usize,
+    /// Configurations along the path at which the truth was evaluated.
+    pub validated_samples: usize,
+    /// Pieces of the path that intersect (or come within [`MIN_TRAVEL`] of) an obstacle
+    /// masked in at most θ cameras or a static object.
+    pub collisions: usize,
+    /// Some of those configurations.
+    pub collision_configs: Vec<Vec<f64>>,
+    /// Samples touching an obstacle masked in more than θ cameras (outside the θ assumption:
+    /// reported, not failed).
+    pub excluded_hits: usize,
+    /// Smallest clearance along the path to the validated geometry, m (none without a path).
+    pub min_clearance: Option<f64>,
+    /// Whether the outcome meets the expectation (for `found`: a path with no collision).
+    pub ok: bool,
+}
+
+/// The truth a path is validated against.
+pub(crate) struct PathTruth<'a> {
+    /// Obstacles masked in at most θ cameras.
+    pub covered: &'a [Solid],
+    /// Obstacles masked in more than θ cameras.
+    pub excluded: &'a [Solid],
+}
+
+fn planner_kind(p: &PlanSection) -> PlannerKind {
+    match p.planner {
+        None | Some(crate::PlannerKind::RrtConnect) => PlannerKind::RrtConnect,
+        Some(crate::PlannerKind::Prm) => PlannerKind::Prm,
+        Some(crate::PlannerKind::LazyPrm) => PlannerKind::LazyPrm,
+    }
+}
+
+/// The robot's joint space (unbounded joints over one turn), as `argus plan` builds it.
+pub fn joint_space(robot: &argus_checker::RobotModel) -> argus_planner::Result<JointSpace> {
+    let pi = std::f64::consts::PI;
+    let (mut lo, mut hi, mut names) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..robot.dof() {
+        let j = robot.active_joint(k);
+        lo.push(if j.limits.lower.is_finite() {
+            j.limits.lower
+        } else {
+            -pi
+        });
+        hi.push(if j.limits.upper.is_finite() {
+            j.limits.upper
+        } else {
+            pi
+        });
+        names.push(j.name.clone());
+    }
+    JointSpace::new(lo, hi, names)
+}
+
+/// Plans `plan` on `loaded` against `scene` and validates the result against `truth`.
+pub(crate) fn run_plan(
+    loaded: &LoadedScenario,
+    scene: &argus_checker::Scene,
+    plan: &PlanSection,
+    truth: &PathTruth<'_>,
+) -> Result<PlanOutcome> {
+    let planner_err = |e: argus_planner::PlannerError| ScenarioError::Planner {
+        path: loaded.path.clone(),
+        field: "plan".into(),
+        message: e.to_string(),
+    };
+    let checker = &loaded.checker;
+    let robot = checker.robot();
+    let known = loaded.known_geometry()?;
+    let validity = Counted::new(And(&known, ImageValidity::new(checker, scene)));
+    let space = joint_space(robot).map_err(planner_err)?;
+    let kind = planner_kind(plan);
+    let seed = plan.seed.unwrap_or(1);
+    let max_iterations = plan.max_iterations.unwrap_or(DEFAULT_ITERATIONS);
+    let mut planner = match kind {
+        PlannerKind::RrtConnect => AnyPlanner::RrtConnect(
+            RrtConnect::new(space.clone(), &validity, RRT_RANGE, seed).map_err(planner_err)?,
+        ),
+        _ => AnyPlanner::new(kind, space.clone(), &validity, seed).map_err(planner_err)?,
+    };
+    let term = Termination::iterations(max_iterations);
+    let solution = planner
+        .solve(&plan.start, &plan.goal, &term)
+        .map_err(planner_err)?;
+    let mut out = PlanOutcome {
+        planner: kind.as_str().into(),
+        seed,
+        max_iterations,
+        expected: plan.expect.as_str().into(),
+        status: solution.status.as_str().into(),
+        iterations: solution.iterations,
+        waypoints: 0,
+        validated_samples: 0,
+        collisions: 0,
+        collision_configs: Vec::new(),
+        excluded_hits: 0,
+        min_clearance: None,
+        ok: false,
+    };
+    if solution.is_found() {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let path =
+            argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng);
+        out.waypoints = path.len();
+        validate_path(loaded, &path, truth, &mut out);
+    }
+    out.ok = match plan.expect {
+        PlanExpect::Found => solution.is_found() && out.collisions == 0,
+        PlanExpect::NoPath => matches!(
+            solution.status,
+            PlannerStatus::NoPath | PlannerStatus::Timeout
+        ),
+    };
+    Ok(out)
+}
+
+/// Static objects as solids, with the (robot solid, static) pairs touching at `start` left
+/// out (a base standing on its pedestal): the known geometry excludes contacts present
+/// everywhere, and a valid start has no other.
+fn statics(loaded: &LoadedScenario, start: &[f64]) -> (Vec<Solid>, Vec<(usize, usize)>) {
+    let solids: Vec<Solid> = loaded
+        .scenario
+        .static_objects
+        .iter()
+        .filter_map(|o| {
+            let p = placed(o);
+            truth::solid(&p.shape, &p.origin)
+        })
+        .collect();
+    let body = truth::robot_solids(loaded.checker.robot(), GeometrySource::Visual, start);
+    let mut touching = Vec::new();
+    for (i, b) in body.iter().enumerate() {
+        for (s, st) in solids.iter().enumerate() {
+            if truth::intersects(std::slice::from_ref(b), std::slice::from_ref(st)) {
+                touching.push((i, s));
+            }
+        }
+    }
+    (solids, touching)
+}
+
+/// Clearance of the robot at `q` to `covered` and the statics (pairs in `skip` left out).
+fn clearance(
+    robot: &argus_checker::RobotModel,
+    q: &[f64],
+    covered: &[Solid],
+    statics: &[Solid],
+    skip: &[(usize, usize)],
+) -> (f64, Vec<Solid>) {
+    let body = truth::robot_solids(robot, GeometrySource::Visual, q);
+    let mut d = truth::distance(&body, covered);
+    for (i, b) in body.iter().enumerate() {
+        for (s, st) in statics.iter().enumerate() {
+            if !skip.contains(&(i, s)) {
+                d = d.min(truth::distance(
+                    std::slice::from_ref(b),
+                    std::slice::from_ref(st),
+                ));
+            }
+        }
+    }
+    (d, body)
+}
+
+/// Certifies every segment of `path` (see the module documentation) and fills the counts.
+fn validate_path(
+    loaded: &LoadedScenario,
+    path: &[Vec<f64>],
+    truth: &PathTruth<'_>,
+    out: &mut PlanOutcome,
+) {
+    let robot = loaded.checker.robot();
+    let bounds = robot.motion_bounds(GeometrySource::Visual);
+    let Some(first) = path.first() else {
+        return;
+    };
+    let (statics, skip) = statics(loaded, first);
+    let mut min = f64::INFINITY;
+    let mut eval = |q: &[f64], out: &mut PlanOutcome| {
+        let (d, body) = clearance(robot, q, truth.covered, &statics, &skip);
+        out.validated_samples += 1;
+        if truth::intersects(&body, truth.excluded) {
+            out.excluded_hits += 1;
+        }
+        min = min.min(d);
+        d
+    };
+    let travel = |a: &[f64], b: &[f64]| -> f64 {
+        a.iter()
+            .zip(b)
+            .zip(&bounds)
+            .map(|((x, y), r)| (y - x).abs() * r)
+            .sum()
+    };
+    let lerp = |a: &[f64], b: &[f64], t: f64| -> Vec<f64> {
+        a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
+    };
+    for w in path.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let widest = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (y - x).abs())
+            .fold(0.0, f64::max);
+        let n = ((widest / MAX_JOINT_STEP).ceil() as usize).max(1);
+        let mut prev = a.clone();
+        let mut c_prev = eval(&prev, out);
+        for i in 1..=n {
+            let next = lerp(a, b, i as f64 / n as f64);
+            let c_next = eval(&next, out);
+            // Bisect the piece until its ends' clearances cover its travel.
+            let mut stack = vec![(prev.clone(), c_prev, next.clone(), c_next)];
+            while let Some((p, cp, q, cq)) = stack.pop() {
+                let t = travel(&p, &q);
+                if cp + cq >= t && cp > 0.0 && cq > 0.0 {
+                    continue;
+                }
+                if t < MIN_TRAVEL || cp <= 0.0 || cq <= 0.0 {
+                    out.collisions += 1;
+                    if out.collision_configs.len() < KEEP {
+                        out.collision_configs
+                            .push(if cp <= cq { p.clone() } else { q.clone() });
+                    }
+                    continue;
+                }
+                let m = lerp(&p, &q, 0.5);
+                let cm = eval(&m, out);
+                stack.push((m.clone(), cm, q, cq));
+                stack.push((p, cp, m, cm));
+            }
+            prev = next;
+            c_prev = c_next;
+        }
+    }
+    out.min_clearance = Some(min);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figure3() -> LoadedScenario {
+        let f =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("library/figure3/scenario.toml");
+        crate::load(&f).unwrap()
+    }
+
+    fn outcome() -> PlanOutcome {
+        PlanOutcome {
+            planner: "rrt-connect".into(),
+            seed: 1,
+            max_iterations: 1,
+            expected: "found".into(),
+            status: "found".into(),
+            iterations: 0,
+            waypoints: 2,
+            validated_samples: 0,
+            collisions: 0,
+            collision_configs: Vec::new(),
+            excluded_hits: 0,
+            min_clearance: None,
+            ok: false,
+        }
+    }
+
+    fn obstacles(loaded: &LoadedScenario) -> Vec<Solid> {
+        let o = placed(&loaded.scenario.obstacle[0]);
+        vec![truth::solid(&o.shape, &o.origin).unwrap()]
+    }
+
+    #[test]
+    fn a_path_through_an_obstacle_is_caught_between_samples() {
+        let loaded = figure3();
+        let covered = obstacles(&loaded);
+        let t = PathTruth {
+            covered: &covered,
+            excluded: &[],
+        };
+        // Straight through the 8 cm box at x = 0.4: both ends are clear, the middle is not.
+        let mut out = outcome();
+        validate_path(
+            &loaded,
+            &[vec![-0.8, 0.0, 0.0], vec![1.2, 0.0, 0.0]],
+            &t,
+            &mut out,
+        );
+        assert!(out.collisions > 0, "{out:?}");
+        assert_eq!(out.min_clearance, Some(0.0));
+        // The same motion 0.5 m to the side is certified free.
+        let mut out = outcome();
+        validate_path(
+            &loaded,
+            &[vec![-0.8, 0.6, 0.0], vec![1.2, 0.6, 0.0]],
+            &t,
+            &mut out,
+        );
+        assert_eq!(out.collisions, 0, "{out:?}");
+        let c = out.min_clearance.unwrap();
+        assert!((c - (0.6 - 0.15 - 0.04)).abs() < 1e-6, "{c}");
+        // Hitting an obstacle outside the θ assumption is counted apart.
+        let mut out = outcome();
+        let t = PathTruth {
+            covered: &[],
+            excluded: &covered,
+        };
+        validate_path(
+            &loaded,
+            &[vec![-0.8, 0.0, 0.0], vec![1.2, 0.0, 0.0]],
+            &t,
+            &mut out,
+        );
+        assert_eq!(out.collisions, 0);
+        assert!(out.excluded_hits > 0);
+    }
+
+    #[test]
+    fn a_grazing_piece_is_refined_not_passed() {
+        // A motion whose ends are clear by 2 mm each but whose travel is 2 m: only bisection
+        // can certify it, and it must not skip the box in between.
+        let loaded = figure3();
+        let covered = obstacles(&loaded);
+        let t = PathTruth {
+            covered: &covered,
+            excluded: &[],
+        };
+        let mut out = outcome();
+        // y = 0.191: the body's side (0.15) is 1 mm past the box's far face (0.04): no contact.
+        validate_path(
+            &loaded,
+            &[vec![-0.8, 0.191, 0.0], vec![1.2, 0.191, 0.0]],
+            &t,
+            &mut out,
+        );
+        assert_eq!(out.collisions, 0, "{out:?}");
+        let mut out = outcome();
+        validate_path(
+            &loaded,
+            &[vec![-0.8, 0.189, 0.0], vec![1.2, 0.189, 0.0]],
+            &t,
+            &mut out,
+        );
+        assert!(out.collisions > 0, "{out:?}");
+    }
+}
