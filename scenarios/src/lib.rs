@@ -23,8 +23,8 @@ pub use error::ScenarioError;
 pub use load::{LoadedScenario, load};
 pub use schema::{
     Attached, CameraFrames, CameraOrientation, CameraSection, CheckCase, CheckSection,
-    CheckerSection, GeometryKind, Intrinsics, ObjectSection, PinholeIntrinsics, PlanExpect,
-    PlanSection, PlannerKind, RenderSection, RobotSection, SafetySection, Scenario, ShapeSpec,
-    WorkspaceSection, load_scenario_file, parse_scenario,
+    CheckerSection, GeometryKind, Intrinsics, MaskedSection, ObjectSection, PinholeIntrinsics,
+    PlanExpect, PlanSection, PlannerKind, RenderSection, RobotSection, SafetySection, Scenario,
+    ShapeSpec, WorkspaceSection, load_scenario_file, parse_scenario,
 };
 pub use suite::{ScenarioReport, run_scenario, run_scenario_with};

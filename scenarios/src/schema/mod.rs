@@ -32,7 +32,7 @@ pub use camera::{CameraFrames, CameraOrientation, CameraSection, Intrinsics, Pin
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use params::{CheckerSection, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
-pub use tasks::{CheckCase, CheckSection, PlanExpect, PlanSection, PlannerKind};
+pub use tasks::{CheckCase, CheckSection, MaskedSection, PlanExpect, PlanSection, PlannerKind};
 
 use crate::error::{Result, ScenarioError};
 use rules::Rules;
@@ -77,6 +77,10 @@ pub struct Scenario {
     /// `[[check]]`: expected verdicts for the regression suite.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub check: Vec<CheckSection>,
+    /// `[[masked]]`: cameras in which named obstacles are expected to be masked at the
+    /// current configuration (regression suite).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub masked: Vec<MaskedSection>,
 }
 
 impl Scenario {
@@ -120,6 +124,12 @@ impl Scenario {
         }
         for (i, c) in self.check.iter().enumerate() {
             c.validate(&format!("check[{i}]"), &r)?;
+        }
+        let obstacles: Vec<Option<&str>> =
+            self.obstacle.iter().map(|o| o.name.as_deref()).collect();
+        let cameras: Vec<&str> = self.camera.iter().map(|c| c.name.as_str()).collect();
+        for (i, m) in self.masked.iter().enumerate() {
+            m.validate(&format!("masked[{i}]"), &obstacles, &cameras, &r)?;
         }
         self.validate_joint_vectors(&r)
     }

@@ -1,5 +1,6 @@
-//! The task sections: `[plan]` (a planning query) and `[[check]]` (expected verdicts for the
-//! regression suite).
+//! The task sections: `[plan]` (a planning query), `[[check]]` (expected verdicts for the
+//! regression suite) and `[[masked]]` (in which cameras an obstacle is expected to be masked
+//! at the current configuration).
 
 use serde::{Deserialize, Serialize};
 
@@ -146,6 +147,44 @@ impl CheckSection {
     }
 }
 
+/// A `[[masked]]` entry: the exact set of cameras in which the named obstacle is masked at the
+/// robot's current configuration (hidden behind the robot or inside its dilated image, out of
+/// view, removed by noise suppression), as the suite's ground truth finds it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaskedSection {
+    /// The obstacle's `name` (`obstacle`).
+    pub obstacle: String,
+    /// Camera names (`cameras`); empty = seen whole in every camera.
+    pub cameras: Vec<String>,
+}
+
+impl MaskedSection {
+    /// Checks that the obstacle and the cameras are named in the file; `prefix` is e.g.
+    /// `masked[0]`.
+    pub(crate) fn validate(
+        &self,
+        prefix: &str,
+        obstacles: &[Option<&str>],
+        cameras: &[&str],
+        r: &Rules<'_>,
+    ) -> Result<()> {
+        r.ensure(
+            obstacles.contains(&Some(self.obstacle.as_str())),
+            &format!("{prefix}.obstacle"),
+            || format!("no [[obstacle]] is named \"{}\"", self.obstacle),
+        )?;
+        for (i, c) in self.cameras.iter().enumerate() {
+            r.ensure(
+                cameras.contains(&c.as_str()),
+                &format!("{prefix}.cameras[{i}]"),
+                || format!("no [[camera]] is named \"{c}\""),
+            )?;
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -174,6 +213,25 @@ mod tests {
         assert!(
             toml::from_str::<CheckSection>("q = [0]\ncollision = false\ncase = \"e\"").is_err()
         );
+    }
+
+    #[test]
+    fn masked_entries_name_obstacles_and_cameras() {
+        let r = Rules::new(Path::new("s.toml"));
+        let m: MaskedSection =
+            toml::from_str("obstacle = \"person\"\ncameras = [\"cam0\"]").unwrap();
+        let obstacles = [Some("person"), None];
+        assert!(
+            m.validate("masked[0]", &obstacles, &["cam0", "cam1"], &r)
+                .is_ok()
+        );
+        let e = m
+            .validate("masked[0]", &obstacles, &["cam1"], &r)
+            .unwrap_err();
+        assert!(e.to_string().contains("masked[0].cameras[0]"), "{e}");
+        let e = m.validate("masked[1]", &[None], &["cam0"], &r).unwrap_err();
+        assert!(e.to_string().contains("masked[1].obstacle"), "{e}");
+        assert!(toml::from_str::<MaskedSection>("obstacle = \"p\"\ncamera = []").is_err());
     }
 
     #[test]

@@ -52,6 +52,30 @@ pub struct CheckOutcome {
     pub ok: bool,
 }
 
+/// In which cameras one obstacle is masked at the current configuration.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Masking {
+    /// The obstacle's name (or `obstacle[k]`).
+    pub obstacle: String,
+    /// Names of the cameras masking it, in camera order.
+    pub masked_in: Vec<String>,
+    /// Whether the θ assumption covers it (masked in at most θ cameras).
+    pub covered: bool,
+}
+
+/// One `[[masked]]` entry: expected and actual cameras.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MaskedOutcome {
+    /// The obstacle.
+    pub obstacle: String,
+    /// Expected camera names.
+    pub expected: Vec<String>,
+    /// Cameras the truth finds masking it.
+    pub actual: Vec<String>,
+    /// Whether the two sets agree.
+    pub ok: bool,
+}
+
 /// The suite's result for one scenario.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ScenarioReport {
@@ -59,6 +83,10 @@ pub struct ScenarioReport {
     pub name: String,
     /// The `[[check]]` entries, in file order.
     pub checks: Vec<CheckOutcome>,
+    /// Per obstacle, the cameras masking it at the current configuration.
+    pub masking: Vec<Masking>,
+    /// The `[[masked]]` entries, in file order.
+    pub masked_checks: Vec<MaskedOutcome>,
     /// Configurations sampled.
     pub samples: usize,
     /// The seed of the sample.
@@ -82,14 +110,15 @@ pub struct ScenarioReport {
 }
 
 impl ScenarioReport {
-    /// `[[check]]` entries that matched.
+    /// `[[check]]` and `[[masked]]` entries that matched.
     pub fn checks_ok(&self) -> usize {
         self.checks.iter().filter(|c| c.ok).count()
+            + self.masked_checks.iter().filter(|c| c.ok).count()
     }
 
-    /// `[[check]]` entries that did not match.
+    /// `[[check]]` and `[[masked]]` entries that did not match.
     pub fn checks_failed(&self) -> usize {
-        self.checks.len() - self.checks_ok()
+        self.checks.len() + self.masked_checks.len() - self.checks_ok()
     }
 
     /// No false negative, every expectation met, and the plan (if any) as expected and free.
@@ -144,6 +173,7 @@ pub fn run_scenario_with(
     let mut all: Vec<Solid> = Vec::new();
     let mut excluded = Vec::new();
     let mut excluded_solids: Vec<Solid> = Vec::new();
+    let mut masking = Vec::new();
     for (k, o) in scenario.obstacle.iter().enumerate() {
         let p = placed(o);
         let name = o.name.clone().unwrap_or_else(|| format!("obstacle[{k}]"));
@@ -152,12 +182,18 @@ pub fn run_scenario_with(
             field: format!("obstacle[{k}]"),
             reason: "shape has no exact ground-truth geometry".into(),
         })?;
-        let mut masked = 0;
-        for cam in 0..checker.cameras().len() {
+        let mut masked_in = Vec::new();
+        for (cam, camera) in checker.cameras().iter().enumerate() {
             if is_masked(checker, &scene, cam, k, o, path)? {
-                masked += 1;
+                masked_in.push(camera.name().to_string());
             }
         }
+        let masked = masked_in.len();
+        masking.push(Masking {
+            obstacle: name.clone(),
+            masked_in,
+            covered: masked <= theta,
+        });
         all.push(solid.clone());
         if masked <= theta {
             covered.push(solid);
@@ -166,6 +202,27 @@ pub fn run_scenario_with(
             excluded_solids.push(solid);
         }
     }
+    let masked_checks = scenario
+        .masked
+        .iter()
+        .map(|m| {
+            let actual = masking
+                .iter()
+                .find(|x| x.obstacle == m.obstacle)
+                .map(|x| x.masked_in.clone())
+                .unwrap_or_default();
+            let mut want = m.cameras.clone();
+            want.sort();
+            let mut got = actual.clone();
+            got.sort();
+            MaskedOutcome {
+                obstacle: m.obstacle.clone(),
+                expected: m.cameras.clone(),
+                actual,
+                ok: want == got,
+            }
+        })
+        .collect();
     hook(&mut scene);
     let mut scratch = checker.scratch();
     let mut checks = Vec::with_capacity(scenario.check.len());
@@ -205,6 +262,8 @@ pub fn run_scenario_with(
     let mut report = ScenarioReport {
         name: scenario.name.clone(),
         checks,
+        masking,
+        masked_checks,
         samples,
         seed,
         true_collisions: 0,
