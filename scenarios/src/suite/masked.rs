@@ -2,18 +2,29 @@
 //! its pixels is not seen as an object pixel there (hidden behind the robot or a static
 //! object, inside the dilated robot image, removed by noise suppression), or when it leaves
 //! the image.
+//!
+//! In a distorted camera the checker works on the bilinearly rectified frame, where a rim
+//! pixel of an object blends its colour with what lies behind it. Such a pixel belongs to the
+//! object only in part; whether it clears the difference threshold depends on the colours
+//! involved, not on visibility. The obstacle's pixels are therefore the rectified pixels
+//! whose whole interpolation footprint shows the obstacle (its exact flat colour in the
+//! obstacle-alone rendering); counting the rim would call every obstacle masked in every
+//! distorted camera, leave it out of the false-negative truth, and so test nothing. In an
+//! undistorted camera nothing changes: the frame is not resampled and every obstacle pixel
+//! has the flat colour.
 
 use argus_checker::{Checker, Scene};
 
 use crate::error::{Result, ScenarioError};
-use crate::load::{BACKGROUND, obstacle_objects, placed};
+use crate::load::{BACKGROUND, obstacle_color, obstacle_objects, placed};
 use crate::render::{render_view, tessellate};
 use crate::schema::ObjectSection;
 
 /// Whether obstacle `o` (index `index`) is masked in camera `cam` of `scene`.
 ///
 /// The obstacle is rendered alone (rectified like the frames); it is masked when some pixel
-/// it covers (inside the camera's valid area) is not an obstacle pixel of the scene, or when a
+/// it covers (inside the camera's valid area; in a distorted camera, a pixel whose whole
+/// interpolation footprint it covers) is not an obstacle pixel of the scene, or when a
 /// vertex of its tessellation projects behind the near plane, outside the image or into the
 /// area the camera cannot vouch for.
 pub fn is_masked(
@@ -50,9 +61,12 @@ pub fn is_masked(
             source: Box::new(e),
         })?;
     let obstacle = &scene.cameras[cam].obstacle;
+    // The flat colour `obstacle_objects` gives its first (here: only) object.
+    let color = obstacle_color(0);
     for (x, y, px) in img.enumerate_pixels() {
-        // Pixels outside the valid area read black after rectification and say nothing.
-        if px.0 == BACKGROUND || unseen.get(x, y) {
+        // Pixels outside the valid area read black after rectification and say nothing;
+        // blended rim pixels of a rectified frame are only partly the obstacle's.
+        if px.0 != color || unseen.get(x, y) {
             continue;
         }
         if !obstacle.get(x, y) {
