@@ -13,6 +13,7 @@
 pub mod embedded;
 pub mod error;
 pub mod load;
+pub mod meshgen;
 pub mod render;
 pub mod schema;
 pub mod suite;
