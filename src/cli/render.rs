@@ -1,9 +1,13 @@
 //! `argus render`: a scenario's reference and current frames as PNG files.
+//!
+//! Frames are written into a temporary folder beside the output folder and moved into place
+//! only when all of them are written, so a failed run leaves nothing half-written behind; an
+//! output folder that cannot be created or written is one error line naming it.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::{Result, anyhow};
 
 /// Arguments of `argus render`.
 #[derive(clap::Args, Debug)]
@@ -15,28 +19,74 @@ pub struct RenderArgs {
     pub out: PathBuf,
 }
 
-/// Runs the command. Frames are written under temporary names and renamed at the end, so an
-/// interrupted run leaves nothing that looks complete.
+/// Runs the command.
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let loaded = argus_scenarios::load(&args.scenario)?;
-    let scenario = &loaded.scenario;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create output folder {}", args.out.display()))?;
-    let mut written = Vec::new();
-    for (k, cam) in loaded.checker.cameras().iter().enumerate() {
-        let (reference, current) =
-            argus_scenarios::load::render_frames(scenario, &loaded.checker, k);
-        for (img, kind) in [(reference, "reference"), (current, "current")] {
-            let name = format!("{}_{kind}.png", cam.name());
-            let tmp = args.out.join(format!(".{name}.partial"));
-            img.save_with_format(&tmp, image::ImageFormat::Png)
-                .with_context(|| format!("cannot write {}", tmp.display()))?;
-            written.push((tmp, args.out.join(name)));
+    let out = &args.out;
+    let folder_err = |what: &str, e: &dyn std::fmt::Display| {
+        anyhow!("output folder {}: {what}: {e}", out.display())
+    };
+    if out.exists() && !out.is_dir() {
+        return Err(anyhow!(
+            "output folder {}: exists and is not a folder",
+            out.display()
+        ));
+    }
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent).map_err(|e| folder_err("cannot be created", &e))?;
+    let base = out
+        .file_name()
+        .map_or_else(|| "frames".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = parent.join(format!(".{base}.partial-{}", std::process::id()));
+    std::fs::create_dir(&tmp).map_err(|e| folder_err("cannot be created", &e))?;
+    let result = write_frames(&loaded, &tmp)
+        .map_err(|e| folder_err("cannot be written", &e))
+        .and_then(|names| move_into_place(&tmp, out, &names).map(|()| names));
+    match result {
+        Ok(names) => {
+            for n in names {
+                println!("{}", out.join(n).display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&tmp);
+            Err(e)
         }
     }
-    for (tmp, fin) in &written {
-        std::fs::rename(tmp, fin).with_context(|| format!("cannot write {}", fin.display()))?;
-        println!("{}", fin.display());
+}
+
+/// Renders every camera's frames into `dir`; returns the file names.
+fn write_frames(
+    loaded: &argus_scenarios::LoadedScenario,
+    dir: &Path,
+) -> std::result::Result<Vec<String>, image::ImageError> {
+    let mut names = Vec::new();
+    for (k, cam) in loaded.checker.cameras().iter().enumerate() {
+        let (reference, current) =
+            argus_scenarios::load::render_frames(&loaded.scenario, &loaded.checker, k);
+        for (img, kind) in [(reference, "reference"), (current, "current")] {
+            let name = format!("{}_{kind}.png", cam.name());
+            img.save_with_format(dir.join(&name), image::ImageFormat::Png)?;
+            names.push(name);
+        }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(names)
+}
+
+/// Moves the finished frames from `tmp` to `out`: the whole folder when `out` does not exist
+/// yet, else file by file (renames within one file system), then removes `tmp`.
+fn move_into_place(tmp: &Path, out: &Path, names: &[String]) -> Result<()> {
+    let err =
+        |e: std::io::Error| anyhow!("output folder {}: cannot be written: {e}", out.display());
+    if !out.exists() {
+        return std::fs::rename(tmp, out).map_err(err);
+    }
+    for n in names {
+        std::fs::rename(tmp.join(n), out.join(n)).map_err(err)?;
+    }
+    std::fs::remove_dir(tmp).map_err(err)
 }

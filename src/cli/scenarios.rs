@@ -1,6 +1,8 @@
 //! `argus scenarios`: the regression suite over a folder of scenarios (one subfolder with a
-//! `scenario.toml` each), in parallel across scenarios.
+//! `scenario.toml` each), in parallel across scenarios, with a progress bar on stderr when it
+//! is a terminal.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -25,6 +27,24 @@ pub struct ScenariosArgs {
     /// Seed of the samples.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// No progress bar (it is shown only when stderr is a terminal anyway).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// A bar counting finished scenarios on stderr; hidden with `--quiet` or when stderr is not a
+/// terminal (pipes, files, tests).
+fn progress(args: &ScenariosArgs, total: usize) -> indicatif::ProgressBar {
+    if args.quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    let style =
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} scenarios  {elapsed}  {msg}");
+    if let Ok(style) = style {
+        bar.set_style(style);
+    }
+    bar
 }
 
 /// The default library folder.
@@ -65,17 +85,18 @@ pub fn run(args: ScenariosArgs) -> Result<ExitCode> {
     if files.is_empty() {
         anyhow::bail!("{}: no scenario folders found", dir.display());
     }
+    let bar = progress(&args, files.len());
     let reports: Vec<ScenarioReport> = files
         .par_iter()
-        .map(|(_, file)| {
+        .map(|(name, file)| {
             let loaded = argus_scenarios::load(file)?;
-            Ok(argus_scenarios::run_scenario(
-                &loaded,
-                args.samples,
-                args.seed,
-            )?)
+            let r = argus_scenarios::run_scenario(&loaded, args.samples, args.seed)?;
+            bar.set_message(name.clone());
+            bar.inc(1);
+            Ok(r)
         })
         .collect::<Result<Vec<_>>>()?;
+    bar.finish_and_clear();
     if args.json {
         for r in &reports {
             println!("{}", serde_json::to_string(r)?);

@@ -1,0 +1,185 @@
+//! What bad input gets from `argus render` and `argus scenarios`: one `error:` line naming the
+//! file (and field, or output folder), exit 1, never a panic, and nothing half-written.
+
+mod common;
+
+use std::path::Path;
+
+use common::*;
+
+/// The one error line of a failed run (exit 1, no panic).
+fn one_error_line(o: &std::process::Output) -> String {
+    assert_eq!(o.status.code(), Some(1), "{}\n{}", stdout(o), stderr(o));
+    let err = stderr(o);
+    assert!(!err.contains("panicked"), "{err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning")).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    lines[0].to_string()
+}
+
+/// Entries of `dir` whose names start with `.` (temporary leftovers).
+fn hidden_entries(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect()
+}
+
+#[test]
+fn render_into_a_folder_under_a_regular_file_says_so() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let file = dir.path().join("not_a_folder");
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("frames");
+    let o = argus(
+        &[
+            "render",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let line = one_error_line(&o);
+    assert!(
+        line.contains(&format!("output folder {}", out.display())),
+        "{line}"
+    );
+    assert!(line.contains("cannot be created"), "{line}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    assert!(hidden_entries(dir.path()).is_empty());
+}
+
+#[test]
+fn render_onto_a_regular_file_says_so() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let file = dir.path().join("frames");
+    std::fs::write(&file, "x").unwrap();
+    let o = argus(
+        &[
+            "render",
+            path.to_str().unwrap(),
+            "--out",
+            file.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let line = one_error_line(&o);
+    assert!(
+        line.contains(&format!("output folder {}", file.display()))
+            && line.contains("not a folder"),
+        "{line}"
+    );
+    assert!(hidden_entries(dir.path()).is_empty());
+}
+
+#[test]
+fn render_leaves_only_the_finished_frames() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let out = dir.path().join("a/b/frames");
+    let o = argus(
+        &[
+            "render",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "cam0_current.png",
+            "cam0_reference.png",
+            "cam1_current.png",
+            "cam1_reference.png"
+        ]
+    );
+    assert!(hidden_entries(&dir.path().join("a/b")).is_empty());
+    // Rendering again into the existing folder replaces the frames.
+    let o = argus(
+        &[
+            "render",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 4);
+    assert!(hidden_entries(&dir.path().join("a/b")).is_empty());
+}
+
+/// `argus scenarios` over a library holding one scenario made from FIGURE5 by `edit`.
+fn suite_error(edit: impl Fn(&str) -> String) -> String {
+    let (dir, _) = write_scenario(FIGURE5);
+    let lib = dir.path().join("lib");
+    std::fs::create_dir_all(lib.join("bad")).unwrap();
+    let text = edit(FIGURE5).replace("urdf = \"planar.urdf\"", "urdf = \"../../planar.urdf\"");
+    std::fs::write(lib.join("bad/scenario.toml"), text).unwrap();
+    let o = argus(&["scenarios", lib.to_str().unwrap()], dir.path());
+    one_error_line(&o)
+}
+
+#[test]
+fn an_obstacle_inside_the_robot_is_a_scenario_error() {
+    // The robot's body spans |x|, |y| <= 0.15 at the current configuration.
+    let line = suite_error(|s| {
+        s.replace(
+            "position = [0.6, 0.0, 0.076]",
+            "position = [0.1, 0.0, 0.076]",
+        )
+    });
+    assert!(
+        line.contains("bad/scenario.toml")
+            && line.contains("obstacle[0]")
+            && line.contains("hidden_from_cam0")
+            && line.contains("intersects the robot at its current configuration"),
+        "{line}"
+    );
+}
+
+#[test]
+fn a_negative_size_is_named() {
+    let line =
+        suite_error(|s| s.replacen("size = [0.15, 0.15, 0.15]", "size = [0.15, -0.15, 0.15]", 1));
+    assert!(
+        line.contains("bad/scenario.toml") && line.contains("obstacle[0].size"),
+        "{line}"
+    );
+    assert!(line.contains("-0.15"), "{line}");
+}
+
+#[test]
+fn unknown_keys_of_the_new_sections_are_named_with_the_file() {
+    let line = suite_error(|s| {
+        format!("{s}[plan]\nstart = [0, 0, 0]\ngoal = [0.5, 0.5, 0]\nexpected = \"no_path\"\n")
+    });
+    assert!(
+        line.contains("bad/scenario.toml") && line.contains("expected"),
+        "{line}"
+    );
+    let line = suite_error(|s| format!("{s}[[masked]]\nobstacle = \"visible\"\ncamera = []\n"));
+    assert!(
+        line.contains("bad/scenario.toml") && line.contains("camera"),
+        "{line}"
+    );
+    let line = suite_error(|s| format!("{s}[[masked]]\nobstacle = \"ghost\"\ncameras = []\n"));
+    assert!(
+        line.contains("masked[0].obstacle") && line.contains("ghost"),
+        "{line}"
+    );
+    let line = suite_error(|s| {
+        format!("{s}[plan]\nstart = [0, 0, 0]\ngoal = [0.5, 0.5, 0]\nmax_iterations = 0\n")
+    });
+    assert!(line.contains("plan.max_iterations"), "{line}");
+}
