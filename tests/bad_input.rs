@@ -47,7 +47,11 @@ fn render_into_a_folder_under_a_regular_file_says_so() {
         line.contains(&format!("output folder {}", out.display())),
         "{line}"
     );
-    assert!(line.contains("cannot be created"), "{line}");
+    assert!(
+        line.contains("cannot be created")
+            && line.contains(&format!("{} is a file", file.display())),
+        "{line}"
+    );
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
     assert!(hidden_entries(dir.path()).is_empty());
 }
