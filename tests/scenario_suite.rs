@@ -1,5 +1,9 @@
-//! The scenario regression suite end to end: the whole library passes, `argus scenarios`
-//! reports JSON and exit codes, and a deliberately wrong checker makes the suite fail.
+//! The scenario regression suite end to end: the library passes (a fast subset in every
+//! `cargo test`, the whole library with more samples and seeds behind `--ignored`), `argus
+//! scenarios` reports JSON and exit codes, planned paths are validated against the truth, and
+//! a deliberately wrong checker makes the suite fail.
+//!
+//! `cargo test --release --test scenario_suite -- --ignored` runs the full suite.
 
 mod common;
 
@@ -24,27 +28,94 @@ fn scenario_files() -> Vec<PathBuf> {
     files
 }
 
-#[test]
-fn the_whole_library_passes_without_false_negatives() {
-    let files = scenario_files();
-    assert!(files.len() >= 8, "library has {} scenarios", files.len());
-    for f in files {
-        let loaded = argus_scenarios::load(&f).unwrap();
-        let r = run_scenario(&loaded, 100, 100).unwrap();
-        assert_eq!(r.samples, 100);
+/// The scenarios `cargo test` runs (every feature of the library once; each well under a
+/// second).
+const FAST: [&str; 9] = [
+    "border_obstacle",
+    "distorted_cameras",
+    "figure3",
+    "figure5",
+    "no_path",
+    "outside_workspace",
+    "three_cameras",
+    "ur5_mesh",
+    "ur5_theta2_hidden_two",
+];
+
+/// Runs `file` and asserts it passes: no false negative, every expectation met, the plan as
+/// expected with a path free against the truth.
+fn assert_passes(file: &Path, samples: usize, seed: u64) -> argus_scenarios::ScenarioReport {
+    let loaded = argus_scenarios::load(file).unwrap();
+    let r = run_scenario(&loaded, samples, seed).unwrap();
+    assert_eq!(r.samples, samples);
+    assert_eq!(
+        r.false_negatives, 0,
+        "{} (seed {seed}): false negatives at {:?}",
+        r.name, r.false_negative_configs
+    );
+    let failed: Vec<_> = r.checks.iter().filter(|c| !c.ok).collect();
+    assert!(
+        failed.is_empty(),
+        "{}: failed expectations {failed:?}",
+        r.name
+    );
+    let masked: Vec<_> = r.masked_checks.iter().filter(|c| !c.ok).collect();
+    assert!(masked.is_empty(), "{}: masking {masked:?}", r.name);
+    if let Some(p) = &r.plan {
+        assert!(p.ok, "{}: plan {p:?}", r.name);
         assert_eq!(
-            r.false_negatives, 0,
-            "{}: false negatives at {:?}",
-            r.name, r.false_negative_configs
+            p.collisions, 0,
+            "{}: path collides at {:?}",
+            r.name, p.collision_configs
         );
-        let failed: Vec<_> = r.checks.iter().filter(|c| !c.ok).collect();
+        if p.status == "found" {
+            assert!(p.validated_samples > 2 * p.waypoints, "{p:?}");
+        }
+    }
+    assert!(r.passed());
+    assert!((0.0..=1.0).contains(&r.false_positive_rate));
+    r
+}
+
+#[test]
+fn the_fast_subset_passes_without_false_negatives() {
+    for name in FAST {
+        assert_passes(&library().join(name).join("scenario.toml"), 100, 100);
+    }
+}
+
+#[test]
+#[ignore = "the full suite: cargo test --release --test scenario_suite -- --ignored"]
+fn the_whole_library_passes_with_many_samples_and_seeds() {
+    let files = scenario_files();
+    assert!(files.len() >= 14, "library has {} scenarios", files.len());
+    use rayon::prelude::*;
+    files.par_iter().for_each(|f| {
+        for seed in 1..=3 {
+            assert_passes(f, 1000, seed);
+        }
+    });
+}
+
+#[test]
+fn the_library_has_fourteen_documented_scenarios() {
+    let files = scenario_files();
+    assert!(files.len() >= 14, "library has {} scenarios", files.len());
+    let readme = std::fs::read_to_string(library().join("../README.md")).unwrap();
+    for f in &files {
+        let name = f.parent().unwrap().file_name().unwrap().to_str().unwrap();
         assert!(
-            failed.is_empty(),
-            "{}: failed expectations {failed:?}",
-            r.name
+            readme.contains(&format!("- `{name}` — ")),
+            "scenarios/README.md does not describe {name}"
         );
-        assert!(r.passed());
-        assert!((0.0..=1.0).contains(&r.false_positive_rate));
+        // Every library scenario loads with the frames the checker expects.
+        argus_scenarios::load(f).unwrap();
+    }
+    for name in FAST {
+        assert!(
+            library().join(name).join("scenario.toml").is_file(),
+            "{name}"
+        );
     }
 }
 
@@ -126,4 +197,196 @@ fn a_failing_scenario_exits_one() {
     let o = argus(&["scenarios", lib.to_str().unwrap()], dir.path());
     assert_eq!(o.status.code(), Some(1), "{}\n{}", stdout(&o), stderr(&o));
     assert!(stdout(&o).contains("FAIL"), "{}", stdout(&o));
+}
+
+/// A library scenario's text with `edit` applied, written into a temporary folder (the robot
+/// path made absolute), and loaded.
+fn edited(
+    name: &str,
+    edit: impl Fn(&str) -> String,
+) -> (tempfile::TempDir, argus_scenarios::LoadedScenario) {
+    let text = std::fs::read_to_string(library().join(name).join("scenario.toml")).unwrap();
+    let robots = library().join("robots");
+    let text = edit(&text).replace("\"../robots", &format!("\"{}", robots.display()));
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("scenario.toml");
+    std::fs::write(&file, text).unwrap();
+    let loaded = argus_scenarios::load(&file).unwrap();
+    (dir, loaded)
+}
+
+/// The scene without pseudo-obstacles (the wrong checker of the suite's own tests).
+fn without_pseudo_obstacles(
+    checker: &argus_checker::Checker,
+) -> impl Fn(&mut argus_checker::Scene) + '_ {
+    move |scene: &mut argus_checker::Scene| {
+        for (k, cam) in scene.cameras.iter_mut().enumerate() {
+            let (w, h) = (cam.foreground.width(), cam.foreground.height());
+            *cam = SceneCamera::new(
+                cam.foreground.clone(),
+                cam.robot.clone(),
+                Mask::new(w, h),
+                checker.unseen(k),
+            );
+        }
+    }
+}
+
+#[test]
+fn a_path_through_a_hidden_object_fails_the_suite() {
+    // Figure 3 with a plan from the robot's place to beyond the object hidden from cam0.
+    let plan = "[plan]\nstart = [0.0, 0.0, 0.0]\ngoal = [0.8, 0.0, 0.0]\nseed = 1\nmax_iterations = 3000\n";
+    let (_dir, loaded) = edited("figure3", |t| {
+        t.replace("[[check]]\nq = [0.4", &format!("{plan}[[check]]\nq = [0.4"))
+    });
+    // The real checker: a path round the object, certified free.
+    let r = run_scenario(&loaded, 0, 1).unwrap();
+    let p = r.plan.as_ref().unwrap();
+    assert!(p.ok && p.status == "found" && p.collisions == 0, "{p:?}");
+    assert!(p.min_clearance.unwrap() > 0.0);
+    // Without pseudo-obstacles the object vanishes from cam0, the planner goes straight
+    // through it, and the validation catches it.
+    let hook = without_pseudo_obstacles(&loaded.checker);
+    let r = run_scenario_with(&loaded, 0, 1, &hook).unwrap();
+    let p = r.plan.as_ref().unwrap();
+    assert_eq!(p.status, "found");
+    assert!(p.collisions > 0, "{p:?}");
+    assert!(!p.collision_configs.is_empty());
+    assert!(!p.ok && !r.passed());
+}
+
+#[test]
+fn no_path_is_expected_and_a_found_path_fails_that_expectation() {
+    let (_dir, loaded) = edited("no_path", |t| t.to_string());
+    let r = run_scenario(&loaded, 0, 1).unwrap();
+    let p = r.plan.as_ref().unwrap();
+    assert_eq!(
+        (p.status.as_str(), p.expected.as_str()),
+        ("no_path", "no_path")
+    );
+    assert_eq!(
+        p.iterations, p.max_iterations,
+        "the planner used its whole budget"
+    );
+    assert!(r.passed());
+    // A wall that leaves a 1 m gap at either end: the planner finds a way round.
+    let gap = |t: &str| t.replace("size = [0.1, 3.0, 0.6]", "size = [0.1, 1.0, 0.6]");
+    let (_d, loaded) = edited("no_path", gap);
+    let r = run_scenario(&loaded, 0, 1).unwrap();
+    let p = r.plan.as_ref().unwrap();
+    assert_eq!(p.status, "found");
+    assert_eq!(p.collisions, 0, "{p:?}");
+    assert!(!p.ok && !r.passed(), "found where no_path was expected");
+    // The same without `expect`: a pass.
+    let (_d, loaded) = edited("no_path", |t| gap(t).replace("expect = \"no_path\"\n", ""));
+    let r = run_scenario(&loaded, 0, 1).unwrap();
+    let p = r.plan.as_ref().unwrap();
+    assert!(p.ok && p.expected == "found", "{p:?}");
+}
+
+#[test]
+fn a_wrong_masking_expectation_fails() {
+    // ur5_theta1_hidden_one: the person is behind the arm in cam1 only.
+    let (_dir, loaded) = edited("ur5_theta1_hidden_one", |t| {
+        t.replace("cameras = [\"cam1\"]", "cameras = [\"cam1\", \"cam2\"]")
+    });
+    let r = run_scenario(&loaded, 0, 1).unwrap();
+    let m = &r.masked_checks[0];
+    assert_eq!(
+        (m.obstacle.as_str(), m.actual.as_slice()),
+        ("person", &["cam1".to_string()][..])
+    );
+    assert!(!m.ok && !r.passed());
+    // Moving the arm away unmasks the person: the named hiding is the arm's doing.
+    let (_dir, loaded) = edited("ur5_theta1_hidden_one", |t| {
+        t.replacen(
+            "current = [0.2, -1.87, -0.92, -1.9, -1.94, 0.0]",
+            "current = [1.5708, -1.5708, 0.0, -1.5708, 0.0, 0.0]",
+            1,
+        )
+    });
+    let r = run_scenario(&loaded, 0, 1).unwrap();
+    assert!(r.masking[0].masked_in.is_empty(), "{:?}", r.masking);
+}
+
+#[test]
+fn the_hidden_person_needs_the_pseudo_obstacles() {
+    // θ = 2, the person hidden in two cameras: the case-c entry moving into the part hidden
+    // from cam0 is answered free without reconstruction.
+    let file = library().join("ur5_theta2_hidden_two/scenario.toml");
+    let loaded = argus_scenarios::load(&file).unwrap();
+    let hook = without_pseudo_obstacles(&loaded.checker);
+    let r = run_scenario_with(&loaded, 0, 1, &hook).unwrap();
+    let c = r
+        .checks
+        .iter()
+        .find(|c| c.expected_case.as_deref() == Some("c"))
+        .unwrap();
+    assert!(!c.ok && !c.collision, "{c:?}");
+}
+
+#[test]
+fn the_distorted_cameras_need_rectification() {
+    // Every camera of distorted_cameras moves some pixel by more than 10 px: treating its
+    // frames as pinhole images would misplace everything near the image border.
+    let file = library().join("distorted_cameras/scenario.toml");
+    let loaded = argus_scenarios::load(&file).unwrap();
+    for cam in loaded.checker.cameras() {
+        assert!(
+            cam.distortion().is_some_and(|d| !d.is_zero()),
+            "{}",
+            cam.name()
+        );
+        let (w, h) = (cam.width() as f64 - 1.0, cam.height() as f64 - 1.0);
+        let shift = [
+            (0.0, 0.0),
+            (w, 0.0),
+            (0.0, h),
+            (w, h),
+            (w / 2.0, 0.0),
+            (0.0, h / 2.0),
+        ]
+        .iter()
+        .map(|&(u, v)| {
+            let d = cam.distorted_pixel(u, v);
+            ((d.x - u).powi(2) + (d.y - v).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max);
+        assert!(shift > 10.0, "{}: {shift} px", cam.name());
+    }
+}
+
+#[test]
+fn the_border_obstacle_is_seen_by_the_images() {
+    let file = library().join("border_obstacle/scenario.toml");
+    let r = run_scenario(&argus_scenarios::load(&file).unwrap(), 0, 1).unwrap();
+    // The configurations pushed into its inside half are collisions found in the images,
+    // not by the outside-the-box rule.
+    let hits: Vec<_> = r.checks.iter().filter(|c| c.expected_collision).collect();
+    assert!(hits.len() >= 2);
+    assert!(
+        hits.iter().all(|c| c.ok && c.reason == "images"),
+        "{hits:?}"
+    );
+    assert!(r.masking[0].covered);
+}
+
+#[test]
+fn no_progress_bar_without_a_terminal() {
+    let o = argus(
+        &[
+            "scenarios",
+            library().to_str().unwrap(),
+            "--filter",
+            "figure",
+        ],
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "piped stderr stays quiet");
+    assert!(
+        stdout(&o).contains("3 of 3 scenarios passed"),
+        "{}",
+        stdout(&o)
+    );
 }
