@@ -120,16 +120,17 @@ fn print_table(reports: &[ScenarioReport]) {
         .unwrap_or(8)
         .max(8);
     println!(
-        "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>7}  {:>8}  {:<24}  result",
-        "scenario", "checks ok", "failed", "sample", "FN", "FP rate", "excluded", "plan"
+        "{:<w$}  {:>9}  {:>6}  {:>6}  {:>6}  {:>4}  {:>7}  {:>8}  {:<26}  result",
+        "scenario", "checks ok", "failed", "sample", "coll", "FN", "FP rate", "excluded", "plan"
     );
     for r in reports {
         println!(
-            "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>6.1}%  {:>8}  {:<24}  {}",
+            "{:<w$}  {:>9}  {:>6}  {:>6}  {:>6}  {:>4}  {:>6.1}%  {:>8}  {:<26}  {}",
             r.name,
             r.checks_ok(),
             r.checks_failed(),
             r.samples,
+            r.true_collisions,
             r.false_negatives,
             100.0 * r.false_positive_rate,
             r.excluded_obstacles.len(),
@@ -156,7 +157,7 @@ fn plan_cell(r: &ScenarioReport) -> String {
     match &r.plan {
         None => "-".into(),
         Some(p) if p.status == "found" => {
-            format!("found, {} hits/{} q", p.collisions, p.validated_samples)
+            format!("found, {} hits in {} q", p.collisions, p.validated_samples)
         }
         Some(p) => format!("{} (want {})", p.status, p.expected),
     }
