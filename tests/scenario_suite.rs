@@ -326,6 +326,33 @@ fn the_hidden_person_needs_the_pseudo_obstacles() {
 }
 
 #[test]
+fn an_obstacle_masked_in_more_than_theta_cameras_is_excluded() {
+    // The same scene under θ = 2 and θ = 1: the person hidden in two cameras is covered by
+    // the θ assumption only in the first.
+    for (name, excluded) in [
+        ("ur5_theta2_hidden_two", &[][..]),
+        ("ur5_theta1_hidden_two", &["person".to_string()][..]),
+    ] {
+        let file = library().join(name).join("scenario.toml");
+        let r = run_scenario(&argus_scenarios::load(&file).unwrap(), 0, 1).unwrap();
+        assert_eq!(r.excluded_obstacles, excluded, "{name}");
+        assert_eq!(r.masking[0].masked_in, ["cam0", "cam1"], "{name}");
+    }
+}
+
+#[test]
+fn the_suite_is_deterministic() {
+    // Plans under an iteration limit, seeded samples: two runs give the same report.
+    for name in ["no_path", "ur5_mesh", "border_obstacle"] {
+        let file = library().join(name).join("scenario.toml");
+        let loaded = argus_scenarios::load(&file).unwrap();
+        let a = run_scenario(&loaded, 50, 3).unwrap();
+        let b = run_scenario(&loaded, 50, 3).unwrap();
+        assert_eq!(a, b, "{name}");
+    }
+}
+
+#[test]
 fn the_distorted_cameras_need_rectification() {
     // Every camera of distorted_cameras moves some pixel by more than 10 px: treating its
     // frames as pinhole images would misplace everything near the image border.
