@@ -9,7 +9,8 @@
 //! Not checked here (the loader does it with the URDF, camera model and frames at hand): that
 //! the number of joint values matches the URDF's movable joints, that named links and joints
 //! exist, that files exist, and that every camera sees the workspace box. What is checked:
-//! ranges, unique camera (and obstacle) names, θ < number of cameras, and that all joint
+//! ranges, unique camera (and obstacle) names, that `[[masked]]` entries name existing
+//! obstacles and cameras, θ < number of cameras, and that all joint
 //! vectors of the file (`robot.current`, `plan.start`, `plan.goal`, `check[i].q`) have the
 //! same length.
 //!
