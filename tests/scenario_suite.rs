@@ -417,3 +417,28 @@ fn no_progress_bar_without_a_terminal() {
         stdout(&o)
     );
 }
+
+#[test]
+fn argus_scenarios_json_reports_plans_and_masking() {
+    let o = argus(
+        &[
+            "scenarios",
+            library().to_str().unwrap(),
+            "--filter",
+            "border_obstacle",
+            "--json",
+            "--samples",
+            "10",
+        ],
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
+    let r: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    let p = &r["plan"];
+    assert_eq!(p["status"], "found");
+    assert_eq!(p["collisions"], 0);
+    assert!(p["validated_samples"].as_u64().unwrap() > 10, "{p}");
+    assert!(p["min_clearance"].as_f64().unwrap() > 0.0, "{p}");
+    assert_eq!(r["masking"][0]["obstacle"], "on_the_border");
+    assert_eq!(r["masked_checks"][0]["ok"], true);
+}
