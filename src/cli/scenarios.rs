@@ -1,6 +1,8 @@
 //! `argus scenarios`: the regression suite over a folder of scenarios (one subfolder with a
-//! `scenario.toml` each), in parallel across scenarios.
+//! `scenario.toml` each), in parallel across scenarios, with a progress bar on stderr when it
+//! is a terminal.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -25,6 +27,24 @@ pub struct ScenariosArgs {
     /// Seed of the samples.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// No progress bar (it is shown only when stderr is a terminal anyway).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// A bar counting finished scenarios on stderr; hidden with `--quiet` or when stderr is not a
+/// terminal (pipes, files, tests).
+fn progress(args: &ScenariosArgs, total: usize) -> indicatif::ProgressBar {
+    if args.quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    let style =
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} scenarios  {elapsed}  {msg}");
+    if let Ok(style) = style {
+        bar.set_style(style);
+    }
+    bar
 }
 
 /// The default library folder.
@@ -65,17 +85,18 @@ pub fn run(args: ScenariosArgs) -> Result<ExitCode> {
     if files.is_empty() {
         anyhow::bail!("{}: no scenario folders found", dir.display());
     }
+    let bar = progress(&args, files.len());
     let reports: Vec<ScenarioReport> = files
         .par_iter()
-        .map(|(_, file)| {
+        .map(|(name, file)| {
             let loaded = argus_scenarios::load(file)?;
-            Ok(argus_scenarios::run_scenario(
-                &loaded,
-                args.samples,
-                args.seed,
-            )?)
+            let r = argus_scenarios::run_scenario(&loaded, args.samples, args.seed)?;
+            bar.set_message(name.clone());
+            bar.inc(1);
+            Ok(r)
         })
         .collect::<Result<Vec<_>>>()?;
+    bar.finish_and_clear();
     if args.json {
         for r in &reports {
             println!("{}", serde_json::to_string(r)?);
@@ -99,27 +120,45 @@ fn print_table(reports: &[ScenarioReport]) {
         .unwrap_or(8)
         .max(8);
     println!(
-        "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>7}  {:>8}  result",
-        "scenario", "checks ok", "failed", "sample", "FN", "FP rate", "excluded"
+        "{:<w$}  {:>9}  {:>6}  {:>6}  {:>6}  {:>4}  {:>7}  {:>8}  {:<26}  result",
+        "scenario", "checks ok", "failed", "sample", "coll", "FN", "FP rate", "excluded", "plan"
     );
     for r in reports {
         println!(
-            "{:<w$}  {:>9}  {:>7}  {:>6}  {:>6}  {:>6.1}%  {:>8}  {}",
+            "{:<w$}  {:>9}  {:>6}  {:>6}  {:>6}  {:>4}  {:>6.1}%  {:>8}  {:<26}  {}",
             r.name,
             r.checks_ok(),
             r.checks_failed(),
             r.samples,
+            r.true_collisions,
             r.false_negatives,
             100.0 * r.false_positive_rate,
             r.excluded_obstacles.len(),
+            plan_cell(r),
             if r.passed() { "ok" } else { "FAIL" }
         );
     }
     let passed = reports.iter().filter(|r| r.passed()).count();
+    let hits: usize = reports
+        .iter()
+        .filter_map(|r| r.plan.as_ref())
+        .map(|p| p.collisions)
+        .sum();
     let fns: usize = reports.iter().map(|r| r.false_negatives).sum();
     let failed: usize = reports.iter().map(|r| r.checks_failed()).sum();
     println!(
-        "{passed} of {} scenarios passed; {fns} false negatives, {failed} failed expectations",
+        "{passed} of {} scenarios passed; {fns} false negatives, {failed} failed expectations, {hits} path collisions",
         reports.len()
     );
+}
+
+/// The plan column: status, and for a found path its collisions against the truth.
+fn plan_cell(r: &ScenarioReport) -> String {
+    match &r.plan {
+        None => "-".into(),
+        Some(p) if p.status == "found" => {
+            format!("found, {} hits in {} q", p.collisions, p.validated_samples)
+        }
+        Some(p) => format!("{} (want {})", p.status, p.expected),
+    }
 }

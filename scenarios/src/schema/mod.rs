@@ -9,7 +9,8 @@
 //! Not checked here (the loader does it with the URDF, camera model and frames at hand): that
 //! the number of joint values matches the URDF's movable joints, that named links and joints
 //! exist, that files exist, and that every camera sees the workspace box. What is checked:
-//! ranges, unique camera (and obstacle) names, θ < number of cameras, and that all joint
+//! ranges, unique camera (and obstacle) names, that `[[masked]]` entries name existing
+//! obstacles and cameras, θ < number of cameras, and that all joint
 //! vectors of the file (`robot.current`, `plan.start`, `plan.goal`, `check[i].q`) have the
 //! same length.
 //!
@@ -34,7 +35,7 @@ pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use dynamic::{FaultKind, FaultSection, KeyframeSection, LimitsSection, RunSection};
 pub use params::{CheckerSection, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
-pub use tasks::{CheckCase, CheckSection, PlanSection, PlannerKind};
+pub use tasks::{CheckCase, CheckSection, MaskedSection, PlanExpect, PlanSection, PlannerKind};
 
 use crate::error::{Result, ScenarioError};
 use rules::Rules;
@@ -91,6 +92,10 @@ pub struct Scenario {
     /// `[[fault]]`: camera failures injected into a synthetic run.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fault: Vec<FaultSection>,
+    /// `[[masked]]`: cameras in which named obstacles are expected to be masked at the
+    /// current configuration (regression suite).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub masked: Vec<MaskedSection>,
 }
 
 impl Scenario {
@@ -136,6 +141,12 @@ impl Scenario {
             c.validate(&format!("check[{i}]"), &r)?;
         }
         self.validate_dynamic(&r)?;
+        let obstacles: Vec<Option<&str>> =
+            self.obstacle.iter().map(|o| o.name.as_deref()).collect();
+        let cameras: Vec<&str> = self.camera.iter().map(|c| c.name.as_str()).collect();
+        for (i, m) in self.masked.iter().enumerate() {
+            m.validate(&format!("masked[{i}]"), &obstacles, &cameras, &r)?;
+        }
         self.validate_joint_vectors(&r)
     }
 

@@ -1,5 +1,6 @@
-//! The task sections: `[plan]` (a planning query) and `[[check]]` (expected verdicts for the
-//! regression suite).
+//! The task sections: `[plan]` (a planning query), `[[check]]` (expected verdicts for the
+//! regression suite) and `[[masked]]` (in which cameras an obstacle is expected to be masked
+//! at the current configuration).
 
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +24,41 @@ pub struct PlanSection {
     /// Planner random seed (`seed`, optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    /// Iteration budget (`max_iterations`, optional, > 0): samples the planner may draw. The
+    /// scenario suite plans under this limit alone, so its result depends on the seed only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_iterations: Option<u64>,
+    /// What the scenario suite expects of the query (`expect`, optional, default `"found"`).
+    #[serde(default, skip_serializing_if = "PlanExpect::is_found")]
+    pub expect: PlanExpect,
+}
+
+/// The `expect` key of `[plan]`: `"found"` (default) or `"no_path"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanExpect {
+    /// `"found"`: the planner must find a path, and the path must be free against the truth.
+    #[default]
+    Found,
+    /// `"no_path"`: no free path exists; the planner must end its budget without one (status
+    /// `no_path`, or `timeout` for RRT-Connect, which cannot tell the two apart), with start and
+    /// goal themselves valid.
+    NoPath,
+}
+
+impl PlanExpect {
+    /// `true` for [`PlanExpect::Found`] (the default, left out when serializing).
+    pub fn is_found(&self) -> bool {
+        *self == Self::Found
+    }
+
+    /// The key's value: `"found"` or `"no_path"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Found => "found",
+            Self::NoPath => "no_path",
+        }
+    }
 }
 
 /// The `planner` key: `"rrt-connect"`, `"prm"` or `"lazy-prm"`.
@@ -44,6 +80,9 @@ impl PlanSection {
         r.all_finite("plan.goal", &self.goal)?;
         if let Some(t) = self.time_limit {
             r.positive("plan.time_limit", t)?;
+        }
+        if let Some(n) = self.max_iterations {
+            r.ensure(n > 0, "plan.max_iterations", || "must be > 0, got 0".into())?;
         }
         Ok(())
     }
@@ -108,6 +147,44 @@ impl CheckSection {
     }
 }
 
+/// A `[[masked]]` entry: the exact set of cameras in which the named obstacle is masked at the
+/// robot's current configuration (hidden behind the robot or inside its dilated image, out of
+/// view, removed by noise suppression), as the suite's ground truth finds it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaskedSection {
+    /// The obstacle's `name` (`obstacle`).
+    pub obstacle: String,
+    /// Camera names (`cameras`); empty = seen whole in every camera.
+    pub cameras: Vec<String>,
+}
+
+impl MaskedSection {
+    /// Checks that the obstacle and the cameras are named in the file; `prefix` is e.g.
+    /// `masked[0]`.
+    pub(crate) fn validate(
+        &self,
+        prefix: &str,
+        obstacles: &[Option<&str>],
+        cameras: &[&str],
+        r: &Rules<'_>,
+    ) -> Result<()> {
+        r.ensure(
+            obstacles.contains(&Some(self.obstacle.as_str())),
+            &format!("{prefix}.obstacle"),
+            || format!("no [[obstacle]] is named \"{}\"", self.obstacle),
+        )?;
+        for (i, c) in self.cameras.iter().enumerate() {
+            r.ensure(
+                cameras.contains(&c.as_str()),
+                &format!("{prefix}.cameras[{i}]"),
+                || format!("no [[camera]] is named \"{c}\""),
+            )?;
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,6 +196,15 @@ mod tests {
             toml::from_str("start = [0]\ngoal = [1]\nplanner = \"lazy-prm\"").unwrap();
         assert_eq!(p.planner, Some(PlannerKind::LazyPrm));
         assert!(p.time_limit.is_none() && p.seed.is_none());
+        assert!(p.max_iterations.is_none() && p.expect == PlanExpect::Found);
+        let p: PlanSection =
+            toml::from_str("start = [0]\ngoal = [1]\nmax_iterations = 500\nexpect = \"no_path\"")
+                .unwrap();
+        assert_eq!(p.max_iterations, Some(500));
+        assert_eq!(p.expect, PlanExpect::NoPath);
+        let e = toml::from_str::<PlanSection>("start = [0]\ngoal = [1]\nexpect = \"nopath\"")
+            .unwrap_err();
+        assert!(e.to_string().contains("nopath"), "{e}");
         let e = toml::from_str::<PlanSection>("start = [0]\ngoal = [1]\nplanner = \"rrt\"")
             .unwrap_err();
         assert!(e.to_string().contains("rrt"), "{e}");
@@ -127,6 +213,25 @@ mod tests {
         assert!(
             toml::from_str::<CheckSection>("q = [0]\ncollision = false\ncase = \"e\"").is_err()
         );
+    }
+
+    #[test]
+    fn masked_entries_name_obstacles_and_cameras() {
+        let r = Rules::new(Path::new("s.toml"));
+        let m: MaskedSection =
+            toml::from_str("obstacle = \"person\"\ncameras = [\"cam0\"]").unwrap();
+        let obstacles = [Some("person"), None];
+        assert!(
+            m.validate("masked[0]", &obstacles, &["cam0", "cam1"], &r)
+                .is_ok()
+        );
+        let e = m
+            .validate("masked[0]", &obstacles, &["cam1"], &r)
+            .unwrap_err();
+        assert!(e.to_string().contains("masked[0].cameras[0]"), "{e}");
+        let e = m.validate("masked[1]", &[None], &["cam0"], &r).unwrap_err();
+        assert!(e.to_string().contains("masked[1].obstacle"), "{e}");
+        assert!(toml::from_str::<MaskedSection>("obstacle = \"p\"\ncamera = []").is_err());
     }
 
     #[test]
@@ -149,12 +254,25 @@ mod tests {
             planner: None,
             time_limit: Some(0.0),
             seed: None,
+            max_iterations: None,
+            expect: PlanExpect::Found,
         };
         assert!(
             p.validate(&r)
                 .unwrap_err()
                 .to_string()
                 .contains("plan.time_limit")
+        );
+        let p = PlanSection {
+            time_limit: None,
+            max_iterations: Some(0),
+            ..p
+        };
+        assert!(
+            p.validate(&r)
+                .unwrap_err()
+                .to_string()
+                .contains("plan.max_iterations")
         );
     }
 }
