@@ -78,7 +78,17 @@ pub(crate) fn parts_hit(
     }
     let (wa, wb) = (pa * a.local, pb * b.local);
     if margin > 0.0 {
-        query::distance(&wa, a.shape.as_ref(), &wb, b.shape.as_ref()).map_or(true, |d| d <= margin)
+        // parry 0.25's cuboid–cuboid `distance` can overestimate a gap (dimforge/parry#431: a
+        // box 1 cm from another reported 0.93 m away); `closest_points` gets it right. Either
+        // query reporting a hit is a hit.
+        use query::ClosestPoints;
+        let (sa, sb) = (a.shape.as_ref(), b.shape.as_ref());
+        match query::closest_points(&wa, sa, &wb, sb, margin) {
+            Ok(ClosestPoints::Disjoint) => {
+                query::distance(&wa, sa, &wb, sb).map_or(true, |d| d <= margin)
+            }
+            Ok(_) | Err(_) => true,
+        }
     } else {
         query::intersection_test(&wa, a.shape.as_ref(), &wb, b.shape.as_ref()).unwrap_or(true)
     }
@@ -186,5 +196,33 @@ impl RobotBodies {
     /// Name of link `link` (empty for an index out of range).
     pub fn link_name(&self, link: usize) -> &str {
         self.names.get(link).map_or("", String::as_str)
+    }
+}
+
+#[cfg(test)]
+mod parry_workaround_tests {
+    use super::*;
+    use parry3d_f64::shape::Cuboid;
+
+    fn part(h: [f64; 3]) -> Part {
+        Part {
+            shape: SharedShape::new(Cuboid::new(Vector3::from(h))),
+            local: Isometry3::identity(),
+            center: Point3::origin(),
+            radius: Vector3::from(h).norm(),
+        }
+    }
+
+    #[test]
+    fn a_box_one_centimetre_from_another_is_within_a_two_centimetre_margin() {
+        // parry 0.25's cuboid distance reports this gap as 0.93 m.
+        let (a, b) = (part([0.15, 0.15, 0.5]), part([0.04, 0.04, 0.04]));
+        let (pa, pb) = (
+            Isometry3::translation(0.4, 0.2, 0.501),
+            Isometry3::translation(0.4, 0.0, 0.041),
+        );
+        assert!(parts_hit(&a, &pa, &b, &pb, 0.02));
+        assert!(parts_hit(&b, &pb, &a, &pa, 0.02));
+        assert!(!parts_hit(&a, &pa, &b, &pb, 0.005));
     }
 }
