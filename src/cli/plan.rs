@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use argus_planner::timing::{JointLimits, TimingOptions, Trajectory, time_optimal};
+use argus_planner::timing::{TimingOptions, Trajectory, time_optimal};
 use argus_planner::{
     And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
     Termination,
@@ -185,14 +185,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         }
         return Ok(ExitCode::from(2));
     }
-    let limits = JointLimits {
-        velocity: (0..robot.dof())
-            .map(|k| robot.active_joint(k).limits.velocity)
-            .collect(),
-        acceleration: (0..robot.dof())
-            .map(|k| default_acceleration(robot.active_joint(k).limits.velocity))
-            .collect(),
-    };
+    // `[limits]`, else URDF velocities and twice those per second as accelerations.
+    let limits = argus_scenarios::run::joint_limits(&loaded)?;
     let traj = time_optimal(&path, &limits, &TimingOptions::default())?;
     let out = json!({
         "status": "found",
@@ -211,12 +205,6 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         super::viz::write_plan(v, &loaded, &scene, &path, Some(&traj), "found")?;
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// URDF files give no acceleration limits; this default (2 × the velocity limit per second,
-/// i.e. full speed in half a second) is what the trajectory uses unless overridden.
-fn default_acceleration(velocity: f64) -> f64 {
-    2.0 * velocity
 }
 
 /// RRT-Connect's extension step in joint space (radians): `ARGUS_RRT_RANGE` or 0.5.
