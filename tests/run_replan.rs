@@ -67,9 +67,37 @@ fn a_person_walking_into_the_sweep_is_avoided_and_the_goal_reached_after_they_le
     }
 }
 
+/// camera_fails with cam1's fault of `kind` instead of `dark`.
+fn camera_fails_with(kind: &str) -> RunLog {
+    let text = std::fs::read_to_string(library("camera_fails")).unwrap();
+    let urdf = library("robots").parent().unwrap().join("ur5.urdf");
+    let text = text
+        .replace("urdf = \"../robots/ur5.urdf\"", &format!("urdf = {urdf:?}"))
+        .replace("kind = \"dark\"", &format!("kind = \"{kind}\""));
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("scenario.toml");
+    std::fs::write(&path, text).unwrap();
+    let loaded = argus_scenarios::load(&path).unwrap();
+    argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap()
+}
+
 #[test]
 fn a_camera_going_dark_stops_the_robot_until_it_is_back() {
-    let log = run("camera_fails");
+    check_stop_and_resume(&run("camera_fails"));
+}
+
+#[test]
+fn a_frozen_camera_stops_the_robot_until_it_is_back() {
+    let log = camera_fails_with("freeze");
+    assert!(
+        log.events
+            .iter()
+            .any(|e| e.report.health[1].as_str() == "frozen")
+    );
+    check_stop_and_resume(&log);
+}
+
+fn check_stop_and_resume(log: &RunLog) {
     assert!(log.truth_collision_at.is_none());
     let cam1_bad = |e: &argus_scenarios::run::RunEvent| !e.report.health[1].is_ok();
     // Every frame set in the fault window reports cam1, none outside it.
