@@ -3,6 +3,7 @@
 //! executed motion is graded against the moving obstacles with parry3d.
 
 use argus_checker::{GeometrySource, LiveFrame};
+use argus_planner::replan::ImageReplanner;
 use image::{Rgb, RgbImage};
 
 use super::{RunEvent, RunLog, RunOptions, run_section};
@@ -14,8 +15,11 @@ use crate::render::{RenderObject, add_noise, render_view, tessellate};
 use crate::schema::{FaultKind, ObjectSection};
 use crate::truth;
 
-/// Ground-truth samples per frame period.
+/// Ground-truth samples per frame period (then bisected where the clearances do not certify).
 const TRUTH_STEPS: usize = 8;
+
+/// Halvings of a ground-truth interval before an uncertified one counts as a contact.
+const TRUTH_DEPTH: u32 = 10;
 
 /// The obstacles at time `t`: each named one moved along its keyframes (linear interpolation
 /// of position and, per component, of roll-pitch-yaw).
@@ -79,6 +83,118 @@ fn obstacle_solids(obstacles: &[ObjectSection]) -> Vec<truth::Solid> {
         .collect()
 }
 
+/// The fastest any obstacle point moves between keyframes, m/s. A keyframe that turns an
+/// obstacle makes it infinite (the ground truth then certifies nothing near it and reports
+/// every close approach as a contact: conservative).
+fn keyframe_speed(loaded: &LoadedScenario) -> f64 {
+    let s = &loaded.scenario;
+    let mut v: f64 = 0.0;
+    for o in s.obstacle.iter() {
+        let Some(name) = &o.name else { continue };
+        let mut prev = (0.0, o.position, o.rpy);
+        for k in s.keyframe.iter().filter(|k| &k.obstacle == name) {
+            let rpy = k.rpy.unwrap_or(prev.2);
+            let d = (0..3)
+                .map(|j| (k.position[j] - prev.1[j]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if rpy != prev.2 || (k.t <= prev.0 && d > 0.0) {
+                v = f64::INFINITY;
+            } else if k.t > prev.0 {
+                v = v.max(d / (k.t - prev.0));
+            }
+            prev = (k.t, k.position, rpy);
+        }
+    }
+    v
+}
+
+/// Robot–obstacle clearance at time `tau` (0 when touching; infinite without obstacles).
+fn clearance(loaded: &LoadedScenario, rp: &ImageReplanner, tau: f64) -> f64 {
+    let robot = loaded.checker.robot();
+    let q = rp.replanner().motion().state(tau).0;
+    let robot_now = truth::robot_solids(robot, GeometrySource::Collision, &q);
+    let obstacles = obstacle_solids(&obstacles_at(loaded, tau));
+    if obstacles.is_empty() {
+        return f64::INFINITY;
+    }
+    if truth::intersects(&robot_now, &obstacles) {
+        return 0.0;
+    }
+    truth::distance(&robot_now, &obstacles).max(0.0)
+}
+
+/// The smallest sampled clearance over `[t0, t1]` and the first time a contact cannot be ruled
+/// out: an interval is clear when the clearances at its ends add up to at least how far robot
+/// and obstacles can move in it (the robot's link-travel bound `Σ_k |Δq_k| r_k` of its joint
+/// motion, summed over the straight pieces between waypoints — plus the obstacles' top speed
+/// times its length); otherwise it is halved, [`TRUTH_DEPTH`] times at most, and an interval
+/// still uncertified then counts as a contact.
+fn truth_between(
+    loaded: &LoadedScenario,
+    rp: &ImageReplanner,
+    bounds: &[f64],
+    v_obstacles: f64,
+    t0: f64,
+    t1: f64,
+) -> (f64, Option<f64>) {
+    let motion = rp.replanner().motion();
+    let travel = |a: f64, b: f64| {
+        // Waypoints inside (a, b) are visited: sum the joint travel over the pieces.
+        let mut pts = vec![a];
+        pts.extend(
+            motion
+                .rests_from(a)
+                .into_iter()
+                .map(|(t, _)| t)
+                .filter(|&t| t > a && t < b),
+        );
+        pts.push(b);
+        let robot: f64 = pts
+            .windows(2)
+            .map(|w| {
+                let (qa, qb) = (motion.state(w[0]).0, motion.state(w[1]).0);
+                qa.iter()
+                    .zip(&qb)
+                    .zip(bounds)
+                    .map(|((x, y), r)| (x - y).abs() * r)
+                    .sum::<f64>()
+            })
+            .sum();
+        robot + v_obstacles * (b - a)
+    };
+    let mut min = f64::INFINITY;
+    let mut hit = None;
+    let mut stack: Vec<(f64, f64, f64, f64, u32)> = Vec::new();
+    let steps: Vec<f64> = (0..=TRUTH_STEPS)
+        .map(|i| t0 + (t1 - t0) * i as f64 / TRUTH_STEPS as f64)
+        .collect();
+    let ds: Vec<f64> = steps.iter().map(|&t| clearance(loaded, rp, t)).collect();
+    for (i, w) in steps.windows(2).enumerate() {
+        stack.push((w[0], ds[i], w[1], ds[i + 1], 0));
+    }
+    stack.reverse();
+    while let Some((a, da, b, db, depth)) = stack.pop() {
+        min = min.min(da).min(db);
+        if da == 0.0 {
+            hit = Some(hit.map_or(a, |h: f64| h.min(a)));
+            continue;
+        }
+        if da.is_infinite() || db.is_infinite() || da + db >= travel(a, b) {
+            continue;
+        }
+        if depth >= TRUTH_DEPTH {
+            hit = Some(hit.map_or(a, |h: f64| h.min(a)));
+            continue;
+        }
+        let m = 0.5 * (a + b);
+        let dm = clearance(loaded, rp, m);
+        stack.push((m, dm, b, db, depth + 1));
+        stack.push((a, da, m, dm, depth + 1));
+    }
+    (min, hit)
+}
+
 /// Simulates the scenario's run (see the module docs).
 pub(super) fn simulate(
     loaded: &LoadedScenario,
@@ -107,6 +223,8 @@ pub(super) fn simulate(
     let mut min_distance = f64::INFINITY;
     let mut collision_at = None;
     let mut last_t = 0.0;
+    let bounds = robot.motion_bounds(GeometrySource::Collision);
+    let v_obstacles = keyframe_speed(loaded);
     for frame in 0..frames {
         let t = frame as f64 * period;
         last_t = t;
@@ -158,21 +276,10 @@ pub(super) fn simulate(
             .on_frames(t, &live, None)
             .map_err(|e| super::planner_err(loaded, "run", e))?;
         // Ground truth until the next frame set: the commanded motion against the moving
-        // obstacles.
-        let mut frame_min = f64::INFINITY;
-        for i in 0..TRUTH_STEPS {
-            let tau = t + period * i as f64 / TRUTH_STEPS as f64;
-            let q = rp.replanner().motion().state(tau).0;
-            let robot_now = truth::robot_solids(robot, GeometrySource::Collision, &q);
-            let obstacles = obstacle_solids(&obstacles_at(loaded, tau));
-            if obstacles.is_empty() {
-                continue;
-            }
-            let d = truth::distance(&robot_now, &obstacles).max(0.0);
-            if truth::intersects(&robot_now, &obstacles) && collision_at.is_none() {
-                collision_at = Some(tau);
-            }
-            frame_min = frame_min.min(d);
+        // obstacles, certified between samples.
+        let (frame_min, hit) = truth_between(loaded, &rp, &bounds, v_obstacles, t, t + period);
+        if collision_at.is_none() {
+            collision_at = hit;
         }
         min_distance = min_distance.min(frame_min);
         let arrived = report.decision.action == argus_planner::replan::Action::Arrived;
