@@ -141,7 +141,7 @@ fn a_failed_camera_vouches_for_nothing() {
     let cases: [(usize, Option<&RgbImage>, f64, &str); 4] = [
         (0, None, 2.0, "missing"),
         (1, Some(&next[1]), 1.5, "stale"),
-        (2, Some(&black), 2.0, "dark"),
+        (2, Some(&black), 2.0, "no_contrast"),
         (2, Some(&white[2]), 2.0, "blinded"),
     ];
     for (cam, img, stamp, want) in cases {

@@ -95,7 +95,7 @@ impl CameraHealth {
         matches!(self, CameraHealth::Ok)
     }
 
-    /// A short machine-readable name: `ok`, `missing`, `stale`, `frozen`, `blinded`, `dark`.
+    /// A short machine-readable name: `ok`, `missing`, `stale`, `frozen`, `blinded`, `no_contrast`.
     pub fn as_str(&self) -> &'static str {
         match self {
             CameraHealth::Ok => "ok",
@@ -103,7 +103,7 @@ impl CameraHealth {
             CameraHealth::Stale { .. } => "stale",
             CameraHealth::Frozen => "frozen",
             CameraHealth::Blinded { .. } => "blinded",
-            CameraHealth::NoContrast { .. } => "dark",
+            CameraHealth::NoContrast { .. } => "no_contrast",
         }
     }
 }
