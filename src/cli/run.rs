@@ -55,6 +55,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         planner,
         seed: args.seed,
         linger: None,
+        keep_frames: Default::default(),
     };
     let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
         let bar = indicatif::ProgressBar::new(0);

@@ -10,6 +10,8 @@
 //!   bitmap [`font`] (no system fonts);
 //! * [`coverage_view`]: top and side views of a camera [`Coverage`](argus_checker::Coverage);
 //! * [`plot`]: joint positions and velocities of a trajectory (SVG, plotters);
+//! * [`run_plot`]: a run's timeline, latency histogram and ground-truth distance (SVG);
+//! * [`report`]: the self-checking HTML page of a run report;
 //! * [`output`]: output folders that appear whole or not at all.
 //!
 //! The masks come from the checker; nothing here changes a verdict.
@@ -33,6 +35,8 @@ pub mod montage;
 pub mod output;
 pub mod overlay;
 pub mod plot;
+pub mod report;
+pub mod run_plot;
 
 pub use error::{Result, VizError};
 pub use output::StagedDir;

@@ -3,6 +3,7 @@
 //! frame set and the executed trajectory, graded against the 3-D ground truth when there is
 //! one.
 
+mod keep;
 mod recorded;
 mod synthetic;
 
@@ -16,6 +17,7 @@ use crate::error::{Result, ScenarioError};
 use crate::load::LoadedScenario;
 use crate::schema::RunSection;
 
+pub use keep::{KeepFrames, KeptFrame};
 pub use recorded::{RecordedFrameSet, Recording, read_recording};
 pub use synthetic::obstacles_at;
 
@@ -45,6 +47,8 @@ pub struct RunLog {
     pub truth_min_distance: Option<f64>,
     /// Ground truth: first time the robot touched an obstacle (synthetic runs).
     pub truth_collision_at: Option<f64>,
+    /// The frame sets [`RunOptions::keep_frames`] asked for, in frame order.
+    pub kept: Vec<KeptFrame>,
 }
 
 /// Options of a run that are not in the scenario file.
@@ -58,6 +62,8 @@ pub struct RunOptions {
     pub seed: Option<u64>,
     /// Stop the run this long after the robot arrives (default 0.5 s).
     pub linger: Option<f64>,
+    /// Which frame sets to keep with their frames and scene (default: none).
+    pub keep_frames: KeepFrames,
 }
 
 /// The joint limits for trajectories: `[limits]`, else the URDF velocity limits and twice

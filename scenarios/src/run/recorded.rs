@@ -11,6 +11,7 @@ use argus_checker::LiveFrame;
 use argus_planner::timing::Trajectory;
 use image::RgbImage;
 
+use super::keep::Keeper;
 use super::{RunEvent, RunLog, RunOptions};
 use crate::error::{Result, ScenarioError};
 use crate::load::LoadedScenario;
@@ -159,6 +160,7 @@ pub(super) fn play(
     let mut rp = super::replanner(loaded, opts)?;
     let mut events = Vec::with_capacity(rec.sets.len());
     let mut arrived_at = None;
+    let mut keeper = Keeper::new(opts.keep_frames);
     for (frame, set) in rec.sets.iter().enumerate() {
         let images: Vec<Option<(f64, RgbImage)>> = set
             .frames
@@ -189,6 +191,20 @@ pub(super) fn play(
         let report = rp
             .on_frames(set.t, &live, Some(&set.q))
             .map_err(|e| super::planner_err(loaded, "run.recording", e))?;
+        if keeper.active() {
+            keeper.offer(
+                frame,
+                &report,
+                || {
+                    images
+                        .iter()
+                        .map(|f| f.as_ref().map(|(_, i)| i.clone()))
+                        .collect()
+                },
+                rp.last_validity().map(|v| v.1.scene().clone()),
+                || rp.replanner().motion().path_from(set.t),
+            );
+        }
         if report.decision.action == argus_planner::replan::Action::Arrived && arrived_at.is_none()
         {
             arrived_at = Some(set.t);
@@ -235,5 +251,6 @@ pub(super) fn play(
         arrived_at,
         truth_min_distance: None,
         truth_collision_at: None,
+        kept: keeper.finish(),
     })
 }

@@ -5,6 +5,7 @@
 use argus_checker::{GeometrySource, LiveFrame};
 use image::{Rgb, RgbImage};
 
+use super::keep::Keeper;
 use super::{RunEvent, RunLog, RunOptions, run_section};
 use crate::error::{Result, ScenarioError};
 use crate::load::{
@@ -107,6 +108,7 @@ pub(super) fn simulate(
     let mut min_distance = f64::INFINITY;
     let mut collision_at = None;
     let mut last_t = 0.0;
+    let mut keeper = Keeper::new(opts.keep_frames);
     for frame in 0..frames {
         let t = frame as f64 * period;
         last_t = t;
@@ -157,6 +159,15 @@ pub(super) fn simulate(
         let report = rp
             .on_frames(t, &live, None)
             .map_err(|e| super::planner_err(loaded, "run", e))?;
+        if keeper.active() {
+            keeper.offer(
+                frame,
+                &report,
+                || images.clone(),
+                rp.last_validity().map(|v| v.1.scene().clone()),
+                || rp.replanner().motion().path_from(t),
+            );
+        }
         // Ground truth until the next frame set: the commanded motion against the moving
         // obstacles.
         let mut frame_min = f64::INFINITY;
@@ -203,5 +214,6 @@ pub(super) fn simulate(
         arrived_at,
         truth_min_distance: min_distance.is_finite().then_some(min_distance),
         truth_collision_at: collision_at,
+        kept: keeper.finish(),
     })
 }
