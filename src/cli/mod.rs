@@ -7,6 +7,7 @@ pub mod plan;
 pub mod progress;
 pub mod reference;
 pub mod render;
+pub mod report;
 pub mod run;
 pub mod scenarios;
 pub mod viz;

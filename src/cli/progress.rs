@@ -44,3 +44,38 @@ pub fn spinner<T>(
     pb.finish_and_clear();
     out
 }
+
+/// A bar `label [====] done/total unit` on stderr when progress is [`enabled`], else `None`.
+/// Feed it with [`Bar::update`]; it is cleared when dropped.
+pub fn bar(quiet: bool, label: &str, unit: &str) -> Bar {
+    Bar(enabled(quiet).then(|| {
+        let pb = ProgressBar::new(0);
+        pb.set_style(
+            ProgressStyle::with_template(&format!("{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}"))
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        pb.set_message(label.to_string());
+        pb
+    }))
+}
+
+/// A progress bar that may be switched off (see [`bar`]).
+pub struct Bar(Option<ProgressBar>);
+
+impl Bar {
+    /// Shows `done` of `total`.
+    pub fn update(&self, done: usize, total: usize) {
+        if let Some(pb) = &self.0 {
+            pb.set_length(total as u64);
+            pb.set_position(done as u64);
+        }
+    }
+}
+
+impl Drop for Bar {
+    fn drop(&mut self) {
+        if let Some(pb) = &self.0 {
+            pb.finish_and_clear();
+        }
+    }
+}

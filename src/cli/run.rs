@@ -1,13 +1,12 @@
 //! `argus run`: re-planning over time — a synthetic timed scenario rendered frame by frame, or
 //! a recorded sequence — with an event log per frame set and the executed trajectory.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use argus_planner::PlannerKind;
-use argus_scenarios::run::{RunLog, RunOptions};
+use argus_scenarios::run::{KeepFrames, RunLog, RunOptions};
 use serde_json::json;
 
 /// Arguments of `argus run`.
@@ -31,7 +30,11 @@ pub struct RunArgs {
     /// Also write the result: JSON, or CSV of the executed t,q,qd when the name ends in `.csv`.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// No progress bar.
+    /// Also write an HTML report into DIR: index.html with the timeline, events, snapshots of
+    /// selected frame sets, latency histogram and ground-truth distance, pictures beside it.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
+    /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
 }
@@ -50,32 +53,30 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         .map(PlannerKind::parse)
         .transpose()?;
     let loaded = argus_scenarios::load(&args.scenario)?;
+    // The report folder is checked before the run: a folder that cannot be written fails
+    // at once, and nothing is left of it.
+    let report = args
+        .report
+        .as_deref()
+        .map(argus_viz::StagedDir::new)
+        .transpose()?;
     let opts = RunOptions {
         duration: args.duration,
         planner,
         seed: args.seed,
         linger: None,
-        keep_frames: Default::default(),
+        keep_frames: if report.is_some() {
+            KeepFrames::Changes {
+                max: super::report::SNAPSHOT_CHANGES,
+            }
+        } else {
+            KeepFrames::None
+        },
     };
-    let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
-        let bar = indicatif::ProgressBar::new(0);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar.set_message("run");
-        bar
-    });
-    let mut progress = |done: usize, total: usize| {
-        if let Some(b) = &bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
-        }
+    let log = {
+        let bar = super::progress::bar(args.quiet, "run", "frame sets");
+        argus_scenarios::run::run(&loaded, &opts, &mut |d, n| bar.update(d, n))?
     };
-    let log = argus_scenarios::run::run(&loaded, &opts, &mut progress)?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
     let names: Vec<String> = loaded
         .checker
         .cameras()
@@ -87,6 +88,14 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         println!("{out}");
     } else {
         print_log(&log, &names);
+    }
+    if let Some(out) = report {
+        let bar = super::progress::bar(args.quiet, "report", "snapshots");
+        let index = super::report::write_report(out, &loaded, &log, &mut |d, n| bar.update(d, n))?;
+        drop(bar);
+        if !args.json {
+            println!("report: {}", index.display());
+        }
     }
     if let Some(file) = &args.out {
         let text = match file.extension().and_then(|e| e.to_str()) {
@@ -107,7 +116,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
 }
 
 /// Latency percentile (nearest rank) of `values`, seconds.
-fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
+pub fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
     if values.is_empty() {
         return None;
     }

@@ -115,9 +115,9 @@ fn figure(out: &mut String, f: &Figure) {
         .frame
         .map(|k| format!(" id=\"frame-{k}\""))
         .unwrap_or_default();
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<figure{id}><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
+        "<figure{id}><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
         escape(&f.file),
         escape(&f.caption),
         escape(&f.caption)
