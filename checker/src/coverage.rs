@@ -74,6 +74,9 @@ impl Coverage {
     /// Most cameras a coverage can describe (one bit each).
     pub const MAX_CAMERAS: usize = 64;
 
+    /// Voxel tests between two progress calls of [`compute_with_progress`](Self::compute_with_progress).
+    pub const PROGRESS_STEP: usize = 1 << 14;
+
     /// Computes the coverage of `workspace` by `cameras` on voxels of about `voxel` metres
     /// (each axis tiled by `ceil(extent / voxel)` equal cells), with `occluders` the known
     /// static geometry. Errors: `voxel` not finite and positive, more than
@@ -84,6 +87,20 @@ impl Coverage {
         theta: usize,
         voxel: f64,
         occluders: &[PlacedShape],
+    ) -> Result<Coverage> {
+        Self::compute_with_progress(cameras, workspace, theta, voxel, occluders, &mut |_, _| {})
+    }
+
+    /// [`compute`](Self::compute), calling `progress(done, total)` now and then (every
+    /// [`Coverage::PROGRESS_STEP`] voxel tests and at the end; `total` is the number of voxels
+    /// times one more than the cameras: the static-geometry pass, then one pass per camera).
+    pub fn compute_with_progress(
+        cameras: &[Camera],
+        workspace: &WorkspaceBox,
+        theta: usize,
+        voxel: f64,
+        occluders: &[PlacedShape],
+        progress: &mut dyn FnMut(usize, usize),
     ) -> Result<Coverage> {
         if !(voxel.is_finite() && voxel > 0.0) {
             return Err(CheckerError::InvalidParameter {
@@ -134,9 +151,16 @@ impl Coverage {
             seen: vec![0; total],
             solid: vec![false; total],
         };
+        let steps = total * (cameras.len() + 1);
+        let mut tick = |done: usize| {
+            if done % Self::PROGRESS_STEP == 0 || done == steps {
+                progress(done, steps);
+            }
+        };
         for idx in 0..total {
             let p = cov.centre_of(idx);
             cov.solid[idx] = solids.iter().any(|(s, pose)| s.contains_point(pose, &p));
+            tick(idx + 1);
         }
         let open = cov.solid.iter().filter(|s| !**s).count().max(1);
         for (bit, cam) in cameras.iter().enumerate() {
@@ -164,6 +188,7 @@ impl Coverage {
             let mut far: f64 = 0.0;
             let mut count = 0usize;
             for idx in 0..total {
+                tick((bit + 1) * total + idx + 1);
                 if cov.solid[idx] {
                     continue;
                 }
@@ -421,6 +446,26 @@ mod tests {
         assert!((s.size - 2.0 * s.metres_per_pixel).abs() < 1e-12);
         assert_eq!(c.smallest_object(1, 0).unwrap().pixels, 4);
         assert_eq!(c.smallest_object(0, 20).unwrap().pixels, 6);
+    }
+
+    #[test]
+    fn progress_counts_every_pass_to_the_end() {
+        let cams = [
+            camera("a", [4.0, 0.0, 2.0], [0.0, 0.0, 0.5]),
+            camera("b", [0.0, 4.0, 2.0], [0.0, 0.0, 0.5]),
+        ];
+        let mut calls = Vec::new();
+        // About 40 x 40 x 40 voxels, three passes.
+        let c = Coverage::compute_with_progress(&cams, &unit_box(), 1, 0.025, &[], &mut |d, n| {
+            calls.push((d, n))
+        })
+        .unwrap();
+        let steps = 3 * c.len();
+        assert_eq!(calls.last(), Some(&(steps, steps)));
+        assert_eq!(calls.len(), steps.div_ceil(Coverage::PROGRESS_STEP));
+        assert!(calls.windows(2).all(|w| w[0].0 < w[1].0));
+        let plain = Coverage::compute(&cams, &unit_box(), 1, 0.025, &[]).unwrap();
+        assert_eq!(c.seen, plain.seen);
     }
 
     #[test]

@@ -29,6 +29,9 @@ pub struct CoverageArgs {
     /// One JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// No progress bar (it is drawn on stderr only when that is a terminal).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs the command.
@@ -63,8 +66,18 @@ pub fn run(args: CoverageArgs) -> Result<ExitCode> {
         .with_context(|| format!("{}: workspace", path.display()))?;
     let statics: Vec<_> = scenario.static_objects.iter().map(placed).collect();
     let config = checker_config(&scenario);
-    let cov = Coverage::compute(&cameras, &ws, config.theta, args.voxel, &statics)
-        .with_context(|| format!("{}: coverage", path.display()))?;
+    let cov = {
+        let bar = super::progress::bar(args.quiet, "coverage", "voxel tests");
+        Coverage::compute_with_progress(
+            &cameras,
+            &ws,
+            config.theta,
+            args.voxel,
+            &statics,
+            &mut |d, n| bar.update(d, n),
+        )
+        .with_context(|| format!("{}: coverage", path.display()))?
+    };
     let smallest = cov.smallest_object(config.opening_px, config.min_blob_px);
     if args.json {
         println!("{}", to_json(&scenario.name, &cov, smallest.as_ref()));

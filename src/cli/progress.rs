@@ -49,13 +49,15 @@ pub fn spinner<T>(
 /// Feed it with [`Bar::update`]; it is cleared when dropped.
 pub fn bar(quiet: bool, label: &str, unit: &str) -> Bar {
     Bar(enabled(quiet).then(|| {
-        let pb = ProgressBar::new(0);
-        pb.set_style(
-            ProgressStyle::with_template(&format!("{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}"))
+        // Nothing is drawn before the first update (which brings the length).
+        ProgressBar::new(0)
+            .with_style(
+                ProgressStyle::with_template(&format!(
+                    "{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}"
+                ))
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        pb.set_message(label.to_string());
-        pb
+            )
+            .with_message(label.to_string())
     }))
 }
 

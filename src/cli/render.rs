@@ -17,6 +17,9 @@ pub struct RenderArgs {
     /// Output folder (created); files `NAME_reference.png` and `NAME_current.png` per camera.
     #[arg(long)]
     pub out: PathBuf,
+    /// No progress bar (it is drawn on stderr only when that is a terminal).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs the command.
@@ -53,9 +56,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         .map_or_else(|| "frames".into(), |n| n.to_string_lossy().into_owned());
     let tmp = parent.join(format!(".{base}.partial-{}", std::process::id()));
     std::fs::create_dir(&tmp).map_err(|e| folder_err("cannot be created", &e))?;
-    let result = write_frames(&loaded, &tmp)
+    let bar = super::progress::bar(args.quiet, "render", "frames");
+    let result = write_frames(&loaded, &tmp, &mut |d, n| bar.update(d, n))
         .map_err(|e| folder_err("cannot be written", &e))
         .and_then(|names| move_into_place(&tmp, out, &names).map(|()| names));
+    drop(bar);
     match result {
         Ok(names) => {
             for n in names {
@@ -70,12 +75,16 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     }
 }
 
-/// Renders every camera's frames into `dir`; returns the file names.
+/// Renders every camera's frames into `dir`; returns the file names. `progress(done, total)`
+/// is called after every frame written.
 fn write_frames(
     loaded: &argus_scenarios::LoadedScenario,
     dir: &Path,
+    progress: &mut dyn FnMut(usize, usize),
 ) -> std::result::Result<Vec<String>, image::ImageError> {
     let mut names = Vec::new();
+    let total = 2 * loaded.checker.cameras().len();
+    progress(0, total);
     for (k, cam) in loaded.checker.cameras().iter().enumerate() {
         let (reference, current) =
             argus_scenarios::load::render_frames(&loaded.scenario, &loaded.checker, k);
@@ -83,6 +92,7 @@ fn write_frames(
             let name = format!("{}_{kind}.png", cam.name());
             img.save_with_format(dir.join(&name), image::ImageFormat::Png)?;
             names.push(name);
+            progress(names.len(), total);
         }
     }
     Ok(names)

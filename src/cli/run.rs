@@ -34,8 +34,8 @@ pub struct RunArgs {
     /// selected frame sets, latency histogram and ground-truth distance, pictures beside it.
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
-    /// No progress bars.
-    #[arg(long)]
+    /// No progress bars (they are drawn on stderr only when that is a terminal).
+    #[arg(long, short)]
     pub quiet: bool,
 }
 
