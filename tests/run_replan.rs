@@ -194,6 +194,43 @@ fn a_recorded_sequence_is_played_back_and_a_camera_whose_frames_stop_is_stale() 
 }
 
 #[test]
+fn a_recorded_sequence_gets_a_report_without_ground_truth() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_recording(&tmp.path().join("rec"), 12, 6);
+    let path = recorded_scenario(tmp.path());
+    let report = tmp.path().join("report");
+    let o = common::argus(
+        &[
+            "run",
+            path.to_str().unwrap(),
+            "--json",
+            "--report",
+            report.to_str().unwrap(),
+        ],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+    // --json keeps stdout one JSON document.
+    let v: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
+    assert_eq!(v["events"].as_array().unwrap().len(), 12);
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(html.contains("recorded sequence"));
+    assert!(!html.contains("distance.svg") && !report.join("distance.svg").exists());
+    // Snapshots: the first frame set, the one where cam2 went stale (9), the last (11).
+    for k in [0, 9, 11] {
+        assert!(
+            report.join(format!("frame_{k:04}.png")).is_file(),
+            "frame {k}"
+        );
+        assert!(html.contains(&format!("id=\"frame-{k}\"")), "frame {k}");
+    }
+    assert!(
+        html.contains("cam2: frame stale ("),
+        "the stale camera is listed"
+    );
+}
+
+#[test]
 fn a_malformed_recording_is_an_error_naming_the_file() {
     let tmp = tempfile::tempdir().unwrap();
     write_recording(&tmp.path().join("rec"), 2, 2);
