@@ -153,8 +153,9 @@ pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> 
     Ok(svg)
 }
 
-/// Bin edges for a histogram of `values`: `⌈√n⌉` bins (5 to 30) from 0 to just past the
-/// largest value.
+/// A histogram of `values`: `⌈√n⌉` equal bins (5 to 30) from 0 to just past the largest
+/// value; returns the bin edges (one more than the bins) and the count per bin (negative
+/// values count in the first).
 pub fn histogram(values: &[f64]) -> (Vec<f64>, Vec<usize>) {
     let n = values.len();
     let bins = ((n as f64).sqrt().ceil() as usize).clamp(5, 30);
