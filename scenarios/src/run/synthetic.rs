@@ -6,6 +6,7 @@ use argus_checker::{GeometrySource, LiveFrame};
 use argus_planner::replan::ImageReplanner;
 use image::{Rgb, RgbImage};
 
+use super::keep::Keeper;
 use super::{RunEvent, RunLog, RunOptions, run_section};
 use crate::error::{Result, ScenarioError};
 use crate::load::{
@@ -225,6 +226,7 @@ pub(super) fn simulate(
     let mut last_t = 0.0;
     let bounds = robot.motion_bounds(GeometrySource::Collision);
     let v_obstacles = keyframe_speed(loaded);
+    let mut keeper = Keeper::new(opts.keep_frames);
     for frame in 0..frames {
         let t = frame as f64 * period;
         last_t = t;
@@ -275,6 +277,15 @@ pub(super) fn simulate(
         let report = rp
             .on_frames(t, &live, None)
             .map_err(|e| super::planner_err(loaded, "run", e))?;
+        if keeper.active() {
+            keeper.offer(
+                frame,
+                &report,
+                || images.clone(),
+                rp.last_validity().map(|v| v.1.scene().clone()),
+                || rp.replanner().motion().path_from(t),
+            );
+        }
         // Ground truth until the next frame set: the commanded motion against the moving
         // obstacles, certified between samples.
         let (frame_min, hit) = truth_between(loaded, &rp, &bounds, v_obstacles, t, t + period);
@@ -310,5 +321,6 @@ pub(super) fn simulate(
         arrived_at,
         truth_min_distance: min_distance.is_finite().then_some(min_distance),
         truth_collision_at: collision_at,
+        kept: keeper.finish(),
     })
 }
