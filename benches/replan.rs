@@ -139,17 +139,22 @@ fn replanning(c: &mut Criterion) {
             )
         })
     });
-    g.bench_function("frame set, trajectory kept (scene update + re-validation)", |b| {
-        b.iter(|| {
-            let r = rp.on_frames(0.0, &live(&clear, 0.0), None).unwrap();
-            assert_eq!(r.decision.action, Action::Kept);
-            black_box(r)
-        })
-    });
+    g.bench_function(
+        "frame set, trajectory kept (scene update + re-validation)",
+        |b| {
+            b.iter(|| {
+                let r = rp.on_frames(0.0, &live(&clear, 0.0), None).unwrap();
+                assert_eq!(r.decision.action, Action::Kept);
+                black_box(r)
+            })
+        },
+    );
     // How often the person forces a re-plan that succeeds (printed once).
     let mut probe = replanner(&l, &known);
     probe.on_frames(0.0, &live(&clear, 0.0), None).unwrap();
-    let r = probe.on_frames(PERIOD, &live(&person, PERIOD), None).unwrap();
+    let r = probe
+        .on_frames(PERIOD, &live(&person, PERIOD), None)
+        .unwrap();
     eprintln!(
         "obstacle frame: {} (plan {:?}), latency {:.1} ms",
         r.decision.action.as_str(),
@@ -157,22 +162,25 @@ fn replanning(c: &mut Criterion) {
         r.latency_s() * 1e3
     );
     g.sample_size(10);
-    g.bench_function("frame set, re-planned (scene, validation, planning, timing)", |b| {
-        b.iter_batched(
-            || {
-                let mut rp = replanner(&l, &known);
-                rp.on_frames(0.0, &live(&clear, 0.0), None).unwrap();
-                rp
-            },
-            |mut rp| {
-                let r = rp
-                    .on_frames(PERIOD, &live(&person, PERIOD), None)
-                    .unwrap();
-                black_box(r)
-            },
-            BatchSize::PerIteration,
-        )
-    });
+    g.bench_function(
+        "frame set, re-planned (scene, validation, planning, timing)",
+        |b| {
+            b.iter_batched(
+                || {
+                    // A fresh known-geometry memo per iteration: only this run's first frame warms
+                    // it, as in a real run (not the previous iterations' identical queries).
+                    let mut rp = replanner(&l, &Arc::new((*known).clone()));
+                    rp.on_frames(0.0, &live(&clear, 0.0), None).unwrap();
+                    rp
+                },
+                |mut rp| {
+                    let r = rp.on_frames(PERIOD, &live(&person, PERIOD), None).unwrap();
+                    black_box(r)
+                },
+                BatchSize::PerIteration,
+            )
+        },
+    );
     g.finish();
 }
 

@@ -483,3 +483,69 @@ fn motions_reported_free_are_free_when_sampled_densely() {
     }
     assert!(free > 20 && blocked > 5, "free {free}, blocked {blocked}");
 }
+
+/// Differential test of the motion memo: on random motions of the arm in the cell (some
+/// through the table, some free), asked in random order with repeats, reversals and end
+/// points one bit apart, the memoised answer always equals the unmemoised check's, and both
+/// verdicts occur among the repeats (so a memo answering a neighbour's verdict would be seen).
+#[test]
+fn memoised_motion_verdicts_equal_the_plain_check() {
+    for slots in [4096, 7, 1] {
+        memo_round(known(load("")).with_memo_slots(slots), slots);
+    }
+    // A builder call changes the geometry: nothing memoised before may answer after.
+    let (a, b) = ([FRAC_PI_2, 0.5, 0.5], [-FRAC_PI_2, 0.5, 0.5]);
+    let open = KnownGeometry::new(Arc::new(load(""))).unwrap();
+    let open = open.with_statics(vec![], &[], &sampling()).unwrap();
+    assert!(open.is_motion_valid(&a, &b));
+    let blocked = open.with_statics(cell(), &[], &sampling()).unwrap();
+    assert!(!blocked.is_motion_valid(&a, &b));
+}
+
+/// One run of the memo differential test with `slots` slots (few slots: many evictions and
+/// motions sharing a slot).
+fn memo_round(k: KnownGeometry, slots: usize) {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+    let mut motions: Vec<([f64; 3], [f64; 3])> = Vec::new();
+    for _ in 0..60 {
+        let a = [
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-0.2..0.9),
+            rng.random_range(-1.0..1.5),
+        ];
+        let b = [
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-0.2..0.9),
+            rng.random_range(-1.0..1.5),
+        ];
+        motions.push((a, b));
+        motions.push((b, a));
+        // One bit away from a stored key: must not be answered from the table.
+        let mut c = b;
+        c[2] = f64::from_bits(c[2].to_bits() + 1);
+        motions.push((a, c));
+    }
+    let (mut valid, mut invalid, mut repeats) = (0, 0, 0);
+    for round in 0..3 {
+        for _ in 0..motions.len() {
+            let (a, b) = motions[rng.random_range(0..motions.len())];
+            let plain = k.is_motion_valid_unmemoised(&a, &b);
+            assert_eq!(
+                k.is_motion_valid(&a, &b),
+                plain,
+                "{slots} slots, round {round}: {a:?} -> {b:?}"
+            );
+            repeats += usize::from(round > 0);
+            if plain {
+                valid += 1;
+            } else {
+                invalid += 1;
+            }
+        }
+    }
+    assert!(
+        valid > 20 && invalid > 20 && repeats > 100,
+        "{valid} {invalid}"
+    );
+}

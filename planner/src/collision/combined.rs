@@ -8,6 +8,7 @@ use argus_checker::{CheckerError, GeometrySource, RobotModel};
 use nalgebra::Isometry3;
 
 use super::bodies::RobotBodies;
+use super::memo::MotionMemo;
 use super::sampling::{ContactSampling, Scratch, with_scratch};
 use super::self_collision::SelfCollision;
 use super::static_geometry::StaticGeometry;
@@ -96,7 +97,13 @@ enum Hit {
 /// configuration anywhere on it. The price: motions starting or ending closer than that to an
 /// obstacle are rejected. Joint limits are checked at the end points (the box is convex).
 ///
-/// `Sync`; checks allocate nothing (per-thread scratch buffers).
+/// Motion verdicts are memoised (a bounded table keyed by the exact bits of `a` and `b`, see
+/// `collision/memo.rs`): the same motion asked again — the replanner re-validating the rest
+/// of its trajectory on every frame set, Lazy PRM re-checking roadmap edges in a new frame
+/// generation — is answered from the table with the verdict the check gave it. The builder
+/// methods start a new, empty memo; a clone starts empty too.
+///
+/// `Sync`; checks allocate nothing (per-thread scratch buffers, a memo allocated once).
 #[derive(Debug, Clone)]
 pub struct KnownGeometry {
     robot: Arc<RobotModel>,
@@ -105,6 +112,7 @@ pub struct KnownGeometry {
     statics: Option<StaticGeometry>,
     bounds: Vec<f64>,
     max_step_m: f64,
+    memo: MotionMemo,
 }
 
 impl KnownGeometry {
@@ -124,6 +132,7 @@ impl KnownGeometry {
             statics: None,
             bounds,
             max_step_m: DEFAULT_MAX_STEP_M,
+            memo: MotionMemo::default(),
         })
     }
 
@@ -138,6 +147,7 @@ impl KnownGeometry {
             disabled,
             sampling,
         )?);
+        self.memo = self.memo.emptied();
         Ok(self)
     }
 
@@ -153,6 +163,7 @@ impl KnownGeometry {
         let mut statics = StaticGeometry::new(objects)?;
         statics.ignore_contacts(&self.robot, &self.bodies, ignored, sampling)?;
         self.statics = Some(statics);
+        self.memo = self.memo.emptied();
         Ok(self)
     }
 
@@ -160,7 +171,16 @@ impl KnownGeometry {
     /// (finite, positive).
     pub fn with_max_step(mut self, max_step_m: f64) -> Result<Self> {
         self.max_step_m = positive("max_step_m", max_step_m)?;
+        self.memo = self.memo.emptied();
         Ok(self)
+    }
+
+    /// Sets the number of motion verdicts the memo holds (at least 1; default 4096) and
+    /// empties it. More slots keep more of a large roadmap's edges; each costs `16·dof + 1`
+    /// bytes.
+    pub fn with_memo_slots(mut self, slots: usize) -> Self {
+        self.memo = MotionMemo::new(slots);
+        self
     }
 
     /// The robot model.
@@ -278,8 +298,9 @@ impl StateValidity for KnownGeometry {
     }
 }
 
-impl MotionValidity for KnownGeometry {
-    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+impl KnownGeometry {
+    /// The motion check without the memo (the reference the memoised answers equal).
+    pub fn is_motion_valid_unmemoised(&self, a: &[f64], b: &[f64]) -> bool {
         if self.robot.validate_config(a).is_err() || self.robot.validate_config(b).is_err() {
             return false;
         }
@@ -336,6 +357,17 @@ impl MotionValidity for KnownGeometry {
             s.next = next;
             free
         })
+    }
+}
+
+impl MotionValidity for KnownGeometry {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        if let Some(verdict) = self.memo.get(a, b) {
+            return verdict;
+        }
+        let verdict = self.is_motion_valid_unmemoised(a, b);
+        self.memo.put(a, b, verdict);
+        verdict
     }
 }
 

@@ -20,6 +20,7 @@
 
 mod bodies;
 mod combined;
+mod memo;
 mod sampling;
 mod self_collision;
 mod static_geometry;
