@@ -16,7 +16,7 @@ fn planning(c: &mut Criterion) {
     let l = argus_scenarios::load(&path).expect("default cell loads");
     let scene = l.scene().unwrap();
     let known = l.known_geometry().unwrap();
-    let validity = And(&known, ImageValidity::new(&l.checker, &scene));
+    let validity = And(ImageValidity::new(&l.checker, &scene), &known);
     let robot = l.checker.robot();
     let lo: Vec<f64> = (0..robot.dof())
         .map(|k| robot.active_joint(k).limits.lower)

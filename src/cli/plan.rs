@@ -108,7 +108,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let scene = loaded.scene()?;
     let t0 = Instant::now();
     let known = loaded.known_geometry()?;
-    let validity = Counted::new(And(&known, ImageValidity::new(checker, &scene)));
+    let validity = Counted::new(And(ImageValidity::new(checker, &scene), &known));
     let space = joint_space(robot)?;
     // Start and goal first: a collision there is an answer with the camera and link at fault.
     for (q, status) in [

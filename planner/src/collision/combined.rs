@@ -372,8 +372,11 @@ impl MotionValidity for KnownGeometry {
 }
 
 /// Both checkers must accept: `And(a, b)` is valid when `a` and `b` are (checked in that
-/// order, so put the cheaper one first — usually [`KnownGeometry`] before the image
-/// predicate). Motions are checked by each side's own [`MotionValidity`]: e.g.
+/// order, so put first the side that rejects most cheaply). For planning, the image predicate
+/// goes first: on the default cell it rejects about half the motions RRT-Connect tries, at
+/// about a millisecond each, while [`KnownGeometry`] rejects one in twenty and its sweep of a
+/// motion that passes costs more than that; its state check is cheaper, but planners check
+/// far fewer states than motions. Motions are checked by each side's own [`MotionValidity`]: e.g.
 /// [`KnownGeometry`]'s conservative sampling and a
 /// [`DiscreteMotion`](crate::DiscreteMotion) around the image predicate.
 #[derive(Debug, Clone, Copy, Default)]

@@ -7,8 +7,8 @@
 //! stop of any motion within the limits, `max_j vmax_j / amax_j` (a straight segment's path
 //! limits satisfy `V/A ≤ max_j vmax_j/amax_j`), the same for every frame: a bound that depended
 //! on the commanded motion would validate a new plan with less growth than the next frame
-//! needs for it, and the robot would start and stop on alternate frames. Validity = known
-//! geometry (limits, self-collision, static objects) ∧ the image predicate over that scene.
+//! needs for it, and the robot would start and stop on alternate frames. Validity = the image
+//! predicate over that scene ∧ known geometry (limits, self-collision, static objects).
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -22,8 +22,9 @@ use crate::image_validity::SharedImageValidity;
 use crate::space::JointSpace;
 use crate::timing::JointLimits;
 
-/// The validity of one frame set: known geometry ∧ the image predicate.
-pub type FrameValidity = And<Arc<KnownGeometry>, SharedImageValidity>;
+/// The validity of one frame set: the image predicate ∧ known geometry (image side first, see
+/// [`And`]).
+pub type FrameValidity = And<SharedImageValidity, Arc<KnownGeometry>>;
 
 /// Safety parameters of re-planning on live frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -201,8 +202,8 @@ impl ImageReplanner {
         let scene_s = t_scene.elapsed().as_secs_f64();
         let t_decide = Instant::now();
         let validity = And(
-            self.known.clone(),
             SharedImageValidity::new(self.checker.clone(), Arc::new(live.scene)),
+            self.known.clone(),
         );
         self.last = Some(validity.clone());
         let decision = self.core.step(t, validity)?;

@@ -122,7 +122,7 @@ pub(crate) fn run_plan(
     let checker = &loaded.checker;
     let robot = checker.robot();
     let known = loaded.known_geometry()?;
-    let validity = Counted::new(And(&known, ImageValidity::new(checker, scene)));
+    let validity = Counted::new(And(ImageValidity::new(checker, scene), &known));
     let space = joint_space(robot).map_err(planner_err)?;
     let kind = planner_kind(plan);
     let seed = plan.seed.unwrap_or(1);
