@@ -11,6 +11,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
+use super::bounds::{Bound, far_apart};
 use crate::error::{PlannerError, Result};
 
 /// One convex solid in its owner's frame (a link frame, or the world).
@@ -24,6 +25,8 @@ pub(crate) struct Part {
     pub center: Point3<f64>,
     /// Radius of that sphere.
     pub radius: f64,
+    /// Tighter bounds (a capsule; a box's own faces), in the owner's frame.
+    pub bound: Bound,
 }
 
 impl std::fmt::Debug for Part {
@@ -52,19 +55,44 @@ impl Part {
         let (parry, fix) = to_parry(shape).ok_or_else(|| {
             invalid("the mesh's convex hull is degenerate (flat or too few points)".into())
         })?;
+        let center = Point3::from(origin.translation.vector);
+        let radius = shape.bounding_radius() * (1.0 + 1e-9) + 1e-12;
         Ok(Self {
             shape: parry,
             local: origin * fix,
-            center: Point3::from(origin.translation.vector),
-            radius: shape.bounding_radius() * (1.0 + 1e-9) + 1e-12,
+            center,
+            radius,
+            bound: Bound::new(shape, origin, center, radius),
         })
     }
 }
 
 /// Whether parts `a` (at owner pose `pa`) and `b` (at `pb`) come closer than `margin`
-/// (intersect, for `margin = 0`). A query parry does not support counts as a hit.
+/// (intersect, for `margin = 0`). A query parry does not support counts as a hit. Bounding
+/// spheres, then the tighter [`Bound`]s, rule out pairs proven farther apart before parry
+/// runs ([`parts_hit_exact`] is the same without the latter).
 #[inline]
 pub(crate) fn parts_hit(
+    a: &Part,
+    pa: &Isometry3<f64>,
+    b: &Part,
+    pb: &Isometry3<f64>,
+    margin: f64,
+) -> bool {
+    let (ca, cb) = (pa * a.center, pb * b.center);
+    let reach = a.radius + b.radius + margin;
+    if (ca - cb).norm_squared() > reach * reach {
+        return false;
+    }
+    if far_apart(&a.bound, pa, &b.bound, pb, margin) {
+        return false;
+    }
+    parts_hit_exact(a, pa, b, pb, margin)
+}
+
+/// [`parts_hit`] with only the bounding-sphere test before parry: the reference the bounded
+/// test must agree with.
+pub(crate) fn parts_hit_exact(
     a: &Part,
     pa: &Isometry3<f64>,
     b: &Part,
@@ -205,11 +233,20 @@ mod parry_workaround_tests {
     use parry3d_f64::shape::Cuboid;
 
     fn part(h: [f64; 3]) -> Part {
+        let shape = Shape::Box {
+            size: 2.0 * Vector3::from(h),
+        };
         Part {
             shape: SharedShape::new(Cuboid::new(Vector3::from(h))),
             local: Isometry3::identity(),
             center: Point3::origin(),
             radius: Vector3::from(h).norm(),
+            bound: Bound::new(
+                &shape,
+                &Isometry3::identity(),
+                Point3::origin(),
+                Vector3::from(h).norm(),
+            ),
         }
     }
 
@@ -224,5 +261,100 @@ mod parry_workaround_tests {
         assert!(parts_hit(&a, &pa, &b, &pb, 0.02));
         assert!(parts_hit(&b, &pb, &a, &pa, 0.02));
         assert!(!parts_hit(&a, &pa, &b, &pb, 0.005));
+    }
+}
+
+/// Differential test of the bounded pair test against the exact one (parry after the
+/// bounding spheres only): random boxes, cylinders, capsules, spheres and meshes at random
+/// poses, many of them touching or within a few centimetres, at margins from 0 to 10 cm. The
+/// bounds may only skip pairs parry also finds apart.
+#[cfg(test)]
+mod bound_tests {
+    use std::sync::Arc;
+
+    use argus_checker::geometry::TriMesh;
+    use nalgebra::UnitQuaternion;
+    use rand::{Rng, RngExt, SeedableRng};
+
+    use super::*;
+
+    fn shape(rng: &mut impl Rng) -> Shape {
+        let kind = rng.random_range(0..5);
+        let mut len = || rng.random_range(0.02..0.6);
+        match kind {
+            0 => Shape::Box {
+                size: Vector3::new(len(), len(), len()),
+            },
+            1 => Shape::Cylinder {
+                radius: 0.5 * len(),
+                length: len(),
+            },
+            2 => Shape::Capsule {
+                radius: 0.5 * len(),
+                length: len(),
+            },
+            3 => Shape::Sphere {
+                radius: 0.5 * len(),
+            },
+            _ => Shape::Mesh(Arc::new(TriMesh {
+                vertices: (0..8)
+                    .map(|k| {
+                        Point3::new(
+                            if k & 1 == 0 { -0.1 } else { 0.2 },
+                            if k & 2 == 0 { -0.05 } else { 0.1 },
+                            if k & 4 == 0 { 0.0 } else { 0.3 },
+                        )
+                    })
+                    .collect(),
+                triangles: vec![[0, 1, 2]],
+            })),
+        }
+    }
+
+    fn pose(rng: &mut impl Rng, spread: f64) -> Isometry3<f64> {
+        let mut c = || rng.random_range(-spread..spread);
+        let t = Vector3::new(c(), c(), c());
+        let axis = Vector3::new(c(), c(), c() + 1e-3);
+        let angle = rng.random_range(-3.2..3.2);
+        Isometry3::from_parts(
+            t.into(),
+            UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle),
+        )
+    }
+
+    #[test]
+    fn bounded_pair_test_equals_the_exact_one() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let (mut hits, mut pruned, mut near_pruned) = (0, 0, 0);
+        for n in 0..6000 {
+            let (sa, sb) = (shape(&mut rng), shape(&mut rng));
+            let a = Part::new(&sa, &pose(&mut rng, 0.2), "a").unwrap();
+            let b = Part::new(&sb, &pose(&mut rng, 0.2), "b").unwrap();
+            let (pa, pb) = (pose(&mut rng, 0.4), pose(&mut rng, 0.4));
+            let margin = [0.0, 0.005, 0.02, 0.1][n % 4];
+            let exact = parts_hit_exact(&a, &pa, &b, &pb, margin);
+            let bounded = parts_hit(&a, &pa, &b, &pb, margin);
+            assert_eq!(
+                bounded, exact,
+                "pair {n}: {sa:?} at {pa:?}, {sb:?} at {pb:?}, margin {margin}"
+            );
+            hits += usize::from(exact);
+            let spheres = (pa * a.center - pb * b.center).norm() <= a.radius + b.radius + margin;
+            let skip = far_apart(&a.bound, &pa, &b.bound, &pb, margin);
+            pruned += usize::from(spheres && skip);
+            // Skipped although parry's distance is within 2 cm beyond the margin.
+            let close = query::distance(
+                &(pa * a.local),
+                a.shape.as_ref(),
+                &(pb * b.local),
+                b.shape.as_ref(),
+            )
+            .is_ok_and(|d| d < margin + 0.02);
+            near_pruned += usize::from(skip && close);
+        }
+        assert!(
+            hits > 1000 && pruned > 500 && near_pruned > 20,
+            "{hits} hits, {pruned} pruned, {near_pruned} near"
+        );
     }
 }

@@ -19,6 +19,7 @@
 //! the link poses and interpolated configurations.
 
 mod bodies;
+mod bounds;
 mod combined;
 mod memo;
 mod sampling;
