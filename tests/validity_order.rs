@@ -8,15 +8,14 @@
 use std::path::Path;
 
 use argus_planner::{
-    And, ImageValidity, JointSpace, MotionValidity, Planner, RrtConnect, StateValidity,
-    Termination,
+    And, ImageValidity, JointSpace, MotionValidity, Planner, RrtConnect, StateValidity, Termination,
 };
 use rand::{RngExt, SeedableRng};
 
 #[test]
 fn image_first_gives_the_verdicts_and_plans_of_known_geometry_first() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library/default_cell/scenario.toml");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library/default_cell/scenario.toml");
     let l = argus_scenarios::load(&path).unwrap();
     let scene = l.scene().unwrap();
     let known = l.known_geometry().unwrap();
@@ -53,8 +52,16 @@ fn image_first_gives_the_verdicts_and_plans_of_known_geometry_first() {
                 .unwrap_or(false),
             fresh_known.is_motion_valid_unmemoised(&a, &b),
         );
-        assert_eq!(image_first.is_motion_valid(&a, &b), i && k, "{a:?} -> {b:?}");
-        assert_eq!(known_first.is_motion_valid(&a, &b), i && k, "{a:?} -> {b:?}");
+        assert_eq!(
+            image_first.is_motion_valid(&a, &b),
+            i && k,
+            "{a:?} -> {b:?}"
+        );
+        assert_eq!(
+            known_first.is_motion_valid(&a, &b),
+            i && k,
+            "{a:?} -> {b:?}"
+        );
         assert_eq!(image_first.is_valid(&a), known_first.is_valid(&a));
         free += usize::from(i && k);
         image_rejects += usize::from(!i);
