@@ -142,13 +142,34 @@ impl Rasterizer {
                 continue;
             }
             let slope = (pb[0] - pa[0]) / dv;
-            for r in s0..=s1 {
-                let va = (r as f64 - half).clamp(pa[1], pb[1]);
-                let vb = (r as f64 + half).clamp(pa[1], pb[1]);
-                let xa = pa[0] + (va - pa[1]) * slope;
-                let xb = pa[0] + (vb - pa[1]) * slope;
-                self.lo[r] = self.lo[r].min(xa.min(xb));
-                self.hi[r] = self.hi[r].max(xa.max(xb));
+            // The hot loop. For finite points (projections in front of the near plane) this
+            // is the plain per-row formula `x(clamp(r ± half))` with its min/max: va <= vb,
+            // so with slope >= 0 the rounded xa <= xb (rounding is monotone), else xb <= xa;
+            // plain comparisons replace the NaN-aware f64::min/max (same values for finite
+            // inputs). tests::hot_loop_equals_the_plain_formula compares bit for bit.
+            let (pa0, pa1, pb1) = (pa[0], pa[1], pb[1]);
+            let clamp = |v: f64| {
+                if v < pa1 {
+                    pa1
+                } else if v > pb1 {
+                    pb1
+                } else {
+                    v
+                }
+            };
+            let rising = slope >= 0.0;
+            let rows = self.lo[s0..=s1].iter_mut().zip(&mut self.hi[s0..=s1]);
+            for (k, (lo, hi)) in rows.enumerate() {
+                let r = (s0 + k) as f64;
+                let xa = pa0 + (clamp(r - half) - pa1) * slope;
+                let xb = pa0 + (clamp(r + half) - pa1) * slope;
+                let (mn, mx) = if rising { (xa, xb) } else { (xb, xa) };
+                if mn < *lo {
+                    *lo = mn;
+                }
+                if mx > *hi {
+                    *hi = mx;
+                }
             }
         }
         let wmax = (width - 1) as f64;
@@ -317,6 +338,95 @@ mod tests {
                 assert!(rep.outside, "trial {trial}: outside not reported");
             }
         }
+    }
+
+    /// The per-row formula of the segment pass as it was written first (clamp, f64::min/max).
+    fn plain_rows(pts: &[[f64; 2]], segs: &[[usize; 2]], half: f64, h: usize) -> Vec<(f64, f64)> {
+        let mut rows = vec![(f64::INFINITY, f64::NEG_INFINITY); h];
+        for &[a, b] in segs {
+            let (pa, pb) = (pts[a], pts[b]);
+            let (pa, pb) = if pa[1] <= pb[1] { (pa, pb) } else { (pb, pa) };
+            let s0 = ceil(pa[1] - half - EPS).max(0.0) as usize;
+            let s1f = floor(pb[1] + half + EPS).min(h as f64 - 1.0);
+            if s1f < s0 as f64 {
+                continue;
+            }
+            let dv = pb[1] - pa[1];
+            for r in s0..=s1f as usize {
+                if dv <= 1e-12 {
+                    rows[r].0 = rows[r].0.min(pa[0].min(pb[0]));
+                    rows[r].1 = rows[r].1.max(pa[0].max(pb[0]));
+                    continue;
+                }
+                let slope = (pb[0] - pa[0]) / dv;
+                let va = (r as f64 - half).clamp(pa[1], pb[1]);
+                let vb = (r as f64 + half).clamp(pa[1], pb[1]);
+                let xa = pa[0] + (va - pa[1]) * slope;
+                let xb = pa[0] + (vb - pa[1]) * slope;
+                rows[r].0 = rows[r].0.min(xa.min(xb));
+                rows[r].1 = rows[r].1.max(xa.max(xb));
+            }
+        }
+        rows
+    }
+
+    /// Differential test of the hot loop: on random polygons (steep, flat, tiny, huge, rising
+    /// and falling edges, pixel half-sizes 0.5 to 12.5) the spans equal, bit for bit, those
+    /// the plain per-row formula gives.
+    #[test]
+    fn hot_loop_equals_the_plain_formula() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(71);
+        let (w, h) = (320u32, 240u32);
+        let mut r = Rasterizer::new(w, h);
+        let mut spans = 0;
+        for trial in 0..3000 {
+            let n = rng.random_range(1..12);
+            let scale = [0.3, 4.0, 40.0, 400.0][trial % 4];
+            let c = [
+                rng.random_range(-20.0..340.0),
+                rng.random_range(-20.0..260.0),
+            ];
+            let pts: Vec<[f64; 2]> = (0..n)
+                .map(|_| {
+                    [
+                        c[0] + rng.random_range(-scale..scale),
+                        c[1] + rng.random_range(-scale..scale)
+                            * if trial % 7 == 0 { 1e-13 } else { 1.0 },
+                    ]
+                })
+                .collect();
+            let segs: Vec<[usize; 2]> = (0..n).flat_map(|a| (a..n).map(move |b| [a, b])).collect();
+            let half = rng.random_range(0.5..12.5);
+            let want = plain_rows(&pts, &segs, half, h as usize);
+            let mut got = Vec::new();
+            let _ = r.raster(
+                (w, h),
+                &pts,
+                segs.iter().copied(),
+                half,
+                (0, h - 1),
+                |y, x0, x1| {
+                    got.push((y, x0, x1));
+                    false
+                },
+            );
+            let wmax = (w - 1) as f64;
+            let expect: Vec<(u32, u32, u32)> = want
+                .iter()
+                .enumerate()
+                .filter(|(_, (l, hi))| l <= hi)
+                .filter_map(|(y, &(l, hi))| {
+                    let (x0, x1) = (
+                        ceil(l - half - EPS).max(0.0),
+                        floor(hi + half + EPS).min(wmax),
+                    );
+                    (x0 <= x1).then_some((y as u32, x0 as u32, x1 as u32))
+                })
+                .collect();
+            assert_eq!(got, expect, "trial {trial}");
+            spans += got.len();
+        }
+        assert!(spans > 10_000, "{spans} spans");
     }
 
     #[test]
