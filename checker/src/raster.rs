@@ -352,10 +352,10 @@ mod tests {
                 continue;
             }
             let dv = pb[1] - pa[1];
-            for r in s0..=s1f as usize {
+            for (r, row) in rows.iter_mut().enumerate().take(s1f as usize + 1).skip(s0) {
                 if dv <= 1e-12 {
-                    rows[r].0 = rows[r].0.min(pa[0].min(pb[0]));
-                    rows[r].1 = rows[r].1.max(pa[0].max(pb[0]));
+                    row.0 = row.0.min(pa[0].min(pb[0]));
+                    row.1 = row.1.max(pa[0].max(pb[0]));
                     continue;
                 }
                 let slope = (pb[0] - pa[0]) / dv;
@@ -363,8 +363,8 @@ mod tests {
                 let vb = (r as f64 + half).clamp(pa[1], pb[1]);
                 let xa = pa[0] + (va - pa[1]) * slope;
                 let xb = pa[0] + (vb - pa[1]) * slope;
-                rows[r].0 = rows[r].0.min(xa.min(xb));
-                rows[r].1 = rows[r].1.max(xa.max(xb));
+                row.0 = row.0.min(xa.min(xb));
+                row.1 = row.1.max(xa.max(xb));
             }
         }
         rows
