@@ -16,7 +16,6 @@ use std::sync::Mutex;
 /// Default number of slots (each holds one motion's end points and verdict).
 pub(crate) const DEFAULT_SLOTS: usize = 4096;
 
-#[derive(Debug)]
 struct Table {
     /// End point length the table was laid out for (0 until the first store).
     dof: usize,
@@ -27,10 +26,18 @@ struct Table {
 }
 
 /// The memo (see the module docs). `Sync`; cloning gives an empty memo of the same size.
-#[derive(Debug)]
 pub(crate) struct MotionMemo {
     capacity: usize,
     table: Mutex<Table>,
+}
+
+impl std::fmt::Debug for MotionMemo {
+    /// The size only (the table holds thousands of keys).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MotionMemo")
+            .field("capacity", &self.capacity)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Clone for MotionMemo {
