@@ -125,13 +125,19 @@ fn replanning(c: &mut Criterion) {
     let mut rp = replanner(&l, &known);
     let first = rp.on_frames(0.0, &live(&clear, 0.0), None).unwrap();
     assert_eq!(first.decision.action, Action::Resumed, "{first:?}");
-    let remaining = rp.replanner().motion().path_from(0.0);
+    let motion = rp.replanner().motion().clone();
     let validity = rp.last_validity().unwrap().clone();
+    // A different instant of the motion per iteration: its first segment, from where the robot
+    // is then, is a new query each time (as on every new frame set).
+    let mut instant = 0u64;
 
     let mut g = c.benchmark_group("replan");
     g.sample_size(20).measurement_time(Duration::from_secs(10));
     g.bench_function("re-validate the remaining trajectory", |b| {
         b.iter(|| {
+            instant += 1;
+            let t = (instant as f64 * 0.001_37) % motion.t_end().max(1e-3);
+            let remaining = motion.path_from(t);
             black_box(
                 remaining
                     .windows(2)
@@ -167,7 +173,9 @@ fn replanning(c: &mut Criterion) {
         |b| {
             b.iter_batched(
                 || {
-                    let mut rp = replanner(&l, &known);
+                    // A fresh known-geometry memo per iteration: only this run's first frame warms
+                    // it, as in a real run (not the previous iterations' identical queries).
+                    let mut rp = replanner(&l, &Arc::new((*known).clone()));
                     rp.on_frames(0.0, &live(&clear, 0.0), None).unwrap();
                     rp
                 },

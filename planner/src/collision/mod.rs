@@ -19,7 +19,9 @@
 //! the link poses and interpolated configurations.
 
 mod bodies;
+mod bounds;
 mod combined;
+mod memo;
 mod sampling;
 mod self_collision;
 mod static_geometry;
