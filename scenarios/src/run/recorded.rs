@@ -201,7 +201,7 @@ pub(super) fn play(
                         .map(|f| f.as_ref().map(|(_, i)| i.clone()))
                         .collect()
                 },
-                rp.last_validity().map(|v| v.1.scene().clone()),
+                rp.last_validity().map(|v| v.0.scene().clone()),
                 || rp.replanner().motion().path_from(set.t),
             );
         }

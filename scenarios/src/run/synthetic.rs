@@ -282,7 +282,7 @@ pub(super) fn simulate(
                 frame,
                 &report,
                 || images.clone(),
-                rp.last_validity().map(|v| v.1.scene().clone()),
+                rp.last_validity().map(|v| v.0.scene().clone()),
                 || rp.replanner().motion().path_from(t),
             );
         }
