@@ -45,7 +45,7 @@ fn main() -> Result<()> {
     if sets.is_empty() {
         bail!("{}: no frame-set folders", frames_dir.display());
     }
-    let space = joint_space(checker.robot())?;
+    let space = JointSpace::from_robot(checker.robot())?;
     for (n, set) in sets.iter().enumerate() {
         // One frame per camera, in camera order.
         let frames = checker
@@ -65,27 +65,6 @@ fn main() -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// The robot's joint space; unbounded joints sampled over one turn.
-fn joint_space(robot: &argus_checker::RobotModel) -> Result<JointSpace> {
-    let pi = std::f64::consts::PI;
-    let (mut lo, mut hi, mut names) = (Vec::new(), Vec::new(), Vec::new());
-    for k in 0..robot.dof() {
-        let j = robot.active_joint(k);
-        lo.push(if j.limits.lower.is_finite() {
-            j.limits.lower
-        } else {
-            -pi
-        });
-        hi.push(if j.limits.upper.is_finite() {
-            j.limits.upper
-        } else {
-            pi
-        });
-        names.push(j.name.clone());
-    }
-    Ok(JointSpace::new(lo, hi, names)?)
 }
 
 fn read_png(path: &Path) -> Result<image::RgbImage> {

@@ -109,7 +109,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let t0 = Instant::now();
     let known = loaded.known_geometry()?;
     let validity = Counted::new(And(ImageValidity::new(checker, &scene), &known));
-    let space = joint_space(robot)?;
+    let space = JointSpace::from_robot(robot)?;
     // Start and goal first: a collision there is an answer with the camera and link at fault.
     for (q, status) in [
         (&start, PlannerStatus::StartInCollision),
@@ -223,27 +223,6 @@ fn known_link(c: &argus_planner::collision::Collision) -> Option<String> {
         CollisionKind::Static { link, .. } => Some(link.clone()),
         _ => None,
     }
-}
-
-/// The robot's joint space; unbounded (continuous) joints are sampled over one turn.
-fn joint_space(robot: &argus_checker::RobotModel) -> Result<JointSpace> {
-    let (mut lo, mut hi, mut names) = (Vec::new(), Vec::new(), Vec::new());
-    for k in 0..robot.dof() {
-        let j = robot.active_joint(k);
-        let (a, b) = (j.limits.lower, j.limits.upper);
-        lo.push(if a.is_finite() {
-            a
-        } else {
-            -std::f64::consts::PI
-        });
-        hi.push(if b.is_finite() {
-            b
-        } else {
-            std::f64::consts::PI
-        });
-        names.push(j.name.clone());
-    }
-    Ok(JointSpace::new(lo, hi, names)?)
 }
 
 fn emit(args: &PlanArgs, out: &serde_json::Value, traj: Option<&Trajectory>) -> Result<()> {

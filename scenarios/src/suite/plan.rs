@@ -88,23 +88,7 @@ fn planner_kind(p: &PlanSection) -> PlannerKind {
 
 /// The robot's joint space (unbounded joints over one turn), as `argus plan` builds it.
 pub fn joint_space(robot: &argus_checker::RobotModel) -> argus_planner::Result<JointSpace> {
-    let pi = std::f64::consts::PI;
-    let (mut lo, mut hi, mut names) = (Vec::new(), Vec::new(), Vec::new());
-    for k in 0..robot.dof() {
-        let j = robot.active_joint(k);
-        lo.push(if j.limits.lower.is_finite() {
-            j.limits.lower
-        } else {
-            -pi
-        });
-        hi.push(if j.limits.upper.is_finite() {
-            j.limits.upper
-        } else {
-            pi
-        });
-        names.push(j.name.clone());
-    }
-    JointSpace::new(lo, hi, names)
+    JointSpace::from_robot(robot)
 }
 
 /// Plans `plan` on `loaded` against `scene` and validates the result against `truth`.
