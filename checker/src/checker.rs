@@ -540,35 +540,18 @@ impl Checker {
             }),
             blocks: Some(&sc.occupied_blocks),
         };
-        // Block level first: if the robot image meets no occupied block, it meets nothing.
+        // Block level first, piece by piece: a piece is rasterized in pixels only in the rows
+        // of the block rows where it met an occupied block (its other pixels cannot meet an
+        // occupied pixel); if no piece met one, the robot image meets nothing.
         let blocks = &sc.occupied_blocks;
-        let mut any_block = false;
-        let coarse = self.geometry.block_spans(
-            &self.cameras[k],
-            &scratch.poses,
-            half,
-            Some(roi),
-            &mut scratch.silhouette,
-            |y, a, b| {
-                any_block = blocks.any_in_span(y, a, b);
-                any_block
-            },
-        );
-        if !any_block {
-            let unseen = coarse.unseen();
-            return CameraHit {
-                obstacle: false,
-                pseudo: unseen,
-                unseen,
-            };
-        }
         let mut hit = CameraHit::default();
-        let rep = self.geometry.spans(
+        let (any_block, rep) = self.geometry.two_level_spans(
             &self.cameras[k],
             &scratch.poses,
             half,
             Some(roi),
             &mut scratch.silhouette,
+            |y, a, b| blocks.any_in_span(y, a, b),
             |y, a, b| {
                 if !sc.occupied.any_in_span(y, a, b) {
                     return false;
@@ -582,6 +565,14 @@ impl Checker {
                 hit.obstacle && (fast || hit.pseudo)
             },
         );
+        if !any_block {
+            let unseen = rep.unseen();
+            return CameraHit {
+                obstacle: false,
+                pseudo: unseen,
+                unseen,
+            };
+        }
         if rep.unseen() {
             hit.unseen = true;
             hit.pseudo = true;

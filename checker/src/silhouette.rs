@@ -84,6 +84,7 @@ impl RobotGeometry {
             pts: Vec::with_capacity(self.max_vertices),
             front: Vec::with_capacity(self.max_faces),
             raster: Rasterizer::new(width, height),
+            block_pts: Vec::with_capacity(self.max_vertices),
         }
     }
 
@@ -128,7 +129,17 @@ impl RobotGeometry {
     where
         F: FnMut(u32, u32, u32) -> bool,
     {
-        self.spans_impl(camera, poses, half, roi, None, scratch, emit)
+        self.spans_impl(
+            camera,
+            poses,
+            half,
+            roi,
+            None,
+            scratch,
+            |_, _, _| true,
+            emit,
+        )
+        .1
     }
 
     /// [`RobotGeometry::spans`] at block resolution: emits the [`ROI_BLOCK`]² blocks (rows and
@@ -153,23 +164,88 @@ impl RobotGeometry {
             camera.width().div_ceil(ROI_BLOCK),
             camera.height().div_ceil(ROI_BLOCK),
         );
-        self.spans_impl(camera, poses, half, roi, Some(blocks), scratch, emit)
+        self.spans_impl(
+            camera,
+            poses,
+            half,
+            roi,
+            Some((blocks, false)),
+            scratch,
+            |_, _, _| true,
+            emit,
+        )
+        .1
     }
 
+    /// Two levels per piece: its [`RobotGeometry::block_spans`] first, where `block_hit(y, x0,
+    /// x1)` says whether a block span can matter (it never stops the stream); then, if some did,
+    /// its [`RobotGeometry::spans`] restricted to the pixel rows of the first through the last
+    /// block row that did. Every pixel span the plain call would emit that meets a block
+    /// `block_hit` accepts is emitted, in the same order; `emit` returns `true` to stop.
+    /// Returns whether any block span mattered, and the report, whose `outside` and `near` are
+    /// the plain call's (pieces without such a block take `outside` from their extents and do
+    /// not count towards `inside`).
     #[allow(clippy::too_many_arguments)]
-    fn spans_impl<F>(
+    pub fn two_level_spans<G, F>(
         &self,
         camera: &Camera,
         poses: &[Isometry3<f64>],
         half: f64,
         roi: Option<Roi<'_>>,
-        coarse: Option<(u32, u32)>,
         scratch: &mut SilhouetteScratch,
-        mut emit: F,
-    ) -> SilhouetteReport
+        block_hit: G,
+        emit: F,
+    ) -> (bool, SilhouetteReport)
     where
+        G: FnMut(u32, u32, u32) -> bool,
         F: FnMut(u32, u32, u32) -> bool,
     {
+        let blocks = (
+            camera.width().div_ceil(ROI_BLOCK),
+            camera.height().div_ceil(ROI_BLOCK),
+        );
+        self.spans_impl(
+            camera,
+            poses,
+            half,
+            roi,
+            Some((blocks, true)),
+            scratch,
+            block_hit,
+            emit,
+        )
+    }
+
+    /// `coarse`: block image size and whether to go on to pixels (two levels); `block_hit`
+    /// is used by the two-level mode only. Returns whether a block mattered (two levels).
+    #[allow(clippy::too_many_arguments)]
+    fn spans_impl<G, F>(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        roi: Option<Roi<'_>>,
+        coarse: Option<((u32, u32), bool)>,
+        scratch: &mut SilhouetteScratch,
+        mut block_hit: G,
+        mut emit: F,
+    ) -> (bool, SilhouetteReport)
+    where
+        G: FnMut(u32, u32, u32) -> bool,
+        F: FnMut(u32, u32, u32) -> bool,
+    {
+        let two_level = matches!(coarse, Some((_, true)));
+        let coarse = coarse.and_then(|(size, two)| (!two).then_some(size));
+        let mut any_block = false;
+        let fine_rows = match roi {
+            Some(r) => (r.rect.y0, r.rect.y1),
+            None => (0, camera.height().saturating_sub(1)),
+        };
+        let block_size = (
+            camera.width().div_ceil(ROI_BLOCK),
+            camera.height().div_ceil(ROI_BLOCK),
+        );
+        let block_half = 0.5 + (half - 0.5) / ROI_BLOCK as f64;
         let mut report = SilhouetteReport::default();
         let k = camera.intrinsics();
         let (w, h) = (camera.width() as f64, camera.height() as f64);
@@ -273,6 +349,45 @@ impl RobotGeometry {
                     out
                 }
             };
+            let mut rows = rows;
+            if two_level {
+                let s = 1.0 / ROI_BLOCK as f64;
+                scratch.block_pts.clear();
+                scratch.block_pts.extend(
+                    scratch
+                        .pts
+                        .iter()
+                        .map(|p| [(p[0] + 0.5) * s - 0.5, (p[1] + 0.5) * s - 0.5]),
+                );
+                let (mut first, mut last) = (u32::MAX, 0);
+                let block_rows = (fine_rows.0 / ROI_BLOCK, fine_rows.1 / ROI_BLOCK);
+                let _ = scratch.raster.raster(
+                    block_size,
+                    &scratch.block_pts,
+                    segs.clone(),
+                    block_half,
+                    block_rows,
+                    |y, a, b| {
+                        if block_hit(y, a, b) {
+                            first = first.min(y);
+                            last = last.max(y);
+                        }
+                        false
+                    },
+                );
+                if first > last {
+                    report.outside |=
+                        reaches_outside(&scratch.pts, half, (camera.width(), camera.height()));
+                    continue;
+                }
+                any_block = true;
+                rows = (
+                    fine_rows.0.max(first * ROI_BLOCK),
+                    fine_rows
+                        .1
+                        .min(last.saturating_mul(ROI_BLOCK).saturating_add(ROI_BLOCK - 1)),
+                );
+            }
             let res = scratch
                 .raster
                 .raster(size, &scratch.pts, segs, raster_half, rows, &mut emit);
@@ -288,10 +403,10 @@ impl RobotGeometry {
             report.inside |= r.inside;
             if stopped {
                 report.stopped = true;
-                return report;
+                return (any_block, report);
             }
         }
-        report
+        (any_block, report)
     }
 
     /// The robot's image in `camera` at `poses` as a mask, pixels touched with half-size
@@ -370,6 +485,7 @@ pub struct SilhouetteScratch {
     pts: Vec<[f64; 2]>,
     front: Vec<u8>,
     raster: Rasterizer,
+    block_pts: Vec<[f64; 2]>,
 }
 
 impl SilhouetteScratch {
@@ -378,5 +494,6 @@ impl SilhouetteScratch {
         self.raster.fits(width, height)
             && self.pts.capacity() >= geometry.max_vertices
             && self.front.capacity() >= geometry.max_faces
+            && self.block_pts.capacity() >= geometry.max_vertices
     }
 }
