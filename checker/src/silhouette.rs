@@ -182,7 +182,9 @@ impl RobotGeometry {
     /// its [`RobotGeometry::spans`] restricted to the pixel rows of the first through the last
     /// block row that did. Every pixel span the plain call would emit that meets a block
     /// `block_hit` accepts is emitted, in the same order; `emit` returns `true` to stop.
-    /// Returns whether any block span mattered, and the report, whose `outside` and `near` are
+    /// Pieces at most two block rows tall skip the block pass and go to pixels directly.
+    /// Returns whether any piece went on to pixels (if none did, nothing was emitted), and
+    /// the report, whose `outside` and `near` are
     /// the plain call's (pieces without such a block take `outside` from their extents and do
     /// not count towards `inside`).
     #[allow(clippy::too_many_arguments)]
@@ -350,7 +352,18 @@ impl RobotGeometry {
                 }
             };
             let mut rows = rows;
-            if two_level {
+            // A piece at most two block rows tall (dilation included) goes straight to pixels:
+            // its block pass would cost about as much as it saves (exact either way; a piece
+            // that meets nothing emits nothing that matters).
+            let (vmin, vmax) = scratch
+                .pts
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), p| {
+                    (l.min(p[1]), u.max(p[1]))
+                });
+            if two_level && vmax - vmin + 2.0 * half <= 2.0 * ROI_BLOCK as f64 {
+                any_block = true;
+            } else if two_level {
                 let s = 1.0 / ROI_BLOCK as f64;
                 scratch.block_pts.clear();
                 scratch.block_pts.extend(

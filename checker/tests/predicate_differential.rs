@@ -39,10 +39,10 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
 fn camera_hits_and_verdicts_match_the_plain_reference() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
     let (mut free, mut blocked, mut hits) = (0, 0, 0);
-    for seed in 0..20 {
+    for seed in 0..40 {
         let sc = random_scene(7300 + seed);
         // Larger margins stand in for the grown midpoints of motion checks.
-        let margin = [0, 1, 3, 8, 20][seed as usize % 5];
+        let margin = [0, 1, 12, 20, 30][seed as usize % 5];
         let config = CheckerConfig {
             robot_margin_px: margin,
             ..*sc.checker.config()
@@ -58,7 +58,7 @@ fn camera_hits_and_verdicts_match_the_plain_reference() {
         let fg = foreground(&ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let mut s = ch.scratch();
-        for _ in 0..60 {
+        for _ in 0..80 {
             let q = [
                 rng.random_range(-1.45..1.45),
                 rng.random_range(-1.45..1.45),
