@@ -11,3 +11,12 @@ pub mod report;
 pub mod run;
 pub mod scenarios;
 pub mod viz;
+
+/// Writes `text` to `file` under a temporary name, then renames it into place, so a failure
+/// never leaves a half-written file pretending to be complete.
+pub fn write_atomically(file: &std::path::Path, text: &str) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let tmp = file.with_extension("partial");
+    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", file.display()))?;
+    std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))
+}

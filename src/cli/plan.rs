@@ -241,9 +241,7 @@ fn emit(args: &PlanArgs, out: &serde_json::Value, traj: Option<&Trajectory>) -> 
             ),
             _ => serde_json::to_string_pretty(out)?,
         };
-        let tmp = file.with_extension("partial");
-        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", file.display()))?;
-        std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))?;
+        super::write_atomically(file, &text)?;
     }
     Ok(())
 }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use argus_planner::PlannerKind;
 use argus_scenarios::run::{KeepFrames, RunLog, RunOptions};
 use serde_json::json;
@@ -102,9 +102,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             Some("csv") => log.executed.to_csv(),
             _ => serde_json::to_string_pretty(&out)?,
         };
-        let tmp = file.with_extension("partial");
-        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", file.display()))?;
-        std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))?;
+        super::write_atomically(file, &text)?;
     }
     Ok(if log.truth_collision_at.is_some() {
         ExitCode::from(3)

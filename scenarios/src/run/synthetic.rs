@@ -10,9 +10,9 @@ use super::keep::Keeper;
 use super::{RunEvent, RunLog, RunOptions, run_section};
 use crate::error::{Result, ScenarioError};
 use crate::load::{
-    BACKGROUND, LoadedScenario, obstacle_color, placed, robot_object, static_objects,
+    BACKGROUND, LoadedScenario, obstacle_objects, placed, robot_object, static_objects,
 };
-use crate::render::{RenderObject, add_noise, render_view, tessellate};
+use crate::render::{add_noise, render_view};
 use crate::schema::{FaultKind, ObjectSection};
 use crate::truth;
 
@@ -58,22 +58,7 @@ pub fn obstacles_at(loaded: &LoadedScenario, t: f64) -> Vec<ObjectSection> {
         .collect()
 }
 
-fn render_obstacles(obstacles: &[ObjectSection]) -> Vec<RenderObject> {
-    obstacles
-        .iter()
-        .enumerate()
-        .map(|(k, o)| {
-            let p = placed(o);
-            let mut triangles = Vec::new();
-            tessellate(&p.shape, &p.origin, &mut triangles);
-            RenderObject {
-                triangles,
-                color: obstacle_color(k),
-            }
-        })
-        .collect()
-}
-
+/// The obstacles as solids (every one representable: [`check_obstacle_solids`] ran first).
 fn obstacle_solids(obstacles: &[ObjectSection]) -> Vec<truth::Solid> {
     obstacles
         .iter()
@@ -82,6 +67,22 @@ fn obstacle_solids(obstacles: &[ObjectSection]) -> Vec<truth::Solid> {
             truth::solid(&p.shape, &p.origin)
         })
         .collect()
+}
+
+/// An obstacle the ground truth cannot represent is an error, not an obstacle left out of the
+/// grade (keyframes move obstacles, they never change their shapes, so once suffices).
+fn check_obstacle_solids(loaded: &LoadedScenario) -> Result<()> {
+    for (k, o) in loaded.scenario.obstacle.iter().enumerate() {
+        let p = placed(o);
+        if truth::solid(&p.shape, &p.origin).is_none() {
+            return Err(ScenarioError::Invalid {
+                path: loaded.path.clone(),
+                field: format!("obstacle[{k}]"),
+                reason: "the ground truth cannot represent this shape".into(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The fastest any obstacle point moves between keyframes, m/s. A keyframe that turns an
@@ -206,6 +207,7 @@ pub(super) fn simulate(
     let duration = opts.duration.unwrap_or(run.duration);
     let period = 1.0 / run.frame_rate;
     let frames = (duration * run.frame_rate).floor() as usize + 1;
+    check_obstacle_solids(loaded)?;
     let mut rp = super::replanner(loaded, opts)?;
     let checker = &loaded.checker;
     let robot = checker.robot();
@@ -233,7 +235,7 @@ pub(super) fn simulate(
         let q = rp.replanner().motion().state(t).0;
         let mut objects = statics.clone();
         objects.push(robot_object(robot, &q));
-        objects.extend(render_obstacles(&obstacles_at(loaded, t)));
+        objects.extend(obstacle_objects(&obstacles_at(loaded, t)));
         let mut images: Vec<Option<RgbImage>> = Vec::with_capacity(names.len());
         let mut stamps = vec![t; names.len()];
         for (k, cam) in checker.cameras().iter().enumerate() {
