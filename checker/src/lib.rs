@@ -74,6 +74,7 @@ pub mod coverage;
 mod error;
 pub mod frames;
 pub mod geometry;
+pub mod hull_raster;
 pub mod live;
 pub mod mask;
 mod motion;

@@ -1,15 +1,17 @@
 //! Generated robot images: the robot's convex pieces projected into a camera, conservatively.
 //!
-//! Each piece is a convex polytope containing part of the robot. Towards a viewpoint outside
-//! it, the outline of its projection is made of the edges between a face turned towards the
-//! camera and one turned away, so only those edges are scan-converted (no hull per query).
+//! Each piece is a convex polytope containing part of the robot. Its projection is the convex
+//! hull of its projected vertices, scan-converted by [`Hull`] in time independent of the
+//! dilation (grown motion samples cost no more rows than plain ones).
 
-use nalgebra::{Isometry3, Point3};
+use std::cell::Cell;
+
+use nalgebra::Isometry3;
 
 use crate::camera::{Camera, NEAR_PLANE};
 use crate::geometry::{ConvexPiece, PlacedShape};
+use crate::hull_raster::Hull;
 use crate::mask::{Mask, PixelRect};
-use crate::raster::{Rasterizer, reaches_outside};
 use crate::robot::{GeometrySource, RobotModel};
 use crate::{CheckerError, Result};
 
@@ -78,13 +80,16 @@ impl RobotGeometry {
         &self.pieces
     }
 
-    /// Scratch sized for this geometry and images up to `width` x `height`.
-    pub fn scratch(&self, width: u32, height: u32) -> SilhouetteScratch {
+    /// Scratch sized for this geometry (any image size).
+    pub fn scratch(&self) -> SilhouetteScratch {
         SilhouetteScratch {
             pts: Vec::with_capacity(self.max_vertices),
-            front: Vec::with_capacity(self.max_faces),
-            raster: Rasterizer::new(width, height),
-            block_pts: Vec::with_capacity(self.max_vertices),
+            hull: Hull::with_capacity(self.max_vertices),
+            block_hull: Hull::with_capacity(self.max_vertices),
+            orders: vec![
+                (0, Vec::with_capacity(self.max_vertices));
+                self.pieces.len() * ORDER_WAYS
+            ],
         }
     }
 
@@ -135,6 +140,7 @@ impl RobotGeometry {
             half,
             roi,
             None,
+            None,
             scratch,
             |_, _, _| true,
             emit,
@@ -169,6 +175,7 @@ impl RobotGeometry {
             poses,
             half,
             roi,
+            None,
             Some((blocks, false)),
             scratch,
             |_, _, _| true,
@@ -211,6 +218,45 @@ impl RobotGeometry {
             poses,
             half,
             roi,
+            None,
+            Some((blocks, true)),
+            scratch,
+            block_hit,
+            emit,
+        )
+    }
+
+    /// [`RobotGeometry::two_level_spans`] whose region of interest narrows to `narrow.1` for
+    /// the pieces after `narrow.0` was set (by the callbacks): pieces that cannot touch the
+    /// narrower region and lie wholly inside the image are skipped from then on. For consumers
+    /// that, once they know something (e.g. that pseudo-obstacles are hit), only care about a
+    /// subset of the pixels (obstacle pixels). `narrow.1`'s rectangle must lie in `roi`'s.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn two_level_spans_narrowing<G, F>(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        roi: Roi<'_>,
+        narrow: (&Cell<bool>, Roi<'_>),
+        scratch: &mut SilhouetteScratch,
+        block_hit: G,
+        emit: F,
+    ) -> (bool, SilhouetteReport)
+    where
+        G: FnMut(u32, u32, u32) -> bool,
+        F: FnMut(u32, u32, u32) -> bool,
+    {
+        let blocks = (
+            camera.width().div_ceil(ROI_BLOCK),
+            camera.height().div_ceil(ROI_BLOCK),
+        );
+        self.spans_impl(
+            camera,
+            poses,
+            half,
+            Some(roi),
+            Some(narrow),
             Some((blocks, true)),
             scratch,
             block_hit,
@@ -227,6 +273,7 @@ impl RobotGeometry {
         poses: &[Isometry3<f64>],
         half: f64,
         roi: Option<Roi<'_>>,
+        narrow: Option<(&Cell<bool>, Roi<'_>)>,
         coarse: Option<((u32, u32), bool)>,
         scratch: &mut SilhouetteScratch,
         mut block_hit: G,
@@ -263,8 +310,10 @@ impl RobotGeometry {
                 0.5 + (half - 0.5) / ROI_BLOCK as f64,
             ),
         };
-        let centre = camera.center();
-        for lp in &self.pieces {
+        // Sort orders of the last hull of each piece in this camera (see `ORDER_WAYS`).
+        let way =
+            (camera as *const Camera as usize / std::mem::size_of::<Camera>().max(1)) % ORDER_WAYS;
+        for (pi, lp) in self.pieces.iter().enumerate() {
             let optical_from_link = camera.optical_from_world() * poses[lp.link];
             let piece = &lp.piece;
             // Bounding-sphere rectangle: skip pieces that cannot reach the region of interest.
@@ -272,7 +321,10 @@ impl RobotGeometry {
             let c = optical_from_link * bc;
             if c.z - br < NEAR_PLANE {
                 // Possibly at or behind the near plane: decided vertex by vertex below.
-            } else if let Some(roi) = roi {
+            } else if let Some(roi) = match narrow {
+                Some((on, r)) if on.get() => Some(r),
+                _ => roi,
+            } {
                 let (zn, zf) = (c.z - br, c.z + br);
                 let xs = [
                     (c.x - br) / zn,
@@ -321,76 +373,40 @@ impl RobotGeometry {
                 report.near = true;
                 continue;
             }
-            let eye: Point3<f64> = poses[lp.link].inverse_transform_point(&centre);
-            scratch.front.clear();
-            let scale = 1e-9 * (1.0 + eye.coords.norm());
-            for f in &piece.faces {
-                let s = f.normal.dot(&eye.coords) - f.offset;
-                // 1 = towards the camera, 0 = away, 2 = edge-on (its edges always count).
-                scratch.front.push(if s.abs() <= scale {
-                    2
-                } else {
-                    u8::from(s > 0.0)
-                });
+            let slot = &mut scratch.orders[pi * ORDER_WAYS + way];
+            if slot.0 != camera as *const Camera as usize {
+                slot.0 = camera as *const Camera as usize;
+                slot.1.clear();
             }
-            let front = &scratch.front;
-            let segs = piece.edges.iter().filter_map(move |e| {
-                let (a, b) = (front[e.f[0] as usize], front[e.f[1] as usize]);
-                let silhouette = a != b || a == 2 || e.f[0] == e.f[1];
-                silhouette.then_some([e.v[0] as usize, e.v[1] as usize])
-            });
-            let fine_outside = match coarse {
-                None => false,
-                Some(_) => {
-                    let out =
-                        reaches_outside(&scratch.pts, half, (camera.width(), camera.height()));
-                    let s = 1.0 / ROI_BLOCK as f64;
-                    for p in scratch.pts.iter_mut() {
-                        *p = [(p[0] + 0.5) * s - 0.5, (p[1] + 0.5) * s - 0.5];
-                    }
-                    out
-                }
-            };
+            scratch.hull.build_from_order(&scratch.pts, &mut slot.1);
+            let image = (camera.width(), camera.height());
+            let fine_outside = scratch.hull.reaches_outside(half, image);
+            let s = 1.0 / ROI_BLOCK as f64;
+            let to_blocks = (s, 0.5 * s - 0.5);
             let mut rows = rows;
             // A piece at most two block rows tall (dilation included) goes straight to pixels:
             // its block pass would cost about as much as it saves (exact either way; a piece
             // that meets nothing emits nothing that matters).
-            let (vmin, vmax) = scratch
-                .pts
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), p| {
-                    (l.min(p[1]), u.max(p[1]))
-                });
+            let (_, _, vmin, vmax) = scratch.hull.extents();
             if two_level && vmax - vmin + 2.0 * half <= 2.0 * ROI_BLOCK as f64 {
                 any_block = true;
             } else if two_level {
-                let s = 1.0 / ROI_BLOCK as f64;
-                scratch.block_pts.clear();
-                scratch.block_pts.extend(
-                    scratch
-                        .pts
-                        .iter()
-                        .map(|p| [(p[0] + 0.5) * s - 0.5, (p[1] + 0.5) * s - 0.5]),
-                );
+                scratch
+                    .hull
+                    .scaled_into(to_blocks.0, to_blocks.1, &mut scratch.block_hull);
                 let (mut first, mut last) = (u32::MAX, 0);
                 let block_rows = (fine_rows.0 / ROI_BLOCK, fine_rows.1 / ROI_BLOCK);
-                let _ = scratch.raster.raster(
-                    block_size,
-                    &scratch.block_pts,
-                    segs.clone(),
-                    block_half,
-                    block_rows,
-                    |y, a, b| {
+                let _ = scratch
+                    .block_hull
+                    .raster(block_size, block_half, block_rows, |y, a, b| {
                         if block_hit(y, a, b) {
                             first = first.min(y);
                             last = last.max(y);
                         }
                         false
-                    },
-                );
+                    });
                 if first > last {
-                    report.outside |=
-                        reaches_outside(&scratch.pts, half, (camera.width(), camera.height()));
+                    report.outside |= fine_outside;
                     continue;
                 }
                 any_block = true;
@@ -401,9 +417,15 @@ impl RobotGeometry {
                         .min(last.saturating_mul(ROI_BLOCK).saturating_add(ROI_BLOCK - 1)),
                 );
             }
-            let res = scratch
-                .raster
-                .raster(size, &scratch.pts, segs, raster_half, rows, &mut emit);
+            let hull = if coarse.is_some() {
+                scratch
+                    .hull
+                    .scaled_into(to_blocks.0, to_blocks.1, &mut scratch.block_hull);
+                &scratch.block_hull
+            } else {
+                &scratch.hull
+            };
+            let res = hull.raster(size, raster_half, rows, &mut emit);
             let (r, stopped) = match res {
                 Ok(r) => (r, false),
                 Err(r) => (r, true),
@@ -444,6 +466,10 @@ impl RobotGeometry {
 fn compile(shape: &PlacedShape) -> Result<Vec<ConvexPiece>> {
     ConvexPiece::from_placed(shape)
 }
+
+/// Cameras whose hull sort orders a scratch remembers per piece (a cache: a miss costs a full
+/// sort, never a different result).
+const ORDER_WAYS: usize = 8;
 
 /// Side of the blocks of [`Roi::blocks`], pixels.
 pub const ROI_BLOCK: u32 = 16;
@@ -496,17 +522,19 @@ impl SilhouetteReport {
 #[derive(Clone, Debug)]
 pub struct SilhouetteScratch {
     pts: Vec<[f64; 2]>,
-    front: Vec<u8>,
-    raster: Rasterizer,
-    block_pts: Vec<[f64; 2]>,
+    hull: Hull,
+    block_hull: Hull,
+    /// Per piece and camera slot: the camera's address (a cache tag only) and the piece's
+    /// vertices sorted by image height at its last projection there.
+    orders: Vec<(usize, Vec<u32>)>,
 }
 
 impl SilhouetteScratch {
-    /// Whether the buffers serve `geometry` in images up to `width` x `height`.
-    pub fn fits(&self, width: u32, height: u32, geometry: &RobotGeometry) -> bool {
-        self.raster.fits(width, height)
-            && self.pts.capacity() >= geometry.max_vertices
-            && self.front.capacity() >= geometry.max_faces
-            && self.block_pts.capacity() >= geometry.max_vertices
+    /// Whether the buffers serve `geometry` without allocating.
+    pub fn fits(&self, geometry: &RobotGeometry) -> bool {
+        self.pts.capacity() >= geometry.max_vertices
+            && self.hull.fits(geometry.max_vertices)
+            && self.block_hull.fits(geometry.max_vertices)
+            && self.orders.len() == geometry.pieces.len() * ORDER_WAYS
     }
 }

@@ -1,14 +1,21 @@
-//! Differential test of the predicate's two-level raster (block rows first, then pixel rows
-//! of the blocks that met something): on randomized scenes, margins and configurations,
-//! every camera's hit in `Checker::check` and the verdict of `Checker::is_free` must equal a
-//! plain reference built from the full, unrestricted robot spans (`RobotGeometry::spans`
-//! without a region of interest) and the Table 1 rule.
+//! Differential test of the predicate's fast paths — the hull rasterizer, the two-level raster
+//! (block rows first, then pixel rows of the blocks that met something), the narrowing to
+//! obstacle pixels once pseudo-obstacles are known to be hit, the early exits across cameras —
+//! against a plain reference: every piece projected and scan-converted whole by the edge
+//! rasterizer (`raster::Rasterizer` fed every pair of projected vertices, an independent
+//! implementation tested against exact polygon–square overlap), every pixel span tested, and
+//! the Table 1 rule. On randomized scenes, margins and configurations, every camera's hit in
+//! `Checker::check` and the verdict of `Checker::is_free` must equal the reference's; once
+//! with the small test cameras and once with cameras four times finer (pieces many blocks
+//! tall).
 
 mod common;
 
+use argus_checker::camera::NEAR_PLANE;
 use argus_checker::predicate::{CameraHit, classify};
+use argus_checker::raster::Rasterizer;
 use argus_checker::{Checker, CheckerConfig};
-use common::{foreground, planar_robot, random_scene, workspace};
+use common::{foreground, planar_robot, random_scene_scaled, workspace};
 use rand::{RngExt, SeedableRng};
 
 /// What the whole robot image at `q` meets in every camera, from the plain spans.
@@ -20,15 +27,39 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
         .iter()
         .zip(&scene.cameras)
         .map(|(cam, sc)| {
-            let g = ch.geometry();
-            let mut s = g.scratch(cam.width(), cam.height());
+            let mut raster = Rasterizer::new(cam.width(), cam.height());
+            let k = cam.intrinsics();
             let mut hit = CameraHit::default();
-            let rep = g.spans(cam, &poses, half, None, &mut s, |y, a, b| {
-                hit.obstacle |= sc.obstacle.any_in_span(y, a, b);
-                hit.pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
-                false
-            });
-            hit.unseen = rep.unseen();
+            for lp in ch.geometry().pieces() {
+                let m = cam.optical_from_world() * poses[lp.link];
+                let optical: Vec<_> = lp.piece.vertices.iter().map(|v| m * v).collect();
+                if optical.iter().any(|p| p.z < NEAR_PLANE) {
+                    hit.unseen = true;
+                    continue;
+                }
+                let pts: Vec<[f64; 2]> = optical
+                    .iter()
+                    .map(|p| [k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy])
+                    .collect();
+                let n = pts.len();
+                let pairs = (0..n).flat_map(|a| (a..n).map(move |b| [a, b]));
+                let rows = (0, cam.height() - 1);
+                let rep = raster
+                    .raster(
+                        (cam.width(), cam.height()),
+                        &pts,
+                        pairs,
+                        half,
+                        rows,
+                        |y, a, b| {
+                            hit.obstacle |= sc.obstacle.any_in_span(y, a, b);
+                            hit.pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
+                            false
+                        },
+                    )
+                    .unwrap();
+                hit.unseen |= rep.outside;
+            }
             hit.pseudo |= hit.unseen;
             hit
         })
@@ -37,12 +68,22 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
 
 #[test]
 fn camera_hits_and_verdicts_match_the_plain_reference() {
+    compare(1, 40, [0, 1, 12, 20, 30]);
+}
+
+#[test]
+fn camera_hits_and_verdicts_match_the_plain_reference_in_fine_cameras() {
+    compare(4, 16, [0, 2, 30, 60, 100]);
+}
+
+/// `scenes` random scenes at image `scale`, margins cycling through `margins`.
+fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
     let (mut free, mut blocked, mut hits) = (0, 0, 0);
-    for seed in 0..40 {
-        let sc = random_scene(7300 + seed);
+    for seed in 0..scenes {
+        let sc = random_scene_scaled(7300 + seed, scale);
         // Larger margins stand in for the grown midpoints of motion checks.
-        let margin = [0, 1, 12, 20, 30][seed as usize % 5];
+        let margin = margins[seed as usize % 5];
         let config = CheckerConfig {
             robot_margin_px: margin,
             ..*sc.checker.config()
@@ -84,8 +125,11 @@ fn camera_hits_and_verdicts_match_the_plain_reference() {
             }
         }
     }
+    println!("{free} free, {blocked} blocked, {hits} camera hits with obstacles");
     assert!(
-        free >= 100 && blocked >= 100 && hits >= 100,
+        free >= 2 * scenes as usize
+            && blocked >= 2 * scenes as usize
+            && hits >= 2 * scenes as usize,
         "{free} {blocked} {hits}"
     );
 }

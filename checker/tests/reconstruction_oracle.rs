@@ -53,7 +53,7 @@ fn naive_hits(
             let mut poses = Vec::new();
             ch.robot().link_poses(q, &mut poses);
             let cam = &ch.cameras()[k];
-            let mut s = ch.geometry().scratch(cam.width(), cam.height());
+            let mut s = ch.geometry().scratch();
             let half = 0.5 + ch.config().robot_margin_px as f64;
             let (_, rep) = ch.geometry().mask(cam, &poses, half, &mut s);
             let sc = &scene.cameras[k];

@@ -106,7 +106,7 @@ pub fn cube_at(x: f64, y: f64, size: f64) -> Obstacle {
 /// Silhouette of world-fixed obstacles in `cam` (pixel squares touching, no dilation).
 pub fn obstacle_mask(cam: &Camera, obstacles: &[Obstacle]) -> Mask {
     let g = obstacle_geometry(obstacles);
-    let mut s = g.scratch(cam.width(), cam.height());
+    let mut s = g.scratch();
     g.mask(cam, &[Isometry3::identity()], 0.5, &mut s).0
 }
 
@@ -135,7 +135,7 @@ pub fn foreground(checker: &Checker, current: &[f64], obstacles: &[Obstacle]) ->
         .cameras()
         .iter()
         .map(|cam| {
-            let mut s = checker.geometry().scratch(cam.width(), cam.height());
+            let mut s = checker.geometry().scratch();
             let (mut m, _) = checker.geometry().mask(cam, &poses, 0.5, &mut s);
             m.or_assign(&obstacle_mask(cam, obstacles));
             m
@@ -158,6 +158,12 @@ pub struct RandomScene {
 
 /// Builds a random planar-robot scene from `seed` (small images keep the oracle fast).
 pub fn random_scene(seed: u64) -> RandomScene {
+    random_scene_scaled(seed, 1)
+}
+
+/// [`random_scene`] with image sizes and focal lengths multiplied by `scale` (same scene,
+/// finer cameras: robot pieces many blocks tall).
+pub fn random_scene_scaled(seed: u64, scale: u32) -> RandomScene {
     use rand::{RngExt, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let c = rng.random_range(2..=4usize);
@@ -177,9 +183,9 @@ pub fn random_scene(seed: u64) -> RandomScene {
                 &format!("cam{k}"),
                 pos,
                 target,
-                [160, 200, 120][k % 3],
-                [120, 150, 100][k % 3],
-                rng.random_range(90.0..130.0),
+                [160, 200, 120][k % 3] * scale,
+                [120, 150, 100][k % 3] * scale,
+                rng.random_range(90.0..130.0) * scale as f64,
             )
         })
         .collect();
@@ -310,7 +316,7 @@ pub fn masked_counts(checker: &Checker, current: &[f64], obstacles: &[Obstacle])
                 .enumerate()
                 .filter(|(k, cam)| {
                     let g = obstacle_geometry(std::slice::from_ref(o));
-                    let mut s = g.scratch(cam.width(), cam.height());
+                    let mut s = g.scratch();
                     let (m, rep) = g.mask(cam, &[Isometry3::identity()], 0.5, &mut s);
                     let robot = checker.robot_image(*k, current).unwrap();
                     rep.unseen() || m.intersects(&robot)

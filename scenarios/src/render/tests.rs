@@ -98,7 +98,7 @@ fn reference_and_current_differ_exactly_where_objects_were_added() {
     .map(|piece| LinkPiece { link: 0, piece })
     .collect();
     let g = RobotGeometry::from_pieces(pieces);
-    let mut s = g.scratch(320, 240);
+    let mut s = g.scratch();
     let (bound, _) = g.mask(&c, &[Isometry3::identity()], 0.5, &mut s);
     let mut changed = 0;
     for (x, y, p) in current.enumerate_pixels() {
