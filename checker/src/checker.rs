@@ -1,6 +1,8 @@
 //! The checker: robot, cameras and workspace set up once; scenes built per frame set;
 //! configurations and motions checked against a scene.
 
+use std::cell::Cell;
+
 use image::RgbImage;
 use nalgebra::Isometry3;
 use rayon::prelude::*;
@@ -200,13 +202,9 @@ impl Checker {
 
     /// Fresh query buffers.
     pub fn scratch(&self) -> QueryScratch {
-        let (w, h) = self
-            .cameras
-            .iter()
-            .fold((1, 1), |(w, h), c| (w.max(c.width()), h.max(c.height())));
         QueryScratch {
             poses: Vec::with_capacity(self.robot.links().len()),
-            silhouette: self.geometry.scratch(w, h),
+            silhouette: self.geometry.scratch(),
             q: vec![0.0; self.robot.dof()],
             forced: vec![false; self.cameras.len()],
             intervals: Vec::with_capacity(64),
@@ -498,11 +496,16 @@ impl Checker {
         {
             return false;
         }
-        // Cameras in the order of `scratch.order`; the camera that last showed nothing moves to
-        // the front, since neighbouring queries (motion samples) tend to be free in the same
-        // camera. The order changes only the work, not the verdict.
+        // Cameras in the order of `scratch.order`; a camera that showed no obstacle moves to
+        // the front, since neighbouring queries (motion samples) tend to be free by the same
+        // cameras. The verdict is decided as soon as
+        // it cannot change: free once a camera shows nothing (case a) or once too few cameras
+        // are left to reach C − θ with obstacles (case b). The order changes only the work,
+        // not the verdict.
+        let c = self.cameras.len();
+        let needed = self.config.needed(c);
         let mut with_obstacle = 0;
-        for n in 0..self.cameras.len() {
+        for n in 0..c {
             let k = scratch.order[n];
             if scratch.forced[k] {
                 with_obstacle += 1;
@@ -513,9 +516,16 @@ impl Checker {
                 scratch.order[..=n].rotate_right(1);
                 return true;
             }
-            with_obstacle += usize::from(h.obstacle);
+            if h.obstacle {
+                with_obstacle += 1;
+            } else {
+                scratch.order[..=n].rotate_right(1);
+            }
+            if with_obstacle + (c - n - 1) < needed {
+                return true;
+            }
         }
-        with_obstacle < self.config.needed(self.cameras.len())
+        with_obstacle < needed
     }
 
     /// What the robot image at `scratch.poses` (pixel half-size `half`) meets in camera `k`.
@@ -529,38 +539,60 @@ impl Checker {
         scratch: &mut QueryScratch,
     ) -> CameraHit {
         let sc = &scene.cameras[k];
+        let nothing = PixelRect {
+            x0: 0,
+            y0: 0,
+            x1: 0,
+            y1: 0,
+        };
         // With nothing to hit, only the out-of-view flags matter: a one-pixel region of
         // interest lets pieces wholly inside the image be skipped.
         let roi = Roi {
-            rect: sc.occupied.bbox().unwrap_or(PixelRect {
-                x0: 0,
-                y0: 0,
-                x1: 0,
-                y1: 0,
-            }),
+            rect: sc.occupied.bbox().unwrap_or(nothing),
             blocks: Some(&sc.occupied_blocks),
         };
+        // Once pseudo-obstacle pixels are known to be hit, only obstacle pixels can change the
+        // answer: the remaining pieces are looked at only where obstacle pixels are.
+        let obstacle_roi = Roi {
+            rect: sc.obstacle.bbox().unwrap_or(nothing),
+            blocks: Some(&sc.obstacle_blocks),
+        };
+        let pseudo_known = Cell::new(false);
         // Block level first, piece by piece: a piece is rasterized in pixels only in the rows
         // of the block rows where it met an occupied block (its other pixels cannot meet an
         // occupied pixel); if no piece met one, the robot image meets nothing.
-        let blocks = &sc.occupied_blocks;
         let mut hit = CameraHit::default();
-        let (any_block, rep) = self.geometry.two_level_spans(
+        let (any_block, rep) = self.geometry.two_level_spans_narrowing(
             &self.cameras[k],
             &scratch.poses,
             half,
-            Some(roi),
+            roi,
+            (&pseudo_known, obstacle_roi),
             &mut scratch.silhouette,
-            |y, a, b| blocks.any_in_span(y, a, b),
             |y, a, b| {
+                if pseudo_known.get() {
+                    sc.obstacle_blocks.any_in_span(y, a, b)
+                } else {
+                    sc.occupied_blocks.any_in_span(y, a, b)
+                }
+            },
+            |y, a, b| {
+                if hit.pseudo {
+                    if sc.obstacle.any_in_span(y, a, b) {
+                        hit.obstacle = true;
+                        return true;
+                    }
+                    return false;
+                }
                 if !sc.occupied.any_in_span(y, a, b) {
                     return false;
                 }
                 if !hit.obstacle && sc.obstacle.any_in_span(y, a, b) {
                     hit.obstacle = true;
                 }
-                if !hit.pseudo && sc.pseudo_or_unseen.any_in_span(y, a, b) {
+                if sc.pseudo_or_unseen.any_in_span(y, a, b) {
                     hit.pseudo = true;
+                    pseudo_known.set(true);
                 }
                 hit.obstacle && (fast || hit.pseudo)
             },
@@ -622,7 +654,7 @@ impl Checker {
             let (mut obstacle, mut pseudo) = (false, false);
             for (k, cam) in self.cameras.iter().enumerate() {
                 let sc = &scene.cameras[k];
-                let mut s = g.scratch(cam.width(), cam.height());
+                let mut s = g.scratch();
                 g.spans(cam, &scratch.poses, half, None, &mut s, |y, a, b| {
                     obstacle |= sc.obstacle.any_in_span(y, a, b);
                     pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
@@ -674,11 +706,7 @@ impl Checker {
 
     /// Whether `scratch` was made for a checker of this size (safe to reuse across checkers).
     pub fn scratch_fits(&self, scratch: &QueryScratch) -> bool {
-        let (w, h) = self
-            .cameras
-            .iter()
-            .fold((1, 1), |(w, h), c| (w.max(c.width()), h.max(c.height())));
-        scratch.silhouette.fits(w, h, &self.geometry)
+        scratch.silhouette.fits(&self.geometry)
             && scratch.q.len() == self.robot.dof()
             && scratch.forced.len() == self.cameras.len()
             && scratch.order.len() == self.cameras.len()

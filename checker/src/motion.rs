@@ -13,9 +13,9 @@
 //! verdict for that grown midpoint (with the workspace box shrunk by ℓ/2) makes the whole
 //! interval free.
 //!
-//! The check uses this at every scale: end points first (plain predicate), then
-//! intervals of 16 finest steps, each by its midpoint grown accordingly, and any interval that is not certified that way
-//! is halved, breadth first (OMPL's discrete motion validator order), down to intervals of at
+//! The check uses this at every scale: end points first (plain predicate), then intervals of
+//! `COARSE_STEPS` (4) finest steps, each by its midpoint grown accordingly, and any interval
+//! that is not certified that way is halved, breadth first (OMPL's discrete motion validator order), down to intervals of at
 //! most `motion_step_px` pixels and half the workspace tolerance — DESIGN's spacing and its
 //! growth by s/2. An interval still not free at that size, or whose midpoint is itself in
 //! collision, makes the motion invalid. Free space
@@ -46,8 +46,11 @@ pub struct MotionCheck {
 /// Most finest-level steps a motion check certifies (about 10⁷ pixels of image travel).
 const MAX_LEAVES: f64 = 1e7;
 
-/// Finest steps per interval at the coarsest level of the motion check.
-const COARSE_STEPS: f64 = 16.0;
+/// Finest steps per interval at the coarsest level of the motion check. Small: a midpoint
+/// grown by tens of pixels meets pseudo-obstacles or obstacles in more cameras and costs more
+/// pixels, then its refinement too (4 measured cheapest for RRT-Connect on the default cell;
+/// 16 cost 15 % more instructions, 2 and 8 about 10 %).
+const COARSE_STEPS: f64 = 4.0;
 
 impl Checker {
     /// Image travel bound (pixels) and 3-D travel bound (metres) of the motion `a → b`.

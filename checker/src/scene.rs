@@ -49,6 +49,8 @@ pub struct SceneCamera {
     pub occupied: Mask,
     /// `occupied` at one pixel per [`ROI_BLOCK`]² block (set when any pixel of the block is).
     pub occupied_blocks: Mask,
+    /// `obstacle` at one pixel per [`ROI_BLOCK`]² block.
+    pub obstacle_blocks: Mask,
 }
 
 /// The scene images of every camera for one frame set, with the joint state at capture.
@@ -72,6 +74,7 @@ impl SceneCamera {
         let mut occupied = pseudo_or_unseen.clone();
         occupied.or_assign(&obstacle);
         let occupied_blocks = blocks(&occupied);
+        let obstacle_blocks = blocks(&obstacle);
         SceneCamera {
             foreground,
             robot,
@@ -80,6 +83,7 @@ impl SceneCamera {
             pseudo_or_unseen,
             occupied,
             occupied_blocks,
+            obstacle_blocks,
         }
     }
 }
@@ -99,6 +103,7 @@ impl SceneCamera {
             pseudo_or_unseen: full.clone(),
             occupied: full,
             occupied_blocks: Mask::full(w.div_ceil(ROI_BLOCK), h.div_ceil(ROI_BLOCK)),
+            obstacle_blocks: Mask::full(w.div_ceil(ROI_BLOCK), h.div_ceil(ROI_BLOCK)),
         }
     }
 
@@ -133,6 +138,7 @@ impl SceneCamera {
         self.occupied = self.pseudo_or_unseen.clone();
         self.occupied.or_assign(&self.obstacle);
         self.occupied_blocks = blocks(&self.occupied);
+        self.obstacle_blocks = blocks(&self.obstacle);
     }
 }
 
@@ -190,6 +196,7 @@ mod tests {
         assert!(cam.pseudo.get(9, 9) && !cam.pseudo.get(8, 12));
         assert!(cam.occupied.get(9, 9) && cam.occupied.get(43, 33));
         assert_eq!(cam.occupied_blocks, blocks(&cam.occupied));
+        assert_eq!(cam.obstacle_blocks, blocks(&cam.obstacle));
         let mut unbounded = cam.clone();
         unbounded.grow(None);
         assert_eq!(unbounded.occupied.count(), (w * h) as usize);
@@ -201,5 +208,6 @@ mod tests {
         assert_eq!(cam.obstacle.count(), 33 * 17);
         assert_eq!(cam.pseudo_or_unseen.count(), 33 * 17);
         assert_eq!(cam.occupied_blocks, blocks(&cam.occupied));
+        assert_eq!(cam.obstacle_blocks, blocks(&cam.obstacle));
     }
 }

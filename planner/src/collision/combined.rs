@@ -21,6 +21,12 @@ pub const DEFAULT_MAX_STEP_M: f64 = 0.005;
 /// Largest number of pieces a motion is split into; longer motions are reported invalid.
 const MAX_PIECES: f64 = 1e7;
 
+/// Finest steps per interval at the coarsest level of the motion check. Small: a midpoint
+/// grown by a few centimetres already meets the next link or the table near the cell's
+/// obstacles, and then costs its refinement too (2 measured cheapest on the default cell,
+/// `cargo bench --bench planner`; 16 cost 10 % more).
+const COARSE_PIECES: u64 = 2;
+
 /// What makes a configuration invalid, with names for messages.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -327,11 +333,11 @@ impl KnownGeometry {
             // Intervals of travel ℓ are certified by their midpoint with margins ℓ (self pairs:
             // both links move up to ℓ/2) and ℓ/2 (static objects); intervals that are not are
             // halved, down to ℓ <= max_step (the flat sampling's spacing and margins). Start
-            // at 16 steps; a midpoint that is itself in collision ends the check.
+            // at COARSE_PIECES steps; a midpoint that is itself in collision ends the check.
             let mut level = std::mem::take(&mut s.level);
             let mut next = std::mem::take(&mut s.next);
             level.clear();
-            let first = n.div_ceil(16).max(1);
+            let first = n.div_ceil(COARSE_PIECES).max(1);
             level.extend(
                 (0..first).map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)),
             );
