@@ -133,3 +133,113 @@ fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
         "{free} {blocked} {hits}"
     );
 }
+
+/// The planar robot with a body of six pieces instead of one (the order of pieces matters to
+/// the raster's narrowing).
+fn many_pieces_robot() -> argus_checker::RobotModel {
+    let visual = |xyz: &str, geometry: &str| {
+        format!(r#"<visual><origin xyz="{xyz}"/><geometry>{geometry}</geometry></visual>"#)
+    };
+    let body = [
+        visual("0 0 0.1", r#"<box size="0.3 0.3 0.2"/>"#),
+        visual("0.1 0 0.4", r#"<cylinder radius="0.08" length="0.4"/>"#),
+        visual("-0.1 0.05 0.5", r#"<box size="0.1 0.2 0.5"/>"#),
+        visual("0 -0.1 0.8", r#"<sphere radius="0.1"/>"#),
+        visual("0.12 0.12 0.3", r#"<box size="0.06 0.06 0.6"/>"#),
+        visual("0 0 1.0", r#"<cylinder radius="0.04" length="0.2"/>"#),
+    ]
+    .concat();
+    let urdf = common::PLANAR_URDF.replacen(
+        r#"<visual>
+      <origin xyz="0 0 0.5" rpy="0 0 0"/>
+      <geometry><box size="0.3 0.3 1.0"/></geometry>
+    </visual>"#,
+        &body,
+        1,
+    );
+    assert_ne!(urdf, common::PLANAR_URDF);
+    let options = argus_checker::robot::LoadOptions::default();
+    argus_checker::RobotModel::from_urdf_str(&urdf, std::path::Path::new("."), &options).unwrap()
+}
+
+/// Masks drawn directly instead of reconstructed: in every camera, robot pixels in random
+/// rectangles, pseudo-obstacle and obstacle pixels as scattered single pixels and small
+/// rectangles. A robot image then often meets pseudo-obstacles with one piece and obstacles
+/// with a later one, and single pixels make every pixel row count (a span cut short by one
+/// row, or a piece skipped that should not be, shows).
+#[test]
+fn scattered_masks_match_the_plain_reference() {
+    use argus_checker::mask::Mask;
+    use argus_checker::scene::{Scene, SceneCamera};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(97);
+    let (mut compared, mut obstacle_hits, mut free) = (0, 0, 0);
+    for seed in 0..24 {
+        let sc = random_scene_scaled(9100 + seed, 4);
+        let margin = [0, 2, 9, 25][seed as usize % 4];
+        let config = CheckerConfig {
+            robot_margin_px: margin,
+            ..*sc.checker.config()
+        };
+        let ch = Checker::new(
+            many_pieces_robot(),
+            sc.checker.cameras().to_vec(),
+            workspace(),
+            config,
+        )
+        .unwrap()
+        .0;
+        let cameras = ch
+            .cameras()
+            .iter()
+            .map(|cam| {
+                let (w, h) = (cam.width(), cam.height());
+                let mut rect = |m: &mut Mask, max: u32| {
+                    let (rw, rh) = (rng.random_range(1..=max), rng.random_range(1..=max));
+                    let (x, y) = (rng.random_range(0..w - rw), rng.random_range(0..h - rh));
+                    for yy in y..y + rh {
+                        m.set_span(yy, x, x + rw - 1);
+                    }
+                };
+                let mut robot = Mask::new(w, h);
+                for _ in 0..12 {
+                    rect(&mut robot, 120);
+                }
+                let mut pseudo = Mask::new(w, h);
+                let mut foreground = robot.clone();
+                for k in 0..[12, 40, 160][seed as usize % 3] {
+                    let max = if k % 8 == 0 { 6 } else { 1 };
+                    rect(&mut pseudo, max);
+                    rect(&mut foreground, max);
+                }
+                for m in [&mut robot, &mut pseudo, &mut foreground] {
+                    m.update_bbox();
+                }
+                SceneCamera::new(foreground, robot, pseudo, &Mask::new(w, h))
+            })
+            .collect();
+        let scene = Scene {
+            cameras,
+            current: sc.current.clone(),
+        };
+        let mut s = ch.scratch();
+        for _ in 0..80 {
+            let q = [
+                rng.random_range(-1.45..1.45),
+                rng.random_range(-1.45..1.45),
+                rng.random_range(-3.2..3.2),
+            ];
+            let reference = reference_hits(&ch, &scene, &q);
+            let v = ch.check(&scene, &q, &mut s).unwrap();
+            assert_eq!(v.cameras, reference, "scene {seed}, q {q:?}");
+            let inside = v.reason == argus_checker::Reason::Images;
+            let expected = inside && !classify(&reference, ch.config().theta).is_collision();
+            assert_eq!(!v.collision, expected);
+            assert_eq!(ch.is_free(&scene, &q, &mut s).unwrap(), expected);
+            compared += 1;
+            obstacle_hits += reference.iter().filter(|h| h.obstacle && h.pseudo).count();
+            free += usize::from(expected);
+        }
+    }
+    println!("{compared} compared, {free} free, {obstacle_hits} camera hits with both");
+    assert!(obstacle_hits >= 200 && free >= 50, "{obstacle_hits} {free}");
+}
