@@ -29,7 +29,6 @@ pub struct LinkPiece {
 pub struct RobotGeometry {
     pieces: Vec<LinkPiece>,
     max_vertices: usize,
-    max_faces: usize,
 }
 
 impl RobotGeometry {
@@ -63,15 +62,9 @@ impl RobotGeometry {
             .map(|p| p.piece.vertices.len())
             .max()
             .unwrap_or(0);
-        let max_faces = pieces
-            .iter()
-            .map(|p| p.piece.faces.len())
-            .max()
-            .unwrap_or(0);
         RobotGeometry {
             pieces,
             max_vertices,
-            max_faces,
         }
     }
 

@@ -33,8 +33,8 @@ pub struct Edge {
     pub f: [u16; 2],
 }
 
-/// A convex polytope in its owner's frame (a link frame or the world), with face adjacency so
-/// the silhouette edges towards any viewpoint can be picked without a hull computation.
+/// A convex polytope in its owner's frame (a link frame or the world), with its face planes and
+/// edge adjacency (silhouettes use only the vertices: the projection is their 2-D hull).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConvexPiece {
     /// Vertices.
