@@ -561,13 +561,13 @@ impl Checker {
         // Block level first, piece by piece: a piece is rasterized in pixels only in the rows
         // of the block rows where it met an occupied block (its other pixels cannot meet an
         // occupied pixel); if no piece met one, the robot image meets nothing.
-        let mut hit = CameraHit::default();
-        let (any_block, rep) = self.geometry.two_level_spans_narrowing(
+        let mut obstacle = false;
+        let (any_block, rep) = self.geometry.two_level_spans(
             &self.cameras[k],
             &scratch.poses,
             half,
-            roi,
-            (&pseudo_known, obstacle_roi),
+            Some(roi),
+            Some((&pseudo_known, obstacle_roi)),
             &mut scratch.silhouette,
             |y, a, b| {
                 if pseudo_known.get() {
@@ -577,39 +577,34 @@ impl Checker {
                 }
             },
             |y, a, b| {
-                if hit.pseudo {
-                    if sc.obstacle.any_in_span(y, a, b) {
-                        hit.obstacle = true;
-                        return true;
-                    }
-                    return false;
+                if pseudo_known.get() {
+                    // Only obstacle pixels are left to find (the stream stops at the first).
+                    obstacle = obstacle || sc.obstacle.any_in_span(y, a, b);
+                    return obstacle;
                 }
                 if !sc.occupied.any_in_span(y, a, b) {
                     return false;
                 }
-                if !hit.obstacle && sc.obstacle.any_in_span(y, a, b) {
-                    hit.obstacle = true;
-                }
+                obstacle = obstacle || sc.obstacle.any_in_span(y, a, b);
                 if sc.pseudo_or_unseen.any_in_span(y, a, b) {
-                    hit.pseudo = true;
                     pseudo_known.set(true);
                 }
-                hit.obstacle && (fast || hit.pseudo)
+                obstacle && (fast || pseudo_known.get())
             },
         );
+        let unseen = rep.unseen();
         if !any_block {
-            let unseen = rep.unseen();
             return CameraHit {
                 obstacle: false,
                 pseudo: unseen,
                 unseen,
             };
         }
-        if rep.unseen() {
-            hit.unseen = true;
-            hit.pseudo = true;
+        CameraHit {
+            obstacle,
+            pseudo: pseudo_known.get() || unseen,
+            unseen,
         }
-        hit
     }
 }
 

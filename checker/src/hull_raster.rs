@@ -11,11 +11,7 @@
 //! after an O(n log n) hull (Andrew's monotone chain, sorted by height), where scan-converting
 //! every edge over its rows grown by `half` costs O(edges · half) more.
 
-use crate::raster::{RasterReport, ceil, floor};
-
-/// Slack added on both sides of every span and row range to absorb rounding (as in
-/// [`crate::raster`]).
-const EPS: f64 = 1e-7;
+use crate::raster::{RasterReport, row_span, row_window};
 
 /// The convex hull of a point set as its left and right chains, bottom (smallest v) to top.
 #[derive(Clone, Debug, Default)]
@@ -180,12 +176,8 @@ impl Hull {
 
     /// Whether the hull, with pixel half-size `half`, touches pixels outside a `width` x
     /// `height` image.
-    pub fn reaches_outside(&self, half: f64, (width, height): (u32, u32)) -> bool {
-        let (umin, umax, vmin, vmax) = self.extents;
-        ceil(vmin - half - EPS) < 0.0
-            || floor(vmax + half + EPS) > height as f64 - 1.0
-            || ceil(umin - half - EPS) < 0.0
-            || floor(umax + half + EPS) > width as f64 - 1.0
+    pub fn reaches_outside(&self, half: f64, size: (u32, u32)) -> bool {
+        row_window(self.extents, half, size, (0, 0)).0
     }
 
     /// Scan-converts the hull in an image of `size` with pixel half-size `half`, rows
@@ -206,18 +198,12 @@ impl Hull {
         if self.left.is_empty() || height == 0 || width == 0 {
             return Ok(report);
         }
-        let (umin, umax, vmin, vmax) = self.extents;
-        let (r0, r1) = ((vmin - half - EPS).ceil(), (vmax + half + EPS).floor());
-        let (u0, u1) = ((umin - half - EPS).ceil(), (umax + half + EPS).floor());
-        if r0 < 0.0 || r1 > (height - 1) as f64 || u0 < 0.0 || u1 > (width - 1) as f64 {
-            report.outside = true;
-        }
-        let lo_row = r0.max(rows.0 as f64).max(0.0);
-        let hi_row = r1.min(rows.1 as f64).min((height - 1) as f64);
-        if lo_row > hi_row || u1 < 0.0 || u0 > (width - 1) as f64 {
+        let (outside, window) = row_window(self.extents, half, size, rows);
+        report.outside = outside;
+        let Some((lo_row, hi_row)) = window else {
             return Ok(report);
-        }
-        let (lo_row, hi_row) = (lo_row as u32, hi_row as u32);
+        };
+        let (_, _, vmin, vmax) = self.extents;
         let mut left = Walker::new(&self.left, true);
         let mut right = Walker::new(&self.right, false);
         let wmax = (width - 1) as f64;
@@ -226,17 +212,13 @@ impl Hull {
             let (a, b) = ((y - half).max(vmin), (y + half).min(vmax));
             let l = left.at(self.star.0.max(a).min(b));
             let h = right.at(self.star.1.max(a).min(b));
-            let x0 = ceil(l - half - EPS);
-            let x1 = floor(h + half + EPS);
-            if x0 < 0.0 || x1 > wmax {
-                report.outside = true;
-            }
-            let (x0, x1) = (x0.max(0.0), x1.min(wmax));
-            if x0 > x1 {
+            let (outside, span) = row_span(l, h, half, wmax);
+            report.outside |= outside;
+            let Some((x0, x1)) = span else {
                 continue;
-            }
+            };
             report.inside = true;
-            if emit(r, x0 as u32, x1 as u32) {
+            if emit(r, x0, x1) {
                 return Err(report);
             }
         }

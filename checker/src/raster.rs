@@ -23,20 +23,49 @@ pub(crate) fn ceil(x: f64) -> f64 {
 }
 
 /// Slack added on both sides of every span and row range to absorb rounding.
-const EPS: f64 = 1e-7;
+pub(crate) const EPS: f64 = 1e-7;
 
 /// Whether the convex hull of `points`, with pixel half-size `half`, touches pixels outside a
 /// `width` x `height` image (the rule [`Rasterizer::raster`] reports as `outside`).
-pub fn reaches_outside(points: &[[f64; 2]], half: f64, (width, height): (u32, u32)) -> bool {
-    let (umin, umax, vmin, vmax) = extents(points);
-    ceil(vmin - half - EPS) < 0.0
-        || floor(vmax + half + EPS) > height as f64 - 1.0
-        || ceil(umin - half - EPS) < 0.0
-        || floor(umax + half + EPS) > width as f64 - 1.0
+pub fn reaches_outside(points: &[[f64; 2]], half: f64, size: (u32, u32)) -> bool {
+    row_window(extents(points), half, size, (0, 0)).0
+}
+
+/// For a polygon with `extents` `(umin, umax, vmin, vmax)` and pixel half-size `half` in an
+/// image of `size`: whether it touches pixels outside the image, and the rows it covers
+/// within `rows` and the image (`None` when none, or when no column of the image is met).
+pub(crate) fn row_window(
+    (umin, umax, vmin, vmax): (f64, f64, f64, f64),
+    half: f64,
+    (width, height): (u32, u32),
+    rows: (u32, u32),
+) -> (bool, Option<(u32, u32)>) {
+    let (r0, r1) = (ceil(vmin - half - EPS), floor(vmax + half + EPS));
+    let (u0, u1) = (ceil(umin - half - EPS), floor(umax + half + EPS));
+    let (hmax, wmax) = (height as f64 - 1.0, width as f64 - 1.0);
+    let outside = r0 < 0.0 || r1 > hmax || u0 < 0.0 || u1 > wmax;
+    let lo_row = r0.max(rows.0 as f64).max(0.0);
+    let hi_row = r1.min(rows.1 as f64).min(hmax);
+    if lo_row > hi_row || u1 < 0.0 || u0 > wmax {
+        return (outside, None);
+    }
+    (outside, Some((lo_row as u32, hi_row as u32)))
+}
+
+/// The pixel span of a row whose polygon extent in its band is `[lo, hi]`, at half-size
+/// `half`: whether it reaches outside an image whose last column is `wmax`, and the span
+/// clipped to the image (`None` when nothing is left).
+#[inline]
+pub(crate) fn row_span(lo: f64, hi: f64, half: f64, wmax: f64) -> (bool, Option<(u32, u32)>) {
+    let x0 = ceil(lo - half - EPS);
+    let x1 = floor(hi + half + EPS);
+    let outside = x0 < 0.0 || x1 > wmax;
+    let (x0, x1) = (x0.max(0.0), x1.min(wmax));
+    (outside, (x0 <= x1).then_some((x0 as u32, x1 as u32)))
 }
 
 /// `(umin, umax, vmin, vmax)` of `points`.
-fn extents(points: &[[f64; 2]]) -> (f64, f64, f64, f64) {
+pub(crate) fn extents(points: &[[f64; 2]]) -> (f64, f64, f64, f64) {
     points.iter().fold(
         (
             f64::INFINITY,
@@ -108,17 +137,11 @@ impl Rasterizer {
         if points.is_empty() || height == 0 || width == 0 {
             return Ok(report);
         }
-        let (umin, umax, vmin, vmax) = extents(points);
-        let (r0, r1) = ((vmin - half - EPS).ceil(), (vmax + half + EPS).floor());
-        let (u0, u1) = ((umin - half - EPS).ceil(), (umax + half + EPS).floor());
-        if r0 < 0.0 || r1 > (height - 1) as f64 || u0 < 0.0 || u1 > (width - 1) as f64 {
-            report.outside = true;
-        }
-        let lo_row = r0.max(rows.0 as f64).max(0.0);
-        let hi_row = r1.min(rows.1 as f64).min((height - 1) as f64);
-        if lo_row > hi_row || u1 < 0.0 || u0 > (width - 1) as f64 {
+        let (outside, window) = row_window(extents(points), half, size, rows);
+        report.outside = outside;
+        let Some((lo_row, hi_row)) = window else {
             return Ok(report);
-        }
+        };
         let (lo_row, hi_row) = (lo_row as usize, hi_row as usize);
         // A single point or a set of points on one row band is handled by the segment pass as
         // long as every point is the end of some segment; points with no segment are added as
@@ -181,17 +204,13 @@ impl Rasterizer {
             if stopped || l > h {
                 continue;
             }
-            let x0 = ceil(l - half - EPS);
-            let x1 = floor(h + half + EPS);
-            if x0 < 0.0 || x1 > wmax {
-                report.outside = true;
-            }
-            let (x0, x1) = (x0.max(0.0), x1.min(wmax));
-            if x0 > x1 {
+            let (outside, span) = row_span(l, h, half, wmax);
+            report.outside |= outside;
+            let Some((x0, x1)) = span else {
                 continue;
-            }
+            };
             report.inside = true;
-            if emit(r as u32, x0 as u32, x1 as u32) {
+            if emit(r as u32, x0, x1) {
                 stopped = true;
             }
         }

@@ -187,6 +187,12 @@ impl RobotGeometry {
     /// the report, whose `outside` and `near` are
     /// the plain call's (pieces without such a block take `outside` from their extents and do
     /// not count towards `inside`).
+    ///
+    /// With `narrow = Some((flag, narrower))`, the region of interest becomes `narrower` for
+    /// the pieces after the callbacks set `flag`: pieces that cannot touch it and lie wholly
+    /// inside the image are skipped from then on. For consumers that, once they know something
+    /// (e.g. that pseudo-obstacles are hit), only care about a subset of the pixels (obstacle
+    /// pixels). `narrower`'s rectangle must lie in `roi`'s.
     #[allow(clippy::too_many_arguments)]
     pub fn two_level_spans<G, F>(
         &self,
@@ -194,6 +200,7 @@ impl RobotGeometry {
         poses: &[Isometry3<f64>],
         half: f64,
         roi: Option<Roi<'_>>,
+        narrow: Option<(&Cell<bool>, Roi<'_>)>,
         scratch: &mut SilhouetteScratch,
         block_hit: G,
         emit: F,
@@ -211,45 +218,7 @@ impl RobotGeometry {
             poses,
             half,
             roi,
-            None,
-            Some((blocks, true)),
-            scratch,
-            block_hit,
-            emit,
-        )
-    }
-
-    /// [`RobotGeometry::two_level_spans`] whose region of interest narrows to `narrow.1` for
-    /// the pieces after `narrow.0` was set (by the callbacks): pieces that cannot touch the
-    /// narrower region and lie wholly inside the image are skipped from then on. For consumers
-    /// that, once they know something (e.g. that pseudo-obstacles are hit), only care about a
-    /// subset of the pixels (obstacle pixels). `narrow.1`'s rectangle must lie in `roi`'s.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn two_level_spans_narrowing<G, F>(
-        &self,
-        camera: &Camera,
-        poses: &[Isometry3<f64>],
-        half: f64,
-        roi: Roi<'_>,
-        narrow: (&Cell<bool>, Roi<'_>),
-        scratch: &mut SilhouetteScratch,
-        block_hit: G,
-        emit: F,
-    ) -> (bool, SilhouetteReport)
-    where
-        G: FnMut(u32, u32, u32) -> bool,
-        F: FnMut(u32, u32, u32) -> bool,
-    {
-        let blocks = (
-            camera.width().div_ceil(ROI_BLOCK),
-            camera.height().div_ceil(ROI_BLOCK),
-        );
-        self.spans_impl(
-            camera,
-            poses,
-            half,
-            Some(roi),
-            Some(narrow),
+            narrow,
             Some((blocks, true)),
             scratch,
             block_hit,

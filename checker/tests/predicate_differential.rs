@@ -15,7 +15,7 @@ use argus_checker::camera::NEAR_PLANE;
 use argus_checker::predicate::{CameraHit, classify};
 use argus_checker::raster::Rasterizer;
 use argus_checker::{Checker, CheckerConfig};
-use common::{foreground, planar_robot, random_scene_scaled, workspace};
+use common::{RandomScene, foreground, planar_robot, random_scene_scaled, workspace};
 use rand::{RngExt, SeedableRng};
 
 /// What the whole robot image at `q` meets in every camera, from the plain spans.
@@ -66,6 +66,45 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
         .collect()
 }
 
+/// The checker of `sc` (cameras, θ, tolerances) for `robot` with robot margin `margin`.
+fn checker_for(robot: argus_checker::RobotModel, sc: &RandomScene, margin: u32) -> Checker {
+    let config = CheckerConfig {
+        robot_margin_px: margin,
+        ..*sc.checker.config()
+    };
+    Checker::new(robot, sc.checker.cameras().to_vec(), workspace(), config)
+        .unwrap()
+        .0
+}
+
+/// A random configuration of the planar robot within its limits.
+fn random_q(rng: &mut impl RngExt) -> [f64; 3] {
+    [
+        rng.random_range(-1.45..1.45),
+        rng.random_range(-1.45..1.45),
+        rng.random_range(-3.2..3.2),
+    ]
+}
+
+/// Asserts that `check` and `is_free` at `q` agree with the reference; returns the reference
+/// hits and whether `q` is free.
+fn assert_agrees(
+    ch: &Checker,
+    scene: &argus_checker::Scene,
+    q: &[f64; 3],
+    s: &mut argus_checker::QueryScratch,
+    seed: u64,
+) -> (Vec<CameraHit>, bool) {
+    let reference = reference_hits(ch, scene, q);
+    let v = ch.check(scene, q, s).unwrap();
+    assert_eq!(v.cameras, reference, "scene {seed}, q {q:?}");
+    let inside = v.reason == argus_checker::Reason::Images;
+    let expected = inside && !classify(&reference, ch.config().theta).is_collision();
+    assert_eq!(!v.collision, expected, "scene {seed}, q {q:?}");
+    assert_eq!(ch.is_free(scene, q, s).unwrap(), expected, "scene {seed}");
+    (reference, expected)
+}
+
 #[test]
 fn camera_hits_and_verdicts_match_the_plain_reference() {
     compare(1, 40, [0, 1, 12, 20, 30]);
@@ -83,40 +122,13 @@ fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
     for seed in 0..scenes {
         let sc = random_scene_scaled(7300 + seed, scale);
         // Larger margins stand in for the grown midpoints of motion checks.
-        let margin = margins[seed as usize % 5];
-        let config = CheckerConfig {
-            robot_margin_px: margin,
-            ..*sc.checker.config()
-        };
-        let ch = Checker::new(
-            planar_robot(),
-            sc.checker.cameras().to_vec(),
-            workspace(),
-            config,
-        )
-        .unwrap()
-        .0;
+        let ch = checker_for(planar_robot(), &sc, margins[seed as usize % 5]);
         let fg = foreground(&ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let mut s = ch.scratch();
         for _ in 0..80 {
-            let q = [
-                rng.random_range(-1.45..1.45),
-                rng.random_range(-1.45..1.45),
-                rng.random_range(-3.2..3.2),
-            ];
-            let reference = reference_hits(&ch, &scene, &q);
-            let v = ch.check(&scene, &q, &mut s).unwrap();
-            assert_eq!(v.cameras, reference, "scene {seed}, q {q:?}");
-            let expected = !v.collision;
-            let inside = v.reason == argus_checker::Reason::Images;
-            let case = classify(&reference, ch.config().theta);
-            assert_eq!(expected, inside && !case.is_collision());
-            assert_eq!(
-                ch.is_free(&scene, &q, &mut s).unwrap(),
-                expected,
-                "scene {seed}"
-            );
+            let q = random_q(&mut rng);
+            let (reference, expected) = assert_agrees(&ch, &scene, &q, &mut s, seed);
             hits += reference.iter().filter(|h| h.obstacle).count();
             if expected {
                 free += 1;
@@ -175,19 +187,7 @@ fn scattered_masks_match_the_plain_reference() {
     let (mut compared, mut obstacle_hits, mut free) = (0, 0, 0);
     for seed in 0..24 {
         let sc = random_scene_scaled(9100 + seed, 4);
-        let margin = [0, 2, 9, 25][seed as usize % 4];
-        let config = CheckerConfig {
-            robot_margin_px: margin,
-            ..*sc.checker.config()
-        };
-        let ch = Checker::new(
-            many_pieces_robot(),
-            sc.checker.cameras().to_vec(),
-            workspace(),
-            config,
-        )
-        .unwrap()
-        .0;
+        let ch = checker_for(many_pieces_robot(), &sc, [0, 2, 9, 25][seed as usize % 4]);
         let cameras = ch
             .cameras()
             .iter()
@@ -223,18 +223,8 @@ fn scattered_masks_match_the_plain_reference() {
         };
         let mut s = ch.scratch();
         for _ in 0..80 {
-            let q = [
-                rng.random_range(-1.45..1.45),
-                rng.random_range(-1.45..1.45),
-                rng.random_range(-3.2..3.2),
-            ];
-            let reference = reference_hits(&ch, &scene, &q);
-            let v = ch.check(&scene, &q, &mut s).unwrap();
-            assert_eq!(v.cameras, reference, "scene {seed}, q {q:?}");
-            let inside = v.reason == argus_checker::Reason::Images;
-            let expected = inside && !classify(&reference, ch.config().theta).is_collision();
-            assert_eq!(!v.collision, expected);
-            assert_eq!(ch.is_free(&scene, &q, &mut s).unwrap(), expected);
+            let q = random_q(&mut rng);
+            let (reference, expected) = assert_agrees(&ch, &scene, &q, &mut s, seed);
             compared += 1;
             obstacle_hits += reference.iter().filter(|h| h.obstacle && h.pseudo).count();
             free += usize::from(expected);
