@@ -2,12 +2,13 @@
 //! (block rows first, then pixel rows of the blocks that met something), the narrowing to
 //! obstacle pixels once pseudo-obstacles are known to be hit, the early exits across cameras —
 //! against a plain reference: every piece projected and scan-converted whole by the edge
-//! rasterizer (`raster::Rasterizer` fed every pair of projected vertices, an independent
-//! implementation tested against exact polygon–square overlap), every pixel span tested, and
+//! rasterizer (`raster::Rasterizer` fed every pair of projected vertices: its own row
+//! extents, sharing only the row-window and span-rounding rule with the hull rasterizer, and
+//! tested against exact polygon–square overlap in `raster.rs`), every pixel span tested, and
 //! the Table 1 rule. On randomized scenes, margins and configurations, every camera's hit in
-//! `Checker::check` and the verdict of `Checker::is_free` must equal the reference's; once
-//! with the small test cameras and once with cameras four times finer (pieces many blocks
-//! tall).
+//! `Checker::check` and the verdict of `Checker::is_free` must equal the reference's: with the
+//! small test cameras, with cameras four times finer (pieces many blocks tall), and on drawn
+//! masks.
 
 mod common;
 
