@@ -163,18 +163,7 @@ fn argus_scenarios_prints_a_table_and_summary() {
 fn a_checker_without_pseudo_obstacles_fails_the_suite() {
     for name in ["figure3", "figure5"] {
         let loaded = argus_scenarios::load(&library().join(name).join("scenario.toml")).unwrap();
-        let checker = &loaded.checker;
-        let hook = |scene: &mut argus_checker::Scene| {
-            for (k, cam) in scene.cameras.iter_mut().enumerate() {
-                let (w, h) = (cam.foreground.width(), cam.foreground.height());
-                *cam = SceneCamera::new(
-                    cam.foreground.clone(),
-                    cam.robot.clone(),
-                    Mask::new(w, h),
-                    checker.unseen(k),
-                );
-            }
-        };
+        let hook = without_pseudo_obstacles(&loaded.checker);
         let r = run_scenario_with(&loaded, 100, 100, &hook).unwrap();
         assert!(r.false_negatives > 0, "{name}: {r:?}");
         // The hidden object's own [[check]] entry (case c) is answered free, too.
@@ -227,7 +216,8 @@ fn without_pseudo_obstacles(
                 cam.robot.clone(),
                 Mask::new(w, h),
                 checker.unseen(k),
-            );
+            )
+            .with_hidden_of(cam);
         }
     }
 }

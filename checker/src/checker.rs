@@ -2,6 +2,7 @@
 //! configurations and motions checked against a scene.
 
 use std::cell::Cell;
+use std::sync::Arc;
 
 use image::RgbImage;
 use nalgebra::Isometry3;
@@ -12,6 +13,7 @@ use crate::config::CheckerConfig;
 use crate::frames::{ReferenceBand, suppress_noise};
 use crate::geometry::WorkspaceBox;
 use crate::mask::{Mask, PixelRect};
+use crate::occlusion::{HiddenDepth, StaticGeometry};
 use crate::predicate::{CameraHit, Reason, Verdict, classify};
 use crate::reconstruct::{DepthMap, Reconstructor};
 use crate::robot::RobotModel;
@@ -73,6 +75,8 @@ pub struct QueryScratch {
     pub(crate) intervals: Vec<(f64, f64)>,
     pub(crate) next_intervals: Vec<(f64, f64)>,
     pub(crate) order: Vec<usize>,
+    pub(crate) far: Vec<f32>,
+    pub(crate) optical: crate::occlusion::OpticalPiece,
 }
 
 /// The multi-camera image-space collision checker.
@@ -90,6 +94,8 @@ pub struct Checker {
     pub(crate) workspace: WorkspaceBox,
     pub(crate) config: CheckerConfig,
     pub(crate) motion_bounds: Vec<f64>,
+    pub(crate) statics: StaticGeometry,
+    pub(crate) hidden: Vec<Option<Arc<HiddenDepth>>>,
 }
 
 impl Checker {
@@ -98,7 +104,8 @@ impl Checker {
     pub const FULL_VIEW: f64 = 0.999;
 
     /// Sets up the checker. Fails on fewer than 2 cameras, θ ≥ C, duplicate camera names, or a
-    /// camera that sees none of the workspace box; warns about partial views.
+    /// camera that sees none of the workspace box; warns about partial views. A cell with
+    /// static objects adds them with [`Checker::with_static_geometry`].
     pub fn new(
         robot: RobotModel,
         cameras: Vec<Camera>,
@@ -142,6 +149,7 @@ impl Checker {
             .map(|c| DepthMap::new(c, &workspace))
             .collect();
         let references = vec![None; cameras.len()];
+        let hidden = vec![None; cameras.len()];
         let reconstructor = Reconstructor::new(&cameras, config.epipolar_tolerance_px);
         let checker = Checker {
             robot,
@@ -156,6 +164,8 @@ impl Checker {
             workspace,
             config,
             motion_bounds,
+            statics: StaticGeometry::default(),
+            hidden,
         };
         Ok((checker, warnings))
     }
@@ -210,6 +220,8 @@ impl Checker {
             intervals: Vec::with_capacity(64),
             next_intervals: Vec::with_capacity(64),
             order: (0..self.cameras.len()).collect(),
+            far: vec![0.0; self.geometry.pieces().len()],
+            optical: self.geometry.optical_scratch(),
         }
     }
 
@@ -375,21 +387,24 @@ impl Checker {
             .zip(pseudo)
             .enumerate()
             .map(|(k, ((f, r), p))| {
-                if untrusted_at(k) {
-                    return SceneCamera::untrusted(r);
-                }
-                match removed
-                    .as_ref()
-                    .map(|m| &m[k])
-                    .filter(|m| m.bbox().is_some())
-                {
-                    None => SceneCamera::new(f, r, p, &self.unseen[k]),
-                    Some(gone) => {
-                        let mut unseen = self.unseen[k].clone();
-                        unseen.or_assign(gone);
-                        SceneCamera::new(f, r, p, &unseen)
+                let mut sc = if untrusted_at(k) {
+                    SceneCamera::untrusted(r)
+                } else {
+                    match removed
+                        .as_ref()
+                        .map(|m| &m[k])
+                        .filter(|m| m.bbox().is_some())
+                    {
+                        None => SceneCamera::new(f, r, p, &self.unseen[k]),
+                        Some(gone) => {
+                            let mut unseen = self.unseen[k].clone();
+                            unseen.or_assign(gone);
+                            SceneCamera::new(f, r, p, &unseen)
+                        }
                     }
-                }
+                };
+                sc.set_hidden(self.hidden[k].clone());
+                sc
             })
             .collect();
         Ok(Scene {
@@ -455,7 +470,7 @@ impl Checker {
             .inside_box(&scratch.poses, &self.workspace, 0.0);
         let half = 0.5 + self.config.robot_margin_px as f64;
         let cameras: Vec<CameraHit> = (0..self.cameras.len())
-            .map(|k| self.camera_hit(scene, k, half, false, scratch))
+            .map(|k| self.camera_hit(scene, k, half, 0.0, false, scratch))
             .collect();
         let case = classify(&cameras, self.config.theta);
         let (collision, reason) = if inside {
@@ -482,7 +497,9 @@ impl Checker {
     }
 
     /// The hot path on poses already in `scratch.poses`: box rule, then cameras in order with
-    /// early exit. Cameras flagged in `scratch.forced` count as hit by obstacles.
+    /// early exit. Cameras flagged in `scratch.forced` count as hit by obstacles. A negative
+    /// `box_extra` (a motion interval's 3-D travel half) is also how much farther from each
+    /// camera the robot may reach than at these poses.
     pub(crate) fn free_at_poses(
         &self,
         scene: &Scene,
@@ -511,7 +528,7 @@ impl Checker {
                 with_obstacle += 1;
                 continue;
             }
-            let h = self.camera_hit(scene, k, half, true, scratch);
+            let h = self.camera_hit(scene, k, half, (-box_extra).max(0.0), true, scratch);
             if !h.any() {
                 scratch.order[..=n].rotate_right(1);
                 return true;
@@ -528,9 +545,46 @@ impl Checker {
         with_obstacle < needed
     }
 
-    /// What the robot image at `scratch.poses` (pixel half-size `half`) meets in camera `k`.
+    /// What the robot image at `scratch.poses` (pixel half-size `half`) meets in camera `k`;
+    /// `slack`: metres the robot may reach beyond these poses (static occlusion).
     /// `fast`: stop at the first obstacle pixel (then `pseudo` may be incomplete).
     pub(crate) fn camera_hit(
+        &self,
+        scene: &Scene,
+        k: usize,
+        half: f64,
+        slack: f64,
+        fast: bool,
+        scratch: &mut QueryScratch,
+    ) -> CameraHit {
+        let mut hit = self.image_hit(scene, k, half, fast, scratch);
+        // Static occlusion matters only while nothing else made the camera's answer. It is a
+        // 3-D relation between the robot model and the static models, so the robot margin
+        // (image slack between the model and what the camera shows) does not apply; the growth
+        // of a motion interval does.
+        if !hit.pseudo
+            && !(fast && hit.obstacle)
+            && let Some(hidden) = scene.cameras[k].hidden()
+            && crate::static_hits::statically_hidden(
+                &self.geometry,
+                &self.cameras[k],
+                &scratch.poses,
+                half - self.config.robot_margin_px as f64,
+                slack,
+                hidden,
+                &mut scratch.silhouette,
+                &mut scratch.far,
+                &mut scratch.optical,
+            )
+        {
+            hit.pseudo = true;
+            hit.unseen = true;
+        }
+        hit
+    }
+
+    /// [`Checker::camera_hit`] from the scene images alone (no static occlusion).
+    fn image_hit(
         &self,
         scene: &Scene,
         k: usize,
@@ -655,6 +709,19 @@ impl Checker {
                     pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
                     obstacle
                 });
+                if let Some(hidden) = sc.hidden().filter(|_| !obstacle && !pseudo) {
+                    pseudo = crate::static_hits::statically_hidden(
+                        &g,
+                        cam,
+                        &scratch.poses,
+                        0.5,
+                        0.0,
+                        hidden,
+                        &mut s,
+                        &mut vec![0.0; g.pieces().len()],
+                        &mut g.optical_scratch(),
+                    );
+                }
             }
             if obstacle {
                 with_obstacle.push(link.name.clone());
@@ -680,7 +747,12 @@ impl Checker {
                 cameras: self.cameras.len(),
             });
         }
-        for (sc, c) in scene.cameras.iter().zip(&self.cameras) {
+        for ((sc, c), hidden) in scene.cameras.iter().zip(&self.cameras).zip(&self.hidden) {
+            if hidden.is_some() && sc.hidden().is_none() {
+                return Err(CheckerError::SceneWithoutStaticOcclusion {
+                    camera: c.name().into(),
+                });
+            }
             let (w, h) = (sc.occupied.width(), sc.occupied.height());
             if (w, h) != (c.width(), c.height()) {
                 return Err(CheckerError::ImageSize {
@@ -705,5 +777,6 @@ impl Checker {
             && scratch.q.len() == self.robot.dof()
             && scratch.forced.len() == self.cameras.len()
             && scratch.order.len() == self.cameras.len()
+            && scratch.far.len() == self.geometry.pieces().len()
     }
 }

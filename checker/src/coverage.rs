@@ -3,7 +3,9 @@
 //!
 //! A point is *seen* by a camera when it lies at optical depth `>=` [`NEAR_PLANE`], projects
 //! onto the image (`[-0.5, w − 0.5] × [-0.5, h − 0.5]`) onto a pixel that has a source after
-//! rectification, and the segment from the optical centre to it meets no known static geometry.
+//! rectification, and the segment from the optical centre to it meets no known static geometry
+//! ([`StaticGeometry::hides`], the same definition the predicate's static-occlusion bound is
+//! tested against).
 //! A camera that does not see a point is, for an obstacle there, as good as occluded: it uses
 //! up one of the θ cameras an obstacle may be masked in. So the guarantee ("a configuration
 //! reported free does not intersect an obstacle masked in at most θ cameras") covers an
@@ -15,11 +17,10 @@
 //! out of every fraction.
 
 use nalgebra::{Point3, Vector3};
-use parry3d_f64::query::Ray;
-use parry3d_f64::shape::SharedShape;
 
 use crate::camera::{Camera, NEAR_PLANE, Rectifier};
-use crate::geometry::{PlacedShape, WorkspaceBox, to_parry};
+use crate::geometry::{PlacedShape, WorkspaceBox};
+use crate::occlusion::StaticGeometry;
 use crate::{CheckerError, Result};
 
 /// What one camera sees of the workspace.
@@ -79,7 +80,7 @@ impl Coverage {
 
     /// Computes the coverage of `workspace` by `cameras` on voxels of about `voxel` metres
     /// (each axis tiled by `ceil(extent / voxel)` equal cells), with `occluders` the known
-    /// static geometry. Errors: `voxel` not finite and positive, more than
+    /// static geometry. Errors: an invalid static shape, `voxel` not finite and positive, more than
     /// [`Coverage::MAX_CAMERAS`] or no cameras, θ ≥ C, or more than 2²⁴ voxels.
     pub fn compute(
         cameras: &[Camera],
@@ -138,10 +139,7 @@ impl Coverage {
             extent.y / dims[1] as f64,
             extent.z / dims[2] as f64,
         );
-        let solids: Vec<(SharedShape, nalgebra::Isometry3<f64>)> = occluders
-            .iter()
-            .filter_map(|p| to_parry(&p.shape).map(|(s, fix)| (s, p.origin * fix)))
-            .collect();
+        let statics = StaticGeometry::new(occluders)?;
         let mut cov = Coverage {
             origin: workspace.min,
             dims,
@@ -159,7 +157,7 @@ impl Coverage {
         };
         for idx in 0..total {
             let p = cov.centre_of(idx);
-            cov.solid[idx] = solids.iter().any(|(s, pose)| s.contains_point(pose, &p));
+            cov.solid[idx] = statics.is_solid(&p);
             tick(idx + 1);
         }
         let open = cov.solid.iter().filter(|s| !**s).count().max(1);
@@ -178,12 +176,7 @@ impl Coverage {
                 if !valid.valid().get(u, v) {
                     return None;
                 }
-                let ray = Ray::new(centre, p - centre);
-                // The segment up to just short of the point (a point on a surface is seen).
-                let blocked = solids
-                    .iter()
-                    .any(|(s, pose)| s.intersects_ray(pose, &ray, 1.0 - 1e-9));
-                (!blocked).then_some(z)
+                (!statics.hides(&centre, p)).then_some(z)
             };
             let mut far: f64 = 0.0;
             let mut count = 0usize;

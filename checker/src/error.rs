@@ -42,6 +42,26 @@ pub enum CheckerError {
         /// Why it cannot be represented.
         reason: String,
     },
+    /// A link has geometry of the other kind but none of the selected kind.
+    #[error(
+        "link '{link}' has <{present}> geometry but no <{selected}> geometry (the checker uses {selected} geometry)"
+    )]
+    MissingGeometry {
+        /// The link.
+        link: String,
+        /// The selected kind (`visual` or `collision`).
+        selected: &'static str,
+        /// The kind the link has.
+        present: &'static str,
+    },
+    /// The robot has no geometry of the selected kind at all: nothing could ever be in collision.
+    #[error("robot '{robot}' has no <{selected}> geometry at all")]
+    NoGeometry {
+        /// The robot's name.
+        robot: String,
+        /// The selected kind.
+        selected: &'static str,
+    },
     /// A mesh file is missing or unreadable.
     #[error("link '{link}': mesh {path}: {reason}")]
     Mesh {
@@ -167,6 +187,13 @@ pub enum CheckerError {
         given: usize,
         /// How many cameras there are.
         cameras: usize,
+    },
+    /// A scene was not built by this checker: it lacks the static-occlusion bound the
+    /// checker has for a camera (a hand-assembled scene would be told "free" behind a table).
+    #[error("scene camera '{camera}' lacks the static-occlusion bound of its checker")]
+    SceneWithoutStaticOcclusion {
+        /// The camera.
+        camera: String,
     },
     /// A camera has no reference frame yet.
     #[error("camera '{camera}' has no reference frame")]

@@ -32,8 +32,11 @@ pub struct RobotGeometry {
 }
 
 impl RobotGeometry {
-    /// Compiles the `source` geometry of `robot` (attached shapes included).
+    /// Compiles the `source` geometry of `robot` (attached shapes included). Errors: a link
+    /// with geometry of the other kind only, or no `source` geometry at all
+    /// ([`RobotModel::check_geometry`]).
     pub fn new(robot: &RobotModel, source: GeometrySource) -> Result<Self> {
+        robot.check_geometry(source)?;
         let mut pieces = Vec::new();
         for (link, shape) in robot.shapes(source) {
             let name = &robot.links()[link].name;
@@ -127,6 +130,26 @@ impl RobotGeometry {
     where
         F: FnMut(u32, u32, u32) -> bool,
     {
+        let mut emit = emit;
+        self.spans_by_piece(camera, poses, half, roi, scratch, |_, y, a, b| {
+            emit(y, a, b)
+        })
+    }
+
+    /// [`RobotGeometry::spans`] with the index of the emitting piece (into
+    /// [`RobotGeometry::pieces`]): `emit(piece, y, x0, x1)`.
+    pub fn spans_by_piece<F>(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        roi: Option<Roi<'_>>,
+        scratch: &mut SilhouetteScratch,
+        emit: F,
+    ) -> SilhouetteReport
+    where
+        F: FnMut(usize, u32, u32, u32) -> bool,
+    {
         self.spans_impl(
             camera,
             poses,
@@ -163,6 +186,7 @@ impl RobotGeometry {
             camera.width().div_ceil(ROI_BLOCK),
             camera.height().div_ceil(ROI_BLOCK),
         );
+        let mut emit = emit;
         self.spans_impl(
             camera,
             poses,
@@ -172,7 +196,7 @@ impl RobotGeometry {
             Some((blocks, false)),
             scratch,
             |_, _, _| true,
-            emit,
+            |_, y, a, b| emit(y, a, b),
         )
         .1
     }
@@ -213,6 +237,7 @@ impl RobotGeometry {
             camera.width().div_ceil(ROI_BLOCK),
             camera.height().div_ceil(ROI_BLOCK),
         );
+        let mut emit = emit;
         self.spans_impl(
             camera,
             poses,
@@ -222,7 +247,7 @@ impl RobotGeometry {
             Some((blocks, true)),
             scratch,
             block_hit,
-            emit,
+            |_, y, a, b| emit(y, a, b),
         )
     }
 
@@ -243,7 +268,7 @@ impl RobotGeometry {
     ) -> (bool, SilhouetteReport)
     where
         G: FnMut(u32, u32, u32) -> bool,
-        F: FnMut(u32, u32, u32) -> bool,
+        F: FnMut(usize, u32, u32, u32) -> bool,
     {
         let two_level = matches!(coarse, Some((_, true)));
         let coarse = coarse.and_then(|(size, two)| (!two).then_some(size));
@@ -387,7 +412,7 @@ impl RobotGeometry {
             } else {
                 &scratch.hull
             };
-            let res = hull.raster(size, raster_half, rows, &mut emit);
+            let res = hull.raster(size, raster_half, rows, |y, a, b| emit(pi, y, a, b));
             let (r, stopped) = match res {
                 Ok(r) => (r, false),
                 Err(r) => (r, true),

@@ -13,6 +13,7 @@
 mod common;
 
 use argus_checker::camera::NEAR_PLANE;
+use argus_checker::occlusion::{OpticalPiece, far_in_window, reach_bound};
 use argus_checker::predicate::{CameraHit, classify};
 use argus_checker::raster::Rasterizer;
 use argus_checker::{Checker, CheckerConfig};
@@ -62,9 +63,60 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
                 hit.unseen |= rep.outside;
             }
             hit.pseudo |= hit.unseen;
+            if !hit.pseudo
+                && let Some(hidden) = sc.hidden()
+                && statically_hidden_plain(ch, cam, &poses, hidden)
+            {
+                hit.pseudo = true;
+                hit.unseen = true;
+            }
             hit
         })
         .collect()
+}
+
+/// The static-occlusion rule by its definition: some pixel of some piece's plain image (no
+/// margin) whose bound is at most the piece's farthest point imaged in that pixel's square.
+fn statically_hidden_plain(
+    ch: &Checker,
+    cam: &argus_checker::Camera,
+    poses: &[nalgebra::Isometry3<f64>],
+    hidden: &argus_checker::HiddenDepth,
+) -> bool {
+    let k = cam.intrinsics();
+    let mut raster = Rasterizer::new(cam.width(), cam.height());
+    ch.geometry().pieces().iter().any(|lp| {
+        let m = cam.optical_from_world() * poses[lp.link];
+        let mut optical = OpticalPiece::with_capacity(0, 0);
+        optical.load(&lp.piece, &m);
+        let pts: Vec<[f64; 2]> = lp
+            .piece
+            .vertices
+            .iter()
+            .map(|v| m * v)
+            .map(|p| [k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy])
+            .collect();
+        let n = pts.len();
+        let pairs = (0..n).flat_map(|a| (a..n).map(move |b| [a, b]));
+        let mut found = false;
+        let _ = raster.raster(
+            (cam.width(), cam.height()),
+            &pts,
+            pairs,
+            0.5,
+            (0, cam.height() - 1),
+            |y, a, b| {
+                found = (a..=b).any(|x| {
+                    let (u, v) = (x as f64, y as f64);
+                    let w = [u - 0.5, u + 0.5, v - 0.5, v + 0.5];
+                    hidden.get(x, y)
+                        <= reach_bound(far_in_window(&optical, &lp.piece.edges, k, w), 0.0)
+                });
+                found
+            },
+        );
+        found
+    })
 }
 
 /// The checker of `sc` (cameras, θ, tolerances) for `robot` with robot margin `margin`.
@@ -119,11 +171,17 @@ fn camera_hits_and_verdicts_match_the_plain_reference_in_fine_cameras() {
 /// `scenes` random scenes at image `scale`, margins cycling through `margins`.
 fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
-    let (mut free, mut blocked, mut hits) = (0, 0, 0);
+    let (mut free, mut blocked, mut hits, mut statically) = (0, 0, 0, 0);
     for seed in 0..scenes {
         let sc = random_scene_scaled(7300 + seed, scale);
         // Larger margins stand in for the grown midpoints of motion checks.
         let ch = checker_for(planar_robot(), &sc, margins[seed as usize % 5]);
+        // Two scenes in three with static objects (tables, pillars) in the cell.
+        let ch = if seed % 3 == 2 {
+            ch
+        } else {
+            ch.with_static_geometry(&random_statics(&mut rng)).unwrap()
+        };
         let fg = foreground(&ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let mut s = ch.scratch();
@@ -131,6 +189,9 @@ fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
             let q = random_q(&mut rng);
             let (reference, expected) = assert_agrees(&ch, &scene, &q, &mut s, seed);
             hits += reference.iter().filter(|h| h.obstacle).count();
+            statically += usize::from(
+                (0..ch.cameras().len()).any(|k| static_only(&ch, &scene, &q, k, &reference)),
+            );
             if expected {
                 free += 1;
             } else {
@@ -138,13 +199,66 @@ fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
             }
         }
     }
-    println!("{free} free, {blocked} blocked, {hits} camera hits with obstacles");
+    println!(
+        "{free} free, {blocked} blocked, {hits} camera hits with obstacles, {statically} configurations hit by static occlusion alone in some camera"
+    );
     assert!(
         free >= 2 * scenes as usize
             && blocked >= 2 * scenes as usize
-            && hits >= 2 * scenes as usize,
-        "{free} {blocked} {hits}"
+            && hits >= 2 * scenes as usize
+            && statically >= scenes as usize,
+        "{free} {blocked} {hits} {statically}"
     );
+}
+
+/// Whether camera `k`'s hit at `q` comes from static occlusion alone (the image masks show
+/// nothing there).
+fn static_only(
+    ch: &Checker,
+    scene: &argus_checker::Scene,
+    q: &[f64],
+    k: usize,
+    reference: &[CameraHit],
+) -> bool {
+    let mut poses = Vec::new();
+    ch.robot().link_poses(q, &mut poses);
+    reference[k].unseen
+        && scene.cameras[k]
+            .hidden()
+            .is_some_and(|h| statically_hidden_plain(ch, &ch.cameras()[k], &poses, h))
+}
+
+/// One to three static boxes and cylinders standing on the floor of the cell.
+fn random_statics(rng: &mut impl RngExt) -> Vec<argus_checker::geometry::PlacedShape> {
+    use argus_checker::geometry::{PlacedShape, Shape};
+    (0..rng.random_range(1..=3))
+        .map(|_| {
+            let h = rng.random_range(0.2..0.9);
+            let shape = if rng.random_bool(0.5) {
+                Shape::Box {
+                    size: nalgebra::Vector3::new(
+                        rng.random_range(0.1..0.8),
+                        rng.random_range(0.1..0.8),
+                        h,
+                    ),
+                }
+            } else {
+                Shape::Cylinder {
+                    radius: rng.random_range(0.05..0.3),
+                    length: h,
+                }
+            };
+            let origin = nalgebra::Isometry3::new(
+                nalgebra::Vector3::new(
+                    rng.random_range(-1.2..1.2),
+                    rng.random_range(-1.2..1.2),
+                    h / 2.0,
+                ),
+                nalgebra::Vector3::new(0.0, 0.0, rng.random_range(-1.5..1.5)),
+            );
+            PlacedShape { shape, origin }
+        })
+        .collect()
 }
 
 /// The planar robot with a body of six pieces instead of one (the order of pieces matters to

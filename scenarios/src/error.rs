@@ -69,6 +69,19 @@ pub enum ScenarioError {
         /// The obstacle's name (or `obstacle[index]`).
         name: String,
     },
+    /// An obstacle reaches into a static object: real obstacles are solid and cannot, and the
+    /// checker's static-occlusion bound relies on it.
+    #[error("{}: obstacle '{name}' reaches {depth_mm:.1} mm into static object '{static_name}'", path.display())]
+    ObstacleInsideStatic {
+        /// The scenario file.
+        path: PathBuf,
+        /// The obstacle's name (or `obstacle[index]`).
+        name: String,
+        /// The static object's name (or `static[index]`).
+        static_name: String,
+        /// How deep, millimetres.
+        depth_mm: f64,
+    },
     /// A configuration in the scenario has the wrong number of joint values for the robot.
     #[error("{}: {field} has {given} values, the robot has {required} joints", path.display())]
     JointCount {

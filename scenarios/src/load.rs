@@ -275,10 +275,57 @@ fn object(p: &PlacedShape, color: [u8; 3]) -> RenderObject {
     RenderObject { triangles, color }
 }
 
+/// Obstacles may touch static objects (a box on a table) but not reach into them (1 mm of
+/// slack for numbers written by hand).
+fn check_obstacles_outside_statics(scenario: &Scenario, path: &Path) -> Result<()> {
+    let name = |o: &ObjectSection, kind: &str, k: usize| {
+        o.name.clone().unwrap_or_else(|| format!("{kind}[{k}]"))
+    };
+    for (i, o) in scenario.obstacle.iter().enumerate() {
+        let po = placed(o);
+        let Some(a) = truth::solid(&po.shape, &po.origin) else {
+            continue;
+        };
+        for (j, s) in scenario.static_objects.iter().enumerate() {
+            let ps = placed(s);
+            let Some(b) = truth::solid(&ps.shape, &ps.origin) else {
+                continue;
+            };
+            let contact = parry3d_f64::query::contact(
+                &a.pose,
+                a.shape.as_ref(),
+                &b.pose,
+                b.shape.as_ref(),
+                0.0,
+            );
+            if let Ok(Some(c)) = contact
+                && c.dist < -1e-3
+            {
+                return Err(ScenarioError::ObstacleInsideStatic {
+                    path: path.to_path_buf(),
+                    name: name(o, "obstacle", i),
+                    static_name: name(s, "static", j),
+                    depth_mm: -c.dist * 1e3,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Loads a scenario file into a checker with frames.
 pub fn load(path: &Path) -> Result<LoadedScenario> {
     let (scenario, dir) = crate::schema::load_scenario_file(path)?;
     let robot = load_robot(&scenario, path, &dir)?;
+    robot
+        .check_geometry(checker_config(&scenario).geometry)
+        .map_err(checker_err(
+            path,
+            format!(
+                "robot.urdf ({})",
+                scenario.resolve(&dir, &scenario.robot.urdf).display()
+            ),
+        ))?;
     check_len(path, "robot.current", &scenario.robot.current, &robot)?;
     if let Some(p) = &scenario.plan {
         check_len(path, "plan.start", &p.start, &robot)?;
@@ -310,8 +357,13 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
     let w = &scenario.workspace;
     let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance)
         .map_err(checker_err(path, "workspace"))?;
-    let (mut checker, warnings) = Checker::new(robot, cameras, ws, checker_config(&scenario))
+    check_obstacles_outside_statics(&scenario, path)?;
+    let statics: Vec<PlacedShape> = scenario.static_objects.iter().map(placed).collect();
+    let (checker, warnings) = Checker::new(robot, cameras, ws, checker_config(&scenario))
         .map_err(checker_err(path, "camera"))?;
+    let mut checker = checker
+        .with_static_geometry(&statics)
+        .map_err(checker_err(path, "static"))?;
     let mut current_frames = Vec::with_capacity(scenario.camera.len());
     for (k, c) in scenario.camera.iter().enumerate() {
         let field = format!("camera[{k}]");

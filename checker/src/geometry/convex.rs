@@ -66,6 +66,57 @@ impl ConvexPiece {
             .collect())
     }
 
+    /// A piece *contained in* `placed` (inscribed: the exact box, a prism inscribed in a
+    /// cylinder, an icosphere hull inscribed in a sphere or capsule), or `None` for meshes,
+    /// whose volume need not be convex. What lies inside it is certainly solid.
+    pub fn inscribed(placed: &PlacedShape) -> Result<Option<ConvexPiece>> {
+        // Shrunk a hair so that rounding cannot put a vertex outside the shape.
+        const IN: f64 = 1.0 - 1e-9;
+        let local = match &placed.shape {
+            Shape::Box { size } => box_piece(*size),
+            Shape::Cylinder { radius, length } => {
+                let cos = (std::f64::consts::PI / CYLINDER_SIDES as f64).cos();
+                cylinder_piece(radius * cos * IN, *length * IN)
+            }
+            Shape::Sphere { radius } => raw_hull(&sphere_points(radius * IN, &[Vector3::zeros()]))?,
+            Shape::Capsule { radius, length } => {
+                let h = Vector3::new(0.0, 0.0, 0.5 * length);
+                raw_hull(&sphere_points(radius * IN, &[h, -h]))?
+            }
+            Shape::Mesh(_) => return Ok(None),
+        };
+        Ok(Some(local.transformed(&placed.origin)))
+    }
+
+    /// The vertices on face `face`'s plane, in counter-clockwise order seen from outside (about
+    /// the outward normal). For a hull piece whose faces are triangles, coplanar triangles
+    /// give the same polygon.
+    pub fn face_polygon(&self, face: usize) -> Vec<Point3<f64>> {
+        let f = self.faces[face];
+        let scale = self.bounding_sphere.1.max(1e-9);
+        let mut pts: Vec<Point3<f64>> = self
+            .vertices
+            .iter()
+            .copied()
+            .filter(|v| (f.normal.dot(&v.coords) - f.offset).abs() <= 1e-9 * scale)
+            .collect();
+        if pts.len() < 3 {
+            return pts;
+        }
+        let centre =
+            Point3::from(pts.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / pts.len() as f64);
+        let e1 = (pts[0] - centre)
+            .try_normalize(0.0)
+            .unwrap_or_else(|| f.normal.cross(&Vector3::x()).normalize());
+        let e2 = f.normal.cross(&e1);
+        let angle = |p: &Point3<f64>| {
+            let d = p - centre;
+            d.dot(&e2).atan2(d.dot(&e1))
+        };
+        pts.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+        pts
+    }
+
     /// This piece moved by `iso`.
     pub fn transformed(&self, iso: &Isometry3<f64>) -> ConvexPiece {
         let vertices: Vec<_> = self.vertices.iter().map(|p| iso * p).collect();
@@ -348,13 +399,20 @@ fn icosphere() -> &'static (Vec<Point3<f64>>, f64) {
 
 /// Hull of icospheres circumscribing the balls of `radius` at `centres`.
 fn sphere_hull(radius: f64, centres: &[Vector3<f64>]) -> Result<ConvexPiece> {
-    let (unit, inradius) = icosphere();
-    let scale = radius / inradius;
-    let pts: Vec<Point3<f64>> = centres
+    let (_, inradius) = icosphere();
+    hull_piece(&sphere_points(radius / inradius, centres))
+}
+
+/// The unit icosphere's vertices scaled to `radius` about each of `centres` (on the spheres).
+fn sphere_points(radius: f64, centres: &[Vector3<f64>]) -> Vec<Point3<f64>> {
+    let (unit, _) = icosphere();
+    centres
         .iter()
-        .flat_map(|c| unit.iter().map(move |p| Point3::from(p.coords * scale + c)))
-        .collect();
-    hull_piece(&pts)
+        .flat_map(|c| {
+            unit.iter()
+                .map(move |p| Point3::from(p.coords * radius + c))
+        })
+        .collect()
 }
 
 /// The convex hull of `points` as a piece, inflated if the hull routine lost any point.

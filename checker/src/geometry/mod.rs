@@ -5,7 +5,7 @@ mod parry_shape;
 mod shape;
 mod workspace;
 
-pub use convex::ConvexPiece;
+pub use convex::{ConvexPiece, Edge};
 pub use parry_shape::to_parry;
 pub use shape::{PlacedShape, Shape, TriMesh};
 pub use workspace::WorkspaceBox;

@@ -56,7 +56,9 @@ impl Checker {
     ///
     /// Not covered, by design: an object entering a camera's view from outside the image or
     /// from behind a static object during the window, and an object passing between a camera
-    /// and the box. The cell must be laid out so that people reach the robot only through the
+    /// and the box. (Like the area outside the image, what static geometry hides is not grown:
+    /// an object that stays hidden is covered wherever it is, one that comes out from behind a
+    /// static object during the window is not.) The cell must be laid out so that people reach the robot only through the
     /// watched box (see README, "Re-planning").
     pub fn growth_px(&self, reach: f64) -> Vec<Option<u32>> {
         self.cameras

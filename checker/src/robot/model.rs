@@ -106,6 +106,24 @@ pub enum GeometrySource {
     Collision,
 }
 
+impl GeometrySource {
+    /// `"visual"` or `"collision"`, as in URDF and the scenario format.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            GeometrySource::Visual => "visual",
+            GeometrySource::Collision => "collision",
+        }
+    }
+
+    /// The other kind.
+    pub fn other(&self) -> GeometrySource {
+        match self {
+            GeometrySource::Visual => GeometrySource::Collision,
+            GeometrySource::Collision => GeometrySource::Visual,
+        }
+    }
+}
+
 /// Options for loading a URDF.
 #[derive(Clone, Debug, Default)]
 pub struct LoadOptions {
@@ -269,6 +287,28 @@ impl RobotModel {
         }
         l.visual.push(shape.clone());
         l.collision.push(shape);
+        Ok(())
+    }
+
+    /// Checks that `source` geometry describes the whole robot: an error names a link that has
+    /// geometry of the other kind only (its body would be missing from every silhouette: a
+    /// false "free" through it), or says that the robot has no `source` geometry at all.
+    pub fn check_geometry(&self, source: GeometrySource) -> Result<()> {
+        for l in &self.links {
+            if link_shapes(l, source).is_empty() && !link_shapes(l, source.other()).is_empty() {
+                return Err(CheckerError::MissingGeometry {
+                    link: l.name.clone(),
+                    selected: source.as_str(),
+                    present: source.other().as_str(),
+                });
+            }
+        }
+        if self.links.iter().all(|l| link_shapes(l, source).is_empty()) {
+            return Err(CheckerError::NoGeometry {
+                robot: self.name.clone(),
+                selected: source.as_str(),
+            });
+        }
         Ok(())
     }
 

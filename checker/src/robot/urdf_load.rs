@@ -255,6 +255,19 @@ fn convert_joint(
             effort: 0.0,
         },
         JointKind::Revolute | JointKind::Prismatic => {
+            // urdf-rs fills a missing <limit> with zeros; URDF requires the element (with
+            // effort and velocity) for these joints, and limits [0, 0] would freeze the joint.
+            if l.lower == 0.0 && l.upper == 0.0 && l.effort == 0.0 && l.velocity == 0.0 {
+                return Err(structure(format!(
+                    "joint '{}' ({}) has no <limit> (or one whose lower, upper, effort and velocity are all 0); URDF requires one",
+                    j.name,
+                    if kind == JointKind::Revolute {
+                        "revolute"
+                    } else {
+                        "prismatic"
+                    }
+                )));
+            }
             if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
                 return Err(structure(format!(
                     "joint '{}': lower limit {} is above upper limit {}",

@@ -106,15 +106,18 @@ fn joint_errors() {
         <joint name="j" type="prismatic"><parent link="a"/><child link="b"/>
         <limit velocity="1" effort="1"/></joint></robot>"#;
     assert!(structure_what(load_err(unbounded, &opts)).contains("finite limits"));
-    // urdf-rs's default limits (0, 0) are accepted; the joint can only sit at 0.
-    let robot = load_str(&one_joint("revolute", ""), &opts);
-    assert_eq!(
-        (
-            robot.joints()[0].limits.lower,
-            robot.joints()[0].limits.upper
-        ),
-        (0.0, 0.0)
-    );
+    // A revolute or prismatic joint without <limit> is refused (URDF requires it; urdf-rs
+    // would fill in [0, 0] and freeze the joint).
+    for kind in ["revolute", "prismatic"] {
+        let what = structure_what(load_err(&one_joint(kind, ""), &opts));
+        assert!(
+            what.contains("'j'") && what.contains("no <limit>"),
+            "{what}"
+        );
+    }
+    // A continuous joint needs no limit.
+    let robot = load_str(&one_joint("continuous", ""), &opts);
+    assert!(robot.joints()[0].limits.upper.is_infinite());
 }
 
 #[test]

@@ -1,0 +1,283 @@
+//! Building the [`HiddenDepth`] bound of one camera from the static objects' convex pieces.
+//!
+//! **Why it is a bound.** Let `x` be hidden by a static object `S` from the optical centre `c`
+//! and let `r` be the ray from `c` through `x`. Obstacles are solid and cannot stand inside
+//! static geometry, so `x ∉ int S`. For convex `S`, `r ∩ S` is one interval `[t_in, t_out]`;
+//! the segment `[c, x)` meets `S`, so `|x − c| > t_in`, and `x ∉ int S` then gives
+//! `|x − c| ≥ t_out`: a hidden point lies at or beyond the ray's exit from `S`. With
+//! `S_in ⊆ S ⊆ S_out` convex polytopes (inscribed and circumscribed pieces):
+//!
+//! - if `r` meets `S_in`, `t_out(S) ≥ t_out(S_in)`, the distance to a point of a *back* face of
+//!   `S_in` (one whose plane has `c` on its inner side) on `r`;
+//! - otherwise `t_out(S) ≥ t_in(S) ≥ t_in(S_out)`, the distance to a point of a *front* face of
+//!   `S_out` on `r` (0 when `c` is inside `S_out`).
+//!
+//! For a mesh (whose volume need not be convex) only `S_out`, its convex hull, is used, with the
+//! weaker `|x − c| > t_in(S_out)`. So every hidden point imaged in a pixel's square `Q` is at
+//! least as far from `c` as the nearest point of those faces inside the pyramid of rays
+//! through `Q`; the second case arises only if some ray of the pyramid misses `S_in`, which is
+//! so exactly when one of the square's four corner rays does (the rays meeting a convex set
+//! form a convex cone). Per pixel, each face is clipped to the pyramid (its four side planes
+//! pass through `c`) and the distance from `c` to the clipped polygon is taken; the minimum
+//! over faces and objects, less 1 µm for rounding and rounded down to `f32`, is the bound.
+
+use nalgebra::{Point3, Vector3};
+
+use super::hidden::{HiddenDepth, f32_down};
+use super::{StaticGeometry, StaticObject};
+use crate::camera::{Camera, Intrinsics};
+use crate::geometry::ConvexPiece;
+
+/// Subtracted from every distance: rounding of the clipping arithmetic.
+const SLACK: f64 = 1e-6;
+
+/// Points nearer than this to the camera plane are dropped before projection (the pyramid's
+/// points there are within this distance of `c`, and [`SLACK`] is far larger).
+const Z_EPS: f64 = 1e-9;
+
+/// A face polygon in the optical frame with its plane.
+struct Face {
+    poly: Vec<Point3<f64>>,
+    normal: Vector3<f64>,
+    offset: f64,
+}
+
+pub(super) fn hidden_depth(statics: &StaticGeometry, camera: &Camera) -> Option<HiddenDepth> {
+    if statics.is_empty() {
+        return None;
+    }
+    let (w, h) = (camera.width(), camera.height());
+    let k = camera.intrinsics();
+    let mut depth = vec![f32::INFINITY; w as usize * h as usize];
+    let to_optical = camera.optical_from_world();
+    for o in statics.objects() {
+        object_bound(o, to_optical, k, w, h, &mut depth);
+    }
+    HiddenDepth::from_depth(w, h, depth)
+}
+
+fn object_bound(
+    o: &StaticObject,
+    to_optical: &nalgebra::Isometry3<f64>,
+    k: &Intrinsics,
+    w: u32,
+    h: u32,
+    depth: &mut [f32],
+) {
+    let outer = o.outer.transformed(to_optical);
+    let inner = o.inner.as_ref().map(|p| p.transformed(to_optical));
+    // Back faces of the inscribed piece: the exit of every ray that meets it.
+    if let Some(inner) = &inner {
+        for f in faces(inner, |offset| offset >= -1e-12) {
+            raster_face(&f, k, w, h, depth, &|_, _| true);
+        }
+    }
+    if o.exact_polytope {
+        return;
+    }
+    // Rays that miss the inscribed piece: the entry into the circumscribed one.
+    let rim = |x: u32, y: u32| match &inner {
+        None => true,
+        Some(p) => {
+            let (u, v) = (x as f64, y as f64);
+            [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
+                .iter()
+                .any(|(du, dv)| !ray_meets(p, &k.ray(u + du, v + dv)))
+        }
+    };
+    let inside_outer = outer.faces.iter().all(|f| f.offset >= 0.0);
+    if inside_outer {
+        for y in 0..h {
+            for x in 0..w {
+                if rim(x, y) {
+                    depth[(y * w + x) as usize] = 0.0;
+                }
+            }
+        }
+        return;
+    }
+    for f in faces(&outer, |offset| offset <= 1e-12) {
+        raster_face(&f, k, w, h, depth, &rim);
+    }
+}
+
+trait PixelRay {
+    fn ray(&self, u: f64, v: f64) -> Vector3<f64>;
+}
+
+impl PixelRay for Intrinsics {
+    fn ray(&self, u: f64, v: f64) -> Vector3<f64> {
+        Vector3::new((u - self.cx) / self.fx, (v - self.cy) / self.fy, 1.0)
+    }
+}
+
+/// Whether the ray from the origin along `d` meets `piece` (with a margin that never says
+/// "meets" for a ray that only grazes it).
+fn ray_meets(piece: &ConvexPiece, d: &Vector3<f64>) -> bool {
+    let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+    for f in &piece.faces {
+        let nd = f.normal.dot(d);
+        if nd.abs() < 1e-300 {
+            if f.offset <= 0.0 {
+                return false;
+            }
+        } else if nd > 0.0 {
+            hi = hi.min(f.offset / nd);
+        } else {
+            lo = lo.max(f.offset / nd);
+        }
+    }
+    hi - lo > 1e-9
+}
+
+/// The distinct faces of `piece` whose plane offset (optical frame: the origin is the camera)
+/// passes `keep`, as polygons.
+fn faces(piece: &ConvexPiece, keep: impl Fn(f64) -> bool) -> Vec<Face> {
+    let mut out: Vec<Face> = Vec::new();
+    for (fi, f) in piece.faces.iter().enumerate() {
+        if !keep(f.offset) {
+            continue;
+        }
+        let dup = out
+            .iter()
+            .any(|g| (g.normal - f.normal).norm() < 1e-12 && (g.offset - f.offset).abs() < 1e-12);
+        if dup {
+            continue;
+        }
+        let poly = piece.face_polygon(fi);
+        if !poly.is_empty() {
+            out.push(Face {
+                poly,
+                normal: f.normal,
+                offset: f.offset,
+            });
+        }
+    }
+    out
+}
+
+/// Keeps the part of `poly` where `a · p >= 0` (Sutherland–Hodgman, one plane).
+fn clip(poly: &[Point3<f64>], a: &Vector3<f64>, out: &mut Vec<Point3<f64>>) {
+    out.clear();
+    let n = poly.len();
+    for i in 0..n {
+        let (p, q) = (poly[i], poly[(i + 1) % n]);
+        let (sp, sq) = (a.dot(&p.coords), a.dot(&q.coords));
+        if sp >= 0.0 {
+            out.push(p);
+        }
+        if (sp >= 0.0) != (sq >= 0.0) {
+            let t = sp / (sp - sq);
+            out.push(p + (q - p) * t);
+        }
+    }
+}
+
+/// Distance from the origin to the convex polygon `poly` lying in the plane `n · p = offset`
+/// (never more than the true distance).
+fn distance(poly: &[Point3<f64>], n: &Vector3<f64>, offset: f64) -> f64 {
+    match poly.len() {
+        0 => f64::INFINITY,
+        1 => poly[0].coords.norm(),
+        _ => {
+            let foot = n * offset;
+            let m = poly.len();
+            let inside = m >= 3
+                && (0..m).all(|i| {
+                    let (a, b) = (poly[i], poly[(i + 1) % m]);
+                    let e = b - a;
+                    let s = e.cross(&(foot - a.coords)).dot(n);
+                    s >= -1e-9 * e.norm() * (foot - a.coords).norm().max(1e-9)
+                });
+            if inside {
+                return offset.abs();
+            }
+            (0..m)
+                .map(|i| segment_distance(&poly[i], &poly[(i + 1) % m]))
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+}
+
+fn segment_distance(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    let e = b - a;
+    let l2 = e.norm_squared();
+    let t = if l2 > 0.0 {
+        (-a.coords.dot(&e) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a.coords + e * t).norm()
+}
+
+/// Lowers `depth` over every pixel (passing `want`) whose pyramid meets face `f`, to the
+/// distance from the origin to the part of `f` in the pyramid.
+fn raster_face(
+    f: &Face,
+    k: &Intrinsics,
+    w: u32,
+    h: u32,
+    depth: &mut [f32],
+    want: &dyn Fn(u32, u32) -> bool,
+) {
+    let mut front = Vec::with_capacity(f.poly.len() + 1);
+    clip(&f.poly, &Vector3::new(0.0, 0.0, 1.0), &mut front);
+    // Keep Z >= Z_EPS: shift the plane a hair forward.
+    front.retain(|p| p.z >= 0.0);
+    for p in &mut front {
+        if p.z < Z_EPS {
+            p.z = Z_EPS;
+        }
+    }
+    if front.is_empty() {
+        return;
+    }
+    let u_of = |p: &Point3<f64>| k.fx * p.x / p.z + k.cx;
+    let v_of = |p: &Point3<f64>| k.fy * p.y / p.z + k.cy;
+    let (umin, umax) = front
+        .iter()
+        .map(u_of)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), u| {
+            (a.min(u), b.max(u))
+        });
+    let x0 = ((umin - 0.5).ceil().max(0.0)).min(f64::from(w)) as u32;
+    let x1 = (umax + 0.5).floor().min(f64::from(w) - 1.0);
+    if x1 < 0.0 || x0 >= w {
+        return;
+    }
+    let x1 = x1 as u32;
+    let (mut strip, mut tmp, mut cell) = (Vec::new(), Vec::new(), Vec::new());
+    for x in x0..=x1 {
+        let (u0, u1) = (x as f64 - 0.5, x as f64 + 0.5);
+        // u >= u0: fx X − (u0 − cx) Z >= 0;  u <= u1: (u1 − cx) Z − fx X >= 0.
+        clip(&front, &Vector3::new(k.fx, 0.0, -(u0 - k.cx)), &mut tmp);
+        clip(&tmp, &Vector3::new(-k.fx, 0.0, u1 - k.cx), &mut strip);
+        if strip.is_empty() {
+            continue;
+        }
+        let (vmin, vmax) = strip
+            .iter()
+            .map(v_of)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let y0 = ((vmin - 0.5).ceil().max(0.0)).min(f64::from(h)) as u32;
+        let y1 = (vmax + 0.5).floor().min(f64::from(h) - 1.0);
+        if y1 < 0.0 || y0 >= h {
+            continue;
+        }
+        for y in y0..=y1 as u32 {
+            let (v0, v1) = (y as f64 - 0.5, y as f64 + 0.5);
+            clip(&strip, &Vector3::new(0.0, k.fy, -(v0 - k.cy)), &mut tmp);
+            clip(&tmp, &Vector3::new(0.0, -k.fy, v1 - k.cy), &mut cell);
+            if cell.is_empty() || !want(x, y) {
+                continue;
+            }
+            let d = f32_down(distance(&cell, &f.normal, f.offset) - SLACK);
+            let slot = &mut depth[(y * w + x) as usize];
+            if d < *slot {
+                *slot = d;
+            }
+        }
+    }
+}

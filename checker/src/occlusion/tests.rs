@@ -1,0 +1,172 @@
+//! The hidden-depth bound against the exact point test, on random static objects and cameras.
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use rand::{RngExt, SeedableRng};
+
+use super::*;
+use crate::camera::{Camera, Intrinsics};
+use crate::geometry::TriMesh;
+
+fn camera(position: [f64; 3], target: [f64; 3], w: u32, h: u32, f: f64) -> Camera {
+    let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
+    let k = Intrinsics {
+        fx: f,
+        fy: f * 1.1,
+        cx: (w as f64 - 1.0) / 2.0 + 3.0,
+        cy: (h as f64 - 1.0) / 2.0 - 2.0,
+        width: w,
+        height: h,
+    };
+    Camera::new("cam", k, None, pose).unwrap()
+}
+
+fn random_shape(rng: &mut impl RngExt) -> PlacedShape {
+    let s = |rng: &mut dyn FnMut() -> f64| 0.05 + 0.4 * rng();
+    let mut u = || rng.random_range(0.0..1.0);
+    let shape = match (u() * 5.0) as usize {
+        0 => Shape::Box {
+            size: Vector3::new(s(&mut u), s(&mut u), s(&mut u)),
+        },
+        1 => Shape::Sphere {
+            radius: s(&mut u) / 2.0,
+        },
+        2 => Shape::Cylinder {
+            radius: s(&mut u) / 2.0,
+            length: s(&mut u),
+        },
+        3 => Shape::Capsule {
+            radius: s(&mut u) / 3.0,
+            length: s(&mut u),
+        },
+        _ => {
+            // A non-convex mesh: an L of two boxes' corners.
+            let mut vertices = Vec::new();
+            for (ox, sx, sz) in [(0.0, 0.3, 0.1), (0.0, 0.1, 0.3)] {
+                for k in 0..8 {
+                    vertices.push(Point3::new(
+                        ox + if k & 1 == 0 { 0.0 } else { sx },
+                        if k & 2 == 0 { 0.0 } else { 0.2 },
+                        if k & 4 == 0 { 0.0 } else { sz },
+                    ));
+                }
+            }
+            let triangles = vec![[0, 1, 2], [8, 9, 10]];
+            Shape::Mesh(Arc::new(TriMesh {
+                vertices,
+                triangles,
+            }))
+        }
+    };
+    let origin = Isometry3::new(
+        Vector3::new(u() - 0.5, u() - 0.5, u() * 0.8),
+        Vector3::new(u() * 2.0 - 1.0, u() * 2.0 - 1.0, u() * 2.0 - 1.0),
+    );
+    PlacedShape { shape, origin }
+}
+
+/// Every point the exact test calls hidden (and not solid) lies at least the bound away from
+/// the camera, in the pixel it projects to; and the bound is not vacuous: most visible points
+/// in front of static geometry are nearer than it.
+#[test]
+fn the_bound_holds_for_every_hidden_point_and_is_tight_in_front() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let (mut hidden, mut visible_in_front, mut in_front_cleared) = (0usize, 0usize, 0usize);
+    for case in 0..24 {
+        let n = rng.random_range(1..=3);
+        let shapes: Vec<PlacedShape> = (0..n).map(|_| random_shape(&mut rng)).collect();
+        let statics = StaticGeometry::new(&shapes).unwrap();
+        let a = rng.random_range(0.0..std::f64::consts::TAU);
+        let cam = camera(
+            [2.5 * a.cos(), 2.5 * a.sin(), rng.random_range(0.5..2.5)],
+            [0.0, 0.0, 0.3],
+            96,
+            72,
+            rng.random_range(60.0..140.0),
+        );
+        let Some(bound) = statics.hidden_depth(&cam) else {
+            continue;
+        };
+        let c = cam.center();
+        for _ in 0..6000 {
+            let x = Point3::new(
+                rng.random_range(-1.2..1.2),
+                rng.random_range(-1.2..1.2),
+                rng.random_range(-0.4..1.6),
+            );
+            let Some(px) = cam.project(&x) else {
+                continue;
+            };
+            let (u, v) = (px.x.round(), px.y.round());
+            if !(u >= 0.0 && v >= 0.0 && u < cam.width() as f64 && v < cam.height() as f64) {
+                continue;
+            }
+            let d = (x - c).norm();
+            let b = f64::from(bound.get(u as u32, v as u32));
+            if statics.hides(&c, &x) {
+                if statics.is_solid(&x) {
+                    continue;
+                }
+                hidden += 1;
+                assert!(
+                    b <= d,
+                    "case {case}: hidden point {x:?} at {d} m, bound {b} m"
+                );
+            } else if !statics.is_solid(&x) && statics.hides(&c, &(c + (x - c) * 3.0)) {
+                // In front of static geometry: its ray goes on to meet it.
+                visible_in_front += 1;
+                in_front_cleared += usize::from(b > d);
+            }
+        }
+    }
+    println!(
+        "{hidden} hidden points bounded; {in_front_cleared}/{visible_in_front} visible ones in front of static geometry nearer than the bound"
+    );
+    assert!(hidden > 2000, "{hidden}");
+    assert!(
+        in_front_cleared * 100 >= visible_in_front * 95,
+        "{in_front_cleared}/{visible_in_front}"
+    );
+}
+
+/// A point on the back face of a box, straight behind its front face, is hidden and on the
+/// bound; one just in front of the box is seen and nearer than the bound.
+#[test]
+fn a_box_hides_what_is_behind_its_back_face() {
+    let table = PlacedShape {
+        shape: Shape::Box {
+            size: Vector3::new(0.6, 1.2, 0.7),
+        },
+        origin: Isometry3::translation(0.5, 0.0, 0.35),
+    };
+    let statics = StaticGeometry::new(&[table]).unwrap();
+    let cam = camera([3.0, 0.0, 0.35], [0.0, 0.0, 0.35], 128, 96, 100.0);
+    let bound = statics.hidden_depth(&cam).unwrap();
+    let c = cam.center();
+    let behind = Point3::new(0.19, 0.0, 0.35);
+    let front = Point3::new(0.81, 0.0, 0.35);
+    assert!(statics.hides(&c, &behind) && !statics.hides(&c, &front));
+    let px = cam.project(&behind).unwrap();
+    let b = f64::from(bound.get(px.x.round() as u32, px.y.round() as u32));
+    // The back face is 2.8 m away along the axis; the bound is within a few mm of that.
+    assert!(b <= 2.8 && b > 2.79, "{b}");
+    assert!(b > (front - c).norm());
+}
+
+/// A camera inside a static object sees nothing beyond it: every pixel is bounded by the exit.
+#[test]
+fn a_camera_inside_static_geometry_is_bounded_everywhere() {
+    let room = PlacedShape {
+        shape: Shape::Sphere { radius: 10.0 },
+        origin: Isometry3::identity(),
+    };
+    let statics = StaticGeometry::new(&[room]).unwrap();
+    let cam = camera([1.0, 0.5, 0.5], [0.0, 0.0, 0.0], 40, 30, 30.0);
+    let bound = statics.hidden_depth(&cam).unwrap();
+    for y in 0..30 {
+        for x in 0..40 {
+            assert!(bound.get(x, y) < 12.0);
+        }
+    }
+}

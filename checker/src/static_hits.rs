@@ -1,0 +1,150 @@
+//! Static occlusion in the predicate: a camera counts as hit where the robot at the queried
+//! configuration may touch a point that known static geometry hides from it.
+//!
+//! An obstacle point `x` hidden from camera j by a table shows the table's colour there: no
+//! obstacle pixel, no pseudo-obstacle pixel. For camera j it is as unseen as a point outside
+//! the image, and the predicate treats it the same way: a generated robot image that may
+//! contain such a point is a pseudo-obstacle ("unseen") hit in camera j. The robot at q may
+//! contain a hidden point imaged in pixel p only if its piece covering p reaches as far from
+//! the optical centre as the pixel's [`HiddenDepth`] bound; a piece reaches no farther than its
+//! bounding sphere's far side (plus the 3-D slack of a motion interval). So the test is, piece
+//! by piece over the piece's own image: some pixel with bound ≤ the piece's far distance.
+
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+use rayon::prelude::*;
+
+use crate::Result;
+use crate::camera::Camera;
+use crate::checker::Checker;
+use crate::geometry::PlacedShape;
+use crate::occlusion::{HiddenDepth, OpticalPiece, StaticGeometry, far_in_window, reach_bound};
+use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch};
+
+impl Checker {
+    /// This checker with `shapes` (world poses) as the cell's known static geometry: points
+    /// they hide from a camera count, for that camera, as points it cannot vouch for. A
+    /// checker of a cell with static objects must be given them: without them an obstacle
+    /// behind a table is reported free.
+    pub fn with_static_geometry(mut self, shapes: &[PlacedShape]) -> Result<Self> {
+        let statics = StaticGeometry::new(shapes)?;
+        self.hidden = self
+            .cameras
+            .par_iter()
+            .map(|c| statics.hidden_depth(c))
+            .collect();
+        self.statics = statics;
+        Ok(self)
+    }
+
+    /// The cell's known static geometry.
+    pub fn static_geometry(&self) -> &StaticGeometry {
+        &self.statics
+    }
+
+    /// The static-occlusion bound of camera `cam` (`None`: static geometry hides nothing there).
+    pub fn hidden_depth(&self, cam: usize) -> Option<&Arc<HiddenDepth>> {
+        self.hidden[cam].as_ref()
+    }
+}
+
+impl RobotGeometry {
+    /// Scratch for one piece in a camera's optical frame (the largest piece fits).
+    pub(crate) fn optical_scratch(&self) -> OpticalPiece {
+        let v = self
+            .pieces()
+            .iter()
+            .map(|p| p.piece.vertices.len())
+            .max()
+            .unwrap_or(0);
+        let f = self
+            .pieces()
+            .iter()
+            .map(|p| p.piece.faces.len())
+            .max()
+            .unwrap_or(0);
+        OpticalPiece::with_capacity(v, f)
+    }
+}
+
+/// Whether `geometry` at `poses`, rasterized in `camera` with pixel half-size `half`, has a
+/// piece reaching (with `slack` metres more) at least as far as `hidden`'s bound in some pixel
+/// of its image: the farthest point of the piece among those imaged within `half` of the
+/// pixel's centre (the model's image may be off by the robot margin). `far` is scratch of one
+/// slot per piece, `optical` scratch for one piece.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn statically_hidden(
+    geometry: &RobotGeometry,
+    camera: &Camera,
+    poses: &[Isometry3<f64>],
+    half: f64,
+    slack: f64,
+    hidden: &HiddenDepth,
+    scratch: &mut SilhouetteScratch,
+    far: &mut [f32],
+    optical: &mut OpticalPiece,
+) -> bool {
+    let Some(rect) = hidden.bbox() else {
+        return false;
+    };
+    let centre = camera.center();
+    let pieces = geometry.pieces();
+    let up = |d: f64| reach_bound(d, slack);
+    // First the bounding sphere's far side, then the farthest vertex, then (per span and per
+    // pixel, below) the farthest point imaged near the pixels that need it.
+    let mut any = false;
+    for (pi, lp) in pieces.iter().enumerate() {
+        let (c, r) = lp.piece.bounding_sphere;
+        let pose = &poses[lp.link];
+        far[pi] = if up((pose * c - centre).norm() + r) < hidden.min() {
+            f32::NEG_INFINITY
+        } else {
+            let d = lp
+                .piece
+                .vertices
+                .iter()
+                .map(|v| (pose * v - centre).norm_squared())
+                .fold(0.0, f64::max)
+                .sqrt();
+            up(d)
+        };
+        any |= far[pi] >= hidden.min();
+    }
+    if !any {
+        return false;
+    }
+    let roi = Roi {
+        rect,
+        blocks: Some(hidden.blocks()),
+    };
+    let k = camera.intrinsics();
+    let mut loaded = usize::MAX;
+    let mut found = false;
+    geometry.spans_by_piece(camera, poses, half, Some(roi), scratch, |pi, y, a, b| {
+        if !hidden.any_within(y, a, b, far[pi]) {
+            return false;
+        }
+
+        if loaded != pi {
+            let lp = &pieces[pi];
+            optical.load(&lp.piece, &(camera.optical_from_world() * poses[lp.link]));
+            loaded = pi;
+        }
+        let (v0, v1) = (y as f64 - half, y as f64 + half);
+        let window = |x0: u32, x1: u32| {
+            let w = [x0 as f64 - half, x1 as f64 + half, v0, v1];
+            up(far_in_window(optical, &pieces[pi].piece.edges, k, w))
+        };
+        let span_far = window(a, b);
+        if !hidden.any_within(y, a, b, span_far) {
+            return false;
+        }
+        found = (a..=b).any(|x| {
+            let d = hidden.get(x, y);
+            d <= span_far && d <= window(x, x)
+        });
+        found
+    });
+    found
+}
