@@ -216,8 +216,7 @@ fn without_pseudo_obstacles(
                 cam.robot.clone(),
                 Mask::new(w, h),
                 checker.unseen(k),
-            )
-            .with_hidden_of(cam);
+            );
         }
     }
 }

@@ -387,24 +387,21 @@ impl Checker {
             .zip(pseudo)
             .enumerate()
             .map(|(k, ((f, r), p))| {
-                let mut sc = if untrusted_at(k) {
-                    SceneCamera::untrusted(r)
-                } else {
-                    match removed
-                        .as_ref()
-                        .map(|m| &m[k])
-                        .filter(|m| m.bbox().is_some())
-                    {
-                        None => SceneCamera::new(f, r, p, &self.unseen[k]),
-                        Some(gone) => {
-                            let mut unseen = self.unseen[k].clone();
-                            unseen.or_assign(gone);
-                            SceneCamera::new(f, r, p, &unseen)
-                        }
+                if untrusted_at(k) {
+                    return SceneCamera::untrusted(r);
+                }
+                match removed
+                    .as_ref()
+                    .map(|m| &m[k])
+                    .filter(|m| m.bbox().is_some())
+                {
+                    None => SceneCamera::new(f, r, p, &self.unseen[k]),
+                    Some(gone) => {
+                        let mut unseen = self.unseen[k].clone();
+                        unseen.or_assign(gone);
+                        SceneCamera::new(f, r, p, &unseen)
                     }
-                };
-                sc.set_hidden(self.hidden[k].clone());
-                sc
+                }
             })
             .collect();
         Ok(Scene {
@@ -564,7 +561,7 @@ impl Checker {
         // of a motion interval does.
         if !hit.pseudo
             && !(fast && hit.obstacle)
-            && let Some(hidden) = scene.cameras[k].hidden()
+            && let Some(hidden) = self.hidden[k].as_deref()
             && crate::static_hits::statically_hidden(
                 &self.geometry,
                 &self.cameras[k],
@@ -709,7 +706,7 @@ impl Checker {
                     pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
                     obstacle
                 });
-                if let Some(hidden) = sc.hidden().filter(|_| !obstacle && !pseudo) {
+                if let Some(hidden) = self.hidden[k].as_deref().filter(|_| !obstacle && !pseudo) {
                     pseudo = crate::static_hits::statically_hidden(
                         &g,
                         cam,
@@ -747,12 +744,7 @@ impl Checker {
                 cameras: self.cameras.len(),
             });
         }
-        for ((sc, c), hidden) in scene.cameras.iter().zip(&self.cameras).zip(&self.hidden) {
-            if hidden.is_some() && sc.hidden().is_none() {
-                return Err(CheckerError::SceneWithoutStaticOcclusion {
-                    camera: c.name().into(),
-                });
-            }
+        for (sc, c) in scene.cameras.iter().zip(&self.cameras) {
             let (w, h) = (sc.occupied.width(), sc.occupied.height());
             if (w, h) != (c.width(), c.height()) {
                 return Err(CheckerError::ImageSize {

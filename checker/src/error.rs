@@ -188,13 +188,6 @@ pub enum CheckerError {
         /// How many cameras there are.
         cameras: usize,
     },
-    /// A scene was not built by this checker: it lacks the static-occlusion bound the
-    /// checker has for a camera (a hand-assembled scene would be told "free" behind a table).
-    #[error("scene camera '{camera}' lacks the static-occlusion bound of its checker")]
-    SceneWithoutStaticOcclusion {
-        /// The camera.
-        camera: String,
-    },
     /// A camera has no reference frame yet.
     #[error("camera '{camera}' has no reference frame")]
     MissingReference {

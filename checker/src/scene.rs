@@ -1,9 +1,6 @@
 //! Scene images per camera: labels, obstacle and pseudo-obstacle pixels for one frame set.
 
-use std::sync::Arc;
-
 use crate::mask::Mask;
-use crate::occlusion::HiddenDepth;
 use crate::silhouette::ROI_BLOCK;
 
 /// One pixel per [`ROI_BLOCK`]² block, set when any pixel of the block is.
@@ -54,9 +51,6 @@ pub struct SceneCamera {
     pub occupied_blocks: Mask,
     /// `obstacle` at one pixel per [`ROI_BLOCK`]² block.
     pub obstacle_blocks: Mask,
-    /// Where static geometry may hide points from this camera (set by the checker that
-    /// built the scene; grown with the scene for motion between frames).
-    hidden: Option<Arc<HiddenDepth>>,
 }
 
 /// The scene images of every camera for one frame set, with the joint state at capture.
@@ -90,24 +84,7 @@ impl SceneCamera {
             occupied,
             occupied_blocks,
             obstacle_blocks,
-            hidden: None,
         }
-    }
-
-    /// The bound of points static geometry hides from this camera, if it hides any.
-    pub fn hidden(&self) -> Option<&HiddenDepth> {
-        self.hidden.as_deref()
-    }
-
-    /// This camera's images with the static-occlusion bound of `other` (for a scene camera
-    /// assembled by hand to replace one its checker built: the bound is the checker's).
-    pub fn with_hidden_of(mut self, other: &SceneCamera) -> Self {
-        self.hidden = other.hidden.clone();
-        self
-    }
-
-    pub(crate) fn set_hidden(&mut self, hidden: Option<Arc<HiddenDepth>>) {
-        self.hidden = hidden;
     }
 }
 
@@ -127,7 +104,6 @@ impl SceneCamera {
             occupied: full,
             occupied_blocks: Mask::full(w.div_ceil(ROI_BLOCK), h.div_ceil(ROI_BLOCK)),
             obstacle_blocks: Mask::full(w.div_ceil(ROI_BLOCK), h.div_ceil(ROI_BLOCK)),
-            hidden: None,
         }
     }
 

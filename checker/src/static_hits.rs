@@ -1,6 +1,11 @@
 //! Static occlusion in the predicate: a camera counts as hit where the robot at the queried
 //! configuration may touch a point that known static geometry hides from it.
 //!
+//! Static occlusion relates two models, the robot's and the static objects', through the
+//! camera centre alone; unlike the robot images it involves no observed pixel, so the robot
+//! margin (slack between the model's image and what the camera shows) is not added. The models
+//! must cover the real objects, as for the planner's known-geometry checks.
+//!
 //! An obstacle point `x` hidden from camera j by a table shows the table's colour there: no
 //! obstacle pixel, no pseudo-obstacle pixel. For camera j it is as unseen as a point outside
 //! the image, and the predicate treats it the same way: a generated robot image that may
@@ -71,8 +76,9 @@ impl RobotGeometry {
 /// Whether `geometry` at `poses`, rasterized in `camera` with pixel half-size `half`, has a
 /// piece reaching (with `slack` metres more) at least as far as `hidden`'s bound in some pixel
 /// of its image: the farthest point of the piece among those imaged within `half` of the
-/// pixel's centre (the model's image may be off by the robot margin). `far` is scratch of one
-/// slot per piece, `optical` scratch for one piece.
+/// pixel's centre (½ for one configuration; more for the midpoint of a motion interval, whose
+/// images move by up to that much). `far` is scratch of one slot per piece, `optical` scratch
+/// for one piece.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn statically_hidden(
     geometry: &RobotGeometry,

@@ -28,7 +28,8 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
     ch.cameras()
         .iter()
         .zip(&scene.cameras)
-        .map(|(cam, sc)| {
+        .enumerate()
+        .map(|(cam_index, (cam, sc))| {
             let mut raster = Rasterizer::new(cam.width(), cam.height());
             let k = cam.intrinsics();
             let mut hit = CameraHit::default();
@@ -64,7 +65,7 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
             }
             hit.pseudo |= hit.unseen;
             if !hit.pseudo
-                && let Some(hidden) = sc.hidden()
+                && let Some(hidden) = ch.hidden_depth(cam_index)
                 && statically_hidden_plain(ch, cam, &poses, hidden)
             {
                 hit.pseudo = true;
@@ -223,8 +224,8 @@ fn static_only(
     let mut poses = Vec::new();
     ch.robot().link_poses(q, &mut poses);
     reference[k].unseen
-        && scene.cameras[k]
-            .hidden()
+        && ch
+            .hidden_depth(k)
             .is_some_and(|h| statically_hidden_plain(ch, &ch.cameras()[k], &poses, h))
 }
 

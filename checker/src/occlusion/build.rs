@@ -1,8 +1,13 @@
 //! Building the [`HiddenDepth`] bound of one camera from the static objects' convex pieces.
 //!
-//! **Why it is a bound.** Let `x` be hidden by a static object `S` from the optical centre `c`
-//! and let `r` be the ray from `c` through `x`. Obstacles are solid and cannot stand inside
-//! static geometry, so `x ∉ int S`. For convex `S`, `r ∩ S` is one interval `[t_in, t_out]`;
+//! **Why it is a bound.** Let `x` be a point of an obstacle the guarantee covers (masked in at
+//! most θ cameras), hidden by a static object `S` from the optical centre `c`, and let `r` be
+//! the ray from `c` through `x`. Then `x ∉ int S`: a point inside static geometry is hidden from
+//! every camera (outside `S`, the segment to it enters `S` first; inside `S`, the camera sees
+//! only `S`), so an obstacle reaching into `S` is masked in all C > θ cameras and not covered.
+//! (Scenario files are refused when an obstacle reaches into a static object, so that the
+//! truth never depends on a sliver too thin to cover a pixel.) For convex `S`, `r ∩ S` is one
+//! interval `[t_in, t_out]`;
 //! the segment `[c, x)` meets `S`, so `|x − c| > t_in`, and `x ∉ int S` then gives
 //! `|x − c| ≥ t_out`: a hidden point lies at or beyond the ray's exit from `S`. With
 //! `S_in ⊆ S ⊆ S_out` convex polytopes (inscribed and circumscribed pieces):
@@ -222,8 +227,8 @@ fn raster_face(
 ) {
     let mut front = Vec::with_capacity(f.poly.len() + 1);
     clip(&f.poly, &Vector3::new(0.0, 0.0, 1.0), &mut front);
-    // Keep Z >= Z_EPS: shift the plane a hair forward.
-    front.retain(|p| p.z >= 0.0);
+    // Points on the camera plane (crossings computed there may round to a tiny negative Z)
+    // are lifted to Z_EPS, never dropped: dropping one would lose part of the face.
     for p in &mut front {
         if p.z < Z_EPS {
             p.z = Z_EPS;

@@ -170,3 +170,70 @@ fn a_camera_inside_static_geometry_is_bounded_everywhere() {
         }
     }
 }
+
+/// Large static objects reaching behind the camera plane (a camera above a wide bench): faces
+/// cut by the camera plane keep every part in front of it (a crossing vertex rounded to a
+/// tiny negative depth once made a band of pixels unbounded).
+#[test]
+fn faces_crossing_the_camera_plane_keep_their_bound() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+    let mut hidden = 0usize;
+    for case in 0..40 {
+        let size = Vector3::new(
+            rng.random_range(2.0..5.0),
+            rng.random_range(2.0..5.0),
+            rng.random_range(0.05..0.3),
+        );
+        let (centre, yaw) = (
+            Vector3::new(
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.5..0.5),
+                rng.random_range(0.5..0.9),
+            ),
+            rng.random_range(-1.0..1.0),
+        );
+        let origin = Isometry3::new(centre, Vector3::new(0.0, 0.0, yaw));
+        let bench = PlacedShape {
+            shape: Shape::Box { size },
+            origin,
+        };
+        let statics = StaticGeometry::new(&[bench]).unwrap();
+        let eye = [
+            rng.random_range(-0.5..0.5),
+            rng.random_range(-0.5..0.5),
+            centre.z + rng.random_range(0.6..1.5),
+        ];
+        let look = [
+            eye[0] + rng.random_range(-1.5..1.5),
+            eye[1] + rng.random_range(-1.5..1.5),
+            0.0,
+        ];
+        let cam = camera(eye, look, 160, 120, 130.0);
+        let bound = statics.hidden_depth(&cam).unwrap();
+        let c = cam.center();
+        let bottom = centre.z - size.z / 2.0;
+        for _ in 0..20000 {
+            // Under the bench, where every point is hidden from the camera above it.
+            let local = Vector3::new(
+                rng.random_range(-0.5..0.5) * size.x,
+                rng.random_range(-0.5..0.5) * size.y,
+                0.0,
+            );
+            let mut x = origin * Point3::from(local);
+            x.z = rng.random_range(0.0..bottom - 0.01);
+            let Some(px) = cam.project(&x) else {
+                continue;
+            };
+            let (u, v) = (px.x.round(), px.y.round());
+            if !(u >= 0.0 && v >= 0.0 && u < 160.0 && v < 120.0) {
+                continue;
+            }
+            if statics.hides(&c, &x) {
+                hidden += 1;
+                let b = f64::from(bound.get(u as u32, v as u32));
+                assert!(b <= (x - c).norm(), "case {case}: {x:?} bound {b}");
+            }
+        }
+    }
+    assert!(hidden > 100_000, "{hidden}");
+}
