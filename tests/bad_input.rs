@@ -1,5 +1,6 @@
-//! What bad input gets from `argus render` and `argus scenarios`: one `error:` line naming the
-//! file (and field, or output folder), exit 1, never a panic, and nothing half-written.
+//! What bad input gets from `argus render`, `argus scenarios` and `argus check`: one `error:`
+//! line naming the file (and field, or output folder), exit 1, never a panic, and nothing
+//! half-written.
 
 mod common;
 
@@ -186,4 +187,100 @@ fn unknown_keys_of_the_new_sections_are_named_with_the_file() {
         format!("{s}[plan]\nstart = [0, 0, 0]\ngoal = [0.5, 0.5, 0]\nmax_iterations = 0\n")
     });
     assert!(line.contains("plan.max_iterations"), "{line}");
+}
+
+/// `argus check` of FIGURE5 with the planar URDF rewritten by `edit` and the scenario by
+/// `scenario`: its one error line.
+fn check_error(edit: impl Fn(&str) -> String, scenario: impl Fn(&str) -> String) -> String {
+    let (dir, path) = write_scenario(&scenario(FIGURE5));
+    std::fs::write(dir.path().join("planar.urdf"), edit(PLANAR_URDF)).unwrap();
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
+        dir.path(),
+    );
+    one_error_line(&o)
+}
+
+#[test]
+fn a_link_without_geometry_of_the_selected_kind_is_named() {
+    // Visual geometry only, checked with collision geometry: the body would be missing from
+    // every silhouette and a configuration through a visible obstacle answered free.
+    let visual_only = |u: &str| {
+        u.replace(
+            r#"<collision><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></collision>"#,
+            "",
+        )
+    };
+    let collision = |s: &str| {
+        s.replacen(
+            "current = [0.0, 0.0, 0.0]",
+            "current = [0.0, 0.0, 0.0]\ngeometry = \"collision\"",
+            1,
+        )
+    };
+    let line = check_error(visual_only, collision);
+    assert!(
+        line.contains("scenario.toml")
+            && line.contains("planar.urdf")
+            && line.contains("link 'body'")
+            && line.contains("no <collision> geometry"),
+        "{line}"
+    );
+    // And the other way round.
+    let collision_only = |u: &str| {
+        u.replace(
+            r#"<visual><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></visual>"#,
+            "",
+        )
+    };
+    let line = check_error(collision_only, |s| s.to_string());
+    assert!(
+        line.contains("link 'body'") && line.contains("no <visual> geometry"),
+        "{line}"
+    );
+}
+
+#[test]
+fn a_robot_without_any_geometry_is_an_error() {
+    let bare = |u: &str| {
+        let start = u.find("  <link name=\"body\">").unwrap();
+        let end = u.find("</link>\n  <joint").unwrap() + "</link>\n".len();
+        format!("{}  <link name=\"body\"/>\n{}", &u[..start], &u[end..])
+    };
+    let line = check_error(bare, |s| s.to_string());
+    assert!(
+        line.contains("planar.urdf") && line.contains("robot 'planar' has no <visual> geometry"),
+        "{line}"
+    );
+}
+
+#[test]
+fn a_joint_without_limit_is_named() {
+    let unlimited = |u: &str| {
+        u.replace(
+            r#"<limit lower="-3.2" upper="3.2" velocity="1" effort="1"/>"#,
+            "",
+        )
+    };
+    let line = check_error(unlimited, |s| s.to_string());
+    assert!(
+        line.contains("planar.urdf") && line.contains("joint 'yaw' (revolute) has no <limit>"),
+        "{line}"
+    );
+}
+
+#[test]
+fn an_obstacle_inside_a_static_object_is_named() {
+    let with_table = |s: &str| {
+        format!(
+            "{s}[[static]]\nname = \"table\"\nshape = \"box\"\nsize = [0.4, 0.4, 0.3]\nposition = [0.6, 0.0, 0.15]\n"
+        )
+    };
+    let line = check_error(|u| u.to_string(), with_table);
+    assert!(
+        line.contains("scenario.toml")
+            && line.contains("obstacle 'hidden_from_cam0'")
+            && line.contains("into static object 'table'"),
+        "{line}"
+    );
 }

@@ -30,13 +30,14 @@ fn scenario_files() -> Vec<PathBuf> {
 
 /// The scenarios `cargo test` runs (every feature of the library once; each well under a
 /// second).
-const FAST: [&str; 9] = [
+const FAST: [&str; 10] = [
     "border_obstacle",
     "distorted_cameras",
     "figure3",
     "figure5",
     "no_path",
     "outside_workspace",
+    "static_hides_box_theta2",
     "three_cameras",
     "ur5_mesh",
     "ur5_theta2_hidden_two",

@@ -77,6 +77,7 @@ pub struct QueryScratch {
     pub(crate) order: Vec<usize>,
     pub(crate) far: Vec<f32>,
     pub(crate) optical: crate::occlusion::OpticalPiece,
+    pub(crate) clean: Vec<usize>,
 }
 
 /// The multi-camera image-space collision checker.
@@ -96,6 +97,11 @@ pub struct Checker {
     pub(crate) motion_bounds: Vec<f64>,
     pub(crate) statics: StaticGeometry,
     pub(crate) hidden: Vec<Option<Arc<HiddenDepth>>>,
+    /// Per camera: whether the robot's fixed links (never moved by a joint) have a point static
+    /// geometry may hide from it (then every query is hit there).
+    pub(crate) fixed_hidden: Vec<bool>,
+    /// Per piece: whether its link moves with the configuration.
+    pub(crate) piece_moves: Vec<bool>,
 }
 
 impl Checker {
@@ -150,6 +156,12 @@ impl Checker {
             .collect();
         let references = vec![None; cameras.len()];
         let hidden = vec![None; cameras.len()];
+        let fixed_hidden = vec![false; cameras.len()];
+        let piece_moves = geometry
+            .pieces()
+            .iter()
+            .map(|p| !robot.link_is_fixed(p.link))
+            .collect();
         let reconstructor = Reconstructor::new(&cameras, config.epipolar_tolerance_px);
         let checker = Checker {
             robot,
@@ -166,6 +178,8 @@ impl Checker {
             motion_bounds,
             statics: StaticGeometry::default(),
             hidden,
+            fixed_hidden,
+            piece_moves,
         };
         Ok((checker, warnings))
     }
@@ -222,6 +236,7 @@ impl Checker {
             order: (0..self.cameras.len()).collect(),
             far: vec![0.0; self.geometry.pieces().len()],
             optical: self.geometry.optical_scratch(),
+            clean: Vec::with_capacity(self.cameras.len()),
         }
     }
 
@@ -512,25 +527,31 @@ impl Checker {
         }
         // Cameras in the order of `scratch.order`; a camera that showed no obstacle moves to
         // the front, since neighbouring queries (motion samples) tend to be free by the same
-        // cameras. The verdict is decided as soon as
-        // it cannot change: free once a camera shows nothing (case a) or once too few cameras
-        // are left to reach C − θ with obstacles (case b). The order changes only the work,
-        // not the verdict.
+        // cameras. The verdict is decided as soon as it cannot change: free once a camera
+        // shows nothing (case a) or once too few cameras are left to reach C − θ with
+        // obstacles (case b). Static occlusion only adds unseen hits, never obstacle hits, so
+        // it cannot change a case-b verdict: a camera whose images show nothing but whose view
+        // static geometry may cut is set aside, and asked whether static geometry hides part of
+        // the robot only if the obstacle cameras reach C − θ. The order changes only the
+        // work, not the verdict.
         let c = self.cameras.len();
         let needed = self.config.needed(c);
         let mut with_obstacle = 0;
+        scratch.clean.clear();
         for n in 0..c {
             let k = scratch.order[n];
             if scratch.forced[k] {
                 with_obstacle += 1;
                 continue;
             }
-            let h = self.camera_hit(scene, k, half, (-box_extra).max(0.0), true, scratch);
+            let h = self.image_hit(scene, k, half, true, scratch);
             if !h.any() {
                 scratch.order[..=n].rotate_right(1);
-                return true;
-            }
-            if h.obstacle {
+                if self.hidden[k].is_none() {
+                    return true;
+                }
+                scratch.clean.push(k);
+            } else if h.obstacle {
                 with_obstacle += 1;
             } else {
                 scratch.order[..=n].rotate_right(1);
@@ -539,7 +560,17 @@ impl Checker {
                 return true;
             }
         }
-        with_obstacle < needed
+        if with_obstacle < needed {
+            return true;
+        }
+        let slack = (-box_extra).max(0.0);
+        for i in 0..scratch.clean.len() {
+            let k = scratch.clean[i];
+            if !self.static_hit(k, half, slack, scratch) {
+                return true;
+            }
+        }
+        false
     }
 
     /// What the robot image at `scratch.poses` (pixel half-size `half`) meets in camera `k`;
@@ -555,29 +586,36 @@ impl Checker {
         scratch: &mut QueryScratch,
     ) -> CameraHit {
         let mut hit = self.image_hit(scene, k, half, fast, scratch);
-        // Static occlusion matters only while nothing else made the camera's answer. It is a
-        // 3-D relation between the robot model and the static models, so the robot margin
-        // (image slack between the model and what the camera shows) does not apply; the growth
-        // of a motion interval does.
-        if !hit.pseudo
-            && !(fast && hit.obstacle)
-            && let Some(hidden) = self.hidden[k].as_deref()
-            && crate::static_hits::statically_hidden(
+        // Static occlusion matters only while nothing else made the camera's answer.
+        if !(hit.pseudo || fast && hit.obstacle) && self.static_hit(k, half, slack, scratch) {
+            hit.pseudo = true;
+            hit.unseen = true;
+        }
+        hit
+    }
+
+    /// Whether static geometry may hide from camera `k` a point of the robot at
+    /// `scratch.poses` (images of half-size `half`, reaching `slack` metres farther). It is a
+    /// 3-D relation between the robot model and the static models, so the robot margin (image
+    /// slack between the model and what the camera shows) is taken off `half`; the growth of a
+    /// motion interval stays.
+    fn static_hit(&self, k: usize, half: f64, slack: f64, scratch: &mut QueryScratch) -> bool {
+        let Some(hidden) = self.hidden[k].as_deref() else {
+            return false;
+        };
+        self.fixed_hidden[k]
+            || crate::static_hits::statically_hidden(
                 &self.geometry,
                 &self.cameras[k],
                 &scratch.poses,
                 half - self.config.robot_margin_px as f64,
                 slack,
                 hidden,
+                &|pi| self.piece_moves[pi],
                 &mut scratch.silhouette,
                 &mut scratch.far,
                 &mut scratch.optical,
             )
-        {
-            hit.pseudo = true;
-            hit.unseen = true;
-        }
-        hit
     }
 
     /// [`Checker::camera_hit`] from the scene images alone (no static occlusion).
@@ -714,6 +752,7 @@ impl Checker {
                         0.5,
                         0.0,
                         hidden,
+                        &|_| true,
                         &mut s,
                         &mut vec![0.0; g.pieces().len()],
                         &mut g.optical_scratch(),

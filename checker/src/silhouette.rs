@@ -131,19 +131,28 @@ impl RobotGeometry {
         F: FnMut(u32, u32, u32) -> bool,
     {
         let mut emit = emit;
-        self.spans_by_piece(camera, poses, half, roi, scratch, |_, y, a, b| {
-            emit(y, a, b)
-        })
+        self.spans_by_piece(
+            camera,
+            poses,
+            half,
+            roi,
+            &|_| true,
+            scratch,
+            |_, y, a, b| emit(y, a, b),
+        )
     }
 
-    /// [`RobotGeometry::spans`] with the index of the emitting piece (into
-    /// [`RobotGeometry::pieces`]): `emit(piece, y, x0, x1)`.
+    /// [`RobotGeometry::spans`] of the pieces `keep` accepts (by index into
+    /// [`RobotGeometry::pieces`]), with the index of the emitting piece: `emit(piece, y, x0,
+    /// x1)`.
+    #[allow(clippy::too_many_arguments)]
     pub fn spans_by_piece<F>(
         &self,
         camera: &Camera,
         poses: &[Isometry3<f64>],
         half: f64,
         roi: Option<Roi<'_>>,
+        keep: &dyn Fn(usize) -> bool,
         scratch: &mut SilhouetteScratch,
         emit: F,
     ) -> SilhouetteReport
@@ -157,8 +166,9 @@ impl RobotGeometry {
             roi,
             None,
             None,
+            keep,
             scratch,
-            |_, _, _| true,
+            |_, _, _, _| true,
             emit,
         )
         .1
@@ -194,8 +204,9 @@ impl RobotGeometry {
             roi,
             None,
             Some((blocks, false)),
+            &|_| true,
             scratch,
-            |_, _, _| true,
+            |_, _, _, _| true,
             |_, y, a, b| emit(y, a, b),
         )
         .1
@@ -237,7 +248,7 @@ impl RobotGeometry {
             camera.width().div_ceil(ROI_BLOCK),
             camera.height().div_ceil(ROI_BLOCK),
         );
-        let mut emit = emit;
+        let (mut emit, mut block_hit) = (emit, block_hit);
         self.spans_impl(
             camera,
             poses,
@@ -245,9 +256,47 @@ impl RobotGeometry {
             roi,
             narrow,
             Some((blocks, true)),
+            &|_| true,
+            scratch,
+            |_, y, a, b| block_hit(y, a, b),
+            |_, y, a, b| emit(y, a, b),
+        )
+    }
+
+    /// [`RobotGeometry::two_level_spans`] (without narrowing) of the pieces `keep` accepts,
+    /// with the piece's index passed to both callbacks: `block_hit(piece, y, x0, x1)`,
+    /// `emit(piece, y, x0, x1)`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn two_level_spans_by_piece<G, F>(
+        &self,
+        camera: &Camera,
+        poses: &[Isometry3<f64>],
+        half: f64,
+        roi: Option<Roi<'_>>,
+        keep: &dyn Fn(usize) -> bool,
+        scratch: &mut SilhouetteScratch,
+        block_hit: G,
+        emit: F,
+    ) -> (bool, SilhouetteReport)
+    where
+        G: FnMut(usize, u32, u32, u32) -> bool,
+        F: FnMut(usize, u32, u32, u32) -> bool,
+    {
+        let blocks = (
+            camera.width().div_ceil(ROI_BLOCK),
+            camera.height().div_ceil(ROI_BLOCK),
+        );
+        self.spans_impl(
+            camera,
+            poses,
+            half,
+            roi,
+            None,
+            Some((blocks, true)),
+            keep,
             scratch,
             block_hit,
-            |_, y, a, b| emit(y, a, b),
+            emit,
         )
     }
 
@@ -262,12 +311,13 @@ impl RobotGeometry {
         roi: Option<Roi<'_>>,
         narrow: Option<(&Cell<bool>, Roi<'_>)>,
         coarse: Option<((u32, u32), bool)>,
+        keep: &dyn Fn(usize) -> bool,
         scratch: &mut SilhouetteScratch,
         mut block_hit: G,
         mut emit: F,
     ) -> (bool, SilhouetteReport)
     where
-        G: FnMut(u32, u32, u32) -> bool,
+        G: FnMut(usize, u32, u32, u32) -> bool,
         F: FnMut(usize, u32, u32, u32) -> bool,
     {
         let two_level = matches!(coarse, Some((_, true)));
@@ -301,6 +351,9 @@ impl RobotGeometry {
         let way =
             (camera as *const Camera as usize / std::mem::size_of::<Camera>().max(1)) % ORDER_WAYS;
         for (pi, lp) in self.pieces.iter().enumerate() {
+            if !keep(pi) {
+                continue;
+            }
             let optical_from_link = camera.optical_from_world() * poses[lp.link];
             let piece = &lp.piece;
             // Bounding-sphere rectangle: skip pieces that cannot reach the region of interest.
@@ -386,7 +439,7 @@ impl RobotGeometry {
                 let _ = scratch
                     .block_hull
                     .raster(block_size, block_half, block_rows, |y, a, b| {
-                        if block_hit(y, a, b) {
+                        if block_hit(pi, y, a, b) {
                             first = first.min(y);
                             last = last.max(y);
                         }

@@ -21,7 +21,7 @@ use nalgebra::Isometry3;
 use rayon::prelude::*;
 
 use crate::Result;
-use crate::camera::Camera;
+use crate::camera::{Camera, Intrinsics};
 use crate::checker::Checker;
 use crate::geometry::PlacedShape;
 use crate::occlusion::{HiddenDepth, OpticalPiece, StaticGeometry, far_in_window, reach_bound};
@@ -40,6 +40,34 @@ impl Checker {
             .map(|c| statics.hidden_depth(c))
             .collect();
         self.statics = statics;
+        // The fixed links are where they are in every configuration: decided once per camera.
+        let q: Vec<f64> = (0..self.robot.dof())
+            .map(|k| {
+                let l = &self.robot.active_joint(k).limits;
+                0.0f64.max(l.lower).min(l.upper)
+            })
+            .collect();
+        let mut poses = Vec::new();
+        self.robot.link_poses(&q, &mut poses);
+        let mut scratch = self.scratch();
+        self.fixed_hidden = (0..self.cameras.len())
+            .map(|k| {
+                self.hidden[k].as_deref().is_some_and(|hidden| {
+                    statically_hidden(
+                        &self.geometry,
+                        &self.cameras[k],
+                        &poses,
+                        0.5,
+                        0.0,
+                        hidden,
+                        &|pi| !self.piece_moves[pi],
+                        &mut scratch.silhouette,
+                        &mut scratch.far,
+                        &mut scratch.optical,
+                    )
+                })
+            })
+            .collect();
         Ok(self)
     }
 
@@ -75,7 +103,7 @@ impl RobotGeometry {
 
 /// Whether `geometry` at `poses`, rasterized in `camera` with pixel half-size `half`, has a
 /// piece reaching (with `slack` metres more) at least as far as `hidden`'s bound in some pixel
-/// of its image: the farthest point of the piece among those imaged within `half` of the
+/// of its image (pieces `only` accepts): the farthest point of the piece among those imaged within `half` of the
 /// pixel's centre (½ for one configuration; more for the midpoint of a motion interval, whose
 /// images move by up to that much). `far` is scratch of one slot per piece, `optical` scratch
 /// for one piece.
@@ -87,6 +115,7 @@ pub(crate) fn statically_hidden(
     half: f64,
     slack: f64,
     hidden: &HiddenDepth,
+    only: &dyn Fn(usize) -> bool,
     scratch: &mut SilhouetteScratch,
     far: &mut [f32],
     optical: &mut OpticalPiece,
@@ -100,10 +129,24 @@ pub(crate) fn statically_hidden(
     // First the bounding sphere's far side, then the farthest vertex, then (per span and per
     // pixel, below) the farthest point imaged near the pixels that need it.
     let mut any = false;
+    let k = camera.intrinsics();
     for (pi, lp) in pieces.iter().enumerate() {
+        if !only(pi) {
+            far[pi] = f32::NEG_INFINITY;
+            continue;
+        }
         let (c, r) = lp.piece.bounding_sphere;
         let pose = &poses[lp.link];
-        far[pi] = if up((pose * c - centre).norm() + r) < hidden.min() {
+        let sphere_far = up((pose * c - centre).norm() + r);
+        far[pi] = if sphere_far < hidden.min()
+            || sphere_far
+                < near_bound(
+                    &(camera.optical_from_world() * pose * c),
+                    r,
+                    half,
+                    k,
+                    hidden,
+                ) {
             f32::NEG_INFINITY
         } else {
             let d = lp
@@ -124,10 +167,13 @@ pub(crate) fn statically_hidden(
         rect,
         blocks: Some(hidden.blocks()),
     };
-    let k = camera.intrinsics();
     let mut loaded = usize::MAX;
     let mut found = false;
-    geometry.spans_by_piece(camera, poses, half, Some(roi), scratch, |pi, y, a, b| {
+    let keep = |pi: usize| far[pi] >= hidden.min();
+    let far = &*far;
+    let block_hit =
+        |pi: usize, by: u32, bx0: u32, bx1: u32| hidden.any_block_within(by, bx0, bx1, far[pi]);
+    let emit = |pi: usize, y: u32, a: u32, b: u32| {
         if !hidden.any_within(y, a, b, far[pi]) {
             return false;
         }
@@ -151,6 +197,56 @@ pub(crate) fn statically_hidden(
             d <= span_far && d <= window(x, x)
         });
         found
-    });
+    };
+    geometry.two_level_spans_by_piece(
+        camera,
+        poses,
+        half,
+        Some(roi),
+        &keep,
+        scratch,
+        block_hit,
+        emit,
+    );
     found
+}
+
+/// The smallest bound over the pixels the sphere of radius `r` about `c` (optical frame) can be
+/// imaged in, grown by `half` (`−∞`, i.e. no help, when the sphere reaches the camera plane).
+fn near_bound(
+    c: &nalgebra::Point3<f64>,
+    r: f64,
+    half: f64,
+    k: &Intrinsics,
+    hidden: &HiddenDepth,
+) -> f32 {
+    let (zn, zf) = (c.z - r, c.z + r);
+    if zn < crate::camera::NEAR_PLANE {
+        return f32::NEG_INFINITY;
+    }
+    let xs = [
+        (c.x - r) / zn,
+        (c.x - r) / zf,
+        (c.x + r) / zn,
+        (c.x + r) / zf,
+    ];
+    let ys = [
+        (c.y - r) / zn,
+        (c.y - r) / zf,
+        (c.y + r) / zn,
+        (c.y + r) / zf,
+    ];
+    let fold = |a: [f64; 4]| {
+        a.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &v| {
+                (l.min(v), u.max(v))
+            })
+    };
+    let ((xl, xu), (yl, yu)) = (fold(xs), fold(ys));
+    hidden.min_in_rect(
+        k.fx * xl + k.cx - half,
+        k.fy * yl + k.cy - half,
+        k.fx * xu + k.cx + half,
+        k.fy * yu + k.cy + half,
+    )
 }

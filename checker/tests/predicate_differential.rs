@@ -190,9 +190,8 @@ fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
             let q = random_q(&mut rng);
             let (reference, expected) = assert_agrees(&ch, &scene, &q, &mut s, seed);
             hits += reference.iter().filter(|h| h.obstacle).count();
-            statically += usize::from(
-                (0..ch.cameras().len()).any(|k| static_only(&ch, &scene, &q, k, &reference)),
-            );
+            statically +=
+                usize::from((0..ch.cameras().len()).any(|k| static_only(&ch, &q, k, &reference)));
             if expected {
                 free += 1;
             } else {
@@ -214,13 +213,7 @@ fn compare(scale: u32, scenes: u64, margins: [u32; 5]) {
 
 /// Whether camera `k`'s hit at `q` comes from static occlusion alone (the image masks show
 /// nothing there).
-fn static_only(
-    ch: &Checker,
-    scene: &argus_checker::Scene,
-    q: &[f64],
-    k: usize,
-    reference: &[CameraHit],
-) -> bool {
+fn static_only(ch: &Checker, q: &[f64], k: usize, reference: &[CameraHit]) -> bool {
     let mut poses = Vec::new();
     ch.robot().link_poses(q, &mut poses);
     reference[k].unseen

@@ -46,10 +46,27 @@ impl PartialEq for HiddenDepth {
 
 impl Eq for HiddenDepth {}
 
-/// `d` as an `f32` no larger than `d`.
+/// `d` as an `f32` no larger than `d` (NaN, from degenerate geometry, becomes 0: everything
+/// counts as possibly hidden).
 pub(crate) fn f32_down(d: f64) -> f32 {
+    if d.is_nan() {
+        return 0.0;
+    }
     let f = d as f32;
-    if f64::from(f) > d { f.next_down() } else { f }
+    if f64::from(f) > d { next_down(f) } else { f }
+}
+
+/// The largest `f32` below finite `f` (`f32::next_down`, stable only since Rust 1.86).
+fn next_down(f: f32) -> f32 {
+    if f.is_nan() || f == f32::NEG_INFINITY {
+        f
+    } else if f == 0.0 {
+        -f32::from_bits(1)
+    } else if f > 0.0 {
+        f32::from_bits(f.to_bits() - 1)
+    } else {
+        f32::from_bits(f.to_bits() + 1)
+    }
 }
 
 impl HiddenDepth {
@@ -117,6 +134,39 @@ impl HiddenDepth {
         &self.blocks
     }
 
+    /// The smallest bound of the [`ROI_BLOCK`]² blocks meeting the pixel rectangle
+    /// `[u0, u1] × [v0, v1]` (clipped to the image; `+∞` if it misses the image): no pixel
+    /// there has a smaller bound.
+    pub fn min_in_rect(&self, u0: f64, v0: f64, u1: f64, v1: f64) -> f32 {
+        let (w, h) = (f64::from(self.width), f64::from(self.height));
+        if !(u1 >= -0.5 && v1 >= -0.5 && u0 <= w - 0.5 && v0 <= h - 0.5) {
+            return f32::INFINITY;
+        }
+        let px = |u: f64, n: f64| (u + 0.5).floor().clamp(0.0, n - 1.0) as u32;
+        let (bx0, bx1) = (px(u0, w) / ROI_BLOCK, px(u1, w) / ROI_BLOCK);
+        let (by0, by1) = (px(v0, h) / ROI_BLOCK, px(v1, h) / ROI_BLOCK);
+        let bw = self.width.div_ceil(ROI_BLOCK);
+        let mut m = f32::INFINITY;
+        for by in by0..=by1 {
+            for bx in bx0..=bx1 {
+                m = m.min(self.block_min[(by * bw + bx) as usize]);
+            }
+        }
+        m
+    }
+
+    /// Whether some [`ROI_BLOCK`]² block of block row `by`, block columns `bx0..=bx1`, has a
+    /// bound at most `far`.
+    #[inline]
+    pub fn any_block_within(&self, by: u32, bx0: u32, bx1: u32, far: f32) -> bool {
+        let bw = self.width.div_ceil(ROI_BLOCK);
+        debug_assert!(bx0 <= bx1 && bx1 < bw, "block span {bx0}..={bx1} of {bw}");
+        let row = &self.block_min[(by * bw) as usize..((by + 1) * bw) as usize];
+        row[bx0 as usize..=(bx1.min(bw - 1)) as usize]
+            .iter()
+            .any(|&d| d <= far)
+    }
+
     /// Whether some pixel of row `y`, columns `x0..=x1`, has a bound at most `far`.
     #[inline]
     pub fn any_within(&self, y: u32, x0: u32, x1: u32, far: f32) -> bool {
@@ -146,9 +196,14 @@ mod tests {
 
     #[test]
     fn f32_down_never_rounds_up() {
-        for d in [0.1, 1.0 / 3.0, 2.718281828459045, 1e-7, 12345.678901] {
-            assert!(f64::from(f32_down(d)) <= d);
+        for d in [0.1, 1.0 / 3.0, 2.718_281_9, 1e-7, 12345.678901, -0.3, 0.0] {
+            let f = f32_down(d);
+            assert!(f64::from(f) <= d);
+            // And is the nearest such f32.
+            assert!(f64::from(f32::from_bits(f.to_bits() + u32::from(f > 0.0))) > d || f <= 0.0);
         }
+        assert_eq!(next_down(1.0), 0.99999994);
+        assert!(next_down(0.0) < 0.0 && next_down(-1.0) < -1.0);
     }
 
     #[test]

@@ -290,6 +290,20 @@ impl RobotModel {
         Ok(())
     }
 
+    /// Whether link `link` sits at the same pose in every configuration: no movable joint
+    /// (held or mimic joints included) lies between it and the root.
+    pub fn link_is_fixed(&self, link: usize) -> bool {
+        let mut l = link;
+        while let Some(j) = self.links[l].parent_joint {
+            let joint = &self.joints[j];
+            if joint.kind.is_movable() {
+                return false;
+            }
+            l = joint.parent_link;
+        }
+        true
+    }
+
     /// Checks that `source` geometry describes the whole robot: an error names a link that has
     /// geometry of the other kind only (its body would be missing from every silhouette: a
     /// false "free" through it), or says that the robot has no `source` geometry at all.
