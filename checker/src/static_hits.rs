@@ -188,14 +188,7 @@ pub(crate) fn statically_hidden(
             let w = [x0 as f64 - half, x1 as f64 + half, v0, v1];
             up(far_in_window(optical, &pieces[pi].piece.edges, k, w))
         };
-        let span_far = window(a, b);
-        if !hidden.any_within(y, a, b, span_far) {
-            return false;
-        }
-        found = (a..=b).any(|x| {
-            let d = hidden.get(x, y);
-            d <= span_far && d <= window(x, x)
-        });
+        found = bisect(a, b, &|x0, x1| hidden.any_within(y, x0, x1, window(x0, x1)));
         found
     };
     geometry.two_level_spans_by_piece(
@@ -209,6 +202,20 @@ pub(crate) fn statically_hidden(
         emit,
     );
     found
+}
+
+/// Whether some single column `x` of `a..=b` passes `test(x, x)`, where `test(x0, x1)` is
+/// implied by `test(x, x)` for every `x` in `x0..=x1` (a window's reach covers its columns'):
+/// halves that fail as a whole are dropped without looking at their columns.
+fn bisect(a: u32, b: u32, test: &dyn Fn(u32, u32) -> bool) -> bool {
+    if !test(a, b) {
+        return false;
+    }
+    if a == b {
+        return true;
+    }
+    let m = a + (b - a) / 2;
+    bisect(a, m, test) || bisect(m + 1, b, test)
 }
 
 /// The smallest bound over the pixels the sphere of radius `r` about `c` (optical frame) can be
