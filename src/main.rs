@@ -2,6 +2,7 @@
 
 use std::process::ExitCode;
 
+use clap::error::ErrorKind;
 use clap::{Parser, Subcommand};
 
 mod cli;
@@ -33,7 +34,11 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    quiet_on_closed_pipe();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&e),
+    };
     let result = match cli.command {
         Command::Check(a) => cli::check::run(a),
         Command::Coverage(a) => cli::coverage::run(a),
@@ -47,6 +52,47 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {}", one_line(&e));
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// A closed pipe (`argus plan --json | head -c 10`) ends the program quietly, as it does any
+/// Unix filter, instead of a panic on the next write: the default action of SIGPIPE, which
+/// the Rust runtime sets to "ignore" before `main`.
+fn quiet_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at the start of `main`, before any thread is spawned; `signal`
+    // with `SIG_DFL` only restores the default disposition of one signal.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+/// `--help` and `--version` print and succeed; every other command-line error is one
+/// `error:` line and exit 1, like any other bad input (exit 2 means "expectation disagrees" or
+/// "no path").
+fn usage_error(e: &clap::Error) -> ExitCode {
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            let _ = e.print();
+            ExitCode::SUCCESS
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
+            eprintln!("error: a command is required; `argus --help` lists them");
+            ExitCode::from(1)
+        }
+        _ => {
+            // clap's first paragraph (the message, and any list it introduces) on one line.
+            let text = e.to_string();
+            let first: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let first = first.join(" ");
+            let first = first.strip_prefix("error: ").unwrap_or(&first);
+            eprintln!("error: {first} (`argus --help` for usage)");
             ExitCode::from(1)
         }
     }

@@ -157,7 +157,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         )?),
         _ => AnyPlanner::new(kind, space.clone(), &validity, seed)?,
     };
-    let term = Termination::time(Duration::from_secs_f64(time_limit));
+    // A finite limit too large for a Duration is as good as none.
+    let term = Termination::time(Duration::try_from_secs_f64(time_limit).unwrap_or(Duration::MAX));
     let checks = || {
         let (s, m) = (validity.state_checks(), validity.motion_checks());
         format!("{s} state and {m} motion checks")

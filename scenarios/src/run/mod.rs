@@ -122,7 +122,10 @@ pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageRepl
         planner,
         seed: opts.seed.or(plan.seed).unwrap_or(1),
         iterations: run.iterations,
-        time_limit: run.time_limit.map(std::time::Duration::from_secs_f64),
+        // A finite limit too large for a Duration is as good as none.
+        time_limit: run
+            .time_limit
+            .map(|t| std::time::Duration::try_from_secs_f64(t).unwrap_or(std::time::Duration::MAX)),
         shortcut_attempts: run.shortcut,
         roadmap: RoadmapConfig::default(),
         ..ReplanConfig::default()
