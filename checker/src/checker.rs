@@ -594,30 +594,6 @@ impl Checker {
         hit
     }
 
-    /// Whether static geometry may hide from camera `k` a point of the robot at
-    /// `scratch.poses` (images of half-size `half`, reaching `slack` metres farther). It is a
-    /// 3-D relation between the robot model and the static models, so the robot margin (image
-    /// slack between the model and what the camera shows) is taken off `half`; the growth of a
-    /// motion interval stays.
-    fn static_hit(&self, k: usize, half: f64, slack: f64, scratch: &mut QueryScratch) -> bool {
-        let Some(hidden) = self.hidden[k].as_deref() else {
-            return false;
-        };
-        self.fixed_hidden[k]
-            || crate::static_hits::statically_hidden(
-                &self.geometry,
-                &self.cameras[k],
-                &scratch.poses,
-                half - self.config.robot_margin_px as f64,
-                slack,
-                hidden,
-                &|pi| self.piece_moves[pi],
-                &mut scratch.silhouette,
-                &mut scratch.far,
-                &mut scratch.optical,
-            )
-    }
-
     /// [`Checker::camera_hit`] from the scene images alone (no static occlusion).
     fn image_hit(
         &self,

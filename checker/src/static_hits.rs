@@ -22,7 +22,7 @@ use rayon::prelude::*;
 
 use crate::Result;
 use crate::camera::{Camera, Intrinsics};
-use crate::checker::Checker;
+use crate::checker::{Checker, QueryScratch};
 use crate::geometry::PlacedShape;
 use crate::occlusion::{HiddenDepth, OpticalPiece, StaticGeometry, far_in_window, reach_bound};
 use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch};
@@ -69,6 +69,36 @@ impl Checker {
             })
             .collect();
         Ok(self)
+    }
+
+    /// Whether static geometry may hide from camera `k` a point of the robot at
+    /// `scratch.poses` (images of half-size `half`, reaching `slack` metres farther). It is a
+    /// 3-D relation between the robot model and the static models, so the robot margin (image
+    /// slack between the model and what the camera shows) is taken off `half`; the growth of a
+    /// motion interval stays.
+    pub(crate) fn static_hit(
+        &self,
+        k: usize,
+        half: f64,
+        slack: f64,
+        scratch: &mut QueryScratch,
+    ) -> bool {
+        let Some(hidden) = self.hidden[k].as_deref() else {
+            return false;
+        };
+        self.fixed_hidden[k]
+            || crate::static_hits::statically_hidden(
+                &self.geometry,
+                &self.cameras[k],
+                &scratch.poses,
+                half - self.config.robot_margin_px as f64,
+                slack,
+                hidden,
+                &|pi| self.piece_moves[pi],
+                &mut scratch.silhouette,
+                &mut scratch.far,
+                &mut scratch.optical,
+            )
     }
 
     /// The cell's known static geometry.
