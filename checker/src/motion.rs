@@ -16,8 +16,8 @@
 //! The check uses this at every scale: end points first (plain predicate), then intervals of
 //! `COARSE_STEPS` (4) finest steps, each by its midpoint grown accordingly, and any interval
 //! that is not certified that way is halved, breadth first (OMPL's discrete motion validator order), down to intervals of at
-//! most `motion_step_px` pixels and half the workspace tolerance — DESIGN's spacing and its
-//! growth by s/2. An interval still not free at that size, or whose midpoint is itself in
+//! most `motion_step_px` pixels and half the workspace tolerance — the spacing and its
+//! growth by s/2 of docs/motion-bounds.md. An interval still not free at that size, or whose midpoint is itself in
 //! collision, makes the motion invalid. Free space
 //! is certified with few samples; near obstacles it costs at most about twice the flat
 //! spacing. A camera for which no image-speed bound exists (part of the grown box at or

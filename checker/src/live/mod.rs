@@ -48,7 +48,7 @@ impl LiveScene {
 
 impl Checker {
     /// Per camera, the growth in pixels for a point moving at most `reach` metres inside the
-    /// grown workspace box (DESIGN's formula): `reach · max(fx, fy) · √(1 + x̄² + ȳ²) / z_min`,
+    /// grown workspace box (docs/motion-bounds.md): `reach · max(fx, fy) · √(1 + x̄² + ȳ²) / z_min`,
     /// rounded up, with z_min the nearest depth of the grown box and x̄, ȳ the largest
     /// normalised image coordinates of the image corners. It bounds the image motion of any
     /// such point that stays in view. `None` (no finite bound) when the box reaches the

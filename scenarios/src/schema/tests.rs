@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::*;
 
-/// DESIGN.md's example, made consistent: two cameras (θ = 1 needs C >= 2), the second one
+/// A scenario with every key, made consistent: two cameras (θ = 1 needs C >= 2), the second one
 /// posed with `look_at` + `up` and rendered frames, a list of reference frames on the first.
 const FULL: &str = r#"
 name = "full"
