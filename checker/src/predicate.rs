@@ -8,7 +8,8 @@ pub struct CameraHit {
     /// It touches obstacle pixels O.
     pub obstacle: bool,
     /// It touches pseudo-obstacle pixels P, or space this camera cannot vouch for (outside the
-    /// image, the invalid area of a rectified image, or the near plane), which counts as P.
+    /// image, the invalid area of a rectified image, the near plane, or points static geometry
+    /// may hide from it), which counts as P.
     pub pseudo: bool,
     /// The part that counts as P because the camera cannot see it (included in `pseudo`).
     pub unseen: bool,

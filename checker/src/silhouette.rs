@@ -244,18 +244,13 @@ impl RobotGeometry {
         G: FnMut(u32, u32, u32) -> bool,
         F: FnMut(u32, u32, u32) -> bool,
     {
-        let blocks = (
-            camera.width().div_ceil(ROI_BLOCK),
-            camera.height().div_ceil(ROI_BLOCK),
-        );
         let (mut emit, mut block_hit) = (emit, block_hit);
-        self.spans_impl(
+        self.two_level_spans_by_piece(
             camera,
             poses,
             half,
             roi,
             narrow,
-            Some((blocks, true)),
             &|_| true,
             scratch,
             |_, y, a, b| block_hit(y, a, b),
@@ -263,9 +258,8 @@ impl RobotGeometry {
         )
     }
 
-    /// [`RobotGeometry::two_level_spans`] (without narrowing) of the pieces `keep` accepts,
-    /// with the piece's index passed to both callbacks: `block_hit(piece, y, x0, x1)`,
-    /// `emit(piece, y, x0, x1)`.
+    /// [`RobotGeometry::two_level_spans`] of the pieces `keep` accepts, with the piece's index
+    /// passed to both callbacks: `block_hit(piece, y, x0, x1)`, `emit(piece, y, x0, x1)`.
     #[allow(clippy::too_many_arguments)]
     pub fn two_level_spans_by_piece<G, F>(
         &self,
@@ -273,6 +267,7 @@ impl RobotGeometry {
         poses: &[Isometry3<f64>],
         half: f64,
         roi: Option<Roi<'_>>,
+        narrow: Option<(&Cell<bool>, Roi<'_>)>,
         keep: &dyn Fn(usize) -> bool,
         scratch: &mut SilhouetteScratch,
         block_hit: G,
@@ -291,7 +286,7 @@ impl RobotGeometry {
             poses,
             half,
             roi,
-            None,
+            narrow,
             Some((blocks, true)),
             keep,
             scratch,
@@ -359,34 +354,14 @@ impl RobotGeometry {
             // Bounding-sphere rectangle: skip pieces that cannot reach the region of interest.
             let (bc, br) = piece.bounding_sphere;
             let c = optical_from_link * bc;
-            if c.z - br < NEAR_PLANE {
-                // Possibly at or behind the near plane: decided vertex by vertex below.
-            } else if let Some(roi) = match narrow {
+            let active = match narrow {
                 Some((on, r)) if on.get() => Some(r),
                 _ => roi,
-            } {
-                let (zn, zf) = (c.z - br, c.z + br);
-                let xs = [
-                    (c.x - br) / zn,
-                    (c.x - br) / zf,
-                    (c.x + br) / zn,
-                    (c.x + br) / zf,
-                ];
-                let ys = [
-                    (c.y - br) / zn,
-                    (c.y - br) / zf,
-                    (c.y + br) / zn,
-                    (c.y + br) / zf,
-                ];
-                let fold = |a: [f64; 4]| {
-                    a.iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &v| {
-                            (l.min(v), u.max(v))
-                        })
-                };
-                let ((xl, xu), (yl, yu)) = (fold(xs), fold(ys));
-                let (u0, u1) = (k.fx * xl + k.cx - half, k.fx * xu + k.cx + half);
-                let (v0, v1) = (k.fy * yl + k.cy - half, k.fy * yu + k.cy + half);
+            };
+            // A ball reaching the near plane has no rectangle: decided vertex by vertex below.
+            if let (Some([u0, v0, u1, v1]), Some(roi)) =
+                (sphere_image_rect(&c, br, half, k), active)
+            {
                 let in_image = u0 >= 0.0 && v0 >= 0.0 && u1 <= w - 1.0 && v1 <= h - 1.0;
                 let r = roi.rect;
                 let misses_roi = u1 < r.x0 as f64 - 1e-6
@@ -501,6 +476,35 @@ impl RobotGeometry {
         m.update_bbox();
         (m, rep)
     }
+}
+
+/// A pixel rectangle `[u0, v0, u1, v1]` containing the image of the ball of radius `r` about
+/// `c` (optical frame), grown by `half`; `None` when the ball reaches the near plane.
+pub(crate) fn sphere_image_rect(
+    c: &nalgebra::Point3<f64>,
+    r: f64,
+    half: f64,
+    k: &crate::camera::Intrinsics,
+) -> Option<[f64; 4]> {
+    let (zn, zf) = (c.z - r, c.z + r);
+    if zn < NEAR_PLANE {
+        return None;
+    }
+    // x/z over the ball lies between the extremes of (x ± r) / (z ± r), likewise y/z.
+    let range = |a: f64| {
+        [(a - r) / zn, (a - r) / zf, (a + r) / zn, (a + r) / zf]
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &v| {
+                (l.min(v), u.max(v))
+            })
+    };
+    let ((xl, xu), (yl, yu)) = (range(c.x), range(c.y));
+    Some([
+        k.fx * xl + k.cx - half,
+        k.fy * yl + k.cy - half,
+        k.fx * xu + k.cx + half,
+        k.fy * yu + k.cy + half,
+    ])
 }
 
 fn compile(shape: &PlacedShape) -> Result<Vec<ConvexPiece>> {

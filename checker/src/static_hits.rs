@@ -15,8 +15,6 @@
 //! bounding sphere's far side (plus the 3-D slack of a motion interval). So the test is, piece
 //! by piece over the piece's own image: some pixel with bound ≤ the piece's far distance.
 
-use std::sync::Arc;
-
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 
@@ -25,7 +23,7 @@ use crate::camera::{Camera, Intrinsics};
 use crate::checker::{Checker, QueryScratch};
 use crate::geometry::PlacedShape;
 use crate::occlusion::{HiddenDepth, OpticalPiece, StaticGeometry, far_in_window, reach_bound};
-use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch};
+use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch, sphere_image_rect};
 
 impl Checker {
     /// This checker with `shapes` (world poses) as the cell's known static geometry: points
@@ -107,8 +105,8 @@ impl Checker {
     }
 
     /// The static-occlusion bound of camera `cam` (`None`: static geometry hides nothing there).
-    pub fn hidden_depth(&self, cam: usize) -> Option<&Arc<HiddenDepth>> {
-        self.hidden[cam].as_ref()
+    pub fn hidden_depth(&self, cam: usize) -> Option<&HiddenDepth> {
+        self.hidden[cam].as_deref()
     }
 }
 
@@ -226,6 +224,7 @@ pub(crate) fn statically_hidden(
         poses,
         half,
         Some(roi),
+        None,
         &keep,
         scratch,
         block_hit,
@@ -249,7 +248,7 @@ fn bisect(a: u32, b: u32, test: &dyn Fn(u32, u32) -> bool) -> bool {
 }
 
 /// The smallest bound over the pixels the sphere of radius `r` about `c` (optical frame) can be
-/// imaged in, grown by `half` (`−∞`, i.e. no help, when the sphere reaches the camera plane).
+/// imaged in, grown by `half` (`−∞`, i.e. no help, when the sphere reaches the near plane).
 fn near_bound(
     c: &nalgebra::Point3<f64>,
     r: f64,
@@ -257,33 +256,8 @@ fn near_bound(
     k: &Intrinsics,
     hidden: &HiddenDepth,
 ) -> f32 {
-    let (zn, zf) = (c.z - r, c.z + r);
-    if zn < crate::camera::NEAR_PLANE {
-        return f32::NEG_INFINITY;
+    match sphere_image_rect(c, r, half, k) {
+        Some([u0, v0, u1, v1]) => hidden.min_in_rect(u0, v0, u1, v1),
+        None => f32::NEG_INFINITY,
     }
-    let xs = [
-        (c.x - r) / zn,
-        (c.x - r) / zf,
-        (c.x + r) / zn,
-        (c.x + r) / zf,
-    ];
-    let ys = [
-        (c.y - r) / zn,
-        (c.y - r) / zf,
-        (c.y + r) / zn,
-        (c.y + r) / zf,
-    ];
-    let fold = |a: [f64; 4]| {
-        a.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &v| {
-                (l.min(v), u.max(v))
-            })
-    };
-    let ((xl, xu), (yl, yu)) = (fold(xs), fold(ys));
-    hidden.min_in_rect(
-        k.fx * xl + k.cx - half,
-        k.fy * yl + k.cy - half,
-        k.fx * xu + k.cx + half,
-        k.fy * yu + k.cy + half,
-    )
 }

@@ -215,6 +215,16 @@ fn segment_distance(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
     (a.coords + e * t).norm()
 }
 
+/// The pixels `0..n` whose square `[i − ½, i + ½]` meets the range of `coords`, if any.
+fn pixel_range(coords: impl Iterator<Item = f64>, n: u32) -> Option<(u32, u32)> {
+    let (lo, hi) = coords.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+        (a.min(c), b.max(c))
+    });
+    let first = ((lo - 0.5).ceil().max(0.0)).min(f64::from(n)) as u32;
+    let last = (hi + 0.5).floor().min(f64::from(n) - 1.0);
+    (last >= 0.0 && first < n).then_some((first, last as u32))
+}
+
 /// Lowers `depth` over every pixel (passing `want`) whose pyramid meets face `f`, to the
 /// distance from the origin to the part of `f` in the pyramid.
 fn raster_face(
@@ -239,18 +249,9 @@ fn raster_face(
     }
     let u_of = |p: &Point3<f64>| k.fx * p.x / p.z + k.cx;
     let v_of = |p: &Point3<f64>| k.fy * p.y / p.z + k.cy;
-    let (umin, umax) = front
-        .iter()
-        .map(u_of)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), u| {
-            (a.min(u), b.max(u))
-        });
-    let x0 = ((umin - 0.5).ceil().max(0.0)).min(f64::from(w)) as u32;
-    let x1 = (umax + 0.5).floor().min(f64::from(w) - 1.0);
-    if x1 < 0.0 || x0 >= w {
+    let Some((x0, x1)) = pixel_range(front.iter().map(u_of), w) else {
         return;
-    }
-    let x1 = x1 as u32;
+    };
     let (mut strip, mut tmp, mut cell) = (Vec::new(), Vec::new(), Vec::new());
     for x in x0..=x1 {
         let (u0, u1) = (x as f64 - 0.5, x as f64 + 0.5);
@@ -260,18 +261,10 @@ fn raster_face(
         if strip.is_empty() {
             continue;
         }
-        let (vmin, vmax) = strip
-            .iter()
-            .map(v_of)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
-        let y0 = ((vmin - 0.5).ceil().max(0.0)).min(f64::from(h)) as u32;
-        let y1 = (vmax + 0.5).floor().min(f64::from(h) - 1.0);
-        if y1 < 0.0 || y0 >= h {
+        let Some((y0, y1)) = pixel_range(strip.iter().map(v_of), h) else {
             continue;
-        }
-        for y in y0..=y1 as u32 {
+        };
+        for y in y0..=y1 {
             let (v0, v1) = (y as f64 - 0.5, y as f64 + 0.5);
             clip(&strip, &Vector3::new(0.0, k.fy, -(v0 - k.cy)), &mut tmp);
             clip(&tmp, &Vector3::new(0.0, -k.fy, v1 - k.cy), &mut cell);
