@@ -9,9 +9,10 @@ use nalgebra::Isometry3;
 use rayon::prelude::*;
 
 use crate::camera::{Camera, Rectifier, WorkspaceView};
-use crate::config::CheckerConfig;
+use crate::config::{CheckerConfig, Method};
 use crate::frames::{ReferenceBand, suppress_noise};
 use crate::geometry::WorkspaceBox;
+use crate::hull::{RobotCover, ThetaHull};
 use crate::mask::{Mask, PixelRect};
 use crate::occlusion::{HiddenDepth, StaticGeometry};
 use crate::predicate::{CameraHit, Reason, Verdict, classify};
@@ -78,6 +79,12 @@ pub struct QueryScratch {
     pub(crate) far: Vec<f32>,
     pub(crate) optical: crate::occlusion::OpticalPiece,
     pub(crate) clean: Vec<usize>,
+    /// Per link: θ-hull motion growth and speed bound.
+    pub(crate) grow: Vec<f64>,
+    pub(crate) speed: Vec<f64>,
+    /// Sphere-tree traversal stack and piece order of θ-hull queries.
+    pub(crate) stack: Vec<u32>,
+    pub(crate) piece_order: Vec<usize>,
 }
 
 /// The multi-camera image-space collision checker.
@@ -102,6 +109,10 @@ pub struct Checker {
     pub(crate) fixed_hidden: Vec<bool>,
     /// Per piece: whether its link moves with the configuration.
     pub(crate) piece_moves: Vec<bool>,
+    /// Sphere trees covering the pieces (θ-hull queries).
+    pub(crate) cover: RobotCover,
+    /// Per link, per configuration index: lever arms ([`RobotModel::link_levers`]).
+    pub(crate) levers: Vec<Vec<(f64, f64)>>,
 }
 
 impl Checker {
@@ -163,6 +174,21 @@ impl Checker {
             .map(|p| !robot.link_is_fixed(p.link))
             .collect();
         let reconstructor = Reconstructor::new(&cameras, config.epipolar_tolerance_px);
+        let (lo, hi) = (workspace.grown_min(), workspace.grown_max());
+        let leaves: f64 = (0..3)
+            .map(|a| ((hi[a] - lo[a]) / config.hull_voxel_m).ceil().max(1.0))
+            .product();
+        if leaves.is_nan() || leaves > ThetaHull::MAX_LEAVES {
+            return Err(CheckerError::HullTooLarge {
+                leaves,
+                voxel_m: config.hull_voxel_m,
+                max: ThetaHull::MAX_LEAVES,
+            });
+        }
+        let cover = RobotCover::new(&geometry, robot.links().len(), config.hull_voxel_m);
+        let levers = (0..robot.links().len())
+            .map(|l| robot.link_levers(l))
+            .collect();
         let checker = Checker {
             robot,
             geometry,
@@ -180,6 +206,8 @@ impl Checker {
             hidden,
             fixed_hidden,
             piece_moves,
+            cover,
+            levers,
         };
         Ok((checker, warnings))
     }
@@ -237,6 +265,10 @@ impl Checker {
             far: vec![0.0; self.geometry.pieces().len()],
             optical: self.geometry.optical_scratch(),
             clean: Vec::with_capacity(self.cameras.len()),
+            grow: vec![0.0; self.robot.links().len()],
+            speed: vec![0.0; self.robot.links().len()],
+            stack: Vec::with_capacity(256),
+            piece_order: (0..self.geometry.pieces().len()).collect(),
         }
     }
 
@@ -389,13 +421,20 @@ impl Checker {
                 o
             })
             .collect();
-        let pseudo = self.reconstructor.pseudo_obstacles(
-            &self.cameras,
-            &self.depth,
-            &robot,
-            &objects,
-            self.config.needed(self.cameras.len()),
-        );
+        // The θ-hull needs no reconstruction: every robot pixel counts as possibly hiding an
+        // obstacle (the trivially conservative pseudo-obstacle set, which is also what growth
+        // between frames spreads).
+        let pseudo = if self.config.method == Method::Hull {
+            robot.clone()
+        } else {
+            self.reconstructor.pseudo_obstacles(
+                &self.cameras,
+                &self.depth,
+                &robot,
+                &objects,
+                self.config.needed(self.cameras.len()),
+            )
+        };
         let cameras = foreground
             .into_iter()
             .zip(robot)
@@ -419,10 +458,13 @@ impl Checker {
                 }
             })
             .collect();
-        Ok(Scene {
+        let mut scene = Scene {
             cameras,
             current: current.to_vec(),
-        })
+            hull: None,
+        };
+        self.rebuild_hull(&mut scene);
+        Ok(scene)
     }
 
     /// The robot image of camera `cam` at `q`, dilated by the robot margin.
@@ -472,7 +514,8 @@ impl Checker {
             .collect()
     }
 
-    /// Full verdict for configuration `q`: every camera evaluated, with the Table 1 case.
+    /// Full verdict for configuration `q` under the configured method: every camera evaluated
+    /// with the Table 1 case (paper), or where the robot meets the θ-hull (hull).
     pub fn check(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<Verdict> {
         self.prepare(scene, scratch)?;
         self.robot.validate_config(q)?;
@@ -480,6 +523,28 @@ impl Checker {
         let inside = self
             .geometry
             .inside_box(&scratch.poses, &self.workspace, 0.0);
+        if let Some(hull) = self.scene_hull(scene)? {
+            let witness = crate::hull::query::cover_hit(
+                &self.cover,
+                hull.grid(),
+                &scratch.poses,
+                None,
+                &mut scratch.piece_order,
+                &mut scratch.stack,
+            );
+            let (collision, reason) = if inside {
+                (witness.is_some(), Reason::Images)
+            } else {
+                (true, Reason::OutsideWorkspace)
+            };
+            return Ok(Verdict {
+                collision,
+                case: None,
+                reason,
+                cameras: Vec::new(),
+                hull: witness,
+            });
+        }
         let half = 0.5 + self.config.robot_margin_px as f64;
         let cameras: Vec<CameraHit> = (0..self.cameras.len())
             .map(|k| self.camera_hit(scene, k, half, 0.0, false, scratch))
@@ -492,17 +557,35 @@ impl Checker {
         };
         Ok(Verdict {
             collision,
-            case,
+            case: Some(case),
             reason,
             cameras,
+            hull: None,
         })
     }
 
-    /// Whether configuration `q` is free; stops at the first camera that shows nothing.
+    /// The scene's θ-hull when the method is the hull (an error if the scene has none), `None`
+    /// under the paper's method.
+    pub(crate) fn scene_hull<'s>(&self, scene: &'s Scene) -> Result<Option<&'s ThetaHull>> {
+        match self.config.method {
+            Method::Paper => Ok(None),
+            Method::Hull => scene
+                .hull
+                .as_deref()
+                .map(Some)
+                .ok_or(CheckerError::SceneWithoutHull),
+        }
+    }
+
+    /// Whether configuration `q` is free; stops at the first camera (paper) or the first
+    /// piece (hull) that decides.
     pub fn is_free(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<bool> {
         self.prepare(scene, scratch)?;
         self.robot.validate_config(q)?;
         self.robot.link_poses(q, &mut scratch.poses);
+        if let Some(hull) = self.scene_hull(scene)? {
+            return Ok(self.hull_free_at_poses(hull, false, 0.0, scratch));
+        }
         scratch.forced.iter_mut().for_each(|f| *f = false);
         let half = 0.5 + self.config.robot_margin_px as f64;
         Ok(self.free_at_poses(scene, half, 0.0, scratch))
@@ -785,5 +868,8 @@ impl Checker {
             && scratch.forced.len() == self.cameras.len()
             && scratch.order.len() == self.cameras.len()
             && scratch.far.len() == self.geometry.pieces().len()
+            && scratch.grow.len() == self.robot.links().len()
+            && scratch.speed.len() == self.robot.links().len()
+            && scratch.piece_order.len() == self.geometry.pieces().len()
     }
 }

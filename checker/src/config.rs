@@ -3,6 +3,27 @@
 use crate::robot::GeometrySource;
 use crate::{CheckerError, Result};
 
+/// Which collision predicate answers queries.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// The θ-hull: the robot against the 3-D set the cameras cannot vouch is free
+    /// ([`crate::hull`]).
+    Hull,
+    /// The paper's image-space predicate with pseudo-obstacles (Table 1, generalised).
+    #[default]
+    Paper,
+}
+
+impl Method {
+    /// `"hull"` or `"paper"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Method::Hull => "hull",
+            Method::Paper => "paper",
+        }
+    }
+}
+
 /// Parameters of the difference images, silhouettes, reconstruction and predicate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CheckerConfig {
@@ -22,6 +43,13 @@ pub struct CheckerConfig {
     pub min_blob_px: u32,
     /// Which URDF geometry the silhouettes use.
     pub geometry: GeometrySource,
+    /// The collision predicate.
+    pub method: Method,
+    /// Leaf voxel edge of the θ-hull and leaf box edge of the robot's sphere cover, metres.
+    pub hull_voxel_m: f64,
+    /// Growth of the θ-hull's voxel footprints, pixels (calibration error); `None`: the robot
+    /// margin. Never below the robot margin.
+    pub hull_tolerance_px: Option<f64>,
 }
 
 impl Default for CheckerConfig {
@@ -35,11 +63,23 @@ impl Default for CheckerConfig {
             opening_px: 0,
             min_blob_px: 0,
             geometry: GeometrySource::Visual,
+            method: Method::default(),
+            hull_voxel_m: Self::DEFAULT_HULL_VOXEL_M,
+            hull_tolerance_px: None,
         }
     }
 }
 
 impl CheckerConfig {
+    /// Default leaf voxel edge of the θ-hull, metres.
+    pub const DEFAULT_HULL_VOXEL_M: f64 = 0.02;
+
+    /// The θ-hull's footprint tolerance in pixels.
+    pub fn hull_tolerance(&self) -> f64 {
+        self.hull_tolerance_px
+            .unwrap_or(f64::from(self.robot_margin_px))
+    }
+
     /// Checks the parameters against `cameras` cameras.
     pub fn validate(&self, cameras: usize) -> Result<()> {
         if cameras < 2 {
@@ -69,6 +109,22 @@ impl CheckerConfig {
                 self.motion_step_px,
                 "must be finite and > 0",
             ));
+        }
+        if !(self.hull_voxel_m.is_finite() && self.hull_voxel_m >= 0.001) {
+            return Err(bad(
+                "hull_voxel_m",
+                self.hull_voxel_m,
+                "must be finite and >= 0.001",
+            ));
+        }
+        if let Some(t) = self.hull_tolerance_px {
+            if !(t.is_finite() && t >= f64::from(self.robot_margin_px) && t <= 1000.0) {
+                return Err(bad(
+                    "hull_tolerance_px",
+                    t,
+                    "must be finite, at least robot_margin_px and at most 1000",
+                ));
+            }
         }
         Ok(())
     }

@@ -42,6 +42,22 @@ pub enum CheckerError {
         /// Why it cannot be represented.
         reason: String,
     },
+    /// A scene without a θ-hull given to a checker whose method is the hull (a scene built by
+    /// a checker with the paper's method, or assembled by hand: see `Checker::rebuild_hull`).
+    #[error("the scene has no θ-hull but the checker's method is the hull")]
+    SceneWithoutHull,
+    /// The θ-hull's voxel grid would be too large for the workspace box.
+    #[error(
+        "θ-hull of {leaves:.3e} voxels of {voxel_m} m is too large (at most {max:.3e}): raise checker.hull_voxel_m"
+    )]
+    HullTooLarge {
+        /// Voxels the box needs.
+        leaves: f64,
+        /// The leaf edge.
+        voxel_m: f64,
+        /// The cap.
+        max: f64,
+    },
     /// A link has geometry of the other kind but none of the selected kind.
     #[error(
         "link '{link}' has <{present}> geometry but no <{selected}> geometry (the checker uses {selected} geometry)"

@@ -59,9 +59,9 @@
 //! let mut scratch = checker.scratch(); // one per thread, reused across queries
 //! let onto = checker.check(&scene, &[0.6], &mut scratch)?;
 //! assert!(onto.collision);
-//! assert_eq!(onto.case, Case::D);
+//! assert_eq!(onto.case, Some(Case::D));
 //! let away = checker.check(&scene, &[-0.6], &mut scratch)?;
-//! assert_eq!((away.collision, away.case), (false, Case::A));
+//! assert_eq!((away.collision, away.case), (false, Some(Case::A)));
 //! assert!(checker.is_free(&scene, &[-0.6], &mut scratch)?);
 //! # Ok::<(), argus_checker::CheckerError>(())
 //! ```
@@ -74,6 +74,7 @@ pub mod coverage;
 mod error;
 pub mod frames;
 pub mod geometry;
+pub mod hull;
 pub mod hull_raster;
 pub mod live;
 pub mod mask;
@@ -90,9 +91,10 @@ mod static_hits;
 
 pub use camera::Camera;
 pub use checker::{Checker, CollisionReport, QueryScratch, Warning};
-pub use config::CheckerConfig;
+pub use config::{CheckerConfig, Method};
 pub use coverage::Coverage;
 pub use error::{CheckerError, Result};
+pub use hull::ThetaHull;
 pub use live::LiveScene;
 pub use live::health::{CameraHealth, HealthConfig, HealthMonitor, LiveFrame};
 pub use motion::MotionCheck;

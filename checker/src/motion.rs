@@ -92,6 +92,9 @@ impl Checker {
                 required: a.len(),
             });
         }
+        if let Some(hull) = self.scene_hull(scene)? {
+            return Ok(self.hull_motion(hull, a, b, scratch));
+        }
         let (px, metres) = self.motion_travel(a, b);
         let step = self.config.motion_step_px;
         let box_step = self.workspace.tolerance.max(0.002);

@@ -105,16 +105,26 @@ impl Reason {
 }
 
 /// The full answer for one configuration.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Verdict {
     /// Collision (not free).
     pub collision: bool,
-    /// The Table 1 case of the images (computed even when the box rule decided).
-    pub case: Case,
+    /// The Table 1 case of the images under the paper's predicate (computed even when the box
+    /// rule decided); `None` under the θ-hull, which has no cases.
+    pub case: Option<Case>,
     /// What decided.
     pub reason: Reason,
-    /// Per-camera hits, in camera order.
+    /// Per-camera hits of the paper's predicate, in camera order (empty under the θ-hull).
     pub cameras: Vec<CameraHit>,
+    /// Under the θ-hull: where the robot meets it, if it does.
+    pub hull: Option<crate::hull::HullWitness>,
+}
+
+impl Verdict {
+    /// The case letter (`"a"` .. `"d"`), or `"hull"` under the θ-hull.
+    pub fn case_str(&self) -> &'static str {
+        self.case.map_or("hull", |c| c.as_str())
+    }
 }
 
 #[cfg(test)]

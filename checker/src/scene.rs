@@ -60,6 +60,9 @@ pub struct Scene {
     pub cameras: Vec<SceneCamera>,
     /// The robot's joint state when the frames were taken.
     pub current: Vec<f64>,
+    /// The θ-hull of these images, when the checker's method is the hull (built with the
+    /// scene; [`crate::Checker::rebuild_hull`] after editing the images).
+    pub hull: Option<std::sync::Arc<crate::hull::ThetaHull>>,
 }
 
 impl SceneCamera {

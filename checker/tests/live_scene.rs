@@ -42,7 +42,13 @@ fn frames(fg: &[Mask]) -> Vec<RgbImage> {
 }
 
 fn setup() -> (Checker, Vec<f64>, Vec<RgbImage>) {
-    let mut checker = planar_checker(three_cameras(), CheckerConfig::default());
+    let mut checker = planar_checker(
+        three_cameras(),
+        CheckerConfig {
+            method: argus_checker::Method::Paper,
+            ..CheckerConfig::default()
+        },
+    );
     for k in 0..3 {
         let c = &checker.cameras()[k];
         let bg = background(c.width(), c.height());
@@ -126,7 +132,7 @@ fn a_failed_camera_vouches_for_nothing() {
         .check(&frozen.scene, &[0.5, 0.5, 0.0], &mut s)
         .unwrap();
     assert!(onto.collision, "{onto:?}");
-    assert_eq!(onto.case, Case::D);
+    assert_eq!(onto.case, Some(Case::D));
 
     // Missing, stale, dark and blinded frames fail as well.
     let white: Vec<RgbImage> = images

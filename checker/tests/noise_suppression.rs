@@ -18,6 +18,7 @@ fn a_pole_opened_away_in_one_camera_is_still_an_obstacle() {
     let config = CheckerConfig {
         theta: 1,
         opening_px: 2,
+        method: argus_checker::Method::Paper,
         ..CheckerConfig::default()
     };
     let mut checker = planar_checker(cameras, config);
@@ -73,6 +74,6 @@ fn a_pole_opened_away_in_one_camera_is_still_an_obstacle() {
     // The robot driving onto the pole: a collision (case c), not case a.
     let mut s = checker.scratch();
     let v = checker.check(&scene, &[0.6, 0.5, 0.0], &mut s).unwrap();
-    assert_eq!((v.collision, v.case), (true, Case::C), "{v:?}");
+    assert_eq!((v.collision, v.case), (true, Some(Case::C)), "{v:?}");
     assert!(!checker.is_free(&scene, &[0.6, 0.5, 0.0], &mut s).unwrap());
 }

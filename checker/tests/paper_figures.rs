@@ -9,6 +9,7 @@ use common::*;
 fn config() -> CheckerConfig {
     CheckerConfig {
         theta: 1,
+        method: argus_checker::Method::Paper,
         ..CheckerConfig::default()
     }
 }
@@ -55,7 +56,7 @@ fn figure_3_occluded_object_is_reconstructed_in_camera_0() {
     // The robot driving onto the hidden object collides (case c), not free.
     let mut s = checker.scratch();
     let v = checker.check(&scene, &[0.6, 0.0, 0.0], &mut s).unwrap();
-    assert_eq!((v.collision, v.case), (true, Case::C), "{v:?}");
+    assert_eq!((v.collision, v.case), (true, Some(Case::C)), "{v:?}");
     assert!(!checker.is_free(&scene, &[0.6, 0.0, 0.0], &mut s).unwrap());
 }
 
@@ -71,7 +72,7 @@ fn figure_4_robot_next_to_pseudo_obstacles_is_not_immobile() {
     let v = checker.check(&scene, &here, &mut s).unwrap();
     assert_eq!(
         (v.collision, v.case),
-        (false, Case::B),
+        (false, Some(Case::B)),
         "current configuration: {v:?}"
     );
     assert!(checker.is_free(&scene, &here, &mut s).unwrap());
@@ -107,7 +108,8 @@ fn figure_5_one_configuration_per_case() {
         let v = checker.check(&scene, &q, &mut s).unwrap();
         assert_eq!(
             (v.case, v.collision, v.reason),
-            (case, collision, Reason::Images),
+            // (cases are the paper method's)
+            (Some(case), collision, Reason::Images),
             "q = {q:?}: {v:?}"
         );
         assert_eq!(

@@ -329,6 +329,7 @@ fn scattered_masks_match_the_plain_reference() {
         let scene = Scene {
             cameras,
             current: sc.current.clone(),
+            hull: None,
         };
         let mut s = ch.scratch();
         for _ in 0..80 {

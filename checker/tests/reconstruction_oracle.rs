@@ -86,7 +86,7 @@ fn hot_and_detailed_predicates_equal_the_naive_predicate() {
             let v = ch.check(&scene, &q, &mut s).unwrap();
             assert_eq!(
                 v.case,
-                classify(&naive, ch.config().theta),
+                Some(classify(&naive, ch.config().theta)),
                 "seed {seed} q {q:?}"
             );
             for (a, b) in v.cameras.iter().zip(&naive) {

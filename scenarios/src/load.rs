@@ -180,6 +180,9 @@ pub fn checker_config(scenario: &Scenario) -> CheckerConfig {
         motion_step_px: c.motion_step_px,
         opening_px: c.opening_px,
         min_blob_px: c.min_blob_px,
+        method: c.method.method(),
+        hull_voxel_m: c.hull_voxel_m,
+        hull_tolerance_px: c.hull_tolerance_px,
         geometry: match scenario.robot.geometry {
             GeometryKind::Visual => GeometrySource::Visual,
             GeometryKind::Collision => GeometrySource::Collision,
@@ -412,7 +415,13 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
 impl LoadedScenario {
     /// The scene images of the current frames at the scenario's current configuration.
     pub fn scene(&self) -> Result<argus_checker::Scene> {
-        self.checker
+        self.scene_with(&self.checker)
+    }
+
+    /// The scene of the current frames built by `checker` (this scenario's checker with
+    /// another method, say).
+    pub fn scene_with(&self, checker: &Checker) -> Result<argus_checker::Scene> {
+        checker
             .scene(&self.current_frames, &self.scenario.robot.current)
             .map_err(checker_err(&self.path, "camera frames"))
     }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use argus_checker::hull::PixelSet;
 use argus_checker::{Case, Verdict};
 use argus_scenarios::schema::CheckCase;
 use serde_json::json;
@@ -106,14 +107,20 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     }
     for e in &entries {
         let v = checker.check(&scene, &e.q, &mut scratch)?;
+        // Cases belong to the paper's predicate; under the θ-hull only the verdict is checked.
         let ok = e.expected.is_none_or(|(col, case)| {
-            col == v.collision && case.is_none_or(|c| case_of(c) == v.case)
+            col == v.collision
+                && (v.case.is_none() || case.is_none_or(|c| Some(case_of(c)) == v.case))
         });
         disagree += usize::from(!ok);
+        let sets = v
+            .hull
+            .map(|w| checker.pixel_sets(&scene, &w.point))
+            .unwrap_or_default();
         if args.json {
-            println!("{}", json_line(checker, e, &v, ok));
+            println!("{}", json_line(checker, e, &v, &sets, ok));
         } else {
-            print_row(e, &v, ok, width);
+            print_row(e, &v, &sets, ok, width);
         }
         checked.push((e.q.clone(), v));
     }
@@ -141,6 +148,7 @@ fn json_line(
     checker: &argus_checker::Checker,
     e: &Entry,
     v: &Verdict,
+    sets: &[PixelSet],
     ok: bool,
 ) -> serde_json::Value {
     let cameras: Vec<_> = checker
@@ -152,10 +160,23 @@ fn json_line(
     let mut out = json!({
         "q": e.q,
         "collision": v.collision,
-        "case": v.case.as_str(),
+        "case": v.case_str(),
         "reason": v.reason.as_str(),
         "cameras": cameras,
     });
+    if let Some(w) = &v.hull {
+        let per_camera: Vec<_> = checker
+            .cameras()
+            .iter()
+            .zip(sets)
+            .map(|(c, s)| json!({"name": c.name(), "set": s.as_str()}))
+            .collect();
+        out["hull"] = json!({
+            "link": checker.robot().links()[w.link].name,
+            "witness": [w.point.x, w.point.y, w.point.z],
+            "cameras": per_camera,
+        });
+    }
     if let Some((col, case)) = e.expected {
         out["expected"] = json!({"collision": col, "case": case.map(|c| case_of(c).as_str())});
         out["ok"] = json!(ok);
@@ -179,8 +200,10 @@ fn print_header(checker: &argus_checker::Checker, width: usize) {
     );
 }
 
-fn print_row(e: &Entry, v: &Verdict, ok: bool, width: usize) {
-    let cams: Vec<String> = v
+/// One row: the verdict, the case, and per camera what the robot image meets (paper: `O`
+/// obstacle, `P` pseudo-obstacle) or where the hull witness point lies (hull: `O`, `R`, `U`).
+fn print_row(e: &Entry, v: &Verdict, sets: &[PixelSet], ok: bool, width: usize) {
+    let mut cams: Vec<String> = v
         .cameras
         .iter()
         .map(|h| {
@@ -192,6 +215,7 @@ fn print_row(e: &Entry, v: &Verdict, ok: bool, width: usize) {
             format!("{s:>6}")
         })
         .collect();
+    cams.extend(sets.iter().map(|s| format!("{:>6}", s.as_str())));
     let verdict = if v.collision { "collision" } else { "free" };
     let mark = match e.expected {
         None => String::new(),
@@ -207,7 +231,7 @@ fn print_row(e: &Entry, v: &Verdict, ok: bool, width: usize) {
         "{:<width$} {:<9} {:<4} {:<17} {}{}",
         format!("[{}]", fmt_q(&e.q)),
         verdict,
-        v.case.as_str(),
+        v.case_str(),
         v.reason.as_str(),
         cams.join(" "),
         mark

@@ -134,7 +134,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
             let elapsed = t0.elapsed().as_secs_f64();
             let out = json!({
                 "status": status.as_str(), "path": [], "time_s": elapsed, "checks": 1,
-                "case": r.verdict.case.as_str(), "reason": r.verdict.reason.as_str(),
+                "case": r.verdict.case_str(), "reason": r.verdict.reason.as_str(),
                 "camera": r.cameras.first(), "link": r.links.first(),
                 "cameras": r.cameras, "links": r.links,
             });

@@ -71,7 +71,7 @@ pub fn verdict_line(checker: &Checker, k: usize, q: &[f64], v: &Verdict) -> Line
         k + 1,
         fmt_q(q),
         if v.collision { "COLLISION" } else { "FREE" },
-        v.case.as_str().to_ascii_uppercase(),
+        v.case_str().to_ascii_uppercase(),
     );
     if v.reason == argus_checker::Reason::OutsideWorkspace {
         text.push_str("  OUTSIDE WORKSPACE");

@@ -56,47 +56,52 @@ impl RobotModel {
     pub fn motion_bounds(&self, source: GeometrySource) -> Vec<f64> {
         let n = self.dof();
         let mut bounds = vec![0.0; n];
-        // Per link: r_k = fixed[k] + per_radius[k] * shape_bound.
-        let mut fixed = vec![0.0; n];
-        let mut per_radius = vec![0.0; n];
-        for link in &self.links {
+        for (li, link) in self.links.iter().enumerate() {
             let shapes = link_shapes(link, source);
             if shapes.is_empty() {
                 continue;
             }
-            fixed.iter_mut().for_each(|v| *v = 0.0);
-            per_radius.iter_mut().for_each(|v| *v = 0.0);
-            // Distance bound from the current joint's child-link origin to `link`'s origin.
-            let mut dist = 0.0;
-            let mut parent = link.parent_joint;
-            while let Some(j) = parent {
-                let joint = &self.joints[j];
-                let rule = &self.rules[j];
-                if let Some(k) = rule.config {
-                    let c = rule.coeff.abs();
-                    match joint.kind {
-                        JointKind::Revolute | JointKind::Continuous => {
-                            fixed[k] += c * dist;
-                            per_radius[k] += c;
-                        }
-                        JointKind::Prismatic => fixed[k] += c,
-                        JointKind::Fixed => {}
-                    }
-                }
-                dist += joint.origin.translation.vector.norm();
-                if joint.kind == JointKind::Prismatic {
-                    dist += self.max_travel(j);
-                }
-                parent = self.links[joint.parent_link].parent_joint;
-            }
+            let levers = self.link_levers(li);
             for shape in shapes {
                 let b = shape_bound(shape);
-                for k in 0..n {
-                    bounds[k] = f64::max(bounds[k], fixed[k] + per_radius[k] * b);
+                for (k, (fixed, per_radius)) in levers.iter().enumerate() {
+                    bounds[k] = f64::max(bounds[k], fixed + per_radius * b);
                 }
             }
         }
         bounds
+    }
+
+    /// Lever arms of link `link`: per configuration index `k`, `(a_k, b_k)` such that along
+    /// any linear joint-space motion every point within distance `ρ` of the link's origin
+    /// moves with speed at most `Σ_k |dq_k/dt| (a_k + b_k ρ)`, whatever the configuration
+    /// (the chain argument of [`RobotModel::motion_bounds`], for one link).
+    pub fn link_levers(&self, link: usize) -> Vec<(f64, f64)> {
+        let mut levers = vec![(0.0, 0.0); self.dof()];
+        // Distance bound from the current joint's child-link origin to `link`'s origin.
+        let mut dist = 0.0;
+        let mut parent = self.links[link].parent_joint;
+        while let Some(j) = parent {
+            let joint = &self.joints[j];
+            let rule = &self.rules[j];
+            if let Some(k) = rule.config {
+                let c = rule.coeff.abs();
+                match joint.kind {
+                    JointKind::Revolute | JointKind::Continuous => {
+                        levers[k].0 += c * dist;
+                        levers[k].1 += c;
+                    }
+                    JointKind::Prismatic => levers[k].0 += c,
+                    JointKind::Fixed => {}
+                }
+            }
+            dist += joint.origin.translation.vector.norm();
+            if joint.kind == JointKind::Prismatic {
+                dist += self.max_travel(j);
+            }
+            parent = self.links[joint.parent_link].parent_joint;
+        }
+        levers
     }
 
     /// Largest |value| joint `j` can take (with the validation slack on its driver).

@@ -11,7 +11,7 @@
 //! Geometry is never silently dropped: an element the loader cannot represent is an error.
 
 #[cfg(test)]
-mod fixtures;
+pub(crate) mod fixtures;
 mod kinematics;
 mod mesh_load;
 mod model;

@@ -164,6 +164,11 @@ pub fn random_scene(seed: u64) -> RandomScene {
 /// [`random_scene`] with image sizes and focal lengths multiplied by `scale` (same scene,
 /// finer cameras: robot pieces many blocks tall).
 pub fn random_scene_scaled(seed: u64, scale: u32) -> RandomScene {
+    random_scene_with(seed, scale, argus_checker::Method::Paper)
+}
+
+/// [`random_scene_scaled`] with the checker's collision method.
+pub fn random_scene_with(seed: u64, scale: u32, method: argus_checker::Method) -> RandomScene {
     use rand::{RngExt, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let c = rng.random_range(2..=4usize);
@@ -194,6 +199,7 @@ pub fn random_scene_scaled(seed: u64, scale: u32) -> RandomScene {
         theta,
         robot_margin_px: rng.random_range(0..3),
         epipolar_tolerance_px: [0.0, 0.5, 1.0, 1.5][rng.random_range(0..4)],
+        method,
         ..CheckerConfig::default()
     };
     let checker = planar_checker(cameras, config);

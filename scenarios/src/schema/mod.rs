@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 pub use camera::{CameraFrames, CameraOrientation, CameraSection, Intrinsics, PinholeIntrinsics};
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use dynamic::{FaultKind, FaultSection, KeyframeSection, LimitsSection, RunSection};
-pub use params::{CheckerSection, RenderSection, SafetySection};
+pub use params::{CheckerSection, MethodKind, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
 pub use tasks::{CheckCase, CheckSection, MaskedSection, PlanExpect, PlanSection, PlannerKind};
 

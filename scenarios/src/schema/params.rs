@@ -31,6 +31,35 @@ pub struct CheckerSection {
     /// Foreground blobs smaller than this many pixels are removed (`min_blob_px`, default 0 =
     /// off).
     pub min_blob_px: u32,
+    /// The collision predicate (`method`): `"hull"` (the θ-hull, default) or `"paper"` (the
+    /// paper's image-space predicate with Table 1 cases).
+    pub method: MethodKind,
+    /// Leaf voxel edge of the θ-hull and leaf box edge of the robot's sphere cover, metres
+    /// (`hull_voxel_m`, default 0.02, >= 0.001).
+    pub hull_voxel_m: f64,
+    /// Growth of the θ-hull's voxel footprints, pixels (`hull_tolerance_px`, default: the
+    /// robot margin; at least the robot margin).
+    pub hull_tolerance_px: Option<f64>,
+}
+
+/// `[checker] method`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MethodKind {
+    /// The θ-hull.
+    Hull,
+    /// The paper's predicate.
+    Paper,
+}
+
+impl MethodKind {
+    /// The checker's method.
+    pub fn method(self) -> argus_checker::Method {
+        match self {
+            MethodKind::Hull => argus_checker::Method::Hull,
+            MethodKind::Paper => argus_checker::Method::Paper,
+        }
+    }
 }
 
 impl Default for CheckerSection {
@@ -45,6 +74,12 @@ impl Default for CheckerSection {
             motion_step_px: c.motion_step_px,
             opening_px: c.opening_px,
             min_blob_px: c.min_blob_px,
+            method: match c.method {
+                argus_checker::Method::Hull => MethodKind::Hull,
+                argus_checker::Method::Paper => MethodKind::Paper,
+            },
+            hull_voxel_m: c.hull_voxel_m,
+            hull_tolerance_px: c.hull_tolerance_px,
         }
     }
 }
@@ -70,6 +105,23 @@ impl CheckerSection {
             })?;
         }
         r.non_negative("checker.epipolar_tolerance_px", self.epipolar_tolerance_px)?;
+        r.ensure(
+            self.hull_voxel_m.is_finite() && self.hull_voxel_m >= 0.001,
+            "checker.hull_voxel_m",
+            || format!("must be finite and >= 0.001, got {}", self.hull_voxel_m),
+        )?;
+        if let Some(t) = self.hull_tolerance_px {
+            r.ensure(
+                t.is_finite() && t >= f64::from(self.robot_margin_px) && t <= 1000.0,
+                "checker.hull_tolerance_px",
+                || {
+                    format!(
+                        "must be finite, at least robot_margin_px ({}) and at most 1000, got {t}",
+                        self.robot_margin_px
+                    )
+                },
+            )?;
+        }
         r.positive("checker.motion_step_px", self.motion_step_px)
     }
 }

@@ -149,6 +149,7 @@ fn full_example_parses_every_value() {
         motion_step_px: 0.5,
         opening_px: 1,
         min_blob_px: 4,
+        ..CheckerSection::default()
     };
     assert_eq!(s.checker, want);
     let k = PinholeIntrinsics {

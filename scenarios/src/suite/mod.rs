@@ -19,7 +19,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use argus_checker::{Case, CheckerError, GeometrySource, Reason, Scene};
+use argus_checker::{Case, CheckerError, GeometrySource, Method, Reason, Scene};
 
 use crate::error::{Result, ScenarioError};
 use crate::load::{LoadedScenario, placed};
@@ -44,8 +44,11 @@ pub struct CheckOutcome {
     pub expected_case: Option<String>,
     /// The checker's verdict.
     pub collision: bool,
-    /// The checker's case.
+    /// The checker's case (`"hull"` under the θ-hull).
     pub case: String,
+    /// The paper method's case, when the scenario's method is the hull and a case is expected
+    /// (cases are checked under the paper's predicate).
+    pub paper_case: Option<String>,
     /// What decided: `"images"` or `"outside_workspace"`.
     pub reason: String,
     /// Whether the verdict (and the case, when given) matches.
@@ -107,6 +110,25 @@ pub struct ScenarioReport {
     pub excluded_obstacles: Vec<String>,
     /// The `[plan]` query and its path's validation (none without `[plan]`).
     pub plan: Option<PlanOutcome>,
+    /// The scenario's collision method (`"hull"` or `"paper"`).
+    pub method: String,
+    /// The same samples under the other method.
+    pub other: MethodOutcome,
+}
+
+/// False negatives and positives of one method on the suite's samples.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MethodOutcome {
+    /// `"hull"` or `"paper"`.
+    pub method: String,
+    /// Truly colliding samples answered free (safety breaches).
+    pub false_negatives: usize,
+    /// Clear samples answered collision.
+    pub false_positives: usize,
+    /// Clear samples (answered by the images under this method).
+    pub clear_samples: usize,
+    /// `false_positives / clear_samples` (0 when there are none).
+    pub false_positive_rate: f64,
 }
 
 impl ScenarioReport {
@@ -124,6 +146,7 @@ impl ScenarioReport {
     /// No false negative, every expectation met, and the plan (if any) as expected and free.
     pub fn passed(&self) -> bool {
         self.false_negatives == 0
+            && self.other.false_negatives == 0
             && self.checks_failed() == 0
             && self.plan.as_ref().is_none_or(|p| p.ok)
     }
@@ -166,7 +189,14 @@ pub fn run_scenario_with(
     };
     let checker = &loaded.checker;
     let scenario = &loaded.scenario;
+    let method = checker.config().method;
+    let other_method = match method {
+        Method::Hull => Method::Paper,
+        Method::Paper => Method::Hull,
+    };
+    let other = checker.with_method(other_method);
     let mut scene = loaded.scene()?;
+    let mut other_scene = loaded.scene_with(&other)?;
     // Masking is a property of the real scene, judged before the hook changes anything.
     let theta = checker.config().theta;
     let mut covered: Vec<Solid> = Vec::new();
@@ -224,19 +254,41 @@ pub fn run_scenario_with(
         })
         .collect();
     hook(&mut scene);
+    hook(&mut other_scene);
+    checker.rebuild_hull(&mut scene);
+    other.rebuild_hull(&mut other_scene);
+    let (paper, paper_scene) = if method == Method::Paper {
+        (checker, &scene)
+    } else {
+        (&other, &other_scene)
+    };
     let mut scratch = checker.scratch();
     let mut checks = Vec::with_capacity(scenario.check.len());
     for (k, c) in scenario.check.iter().enumerate() {
         let v = checker
             .check(&scene, &c.q, &mut scratch)
             .map_err(err(format!("check[{k}].q")))?;
-        let ok = v.collision == c.collision && c.case.is_none_or(|e| check_case(e) == v.case);
+        // Cases belong to the paper's predicate: checked under it whatever the method.
+        let paper_case = match c.case {
+            Some(_) if method == Method::Hull => Some(
+                paper
+                    .check(paper_scene, &c.q, &mut scratch)
+                    .map_err(err(format!("check[{k}].q")))?
+                    .case,
+            ),
+            _ => Some(v.case),
+        }
+        .flatten();
+        let ok =
+            v.collision == c.collision && c.case.is_none_or(|e| Some(check_case(e)) == paper_case);
         checks.push(CheckOutcome {
             q: c.q.clone(),
             expected_collision: c.collision,
             expected_case: c.case.map(|e| case_str(check_case(e)).to_string()),
             collision: v.collision,
-            case: case_str(v.case).into(),
+            case: v.case_str().into(),
+            paper_case: (method == Method::Hull && c.case.is_some())
+                .then(|| paper_case.map_or("none", |p| p.as_str()).to_string()),
             reason: v.reason.as_str().into(),
             ok,
         });
@@ -274,7 +326,16 @@ pub fn run_scenario_with(
         false_positive_rate: 0.0,
         excluded_obstacles: excluded,
         plan: None,
+        method: method.as_str().into(),
+        other: MethodOutcome {
+            method: other_method.as_str().into(),
+            false_negatives: 0,
+            false_positives: 0,
+            clear_samples: 0,
+            false_positive_rate: 0.0,
+        },
     };
+    let mut other_scratch = other.scratch();
     for _ in 0..samples {
         let q: Vec<f64> = limits
             .iter()
@@ -289,6 +350,9 @@ pub fn run_scenario_with(
         let v = checker
             .check(&scene, &q, &mut scratch)
             .map_err(err("sampled configuration".into()))?;
+        let w = other
+            .check(&other_scene, &q, &mut other_scratch)
+            .map_err(err("sampled configuration".into()))?;
         let body = truth::robot_solids(robot, GeometrySource::Visual, &q);
         if truth::intersects(&body, &covered) {
             report.true_collisions += 1;
@@ -296,15 +360,24 @@ pub fn run_scenario_with(
                 report.false_negatives += 1;
                 report.false_negative_configs.push(q);
             }
-        } else if v.reason == Reason::Images && truth::distance(&body, &all) >= FP_CLEARANCE {
-            report.clear_samples += 1;
-            if v.collision {
-                report.false_positives += 1;
+            report.other.false_negatives += usize::from(!w.collision);
+        } else if truth::distance(&body, &all) >= FP_CLEARANCE {
+            if v.reason == Reason::Images {
+                report.clear_samples += 1;
+                report.false_positives += usize::from(v.collision);
+            }
+            if w.reason == Reason::Images {
+                report.other.clear_samples += 1;
+                report.other.false_positives += usize::from(w.collision);
             }
         }
     }
     if report.clear_samples > 0 {
         report.false_positive_rate = report.false_positives as f64 / report.clear_samples as f64;
+    }
+    if report.other.clear_samples > 0 {
+        report.other.false_positive_rate =
+            report.other.false_positives as f64 / report.other.clear_samples as f64;
     }
     if let Some(p) = &scenario.plan {
         let truth = plan::PathTruth {

@@ -1,0 +1,273 @@
+//! Building the θ-hull of one frame set: refine the voxel pyramid where undecided.
+//!
+//! A node (an axis-aligned box) is tested in every camera by its *footprint*: the pixel
+//! rectangle containing the images of its eight corners, grown by the tolerance. The
+//! rectangle contains the image of every point of the node (a box is the convex hull of its
+//! corners and the pinhole projection maps segments in front of the camera to segments), so:
+//!
+//! - if the footprint holds no pixel of `A = O ∪ R ∪ U` in some camera, stays inside the image,
+//!   does not reach the near plane, and static geometry can hide none of the node's points
+//!   there, no point of the node is in H (that camera vouches that it is empty);
+//! - if fewer than C − θ footprints hold an obstacle pixel (O), no point is in H either.
+//!
+//! Such nodes are dropped; every other node is split until it is a leaf, which is kept. A node
+//! whose footprint lies wholly in A in every camera and wholly in O in at least C − θ cameras
+//! is kept whole without splitting (every point of it is in H). Keeping more than H is always
+//! safe; a node is dropped only by one of the two proofs above. A footprint that crosses the
+//! near plane counts as touching both O and A; one wholly behind it touches A only; one that
+//! leaves the image touches A. A camera whose obstacle pixels fill its image (an untrusted
+//! camera) counts as seeing an obstacle at every point, in the image or not.
+
+use nalgebra::{Matrix3, Point3, Vector3};
+use rayon::prelude::*;
+
+use super::area::AreaTable;
+use super::grid::{Node, VoxelGrid};
+use crate::camera::{Camera, NEAR_PLANE};
+use crate::occlusion::HiddenDepth;
+
+/// One camera's inputs to the build.
+pub(crate) struct CameraSets<'a> {
+    pub camera: &'a Camera,
+    /// Obstacle pixels O.
+    pub obstacle: AreaTable,
+    /// Pixels it cannot vouch are empty: O ∪ R ∪ U.
+    pub masked: AreaTable,
+    /// O fills the image: an obstacle is seen at every point, inside the image or not.
+    pub everywhere: bool,
+    /// Static occlusion bound, if static geometry can hide points from this camera.
+    pub hidden: Option<&'a HiddenDepth>,
+}
+
+/// What a node's footprint meets in one camera.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Touch {
+    /// Some point may project onto an obstacle pixel.
+    obstacle: bool,
+    /// Some point may project onto A (or be unseen).
+    masked: bool,
+    /// Every point projects onto an obstacle pixel.
+    all_obstacle: bool,
+    /// Every point projects onto A or outside the image.
+    all_masked: bool,
+}
+
+/// Counters of one build.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BuildStats {
+    /// Nodes tested.
+    pub nodes: usize,
+    /// Nodes kept whole above leaf level.
+    pub whole: usize,
+}
+
+/// The pixel range `floor(a + ½) ..= floor(b + ½)` (pixel x covers `[x − ½, x + ½)`).
+#[inline]
+fn pixels(a: f64, b: f64) -> (f64, f64) {
+    ((a + 0.5).floor(), (b + 0.5).floor())
+}
+
+fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touch {
+    if cam.everywhere {
+        return Touch {
+            obstacle: true,
+            masked: true,
+            all_obstacle: true,
+            all_masked: true,
+        };
+    }
+    let c = cam.camera;
+    let iso = c.optical_from_world();
+    let rot: Matrix3<f64> = *iso.rotation.to_rotation_matrix().matrix();
+    let centre = nalgebra::center(lo, hi);
+    let h = (hi - lo) * 0.5;
+    let o = iso * centre;
+    let (ex, ey, ez) = (
+        rot.column(0) * h.x,
+        rot.column(1) * h.y,
+        rot.column(2) * h.z,
+    );
+    let k = c.intrinsics();
+    let (mut u0, mut v0, mut u1, mut v1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
+    let mut behind = 0;
+    let mut far2: f64 = 0.0;
+    for s in 0..8 {
+        let sg = |b: u32| if s >> b & 1 == 1 { 1.0 } else { -1.0 };
+        let p: Vector3<f64> = o.coords + ex * sg(0) + ey * sg(1) + ez * sg(2);
+        far2 = far2.max(p.norm_squared());
+        if p.z.is_nan() || p.z < NEAR_PLANE {
+            behind += 1;
+            continue;
+        }
+        let (u, v) = (k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy);
+        u0 = u0.min(u);
+        u1 = u1.max(u);
+        v0 = v0.min(v);
+        v1 = v1.max(v);
+    }
+    if behind == 8 {
+        // Wholly behind the near plane: unseen, no obstacle seen.
+        return Touch {
+            obstacle: false,
+            masked: true,
+            all_obstacle: false,
+            all_masked: true,
+        };
+    }
+    if behind > 0 {
+        return Touch {
+            obstacle: true,
+            masked: true,
+            all_obstacle: false,
+            all_masked: false,
+        };
+    }
+    let (w, hgt) = (f64::from(c.width()), f64::from(c.height()));
+    let (x0, x1) = pixels(u0 - tol, u1 + tol);
+    let (y0, y1) = pixels(v0 - tol, v1 + tol);
+    let outside = x0 < 0.0 || y0 < 0.0 || x1 > w - 1.0 || y1 > hgt - 1.0;
+    let (cx0, cx1) = (x0.max(0.0), x1.min(w - 1.0));
+    let (cy0, cy1) = (y0.max(0.0), y1.min(hgt - 1.0));
+    // NaN (degenerate numbers) fails every comparison and lands here too: keep the node.
+    if !(cx0 <= cx1 && cy0 <= cy1) {
+        let nan = !(u0.is_finite() && u1.is_finite() && v0.is_finite() && v1.is_finite());
+        return Touch {
+            obstacle: nan,
+            masked: true,
+            all_obstacle: false,
+            all_masked: !nan,
+        };
+    }
+    let (a, b, cc, d) = (cx0 as u32, cy0 as u32, cx1 as u32, cy1 as u32);
+    let area = (cc - a + 1) * (d - b + 1);
+    let n_o = cam.obstacle.count(a, b, cc, d);
+    let n_a = cam.masked.count(a, b, cc, d);
+    let mut masked = outside || n_a > 0;
+    if let Some(hidden) = cam.hidden.filter(|_| !masked) {
+        // Points static geometry may hide count as unseen.
+        let far = far2.sqrt();
+        masked = f64::from(hidden.min_in_rect(u0 - tol, v0 - tol, u1 + tol, v1 + tol)) <= far;
+    }
+    Touch {
+        obstacle: n_o > 0,
+        masked,
+        all_obstacle: !outside && n_o == area,
+        all_masked: n_a == area,
+    }
+}
+
+/// The verdict on one node.
+enum Decision {
+    Drop,
+    Keep,
+    Split,
+}
+
+fn decide(
+    cams: &[CameraSets<'_>],
+    needed: usize,
+    lo: &Point3<f64>,
+    hi: &Point3<f64>,
+    tol: f64,
+) -> Decision {
+    let c = cams.len();
+    let (mut obstacle, mut all_obstacle, mut all_masked) = (0, 0, true);
+    for (n, cam) in cams.iter().enumerate() {
+        let t = touch(cam, lo, hi, tol);
+        if !t.masked {
+            return Decision::Drop;
+        }
+        obstacle += t.obstacle as usize;
+        all_obstacle += t.all_obstacle as usize;
+        all_masked &= t.all_masked;
+        if obstacle + (c - n - 1) < needed {
+            return Decision::Drop;
+        }
+    }
+    if all_masked && all_obstacle >= needed {
+        Decision::Keep
+    } else {
+        Decision::Split
+    }
+}
+
+/// Depth-first refinement of `node`, collecting kept nodes.
+fn refine(
+    grid: &VoxelGrid,
+    cams: &[CameraSets<'_>],
+    needed: usize,
+    tol: f64,
+    node: Node,
+    kept: &mut Vec<Node>,
+    stats: &mut BuildStats,
+) {
+    let (lo, hi) = grid.node_box(node);
+    stats.nodes += 1;
+    match decide(cams, needed, &lo, &hi, tol) {
+        Decision::Drop => {}
+        Decision::Keep => {
+            stats.whole += (node.level > 0) as usize;
+            kept.push(node);
+        }
+        Decision::Split if node.level == 0 => kept.push(node),
+        Decision::Split => {
+            for ch in grid.children(node) {
+                refine(grid, cams, needed, tol, ch, kept, stats);
+            }
+        }
+    }
+}
+
+/// Fills `grid` with the θ-hull of `cams` (`needed` = C − θ) at pixel tolerance `tol`.
+pub(crate) fn build(
+    grid: &mut VoxelGrid,
+    cams: &[CameraSets<'_>],
+    needed: usize,
+    tol: f64,
+) -> BuildStats {
+    // Breadth first down a few levels, then the surviving nodes in parallel.
+    let mut stats = BuildStats::default();
+    let mut frontier = vec![grid.top()];
+    let mut kept = Vec::new();
+    while frontier.len() < 64 && frontier.iter().any(|n| n.level > 0) {
+        let mut next = Vec::new();
+        for &n in &frontier {
+            let (lo, hi) = grid.node_box(n);
+            stats.nodes += 1;
+            match decide(cams, needed, &lo, &hi, tol) {
+                Decision::Drop => {}
+                Decision::Keep => kept.push(n),
+                Decision::Split if n.level == 0 => kept.push(n),
+                Decision::Split => next.extend(grid.children(n)),
+            }
+        }
+        frontier = next;
+    }
+    let g: &VoxelGrid = grid;
+    let parts: Vec<(Vec<Node>, BuildStats)> = frontier
+        .par_iter()
+        .map(|&n| {
+            let mut k = Vec::new();
+            let mut s = BuildStats::default();
+            refine(g, cams, needed, tol, n, &mut k, &mut s);
+            (k, s)
+        })
+        .collect();
+    for n in kept {
+        grid.fill(n);
+    }
+    for (k, s) in parts {
+        stats.nodes += s.nodes;
+        stats.whole += s.whole;
+        for n in k {
+            grid.fill(n);
+        }
+    }
+    grid.finish();
+    stats
+}

@@ -1,0 +1,394 @@
+//! A voxel grid with an occupancy pyramid: the storage of the θ-hull and its sphere queries.
+//!
+//! Level 0 holds one bit per leaf voxel; level ℓ one bit per 2^ℓ × 2^ℓ × 2^ℓ block of leaves,
+//! set when any leaf of the block is. A sphere query starts at the level whose cells are about
+//! the sphere's diameter and descends only into set cells the sphere reaches, so empty space
+//! costs a handful of bit tests.
+
+use nalgebra::{Point3, Vector3};
+
+/// One level of the pyramid.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Level {
+    dims: [u32; 3],
+    bits: Vec<u64>,
+}
+
+impl Level {
+    fn new(dims: [u32; 3]) -> Self {
+        let n = dims.iter().map(|&d| d as usize).product::<usize>();
+        Level {
+            dims,
+            bits: vec![0; n.div_ceil(64)],
+        }
+    }
+
+    #[inline]
+    fn index(&self, i: u32, j: u32, k: u32) -> usize {
+        (k as usize * self.dims[1] as usize + j as usize) * self.dims[0] as usize + i as usize
+    }
+
+    #[inline]
+    fn get(&self, i: u32, j: u32, k: u32) -> bool {
+        let n = self.index(i, j, k);
+        self.bits[n / 64] >> (n % 64) & 1 == 1
+    }
+
+    #[inline]
+    fn set(&mut self, i: u32, j: u32, k: u32) {
+        let n = self.index(i, j, k);
+        self.bits[n / 64] |= 1 << (n % 64);
+    }
+
+    /// Sets bits `n..n + len` of the linear order.
+    fn set_run(&mut self, n: usize, len: usize) {
+        let mut a = n;
+        let end = n + len;
+        while a < end {
+            let w = a / 64;
+            let lo = a % 64;
+            let hi = (end - w * 64).min(64);
+            let m = if hi - lo == 64 {
+                u64::MAX
+            } else {
+                ((1u64 << (hi - lo)) - 1) << lo
+            };
+            self.bits[w] |= m;
+            a = w * 64 + hi;
+        }
+    }
+}
+
+/// Leaf voxels over an axis-aligned box, with the occupancy pyramid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VoxelGrid {
+    origin: Point3<f64>,
+    size: f64,
+    levels: Vec<Level>,
+    /// Set after the last edit: the pyramid above level 0 is up to date.
+    finished: bool,
+}
+
+/// The integer address of a node: pyramid level and cell indices at that level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Node {
+    /// Pyramid level (0: leaf).
+    pub level: u8,
+    /// Cell indices at that level.
+    pub index: [u32; 3],
+}
+
+impl VoxelGrid {
+    /// Empty leaves of edge `size` from `min`, enough to cover `max` (at least one per axis).
+    /// The caller bounds the count (see `ThetaHull::MAX_LEAVES`).
+    pub fn new(min: Point3<f64>, max: Point3<f64>, size: f64) -> Self {
+        let dims = [0, 1, 2].map(|a| (((max[a] - min[a]) / size).ceil().max(1.0)) as u32);
+        let mut levels = vec![Level::new(dims)];
+        while levels.last().is_some_and(|l| l.dims.iter().any(|&d| d > 1)) {
+            let d = levels[levels.len() - 1].dims.map(|d| d.div_ceil(2));
+            levels.push(Level::new(d));
+        }
+        VoxelGrid {
+            origin: min,
+            size,
+            levels,
+            finished: true,
+        }
+    }
+
+    /// Leaves per axis.
+    pub fn dims(&self) -> [u32; 3] {
+        self.levels[0].dims
+    }
+
+    /// Leaf edge, metres.
+    pub fn leaf_size(&self) -> f64 {
+        self.size
+    }
+
+    /// Corner of leaf (0, 0, 0).
+    pub fn origin(&self) -> Point3<f64> {
+        self.origin
+    }
+
+    /// The top level (one cell).
+    pub fn top(&self) -> Node {
+        Node {
+            level: (self.levels.len() - 1) as u8,
+            index: [0, 0, 0],
+        }
+    }
+
+    /// The children of `node` inside the grid (none for a leaf).
+    pub fn children(&self, node: Node) -> impl Iterator<Item = Node> + '_ {
+        let level = node.level.checked_sub(1);
+        (0..8u32).filter_map(move |c| {
+            let l = level?;
+            let d = self.levels[l as usize].dims;
+            let index = [0, 1, 2].map(|a| node.index[a] * 2 + (c >> a & 1));
+            (index.iter().zip(&d).all(|(i, d)| i < d)).then_some(Node { level: l, index })
+        })
+    }
+
+    /// The box of `node`, clipped to the grid's leaves.
+    pub fn node_box(&self, node: Node) -> (Point3<f64>, Point3<f64>) {
+        let span = (1u64 << node.level) as f64 * self.size;
+        let d = self.levels[0].dims;
+        let lo = Point3::from(Vector3::from_fn(|a, _| {
+            self.origin[a] + node.index[a] as f64 * span
+        }));
+        let hi = Point3::from(Vector3::from_fn(|a, _| {
+            (self.origin[a] + (node.index[a] + 1) as f64 * span)
+                .min(self.origin[a] + d[a] as f64 * self.size)
+        }));
+        (lo, hi)
+    }
+
+    /// Marks every leaf of `node` occupied.
+    pub fn fill(&mut self, node: Node) {
+        self.finished = false;
+        let d = self.levels[0].dims;
+        let s = 1u32 << node.level;
+        let r = [0, 1, 2].map(|a| (node.index[a] * s, ((node.index[a] + 1) * s).min(d[a])));
+        let leaves = &mut self.levels[0];
+        for k in r[2].0..r[2].1 {
+            for j in r[1].0..r[1].1 {
+                let n = leaves.index(r[0].0, j, k);
+                leaves.set_run(n, (r[0].1 - r[0].0) as usize);
+            }
+        }
+    }
+
+    /// Brings the pyramid up to date after [`VoxelGrid::fill`]s.
+    pub fn finish(&mut self) {
+        for l in 1..self.levels.len() {
+            let (below, above) = self.levels.split_at_mut(l);
+            let (src, dst) = (&below[l - 1], &mut above[0]);
+            dst.bits.iter_mut().for_each(|w| *w = 0);
+            let [nx, ny, _] = src.dims;
+            for (wi, &w) in src.bits.iter().enumerate() {
+                let mut w = w;
+                while w != 0 {
+                    let n = wi * 64 + w.trailing_zeros() as usize;
+                    w &= w - 1;
+                    let i = (n % nx as usize) as u32;
+                    let j = ((n / nx as usize) % ny as usize) as u32;
+                    let k = (n / (nx as usize * ny as usize)) as u32;
+                    dst.set(i / 2, j / 2, k / 2);
+                }
+            }
+        }
+        self.finished = true;
+    }
+
+    /// Whether leaf `(i, j, k)` is occupied (false outside the grid).
+    pub fn leaf(&self, i: u32, j: u32, k: u32) -> bool {
+        let l = &self.levels[0];
+        i < l.dims[0] && j < l.dims[1] && k < l.dims[2] && l.get(i, j, k)
+    }
+
+    /// The leaf containing `p`, if inside the grid.
+    pub fn leaf_of(&self, p: &Point3<f64>) -> Option<[u32; 3]> {
+        let d = self.levels[0].dims;
+        let mut out = [0; 3];
+        for a in 0..3 {
+            let f = ((p[a] - self.origin[a]) / self.size).floor();
+            if !(f >= 0.0 && f < d[a] as f64) {
+                return None;
+            }
+            out[a] = f as u32;
+        }
+        Some(out)
+    }
+
+    /// Whether no leaf is occupied (constant time: the top cell).
+    #[inline]
+    pub fn count_is_zero(&self) -> bool {
+        self.levels[self.levels.len() - 1].bits[0] == 0
+    }
+
+    /// Occupied leaves.
+    pub fn count(&self) -> usize {
+        self.levels[0]
+            .bits
+            .iter()
+            .map(|w| w.count_ones() as usize)
+            .sum()
+    }
+
+    /// Occupied leaves, in linear order.
+    pub fn leaves(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
+        let l = &self.levels[0];
+        let [nx, ny, _] = l.dims.map(|d| d as usize);
+        l.bits.iter().enumerate().flat_map(move |(wi, &w)| {
+            let mut w = w;
+            std::iter::from_fn(move || {
+                if w == 0 {
+                    return None;
+                }
+                let n = wi * 64 + w.trailing_zeros() as usize;
+                w &= w - 1;
+                Some([n % nx, (n / nx) % ny, n / (nx * ny)].map(|v| v as u32))
+            })
+        })
+    }
+
+    /// An occupied leaf whose box lies within `r` of `c` (closed: touching counts), if any.
+    /// Leaves are reached only through set pyramid cells, so the answer is exact for leaves.
+    #[inline]
+    pub fn sphere_hit(&self, c: &Point3<f64>, r: f64) -> Option<[u32; 3]> {
+        debug_assert!(self.finished, "VoxelGrid::finish not called after fill");
+        // Rounding in the box coordinates: count a hair more as touching.
+        let r = r + 1e-9 * (1.0 + r);
+        let r2 = r * r;
+        let top = self.levels.len() - 1;
+        let mut level = 0;
+        while level < top && ((1u64 << level) as f64) * self.size < 2.0 * r {
+            level += 1;
+        }
+        let span = (1u64 << level) as f64 * self.size;
+        let d = self.levels[level].dims;
+        let mut lo = [0u32; 3];
+        let mut hi = [0u32; 3];
+        for a in 0..3 {
+            let l = ((c[a] - r - self.origin[a]) / span).floor();
+            let h = ((c[a] + r - self.origin[a]) / span).floor();
+            if !(h >= 0.0 && l < d[a] as f64) {
+                return None;
+            }
+            lo[a] = l.max(0.0) as u32;
+            hi[a] = h.min(d[a] as f64 - 1.0) as u32;
+        }
+        for k in lo[2]..=hi[2] {
+            for j in lo[1]..=hi[1] {
+                for i in lo[0]..=hi[0] {
+                    let n = Node {
+                        level: level as u8,
+                        index: [i, j, k],
+                    };
+                    if let Some(hit) = self.descend(n, c, r2) {
+                        return Some(hit);
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    fn descend(&self, node: Node, c: &Point3<f64>, r2: f64) -> Option<[u32; 3]> {
+        let [i, j, k] = node.index;
+        if !self.levels[node.level as usize].get(i, j, k) {
+            return None;
+        }
+        let span = (1u64 << node.level) as f64 * self.size;
+        let mut d2 = 0.0;
+        for a in 0..3 {
+            let lo = self.origin[a] + node.index[a] as f64 * span;
+            let hi = lo + span;
+            let e = if c[a] < lo {
+                lo - c[a]
+            } else if c[a] > hi {
+                c[a] - hi
+            } else {
+                0.0
+            };
+            d2 += e * e;
+        }
+        if d2 > r2 {
+            return None;
+        }
+        if node.level == 0 {
+            return Some(node.index);
+        }
+        let l = node.level as usize - 1;
+        let dl = self.levels[l].dims;
+        for ch in 0..8u32 {
+            let ci = [0, 1, 2].map(|a| node.index[a] * 2 + (ch >> a & 1));
+            if ci[0] < dl[0] && ci[1] < dl[1] && ci[2] < dl[2] {
+                let n = Node {
+                    level: l as u8,
+                    index: ci,
+                };
+                if let Some(hit) = self.descend(n, c, r2) {
+                    return Some(hit);
+                }
+            }
+        }
+        None
+    }
+
+    /// The box of leaf `(i, j, k)`.
+    pub fn leaf_box(&self, leaf: [u32; 3]) -> (Point3<f64>, Point3<f64>) {
+        let lo = Point3::from(Vector3::from_fn(|a, _| {
+            self.origin[a] + leaf[a] as f64 * self.size
+        }));
+        (lo, lo + Vector3::repeat(self.size))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid() -> VoxelGrid {
+        VoxelGrid::new(
+            Point3::new(-1.0, -0.5, 0.0),
+            Point3::new(1.0, 0.52, 0.7),
+            0.05,
+        )
+    }
+
+    #[test]
+    fn dims_levels_and_fill() {
+        let mut g = grid();
+        assert_eq!(g.dims(), [40, 21, 14]);
+        assert_eq!(g.top().level, 6);
+        g.fill(Node {
+            level: 2,
+            index: [9, 5, 3],
+        });
+        g.finish();
+        // Level-2 cell 5 of 21 rows: leaves 20 (only one row left).
+        assert_eq!(g.count(), 8); // 4 x 1 x 2 leaves
+        assert!(g.leaf(36, 20, 12) && g.leaf(39, 20, 13) && !g.leaf(35, 20, 12));
+        assert!(g.leaves().all(|[i, j, k]| g.leaf(i, j, k)));
+    }
+
+    #[test]
+    fn sphere_queries_match_a_leaf_loop() {
+        let mut g = grid();
+        let mut s = 99u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..60 {
+            let i = (rnd() * 40.0) as u32;
+            let j = (rnd() * 21.0) as u32;
+            let k = (rnd() * 14.0) as u32;
+            g.fill(Node {
+                level: 0,
+                index: [i, j, k],
+            });
+        }
+        g.finish();
+        for _ in 0..3000 {
+            let c = Point3::new(rnd() * 2.6 - 1.3, rnd() * 1.4 - 0.7, rnd() * 1.0 - 0.15);
+            let r = rnd() * rnd() * 0.5;
+            let brute = g.leaves().any(|l| {
+                let (lo, hi) = g.leaf_box(l);
+                let d2: f64 = (0..3)
+                    .map(|a| (lo[a] - c[a]).max(c[a] - hi[a]).max(0.0).powi(2))
+                    .sum();
+                d2 <= r * r
+            });
+            let fast = g.sphere_hit(&c, r);
+            assert_eq!(fast.is_some(), brute, "c {c:?} r {r}");
+            if let Some(l) = fast {
+                assert!(g.leaf(l[0], l[1], l[2]));
+            }
+        }
+    }
+}

@@ -1,0 +1,99 @@
+//! The θ-hull: the set of 3-D points the cameras cannot vouch are free, per frame set.
+//!
+//! For camera j let `O_j` be its obstacle pixels, `R_j` its current robot pixels (dilated by
+//! the robot margin) and `U_j` what it cannot vouch for: outside the image, behind its near
+//! plane, the invalid area of a rectified image, foreground removed by noise suppression, and,
+//! per point, what known static geometry may hide from it. With C cameras and occlusion
+//! threshold θ,
+//!
+//! ```text
+//! H = { x in the workspace box : π_j(x) ∈ O_j ∪ R_j ∪ U_j for every camera j,
+//!                                π_j(x) ∈ O_j for at least C − θ cameras }
+//! ```
+//!
+//! A configuration is in collision when the robot at it meets H.
+//!
+//! **Safety.** Take a point x of an obstacle that is masked in at most θ cameras. Where it is
+//! masked its pixel lies in `R_j` or `U_j`; where it is not, the camera sees the obstacle and
+//! the pixel lies in `O_j`. So x ∈ H, and a robot meeting the obstacle meets H. Everything
+//! below only enlarges H (voxels kept whenever a camera's footprint test cannot rule them out,
+//! footprints grown by the tolerance) or the robot (spheres covering every convex piece), so
+//! every approximation adds collisions and none removes one.
+//!
+//! **Tighter than the paper's predicate.** A point of H whose pixel lies in `R_j` makes that
+//! pixel a pseudo-obstacle pixel (it lies on an epipolar line of obstacle pixels of the other
+//! cameras), so a collision with H is a collision of the paper's predicate up to the voxel and
+//! tolerance over-approximation; the converse fails for the ghost combinations the per-camera
+//! counts of the paper make (hits from different obstacles or depths).
+//!
+//! The parts: [`area`] (constant-time pixel counts), [`grid`] (voxels with an occupancy
+//! pyramid), `build` (refinement where undecided), [`cover`] (sphere trees containing the
+//! robot's pieces), [`point`] (the brute-force point test, the oracle), `query` and `motion`
+//! (configurations and motions against H).
+
+pub mod area;
+mod build;
+pub mod cover;
+pub mod grid;
+mod motion;
+pub mod point;
+pub(crate) mod query;
+#[cfg(test)]
+mod query_tests;
+mod scene;
+#[cfg(test)]
+mod tests;
+
+pub use build::BuildStats;
+pub use cover::RobotCover;
+pub use grid::VoxelGrid;
+pub use point::PixelSet;
+pub use query::HullWitness;
+
+use nalgebra::Point3;
+
+/// The θ-hull of one frame set, as occupied voxels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThetaHull {
+    grid: VoxelGrid,
+    tolerance_px: f64,
+    stats: BuildStats,
+}
+
+impl ThetaHull {
+    /// Most leaf voxels a hull may have (a larger grid is refused at set-up: 2³⁰ bits are
+    /// 128 MiB per level 0).
+    pub const MAX_LEAVES: f64 = (1u64 << 30) as f64;
+
+    /// The voxels.
+    pub fn grid(&self) -> &VoxelGrid {
+        &self.grid
+    }
+
+    /// Pixel tolerance the footprints were grown by.
+    pub fn tolerance_px(&self) -> f64 {
+        self.tolerance_px
+    }
+
+    /// Counters of the build.
+    pub fn stats(&self) -> BuildStats {
+        self.stats
+    }
+
+    /// Occupied leaf voxels.
+    pub fn leaf_count(&self) -> usize {
+        self.grid.count()
+    }
+
+    /// Whether the voxel containing `p` is occupied (false outside the grid).
+    pub fn contains(&self, p: &Point3<f64>) -> bool {
+        self.grid
+            .leaf_of(p)
+            .is_some_and(|[i, j, k]| self.grid.leaf(i, j, k))
+    }
+
+    /// Volume of the occupied voxels, m³.
+    pub fn volume(&self) -> f64 {
+        self.leaf_count() as f64 * self.grid.leaf_size().powi(3)
+    }
+}

@@ -1,0 +1,189 @@
+//! Queries and motions against hand-made hulls, by brute force: the robot's pieces sampled
+//! point by point (surface and interior) at the configuration, or at dense configurations
+//! along the motion.
+
+use nalgebra::Point3;
+
+use super::ThetaHull;
+use super::build::BuildStats;
+use super::grid::Node;
+use super::tests::{Lcg, samples};
+use crate::camera::{Camera, Intrinsics};
+use crate::geometry::WorkspaceBox;
+use crate::robot::LoadOptions;
+use crate::robot::fixtures::{TWO_LINK_ARM, load_str};
+use crate::{Checker, CheckerConfig, Method};
+
+fn checker() -> Checker {
+    let robot = load_str(TWO_LINK_ARM, &LoadOptions::default());
+    let k = Intrinsics {
+        fx: 200.0,
+        fy: 200.0,
+        cx: 159.5,
+        cy: 119.5,
+        width: 320,
+        height: 240,
+    };
+    let cam = |name: &str, p: [f64; 3]| {
+        Camera::new(
+            name,
+            k,
+            None,
+            Camera::pose_look_at(p, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]).unwrap(),
+        )
+        .unwrap()
+    };
+    let ws = WorkspaceBox::new(
+        Point3::new(-1.7, -1.7, -0.3),
+        Point3::new(1.7, 1.7, 0.5),
+        0.02,
+    )
+    .unwrap();
+    let config = CheckerConfig {
+        method: Method::Hull,
+        hull_voxel_m: 0.04,
+        ..CheckerConfig::default()
+    };
+    Checker::new(
+        robot,
+        vec![cam("a", [0.5, -4.0, 5.0]), cam("b", [-4.0, 0.5, 5.0])],
+        ws,
+        config,
+    )
+    .unwrap()
+    .0
+}
+
+/// A hull of random voxel clusters.
+fn random_hull(ch: &Checker, rng: &mut Lcg, clusters: usize) -> ThetaHull {
+    let mut grid = ch.empty_hull_grid();
+    let d = grid.dims();
+    for _ in 0..clusters {
+        let level = (rng.next() * 2.0) as u8;
+        let index = [0, 1, 2].map(|a| (rng.next() * f64::from(d[a] >> level)) as u32);
+        grid.fill(Node { level, index });
+    }
+    grid.finish();
+    ThetaHull {
+        grid,
+        tolerance_px: 0.0,
+        stats: BuildStats::default(),
+    }
+}
+
+/// Per piece, points of the piece in its link frame.
+fn robot_points(ch: &Checker, rng: &mut Lcg) -> Vec<(usize, Vec<Point3<f64>>)> {
+    ch.geometry()
+        .pieces()
+        .iter()
+        .map(|lp| {
+            let all = samples(&lp.piece, rng, 60);
+            // Interior points come first; faces and vertices thinned to about 100 in all.
+            let step = (all.len() / 100).max(1);
+            (lp.link, all.into_iter().step_by(step).collect())
+        })
+        .collect()
+}
+
+/// Whether some sampled robot point at `q` lies in an occupied voxel.
+fn points_meet(
+    ch: &Checker,
+    pts: &[(usize, Vec<Point3<f64>>)],
+    hull: &ThetaHull,
+    q: &[f64],
+) -> bool {
+    let mut poses = Vec::new();
+    ch.robot().link_poses(q, &mut poses);
+    pts.iter()
+        .any(|(l, ps)| ps.iter().any(|p| hull.contains(&(poses[*l] * p))))
+}
+
+fn random_q(rng: &mut Lcg) -> [f64; 2] {
+    [rng.range(-3.0, 3.0), rng.range(-2.0, 2.0)]
+}
+
+#[test]
+fn a_configuration_whose_points_meet_the_hull_is_never_free() {
+    let ch = checker();
+    let mut rng = Lcg(21);
+    let pts = robot_points(&ch, &mut rng);
+    let mut s = ch.scratch();
+    let (mut met, mut free) = (0, 0);
+    for h in 0..20 {
+        let hull = random_hull(&ch, &mut rng, 10 + h * 5);
+        for _ in 0..100 {
+            let q = random_q(&mut rng);
+            ch.robot().link_poses(&q, &mut s.poses);
+            let answer = ch.hull_free_at_poses(&hull, false, 0.0, &mut s);
+            if points_meet(&ch, &pts, &hull, &q) {
+                met += 1;
+                assert!(!answer, "q {q:?} meets the hull but is reported free");
+            } else {
+                free += usize::from(answer);
+            }
+        }
+    }
+    assert!(met > 100 && free > 100, "met {met}, free {free}");
+}
+
+/// Dense configurations along `a → b`, each tested by the cover and by points.
+fn dense_meets(
+    ch: &Checker,
+    pts: &[(usize, Vec<Point3<f64>>)],
+    hull: &ThetaHull,
+    a: &[f64; 2],
+    b: &[f64; 2],
+) -> bool {
+    let mut s = ch.scratch();
+    (0..=400).any(|k| {
+        let t = f64::from(k) / 400.0;
+        let q = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        ch.robot().link_poses(&q, &mut s.poses);
+        !ch.hull_free_at_poses(hull, false, 0.0, &mut s) || points_meet(ch, pts, hull, &q)
+    })
+}
+
+#[test]
+fn motions_reported_free_have_no_dense_sample_in_the_hull_and_a_broken_bound_is_caught() {
+    let ch = checker();
+    let mut rng = Lcg(22);
+    let pts = robot_points(&ch, &mut rng);
+    let mut s = ch.scratch();
+    let (mut free, mut blocked, mut caught) = (0, 0, 0);
+    for h in 0..30 {
+        let hull = random_hull(&ch, &mut rng, 4 + h % 8);
+        for _ in 0..20 {
+            let (a, b) = (random_q(&mut rng), random_q(&mut rng));
+            let m = ch.hull_motion(&hull, &a, &b, &mut s);
+            let brute = dense_meets(&ch, &pts, &hull, &a, &b);
+            if m.free {
+                free += 1;
+                assert!(
+                    !brute,
+                    "motion {a:?} -> {b:?} reported free but a dense sample meets the hull"
+                );
+            } else {
+                blocked += 1;
+            }
+            // The same check with the speed bound cut to a twentieth must let some motion
+            // through that the dense samples refute (the test can fail).
+            let broken = ch.hull_motion_scaled(&hull, &a, &b, 0.05, &mut s);
+            caught += usize::from(broken.free && brute);
+        }
+    }
+    assert!(free > 50 && blocked > 50, "free {free}, blocked {blocked}");
+    assert!(caught > 0, "a bound too small by 20x went unnoticed");
+}
+
+#[test]
+fn an_empty_hull_frees_everything_inside_the_box() {
+    let ch = checker();
+    let mut rng = Lcg(23);
+    let hull = random_hull(&ch, &mut rng, 0);
+    let mut s = ch.scratch();
+    let m = ch.hull_motion(&hull, &[-2.5, -1.5], &[2.5, 1.5], &mut s);
+    assert!(m.free, "{m:?}");
+    // A short motion: a few intervals (the box rule uses the global travel bound).
+    let m = ch.hull_motion(&hull, &[0.0, -1.5], &[0.3, -1.2], &mut s);
+    assert!(m.free && m.samples_checked <= 8, "{m:?}");
+}

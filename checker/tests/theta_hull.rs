@@ -1,0 +1,201 @@
+//! The θ-hull against its brute-force references on random scenes: every point of the hull's
+//! definition lies in the voxel hull; no configuration truly meeting a covered obstacle is
+//! free; a configuration whose robot points meet the exact hull is a collision of the paper's
+//! predicate too; motions reported free have no colliding configuration.
+
+mod common;
+
+use argus_checker::geometry::ConvexPiece;
+use argus_checker::{Checker, Method, Scene};
+use common::*;
+use nalgebra::{Point3, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn hull_scene(seed: u64) -> (RandomScene, Scene) {
+    let sc = random_scene_with(seed, 1, Method::Hull);
+    let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
+    let scene = sc.checker.scene_from_foreground(fg, &sc.current).unwrap();
+    (sc, scene)
+}
+
+fn random_q(rng: &mut ChaCha8Rng) -> [f64; 3] {
+    [
+        rng.random_range(-1.2..1.2),
+        rng.random_range(-1.2..1.2),
+        rng.random_range(-3.0..3.0),
+    ]
+}
+
+/// Points of the robot's pieces at `q` (vertices and random interior points).
+fn robot_points(ch: &Checker, q: &[f64], rng: &mut ChaCha8Rng) -> Vec<Point3<f64>> {
+    let mut poses = Vec::new();
+    ch.robot().link_poses(q, &mut poses);
+    let mut out = Vec::new();
+    for lp in ch.geometry().pieces() {
+        let p: &ConvexPiece = &lp.piece;
+        out.extend(p.vertices.iter().map(|v| poses[lp.link] * v));
+        let (c, r) = p.bounding_sphere;
+        let mut n = 0;
+        while n < 150 {
+            let x = c + Vector3::new(
+                rng.random_range(-r..r),
+                rng.random_range(-r..r),
+                rng.random_range(-r..r),
+            );
+            if p.contains(&x, 0.0) {
+                out.push(poses[lp.link] * x);
+                n += 1;
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_voxel_hull_contains_every_point_of_the_definition() {
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let (mut inside, mut total) = (0usize, 0usize);
+    for seed in 0..12 {
+        let (sc, scene) = hull_scene(5000 + seed);
+        let ch = &sc.checker;
+        let hull = scene.hull.as_deref().expect("a hull scene has a hull");
+        let (lo, hi) = (ch.workspace().grown_min(), ch.workspace().grown_max());
+        // Uniform points, and points near the obstacles where the hull lives.
+        for k in 0..20000 {
+            let p = if k % 2 == 0 {
+                Point3::from(Vector3::from_fn(|a, _| rng.random_range(lo[a]..hi[a])))
+            } else {
+                let o = &sc.obstacles[rng.random_range(0..sc.obstacles.len())];
+                o.pose
+                    * Point3::new(
+                        rng.random_range(-0.3..0.3),
+                        rng.random_range(-0.3..0.3),
+                        rng.random_range(-0.3..0.3),
+                    )
+            };
+            total += 1;
+            if ch.in_theta_hull(&scene, &p) {
+                inside += 1;
+                assert!(
+                    hull.contains(&p),
+                    "seed {seed}: {p:?} is in the θ-hull by definition but its voxel is empty"
+                );
+            }
+        }
+    }
+    println!("{inside} of {total} points in the θ-hull by definition, all in the voxel hull");
+    assert!(inside > 1000, "the sample must reach the hull ({inside})");
+}
+
+#[test]
+fn no_false_free_and_every_exact_hull_collision_is_a_paper_collision() {
+    let mut rng = ChaCha8Rng::seed_from_u64(32);
+    let (mut truly, mut far, mut fp_hull, mut fp_paper, mut exact_hits, mut loose) =
+        (0usize, 0usize, 0usize, 0usize, 0usize, 0usize);
+    for seed in 0..25 {
+        let (sc, scene) = hull_scene(6000 + seed);
+        let ch = &sc.checker;
+        let paper = ch.with_method(Method::Paper);
+        let fg = foreground(ch, &sc.current, &sc.obstacles);
+        let paper_scene = paper.scene_from_foreground(fg, &sc.current).unwrap();
+        let theta = ch.config().theta;
+        let masked = masked_counts(ch, &sc.current, &sc.obstacles);
+        let assumed: Vec<_> = sc
+            .obstacles
+            .iter()
+            .zip(&masked)
+            .filter(|(_, m)| **m <= theta)
+            .map(|(o, _)| o.clone())
+            .collect();
+        let hull = scene.hull.as_deref().unwrap();
+        let (mut s, mut ps) = (ch.scratch(), paper.scratch());
+        for k in 0..120 {
+            let q = if k % 2 == 0 {
+                let o = &sc.obstacles[rng.random_range(0..sc.obstacles.len())];
+                let t = o.pose.translation.vector;
+                [
+                    (t.x + rng.random_range(-0.4..0.4)).clamp(-1.2, 1.2),
+                    (t.y + rng.random_range(-0.4..0.4)).clamp(-1.2, 1.2),
+                    rng.random_range(-3.0..3.0),
+                ]
+            } else {
+                random_q(&mut rng)
+            };
+            let v = ch.check(&scene, &q, &mut s).unwrap();
+            assert_eq!(v.collision, !ch.is_free(&scene, &q, &mut s).unwrap());
+            let w = paper.check(&paper_scene, &q, &mut ps).unwrap();
+            if truth::robot_intersects(ch, &q, &assumed) {
+                truly += 1;
+                assert!(
+                    v.collision,
+                    "seed {seed}: q {q:?} truly collides, hull says free"
+                );
+            } else if v.reason == argus_checker::Reason::Images
+                && truth::robot_distance(ch, &q, &sc.obstacles) >= 0.05
+            {
+                far += 1;
+                fp_hull += usize::from(v.collision);
+                fp_paper += usize::from(w.collision);
+            }
+            // Points of the robot in the exact hull: the voxel hull and the paper see them.
+            let pts = robot_points(ch, &q, &mut rng);
+            if pts.iter().any(|p| ch.in_theta_hull(&scene, p)) {
+                exact_hits += 1;
+                assert!(
+                    v.collision,
+                    "seed {seed}: q {q:?}: a robot point is in the hull"
+                );
+                assert!(
+                    w.collision,
+                    "seed {seed}: q {q:?}: a robot point is in the exact θ-hull but the paper's predicate says free"
+                );
+            } else if pts.iter().any(|p| hull.contains(p)) {
+                assert!(
+                    v.collision,
+                    "seed {seed}: q {q:?}: a robot point is in a hull voxel"
+                );
+            }
+            loose += usize::from(v.collision && !w.collision);
+        }
+    }
+    println!(
+        "{truly} truly colliding, all collisions; {exact_hits} meet the exact hull, all paper collisions; FP among {far} clear: hull {fp_hull}, paper {fp_paper}; hull-only collisions (voxel and cover over-approximation) {loose}"
+    );
+    assert!(truly > 20 && exact_hits > 20);
+}
+
+#[test]
+fn free_hull_motions_have_no_colliding_configuration() {
+    let mut rng = ChaCha8Rng::seed_from_u64(33);
+    let (mut free, mut blocked) = (0, 0);
+    for seed in 0..10 {
+        let (sc, scene) = hull_scene(7000 + seed);
+        let ch = &sc.checker;
+        let mut s = ch.scratch();
+        for _ in 0..20 {
+            let a = random_q(&mut rng);
+            let b = [
+                (a[0] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
+                (a[1] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
+                (a[2] + rng.random_range(-0.5..0.5f64)).clamp(-3.1, 3.1),
+            ];
+            let m = ch.check_motion(&scene, &a, &b, &mut s).unwrap();
+            if !m.free {
+                blocked += 1;
+                continue;
+            }
+            free += 1;
+            for i in 0..=500 {
+                let t = (f64::from(i) + 0.37) / 501.0;
+                let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+                assert!(
+                    ch.is_free(&scene, &q, &mut s).unwrap(),
+                    "seed {seed}: free motion {a:?} -> {b:?} collides at t = {t}"
+                );
+            }
+        }
+    }
+    println!("motions: {free} free, {blocked} blocked");
+    assert!(free > 10 && blocked > 5);
+}
