@@ -8,9 +8,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 
 fn setup() -> argus_scenarios::LoadedScenario {
+    load("default_cell")
+}
+
+fn load(name: &str) -> argus_scenarios::LoadedScenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library/default_cell/scenario.toml");
-    argus_scenarios::load(&path).expect("default cell loads")
+        .join(format!("scenarios/library/{name}/scenario.toml"));
+    argus_scenarios::load(&path).expect("library scenario loads")
 }
 
 fn random_configs(l: &argus_scenarios::LoadedScenario, n: usize) -> Vec<Vec<f64>> {
@@ -90,5 +94,72 @@ fn scene_update(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, predicate, scene_update);
+/// Short motions (at most 0.3 rad per joint, the planners' range) that the checker accepts.
+fn accepted_motions(
+    l: &argus_scenarios::LoadedScenario,
+    scene: &argus_checker::Scene,
+    n: usize,
+) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let mut s = l.checker.scratch();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let robot = l.checker.robot();
+    let mut out = Vec::new();
+    for a in random_configs(l, 20 * n) {
+        let b: Vec<f64> = a
+            .iter()
+            .enumerate()
+            .map(|(k, x)| {
+                let j = robot.active_joint(k);
+                (x + rng.random_range(-0.3..0.3)).clamp(j.limits.lower, j.limits.upper)
+            })
+            .collect();
+        if l.checker.check_motion(scene, &a, &b, &mut s).unwrap().free {
+            out.push((a, b));
+            if out.len() == n {
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The θ-hull: construction per frame set (one thread), queries and accepted motion checks,
+/// on the default cell (primitive UR5) and the generated mesh UR5.
+fn hull(c: &mut Criterion) {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    for name in ["default_cell", "ur5_mesh"] {
+        let l = load(name);
+        assert_eq!(l.checker.config().method, argus_checker::Method::Hull);
+        let scene = l.scene().unwrap();
+        let mut g = c.benchmark_group(format!("hull/{name}"));
+        g.sample_size(20);
+        g.bench_function("build H, 1 thread", |b| {
+            b.iter(|| one.install(|| black_box(l.checker.theta_hull(&scene))))
+        });
+        g.finish();
+        let configs = random_configs(&l, 1024);
+        let mut s = l.checker.scratch();
+        let mut k = 0;
+        c.bench_function(&format!("hull/{name}/is_free random q"), |b| {
+            b.iter(|| {
+                k = (k + 1) % configs.len();
+                black_box(l.checker.is_free(&scene, &configs[k], &mut s).unwrap())
+            })
+        });
+        let motions = accepted_motions(&l, &scene, 64);
+        let mut m = 0;
+        c.bench_function(&format!("hull/{name}/accepted motion check"), |b| {
+            b.iter(|| {
+                m = (m + 1) % motions.len();
+                let (a, q) = &motions[m];
+                black_box(l.checker.check_motion(&scene, a, q, &mut s).unwrap())
+            })
+        });
+    }
+}
+
+criterion_group!(benches, predicate, scene_update, hull);
 criterion_main!(benches);

@@ -5,9 +5,16 @@ mod common;
 
 use common::*;
 
+/// Figure 5 under the paper's predicate (its cases).
+fn figure5_paper() -> String {
+    FIGURE5.replacen("[checker]\n", "[checker]\nmethod = \"paper\"\n", 1)
+}
+
 #[test]
 fn figure_5_expectations_hold_on_rendered_frames() {
-    let (dir, path) = write_scenario(FIGURE5);
+    let paper = figure5_paper();
+    assert!(paper.contains("method = \"paper\""));
+    let (dir, path) = write_scenario(&paper);
     let o = argus(&["check", path.to_str().unwrap(), "--json"], dir.path());
     assert_eq!(
         o.status.code(),
@@ -30,11 +37,41 @@ fn figure_5_expectations_hold_on_rendered_frames() {
         assert!(l["cameras"][1]["obstacle"].is_boolean() && l["cameras"][1]["pseudo"].is_boolean());
         assert_eq!(l["ok"], true);
     }
+    // The θ-hull (the default): the same verdicts, no cases, and for a collision the link,
+    // a witness point and where it lies in each camera.
+    let (dir, path) = write_scenario(FIGURE5);
+    let o = argus(&["check", path.to_str().unwrap(), "--json"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+    let hull: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for (h, p) in hull.iter().zip(&lines) {
+        assert_eq!(h["case"], "hull");
+        assert_eq!(h["collision"], p["collision"], "{h}");
+        if h["collision"] == true {
+            assert_eq!(h["hull"]["link"], "body");
+            assert_eq!(h["hull"]["witness"].as_array().unwrap().len(), 3);
+            let sets: Vec<&str> = h["hull"]["cameras"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c["set"].as_str().unwrap())
+                .collect();
+            assert_eq!(sets.len(), 2);
+            assert!(
+                sets.iter().all(|s| ["O", "R", "U", "free"].contains(s)),
+                "{sets:?}"
+            );
+        } else {
+            assert!(h.get("hull").is_none(), "{h}");
+        }
+    }
 }
 
 #[test]
 fn configs_from_options_and_file_in_input_order() {
-    let (dir, path) = write_scenario(FIGURE5);
+    let (dir, path) = write_scenario(&figure5_paper());
     let csv = dir.path().join("q.csv");
     std::fs::write(&csv, "# x, y, yaw\n-0.7,0.7,0\n0.7,-0.8,0 # free\n").unwrap();
     let o = argus(

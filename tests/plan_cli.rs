@@ -159,7 +159,7 @@ fn a_start_in_collision_names_camera_and_link() {
             "plan",
             p.to_str().unwrap(),
             "--start",
-            "0.6,-1.2,1.4,-1.8,-1.5708,0",
+            "0.8,-1.0,1.4,-1.8,-1.5708,0",
             "--json",
         ],
         dir.path(),

@@ -23,6 +23,26 @@ fn run(name: &str) -> RunLog {
     argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap()
 }
 
+/// A library scenario run with `[checker] method` set to `method`.
+fn run_with_method(name: &str, method: &str) -> RunLog {
+    let text = std::fs::read_to_string(library(name)).unwrap();
+    let urdf = library("robots").parent().unwrap().join("ur5.urdf");
+    let text = text
+        .replace("urdf = \"../robots/ur5.urdf\"", &format!("urdf = {urdf:?}"))
+        .replace("method = \"paper\"\n", "")
+        .replacen(
+            "[checker]\n",
+            &format!("[checker]\nmethod = \"{method}\"\n"),
+            1,
+        );
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("scenario.toml");
+    std::fs::write(&path, text).unwrap();
+    let loaded = argus_scenarios::load(&path).unwrap();
+    assert_eq!(loaded.checker.config().method.as_str(), method);
+    argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap()
+}
+
 fn actions(log: &RunLog) -> Vec<(f64, Action)> {
     log.events
         .iter()
@@ -31,8 +51,39 @@ fn actions(log: &RunLog) -> Vec<(f64, Action)> {
 }
 
 #[test]
+fn under_the_theta_hull_the_person_walking_in_costs_no_stop() {
+    // The θ-hull, dilated in 3-D by the reach, finds the sweep free of the person at every
+    // frame set (nearest approach 0.36 m, with the person walking): no stop, arrival before
+    // the person even reaches the table (1.7 s), far earlier than under the paper's
+    // predicate (whose pixel growth spreads over the robot's own image).
+    let hull = run("person_walks_in");
+    assert!(hull.truth_collision_at.is_none());
+    let d = hull.truth_min_distance.expect("distances are known");
+    println!(
+        "θ-hull: nearest approach {d:.3} m, arrival {:?}",
+        hull.arrived_at
+    );
+    assert!(d > 0.0);
+    let arrived = hull.arrived_at.expect("reaches the goal");
+    let paper = run_with_method("person_walks_in", "paper");
+    let paper_arrived = paper.arrived_at.expect("reaches the goal");
+    assert!(
+        arrived < 1.7 && arrived < paper_arrived,
+        "{arrived} vs {paper_arrived}"
+    );
+    assert!(
+        actions(&hull)
+            .iter()
+            .all(|(_, a)| !matches!(a, Action::Stopped | Action::Waiting)),
+        "{:?}",
+        actions(&hull)
+    );
+}
+
+#[test]
 fn a_person_walking_into_the_sweep_is_avoided_and_the_goal_reached_after_they_leave() {
-    let log = run("person_walks_in");
+    // The paper's predicate: the re-planner must react to the person.
+    let log = run_with_method("person_walks_in", "paper");
     let acts = actions(&log);
     assert!(
         log.truth_collision_at.is_none(),
@@ -51,6 +102,7 @@ fn a_person_walking_into_the_sweep_is_avoided_and_the_goal_reached_after_they_le
     assert!(arrived > 3.2, "arrived at {arrived}");
     // The executed trajectory starts at the start and ends at the goal within the limits.
     let loaded = argus_scenarios::load(&library("person_walks_in")).unwrap();
+    assert_eq!(loaded.checker.config().method, argus_checker::Method::Hull);
     let plan = loaded.scenario.plan.as_ref().unwrap();
     let last = log.executed.q.last().unwrap();
     assert!(
@@ -83,7 +135,23 @@ fn camera_fails_with(kind: &str) -> RunLog {
 
 #[test]
 fn a_camera_going_dark_stops_the_robot_until_it_is_back() {
+    // camera_fails runs the paper's predicate, which needs cam1 for this path.
     check_stop_and_resume(&run("camera_fails"));
+    // The θ-hull keeps the path valid without cam1 (it counts as seeing an obstacle
+    // everywhere; the person outside the box stays far from the sweep): the robot goes on.
+    let log = run_with_method("camera_fails", "hull");
+    assert!(log.truth_collision_at.is_none());
+    assert!(log.arrived_at.is_some());
+    let dark: Vec<Action> = log
+        .events
+        .iter()
+        .filter(|e| !e.report.health[1].is_ok())
+        .map(|e| e.report.decision.action)
+        .collect();
+    assert!(
+        !dark.is_empty() && !dark.contains(&Action::Stopped),
+        "{dark:?}"
+    );
 }
 
 #[test]

@@ -161,12 +161,14 @@ fn argus_scenarios_prints_a_table_and_summary() {
 }
 
 #[test]
-fn a_checker_without_pseudo_obstacles_fails_the_suite() {
+fn a_checker_blind_to_what_the_robot_hides_fails_the_suite() {
     for name in ["figure3", "figure5"] {
         let loaded = argus_scenarios::load(&library().join(name).join("scenario.toml")).unwrap();
         let hook = without_pseudo_obstacles(&loaded.checker);
         let r = run_scenario_with(&loaded, 100, 100, &hook).unwrap();
+        // Both methods: the scenario's (the θ-hull) and the paper's.
         assert!(r.false_negatives > 0, "{name}: {r:?}");
+        assert!(r.other.false_negatives > 0, "{name}: {:?}", r.other);
         // The hidden object's own [[check]] entry (case c) is answered free, too.
         assert!(r.checks_failed() > 0, "{name}: {:?}", r.checks);
         assert!(!r.passed());
@@ -205,7 +207,10 @@ fn edited(
     (dir, loaded)
 }
 
-/// The scene without pseudo-obstacles (the wrong checker of the suite's own tests).
+/// The scene blind to what the robot hides (the wrong checker of the suite's own tests):
+/// no pseudo-obstacles (the paper's predicate), and robot pixels no longer masked (the
+/// θ-hull; obstacle pixels stay the foreground outside the robot). The suite rebuilds the
+/// hull after the hook.
 fn without_pseudo_obstacles(
     checker: &argus_checker::Checker,
 ) -> impl Fn(&mut argus_checker::Scene) + '_ {
@@ -218,6 +223,7 @@ fn without_pseudo_obstacles(
                 Mask::new(w, h),
                 checker.unseen(k),
             );
+            cam.robot = Mask::new(w, h);
         }
     }
 }

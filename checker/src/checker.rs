@@ -174,17 +174,6 @@ impl Checker {
             .map(|p| !robot.link_is_fixed(p.link))
             .collect();
         let reconstructor = Reconstructor::new(&cameras, config.epipolar_tolerance_px);
-        let (lo, hi) = (workspace.grown_min(), workspace.grown_max());
-        let leaves: f64 = (0..3)
-            .map(|a| ((hi[a] - lo[a]) / config.hull_voxel_m).ceil().max(1.0))
-            .product();
-        if leaves.is_nan() || leaves > ThetaHull::MAX_LEAVES {
-            return Err(CheckerError::HullTooLarge {
-                leaves,
-                voxel_m: config.hull_voxel_m,
-                max: ThetaHull::MAX_LEAVES,
-            });
-        }
         let cover = RobotCover::new(&geometry, robot.links().len(), config.hull_voxel_m);
         let levers = (0..robot.links().len())
             .map(|l| robot.link_levers(l))
@@ -209,6 +198,8 @@ impl Checker {
             cover,
             levers,
         };
+        // The θ-hull's voxels over the box must fit.
+        checker.empty_hull_grid(0.0)?;
         Ok((checker, warnings))
     }
 
@@ -363,15 +354,20 @@ impl Checker {
             .collect::<Result<Vec<_>>>()?
             .into_iter()
             .unzip();
-        self.scene_from_parts(fg, Some(removed), current, &[])
+        let mut scene = self.scene_from_parts(fg, Some(removed), current, &[])?;
+        self.rebuild_hull(&mut scene)?;
+        Ok(scene)
     }
 
     /// Builds the scene images from foreground masks (one per camera) at joint state `current`.
     pub fn scene_from_foreground(&self, foreground: Vec<Mask>, current: &[f64]) -> Result<Scene> {
-        self.scene_from_parts(foreground, None, current, &[])
+        let mut scene = self.scene_from_parts(foreground, None, current, &[])?;
+        self.rebuild_hull(&mut scene)?;
+        Ok(scene)
     }
 
-    /// The scene from foreground masks and, optionally, the pixels noise suppression removed.
+    /// The scene from foreground masks and, optionally, the pixels noise suppression removed,
+    /// without its θ-hull (callers edit the images, then [`Checker::rebuild_hull`]).
     /// Cameras flagged in `untrusted` (missing entries: trusted) vouch for nothing: their
     /// objects count as everywhere in the reconstruction and every pixel as obstacle and
     /// pseudo-obstacle in the scene.
@@ -458,13 +454,11 @@ impl Checker {
                 }
             })
             .collect();
-        let mut scene = Scene {
+        Ok(Scene {
             cameras,
             current: current.to_vec(),
             hull: None,
-        };
-        self.rebuild_hull(&mut scene);
-        Ok(scene)
+        })
     }
 
     /// The robot image of camera `cam` at `q`, dilated by the robot margin.
@@ -526,7 +520,7 @@ impl Checker {
         if let Some(hull) = self.scene_hull(scene)? {
             let witness = crate::hull::query::cover_hit(
                 &self.cover,
-                hull.grid(),
+                hull,
                 &scratch.poses,
                 None,
                 &mut scratch.piece_order,
@@ -773,6 +767,9 @@ impl Checker {
     pub fn explain(&self, scene: &Scene, q: &[f64]) -> Result<CollisionReport> {
         let mut scratch = self.scratch();
         let verdict = self.check(scene, q, &mut scratch)?;
+        if let Some(hull) = self.scene_hull(scene)? {
+            return Ok(self.explain_hull(scene, hull, verdict, &mut scratch));
+        }
         let cameras = self
             .cameras
             .iter()

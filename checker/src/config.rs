@@ -8,9 +8,9 @@ use crate::{CheckerError, Result};
 pub enum Method {
     /// The θ-hull: the robot against the 3-D set the cameras cannot vouch is free
     /// ([`crate::hull`]).
+    #[default]
     Hull,
     /// The paper's image-space predicate with pseudo-obstacles (Table 1, generalised).
-    #[default]
     Paper,
 }
 

@@ -1,7 +1,12 @@
 //! # argus-checker
 //!
-//! The multi-camera image-space collision predicate of "Multi-Camera Collision Detection
-//! allowing for Object Occlusions", generalised to C cameras and an occlusion threshold θ.
+//! Multi-camera collision checking with object occlusions: the robot, its cameras and their
+//! difference images decide whether a future configuration or motion is free, with at most θ
+//! of C cameras allowed to miss an obstacle. Two methods ([`Method`]): the **θ-hull**
+//! (default, [`hull`]), the 3-D set of points the cameras cannot vouch are free, which the
+//! robot's configuration must not meet; and the image-space predicate of "Multi-Camera
+//! Collision Detection allowing for Object Occlusions" with its pseudo-obstacles and the cases
+//! of its Table 1, generalised to C cameras ([`predicate`]).
 //!
 //! The crate takes a robot description (URDF), calibrated cameras, and camera frames in
 //! memory; it builds per-camera scene images (obstacle and pseudo-obstacle pixels) and answers
@@ -9,7 +14,7 @@
 //!
 //! A box sliding along x, two cameras, and one small object seen by both: the configuration
 //! that puts the box onto the object is a collision seen in every camera (Table 1 case d),
-//! one far from it is free (case a). Real frames go through [`Checker::set_reference`] and
+//! one far from it is free (case a); the θ-hull agrees. Real frames go through [`Checker::set_reference`] and
 //! [`Checker::scene`]; here the foreground masks are drawn directly.
 //!
 //! ```
@@ -18,7 +23,7 @@
 //! use argus_checker::geometry::WorkspaceBox;
 //! use argus_checker::mask::Mask;
 //! use argus_checker::robot::LoadOptions;
-//! use argus_checker::{Case, Checker, CheckerConfig, RobotModel};
+//! use argus_checker::{Case, Checker, CheckerConfig, Method, RobotModel};
 //! use nalgebra::Point3;
 //!
 //! let urdf = r#"<robot name="slider">
@@ -54,15 +59,21 @@
 //!     f.update_bbox();
 //!     foreground.push(f);
 //! }
-//! let scene = checker.scene_from_foreground(foreground, &current)?;
+//! let scene = checker.scene_from_foreground(foreground.clone(), &current)?;
 //!
+//! // The θ-hull (the default method).
 //! let mut scratch = checker.scratch(); // one per thread, reused across queries
 //! let onto = checker.check(&scene, &[0.6], &mut scratch)?;
-//! assert!(onto.collision);
-//! assert_eq!(onto.case, Some(Case::D));
-//! let away = checker.check(&scene, &[-0.6], &mut scratch)?;
-//! assert_eq!((away.collision, away.case), (false, Some(Case::A)));
+//! assert!(onto.collision && onto.hull.is_some());
 //! assert!(checker.is_free(&scene, &[-0.6], &mut scratch)?);
+//!
+//! // The paper's predicate, with its cases.
+//! let paper = checker.with_method(Method::Paper);
+//! let scene = paper.scene_from_foreground(foreground, &current)?;
+//! let onto = paper.check(&scene, &[0.6], &mut scratch)?;
+//! assert_eq!((onto.collision, onto.case), (true, Some(Case::D)));
+//! let away = paper.check(&scene, &[-0.6], &mut scratch)?;
+//! assert_eq!((away.collision, away.case), (false, Some(Case::A)));
 //! # Ok::<(), argus_checker::CheckerError>(())
 //! ```
 #![warn(missing_docs)]

@@ -89,6 +89,142 @@ fn the_voxel_hull_contains_every_point_of_the_definition() {
 }
 
 #[test]
+fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
+    use argus_checker::geometry::{PlacedShape, Shape};
+    use nalgebra::Isometry3;
+    let mut rng = ChaCha8Rng::seed_from_u64(34);
+    let (mut inside, mut hidden_points) = (0usize, 0usize);
+    for seed in 0..8 {
+        let sc = random_scene_with(5500 + seed, 1, Method::Hull);
+        // Static boxes between cameras and obstacles: hiding part of them from some camera.
+        let statics: Vec<PlacedShape> = (0..3)
+            .map(|k| {
+                let cam = &sc.checker.cameras()[k % sc.checker.cameras().len()];
+                let o = sc.obstacles[k % sc.obstacles.len()].pose.translation.vector;
+                let c = cam.center().coords;
+                let t = rng.random_range(0.2..0.6);
+                let at = o + (c - o) * t * 0.5;
+                PlacedShape {
+                    shape: Shape::Box {
+                        size: Vector3::new(
+                            rng.random_range(0.05..0.4),
+                            rng.random_range(0.05..0.4),
+                            rng.random_range(0.05..0.4),
+                        ),
+                    },
+                    origin: Isometry3::translation(at.x, at.y, at.z.max(0.0)),
+                }
+            })
+            .collect();
+        let ch = sc.checker.with_static_geometry(&statics).unwrap();
+        let fg = foreground(&ch, &sc.current, &sc.obstacles);
+        let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
+        let hull = scene.hull.as_deref().unwrap();
+        let (lo, hi) = (ch.workspace().grown_min(), ch.workspace().grown_max());
+        for k in 0..20000 {
+            let p = if k % 2 == 0 {
+                Point3::from(Vector3::from_fn(|a, _| rng.random_range(lo[a]..hi[a])))
+            } else {
+                let o = &sc.obstacles[rng.random_range(0..sc.obstacles.len())];
+                o.pose
+                    * Point3::new(
+                        rng.random_range(-0.4..0.4),
+                        rng.random_range(-0.4..0.4),
+                        rng.random_range(-0.4..0.4),
+                    )
+            };
+            if ch.in_theta_hull(&scene, &p) {
+                inside += 1;
+                let sets = ch.pixel_sets(&scene, &p);
+                hidden_points += usize::from(sets.contains(&argus_checker::hull::PixelSet::Unseen));
+                assert!(
+                    hull.contains(&p),
+                    "seed {seed}: {p:?} ({sets:?}) not in the voxel hull"
+                );
+            }
+        }
+    }
+    println!("{inside} points in the θ-hull, {hidden_points} of them unseen by some camera");
+    assert!(
+        inside > 500 && hidden_points > 50,
+        "{inside} {hidden_points}"
+    );
+}
+
+#[test]
+fn a_live_scene_carries_the_hull_dilated_by_the_reach() {
+    use argus_checker::{HealthConfig, HealthMonitor, LiveFrame};
+    let (sc, still) = hull_scene(5600);
+    // Frames as images whose difference images give the same foreground.
+    let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
+    let frames: Vec<image::RgbImage> = fg
+        .iter()
+        .map(|m| {
+            image::RgbImage::from_fn(m.width(), m.height(), |x, y| {
+                if m.get(x, y) {
+                    image::Rgb([200, 200, 200])
+                } else {
+                    image::Rgb([90, 90, 90])
+                }
+            })
+        })
+        .collect();
+    let mut ch = sc.checker.clone();
+    for (k, f) in frames.iter().enumerate() {
+        let (w, h) = f.dimensions();
+        let plain = image::RgbImage::from_pixel(w, h, image::Rgb([90, 90, 90]));
+        ch.set_reference(k, &[plain]).unwrap();
+    }
+    let live_frames: Vec<LiveFrame<'_>> = frames
+        .iter()
+        .map(|f| LiveFrame {
+            image: Some(f),
+            stamp: 0.0,
+        })
+        .collect();
+    let health = HealthConfig {
+        frozen_tolerance: None,
+        min_contrast: 0,
+        ..HealthConfig::default()
+    };
+    let mut monitor = HealthMonitor::new(frames.len());
+    let reach = 0.25;
+    let live = ch
+        .live_scene(&live_frames, 0.0, &sc.current, reach, &health, &mut monitor)
+        .unwrap();
+    let grown = live.scene.hull.as_deref().unwrap();
+    let hull = still.hull.as_deref().unwrap();
+    assert_eq!(grown.reach(), reach);
+    // The images are not grown; the voxels (over the box grown by the reach) hold the same
+    // definition.
+    assert_eq!(live.scene.cameras[0].obstacle, still.cameras[0].obstacle);
+    assert_eq!(
+        *grown,
+        ch.theta_hull_with_reach(&live.scene, reach).unwrap()
+    );
+    assert!(grown.leaf_count() >= hull.leaf_count() / 2 && hull.leaf_count() > 0);
+    let mut rng = ChaCha8Rng::seed_from_u64(35);
+    let (lo, hi) = (ch.workspace().grown_min(), ch.workspace().grown_max());
+    for _ in 0..20000 {
+        let p = Point3::from(Vector3::from_fn(|a, _| rng.random_range(lo[a]..hi[a])));
+        if ch.in_theta_hull(&still, &p) {
+            assert!(grown.contains(&p) && hull.contains(&p), "{p:?}");
+        }
+    }
+    // Free in the live scene means free in the still one; the reach costs some.
+    let (mut s, mut only_still) = (ch.scratch(), 0);
+    for _ in 0..300 {
+        let q = random_q(&mut rng);
+        let free_still = ch.is_free(&still, &q, &mut s).unwrap();
+        let free_live = ch.is_free(&live.scene, &q, &mut s).unwrap();
+        assert!(!free_live || free_still, "q {q:?}: free live, not still");
+        // A robot point within the reach of an occupied voxel: never free live.
+        only_still += usize::from(free_still && !free_live);
+    }
+    assert!(only_still > 0, "the reach must cost something");
+}
+
+#[test]
 fn no_false_free_and_every_exact_hull_collision_is_a_paper_collision() {
     let mut rng = ChaCha8Rng::seed_from_u64(32);
     let (mut truly, mut far, mut fp_hull, mut fp_paper, mut exact_hits, mut loose) =

@@ -113,10 +113,13 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
                 && (v.case.is_none() || case.is_none_or(|c| Some(case_of(c)) == v.case))
         });
         disagree += usize::from(!ok);
-        let sets = v
-            .hull
-            .map(|w| checker.pixel_sets(&scene, &w.point))
-            .unwrap_or_default();
+        let sets = match (&v.hull, &scene.hull) {
+            (Some(w), Some(h)) => {
+                let (lo, hi) = h.grid().leaf_box(w.voxel);
+                checker.footprint_sets(&scene, &lo, &hi)
+            }
+            _ => Vec::new(),
+        };
         if args.json {
             println!("{}", json_line(checker, e, &v, &sets, ok));
         } else {

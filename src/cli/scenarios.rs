@@ -120,19 +120,39 @@ fn print_table(reports: &[ScenarioReport]) {
         .unwrap_or(8)
         .max(8);
     println!(
-        "{:<w$}  {:>9}  {:>6}  {:>6}  {:>6}  {:>4}  {:>7}  {:>8}  {:<26}  result",
-        "scenario", "checks ok", "failed", "sample", "coll", "FN", "FP rate", "excluded", "plan"
+        "{:<w$}  {:>6}  {:>9}  {:>6}  {:>6}  {:>6}  {:>7}  {:>7}  {:>8}  {:>8}  {:<26}  result",
+        "scenario",
+        "method",
+        "checks ok",
+        "failed",
+        "sample",
+        "coll",
+        "FN h/p",
+        "FP hull",
+        "FP paper",
+        "excluded",
+        "plan"
     );
     for r in reports {
+        // The scenario's own method and the other one, as (hull, paper).
+        let own = (r.false_negatives, r.false_positive_rate);
+        let alt = (r.other.false_negatives, r.other.false_positive_rate);
+        let (hull, paper) = if r.method == "hull" {
+            (own, alt)
+        } else {
+            (alt, own)
+        };
         println!(
-            "{:<w$}  {:>9}  {:>6}  {:>6}  {:>6}  {:>4}  {:>6.1}%  {:>8}  {:<26}  {}",
+            "{:<w$}  {:>6}  {:>9}  {:>6}  {:>6}  {:>6}  {:>7}  {:>6.1}%  {:>7.1}%  {:>8}  {:<26}  {}",
             r.name,
+            r.method,
             r.checks_ok(),
             r.checks_failed(),
             r.samples,
             r.true_collisions,
-            r.false_negatives,
-            100.0 * r.false_positive_rate,
+            format!("{}/{}", hull.0, paper.0),
+            100.0 * hull.1,
+            100.0 * paper.1,
             r.excluded_obstacles.len(),
             plan_cell(r),
             if r.passed() { "ok" } else { "FAIL" }
@@ -144,7 +164,10 @@ fn print_table(reports: &[ScenarioReport]) {
         .filter_map(|r| r.plan.as_ref())
         .map(|p| p.collisions)
         .sum();
-    let fns: usize = reports.iter().map(|r| r.false_negatives).sum();
+    let fns: usize = reports
+        .iter()
+        .map(|r| r.false_negatives + r.other.false_negatives)
+        .sum();
     let failed: usize = reports.iter().map(|r| r.checks_failed()).sum();
     println!(
         "{passed} of {} scenarios passed; {fns} false negatives, {failed} failed expectations, {hits} path collisions",

@@ -7,45 +7,62 @@ use crate::mask::Mask;
 pub struct AreaTable {
     width: u32,
     height: u32,
-    /// `(width + 1) × (height + 1)` prefix sums: entry `(x, y)` counts the set pixels of
-    /// columns `< x` and rows `< y`.
+    /// The rectangle holding every set pixel (`x0, y0, x1, y1`), `None` for an empty mask.
+    rect: Option<[u32; 4]>,
+    /// Prefix sums over `rect`, `(rect width + 1) × (rect height + 1)`: entry `(x, y)` counts
+    /// the set pixels of `rect`'s columns `< x` and rows `< y` (relative).
     sums: Vec<u32>,
+}
+
+/// The rectangle of the set pixels of `mask`, scanned afresh (a cached box may be stale).
+fn set_rect(mask: &Mask) -> Option<[u32; 4]> {
+    let mut r: Option<[u32; 4]> = None;
+    for y in 0..mask.height() {
+        let row = mask.row(y);
+        let Some(first) = row.iter().position(|&w| w != 0) else {
+            continue;
+        };
+        let last = row.iter().rposition(|&w| w != 0).unwrap_or(first);
+        let x0 = first as u32 * 64 + row[first].trailing_zeros();
+        let x1 = (last as u32 * 64 + 63 - row[last].leading_zeros()).min(mask.width() - 1);
+        r = Some(match r {
+            None => [x0, y, x1, y],
+            Some([a, b, c, _]) => [a.min(x0), b, c.max(x1), y],
+        });
+    }
+    r
 }
 
 impl AreaTable {
     /// The table of `mask`.
     pub fn new(mask: &Mask) -> Self {
         let (w, h) = (mask.width(), mask.height());
-        let stride = w as usize + 1;
-        let mut sums = vec![0u32; stride * (h as usize + 1)];
-        for y in 0..h as usize {
-            let row = mask.row(y as u32);
+        let rect = set_rect(mask);
+        let Some([x0, y0, x1, y1]) = rect else {
+            return AreaTable {
+                width: w,
+                height: h,
+                rect,
+                sums: Vec::new(),
+            };
+        };
+        let (rw, rh) = ((x1 - x0 + 1) as usize, (y1 - y0 + 1) as usize);
+        let stride = rw + 1;
+        let mut sums = vec![0u32; stride * (rh + 1)];
+        for y in 0..rh {
+            let row = mask.row(y0 + y as u32);
             let (above, here) = sums[y * stride..(y + 2) * stride].split_at_mut(stride);
             let mut run = 0u32;
-            for x in 0..w as usize {
-                run += ((row[x / 64] >> (x % 64)) & 1) as u32;
+            for x in 0..rw {
+                let px = x0 as usize + x;
+                run += ((row[px / 64] >> (px % 64)) & 1) as u32;
                 here[x + 1] = above[x + 1] + run;
             }
         }
         AreaTable {
             width: w,
             height: h,
-            sums,
-        }
-    }
-
-    /// A table for a mask with every pixel set (without building the mask).
-    pub fn full(width: u32, height: u32) -> Self {
-        let stride = width as usize + 1;
-        let mut sums = vec![0u32; stride * (height as usize + 1)];
-        for y in 1..=height as usize {
-            for x in 1..=width as usize {
-                sums[y * stride + x] = (x * y) as u32;
-            }
-        }
-        AreaTable {
-            width,
-            height,
+            rect,
             sums,
         }
     }
@@ -64,7 +81,16 @@ impl AreaTable {
     #[inline]
     pub fn count(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> u32 {
         debug_assert!(x0 <= x1 && y0 <= y1 && x1 < self.width && y1 < self.height);
-        let s = self.width as usize + 1;
+        let Some([rx0, ry0, rx1, ry1]) = self.rect else {
+            return 0;
+        };
+        // Clip to the rectangle of set pixels; outside it nothing is set.
+        let (x0, y0, x1, y1) = (x0.max(rx0), y0.max(ry0), x1.min(rx1), y1.min(ry1));
+        if x0 > x1 || y0 > y1 {
+            return 0;
+        }
+        let (x0, y0, x1, y1) = (x0 - rx0, y0 - ry0, x1 - rx0, y1 - ry0);
+        let s = (rx1 - rx0) as usize + 2;
         let at = |x: u32, y: u32| self.sums[y as usize * s + x as usize];
         // Wrapping: the inclusion-exclusion is exact modulo 2^32 and the true count fits.
         at(x1 + 1, y1 + 1)
@@ -109,8 +135,7 @@ mod tests {
             }
             assert_eq!(t.count(x0, y0, x1, y1), n, "({x0},{y0})-({x1},{y1})");
         }
-        let f = AreaTable::full(w, h);
-        assert_eq!(f, AreaTable::new(&Mask::full(w, h)));
+        let f = AreaTable::new(&Mask::full(w, h));
         assert_eq!(f.count(5, 6, 9, 10), 25);
     }
 }

@@ -28,15 +28,44 @@ use crate::occlusion::HiddenDepth;
 
 /// One camera's inputs to the build.
 pub(crate) struct CameraSets<'a> {
-    pub camera: &'a Camera,
     /// Obstacle pixels O.
-    pub obstacle: AreaTable,
+    obstacle: AreaTable,
     /// Pixels it cannot vouch are empty: O ∪ R ∪ U.
-    pub masked: AreaTable,
+    masked: AreaTable,
     /// O fills the image: an obstacle is seen at every point, inside the image or not.
-    pub everywhere: bool,
+    everywhere: bool,
     /// Static occlusion bound, if static geometry can hide points from this camera.
-    pub hidden: Option<&'a HiddenDepth>,
+    hidden: Option<&'a HiddenDepth>,
+    /// Optical-from-world rotation and translation.
+    rot: Matrix3<f64>,
+    trans: Vector3<f64>,
+    /// fx, fy, cx, cy.
+    k: [f64; 4],
+    /// Image size.
+    size: (f64, f64),
+}
+
+impl<'a> CameraSets<'a> {
+    pub(crate) fn new(
+        camera: &Camera,
+        obstacle: AreaTable,
+        masked: AreaTable,
+        everywhere: bool,
+        hidden: Option<&'a HiddenDepth>,
+    ) -> Self {
+        let iso = camera.optical_from_world();
+        let i = camera.intrinsics();
+        CameraSets {
+            obstacle,
+            masked,
+            everywhere,
+            hidden,
+            rot: *iso.rotation.to_rotation_matrix().matrix(),
+            trans: iso.translation.vector,
+            k: [i.fx, i.fy, i.cx, i.cy],
+            size: (f64::from(camera.width()), f64::from(camera.height())),
+        }
+    }
 }
 
 /// What a node's footprint meets in one camera.
@@ -61,10 +90,19 @@ pub struct BuildStats {
     pub whole: usize,
 }
 
+/// `floor(x)` of a finite `x` (saturating far outside the `i64` range, which every caller
+/// clamps to the image anyway); without SSE4.1 `f64::floor` is a library call.
+#[inline]
+fn floor(x: f64) -> f64 {
+    let i = x as i64;
+    let f = i as f64;
+    if f > x { f - 1.0 } else { f }
+}
+
 /// The pixel range `floor(a + ½) ..= floor(b + ½)` (pixel x covers `[x − ½, x + ½)`).
 #[inline]
 fn pixels(a: f64, b: f64) -> (f64, f64) {
-    ((a + 0.5).floor(), (b + 0.5).floor())
+    (floor(a + 0.5), floor(b + 0.5))
 }
 
 fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touch {
@@ -76,18 +114,16 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
             all_masked: true,
         };
     }
-    let c = cam.camera;
-    let iso = c.optical_from_world();
-    let rot: Matrix3<f64> = *iso.rotation.to_rotation_matrix().matrix();
+    let rot = &cam.rot;
     let centre = nalgebra::center(lo, hi);
     let h = (hi - lo) * 0.5;
-    let o = iso * centre;
+    let o = rot * centre.coords + cam.trans;
     let (ex, ey, ez) = (
         rot.column(0) * h.x,
         rot.column(1) * h.y,
         rot.column(2) * h.z,
     );
-    let k = c.intrinsics();
+    let [fx, fy, kcx, kcy] = cam.k;
     let (mut u0, mut v0, mut u1, mut v1) = (
         f64::INFINITY,
         f64::INFINITY,
@@ -95,16 +131,21 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
         f64::NEG_INFINITY,
     );
     let mut behind = 0;
+    let mut check = 0.0;
     let mut far2: f64 = 0.0;
     for s in 0..8 {
         let sg = |b: u32| if s >> b & 1 == 1 { 1.0 } else { -1.0 };
-        let p: Vector3<f64> = o.coords + ex * sg(0) + ey * sg(1) + ez * sg(2);
+        let p: Vector3<f64> = o + ex * sg(0) + ey * sg(1) + ez * sg(2);
         far2 = far2.max(p.norm_squared());
-        if p.z.is_nan() || p.z < NEAR_PLANE {
+        // A hair in front of the near plane counts as behind it (`Camera::project` rounds).
+        if p.z.is_nan() || p.z < NEAR_PLANE * (1.0 + 1e-9) {
             behind += 1;
             continue;
         }
-        let (u, v) = (k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy);
+        let inv = 1.0 / p.z;
+        let (u, v) = (fx * p.x * inv + kcx, fy * p.y * inv + kcy);
+        // NaN or infinity propagates through the sum (`min`/`max` would drop NaN).
+        check += u + v;
         u0 = u0.min(u);
         u1 = u1.max(u);
         v0 = v0.min(v);
@@ -119,7 +160,8 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
             all_masked: true,
         };
     }
-    if behind > 0 {
+    if behind > 0 || !check.is_finite() || far2.is_nan() {
+        // Across the near plane, or numbers without meaning: assume everything.
         return Touch {
             obstacle: true,
             masked: true,
@@ -127,20 +169,19 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
             all_masked: false,
         };
     }
-    let (w, hgt) = (f64::from(c.width()), f64::from(c.height()));
+    let (w, hgt) = cam.size;
     let (x0, x1) = pixels(u0 - tol, u1 + tol);
     let (y0, y1) = pixels(v0 - tol, v1 + tol);
     let outside = x0 < 0.0 || y0 < 0.0 || x1 > w - 1.0 || y1 > hgt - 1.0;
     let (cx0, cx1) = (x0.max(0.0), x1.min(w - 1.0));
     let (cy0, cy1) = (y0.max(0.0), y1.min(hgt - 1.0));
-    // NaN (degenerate numbers) fails every comparison and lands here too: keep the node.
-    if !(cx0 <= cx1 && cy0 <= cy1) {
-        let nan = !(u0.is_finite() && u1.is_finite() && v0.is_finite() && v1.is_finite());
+    if cx0 > cx1 || cy0 > cy1 {
+        // Wholly outside the image: unseen, no obstacle seen.
         return Touch {
-            obstacle: nan,
+            obstacle: false,
             masked: true,
             all_obstacle: false,
-            all_masked: !nan,
+            all_masked: true,
         };
     }
     let (a, b, cc, d) = (cx0 as u32, cy0 as u32, cx1 as u32, cy1 as u32);
@@ -168,17 +209,51 @@ enum Decision {
     Split,
 }
 
+/// Per camera, what a node's footprint decided for its whole box, so that its children (whose
+/// footprints lie inside it: a sub-box projects inside the box's projection, and rounding and
+/// growth are monotone) need not test again.
+const ALL_MASKED: u8 = 1;
+const NO_OBSTACLE: u8 = 2;
+const ALL_OBSTACLE: u8 = 4;
+
+fn known(state: u8) -> Option<Touch> {
+    if state & ALL_MASKED == 0 || state & (NO_OBSTACLE | ALL_OBSTACLE) == 0 {
+        return None;
+    }
+    let o = state & ALL_OBSTACLE != 0;
+    Some(Touch {
+        obstacle: o,
+        masked: true,
+        all_obstacle: o,
+        all_masked: true,
+    })
+}
+
+fn state_of(t: &Touch) -> u8 {
+    (if t.all_masked { ALL_MASKED } else { 0 })
+        | (if t.obstacle { 0 } else { NO_OBSTACLE })
+        | (if t.all_obstacle { ALL_OBSTACLE } else { 0 })
+}
+
+/// Tests the node `[lo, hi]` in every camera (inheriting the parent's per-camera `parent`
+/// state, writing its own into `out`).
 fn decide(
     cams: &[CameraSets<'_>],
     needed: usize,
     lo: &Point3<f64>,
     hi: &Point3<f64>,
     tol: f64,
+    parent: &[u8],
+    out: &mut [u8],
 ) -> Decision {
     let c = cams.len();
     let (mut obstacle, mut all_obstacle, mut all_masked) = (0, 0, true);
     for (n, cam) in cams.iter().enumerate() {
-        let t = touch(cam, lo, hi, tol);
+        let t = match known(parent[n]) {
+            Some(t) => t,
+            None => touch(cam, lo, hi, tol),
+        };
+        out[n] = parent[n] | state_of(&t);
         if !t.masked {
             return Decision::Drop;
         }
@@ -196,19 +271,30 @@ fn decide(
     }
 }
 
-/// Depth-first refinement of `node`, collecting kept nodes.
-fn refine(
-    grid: &VoxelGrid,
-    cams: &[CameraSets<'_>],
+/// The fixed inputs of one build.
+struct Job<'a, 'b> {
+    grid: &'a VoxelGrid,
+    cams: &'a [CameraSets<'b>],
     needed: usize,
     tol: f64,
+}
+
+/// Depth-first refinement of `node` (per-camera state `parent`), collecting kept nodes;
+/// `states` holds one camera row per level.
+fn refine(
+    job: &Job<'_, '_>,
     node: Node,
+    parent: &[u8],
+    states: &mut [Vec<u8>],
     kept: &mut Vec<Node>,
     stats: &mut BuildStats,
 ) {
-    let (lo, hi) = grid.node_box(node);
+    let (lo, hi) = job.grid.node_box(node);
     stats.nodes += 1;
-    match decide(cams, needed, &lo, &hi, tol) {
+    let level = node.level as usize;
+    let mut mine = std::mem::take(&mut states[level]);
+    let d = decide(job.cams, job.needed, &lo, &hi, job.tol, parent, &mut mine);
+    match d {
         Decision::Drop => {}
         Decision::Keep => {
             stats.whole += (node.level > 0) as usize;
@@ -216,11 +302,12 @@ fn refine(
         }
         Decision::Split if node.level == 0 => kept.push(node),
         Decision::Split => {
-            for ch in grid.children(node) {
-                refine(grid, cams, needed, tol, ch, kept, stats);
+            for ch in job.grid.children(node) {
+                refine(job, ch, &mine, states, kept, stats);
             }
         }
     }
+    states[level] = mine;
 }
 
 /// Fills `grid` with the θ-hull of `cams` (`needed` = C − θ) at pixel tolerance `tol`.
@@ -230,31 +317,44 @@ pub(crate) fn build(
     needed: usize,
     tol: f64,
 ) -> BuildStats {
+    // A millionth of a pixel more: the corners here and `Camera::project` round differently.
+    let tol = tol + 1e-6;
+    let c = cams.len();
     // Breadth first down a few levels, then the surviving nodes in parallel.
     let mut stats = BuildStats::default();
-    let mut frontier = vec![grid.top()];
+    let mut frontier = vec![(grid.top(), vec![0u8; c])];
     let mut kept = Vec::new();
-    while frontier.len() < 64 && frontier.iter().any(|n| n.level > 0) {
+    while frontier.len() < 64 && frontier.iter().any(|(n, _)| n.level > 0) {
         let mut next = Vec::new();
-        for &n in &frontier {
-            let (lo, hi) = grid.node_box(n);
+        for (n, parent) in &frontier {
+            let (lo, hi) = grid.node_box(*n);
             stats.nodes += 1;
-            match decide(cams, needed, &lo, &hi, tol) {
+            let mut mine = vec![0u8; c];
+            match decide(cams, needed, &lo, &hi, tol, parent, &mut mine) {
                 Decision::Drop => {}
-                Decision::Keep => kept.push(n),
-                Decision::Split if n.level == 0 => kept.push(n),
-                Decision::Split => next.extend(grid.children(n)),
+                Decision::Keep => kept.push(*n),
+                Decision::Split if n.level == 0 => kept.push(*n),
+                Decision::Split => {
+                    next.extend(grid.children(*n).map(|ch| (ch, mine.clone())));
+                }
             }
         }
         frontier = next;
     }
-    let g: &VoxelGrid = grid;
+    let job = Job {
+        grid,
+        cams,
+        needed,
+        tol,
+    };
+    let levels = grid.top().level as usize + 1;
     let parts: Vec<(Vec<Node>, BuildStats)> = frontier
         .par_iter()
-        .map(|&n| {
+        .map(|(n, parent)| {
             let mut k = Vec::new();
             let mut s = BuildStats::default();
-            refine(g, cams, needed, tol, n, &mut k, &mut s);
+            let mut states = vec![vec![0u8; c]; levels];
+            refine(&job, *n, parent, &mut states, &mut k, &mut s);
             (k, s)
         })
         .collect();

@@ -82,7 +82,14 @@ impl VoxelGrid {
     /// Empty leaves of edge `size` from `min`, enough to cover `max` (at least one per axis).
     /// The caller bounds the count (see `ThetaHull::MAX_LEAVES`).
     pub fn new(min: Point3<f64>, max: Point3<f64>, size: f64) -> Self {
-        let dims = [0, 1, 2].map(|a| (((max[a] - min[a]) / size).ceil().max(1.0)) as u32);
+        // One leaf more where rounding leaves the last one a hair short of `max`.
+        let dims = [0, 1, 2].map(|a| {
+            let mut n = ((max[a] - min[a]) / size).ceil().max(1.0);
+            if min[a] + n * size < max[a] {
+                n += 1.0;
+            }
+            n as u32
+        });
         let mut levels = vec![Level::new(dims)];
         while levels.last().is_some_and(|l| l.dims.iter().any(|&d| d > 1)) {
             let d = levels[levels.len() - 1].dims.map(|d| d.div_ceil(2));

@@ -3,8 +3,8 @@
 //! For camera j let `O_j` be its obstacle pixels, `R_j` its current robot pixels (dilated by
 //! the robot margin) and `U_j` what it cannot vouch for: outside the image, behind its near
 //! plane, the invalid area of a rectified image, foreground removed by noise suppression, and,
-//! per point, what known static geometry may hide from it. With C cameras and occlusion
-//! threshold θ,
+//! per point, what known static geometry may hide from it (for points outside static
+//! objects: no obstacle can be inside one). With C cameras and occlusion threshold θ,
 //!
 //! ```text
 //! H = { x in the workspace box : π_j(x) ∈ O_j ∪ R_j ∪ U_j for every camera j,
@@ -52,12 +52,19 @@ pub use query::HullWitness;
 
 use nalgebra::Point3;
 
-/// The θ-hull of one frame set, as occupied voxels.
+/// The θ-hull of one frame set, as occupied voxels, dilated by a reach.
+///
+/// The reach (metres, 0 for a still scene) is how far anything may move between the capture
+/// and the moment the robot can have stopped: the set the robot must avoid is every point
+/// within the reach of an occupied voxel (every query grows the robot by it). The voxels cover
+/// the workspace box grown by its tolerance and by the reach, so an obstacle just outside the
+/// box that may walk in is kept.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ThetaHull {
     grid: VoxelGrid,
     tolerance_px: f64,
     stats: BuildStats,
+    reach: f64,
 }
 
 impl ThetaHull {
@@ -75,6 +82,11 @@ impl ThetaHull {
         self.tolerance_px
     }
 
+    /// The 3-D dilation, metres.
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+
     /// Counters of the build.
     pub fn stats(&self) -> BuildStats {
         self.stats
@@ -85,7 +97,8 @@ impl ThetaHull {
         self.grid.count()
     }
 
-    /// Whether the voxel containing `p` is occupied (false outside the grid).
+    /// Whether the voxel containing `p` is occupied (false outside the grid; the reach is not
+    /// applied).
     pub fn contains(&self, p: &Point3<f64>) -> bool {
         self.grid
             .leaf_of(p)

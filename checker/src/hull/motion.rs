@@ -61,7 +61,7 @@ impl Checker {
         let grow = grown.then_some(&scratch.grow[..]);
         cover_hit(
             &self.cover,
-            hull.grid(),
+            hull,
             &scratch.poses,
             grow,
             &mut scratch.piece_order,
@@ -107,7 +107,7 @@ impl Checker {
         }
         self.link_speeds(a, b, scale, scratch);
         let max_speed = scratch.speed.iter().copied().fold(0.0, f64::max);
-        if !(max_speed.is_finite() && metres.is_finite()) {
+        if !(scratch.speed.iter().all(|s| s.is_finite()) && metres.is_finite()) {
             return result(false, None, checked);
         }
         let mut level = std::mem::take(&mut scratch.intervals);

@@ -38,7 +38,9 @@ pub(crate) fn everywhere(sc: &SceneCamera) -> bool {
 
 impl Checker {
     /// Where `x`'s image lies in each camera of `scene` (exact: the pixel `x` projects to, and
-    /// the exact static-occlusion test).
+    /// the exact static-occlusion test). A point inside static geometry is not hidden by it:
+    /// no obstacle can be there (scenarios refuse obstacles reaching into static objects), and
+    /// the static-occlusion bound is proven only for points outside them.
     pub fn pixel_sets(&self, scene: &Scene, x: &Point3<f64>) -> Vec<PixelSet> {
         self.cameras
             .iter()
@@ -60,7 +62,9 @@ impl Checker {
                     PixelSet::Obstacle
                 } else if sc.robot.get(u, v) {
                     PixelSet::Robot
-                } else if sc.pseudo_or_unseen.get(u, v) || self.statics.hides(&cam.center(), x) {
+                } else if sc.pseudo_or_unseen.get(u, v)
+                    || self.statics.hides(&cam.center(), x) && !self.statics.is_solid(x)
+                {
                     PixelSet::Unseen
                 } else {
                     PixelSet::Free
@@ -80,5 +84,67 @@ impl Checker {
         let needed = self.config.needed(self.cameras.len());
         !sets.contains(&PixelSet::Free)
             && sets.iter().filter(|s| **s == PixelSet::Obstacle).count() >= needed
+    }
+}
+
+impl Checker {
+    /// Per camera, what the footprint of the box `[lo, hi]` (its corners' image rectangle grown
+    /// by the hull tolerance) touches, by priority: an obstacle pixel, a robot pixel, a pixel
+    /// or point the camera cannot vouch for, or nothing. For a hull voxel this says why it is
+    /// kept: every camera touches one of the first three, at least C − θ an obstacle pixel.
+    pub fn footprint_sets(
+        &self,
+        scene: &Scene,
+        lo: &Point3<f64>,
+        hi: &Point3<f64>,
+    ) -> Vec<PixelSet> {
+        let tol = self.config.hull_tolerance() + 1e-6;
+        self.cameras
+            .iter()
+            .zip(&scene.cameras)
+            .map(|(cam, sc)| {
+                if everywhere(sc) {
+                    return PixelSet::Obstacle;
+                }
+                let mut r = [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ];
+                for s in 0..8u32 {
+                    let c = Point3::new(
+                        if s & 1 == 1 { hi.x } else { lo.x },
+                        if s & 2 == 2 { hi.y } else { lo.y },
+                        if s & 4 == 4 { hi.z } else { lo.z },
+                    );
+                    let Some(p) = cam.project(&c) else {
+                        return PixelSet::Unseen;
+                    };
+                    r = [r[0].min(p.x), r[1].min(p.y), r[2].max(p.x), r[3].max(p.y)];
+                }
+                let px = |u: f64| (u + 0.5).floor();
+                let (x0, y0, x1, y1) = (
+                    px(r[0] - tol),
+                    px(r[1] - tol),
+                    px(r[2] + tol),
+                    px(r[3] + tol),
+                );
+                let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
+                let outside = !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w - 1.0 && y1 <= h - 1.0);
+                let (x0, x1) = (x0.max(0.0) as u32, x1.min(w - 1.0).max(0.0) as u32);
+                let (y0, y1) = (y0.max(0.0) as u32, y1.min(h - 1.0).max(0.0) as u32);
+                let any = |m: &crate::mask::Mask| (y0..=y1).any(|y| m.any_in_span(y, x0, x1));
+                if any(&sc.obstacle) {
+                    PixelSet::Obstacle
+                } else if any(&sc.robot) {
+                    PixelSet::Robot
+                } else if outside || any(&sc.pseudo_or_unseen) {
+                    PixelSet::Unseen
+                } else {
+                    PixelSet::Free
+                }
+            })
+            .collect()
     }
 }

@@ -2,8 +2,8 @@
 
 use nalgebra::{Isometry3, Point3};
 
+use super::ThetaHull;
 use super::cover::RobotCover;
-use super::grid::VoxelGrid;
 
 /// Where the robot meets the θ-hull.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,24 +19,26 @@ pub struct HullWitness {
 }
 
 /// The first piece (in `order`, moved to the front when it hits) whose cover at `poses`,
-/// each sphere grown by its link's `grow` (metres), meets an occupied voxel of `grid`.
-/// `stack` is reused (no allocation once grown).
+/// each sphere grown by its link's `grow` (metres) and by the hull's reach, meets an occupied
+/// voxel of `hull`. `stack` is reused (no allocation once grown).
 pub(crate) fn cover_hit(
     cover: &RobotCover,
-    grid: &VoxelGrid,
+    hull: &ThetaHull,
     poses: &[Isometry3<f64>],
     grow: Option<&[f64]>,
     order: &mut [usize],
     stack: &mut Vec<u32>,
 ) -> Option<HullWitness> {
+    let grid = hull.grid();
     if grid.count_is_zero() {
         return None;
     }
+    let reach = hull.reach();
     for n in 0..order.len() {
         let k = order[n];
         let pc = &cover.pieces()[k];
         let pose = &poses[pc.link];
-        let g = grow.map_or(0.0, |g| g[pc.link]);
+        let g = grow.map_or(0.0, |g| g[pc.link]) + reach;
         stack.clear();
         stack.push(0);
         while let Some(i) = stack.pop() {

@@ -56,7 +56,7 @@ fn checker() -> Checker {
 
 /// A hull of random voxel clusters.
 fn random_hull(ch: &Checker, rng: &mut Lcg, clusters: usize) -> ThetaHull {
-    let mut grid = ch.empty_hull_grid();
+    let mut grid = ch.empty_hull_grid(0.0).unwrap();
     let d = grid.dims();
     for _ in 0..clusters {
         let level = (rng.next() * 2.0) as u8;
@@ -68,6 +68,7 @@ fn random_hull(ch: &Checker, rng: &mut Lcg, clusters: usize) -> ThetaHull {
         grid,
         tolerance_px: 0.0,
         stats: BuildStats::default(),
+        reach: 0.0,
     }
 }
 

@@ -9,13 +9,38 @@ use super::area::AreaTable;
 use super::build::{CameraSets, build};
 use super::grid::VoxelGrid;
 use super::point::everywhere;
-use crate::Checker;
 use crate::scene::Scene;
+use crate::{Checker, CheckerError, Result};
 
 impl Checker {
     /// Builds the θ-hull of `scene`'s images over the grown workspace box (see [`crate::hull`]),
     /// whatever the checker's method.
-    pub fn theta_hull(&self, scene: &Scene) -> ThetaHull {
+    ///
+    /// # Errors
+    ///
+    /// A scene for another number of cameras or other image sizes.
+    pub fn theta_hull(&self, scene: &Scene) -> Result<ThetaHull> {
+        self.theta_hull_with_reach(scene, 0.0)
+    }
+
+    /// [`Checker::theta_hull`] dilated by `reach` metres (built over the box grown by it too):
+    /// what a robot must avoid when anything may move `reach` before it can have stopped.
+    ///
+    /// # Errors
+    ///
+    /// A scene for other cameras, a reach that is negative or not finite, or a box grown so
+    /// much that the voxels exceed [`ThetaHull::MAX_LEAVES`].
+    pub fn theta_hull_with_reach(&self, scene: &Scene, reach: f64) -> Result<ThetaHull> {
+        let scratch = &mut self.scratch();
+        self.prepare(scene, scratch)?;
+        if !(reach.is_finite() && reach >= 0.0) {
+            return Err(CheckerError::InvalidParameter {
+                what: "hull reach".into(),
+                value: format!("{reach}"),
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+        let mut grid = self.empty_hull_grid(reach)?;
         let tables: Vec<(AreaTable, AreaTable, bool)> = scene
             .cameras
             .par_iter()
@@ -33,39 +58,62 @@ impl Checker {
         let cams: Vec<CameraSets<'_>> = tables
             .into_iter()
             .enumerate()
-            .map(|(k, (obstacle, masked, everywhere))| CameraSets {
-                camera: &self.cameras[k],
-                obstacle,
-                masked,
-                everywhere,
-                hidden: self.hidden[k].as_deref(),
+            .map(|(k, (obstacle, masked, everywhere))| {
+                CameraSets::new(
+                    &self.cameras[k],
+                    obstacle,
+                    masked,
+                    everywhere,
+                    self.hidden[k].as_deref(),
+                )
             })
             .collect();
-        let mut grid = self.empty_hull_grid();
         let tolerance_px = self.config.hull_tolerance();
         let needed = self.config.needed(self.cameras.len());
         let stats = build(&mut grid, &cams, needed, tolerance_px);
-        ThetaHull {
+        Ok(ThetaHull {
             grid,
             tolerance_px,
             stats,
+            reach,
+        })
+    }
+
+    /// An empty voxel grid over the grown workspace box, grown by `reach` more, at the
+    /// configured leaf size.
+    pub(crate) fn empty_hull_grid(&self, reach: f64) -> Result<VoxelGrid> {
+        let g = nalgebra::Vector3::repeat(reach);
+        let (lo, hi) = (
+            self.workspace.grown_min() - g,
+            self.workspace.grown_max() + g,
+        );
+        let size = self.config.hull_voxel_m;
+        let leaves: f64 = (0..3)
+            .map(|a| ((hi[a] - lo[a]) / size).ceil().max(1.0) + 1.0)
+            .product();
+        if leaves.is_nan() || leaves > ThetaHull::MAX_LEAVES {
+            return Err(CheckerError::HullTooLarge {
+                leaves,
+                voxel_m: size,
+                max: ThetaHull::MAX_LEAVES,
+            });
         }
+        Ok(VoxelGrid::new(lo, hi, size))
     }
 
-    /// An empty voxel grid over the grown workspace box at the configured leaf size.
-    pub(crate) fn empty_hull_grid(&self) -> VoxelGrid {
-        VoxelGrid::new(
-            self.workspace.grown_min(),
-            self.workspace.grown_max(),
-            self.config.hull_voxel_m,
-        )
-    }
-
-    /// Rebuilds `scene.hull` from its images (after they were edited, e.g. grown), when the
-    /// checker's method is the θ-hull.
-    pub fn rebuild_hull(&self, scene: &mut Scene) {
-        scene.hull =
-            (self.config.method == crate::Method::Hull).then(|| Arc::new(self.theta_hull(scene)));
+    /// Rebuilds `scene.hull` from its images (after they were edited) with the same reach,
+    /// when the checker's method is the θ-hull; removes it otherwise.
+    ///
+    /// # Errors
+    ///
+    /// As [`Checker::theta_hull_with_reach`].
+    pub fn rebuild_hull(&self, scene: &mut Scene) -> Result<()> {
+        let reach = scene.hull.as_ref().map_or(0.0, |h| h.reach());
+        scene.hull = match self.config.method {
+            crate::Method::Hull => Some(Arc::new(self.theta_hull_with_reach(scene, reach)?)),
+            crate::Method::Paper => None,
+        };
+        Ok(())
     }
 }
 
@@ -76,5 +124,62 @@ impl Checker {
         let mut c = self.clone();
         c.config.method = method;
         c
+    }
+}
+
+impl Checker {
+    /// [`Checker::explain`] under the θ-hull: the links whose cover meets it, and the cameras
+    /// in which the witness voxel's footprint touches obstacle pixels.
+    pub(crate) fn explain_hull(
+        &self,
+        scene: &Scene,
+        hull: &ThetaHull,
+        verdict: crate::Verdict,
+        scratch: &mut crate::QueryScratch,
+    ) -> crate::CollisionReport {
+        let Some(witness) = verdict.hull else {
+            return crate::CollisionReport {
+                verdict,
+                cameras: Vec::new(),
+                links: Vec::new(),
+            };
+        };
+        let (lo, hi) = hull.grid().leaf_box(witness.voxel);
+        let cameras = self
+            .cameras
+            .iter()
+            .zip(self.footprint_sets(scene, &lo, &hi))
+            .filter(|(_, s)| *s == super::PixelSet::Obstacle)
+            .map(|(c, _)| c.name().to_string())
+            .collect();
+        // The witness's link first, then every other link whose pieces meet the hull.
+        let mut links = vec![witness.link];
+        for k in 0..self.geometry.pieces().len() {
+            let link = self.geometry.pieces()[k].link;
+            if links.contains(&link) {
+                continue;
+            }
+            let mut one = [k];
+            if super::query::cover_hit(
+                &self.cover,
+                hull,
+                &scratch.poses,
+                None,
+                &mut one,
+                &mut scratch.stack,
+            )
+            .is_some()
+            {
+                links.push(link);
+            }
+        }
+        crate::CollisionReport {
+            verdict,
+            cameras,
+            links: links
+                .into_iter()
+                .map(|l| self.robot.links()[l].name.clone())
+                .collect(),
+        }
     }
 }

@@ -10,7 +10,13 @@
 //!    grown by the image motion of a point moving `reach` metres inside the workspace box, the
 //!    distance a person covers until the robot can have reacted to the next frame and stopped;
 //!    each pixel by its own bound from the box's nearest depth in its cone (module `growth`),
-//!    never more than the global bound [`Checker::growth_px`].
+//!    never more than the global bound [`Checker::growth_px`] — under the paper's predicate.
+//!    Under the θ-hull nothing is grown in the images: the hull of the frames is dilated by
+//!    `reach` in 3-D and built over the workspace box grown by `reach`
+//!    ([`Checker::theta_hull_with_reach`]), so a person just outside the box who may walk in
+//!    within the reach is kept. (Static occlusion and the image border are not grown either
+//!    way: an object that comes out from behind a static object, or into a camera's view,
+//!    during the window is not covered.)
 
 mod growth;
 pub mod health;
@@ -157,6 +163,19 @@ impl Checker {
         let untrusted: Vec<bool> = status.iter().map(|h| !h.is_ok()).collect();
         let mut scene = self.scene_from_parts(foreground, Some(removed), current, &untrusted)?;
         let mut growth = vec![Some(0); scene.cameras.len()];
+        if self.config.method == crate::Method::Hull {
+            // The θ-hull moves in 3-D: the hull of the frames themselves, dilated by the reach
+            // (built over the box grown by it), instead of grown pixels.
+            let reach = if reach.is_nan() { 0.0 } else { reach.max(0.0) };
+            scene.hull = Some(std::sync::Arc::new(
+                self.theta_hull_with_reach(&scene, reach)?,
+            ));
+            return Ok(LiveScene {
+                scene,
+                health: status,
+                growth_px: growth,
+            });
+        }
         for (k, cam) in scene.cameras.iter_mut().enumerate() {
             if untrusted[k] || reach <= 0.0 {
                 continue;

@@ -142,7 +142,9 @@ impl HiddenDepth {
         if !(u1 >= -0.5 && v1 >= -0.5 && u0 <= w - 0.5 && v0 <= h - 0.5) {
             return f32::INFINITY;
         }
-        let px = |u: f64, n: f64| (u + 0.5).floor().clamp(0.0, n - 1.0) as u32;
+        // `u + ½` is finite here (NaN failed the test above): the cast floors it for
+        // non-negative values, and negative ones clamp to 0 either way.
+        let px = |u: f64, n: f64| ((u + 0.5).max(0.0) as u32).min(n as u32 - 1);
         let (bx0, bx1) = (px(u0, w) / ROI_BLOCK, px(u1, w) / ROI_BLOCK);
         let (by0, by1) = (px(v0, h) / ROI_BLOCK, px(v1, h) / ROI_BLOCK);
         let bw = self.width.div_ceil(ROI_BLOCK);

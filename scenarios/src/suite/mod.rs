@@ -255,8 +255,12 @@ pub fn run_scenario_with(
         .collect();
     hook(&mut scene);
     hook(&mut other_scene);
-    checker.rebuild_hull(&mut scene);
-    other.rebuild_hull(&mut other_scene);
+    checker
+        .rebuild_hull(&mut scene)
+        .map_err(err("camera frames".into()))?;
+    other
+        .rebuild_hull(&mut other_scene)
+        .map_err(err("camera frames".into()))?;
     let (paper, paper_scene) = if method == Method::Paper {
         (checker, &scene)
     } else {
