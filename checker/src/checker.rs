@@ -2,7 +2,7 @@
 //! configurations and motions checked against a scene.
 
 use std::cell::Cell;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use image::RgbImage;
 use nalgebra::Isometry3;
@@ -96,8 +96,10 @@ pub struct Checker {
     pub(crate) rectifiers: Vec<Rectifier>,
     pub(crate) unseen: Vec<Mask>,
     pub(crate) views: Vec<WorkspaceView>,
-    pub(crate) depth: Vec<DepthMap>,
-    pub(crate) reconstructor: Reconstructor,
+    /// Per-pixel box depths and the pairwise reconstruction of the paper's predicate, built on
+    /// first use (the θ-hull needs neither).
+    depth: OnceLock<Vec<DepthMap>>,
+    reconstructor: OnceLock<Reconstructor>,
     pub(crate) references: Vec<Option<ReferenceBand>>,
     pub(crate) workspace: WorkspaceBox,
     pub(crate) config: CheckerConfig,
@@ -161,10 +163,6 @@ impl Checker {
         let motion_bounds = robot.motion_bounds(config.geometry);
         let rectifiers: Vec<Rectifier> = cameras.iter().map(Rectifier::new).collect();
         let unseen = rectifiers.iter().map(|r| r.valid().complement()).collect();
-        let depth = cameras
-            .par_iter()
-            .map(|c| DepthMap::new(c, &workspace))
-            .collect();
         let references = vec![None; cameras.len()];
         let hidden = vec![None; cameras.len()];
         let fixed_hidden = vec![false; cameras.len()];
@@ -173,7 +171,6 @@ impl Checker {
             .iter()
             .map(|p| !robot.link_is_fixed(p.link))
             .collect();
-        let reconstructor = Reconstructor::new(&cameras, config.epipolar_tolerance_px);
         let cover = RobotCover::new(&geometry, robot.links().len(), config.hull_voxel_m);
         let levers = (0..robot.links().len())
             .map(|l| robot.link_levers(l))
@@ -185,8 +182,8 @@ impl Checker {
             rectifiers,
             unseen,
             views,
-            depth,
-            reconstructor,
+            depth: OnceLock::new(),
+            reconstructor: OnceLock::new(),
             references,
             workspace,
             config,
@@ -235,7 +232,18 @@ impl Checker {
 
     /// Per-pixel depth ranges of the grown workspace box, per camera.
     pub fn depth_maps(&self) -> &[DepthMap] {
-        &self.depth
+        self.depth.get_or_init(|| {
+            self.cameras
+                .par_iter()
+                .map(|c| DepthMap::new(c, &self.workspace))
+                .collect()
+        })
+    }
+
+    /// The paper's pairwise reconstruction (built on first use).
+    fn reconstructor(&self) -> &Reconstructor {
+        self.reconstructor
+            .get_or_init(|| Reconstructor::new(&self.cameras, self.config.epipolar_tolerance_px))
     }
 
     /// Pixels of camera `cam` without a valid source after rectification.
@@ -423,9 +431,9 @@ impl Checker {
         let pseudo = if self.config.method == Method::Hull {
             robot.clone()
         } else {
-            self.reconstructor.pseudo_obstacles(
+            self.reconstructor().pseudo_obstacles(
                 &self.cameras,
-                &self.depth,
+                self.depth_maps(),
                 &robot,
                 &objects,
                 self.config.needed(self.cameras.len()),

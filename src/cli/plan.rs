@@ -57,7 +57,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         Some(p) => p.clone(),
         None => argus_scenarios::embedded::default_scenario()?,
     };
+    let t_load = Instant::now();
     let loaded = argus_scenarios::load(&path)?;
+    let load_ms = ms(t_load);
     let mut viz = args
         .viz
         .as_deref()
@@ -105,7 +107,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     if !(time_limit.is_finite() && time_limit > 0.0) {
         bail!("--time-limit {time_limit}: must be a positive number of seconds");
     }
+    let t_scene = Instant::now();
     let scene = loaded.scene()?;
+    let scene_ms = ms(t_scene);
     let t0 = Instant::now();
     let known = loaded.known_geometry()?;
     let validity = Counted::new(And(ImageValidity::new(checker, &scene), &known));
@@ -164,10 +168,13 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         format!("{s} state and {m} motion checks")
     };
     let label = format!("planning ({})", kind.as_str());
+    let t_plan = Instant::now();
     let solution = super::progress::spinner(args.quiet, &label, checks, || {
         planner.solve(&start, &goal, &term)
     })?;
+    let plan_ms = ms(t_plan);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let t_short = Instant::now();
     let path = if solution.is_found() {
         super::progress::spinner(args.quiet, "shortening the path", checks, || {
             argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng)
@@ -175,10 +182,21 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     } else {
         Vec::new()
     };
+    let shortcut_ms = ms(t_short);
     let planning_s = t0.elapsed().as_secs_f64();
+    let timing = |time_ms: f64| {
+        json!({
+            "load": load_ms, "scene": scene_ms, "plan": plan_ms, "shortcut": shortcut_ms,
+            "time_parametrize": time_ms,
+            "total": load_ms + scene_ms + ms(t0),
+        })
+    };
     let checks = validity.state_checks() + validity.motion_checks();
     if !solution.is_found() {
-        let out = json!({"status": solution.status.as_str(), "path": [], "time_s": planning_s, "checks": checks});
+        let out = json!({
+            "status": solution.status.as_str(), "path": [], "time_s": planning_s, "checks": checks,
+            "timing_ms": timing(0.0),
+        });
         emit(&args, &out, None)?;
         if let Some(v) = viz {
             let ends = [start.clone(), goal.clone()];
@@ -188,7 +206,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     }
     // `[limits]`, else URDF velocities and twice those per second as accelerations.
     let limits = argus_scenarios::run::joint_limits(&loaded)?;
+    let t_time = Instant::now();
     let traj = time_optimal(&path, &limits, &TimingOptions::default())?;
+    let time_ms = ms(t_time);
     let out = json!({
         "status": "found",
         "planner": kind.as_str(),
@@ -200,12 +220,18 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         },
         "time_s": planning_s,
         "checks": checks,
+        "timing_ms": timing(time_ms),
     });
     emit(&args, &out, Some(&traj))?;
     if let Some(v) = viz {
         super::viz::write_plan(v, &loaded, &scene, &path, Some(&traj), "found")?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Milliseconds since `t`.
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
 }
 
 /// RRT-Connect's extension step in joint space (radians): `ARGUS_RRT_RANGE` or 0.5.
@@ -282,4 +308,16 @@ fn print_summary(out: &serde_json::Value) {
         out["time_s"].as_f64().unwrap_or(0.0) * 1e3,
         out["checks"]
     );
+    if let Some(t) = out["timing_ms"].as_object() {
+        let f = |k: &str| t.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
+        println!(
+            "stages: load {:.1} ms, scene {:.1} ms, plan {:.1} ms, shortcut {:.1} ms, time-parametrize {:.1} ms; total {:.1} ms",
+            f("load"),
+            f("scene"),
+            f("plan"),
+            f("shortcut"),
+            f("time_parametrize"),
+            f("total")
+        );
+    }
 }

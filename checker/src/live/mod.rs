@@ -193,8 +193,9 @@ impl Checker {
                 z_min: v.z_min,
                 diagonal: f64::from(c.width()).hypot(f64::from(c.height())),
             };
-            let (o, ro) = g.apply(&cam.obstacle, &self.depth[k]);
-            let (p, rp) = g.apply(&cam.pseudo, &self.depth[k]);
+            let depth = &self.depth_maps()[k];
+            let (o, ro) = g.apply(&cam.obstacle, depth);
+            let (p, rp) = g.apply(&cam.pseudo, depth);
             cam.set_grown(o, p);
             growth[k] = ro.zip(rp).map(|(a, b)| a.max(b));
         }
