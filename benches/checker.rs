@@ -1,4 +1,5 @@
-//! Checker speed on the default cell (UR5, 4 cameras, 640x480, a person and a box):
+//! Checker speed on the default cell (UR5, 4 cameras, 640x480, a person and a box), paper and
+//! θ-hull methods:
 //! per-configuration predicate, per-frame scene update (1 thread and all threads), motion
 //! check, and rendering a frame set.
 
@@ -32,8 +33,10 @@ fn random_configs(l: &argus_scenarios::LoadedScenario, n: usize) -> Vec<Vec<f64>
         .collect()
 }
 
+/// The paper's predicate (`[checker] method = "paper"`).
 fn predicate(c: &mut Criterion) {
-    let l = setup();
+    let mut l = setup();
+    l.checker = l.checker.with_method(argus_checker::Method::Paper);
     let scene = l.scene().unwrap();
     let configs = random_configs(&l, 1024);
     let mut s = l.checker.scratch();
@@ -62,8 +65,12 @@ fn predicate(c: &mut Criterion) {
     });
 }
 
+/// Scene updates under the θ-hull (the default: difference images, robot images, the hull)
+/// and under the paper's predicate (reconstruction instead of the hull).
 fn scene_update(c: &mut Criterion) {
     let l = setup();
+    let mut paper = setup();
+    paper.checker = paper.checker.with_method(argus_checker::Method::Paper);
     let q = l.scenario.robot.current.clone();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -76,6 +83,11 @@ fn scene_update(c: &mut Criterion) {
     });
     g.bench_function("update 4 cameras, all threads", |b| {
         b.iter(|| black_box(l.checker.scene(&l.current_frames, &q).unwrap()))
+    });
+    g.bench_function("paper update 4 cameras, 1 thread", |b| {
+        b.iter(|| {
+            one.install(|| black_box(paper.checker.scene(&paper.current_frames, &q).unwrap()))
+        })
     });
     g.bench_function("foreground 1 camera", |b| {
         b.iter(|| black_box(l.checker.foreground(0, &l.current_frames[0]).unwrap()))

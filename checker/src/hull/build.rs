@@ -131,26 +131,33 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
         f64::NEG_INFINITY,
     );
     let mut behind = 0;
-    let mut check = 0.0;
     let mut far2: f64 = 0.0;
-    for s in 0..8 {
-        let sg = |b: u32| if s >> b & 1 == 1 { 1.0 } else { -1.0 };
-        let p: Vector3<f64> = o + ex * sg(0) + ey * sg(1) + ez * sg(2);
+    // The corners first, then their images: the eight divisions are independent.
+    let corners: [Vector3<f64>; 8] = std::array::from_fn(|s| {
+        let sg = |b: usize| if s >> b & 1 == 1 { 1.0 } else { -1.0 };
+        o + ex * sg(0) + ey * sg(1) + ez * sg(2)
+    });
+    for p in &corners {
         far2 = far2.max(p.norm_squared());
-        // A hair in front of the near plane counts as behind it (`Camera::project` rounds).
+        // A hair in front of the near plane counts as behind it (`Camera::project` rounds);
+        // NaN fails the comparison and counts as behind too.
         if p.z.is_nan() || p.z < NEAR_PLANE * (1.0 + 1e-9) {
             behind += 1;
-            continue;
         }
-        let inv = 1.0 / p.z;
-        let (u, v) = (fx * p.x * inv + kcx, fy * p.y * inv + kcy);
-        // NaN or infinity propagates through the sum (`min`/`max` would drop NaN).
-        check += u + v;
-        u0 = u0.min(u);
-        u1 = u1.max(u);
-        v0 = v0.min(v);
-        v1 = v1.max(v);
     }
+    if behind == 0 {
+        for p in &corners {
+            let inv = 1.0 / p.z;
+            let (u, v) = (fx * p.x * inv + kcx, fy * p.y * inv + kcy);
+            u0 = u0.min(u);
+            u1 = u1.max(u);
+            v0 = v0.min(v);
+            v1 = v1.max(v);
+        }
+    }
+    // Every input is finite and every depth positive, so the images are finite; a NaN `min`
+    // and `max` would drop is impossible, and infinities are caught here.
+    let check = u0 + u1 + v0 + v1;
     if behind == 8 {
         // Wholly behind the near plane: unseen, no obstacle seen.
         return Touch {
@@ -160,7 +167,7 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
             all_masked: true,
         };
     }
-    if behind > 0 || !check.is_finite() || far2.is_nan() {
+    if behind > 0 || !check.is_finite() || !far2.is_finite() {
         // Across the near plane, or numbers without meaning: assume everything.
         return Touch {
             obstacle: true,
