@@ -5,15 +5,9 @@ mod common;
 
 use common::*;
 
-/// Figure 5 under the paper's predicate (its cases).
-fn figure5_paper() -> String {
-    FIGURE5.replacen("[checker]\n", "[checker]\nmethod = \"paper\"\n", 1)
-}
-
 #[test]
 fn figure_5_expectations_hold_on_rendered_frames() {
     let paper = figure5_paper();
-    assert!(paper.contains("method = \"paper\""));
     let (dir, path) = write_scenario(&paper);
     let o = argus(&["check", path.to_str().unwrap(), "--json"], dir.path());
     assert_eq!(

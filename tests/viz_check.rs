@@ -30,7 +30,8 @@ fn ones(m: &Mask) -> Vec<(u32, u32)> {
 
 #[test]
 fn overlays_put_each_label_where_the_masks_say() {
-    let (dir, path) = write_scenario(FIGURE5);
+    // The paper's overlay (pseudo-obstacles); the θ-hull's is checked in viz_plan.rs.
+    let (dir, path) = write_scenario(&figure5_paper());
     let out = dir.path().join("viz");
     // One free configuration (case a) and one in collision (case d).
     let configs = [vec![0.7, -0.8, 0.0], vec![-0.7, 0.7, 0.0]];

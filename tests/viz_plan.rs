@@ -69,9 +69,7 @@ fn the_path_is_drawn_into_every_camera_and_the_trajectory_plotted() {
             .collect();
         let mut hits = Mask::new(cam.width(), cam.height());
         for m in &t {
-            let mut h = m.clone();
-            h.and_assign(&scene.cameras[k].occupied);
-            hits.or_assign(&h);
+            hits.or_assign(&overlay_hits(checker, &scene, k, m));
         }
         // The goal's outline (drawn last of the outlines) in the goal colour, the start's
         // outline where the goal's is not in the start colour; intersections on top.
@@ -107,6 +105,23 @@ fn the_path_is_drawn_into_every_camera_and_the_trajectory_plotted() {
             let dimmed = raw.map(|c| (c as f32 * draw::DIM).round() as u8);
             assert_ne!(p, dimmed, "the silhouette shows");
         }
+        // The θ-hull's image shows, teal-tinted, where nothing else is drawn.
+        let mut hull = checker
+            .hull_image(&scene, k)
+            .expect("the default cell uses the θ-hull");
+        for m in &t {
+            hull.and_not_assign(&m.dilate_square(1));
+        }
+        hull.and_not_assign(&scene.cameras[k].obstacle);
+        hull.and_not_assign(&scene.cameras[k].robot.dilate_square(1));
+        let mut tinted = 0;
+        for (x, y) in hull.iter_ones().step_by(7) {
+            let raw = loaded.current_frames[k].get_pixel(x, y).0;
+            let dimmed = raw.map(|c| (c as f32 * draw::DIM).round() as u8);
+            assert_ne!(img.get_pixel(x, y).0, dimmed, "{} ({x}, {y})", cam.name());
+            tinted += 1;
+        }
+        assert!(tinted > 0, "{}: no hull pixel to check", cam.name());
     }
     assert!(checked > 1000, "{checked}");
     let m = png(&out.join("montage.png"));

@@ -335,3 +335,37 @@ fn free_hull_motions_have_no_colliding_configuration() {
     println!("motions: {free} free, {blocked} blocked");
     assert!(free > 10 && blocked > 5);
 }
+
+#[test]
+fn the_hull_image_shows_every_voxel() {
+    let (sc, scene) = hull_scene(5700);
+    let ch = &sc.checker;
+    let hull = scene.hull.as_deref().unwrap();
+    assert!(hull.leaf_count() > 0);
+    for (k, cam) in ch.cameras().iter().enumerate() {
+        let img = ch.hull_image(&scene, k).unwrap();
+        let mut shown = 0;
+        for leaf in hull.grid().leaves() {
+            let (lo, hi) = hull.grid().leaf_box(leaf);
+            let c = nalgebra::center(&lo, &hi);
+            if let Some(p) = cam.project(&c) {
+                let (u, v) = ((p.x + 0.5).floor(), (p.y + 0.5).floor());
+                if u >= 0.0 && v >= 0.0 && u < f64::from(cam.width()) && v < f64::from(cam.height())
+                {
+                    assert!(
+                        img.get(u as u32, v as u32),
+                        "{leaf:?} not shown in {}",
+                        cam.name()
+                    );
+                    shown += 1;
+                }
+            }
+        }
+        assert!(shown > 0 && img.count() > 0);
+    }
+    // Without a hull (the paper's method) there is no hull image.
+    let paper = ch.with_method(Method::Paper);
+    let fg = foreground(ch, &sc.current, &sc.obstacles);
+    let ps = paper.scene_from_foreground(fg, &sc.current).unwrap();
+    assert!(paper.hull_image(&ps, 0).is_none());
+}

@@ -4,7 +4,7 @@
 use anyhow::Result;
 use argus_checker::{Checker, Scene, Verdict};
 use argus_scenarios::LoadedScenario;
-use argus_viz::draw::{COLLISION, CURRENT_ROBOT, FREE, INK, INTERSECTION, OBSTACLE, PSEUDO};
+use argus_viz::draw::{COLLISION, CURRENT_ROBOT, FREE, HULL, INK, INTERSECTION, OBSTACLE, PSEUDO};
 use argus_viz::montage::{Line, line, montage};
 use argus_viz::{StagedDir, overlay};
 
@@ -21,13 +21,15 @@ pub fn file_stem(name: &str) -> String {
         .collect()
 }
 
-/// The colour legend line of the overlays.
-fn legend(path: bool) -> Line {
-    let mut l = vec![
-        ("BLUE OBSTACLE  ".to_string(), OBSTACLE),
-        ("ORANGE PSEUDO-OBSTACLE  ".to_string(), PSEUDO),
-        ("WHITE CURRENT ROBOT  ".to_string(), CURRENT_ROBOT),
-    ];
+/// The colour legend line of the overlays (`hull`: the θ-hull's image instead of P).
+fn legend(path: bool, hull: bool) -> Line {
+    let mut l = vec![("BLUE OBSTACLE  ".to_string(), OBSTACLE)];
+    if hull {
+        l.push(("TEAL THETA-HULL  ".to_string(), HULL));
+    } else {
+        l.push(("ORANGE PSEUDO-OBSTACLE  ".to_string(), PSEUDO));
+    }
+    l.push(("WHITE CURRENT ROBOT  ".to_string(), CURRENT_ROBOT));
     if path {
         l.push(("GREEN START TO YELLOW GOAL  ".into(), FREE));
     } else {
@@ -76,22 +78,40 @@ pub fn verdict_line(checker: &Checker, k: usize, q: &[f64], v: &Verdict) -> Line
     if v.reason == argus_checker::Reason::OutsideWorkspace {
         text.push_str("  OUTSIDE WORKSPACE");
     }
-    text.push_str(&format!(
-        "  O: {}  P: {}",
-        cameras_where(checker, v, |h| h.obstacle),
-        cameras_where(checker, v, |h| h.pseudo)
-    ));
+    match &v.hull {
+        Some(w) => text.push_str(&format!(
+            "  LINK {} MEETS THE HULL AT ({:.2}, {:.2}, {:.2})",
+            checker.robot().links()[w.link].name.to_ascii_uppercase(),
+            w.point.x,
+            w.point.y,
+            w.point.z
+        )),
+        None if v.case.is_some() => text.push_str(&format!(
+            "  O: {}  P: {}",
+            cameras_where(checker, v, |h| h.obstacle),
+            cameras_where(checker, v, |h| h.pseudo)
+        )),
+        None => {}
+    }
     line(text, overlay::verdict_color(v))
 }
 
 fn title(loaded: &LoadedScenario, what: &str) -> Line {
     let c = loaded.checker.cameras().len();
     let theta = loaded.checker.config().theta;
+    let rule = match loaded.checker.config().method {
+        argus_checker::Method::Hull => format!(
+            "THETA-HULL: O IN {}, O/R/UNSEEN IN ALL, PER POINT",
+            c - theta
+        ),
+        argus_checker::Method::Paper => {
+            format!("COLLISION NEEDS O IN {} AND O/P IN ALL", c - theta)
+        }
+    };
     line(
         format!(
-            "ARGUS {what}: {}   C = {c}, THETA = {theta}, COLLISION NEEDS O IN {} AND O/P IN ALL",
-            loaded.scenario.name,
-            c - theta
+            "ARGUS {what}: {}   C = {c}, THETA = {theta}, {rule}",
+            loaded.scenario.name
         ),
         INK,
     )
@@ -111,7 +131,7 @@ pub fn write_check(
         out.write_png(&format!("{}.png", file_stem(cam.name())), &img)?;
         tiles.push((cam.name().to_string(), img));
     }
-    let mut header = vec![title(loaded, "CHECK"), legend(false)];
+    let mut header = vec![title(loaded, "CHECK"), legend(false, scene.hull.is_some())];
     header.extend(
         checked
             .iter()
@@ -141,7 +161,7 @@ pub fn write_plan(
         out.write_png(&format!("{}.png", file_stem(cam.name())), &img)?;
         tiles.push((cam.name().to_string(), img));
     }
-    let mut header = vec![title(loaded, "PLAN"), legend(true)];
+    let mut header = vec![title(loaded, "PLAN"), legend(true, scene.hull.is_some())];
     let mut info = format!(
         "STATUS {}  {} WAYPOINTS",
         status.to_ascii_uppercase(),

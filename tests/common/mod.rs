@@ -101,3 +101,31 @@ pub fn stdout(o: &Output) -> String {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// Figure 5 under the paper's predicate (its cases and pseudo-obstacles).
+pub fn figure5_paper() -> String {
+    let s = FIGURE5.replacen("[checker]\n", "[checker]\nmethod = \"paper\"\n", 1);
+    assert!(s.contains("method = \"paper\""));
+    s
+}
+
+/// What an overlay paints red for a generated robot image `t` in camera `k`: its pixels on
+/// O ∪ P ∪ unseen (paper), or on O ∪ the θ-hull's image (hull).
+pub fn overlay_hits(
+    checker: &argus_checker::Checker,
+    scene: &argus_checker::Scene,
+    k: usize,
+    t: &argus_checker::mask::Mask,
+) -> argus_checker::mask::Mask {
+    let sc = &scene.cameras[k];
+    let avoid = match checker.hull_image(scene, k) {
+        Some(mut h) => {
+            h.or_assign(&sc.obstacle);
+            h
+        }
+        None => sc.occupied.clone(),
+    };
+    let mut hits = t.clone();
+    hits.and_assign(&avoid);
+    hits
+}

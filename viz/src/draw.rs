@@ -17,6 +17,8 @@ pub const CURRENT_ROBOT: [u8; 3] = [255, 255, 255];
 pub const FREE: [u8; 3] = [60, 230, 90];
 /// Outline of a generated robot image of a configuration in collision.
 pub const COLLISION: [u8; 3] = [255, 60, 220];
+/// The image of the θ-hull: what argus believes may be occupied (teal).
+pub const HULL: [u8; 3] = [0, 170, 160];
 /// Pixels a camera cannot vouch for (no source after rectification, noise-suppressed).
 pub const UNSEEN: [u8; 3] = [70, 0, 70];
 /// Background of montages and views.

@@ -2,14 +2,16 @@
 //! dimmed, obstacle pixels O blue, pseudo-obstacle pixels P orange, pixels the camera cannot
 //! vouch for dark purple, the current robot image R outlined white, and generated robot images
 //! T of queried configurations outlined (green when free, magenta in collision) with their
-//! intersections T ∩ (O ∪ P ∪ unseen) red, drawn last.
+//! intersections T ∩ (O ∪ P ∪ unseen) red, drawn last. Under the θ-hull, the hull's image
+//! (teal) takes the place of P, and intersections are those of T with it (the verdict itself
+//! is decided in 3-D).
 
 use argus_checker::mask::Mask;
 use argus_checker::{Checker, Scene, Verdict};
 use image::RgbImage;
 
 use crate::draw::{
-    COLLISION, CURRENT_ROBOT, FREE, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN, blend, dim, fill,
+    COLLISION, CURRENT_ROBOT, FREE, HULL, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN, blend, dim, fill,
     outline,
 };
 use crate::error::{Result, VizError};
@@ -54,8 +56,16 @@ fn scene_layers(checker: &Checker, scene: &Scene, cam: usize, raw: &RgbImage) ->
     let mut unseen = sc.pseudo_or_unseen.clone();
     unseen.and_not_assign(&sc.pseudo);
     fill(&mut img, &unseen, UNSEEN);
-    fill(&mut img, &sc.obstacle, OBSTACLE);
-    fill(&mut img, &sc.pseudo, PSEUDO);
+    match checker.hull_image(scene, cam) {
+        Some(h) => {
+            blend(&mut img, &h, HULL, 0.6);
+            fill(&mut img, &sc.obstacle, OBSTACLE);
+        }
+        None => {
+            fill(&mut img, &sc.obstacle, OBSTACLE);
+            fill(&mut img, &sc.pseudo, PSEUDO);
+        }
+    }
     fill(&mut img, &outline(&sc.robot), CURRENT_ROBOT);
     Ok(img)
 }
@@ -71,7 +81,13 @@ pub fn robot_image_and_hits(
     let sc = scene_camera(checker, scene, cam)?;
     let t = checker.robot_image(cam, q)?;
     let mut hits = t.clone();
-    hits.and_assign(&sc.occupied);
+    match checker.hull_image(scene, cam) {
+        Some(mut h) => {
+            h.or_assign(&sc.obstacle);
+            hits.and_assign(&h);
+        }
+        None => hits.and_assign(&sc.occupied),
+    }
     Ok((t, hits))
 }
 

@@ -148,3 +148,53 @@ impl Checker {
             .collect()
     }
 }
+
+impl Checker {
+    /// The image of the scene's θ-hull in camera `cam`, dilated by its reach: every pixel the
+    /// rectangle of some occupied voxel's corner images (the voxel grown by the reach) touches,
+    /// clipped to the image — what argus believes may be occupied, as that camera sees it.
+    /// `None` without a hull; voxels reaching the near plane are left out of the picture.
+    pub fn hull_image(&self, scene: &Scene, cam: usize) -> Option<crate::mask::Mask> {
+        let hull = scene.hull.as_deref()?;
+        let c = self.cameras.get(cam)?;
+        let (w, h) = (c.width(), c.height());
+        let mut m = crate::mask::Mask::new(w, h);
+        let g = nalgebra::Vector3::repeat(hull.reach());
+        for leaf in hull.grid().leaves() {
+            let (lo, hi) = hull.grid().leaf_box(leaf);
+            let (lo, hi) = (lo - g, hi + g);
+            let mut r = [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ];
+            let mut front = true;
+            for s in 0..8u32 {
+                let p = Point3::new(
+                    if s & 1 == 1 { hi.x } else { lo.x },
+                    if s & 2 == 2 { hi.y } else { lo.y },
+                    if s & 4 == 4 { hi.z } else { lo.z },
+                );
+                match c.project(&p) {
+                    Some(p) => r = [r[0].min(p.x), r[1].min(p.y), r[2].max(p.x), r[3].max(p.y)],
+                    None => front = false,
+                }
+            }
+            let (wf, hf) = (f64::from(w), f64::from(h));
+            let (x0, y0) = ((r[0] + 0.5).floor().max(0.0), (r[1] + 0.5).floor().max(0.0));
+            let (x1, y1) = (
+                (r[2] + 0.5).floor().min(wf - 1.0),
+                (r[3] + 0.5).floor().min(hf - 1.0),
+            );
+            if !front || x0 > x1 || y0 > y1 {
+                continue;
+            }
+            for y in y0 as u32..=y1 as u32 {
+                m.set_span(y, x0 as u32, x1 as u32);
+            }
+        }
+        m.update_bbox();
+        Some(m)
+    }
+}
