@@ -13,7 +13,6 @@ use argus_scenarios::load::placed;
 use argus_scenarios::suite::FP_CLEARANCE;
 use argus_scenarios::truth;
 use nalgebra::{Point3, Vector3};
-use parry3d_f64::query::PointQuery;
 use rand::{RngExt, SeedableRng};
 
 fn library() -> std::path::PathBuf {
