@@ -570,6 +570,7 @@ impl Checker {
     /// under the paper's method.
     pub(crate) fn scene_hull<'s>(&self, scene: &'s Scene) -> Result<Option<&'s ThetaHull>> {
         match self.config.method {
+            Method::Paper if scene.hull.is_some() => Err(CheckerError::SceneForHull),
             Method::Paper => Ok(None),
             Method::Hull => scene
                 .hull

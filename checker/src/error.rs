@@ -46,6 +46,10 @@ pub enum CheckerError {
     /// a checker with the paper's method, or assembled by hand: see `Checker::rebuild_hull`).
     #[error("the scene has no θ-hull but the checker's method is the hull")]
     SceneWithoutHull,
+    /// A scene built for the θ-hull given to a checker using the paper's predicate: it has no
+    /// pseudo-obstacles and, from live frames, no pixel growth.
+    #[error("the scene was built for the θ-hull but the checker's method is the paper's predicate")]
+    SceneForHull,
     /// The θ-hull's voxel grid would be too large for the workspace box.
     #[error(
         "θ-hull of {leaves:.3e} voxels of {voxel_m} m is too large (at most {max:.3e}): raise checker.hull_voxel_m"

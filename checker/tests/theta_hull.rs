@@ -369,3 +369,28 @@ fn the_hull_image_shows_every_voxel() {
     let ps = paper.scene_from_foreground(fg, &sc.current).unwrap();
     assert!(paper.hull_image(&ps, 0).is_none());
 }
+
+#[test]
+fn scenes_belong_to_their_method_and_a_bad_reach_is_an_error() {
+    use argus_checker::CheckerError;
+    let (sc, scene) = hull_scene(5800);
+    let paper = sc.checker.with_method(Method::Paper);
+    let mut s = paper.scratch();
+    let q = random_q(&mut ChaCha8Rng::seed_from_u64(1));
+    assert!(matches!(
+        paper.is_free(&scene, &q, &mut s),
+        Err(CheckerError::SceneForHull)
+    ));
+    let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
+    let paper_scene = paper.scene_from_foreground(fg, &sc.current).unwrap();
+    assert!(matches!(
+        sc.checker.is_free(&paper_scene, &q, &mut s),
+        Err(CheckerError::SceneWithoutHull)
+    ));
+    for bad in [f64::NAN, -0.1, f64::INFINITY] {
+        assert!(
+            sc.checker.theta_hull_with_reach(&scene, bad).is_err(),
+            "{bad}"
+        );
+    }
+}

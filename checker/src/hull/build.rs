@@ -138,7 +138,11 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
         o + ex * sg(0) + ey * sg(1) + ez * sg(2)
     });
     for p in &corners {
-        far2 = far2.max(p.norm_squared());
+        // Comparisons that a NaN fails take the NaN (caught below), unlike `f64::max`.
+        let d2 = p.norm_squared();
+        if d2.is_nan() || d2 > far2 {
+            far2 = d2;
+        }
         // A hair in front of the near plane counts as behind it (`Camera::project` rounds);
         // NaN fails the comparison and counts as behind too.
         if p.z.is_nan() || p.z < NEAR_PLANE * (1.0 + 1e-9) {
@@ -149,14 +153,21 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
         for p in &corners {
             let inv = 1.0 / p.z;
             let (u, v) = (fx * p.x * inv + kcx, fy * p.y * inv + kcy);
-            u0 = u0.min(u);
-            u1 = u1.max(u);
-            v0 = v0.min(v);
-            v1 = v1.max(v);
+            if u.is_nan() || u < u0 {
+                u0 = u;
+            }
+            if u.is_nan() || u > u1 {
+                u1 = u;
+            }
+            if v.is_nan() || v < v0 {
+                v0 = v;
+            }
+            if v.is_nan() || v > v1 {
+                v1 = v;
+            }
         }
     }
-    // Every input is finite and every depth positive, so the images are finite; a NaN `min`
-    // and `max` would drop is impossible, and infinities are caught here.
+    // A NaN or infinite image coordinate reaches one of these (NaN is taken, not dropped).
     let check = u0 + u1 + v0 + v1;
     if behind == 8 {
         // Wholly behind the near plane: unseen, no obstacle seen.

@@ -7,11 +7,12 @@
 //! objects: no obstacle can be inside one). With C cameras and occlusion threshold θ,
 //!
 //! ```text
-//! H = { x in the workspace box : π_j(x) ∈ O_j ∪ R_j ∪ U_j for every camera j,
+//! H = { x in the grown box :      π_j(x) ∈ O_j ∪ R_j ∪ U_j for every camera j,
 //!                                π_j(x) ∈ O_j for at least C − θ cameras }
 //! ```
 //!
-//! A configuration is in collision when the robot at it meets H.
+//! (the grown box: the workspace box grown by its tolerance, and by the reach of a live scene).
+//! A configuration is in collision when the robot at it meets H dilated by the reach.
 //!
 //! **Safety.** Take a point x of an obstacle that is masked in at most θ cameras. Where it is
 //! masked its pixel lies in `R_j` or `U_j`; where it is not, the camera sees the obstacle and

@@ -188,3 +188,40 @@ fn an_empty_hull_frees_everything_inside_the_box() {
     let m = ch.hull_motion(&hull, &[0.0, -1.5], &[0.3, -1.2], &mut s);
     assert!(m.free && m.samples_checked <= 8, "{m:?}");
 }
+
+#[test]
+fn the_reach_dilates_the_hull_also_outside_the_box() {
+    let ch = checker();
+    // One occupied leaf just outside the grown box, beyond the arm's tip at q = (0, 0)
+    // (which reaches x = 1.55 m; the box ends at 1.72 m).
+    let reach = 0.3;
+    let mut grid = ch.empty_hull_grid(reach).unwrap();
+    let p = Point3::new(1.8, 0.0, 0.1);
+    let leaf = grid
+        .leaf_of(&p)
+        .expect("inside the grid grown by the reach");
+    grid.fill(Node {
+        level: 0,
+        index: leaf,
+    });
+    grid.finish();
+    let mut hull = ThetaHull {
+        grid,
+        tolerance_px: 0.0,
+        stats: BuildStats::default(),
+        reach,
+    };
+    let mut s = ch.scratch();
+    let q = [0.0, 0.0];
+    ch.robot().link_poses(&q, &mut s.poses);
+    assert!(
+        !ch.hull_free_at_poses(&hull, false, 0.0, &mut s),
+        "within the reach"
+    );
+    let m = ch.hull_motion(&hull, &[0.4, 0.0], &q, &mut s);
+    assert!(!m.free, "{m:?}");
+    // Without the reach the same voxel is too far.
+    hull.reach = 0.0;
+    ch.robot().link_poses(&q, &mut s.poses);
+    assert!(ch.hull_free_at_poses(&hull, false, 0.0, &mut s));
+}

@@ -97,8 +97,10 @@ impl Checker {
 
     /// Builds the scene from one live frame set: `frames` (one per camera, camera order)
     /// captured around time `now`, the robot at joint state `current`; frames are health-checked
-    /// against `monitor` (which remembers them for the frozen check), and obstacle and
-    /// pseudo-obstacle pixels are grown by [`growth_px`](Self::growth_px)`(reach)`.
+    /// against `monitor` (which remembers them for the frozen check). Under the paper's
+    /// predicate obstacle and pseudo-obstacle pixels are grown by
+    /// [`growth_px`](Self::growth_px)`(reach)`; under the θ-hull the hull is dilated by
+    /// `reach` in 3-D instead (a `reach` that is negative or not finite is then an error).
     ///
     /// # Errors
     ///
@@ -166,7 +168,7 @@ impl Checker {
         if self.config.method == crate::Method::Hull {
             // The θ-hull moves in 3-D: the hull of the frames themselves, dilated by the reach
             // (built over the box grown by it), instead of grown pixels.
-            let reach = if reach.is_nan() { 0.0 } else { reach.max(0.0) };
+            // A reach that is negative or not a number is an error, never a smaller dilation.
             scene.hull = Some(std::sync::Arc::new(
                 self.theta_hull_with_reach(&scene, reach)?,
             ));
