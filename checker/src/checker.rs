@@ -196,7 +196,7 @@ impl Checker {
             levers,
         };
         // The θ-hull's voxels over the box must fit.
-        checker.empty_hull_grid(0.0)?;
+        checker.hull_grid_box(0.0)?;
         Ok((checker, warnings))
     }
 
@@ -412,25 +412,25 @@ impl Checker {
             .into_par_iter()
             .map(|k| self.robot_image_unchecked(k, current))
             .collect();
-        let objects: Vec<Mask> = foreground
-            .iter()
-            .zip(&robot)
-            .enumerate()
-            .map(|(k, (f, r))| {
-                if untrusted_at(k) {
-                    return Mask::full(f.width(), f.height());
-                }
-                let mut o = f.clone();
-                o.and_not_assign(r);
-                o
-            })
-            .collect();
         // The θ-hull needs no reconstruction: every robot pixel counts as possibly hiding an
         // obstacle (the trivially conservative pseudo-obstacle set, which is also what growth
         // between frames spreads).
         let pseudo = if self.config.method == Method::Hull {
             robot.clone()
         } else {
+            let objects: Vec<Mask> = foreground
+                .iter()
+                .zip(&robot)
+                .enumerate()
+                .map(|(k, (f, r))| {
+                    if untrusted_at(k) {
+                        return Mask::full(f.width(), f.height());
+                    }
+                    let mut o = f.clone();
+                    o.and_not_assign(r);
+                    o
+                })
+                .collect();
             self.reconstructor().pseudo_obstacles(
                 &self.cameras,
                 self.depth_maps(),
@@ -841,6 +841,16 @@ impl Checker {
     /// Checks that `scene` was built for these cameras, and replaces a `scratch` made for a
     /// different checker (cheap: a few comparisons).
     pub(crate) fn prepare(&self, scene: &Scene, scratch: &mut QueryScratch) -> Result<()> {
+        self.validate_scene(scene)?;
+        if !self.scratch_fits(scratch) {
+            *scratch = self.scratch();
+        }
+        Ok(())
+    }
+
+    /// Checks that `scene` has this checker's cameras and every mask a query or the θ-hull
+    /// reads has the camera's size (the fields are public).
+    pub(crate) fn validate_scene(&self, scene: &Scene) -> Result<()> {
         if scene.cameras.len() != self.cameras.len() {
             return Err(CheckerError::CameraCountMismatch {
                 what: "scene cameras".into(),
@@ -849,20 +859,19 @@ impl Checker {
             });
         }
         for (sc, c) in scene.cameras.iter().zip(&self.cameras) {
-            let (w, h) = (sc.occupied.width(), sc.occupied.height());
-            if (w, h) != (c.width(), c.height()) {
-                return Err(CheckerError::ImageSize {
-                    what: "scene".into(),
-                    camera: c.name().into(),
-                    width: w,
-                    height: h,
-                    expected_width: c.width(),
-                    expected_height: c.height(),
-                });
+            for m in [&sc.occupied, &sc.obstacle, &sc.robot, &sc.pseudo_or_unseen] {
+                let (w, h) = (m.width(), m.height());
+                if (w, h) != (c.width(), c.height()) {
+                    return Err(CheckerError::ImageSize {
+                        what: "scene".into(),
+                        camera: c.name().into(),
+                        width: w,
+                        height: h,
+                        expected_width: c.width(),
+                        expected_height: c.height(),
+                    });
+                }
             }
-        }
-        if !self.scratch_fits(scratch) {
-            *scratch = self.scratch();
         }
         Ok(())
     }

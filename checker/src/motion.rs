@@ -130,19 +130,59 @@ impl Checker {
         for (f, v) in scratch.forced.iter_mut().zip(&self.views) {
             *f = !v.all_in_front;
         }
-        let mut level = std::mem::take(&mut scratch.intervals);
-        let mut next = std::mem::take(&mut scratch.next_intervals);
         // Start at intervals of at most COARSE_STEPS finest steps: coarser samples, grown by
         // hundreds of pixels, would touch something anyway and only cost time.
-        level.clear();
         let first = (leaves as f64 / COARSE_STEPS).ceil().max(1.0) as usize;
+        let outcome = self.halve(a, b, first, scratch, |s, w| {
+            let (lp, lm) = (px * w, metres * w);
+            checked += 1;
+            if self.free_at_poses(scene, margin + 0.5 * lp, -0.5 * lm, s) {
+                return Interval::Certified;
+            }
+            // Not certified: is the midpoint itself in collision? Then so is the motion,
+            // without refining further (this finds blocked motions early).
+            checked += 1;
+            if (lp <= step && lm <= box_step) || !self.free_at_poses(scene, margin, 0.0, s) {
+                Interval::Blocked
+            } else {
+                Interval::Split
+            }
+        });
+        Ok(result(outcome.is_none(), outcome, checked))
+    }
+}
+
+/// What the test of one interval of a motion found.
+pub(crate) enum Interval {
+    /// No configuration of the interval is in collision.
+    Certified,
+    /// The motion is not free (its midpoint collides, or it cannot be certified).
+    Blocked,
+    /// Not decided: test both halves.
+    Split,
+}
+
+impl Checker {
+    /// Breadth-first halving of the straight motion `a → b` (OMPL's discrete motion validator
+    /// order), from `first` equal intervals: the robot is posed at each interval's midpoint in
+    /// `scratch.poses` and `test(scratch, width)` decides the interval. Returns the parameter
+    /// of the midpoint of a blocked interval, `None` when every interval was certified.
+    pub(crate) fn halve(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        first: usize,
+        scratch: &mut QueryScratch,
+        mut test: impl FnMut(&mut QueryScratch, f64) -> Interval,
+    ) -> Option<f64> {
+        let mut level = std::mem::take(&mut scratch.intervals);
+        let mut next = std::mem::take(&mut scratch.next_intervals);
+        level.clear();
         level.extend((0..first).map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)));
         let mut outcome = None;
         'levels: while !level.is_empty() {
             next.clear();
             for &(t0, t1) in &level {
-                let w = t1 - t0;
-                let (lp, lm) = (px * w, metres * w);
                 let mid = 0.5 * (t0 + t1);
                 for ((q, x), y) in scratch.q.iter_mut().zip(a).zip(b) {
                     *q = x + mid * (y - x);
@@ -150,26 +190,22 @@ impl Checker {
                 let q = std::mem::take(&mut scratch.q);
                 self.robot.link_poses(&q, &mut scratch.poses);
                 scratch.q = q;
-                checked += 1;
-                if self.free_at_poses(scene, margin + 0.5 * lp, -0.5 * lm, scratch) {
-                    continue;
+                match test(scratch, t1 - t0) {
+                    Interval::Certified => {}
+                    Interval::Blocked => {
+                        outcome = Some(mid);
+                        break 'levels;
+                    }
+                    Interval::Split => {
+                        next.push((t0, mid));
+                        next.push((mid, t1));
+                    }
                 }
-                // Not certified: is the midpoint itself in collision? Then so is the motion,
-                // without refining further (this finds blocked motions early).
-                checked += 1;
-                if (lp <= step && lm <= box_step)
-                    || !self.free_at_poses(scene, margin, 0.0, scratch)
-                {
-                    outcome = Some(mid);
-                    break 'levels;
-                }
-                next.push((t0, mid));
-                next.push((mid, t1));
             }
             std::mem::swap(&mut level, &mut next);
         }
         scratch.intervals = level;
         scratch.next_intervals = next;
-        Ok(result(outcome.is_none(), outcome, checked))
+        outcome
     }
 }

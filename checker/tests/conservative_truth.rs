@@ -86,11 +86,7 @@ fn free_motions_have_no_colliding_configuration() {
                 rng.random_range(-1.0..1.0),
                 rng.random_range(-3.0..3.0),
             ];
-            let b = [
-                (a[0] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
-                (a[1] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
-                (a[2] + rng.random_range(-0.5..0.5f64)).clamp(-3.1, 3.1),
-            ];
+            let b = nearby_motion(&mut rng, a);
             let m = ch.check_motion(&scene, &a, &b, &mut s).unwrap();
             if !m.free {
                 blocked += 1;
@@ -98,15 +94,11 @@ fn free_motions_have_no_colliding_configuration() {
             }
             free += 1;
             // Three times denser than the motion check's own samples, offset between them.
-            let dense = 3 * m.samples;
-            for i in 0..=dense {
-                let t = (i as f64 + 0.37) / (dense as f64 + 1.0);
-                let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
-                assert!(
-                    ch.is_free(&scene, &q, &mut s).unwrap(),
-                    "seed {seed}: free motion {a:?} -> {b:?} collides at t = {t}"
-                );
-            }
+            let hit = dense_collision(ch, &scene, &a, &b, 3 * m.samples);
+            assert!(
+                hit.is_none(),
+                "seed {seed}: free motion {a:?} -> {b:?} collides at t = {hit:?}"
+            );
         }
     }
     println!("motions: {free} free, {blocked} blocked");

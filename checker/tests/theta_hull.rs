@@ -52,6 +52,24 @@ fn robot_points(ch: &Checker, q: &[f64], rng: &mut ChaCha8Rng) -> Vec<Point3<f64
     out
 }
 
+/// Sample `k` of a scene's space: even ones uniform in the grown box, odd ones within
+/// `spread` of an obstacle's centre, where the hull lives.
+fn sample_point(
+    rng: &mut ChaCha8Rng,
+    ch: &Checker,
+    obstacles: &[Obstacle],
+    k: usize,
+    spread: f64,
+) -> Point3<f64> {
+    let (lo, hi) = (ch.workspace().grown_min(), ch.workspace().grown_max());
+    if k % 2 == 0 {
+        Point3::from(Vector3::from_fn(|a, _| rng.random_range(lo[a]..hi[a])))
+    } else {
+        let o = &obstacles[rng.random_range(0..obstacles.len())];
+        o.pose * Point3::from(Vector3::from_fn(|_, _| rng.random_range(-spread..spread)))
+    }
+}
+
 #[test]
 fn the_voxel_hull_contains_every_point_of_the_definition() {
     let mut rng = ChaCha8Rng::seed_from_u64(31);
@@ -60,20 +78,9 @@ fn the_voxel_hull_contains_every_point_of_the_definition() {
         let (sc, scene) = hull_scene(5000 + seed);
         let ch = &sc.checker;
         let hull = scene.hull.as_deref().expect("a hull scene has a hull");
-        let (lo, hi) = (ch.workspace().grown_min(), ch.workspace().grown_max());
         // Uniform points, and points near the obstacles where the hull lives.
         for k in 0..20000 {
-            let p = if k % 2 == 0 {
-                Point3::from(Vector3::from_fn(|a, _| rng.random_range(lo[a]..hi[a])))
-            } else {
-                let o = &sc.obstacles[rng.random_range(0..sc.obstacles.len())];
-                o.pose
-                    * Point3::new(
-                        rng.random_range(-0.3..0.3),
-                        rng.random_range(-0.3..0.3),
-                        rng.random_range(-0.3..0.3),
-                    )
-            };
+            let p = sample_point(&mut rng, ch, &sc.obstacles, k, 0.3);
             total += 1;
             if ch.in_theta_hull(&scene, &p) {
                 inside += 1;
@@ -120,19 +127,8 @@ fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
         let fg = foreground(&ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let hull = scene.hull.as_deref().unwrap();
-        let (lo, hi) = (ch.workspace().grown_min(), ch.workspace().grown_max());
         for k in 0..20000 {
-            let p = if k % 2 == 0 {
-                Point3::from(Vector3::from_fn(|a, _| rng.random_range(lo[a]..hi[a])))
-            } else {
-                let o = &sc.obstacles[rng.random_range(0..sc.obstacles.len())];
-                o.pose
-                    * Point3::new(
-                        rng.random_range(-0.4..0.4),
-                        rng.random_range(-0.4..0.4),
-                        rng.random_range(-0.4..0.4),
-                    )
-            };
+            let p = sample_point(&mut rng, &ch, &sc.obstacles, k, 0.4);
             if ch.in_theta_hull(&scene, &p) {
                 inside += 1;
                 let sets = ch.pixel_sets(&scene, &p);
@@ -311,25 +307,18 @@ fn free_hull_motions_have_no_colliding_configuration() {
         let mut s = ch.scratch();
         for _ in 0..20 {
             let a = random_q(&mut rng);
-            let b = [
-                (a[0] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
-                (a[1] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
-                (a[2] + rng.random_range(-0.5..0.5f64)).clamp(-3.1, 3.1),
-            ];
+            let b = nearby_motion(&mut rng, a);
             let m = ch.check_motion(&scene, &a, &b, &mut s).unwrap();
             if !m.free {
                 blocked += 1;
                 continue;
             }
             free += 1;
-            for i in 0..=500 {
-                let t = (f64::from(i) + 0.37) / 501.0;
-                let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
-                assert!(
-                    ch.is_free(&scene, &q, &mut s).unwrap(),
-                    "seed {seed}: free motion {a:?} -> {b:?} collides at t = {t}"
-                );
-            }
+            let hit = dense_collision(ch, &scene, &a, &b, 500);
+            assert!(
+                hit.is_none(),
+                "seed {seed}: free motion {a:?} -> {b:?} collides at t = {hit:?}"
+            );
         }
     }
     println!("motions: {free} free, {blocked} blocked");

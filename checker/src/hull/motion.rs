@@ -20,7 +20,7 @@
 use super::ThetaHull;
 use super::query::cover_hit;
 use crate::checker::{Checker, QueryScratch};
-use crate::motion::MotionCheck;
+use crate::motion::{Interval, MotionCheck};
 
 /// Growth (metres) below which an interval is no longer halved.
 pub const MIN_GROWTH: f64 = 1e-4;
@@ -110,44 +110,24 @@ impl Checker {
         if !(scratch.speed.iter().all(|s| s.is_finite()) && metres.is_finite()) {
             return result(false, None, checked);
         }
-        let mut level = std::mem::take(&mut scratch.intervals);
-        let mut next = std::mem::take(&mut scratch.next_intervals);
-        level.clear();
-        level.push((0.0, 1.0));
-        let mut outcome = None;
-        'levels: while !level.is_empty() {
-            next.clear();
-            for &(t0, t1) in &level {
-                let w = t1 - t0;
-                let mid = 0.5 * (t0 + t1);
-                for ((q, x), y) in scratch.q.iter_mut().zip(a).zip(b) {
-                    *q = x + mid * (y - x);
-                }
-                let q = std::mem::take(&mut scratch.q);
-                self.robot.link_poses(&q, &mut scratch.poses);
-                scratch.q = q;
-                for (g, s) in scratch.grow.iter_mut().zip(&scratch.speed) {
-                    *g = 0.5 * w * s;
-                }
-                checked += 1;
-                if self.hull_free_at_poses(hull, true, -0.5 * metres * w, scratch) {
-                    continue;
-                }
-                checked += 1;
-                if 0.5 * w * max_speed <= MIN_GROWTH
-                    || checked >= MAX_SAMPLES
-                    || !self.hull_free_at_poses(hull, false, 0.0, scratch)
-                {
-                    outcome = Some(mid);
-                    break 'levels;
-                }
-                next.push((t0, mid));
-                next.push((mid, t1));
+        let outcome = self.halve(a, b, 1, scratch, |s, w| {
+            for (g, v) in s.grow.iter_mut().zip(&s.speed) {
+                *g = 0.5 * w * v;
             }
-            std::mem::swap(&mut level, &mut next);
-        }
-        scratch.intervals = level;
-        scratch.next_intervals = next;
+            checked += 1;
+            if self.hull_free_at_poses(hull, true, -0.5 * metres * w, s) {
+                return Interval::Certified;
+            }
+            checked += 1;
+            if 0.5 * w * max_speed <= MIN_GROWTH
+                || checked >= MAX_SAMPLES
+                || !self.hull_free_at_poses(hull, false, 0.0, s)
+            {
+                Interval::Blocked
+            } else {
+                Interval::Split
+            }
+        });
         result(outcome.is_none(), outcome, checked)
     }
 }

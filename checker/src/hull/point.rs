@@ -3,6 +3,7 @@
 use nalgebra::Point3;
 
 use crate::Checker;
+use crate::camera::Camera;
 use crate::scene::{Scene, SceneCamera};
 
 /// Where a 3-D point's image lies in one camera.
@@ -87,6 +88,34 @@ impl Checker {
     }
 }
 
+/// The pixels `x0, y0, x1, y1` (inclusive, not clipped to the image) touched by the rectangle
+/// of the images of the corners of the box `[lo, hi]` grown by `grow` pixels; `None` when a
+/// corner is not in front of the near plane.
+fn pixel_rect(cam: &Camera, lo: &Point3<f64>, hi: &Point3<f64>, grow: f64) -> Option<[f64; 4]> {
+    let mut r = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for s in 0..8u32 {
+        let c = Point3::new(
+            if s & 1 == 1 { hi.x } else { lo.x },
+            if s & 2 == 2 { hi.y } else { lo.y },
+            if s & 4 == 4 { hi.z } else { lo.z },
+        );
+        let p = cam.project(&c)?;
+        r = [r[0].min(p.x), r[1].min(p.y), r[2].max(p.x), r[3].max(p.y)];
+    }
+    let px = |u: f64| (u + 0.5).floor();
+    Some([
+        px(r[0] - grow),
+        px(r[1] - grow),
+        px(r[2] + grow),
+        px(r[3] + grow),
+    ])
+}
+
 impl Checker {
     /// Per camera, what the footprint of the box `[lo, hi]` (its corners' image rectangle grown
     /// by the hull tolerance) touches, by priority: an obstacle pixel, a robot pixel, a pixel
@@ -106,30 +135,9 @@ impl Checker {
                 if everywhere(sc) {
                     return PixelSet::Obstacle;
                 }
-                let mut r = [
-                    f64::INFINITY,
-                    f64::INFINITY,
-                    f64::NEG_INFINITY,
-                    f64::NEG_INFINITY,
-                ];
-                for s in 0..8u32 {
-                    let c = Point3::new(
-                        if s & 1 == 1 { hi.x } else { lo.x },
-                        if s & 2 == 2 { hi.y } else { lo.y },
-                        if s & 4 == 4 { hi.z } else { lo.z },
-                    );
-                    let Some(p) = cam.project(&c) else {
-                        return PixelSet::Unseen;
-                    };
-                    r = [r[0].min(p.x), r[1].min(p.y), r[2].max(p.x), r[3].max(p.y)];
-                }
-                let px = |u: f64| (u + 0.5).floor();
-                let (x0, y0, x1, y1) = (
-                    px(r[0] - tol),
-                    px(r[1] - tol),
-                    px(r[2] + tol),
-                    px(r[3] + tol),
-                );
+                let Some([x0, y0, x1, y1]) = pixel_rect(cam, lo, hi, tol) else {
+                    return PixelSet::Unseen;
+                };
                 let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
                 let outside = !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w - 1.0 && y1 <= h - 1.0);
                 let (x0, x1) = (x0.max(0.0) as u32, x1.min(w - 1.0).max(0.0) as u32);
@@ -162,32 +170,12 @@ impl Checker {
         let g = nalgebra::Vector3::repeat(hull.reach());
         for leaf in hull.grid().leaves() {
             let (lo, hi) = hull.grid().leaf_box(leaf);
-            let (lo, hi) = (lo - g, hi + g);
-            let mut r = [
-                f64::INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::NEG_INFINITY,
-            ];
-            let mut front = true;
-            for s in 0..8u32 {
-                let p = Point3::new(
-                    if s & 1 == 1 { hi.x } else { lo.x },
-                    if s & 2 == 2 { hi.y } else { lo.y },
-                    if s & 4 == 4 { hi.z } else { lo.z },
-                );
-                match c.project(&p) {
-                    Some(p) => r = [r[0].min(p.x), r[1].min(p.y), r[2].max(p.x), r[3].max(p.y)],
-                    None => front = false,
-                }
-            }
-            let (wf, hf) = (f64::from(w), f64::from(h));
-            let (x0, y0) = ((r[0] + 0.5).floor().max(0.0), (r[1] + 0.5).floor().max(0.0));
-            let (x1, y1) = (
-                (r[2] + 0.5).floor().min(wf - 1.0),
-                (r[3] + 0.5).floor().min(hf - 1.0),
-            );
-            if !front || x0 > x1 || y0 > y1 {
+            let Some([x0, y0, x1, y1]) = pixel_rect(c, &(lo - g), &(hi + g), 0.0) else {
+                continue;
+            };
+            let (x0, y0) = (x0.max(0.0), y0.max(0.0));
+            let (x1, y1) = (x1.min(f64::from(w) - 1.0), y1.min(f64::from(h) - 1.0));
+            if x0 > x1 || y0 > y1 {
                 continue;
             }
             for y in y0 as u32..=y1 as u32 {

@@ -31,8 +31,7 @@ impl Checker {
     /// A scene for other cameras, a reach that is negative or not finite, or a box grown so
     /// much that the voxels exceed [`ThetaHull::MAX_LEAVES`].
     pub fn theta_hull_with_reach(&self, scene: &Scene, reach: f64) -> Result<ThetaHull> {
-        let scratch = &mut self.scratch();
-        self.prepare(scene, scratch)?;
+        self.validate_scene(scene)?;
         if !(reach.is_finite() && reach >= 0.0) {
             return Err(CheckerError::InvalidParameter {
                 what: "hull reach".into(),
@@ -82,6 +81,16 @@ impl Checker {
     /// An empty voxel grid over the grown workspace box, grown by `reach` more, at the
     /// configured leaf size.
     pub(crate) fn empty_hull_grid(&self, reach: f64) -> Result<VoxelGrid> {
+        let (lo, hi) = self.hull_grid_box(reach)?;
+        Ok(VoxelGrid::new(lo, hi, self.config.hull_voxel_m))
+    }
+
+    /// The box of [`Checker::empty_hull_grid`], checked to hold at most
+    /// [`ThetaHull::MAX_LEAVES`] voxels (without allocating them).
+    pub(crate) fn hull_grid_box(
+        &self,
+        reach: f64,
+    ) -> Result<(nalgebra::Point3<f64>, nalgebra::Point3<f64>)> {
         let g = nalgebra::Vector3::repeat(reach);
         let (lo, hi) = (
             self.workspace.grown_min() - g,
@@ -98,7 +107,7 @@ impl Checker {
                 max: ThetaHull::MAX_LEAVES,
             });
         }
-        Ok(VoxelGrid::new(lo, hi, size))
+        Ok((lo, hi))
     }
 
     /// Rebuilds `scene.hull` from its images (after they were edited) with the same reach,

@@ -331,3 +331,31 @@ pub fn masked_counts(checker: &Checker, current: &[f64], obstacles: &[Obstacle])
         })
         .collect()
 }
+
+/// A short random motion from `a`, within the planar robot's limits.
+pub fn nearby_motion(rng: &mut impl rand::Rng, a: [f64; 3]) -> [f64; 3] {
+    use rand::RngExt;
+    [
+        (a[0] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
+        (a[1] + rng.random_range(-0.5..0.5f64)).clamp(-1.2, 1.2),
+        (a[2] + rng.random_range(-0.5..0.5f64)).clamp(-3.1, 3.1),
+    ]
+}
+
+/// The first of `n + 1` configurations along `a → b`, offset between the motion check's own
+/// samples, that `checker` does not find free (`None`: all free).
+pub fn dense_collision(
+    checker: &Checker,
+    scene: &argus_checker::Scene,
+    a: &[f64],
+    b: &[f64],
+    n: usize,
+) -> Option<f64> {
+    let mut s = checker.scratch();
+    (0..=n)
+        .map(|i| (i as f64 + 0.37) / (n as f64 + 1.0))
+        .find(|t| {
+            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
+            !checker.is_free(scene, &q, &mut s).unwrap()
+        })
+}
