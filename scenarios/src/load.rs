@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use image::RgbImage;
+use rayon::prelude::*;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use argus_checker::camera::{Camera, CameraInfo, Distortion, Intrinsics as CamIntrinsics};
@@ -12,7 +13,7 @@ use argus_checker::robot::LoadOptions;
 use argus_checker::{Checker, CheckerConfig, CheckerError, GeometrySource, RobotModel, Warning};
 
 use crate::error::{Result, ScenarioError};
-use crate::render::{RenderObject, add_noise, render_view, tessellate};
+use crate::render::{Canvas, Lens, RenderObject, add_noise, tessellate};
 use crate::schema::{
     CameraFrames, CameraOrientation, CameraSection, GeometryKind, Intrinsics, ObjectSection,
     Scenario, ShapeSpec,
@@ -217,13 +218,16 @@ pub fn check_len(path: &Path, field: &str, q: &[f64], robot: &RobotModel) -> Res
 /// Renders camera `cam`'s reference (static objects) and current (static, robot at the
 /// scenario's current configuration, obstacles) frames, with the scenario's noise.
 pub fn render_frames(scenario: &Scenario, checker: &Checker, cam: usize) -> (RgbImage, RgbImage) {
-    let statics = static_objects(scenario);
-    let mut dynamic = statics.clone();
-    dynamic.push(robot_object(checker.robot(), &scenario.robot.current));
+    let mut dynamic = vec![robot_object(checker.robot(), &scenario.robot.current)];
     dynamic.extend(obstacle_objects(&scenario.obstacle));
     let camera = &checker.cameras()[cam];
-    let mut reference = render_view(camera, &statics, BACKGROUND);
-    let mut current = render_view(camera, &dynamic, BACKGROUND);
+    // The static objects once, then the robot and the obstacles over a copy.
+    let mut canvas = Canvas::new(camera, BACKGROUND);
+    let lens = Lens::new(camera, &canvas);
+    canvas.draw(camera, &static_objects(scenario));
+    let mut reference = canvas.image_with(&lens);
+    canvas.draw(camera, &dynamic);
+    let mut current = canvas.image_with(&lens);
     if let Some(r) = &scenario.render {
         add_noise(
             &mut reference,
@@ -367,36 +371,45 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
     let mut checker = checker
         .with_static_geometry(&statics)
         .map_err(checker_err(path, "static"))?;
-    let mut current_frames = Vec::with_capacity(scenario.camera.len());
-    for (k, c) in scenario.camera.iter().enumerate() {
-        let field = format!("camera[{k}]");
-        let (refs, cur) = match &c.frames {
-            CameraFrames::Files { reference, current } => {
-                let refs = reference
-                    .iter()
-                    .enumerate()
-                    .map(|(i, f)| {
-                        read_png(
-                            path,
-                            &format!("{field}.reference[{i}]"),
-                            &scenario.resolve(&dir, f),
-                        )
-                    })
-                    .collect::<Result<Vec<_>>>()?;
-                (
-                    refs,
-                    read_png(
+    // Every camera's frames at once (read, or rendered).
+    let frames: Vec<(Vec<RgbImage>, RgbImage)> = scenario
+        .camera
+        .par_iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let field = format!("camera[{k}]");
+            Ok(match &c.frames {
+                CameraFrames::Files { reference, current } => {
+                    let refs = reference
+                        .iter()
+                        .enumerate()
+                        .map(|(i, f)| {
+                            read_png(
+                                path,
+                                &format!("{field}.reference[{i}]"),
+                                &scenario.resolve(&dir, f),
+                            )
+                        })
+                        .collect::<Result<Vec<_>>>()?;
+                    let cur = read_png(
                         path,
                         &format!("{field}.current"),
                         &scenario.resolve(&dir, current),
-                    )?,
-                )
-            }
-            CameraFrames::Rendered => {
-                let (r, c) = render_frames(&scenario, &checker, k);
-                (vec![r], c)
-            }
-        };
+                    )?;
+                    (refs, cur)
+                }
+                CameraFrames::Rendered => {
+                    let (r, c) = render_frames(&scenario, &checker, k);
+                    (vec![r], c)
+                }
+            })
+        })
+        .collect::<Vec<Result<_>>>()
+        .into_iter()
+        .collect::<Result<_>>()?;
+    let mut current_frames = Vec::with_capacity(frames.len());
+    for (k, (refs, cur)) in frames.into_iter().enumerate() {
+        let field = format!("camera[{k}]");
         checker
             .set_reference(k, &refs)
             .map_err(checker_err(path, format!("{field}.reference")))?;

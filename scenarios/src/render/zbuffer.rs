@@ -19,51 +19,118 @@ pub struct RenderObject {
     pub color: [u8; 3],
 }
 
-struct Canvas {
+/// A depth and colour buffer for one camera, drawn on object by object: the reference and
+/// the current frame of a cell share the static objects, which are drawn once.
+#[derive(Clone, Debug)]
+pub struct Canvas {
     width: usize,
     height: usize,
     margin: f64,
+    background: [u8; 3],
     depth: Vec<f64>,
     color: Vec<[u8; 3]>,
 }
 
+impl Canvas {
+    /// An empty canvas for `cam` over a uniform `background`.
+    pub fn new(cam: &Camera, background: [u8; 3]) -> Self {
+        let margin = distortion_margin(cam);
+        let cw = cam.width() as usize + 2 * margin;
+        let ch = cam.height() as usize + 2 * margin;
+        Canvas {
+            width: cw,
+            height: ch,
+            margin: margin as f64,
+            background,
+            depth: vec![f64::INFINITY; cw * ch],
+            color: vec![background; cw * ch],
+        }
+    }
+
+    /// Draws `objects` (nearest surface wins; on a tie the one drawn first).
+    pub fn draw(&mut self, cam: &Camera, objects: &[RenderObject]) {
+        for o in objects {
+            for t in &o.triangles {
+                draw_triangle(self, cam, t, o.color);
+            }
+        }
+    }
+
+    /// The image `cam` records (distorted, when it has distortion).
+    pub fn image(&self, cam: &Camera) -> RgbImage {
+        self.image_with(&Lens::new(cam, self))
+    }
+
+    /// The image through `lens` (made for this canvas's camera): faster for several images.
+    pub fn image_with(&self, lens: &Lens) -> RgbImage {
+        let Some(index) = &lens.index else {
+            // No distortion: the canvas is the image.
+            let bytes = self.color.iter().flatten().copied().collect();
+            return RgbImage::from_raw(lens.width, lens.height, bytes)
+                .unwrap_or_else(|| RgbImage::new(lens.width, lens.height));
+        };
+        let mut img = RgbImage::new(lens.width, lens.height);
+        for (px, &i) in img.pixels_mut().zip(index) {
+            *px = Rgb(self.color.get(i).copied().unwrap_or(self.background));
+        }
+        img
+    }
+}
+
+/// Per raw pixel of a camera, the canvas pixel it shows (its undistorted position, rounded),
+/// or none (the background): computed once per camera.
+#[derive(Clone, Debug)]
+pub struct Lens {
+    width: u32,
+    height: u32,
+    /// Canvas index per raw pixel, row-major, `usize::MAX` for the background; `None` without
+    /// distortion (the canvas is the image).
+    index: Option<Vec<usize>>,
+}
+
+impl Lens {
+    /// The lens of `cam` onto `canvas` (a canvas made for `cam`).
+    pub fn new(cam: &Camera, canvas: &Canvas) -> Self {
+        let (w, h) = (cam.width(), cam.height());
+        let (cw, ch) = (canvas.width, canvas.height);
+        let distorted = cam.distortion().is_some_and(|d| !d.is_zero());
+        if !distorted && (cw, ch) == (w as usize, h as usize) {
+            return Lens {
+                width: w,
+                height: h,
+                index: None,
+            };
+        }
+        let mut index = Vec::with_capacity(w as usize * h as usize);
+        for y in 0..h {
+            for x in 0..w {
+                let p = if distorted {
+                    cam.undistorted_pixel(x as f64, y as f64)
+                } else {
+                    Point2::new(x as f64, y as f64)
+                };
+                let (cx, cy) = ((p.x + canvas.margin).round(), (p.y + canvas.margin).round());
+                let inside = cx >= 0.0 && cy >= 0.0 && (cx as usize) < cw && (cy as usize) < ch;
+                index.push(if inside {
+                    cy as usize * cw + cx as usize
+                } else {
+                    usize::MAX
+                });
+            }
+        }
+        Lens {
+            width: w,
+            height: h,
+            index: Some(index),
+        }
+    }
+}
+
 /// Renders `objects` as seen by `cam` over a uniform `background`.
 pub fn render_view(cam: &Camera, objects: &[RenderObject], background: [u8; 3]) -> RgbImage {
-    let (w, h) = (cam.width(), cam.height());
-    let margin = distortion_margin(cam);
-    let cw = w as usize + 2 * margin;
-    let ch = h as usize + 2 * margin;
-    let mut canvas = Canvas {
-        width: cw,
-        height: ch,
-        margin: margin as f64,
-        depth: vec![f64::INFINITY; cw * ch],
-        color: vec![background; cw * ch],
-    };
-    for o in objects {
-        for t in &o.triangles {
-            draw_triangle(&mut canvas, cam, t, o.color);
-        }
-    }
-    let mut img = RgbImage::new(w, h);
-    let distorted = cam.distortion().is_some_and(|d| !d.is_zero());
-    for y in 0..h {
-        for x in 0..w {
-            let p = if distorted {
-                cam.undistorted_pixel(x as f64, y as f64)
-            } else {
-                Point2::new(x as f64, y as f64)
-            };
-            let (cx, cy) = ((p.x + canvas.margin).round(), (p.y + canvas.margin).round());
-            let c = if cx >= 0.0 && cy >= 0.0 && (cx as usize) < cw && (cy as usize) < ch {
-                canvas.color[cy as usize * cw + cx as usize]
-            } else {
-                background
-            };
-            img.put_pixel(x, y, Rgb(c));
-        }
-    }
-    img
+    let mut canvas = Canvas::new(cam, background);
+    canvas.draw(cam, objects);
+    canvas.image(cam)
 }
 
 /// Canvas margin (pixels) that covers every raw pixel's undistorted position.
@@ -151,18 +218,18 @@ fn fill(
     let edge = |p: (f64, f64, f64), q: (f64, f64, f64), x: f64, y: f64| {
         (q.0 - p.0) * (y - p.1) - (q.1 - p.1) * (x - p.0)
     };
+    // A pixel is inside when every edge value has the sign of the area (or is zero): the
+    // same pixels as testing the barycentric weights `edge / area` for `< 0`.
+    let inside = |e: f64| if area > 0.0 { e >= 0.0 } else { e <= 0.0 };
     for y in y0 as usize..=y1 as usize {
         let yf = y as f64;
         for x in x0 as usize..=x1 as usize {
             let xf = x as f64;
-            let (w0, w1, w2) = (
-                edge(b, c, xf, yf) / area,
-                edge(c, a, xf, yf) / area,
-                edge(a, b, xf, yf) / area,
-            );
-            if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+            let (e0, e1, e2) = (edge(b, c, xf, yf), edge(c, a, xf, yf), edge(a, b, xf, yf));
+            if !(inside(e0) && inside(e1) && inside(e2)) {
                 continue;
             }
+            let (w0, w1, w2) = (e0 / area, e1 / area, e2 / area);
             let inv_z = w0 * a.2 + w1 * b.2 + w2 * c.2;
             let z = 1.0 / inv_z;
             let i = y * canvas.width + x;
