@@ -82,8 +82,8 @@ pub struct QueryScratch {
     /// Per link: θ-hull motion growth and speed bound.
     pub(crate) grow: Vec<f64>,
     pub(crate) speed: Vec<f64>,
-    /// Sphere-tree traversal stack and piece order of θ-hull queries.
-    pub(crate) stack: Vec<u32>,
+    /// Buffers and piece order of θ-hull queries.
+    pub(crate) hull: crate::hull::query::HullScratch,
     pub(crate) piece_order: Vec<usize>,
 }
 
@@ -266,7 +266,10 @@ impl Checker {
             clean: Vec::with_capacity(self.cameras.len()),
             grow: vec![0.0; self.robot.links().len()],
             speed: vec![0.0; self.robot.links().len()],
-            stack: Vec::with_capacity(256),
+            hull: crate::hull::query::HullScratch {
+                stack: Vec::with_capacity(256),
+                states: vec![0; crate::ThetaHull::scratch_len(self.cameras.len())],
+            },
             piece_order: (0..self.geometry.pieces().len()).collect(),
         }
     }
@@ -532,7 +535,7 @@ impl Checker {
                 &scratch.poses,
                 None,
                 &mut scratch.piece_order,
-                &mut scratch.stack,
+                &mut scratch.hull,
             );
             let (collision, reason) = if inside {
                 (witness.is_some(), Reason::Images)

@@ -95,6 +95,98 @@ fn the_voxel_hull_contains_every_point_of_the_definition() {
     assert!(inside > 1000, "the sample must reach the hull ({inside})");
 }
 
+/// Whether `p` is in the θ-hull with the pixel tolerance: inside the grown box, every
+/// camera's footprint of the point (its pixel grown by the tolerance) touches O, R or U (or
+/// static geometry hides the point), at least C − θ touch O. What the voxels, refined or not,
+/// must keep.
+fn in_tolerance_hull(ch: &Checker, scene: &Scene, p: &Point3<f64>) -> bool {
+    use argus_checker::hull::PixelSet;
+    if !ch.workspace().contains_grown(p, 0.0) {
+        return false;
+    }
+    let exact = ch.pixel_sets(scene, p);
+    let mut obstacle = 0;
+    for (g, e) in ch.footprint_sets(scene, p, p).iter().zip(&exact) {
+        match (g, e) {
+            (PixelSet::Free, PixelSet::Unseen) => {}
+            (PixelSet::Free, _) => return false,
+            (PixelSet::Obstacle, _) => obstacle += 1,
+            _ => {}
+        }
+    }
+    obstacle >= ch.config().needed(ch.cameras().len())
+}
+
+#[test]
+fn refined_queries_keep_every_point_the_tolerance_allows_and_drop_some_voxel_points() {
+    let mut rng = ChaCha8Rng::seed_from_u64(35);
+    let (mut allowed, mut refined_out) = (0usize, 0usize);
+    for seed in 0..10 {
+        let (sc, scene) = hull_scene(7000 + seed);
+        let ch = &sc.checker;
+        let hull = scene.hull.as_deref().unwrap();
+        let grid = hull.grid();
+        for k in 0..20000 {
+            let p = sample_point(&mut rng, ch, &sc.obstacles, k, 0.3);
+            let inside = hull.contains(&p);
+            if in_tolerance_hull(ch, &scene, &p) {
+                allowed += 1;
+                assert!(
+                    inside,
+                    "seed {seed}: {p:?} is allowed by the tolerance but refined out"
+                );
+            }
+            let voxel = grid.leaf_of(&p).is_some_and(|[i, j, k]| grid.leaf(i, j, k));
+            assert!(
+                voxel || !inside,
+                "seed {seed}: {p:?} refined in, voxel empty"
+            );
+            refined_out += usize::from(voxel && !inside);
+        }
+    }
+    println!(
+        "{allowed} points in the tolerance hull, all kept; {refined_out} voxel points refined out"
+    );
+    assert!(allowed > 1000, "the sample must reach the hull ({allowed})");
+    assert!(
+        refined_out > 100,
+        "refinement must tighten the voxels ({refined_out})"
+    );
+}
+
+#[test]
+fn refined_answers_do_not_depend_on_query_order_or_threads() {
+    use rayon::prelude::*;
+    let mut rng = ChaCha8Rng::seed_from_u64(36);
+    let (mut inside, mut total) = (0usize, 0usize);
+    for seed in 0..4 {
+        let (sc, scene) = hull_scene(7100 + seed);
+        let points: Vec<Point3<f64>> = (0..20000)
+            .map(|k| sample_point(&mut rng, &sc.checker, &sc.obstacles, k, 0.3))
+            .collect();
+        // Fresh copies: nothing remembered yet.
+        let fresh = || scene.hull.as_deref().unwrap().clone();
+        let (a, b, c) = (fresh(), fresh(), fresh());
+        let forward: Vec<bool> = points.iter().map(|p| a.contains(p)).collect();
+        let parallel: Vec<bool> = points.par_iter().map(|p| b.contains(p)).collect();
+        let mut backward: Vec<bool> = points.iter().rev().map(|p| c.contains(p)).collect();
+        backward.reverse();
+        assert_eq!(forward, parallel, "seed {seed}");
+        assert_eq!(forward, backward, "seed {seed}");
+        // A copy of a queried hull answers the same.
+        let d = a.clone();
+        assert!(
+            points
+                .iter()
+                .zip(&forward)
+                .all(|(p, f)| d.contains(p) == *f)
+        );
+        inside += forward.iter().filter(|f| **f).count();
+        total += forward.len();
+    }
+    assert!(inside > 100 && inside < total, "{inside} of {total}");
+}
+
 #[test]
 fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
     use argus_checker::geometry::{PlacedShape, Shape};

@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use image::RgbImage;
-use rayon::prelude::*;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rayon::prelude::*;
 
 use argus_checker::camera::{Camera, CameraInfo, Distortion, Intrinsics as CamIntrinsics};
 use argus_checker::geometry::{PlacedShape, Shape, WorkspaceBox};

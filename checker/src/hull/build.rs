@@ -18,6 +18,8 @@
 //! leaves the image touches A. A camera whose obstacle pixels fill its image (an untrusted
 //! camera) counts as seeing an obstacle at every point, in the image or not.
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, Point3, Vector3};
 use rayon::prelude::*;
 
@@ -26,8 +28,9 @@ use super::grid::{Node, VoxelGrid};
 use crate::camera::{Camera, NEAR_PLANE};
 use crate::occlusion::HiddenDepth;
 
-/// One camera's inputs to the build.
-pub(crate) struct CameraSets<'a> {
+/// One camera's inputs to the build (kept by the hull for refining its queries).
+#[derive(Clone)]
+pub(crate) struct CameraSets {
     /// Obstacle pixels O.
     obstacle: AreaTable,
     /// Pixels it cannot vouch are empty: O ∪ R ∪ U.
@@ -35,7 +38,7 @@ pub(crate) struct CameraSets<'a> {
     /// O fills the image: an obstacle is seen at every point, inside the image or not.
     everywhere: bool,
     /// Static occlusion bound, if static geometry can hide points from this camera.
-    hidden: Option<&'a HiddenDepth>,
+    hidden: Option<Arc<HiddenDepth>>,
     /// Optical-from-world rotation and translation.
     rot: Matrix3<f64>,
     trans: Vector3<f64>,
@@ -45,13 +48,31 @@ pub(crate) struct CameraSets<'a> {
     size: (f64, f64),
 }
 
-impl<'a> CameraSets<'a> {
+impl PartialEq for CameraSets {
+    fn eq(&self, o: &Self) -> bool {
+        let hidden = match (&self.hidden, &o.hidden) {
+            (None, None) => true,
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        };
+        hidden
+            && self.obstacle == o.obstacle
+            && self.masked == o.masked
+            && self.everywhere == o.everywhere
+            && self.rot == o.rot
+            && self.trans == o.trans
+            && self.k == o.k
+            && self.size == o.size
+    }
+}
+
+impl CameraSets {
     pub(crate) fn new(
         camera: &Camera,
         obstacle: AreaTable,
         masked: AreaTable,
         everywhere: bool,
-        hidden: Option<&'a HiddenDepth>,
+        hidden: Option<Arc<HiddenDepth>>,
     ) -> Self {
         let iso = camera.optical_from_world();
         let i = camera.intrinsics();
@@ -105,7 +126,7 @@ fn pixels(a: f64, b: f64) -> (f64, f64) {
     (floor(a + 0.5), floor(b + 0.5))
 }
 
-fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touch {
+fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touch {
     if cam.everywhere {
         return Touch {
             obstacle: true,
@@ -207,7 +228,7 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
     let n_o = cam.obstacle.count(a, b, cc, d);
     let n_a = cam.masked.count(a, b, cc, d);
     let mut masked = outside || n_a > 0;
-    if let Some(hidden) = cam.hidden.filter(|_| !masked) {
+    if let Some(hidden) = cam.hidden.as_deref().filter(|_| !masked) {
         // Points static geometry may hide count as unseen.
         let far = far2.sqrt();
         masked = f64::from(hidden.min_in_rect(u0 - tol, v0 - tol, u1 + tol, v1 + tol)) <= far;
@@ -221,7 +242,7 @@ fn touch(cam: &CameraSets<'_>, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> 
 }
 
 /// The verdict on one node.
-enum Decision {
+pub(crate) enum Decision {
     Drop,
     Keep,
     Split,
@@ -255,8 +276,8 @@ fn state_of(t: &Touch) -> u8 {
 
 /// Tests the node `[lo, hi]` in every camera (inheriting the parent's per-camera `parent`
 /// state, writing its own into `out`).
-fn decide(
-    cams: &[CameraSets<'_>],
+pub(crate) fn decide(
+    cams: &[CameraSets],
     needed: usize,
     lo: &Point3<f64>,
     hi: &Point3<f64>,
@@ -290,9 +311,9 @@ fn decide(
 }
 
 /// The fixed inputs of one build.
-struct Job<'a, 'b> {
+struct Job<'a> {
     grid: &'a VoxelGrid,
-    cams: &'a [CameraSets<'b>],
+    cams: &'a [CameraSets],
     needed: usize,
     tol: f64,
 }
@@ -300,11 +321,11 @@ struct Job<'a, 'b> {
 /// Depth-first refinement of `node` (per-camera state `parent`), collecting kept nodes;
 /// `states` holds one camera row per level.
 fn refine(
-    job: &Job<'_, '_>,
+    job: &Job<'_>,
     node: Node,
     parent: &[u8],
     states: &mut [Vec<u8>],
-    kept: &mut Vec<Node>,
+    kept: &mut Vec<(Node, bool)>,
     stats: &mut BuildStats,
 ) {
     let (lo, hi) = job.grid.node_box(node);
@@ -316,9 +337,9 @@ fn refine(
         Decision::Drop => {}
         Decision::Keep => {
             stats.whole += (node.level > 0) as usize;
-            kept.push(node);
+            kept.push((node, false));
         }
-        Decision::Split if node.level == 0 => kept.push(node),
+        Decision::Split if node.level == 0 => kept.push((node, true)),
         Decision::Split => {
             for ch in job.grid.children(node) {
                 refine(job, ch, &mine, states, kept, stats);
@@ -328,10 +349,12 @@ fn refine(
     states[level] = mine;
 }
 
-/// Fills `grid` with the θ-hull of `cams` (`needed` = C − θ) at pixel tolerance `tol`.
+/// Fills `grid` with the θ-hull of `cams` (`needed` = C − θ) at pixel tolerance `tol`. Leaves
+/// kept undecided (some of their points may be outside H) are marked partial, for
+/// [`super::refine::Refiner`].
 pub(crate) fn build(
     grid: &mut VoxelGrid,
-    cams: &[CameraSets<'_>],
+    cams: &[CameraSets],
     needed: usize,
     tol: f64,
 ) -> BuildStats {
@@ -350,8 +373,8 @@ pub(crate) fn build(
             let mut mine = vec![0u8; c];
             match decide(cams, needed, &lo, &hi, tol, parent, &mut mine) {
                 Decision::Drop => {}
-                Decision::Keep => kept.push(*n),
-                Decision::Split if n.level == 0 => kept.push(*n),
+                Decision::Keep => kept.push((*n, false)),
+                Decision::Split if n.level == 0 => kept.push((*n, true)),
                 Decision::Split => {
                     next.extend(grid.children(*n).map(|ch| (ch, mine.clone())));
                 }
@@ -366,7 +389,7 @@ pub(crate) fn build(
         tol,
     };
     let levels = grid.top().level as usize + 1;
-    let parts: Vec<(Vec<Node>, BuildStats)> = frontier
+    let parts: Vec<(Vec<(Node, bool)>, BuildStats)> = frontier
         .par_iter()
         .map(|(n, parent)| {
             let mut k = Vec::new();
@@ -376,14 +399,14 @@ pub(crate) fn build(
             (k, s)
         })
         .collect();
-    for n in kept {
-        grid.fill(n);
+    for (n, partial) in kept {
+        grid.fill(n, partial);
     }
     for (k, s) in parts {
         stats.nodes += s.nodes;
         stats.whole += s.whole;
-        for n in k {
-            grid.fill(n);
+        for (n, partial) in k {
+            grid.fill(n, partial);
         }
     }
     grid.finish();

@@ -65,6 +65,10 @@ pub struct VoxelGrid {
     origin: Point3<f64>,
     size: f64,
     levels: Vec<Level>,
+    /// Leaves kept without proof that all their points are occupied (level-0 layout).
+    partial: Level,
+    /// Per word of `partial`: the partial leaves before it (set by `finish`).
+    partial_rank: Vec<u32>,
     /// Set after the last edit: the pyramid above level 0 is up to date.
     finished: bool,
 }
@@ -98,6 +102,8 @@ impl VoxelGrid {
         VoxelGrid {
             origin: min,
             size,
+            partial: Level::new(dims),
+            partial_rank: Vec::new(),
             levels,
             finished: true,
         }
@@ -151,9 +157,14 @@ impl VoxelGrid {
         (lo, hi)
     }
 
-    /// Marks every leaf of `node` occupied.
-    pub fn fill(&mut self, node: Node) {
+    /// Marks every leaf of `node` occupied; `partial` (a leaf only) marks it kept without proof
+    /// that all of it is occupied.
+    pub fn fill(&mut self, node: Node, partial: bool) {
         self.finished = false;
+        if partial && node.level == 0 {
+            let [i, j, k] = node.index;
+            self.partial.set(i, j, k);
+        }
         let d = self.levels[0].dims;
         let s = 1u32 << node.level;
         let r = [0, 1, 2].map(|a| (node.index[a] * s, ((node.index[a] + 1) * s).min(d[a])));
@@ -166,8 +177,20 @@ impl VoxelGrid {
         }
     }
 
-    /// Brings the pyramid up to date after [`VoxelGrid::fill`]s.
+    /// Brings the pyramid (and the partial leaves' ordinals) up to date after
+    /// [`VoxelGrid::fill`]s.
     pub fn finish(&mut self) {
+        let mut before = 0u32;
+        self.partial_rank = self
+            .partial
+            .bits
+            .iter()
+            .map(|w| {
+                let r = before;
+                before += w.count_ones();
+                r
+            })
+            .collect();
         for l in 1..self.levels.len() {
             let (below, above) = self.levels.split_at_mut(l);
             let (src, dst) = (&below[l - 1], &mut above[0]);
@@ -192,6 +215,33 @@ impl VoxelGrid {
     pub fn leaf(&self, i: u32, j: u32, k: u32) -> bool {
         let l = &self.levels[0];
         i < l.dims[0] && j < l.dims[1] && k < l.dims[2] && l.get(i, j, k)
+    }
+
+    /// Whether occupied leaf `(i, j, k)` was kept without proof that all of it is occupied.
+    pub fn is_partial(&self, leaf: [u32; 3]) -> bool {
+        self.partial_index(leaf).is_some()
+    }
+
+    /// Number of partial leaves.
+    pub fn partial_count(&self) -> usize {
+        self.partial
+            .bits
+            .iter()
+            .map(|w| w.count_ones() as usize)
+            .sum()
+    }
+
+    /// The ordinal of partial leaf `(i, j, k)` among the partial leaves (linear order), if it
+    /// is one.
+    #[inline]
+    pub fn partial_index(&self, [i, j, k]: [u32; 3]) -> Option<usize> {
+        let l = &self.partial;
+        if !(i < l.dims[0] && j < l.dims[1] && k < l.dims[2] && l.get(i, j, k)) {
+            return None;
+        }
+        let n = l.index(i, j, k);
+        let below = l.bits[n / 64] & ((1u64 << (n % 64)) - 1);
+        Some(self.partial_rank[n / 64] as usize + below.count_ones() as usize)
     }
 
     /// The leaf containing `p`, if inside the grid.
@@ -244,6 +294,18 @@ impl VoxelGrid {
     /// Leaves are reached only through set pyramid cells, so the answer is exact for leaves.
     #[inline]
     pub fn sphere_hit(&self, c: &Point3<f64>, r: f64) -> Option<[u32; 3]> {
+        self.sphere_find(c, r, &mut Some)
+    }
+
+    /// The first `f(leaf)` that is `Some`, over the occupied leaves within `r` of `c` (closed),
+    /// in an unspecified order.
+    #[inline]
+    pub fn sphere_find<T>(
+        &self,
+        c: &Point3<f64>,
+        r: f64,
+        f: &mut impl FnMut([u32; 3]) -> Option<T>,
+    ) -> Option<T> {
         debug_assert!(self.finished, "VoxelGrid::finish not called after fill");
         // Rounding in the box coordinates: count a hair more as touching.
         let r = r + 1e-9 * (1.0 + r);
@@ -273,7 +335,7 @@ impl VoxelGrid {
                         level: level as u8,
                         index: [i, j, k],
                     };
-                    if let Some(hit) = self.descend(n, c, r2) {
+                    if let Some(hit) = self.descend(n, c, r2, f) {
                         return Some(hit);
                     }
                 }
@@ -282,7 +344,13 @@ impl VoxelGrid {
         None
     }
 
-    fn descend(&self, node: Node, c: &Point3<f64>, r2: f64) -> Option<[u32; 3]> {
+    fn descend<T>(
+        &self,
+        node: Node,
+        c: &Point3<f64>,
+        r2: f64,
+        f: &mut impl FnMut([u32; 3]) -> Option<T>,
+    ) -> Option<T> {
         let [i, j, k] = node.index;
         if !self.levels[node.level as usize].get(i, j, k) {
             return None;
@@ -305,7 +373,7 @@ impl VoxelGrid {
             return None;
         }
         if node.level == 0 {
-            return Some(node.index);
+            return f(node.index);
         }
         let l = node.level as usize - 1;
         let dl = self.levels[l].dims;
@@ -316,7 +384,7 @@ impl VoxelGrid {
                     level: l as u8,
                     index: ci,
                 };
-                if let Some(hit) = self.descend(n, c, r2) {
+                if let Some(hit) = self.descend(n, c, r2, f) {
                     return Some(hit);
                 }
             }
@@ -350,10 +418,13 @@ mod tests {
         let mut g = grid();
         assert_eq!(g.dims(), [40, 21, 14]);
         assert_eq!(g.top().level, 6);
-        g.fill(Node {
-            level: 2,
-            index: [9, 5, 3],
-        });
+        g.fill(
+            Node {
+                level: 2,
+                index: [9, 5, 3],
+            },
+            false,
+        );
         g.finish();
         // Level-2 cell 5 of 21 rows: leaves 20 (only one row left).
         assert_eq!(g.count(), 8); // 4 x 1 x 2 leaves
@@ -375,10 +446,13 @@ mod tests {
             let i = (rnd() * 40.0) as u32;
             let j = (rnd() * 21.0) as u32;
             let k = (rnd() * 14.0) as u32;
-            g.fill(Node {
-                level: 0,
-                index: [i, j, k],
-            });
+            g.fill(
+                Node {
+                    level: 0,
+                    index: [i, j, k],
+                },
+                false,
+            );
         }
         g.finish();
         for _ in 0..3000 {
@@ -397,5 +471,52 @@ mod tests {
                 assert!(g.leaf(l[0], l[1], l[2]));
             }
         }
+    }
+
+    #[test]
+    fn partial_leaves_are_numbered_in_linear_order() {
+        let mut g = grid();
+        let mut s = 7u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..400 {
+            let index = [
+                (rnd() * 40.0) as u32,
+                (rnd() * 21.0) as u32,
+                (rnd() * 14.0) as u32,
+            ];
+            g.fill(Node { level: 0, index }, rnd() < 0.5);
+        }
+        // A whole block over some of them: still partial where marked.
+        g.fill(
+            Node {
+                level: 1,
+                index: [3, 2, 1],
+            },
+            false,
+        );
+        g.finish();
+        let mut next = 0;
+        for k in 0..14 {
+            for j in 0..21 {
+                for i in 0..40 {
+                    match g.partial_index([i, j, k]) {
+                        Some(n) => {
+                            assert_eq!(n, next, "leaf {i} {j} {k}");
+                            assert!(g.leaf(i, j, k) && g.is_partial([i, j, k]));
+                            next += 1;
+                        }
+                        None => assert!(!g.is_partial([i, j, k])),
+                    }
+                }
+            }
+        }
+        assert_eq!(next, g.partial_count());
+        assert!(next > 100, "{next}");
+        assert_eq!(g.partial_index([40, 0, 0]), None);
     }
 }

@@ -41,6 +41,7 @@ pub mod point;
 pub(crate) mod query;
 #[cfg(test)]
 mod query_tests;
+mod refine;
 mod scene;
 #[cfg(test)]
 mod tests;
@@ -66,12 +67,71 @@ pub struct ThetaHull {
     tolerance_px: f64,
     stats: BuildStats,
     reach: f64,
+    /// The build's per-camera tables, for refining queries inside partial leaves (`None`: no
+    /// refinement, every occupied leaf counts whole).
+    refiner: Option<refine::Refiner>,
 }
 
 impl ThetaHull {
     /// Most leaf voxels a hull may have (a larger grid is refused at set-up: 2³⁰ bits are
     /// 128 MiB per level 0).
     pub const MAX_LEAVES: f64 = (1u64 << 30) as f64;
+
+    /// Queries with a sphere larger than this many leaf edges (radius) take partial leaves
+    /// whole: refining pays only for spheres about a leaf's size.
+    pub const REFINE_MAX_RADIUS: f64 = 2.0;
+
+    /// An occupied point within `r` of `c` (closed), if any: the centre of the leaf met, or,
+    /// inside a partial leaf, of a sub-box the build's tests keep (see [`refine`]); `None`
+    /// proves the sphere misses H. Returns the leaf and that point. `states`: scratch of at
+    /// least [`ThetaHull::scratch_len`] bytes.
+    #[inline]
+    pub(crate) fn sphere_hit(
+        &self,
+        c: &Point3<f64>,
+        r: f64,
+        states: &mut [u8],
+    ) -> Option<([u32; 3], Point3<f64>)> {
+        let grid = &self.grid;
+        let refiner = self
+            .refiner
+            .as_ref()
+            .filter(|_| r <= Self::REFINE_MAX_RADIUS * grid.leaf_size());
+        // The grid's rounding allowance, for the sub-boxes too.
+        let rr = r + 1e-9 * (1.0 + r);
+        let r2 = rr * rr;
+        grid.sphere_find(c, r, &mut |leaf| {
+            let (lo, hi) = grid.leaf_box(leaf);
+            let (Some(f), Some(ordinal)) = (refiner, grid.partial_index(leaf)) else {
+                return Some((leaf, nalgebra::center(&lo, &hi)));
+            };
+            let mut word = f.word(ordinal, &lo, &hi, states);
+            while word != 0 {
+                let b = word.trailing_zeros();
+                word &= word - 1;
+                let idx = [
+                    b % refine::SUB,
+                    b / refine::SUB % refine::SUB,
+                    b / (refine::SUB * refine::SUB),
+                ];
+                let (slo, shi) = refine::sub_box(&lo, &hi, idx, refine::SUB);
+                if refine::box_distance2(&slo, &shi, c) <= r2 {
+                    return Some((leaf, nalgebra::center(&slo, &shi)));
+                }
+            }
+            None
+        })
+    }
+
+    /// Cameras of the refinement's tables (0 without refinement).
+    pub(crate) fn refiner_cameras(&self) -> usize {
+        self.refiner.as_ref().map_or(0, |f| f.cameras())
+    }
+
+    /// Bytes of scratch [`ThetaHull::sphere_hit`] needs for `cameras` cameras.
+    pub(crate) fn scratch_len(cameras: usize) -> usize {
+        4 * cameras
+    }
 
     /// The voxels.
     pub fn grid(&self) -> &VoxelGrid {
@@ -98,12 +158,12 @@ impl ThetaHull {
         self.grid.count()
     }
 
-    /// Whether the voxel containing `p` is occupied (false outside the grid; the reach is not
-    /// applied).
+    /// Whether `p` lies in the hull as queries see it: in (or on the boundary of) an occupied
+    /// leaf that is whole, or in a kept sub-box of a partial one (the reach is not applied).
+    /// Allocates a little scratch: for tests and pictures, not for hot paths.
     pub fn contains(&self, p: &Point3<f64>) -> bool {
-        self.grid
-            .leaf_of(p)
-            .is_some_and(|[i, j, k]| self.grid.leaf(i, j, k))
+        let mut states = vec![0; Self::scratch_len(self.refiner_cameras())];
+        self.sphere_hit(p, 0.0, &mut states).is_some()
     }
 
     /// Volume of the occupied voxels, m³.

@@ -65,7 +65,7 @@ impl Checker {
             &scratch.poses,
             grow,
             &mut scratch.piece_order,
-            &mut scratch.stack,
+            &mut scratch.hull,
         )
         .is_none()
     }

@@ -5,6 +5,14 @@ use nalgebra::{Isometry3, Point3};
 use super::ThetaHull;
 use super::cover::RobotCover;
 
+/// Reused buffers of θ-hull queries: the sphere-tree stack and the refinement's per-camera
+/// states.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct HullScratch {
+    pub(crate) stack: Vec<u32>,
+    pub(crate) states: Vec<u8>,
+}
+
 /// Where the robot meets the θ-hull.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HullWitness {
@@ -14,21 +22,28 @@ pub struct HullWitness {
     pub piece: usize,
     /// The hull voxel met.
     pub voxel: [u32; 3],
-    /// That voxel's centre.
+    /// A point of H's cover there: the voxel's centre, or the centre of the sub-box of it that
+    /// the refined query kept.
     pub point: Point3<f64>,
 }
 
 /// The first piece (in `order`, moved to the front when it hits) whose cover at `poses`,
 /// each sphere grown by its link's `grow` (metres) and by the hull's reach, meets an occupied
-/// voxel of `hull`. `stack` is reused (no allocation once grown).
+/// voxel of `hull` (inside a partial leaf, a kept sub-box of it). `scratch` is reused (no
+/// allocation once grown).
 pub(crate) fn cover_hit(
     cover: &RobotCover,
     hull: &ThetaHull,
     poses: &[Isometry3<f64>],
     grow: Option<&[f64]>,
     order: &mut [usize],
-    stack: &mut Vec<u32>,
+    scratch: &mut HullScratch,
 ) -> Option<HullWitness> {
+    let HullScratch { stack, states } = scratch;
+    let need = ThetaHull::scratch_len(hull.refiner_cameras());
+    if states.len() < need {
+        states.resize(need, 0);
+    }
     let grid = hull.grid();
     if grid.count_is_zero() {
         return None;
@@ -44,17 +59,16 @@ pub(crate) fn cover_hit(
         while let Some(i) = stack.pop() {
             let s = &pc.nodes[i as usize];
             let c = pose * s.centre;
-            let Some(voxel) = grid.sphere_hit(&c, s.radius + g) else {
+            let Some((voxel, point)) = hull.sphere_hit(&c, s.radius + g, states) else {
                 continue;
             };
             if s.is_leaf() {
                 order[..=n].rotate_right(1);
-                let (lo, hi) = grid.leaf_box(voxel);
                 return Some(HullWitness {
                     link: pc.link,
                     piece: k,
                     voxel,
-                    point: nalgebra::center(&lo, &hi),
+                    point,
                 });
             }
             stack.extend(s.children().map(|c| c as u32));

@@ -61,7 +61,7 @@ fn random_hull(ch: &Checker, rng: &mut Lcg, clusters: usize) -> ThetaHull {
     for _ in 0..clusters {
         let level = (rng.next() * 2.0) as u8;
         let index = [0, 1, 2].map(|a| (rng.next() * f64::from(d[a] >> level)) as u32);
-        grid.fill(Node { level, index });
+        grid.fill(Node { level, index }, false);
     }
     grid.finish();
     ThetaHull {
@@ -69,6 +69,7 @@ fn random_hull(ch: &Checker, rng: &mut Lcg, clusters: usize) -> ThetaHull {
         tolerance_px: 0.0,
         stats: BuildStats::default(),
         reach: 0.0,
+        refiner: None,
     }
 }
 
@@ -200,16 +201,20 @@ fn the_reach_dilates_the_hull_also_outside_the_box() {
     let leaf = grid
         .leaf_of(&p)
         .expect("inside the grid grown by the reach");
-    grid.fill(Node {
-        level: 0,
-        index: leaf,
-    });
+    grid.fill(
+        Node {
+            level: 0,
+            index: leaf,
+        },
+        false,
+    );
     grid.finish();
     let mut hull = ThetaHull {
         grid,
         tolerance_px: 0.0,
         stats: BuildStats::default(),
         reach,
+        refiner: None,
     };
     let mut s = ch.scratch();
     let q = [0.0, 0.0];

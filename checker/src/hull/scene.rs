@@ -9,6 +9,7 @@ use super::area::AreaTable;
 use super::build::{CameraSets, build};
 use super::grid::VoxelGrid;
 use super::point::everywhere;
+use super::refine::Refiner;
 use crate::scene::Scene;
 use crate::{Checker, CheckerError, Result};
 
@@ -54,7 +55,7 @@ impl Checker {
                 )
             })
             .collect();
-        let cams: Vec<CameraSets<'_>> = tables
+        let cams: Vec<CameraSets> = tables
             .into_iter()
             .enumerate()
             .map(|(k, (obstacle, masked, everywhere))| {
@@ -63,18 +64,20 @@ impl Checker {
                     obstacle,
                     masked,
                     everywhere,
-                    self.hidden[k].as_deref(),
+                    self.hidden[k].clone(),
                 )
             })
             .collect();
         let tolerance_px = self.config.hull_tolerance();
         let needed = self.config.needed(self.cameras.len());
         let stats = build(&mut grid, &cams, needed, tolerance_px);
+        let partial = grid.partial_count();
         Ok(ThetaHull {
             grid,
             tolerance_px,
             stats,
             reach,
+            refiner: Some(Refiner::new(cams, needed, tolerance_px, partial)),
         })
     }
 
@@ -175,7 +178,7 @@ impl Checker {
                 &scratch.poses,
                 None,
                 &mut one,
-                &mut scratch.stack,
+                &mut scratch.hull,
             )
             .is_some()
             {
