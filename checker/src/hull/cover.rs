@@ -111,7 +111,7 @@ fn principal_box(vertices: &[Point3<f64>]) -> Obb {
 }
 
 impl RobotCover {
-    /// Leaf boxes of at most `leaf` metres per side (or a 32nd of the piece's longest side,
+    /// Leaf boxes of at most `leaf` metres per side (or a 64th of the piece's longest side,
     /// when larger) for every piece of `geometry` (`links`:
     /// number of robot links).
     pub fn new(geometry: &RobotGeometry, links: usize, leaf: f64) -> Self {
@@ -122,8 +122,9 @@ impl RobotCover {
             .map(|lp| {
                 let p = &lp.piece;
                 let obb = principal_box(&p.vertices);
-                // At most 32 leaf boxes along the piece's longest side (memory).
-                let leaf = leaf.max(obb.half.max() * 2.0 / 32.0);
+                // At most 64 leaf boxes along the piece's longest side (memory: at most 64³
+                // leaves per piece).
+                let leaf = leaf.max(obb.half.max() * 2.0 / 64.0);
                 let (bc, br) = p.bounding_sphere;
                 let mut nodes = vec![CoverSphere {
                     centre: bc,

@@ -141,7 +141,7 @@ fn leaf_spheres_cover_every_point_of_every_piece() {
                     .iter()
                     .map(|f| f.normal.dot(&s.centre.coords) - f.offset)
                     .fold(f64::NEG_INFINITY, f64::max);
-                let eff = leaf.max(2.0 * lp.piece.bounding_sphere.1 / 32.0);
+                let eff = leaf.max(2.0 * lp.piece.bounding_sphere.1 / 64.0);
                 assert!(
                     out + s.radius <= 3.0f64.sqrt() * eff * 1.0001,
                     "excess {out} + {}",
