@@ -53,6 +53,22 @@ fn predicate(c: &mut Criterion) {
             black_box(l.checker.check(&scene, &configs[k], &mut s).unwrap())
         })
     });
+    // A mesh robot: its pieces' vertex counts bounded whatever the meshes' triangle counts.
+    let mut m = load("ur5_mesh");
+    m.checker = m.checker.with_method(argus_checker::Method::Paper);
+    let mesh_scene = m.scene().unwrap();
+    let mesh_configs = random_configs(&m, 1024);
+    let mut ms = m.checker.scratch();
+    c.bench_function("predicate/is_free (ur5_mesh, random q)", |b| {
+        b.iter(|| {
+            k = (k + 1) % mesh_configs.len();
+            black_box(
+                m.checker
+                    .is_free(&mesh_scene, &mesh_configs[k], &mut ms)
+                    .unwrap(),
+            )
+        })
+    });
     let plan = l.scenario.plan.clone().unwrap();
     c.bench_function("motion/check_motion start->goal (default cell)", |b| {
         b.iter(|| {

@@ -2,7 +2,8 @@
 //!
 //! Every shape becomes one or more [`ConvexPiece`]s that *contain* it (circumscribed, never
 //! inscribed): boxes exactly, cylinders as prisms over a circumscribed polygon, spheres and
-//! capsules as hulls of circumscribed icospheres, meshes as their convex hull. Containment
+//! capsules as hulls of circumscribed icospheres, meshes as their convex hull (a large hull as
+//! an outer polytope of it with a bounded number of vertices, see `bounded`). Containment
 //! is what makes every silhouette downstream conservative.
 
 use std::sync::OnceLock;
@@ -11,6 +12,8 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::shape::{PlacedShape, Shape};
 use crate::{CheckerError, Result};
+
+pub mod bounded;
 
 /// Sides of the polygon circumscribing a cylinder's circle.
 pub const CYLINDER_SIDES: usize = 12;
@@ -58,7 +61,7 @@ impl ConvexPiece {
                 let h = Vector3::new(0.0, 0.0, 0.5 * length);
                 vec![sphere_hull(*radius, &[h, -h])?]
             }
-            Shape::Mesh(mesh) => vec![hull_piece(&mesh.vertices)?],
+            Shape::Mesh(mesh) => vec![bounded::bounded_hull(&mesh.vertices)?],
         };
         Ok(local
             .into_iter()
