@@ -78,8 +78,10 @@ impl ThetaHull {
     pub const MAX_LEAVES: f64 = (1u64 << 30) as f64;
 
     /// Queries with a sphere larger than this many leaf edges (radius) take partial leaves
-    /// whole: refining pays only for spheres about a leaf's size.
-    pub const REFINE_MAX_RADIUS: f64 = 2.0;
+    /// whole: refining a large sphere searches every leaf it reaches. Motion checks grow
+    /// spheres by their interval's travel; at 4 leaf edges the shortcut of the default cell's
+    /// path costs least (2: +50 %, 16: +20 %).
+    pub const REFINE_MAX_RADIUS: f64 = 4.0;
 
     /// An occupied point within `r` of `c` (closed), if any: the centre of the leaf met, or,
     /// inside a partial leaf, of a sub-box the build's tests keep (see [`refine`]); `None`

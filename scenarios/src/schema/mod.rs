@@ -138,7 +138,8 @@ impl Scenario {
             plan.validate(&r)?;
         }
         for (i, c) in self.check.iter().enumerate() {
-            c.validate(&format!("check[{i}]"), &r)?;
+            let paper = self.checker.method == params::MethodKind::Paper;
+            c.validate(&format!("check[{i}]"), &r, paper)?;
         }
         self.validate_dynamic(&r)?;
         let obstacles: Vec<Option<&str>> =

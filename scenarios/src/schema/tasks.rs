@@ -123,10 +123,12 @@ impl CheckCase {
 }
 
 impl CheckSection {
-    /// Checks `q` and that `case` agrees with `collision`; `prefix` is e.g. `check[3]`.
-    pub(crate) fn validate(&self, prefix: &str, r: &Rules<'_>) -> Result<()> {
+    /// Checks `q` and, under the paper's method (`paper`), that `case` agrees with
+    /// `collision`; `prefix` is e.g. `check[3]`. Under the θ-hull `collision` is the hull's
+    /// verdict and `case` the paper's, which may differ either way.
+    pub(crate) fn validate(&self, prefix: &str, r: &Rules<'_>, paper: bool) -> Result<()> {
         r.all_finite(&format!("{prefix}.q"), &self.q)?;
-        if let Some(case) = self.case {
+        if let Some(case) = self.case.filter(|_| paper) {
             r.ensure(
                 case.is_collision() == self.collision,
                 &format!("{prefix}.case"),
@@ -235,7 +237,7 @@ mod tests {
     }
 
     #[test]
-    fn case_must_agree_with_verdict() {
+    fn case_must_agree_with_verdict_under_the_paper() {
         let r = Rules::new(Path::new("s.toml"));
         let c = CheckSection {
             q: vec![0.0],
@@ -243,11 +245,13 @@ mod tests {
             case: Some(CheckCase::A),
         };
         assert!(
-            c.validate("check[2]", &r)
+            c.validate("check[2]", &r, true)
                 .unwrap_err()
                 .to_string()
                 .contains("check[2].case")
         );
+        // Under the θ-hull `collision` is the hull's verdict.
+        assert!(c.validate("check[2]", &r, false).is_ok());
         let p = PlanSection {
             start: vec![],
             goal: vec![],

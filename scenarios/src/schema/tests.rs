@@ -371,8 +371,12 @@ fn value_ranges_name_the_field() {
     assert!(e.contains("checker.theta"), "{e}");
     let e = err(&FULL.replace("min = [-1.0, -1.0, 0.0]", "min = [-1.0, -1.0, 3.0]"));
     assert!(e.contains("workspace.max") && e.contains("z:"), "{e}");
-    let e = err(&FULL.replace("case = \"c\"", "case = \"a\""));
+    // Under the paper's method a case contradicting `collision` is refused; under the θ-hull
+    // `collision` is the hull's verdict, which may differ from the paper's case.
+    let paper = FULL.replace("min_blob_px = 4", "min_blob_px = 4\nmethod = \"paper\"");
+    let e = err(&paper.replace("case = \"c\"", "case = \"a\""));
     assert!(e.contains("check[0].case"), "{e}");
+    assert!(parse_scenario(&FULL.replace("case = \"c\"", "case = \"a\""), path()).is_ok());
     let e = err(&FULL.replace("q = [0.0, 0.0]", "q = [0.0]"));
     assert!(e.contains("check[1].q"), "{e}");
     let e = err(&FULL.replace("v_max = 1.6", "v_max = 0"));
