@@ -92,6 +92,8 @@ pub struct QueryScratch {
 pub struct Checker {
     pub(crate) robot: RobotModel,
     pub(crate) geometry: RobotGeometry,
+    /// The same geometry with every mesh's exact hull: the robot images of scenes.
+    pub(crate) image_geometry: RobotGeometry,
     pub(crate) cameras: Vec<Camera>,
     pub(crate) rectifiers: Vec<Rectifier>,
     pub(crate) unseen: Vec<Mask>,
@@ -160,6 +162,7 @@ impl Checker {
             }
         }
         let geometry = RobotGeometry::new(&robot, config.geometry)?;
+        let image_geometry = RobotGeometry::exact(&robot, config.geometry)?;
         let motion_bounds = robot.motion_bounds(config.geometry);
         let rectifiers: Vec<Rectifier> = cameras.iter().map(Rectifier::new).collect();
         let unseen = rectifiers.iter().map(|r| r.valid().complement()).collect();
@@ -178,6 +181,7 @@ impl Checker {
         let checker = Checker {
             robot,
             geometry,
+            image_geometry,
             cameras,
             rectifiers,
             unseen,
@@ -481,10 +485,12 @@ impl Checker {
     fn robot_image_unchecked(&self, cam: usize, q: &[f64]) -> Mask {
         let mut poses = Vec::new();
         self.robot.link_poses(q, &mut poses);
-        let mut s = self.scratch();
+        let mut s = self.image_geometry.scratch();
         let half = 0.5 + self.config.robot_margin_px as f64;
-        self.geometry
-            .mask(&self.cameras[cam], &poses, half, &mut s.silhouette)
+        // Exact hulls: a larger image would turn obstacle pixels next to the robot into robot
+        // pixels (masked) and weaken the θ assumption.
+        self.image_geometry
+            .mask(&self.cameras[cam], &poses, half, &mut s)
             .0
     }
 

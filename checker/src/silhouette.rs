@@ -36,11 +36,21 @@ impl RobotGeometry {
     /// with geometry of the other kind only, or no `source` geometry at all
     /// ([`RobotModel::check_geometry`]).
     pub fn new(robot: &RobotModel, source: GeometrySource) -> Result<Self> {
+        Self::compiled(robot, source, true)
+    }
+
+    /// [`RobotGeometry::new`] with every mesh's exact convex hull (no bounded outer polytope):
+    /// the robot image a scene masks obstacle pixels with must not grow beyond it.
+    pub fn exact(robot: &RobotModel, source: GeometrySource) -> Result<Self> {
+        Self::compiled(robot, source, false)
+    }
+
+    fn compiled(robot: &RobotModel, source: GeometrySource, bound: bool) -> Result<Self> {
         robot.check_geometry(source)?;
         let mut pieces = Vec::new();
         for (link, shape) in robot.shapes(source) {
             let name = &robot.links()[link].name;
-            for piece in compile(shape).map_err(|e| match e {
+            for piece in compile(shape, bound).map_err(|e| match e {
                 CheckerError::InvalidParameter {
                     what,
                     value,
@@ -507,8 +517,12 @@ pub(crate) fn sphere_image_rect(
     ])
 }
 
-fn compile(shape: &PlacedShape) -> Result<Vec<ConvexPiece>> {
-    ConvexPiece::from_placed(shape)
+fn compile(shape: &PlacedShape, bound: bool) -> Result<Vec<ConvexPiece>> {
+    if bound {
+        ConvexPiece::from_placed(shape)
+    } else {
+        ConvexPiece::from_placed_exact(shape)
+    }
 }
 
 /// Cameras whose hull sort orders a scratch remembers per piece (a cache: a miss costs a full

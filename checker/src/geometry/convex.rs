@@ -51,8 +51,21 @@ pub struct ConvexPiece {
 }
 
 impl ConvexPiece {
-    /// The pieces that together contain `placed` (in the parent frame of `placed.origin`).
+    /// The pieces that together contain `placed` (in the parent frame of `placed.origin`); a
+    /// mesh with a large hull as a bounded outer polytope of it (see [`bounded`]), for queries
+    /// whose cost grows with the vertices.
     pub fn from_placed(placed: &PlacedShape) -> Result<Vec<ConvexPiece>> {
+        Self::from_placed_with(placed, true)
+    }
+
+    /// [`ConvexPiece::from_placed`] with a mesh's exact convex hull whatever its size: for what
+    /// must not grow beyond the hull (the robot image the scene masks obstacles with, static
+    /// objects' solids).
+    pub fn from_placed_exact(placed: &PlacedShape) -> Result<Vec<ConvexPiece>> {
+        Self::from_placed_with(placed, false)
+    }
+
+    fn from_placed_with(placed: &PlacedShape, bound: bool) -> Result<Vec<ConvexPiece>> {
         let local = match &placed.shape {
             Shape::Box { size } => vec![box_piece(*size)],
             Shape::Cylinder { radius, length } => vec![cylinder_piece(*radius, *length)],
@@ -61,7 +74,8 @@ impl ConvexPiece {
                 let h = Vector3::new(0.0, 0.0, 0.5 * length);
                 vec![sphere_hull(*radius, &[h, -h])?]
             }
-            Shape::Mesh(mesh) => vec![bounded::bounded_hull(&mesh.vertices)?],
+            Shape::Mesh(mesh) if bound => vec![bounded::bounded_hull(&mesh.vertices)?],
+            Shape::Mesh(mesh) => vec![hull_piece(&mesh.vertices)?],
         };
         Ok(local
             .into_iter()

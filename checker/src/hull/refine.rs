@@ -37,7 +37,8 @@ impl Clone for Refiner {
                 .map(|w| AtomicU64::new(w.load(Ordering::Acquire)))
                 .collect()
         };
-        // Words first, then flags: a flag copied set has its word copied after it was stored.
+        // Flags first, then words (do not swap): a flag loaded set (Acquire) guarantees that
+        // its word, loaded after it, is the stored one.
         let done = copy(&self.done);
         Refiner {
             cams: self.cams.clone(),

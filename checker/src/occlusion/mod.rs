@@ -67,7 +67,7 @@ impl StaticGeometry {
             .enumerate()
             .map(|(k, p)| {
                 p.shape.validate(&format!("static[{k}]"))?;
-                let mut outer = ConvexPiece::from_placed(p)?;
+                let mut outer = ConvexPiece::from_placed_exact(p)?;
                 // Every shape kind compiles to exactly one piece.
                 let outer = outer.remove(0);
                 let exact = match &p.shape {

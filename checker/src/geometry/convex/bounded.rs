@@ -45,7 +45,10 @@ fn sphere_directions(levels: usize) -> Vec<Vector3<f64>> {
     .collect();
     for _ in 0..levels {
         let ps: Vec<Point3<f64>> = pts.iter().map(|v| Point3::from(*v)).collect();
-        let (_, tris) = parry3d_f64::transformation::convex_hull(&ps);
+        // Fixed input; should the hull routine ever fail, fewer directions still bound.
+        let Ok((_, tris)) = parry3d_f64::transformation::try_convex_hull(&ps) else {
+            break;
+        };
         let mut edges: Vec<(u32, u32)> = tris
             .iter()
             .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
@@ -61,15 +64,17 @@ fn sphere_directions(levels: usize) -> Vec<Vector3<f64>> {
     pts
 }
 
-/// Surface area of the convex hull of `points`.
-pub(crate) fn hull_area(points: &[Point3<f64>]) -> f64 {
-    let (v, t) = parry3d_f64::transformation::convex_hull(points);
-    t.iter()
+/// Surface area of the convex hull of `points` (`None` when the hull routine fails).
+pub(crate) fn hull_area(points: &[Point3<f64>]) -> Option<f64> {
+    let (v, t) = parry3d_f64::transformation::try_convex_hull(points).ok()?;
+    let area = t
+        .iter()
         .map(|t| {
             let (a, b, c) = (v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]);
             0.5 * (b - a).cross(&(c - a)).norm()
         })
-        .sum()
+        .sum();
+    Some(area)
 }
 
 /// The intersection of `exact`'s support half-spaces along one mean face normal per cell of
@@ -88,7 +93,13 @@ fn support_polytope(
             / n,
     );
     // Area-weighted normals of the hull's triangles, summed per nearest cell.
-    let (hv, ht) = parry3d_f64::transformation::convex_hull(&exact.vertices);
+    let (hv, ht) = parry3d_f64::transformation::try_convex_hull(&exact.vertices).map_err(|e| {
+        crate::CheckerError::InvalidParameter {
+            what: "convex hull".into(),
+            value: format!("{} points", exact.vertices.len()),
+            reason: format!("{e:?}"),
+        }
+    })?;
     let mut sum = vec![Vector3::zeros(); cells.len()];
     for t in &ht {
         let (a, b, d) = (hv[t[0] as usize], hv[t[1] as usize], hv[t[2] as usize]);
@@ -117,14 +128,17 @@ fn support_polytope(
             dual.push(Point3::from(d / h));
         }
     }
-    // Each facet `m · p <= o` of the dual hull is a vertex `c + m / o` of the intersection.
+    // Each facet `m · p <= o` of the dual hull is a vertex `c + m / o` of the intersection;
+    // a polygonal facet comes as several triangles giving (nearly) the same vertex, merged.
     let hull = raw_hull(&dual)?;
-    let vertices: Vec<Point3<f64>> = hull
-        .faces
-        .iter()
-        .filter(|f| f.offset > 0.0)
-        .map(|f| c + f.normal / f.offset)
-        .collect();
+    let scale = exact.bounding_sphere.1.max(1e-9);
+    let mut vertices: Vec<Point3<f64>> = Vec::with_capacity(hull.faces.len());
+    for f in hull.faces.iter().filter(|f| f.offset > 0.0) {
+        let v = c + f.normal / f.offset;
+        if !vertices.iter().any(|w| (w - v).norm() <= 1e-9 * scale) {
+            vertices.push(v);
+        }
+    }
     let mut piece = hull_piece(&vertices)?;
     piece.inflate_to_contain(points);
     Ok(piece)
@@ -137,16 +151,24 @@ pub(crate) fn bounded_hull(points: &[Point3<f64>]) -> Result<ConvexPiece> {
     if exact.vertices.len() <= MAX_VERTICES {
         return Ok(exact);
     }
-    let area = hull_area(&exact.vertices);
+    let Some(area) = hull_area(&exact.vertices) else {
+        return Ok(exact);
+    };
     let mut best = None;
     for levels in [1, 2] {
-        let piece = support_polytope(&exact, &sphere_directions(levels), points)?;
-        if piece.vertices.len() >= exact.vertices.len() {
+        // Any failure keeps the exact hull: only the cost is at stake, never containment.
+        let Ok(piece) = support_polytope(&exact, &sphere_directions(levels), points) else {
+            break;
+        };
+        let contains = points.iter().all(|p| piece.contains(p, 0.0));
+        if !contains || piece.vertices.len() >= exact.vertices.len() {
             break;
         }
-        let excess = hull_area(&piece.vertices) / area - 1.0;
+        let Some(a) = hull_area(&piece.vertices) else {
+            break;
+        };
         best = Some(piece);
-        if excess <= MAX_AREA_EXCESS {
+        if a / area - 1.0 <= MAX_AREA_EXCESS {
             break;
         }
     }
@@ -219,7 +241,8 @@ mod tests {
             for p in &pts {
                 assert!(b.contains(p, 0.0), "{name}: {p:?} outside");
             }
-            let excess = hull_area(&b.vertices) / hull_area(&exact.vertices) - 1.0;
+            let excess =
+                hull_area(&b.vertices).unwrap() / hull_area(&exact.vertices).unwrap() - 1.0;
             println!(
                 "{name}: {} -> {} vertices, area +{:.2} %",
                 exact.vertices.len(),
