@@ -99,11 +99,14 @@ impl StaticGeometry {
         &self.objects
     }
 
-    /// Whether `p` lies inside (or on) static geometry. Meshes count by their convex hull.
+    /// Whether `p` lies inside (or on) static geometry's solid primitives. A mesh counts as
+    /// solid nowhere: its convex hull may hold hollows and concavities where an obstacle fits,
+    /// so claiming the hull solid would excuse points that need watching (coverage would call
+    /// them guaranteed).
     pub fn is_solid(&self, p: &Point3<f64>) -> bool {
         self.objects.iter().any(|o| match &o.exact {
             Some((s, pose)) => s.contains_point(pose, p),
-            None => o.outer.contains(p, 0.0),
+            None => false,
         })
     }
 

@@ -237,3 +237,52 @@ fn faces_crossing_the_camera_plane_keep_their_bound() {
     }
     assert!(hidden > 100_000, "{hidden}");
 }
+
+#[test]
+fn a_mesh_is_solid_nowhere_even_inside_its_hull() {
+    // An L-shaped prism: its convex hull covers the empty corner, where an obstacle fits.
+    let l = [
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [1.0, 0.2],
+        [0.2, 0.2],
+        [0.2, 1.0],
+        [0.0, 1.0],
+    ];
+    let mut vertices = Vec::new();
+    for z in [0.0, 0.5] {
+        vertices.extend(l.iter().map(|p| Point3::new(p[0], p[1], z)));
+    }
+    // Side quads and fan-triangulated caps (the cap of an L from its reflex corner 3).
+    let mut triangles = Vec::new();
+    for k in 0..6u32 {
+        let n = (k + 1) % 6;
+        triangles.push([k, n, n + 6]);
+        triangles.push([k, n + 6, k + 6]);
+    }
+    for [a, b, c] in [[3u32, 4, 5], [3, 5, 0], [3, 0, 1], [3, 1, 2]] {
+        triangles.push([a, c, b]);
+        triangles.push([a + 6, b + 6, c + 6]);
+    }
+    let mesh = PlacedShape {
+        shape: Shape::Mesh(Arc::new(TriMesh {
+            vertices,
+            triangles,
+        })),
+        origin: Isometry3::identity(),
+    };
+    let boxed = PlacedShape {
+        shape: Shape::Box {
+            size: Vector3::new(0.2, 0.2, 0.2),
+        },
+        origin: Isometry3::translation(3.0, 0.0, 0.1),
+    };
+    let statics = StaticGeometry::new(&[mesh, boxed]).unwrap();
+    // In the empty corner (inside the hull, outside the mesh), in the mesh's material, in
+    // the box.
+    assert!(!statics.is_solid(&Point3::new(0.4, 0.4, 0.25)));
+    assert!(!statics.is_solid(&Point3::new(0.1, 0.5, 0.25)));
+    assert!(statics.is_solid(&Point3::new(3.0, 0.0, 0.1)));
+    // Hiding still counts the mesh by its hull: more hidden, never less.
+    assert!(statics.hides(&Point3::new(0.4, 0.4, 5.0), &Point3::new(0.4, 0.4, -1.0)));
+}
