@@ -5,6 +5,7 @@
 mod common;
 
 use std::io::Read;
+use std::path::Path;
 use std::process::{Command, Stdio};
 
 use common::*;
@@ -43,6 +44,45 @@ fn a_huge_time_limit_means_no_limit() {
     let o = argus(&["plan", "--time-limit", "1e20"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_run_of_too_many_frame_sets_is_refused_before_it_starts() {
+    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
+    let walk = lib.join("person_walks_in/scenario.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let o = argus(
+        &["run", walk.to_str().unwrap(), "--duration", "1e300", "-q"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(
+        e.contains("--duration 1e300") && e.contains("200000 frame sets"),
+        "{e}"
+    );
+    // The same from the file: a frame rate no camera has.
+    let cell = dir.path().join("cell");
+    std::fs::create_dir_all(cell.join("walk")).unwrap();
+    let text = std::fs::read_to_string(&walk)
+        .unwrap()
+        .replace(
+            "\"../robots",
+            &format!("\"{}", lib.join("robots").display()),
+        )
+        .replace("frame_rate = 30.0", "frame_rate = 1e12");
+    assert!(text.contains("frame_rate = 1e12"));
+    let file = cell.join("walk/scenario.toml");
+    std::fs::write(&file, text).unwrap();
+    let o = argus(&["run", file.to_str().unwrap(), "-q"], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(
+        e.contains("run.duration, run.frame_rate") && e.contains("1e12 Hz"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -144,6 +144,33 @@ fn argus_scenarios_filter_json_exits_zero() {
 }
 
 #[test]
+fn a_filter_matching_no_folder_says_so_in_one_line() {
+    let o = argus(
+        &[
+            "scenarios",
+            library().to_str().unwrap(),
+            "--filter",
+            "nomatch",
+        ],
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(
+        e.starts_with("error:") && e.contains("no scenario folder's name contains \"nomatch\""),
+        "{e}"
+    );
+    assert!(
+        e.contains(&format!(
+            "({} scenario folders there)",
+            scenario_files().len()
+        )),
+        "{e}"
+    );
+}
+
+#[test]
 fn argus_scenarios_prints_a_table_and_summary() {
     let o = argus(&["scenarios"], Path::new(env!("CARGO_MANIFEST_DIR")));
     assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));

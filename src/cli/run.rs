@@ -53,6 +53,16 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         .map(PlannerKind::parse)
         .transpose()?;
     let loaded = argus_scenarios::load(&args.scenario)?;
+    if let Some(d) = args.duration {
+        let rate = argus_scenarios::run::run_section(&loaded).frame_rate;
+        if argus_scenarios::run::frame_count(d, rate).is_none() {
+            bail!(
+                "--duration {}: at {rate} Hz that is more than {} frame sets",
+                argus_scenarios::run::short_number(d),
+                argus_scenarios::run::MAX_RUN_FRAMES
+            );
+        }
+    }
     // The report folder is checked before the run: a folder that cannot be written fails
     // at once, and nothing is left of it.
     let report = args

@@ -83,7 +83,16 @@ pub fn run(args: ScenariosArgs) -> Result<ExitCode> {
     let dir = args.dir.clone().unwrap_or_else(default_dir);
     let files = scenario_files(&dir, args.filter.as_deref())?;
     if files.is_empty() {
-        anyhow::bail!("{}: no scenario folders found", dir.display());
+        match args.filter.as_deref() {
+            Some(f) => {
+                let all = scenario_files(&dir, None)?.len();
+                anyhow::bail!(
+                    "{}: no scenario folder's name contains {f:?} ({all} scenario folders there)",
+                    dir.display()
+                )
+            }
+            None => anyhow::bail!("{}: no scenario folders found", dir.display()),
+        }
     }
     let bar = progress(&args, files.len());
     let reports: Vec<ScenarioReport> = files

@@ -93,7 +93,27 @@ fn planner_err(
     }
 }
 
-/// The `[run]` section or its defaults.
+/// Most frame sets one synthetic run simulates (about 1.9 hours at 30 Hz): a larger
+/// `duration × frame_rate` is refused before anything is rendered or allocated.
+pub const MAX_RUN_FRAMES: usize = 200_000;
+
+/// Frame sets a synthetic run of `duration` seconds at `rate` Hz simulates (the one at
+/// t = 0 included), `None` above [`MAX_RUN_FRAMES`] or for values without meaning.
+pub fn frame_count(duration: f64, rate: f64) -> Option<usize> {
+    let n = (duration * rate).floor() + 1.0;
+    (n.is_finite() && n >= 1.0 && n <= MAX_RUN_FRAMES as f64).then_some(n as usize)
+}
+
+/// `x` for a message: as written below a million, in scientific notation above.
+pub fn short_number(x: f64) -> String {
+    if x.abs() < 1e6 {
+        x.to_string()
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The scenario's `[run]` section, or the defaults.
 pub fn run_section(loaded: &LoadedScenario) -> RunSection {
     loaded.scenario.run.clone().unwrap_or_default()
 }

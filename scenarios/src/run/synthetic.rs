@@ -206,7 +206,22 @@ pub(super) fn simulate(
     let run = run_section(loaded);
     let duration = opts.duration.unwrap_or(run.duration);
     let period = 1.0 / run.frame_rate;
-    let frames = (duration * run.frame_rate).floor() as usize + 1;
+    let Some(frames) = super::frame_count(duration, run.frame_rate) else {
+        return Err(ScenarioError::Invalid {
+            path: loaded.path.clone(),
+            field: if opts.duration.is_some() {
+                "the run's duration (given with the run)".into()
+            } else {
+                "run.duration, run.frame_rate".into()
+            },
+            reason: format!(
+                "{} s at {} Hz is more than {} frame sets",
+                super::short_number(duration),
+                super::short_number(run.frame_rate),
+                super::MAX_RUN_FRAMES
+            ),
+        });
+    };
     check_obstacle_solids(loaded)?;
     let mut rp = super::replanner(loaded, opts)?;
     let checker = &loaded.checker;
@@ -221,7 +236,7 @@ pub(super) fn simulate(
         .map(|c| c.name.as_str())
         .collect();
     let mut previous: Vec<Option<RgbImage>> = vec![None; names.len()];
-    let mut events = Vec::with_capacity(frames);
+    let mut events = Vec::with_capacity(frames.min(4096));
     let mut arrived_at = None;
     let mut min_distance = f64::INFINITY;
     let mut collision_at = None;
