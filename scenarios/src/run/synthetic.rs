@@ -267,7 +267,7 @@ pub(super) fn simulate(
                 Some(FaultKind::Blind) => Some(RgbImage::from_pixel(w, h, Rgb([255; 3]))),
                 other => {
                     if let (Some(FaultKind::Delay), Some(f)) = (other, fault) {
-                        stamps[k] = t - f.delay;
+                        stamps[k] = t - f.delay_s();
                     }
                     let mut img = render_view(cam, &objects, BACKGROUND);
                     let seed = render

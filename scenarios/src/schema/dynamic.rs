@@ -143,13 +143,10 @@ pub struct FaultSection {
     /// End time, seconds (`until`, optional: to the end of the run).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub until: Option<f64>,
-    /// How late frames are for `kind = "delay"`, seconds (`delay`, default 0.5).
-    #[serde(default = "default_delay")]
-    pub delay: f64,
-}
-
-fn default_delay() -> f64 {
-    0.5
+    /// How late frames are for `kind = "delay"`, seconds (`delay`, default 0.5; refused for
+    /// the other kinds, which it would not affect).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delay: Option<f64>,
 }
 
 impl FaultSection {
@@ -168,7 +165,27 @@ impl FaultSection {
                 || format!("must be after `from` ({}), got {u}", self.from),
             )?;
         }
-        r.positive(&format!("{field}.delay"), self.delay)
+        match self.delay {
+            Some(d) => {
+                r.ensure(
+                    self.kind == FaultKind::Delay,
+                    &format!("{field}.delay"),
+                    || {
+                        format!(
+                            "applies only to kind = \"delay\", not {:?}",
+                            format!("{:?}", self.kind).to_lowercase()
+                        )
+                    },
+                )?;
+                r.positive(&format!("{field}.delay"), d)
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// How late frames are under a `"delay"` fault, seconds.
+    pub fn delay_s(&self) -> f64 {
+        self.delay.unwrap_or(0.5)
     }
 }
 
@@ -200,5 +217,35 @@ impl LimitsSection {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+
+    #[test]
+    fn a_delay_is_refused_for_faults_it_would_not_affect() {
+        let r = Rules::new(Path::new("s.toml"));
+        let f = |kind: &str, delay: &str| -> FaultSection {
+            toml::from_str(&format!(
+                "camera = \"cam0\"\nkind = \"{kind}\"\nfrom = 0.1\n{delay}"
+            ))
+            .unwrap()
+        };
+        let e = f("dark", "delay = 0.2")
+            .validate("fault[0]", &r)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("fault[0].delay") && e.contains("\"dark\""),
+            "{e}"
+        );
+        assert!(f("delay", "delay = 0.2").validate("fault[0]", &r).is_ok());
+        assert_eq!(f("delay", "").delay_s(), 0.5);
+        assert!(f("freeze", "").validate("fault[0]", &r).is_ok());
+        assert!(f("delay", "delay = -1.0").validate("fault[0]", &r).is_err());
     }
 }
