@@ -290,6 +290,29 @@ fn a_recorded_sequence_is_played_back_and_a_camera_whose_frames_stop_is_stale() 
 }
 
 #[test]
+fn recorded_frames_named_in_upper_case_are_read() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rec = tmp.path().join("rec");
+    write_recording(&rec, 6, 6);
+    for entry in std::fs::read_dir(rec.join("cam0")).unwrap() {
+        let p = entry.unwrap().path();
+        std::fs::rename(&p, p.with_extension("PNG")).unwrap();
+    }
+    let path = recorded_scenario(tmp.path());
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
+    assert_eq!(log.events.len(), 6);
+    for e in &log.events {
+        assert!(
+            e.report.health[0].is_ok(),
+            "frame {}: {:?}",
+            e.frame,
+            e.report.health
+        );
+    }
+}
+
+#[test]
 fn a_recorded_sequence_gets_a_report_without_ground_truth() {
     let tmp = tempfile::tempdir().unwrap();
     write_recording(&tmp.path().join("rec"), 12, 6);

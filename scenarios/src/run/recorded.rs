@@ -81,7 +81,12 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
             let p = entry
                 .map_err(|e| bad(loaded, &folder, e.to_string()))?
                 .path();
-            if p.extension().and_then(|e| e.to_str()) != Some("png") {
+            // `.png` in any case: cameras and tools write `.PNG` too.
+            let png = p
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+            if !png {
                 continue;
             }
             let ms: u64 = p
