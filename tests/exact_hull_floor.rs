@@ -68,33 +68,6 @@ fn exact(name: &str, keep_margin: bool) -> (tempfile::TempDir, argus_scenarios::
     (dir, loaded)
 }
 
-/// Whether `p` lies in the θ-hull computed from the scene's exact masks with the scenario's
-/// calibration allowance: the point's pixel grown by the hull tolerance (the robot pixels
-/// already grown by the robot margin), no voxels. What any silhouette method that allows for
-/// that calibration error must refuse.
-fn in_allowed_hull(
-    ch: &argus_checker::Checker,
-    scene: &argus_checker::Scene,
-    p: &Point3<f64>,
-) -> bool {
-    use argus_checker::hull::PixelSet;
-    if !ch.workspace().contains_grown(p, 0.0) {
-        return false;
-    }
-    let grown = ch.footprint_sets(scene, p, p);
-    let exact = ch.pixel_sets(scene, p);
-    let mut obstacle = 0;
-    for (g, e) in grown.iter().zip(&exact) {
-        match (g, e) {
-            (PixelSet::Free, PixelSet::Unseen) => {}
-            (PixelSet::Free, _) => return false,
-            (PixelSet::Obstacle, _) => obstacle += 1,
-            _ => {}
-        }
-    }
-    obstacle >= ch.config().needed(ch.cameras().len())
-}
-
 /// Points of a lattice of spacing `h` (offset `off` in units of `h`) inside `solid`.
 fn lattice(solid: &truth::Solid, h: f64, off: f64) -> Vec<Point3<f64>> {
     let aabb = solid.shape.compute_aabb(&solid.pose);
@@ -204,7 +177,7 @@ fn the_exact_theta_hull_bounds_what_silhouettes_can_achieve() {
                     .flat_map(|b| lattice(b, H, 0.5))
                     .filter(|p| grid.leaf_of(p).is_some_and(|[i, j, k]| grid.leaf(i, j, k)))
                     .collect();
-                let allowed = points.iter().any(|p| in_allowed_hull(ach, &ascene, p));
+                let allowed = points.iter().any(|p| ach.in_tolerance_hull(&ascene, p));
                 let exact = allowed && points.iter().any(|p| ch.in_theta_hull(&scene, p));
                 (exact, allowed)
             })

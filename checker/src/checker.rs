@@ -859,7 +859,7 @@ impl Checker {
 
     /// Checks that `scene` has this checker's cameras and every mask a query or the θ-hull
     /// reads has the camera's size (the fields are public).
-    pub(crate) fn validate_scene(&self, scene: &Scene) -> Result<()> {
+    pub fn validate_scene(&self, scene: &Scene) -> Result<()> {
         if scene.cameras.len() != self.cameras.len() {
             return Err(CheckerError::CameraCountMismatch {
                 what: "scene cameras".into(),

@@ -95,28 +95,6 @@ fn the_voxel_hull_contains_every_point_of_the_definition() {
     assert!(inside > 1000, "the sample must reach the hull ({inside})");
 }
 
-/// Whether `p` is in the θ-hull with the pixel tolerance: inside the grown box, every
-/// camera's footprint of the point (its pixel grown by the tolerance) touches O, R or U (or
-/// static geometry hides the point), at least C − θ touch O. What the voxels, refined or not,
-/// must keep.
-fn in_tolerance_hull(ch: &Checker, scene: &Scene, p: &Point3<f64>) -> bool {
-    use argus_checker::hull::PixelSet;
-    if !ch.workspace().contains_grown(p, 0.0) {
-        return false;
-    }
-    let exact = ch.pixel_sets(scene, p);
-    let mut obstacle = 0;
-    for (g, e) in ch.footprint_sets(scene, p, p).iter().zip(&exact) {
-        match (g, e) {
-            (PixelSet::Free, PixelSet::Unseen) => {}
-            (PixelSet::Free, _) => return false,
-            (PixelSet::Obstacle, _) => obstacle += 1,
-            _ => {}
-        }
-    }
-    obstacle >= ch.config().needed(ch.cameras().len())
-}
-
 #[test]
 fn refined_queries_keep_every_point_the_tolerance_allows_and_drop_some_voxel_points() {
     let mut rng = ChaCha8Rng::seed_from_u64(35);
@@ -129,7 +107,7 @@ fn refined_queries_keep_every_point_the_tolerance_allows_and_drop_some_voxel_poi
         for k in 0..20000 {
             let p = sample_point(&mut rng, ch, &sc.obstacles, k, 0.3);
             let inside = hull.contains(&p);
-            if in_tolerance_hull(ch, &scene, &p) {
+            if ch.in_tolerance_hull(&scene, &p) {
                 allowed += 1;
                 assert!(
                     inside,

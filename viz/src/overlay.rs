@@ -28,24 +28,13 @@ fn scene_camera<'s>(
     cam: usize,
 ) -> Result<&'s argus_checker::SceneCamera> {
     let cameras = checker.cameras().len();
-    let (Some(c), Some(sc)) = (checker.cameras().get(cam), scene.cameras.get(cam)) else {
+    let (Some(_), Some(sc)) = (checker.cameras().get(cam), scene.cameras.get(cam)) else {
         return Err(VizError::CameraIndex {
             index: cam,
             cameras: cameras.min(scene.cameras.len()),
         });
     };
-    let (w, h) = (sc.occupied.width(), sc.occupied.height());
-    if (w, h) != (c.width(), c.height()) {
-        return Err(argus_checker::CheckerError::ImageSize {
-            what: "scene".into(),
-            camera: c.name().into(),
-            width: w,
-            height: h,
-            expected_width: c.width(),
-            expected_height: c.height(),
-        }
-        .into());
-    }
+    checker.validate_scene(scene)?;
     Ok(sc)
 }
 

@@ -88,6 +88,29 @@ impl Checker {
     }
 }
 
+impl Checker {
+    /// Whether `x` lies in the θ-hull with the pixel tolerance, point by point: inside the
+    /// grown box, every camera's footprint of the point (its pixel grown by the hull tolerance)
+    /// touches O, R or U, or static geometry hides the point there, and at least C − θ touch O.
+    /// What the voxels, refined or not, must keep (the reference of the refined queries).
+    pub fn in_tolerance_hull(&self, scene: &Scene, x: &Point3<f64>) -> bool {
+        if !self.workspace.contains_grown(x, 0.0) {
+            return false;
+        }
+        let exact = self.pixel_sets(scene, x);
+        let mut obstacle = 0;
+        for (g, e) in self.footprint_sets(scene, x, x).iter().zip(&exact) {
+            match (g, e) {
+                (PixelSet::Free, PixelSet::Unseen) => {}
+                (PixelSet::Free, _) => return false,
+                (PixelSet::Obstacle, _) => obstacle += 1,
+                _ => {}
+            }
+        }
+        obstacle >= self.config.needed(self.cameras.len())
+    }
+}
+
 /// The pixels `x0, y0, x1, y1` (inclusive, not clipped to the image) touched by the rectangle
 /// of the images of the corners of the box `[lo, hi]` grown by `grow` pixels; `None` when a
 /// corner is not in front of the near plane.

@@ -63,13 +63,14 @@ impl Canvas {
 
     /// The image through `lens` (made for this canvas's camera): faster for several images.
     pub fn image_with(&self, lens: &Lens) -> RgbImage {
-        let Some(index) = &lens.index else {
-            // No distortion: the canvas is the image.
-            let bytes = self.color.iter().flatten().copied().collect();
-            return RgbImage::from_raw(lens.width, lens.height, bytes)
-                .unwrap_or_else(|| RgbImage::new(lens.width, lens.height));
-        };
         let mut img = RgbImage::new(lens.width, lens.height);
+        let Some(index) = &lens.index else {
+            // No distortion: the canvas is the image, pixel for pixel.
+            for (px, c) in img.pixels_mut().zip(&self.color) {
+                *px = Rgb(*c);
+            }
+            return img;
+        };
         for (px, &i) in img.pixels_mut().zip(index) {
             *px = Rgb(self.color.get(i).copied().unwrap_or(self.background));
         }

@@ -13,7 +13,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::{ConvexPiece, hull_piece, raw_hull};
+use super::{ConvexPiece, hull_piece, icosphere, raw_hull};
 use crate::Result;
 
 /// Hulls with at most this many vertices are kept exact.
@@ -22,28 +22,11 @@ pub const MAX_VERTICES: usize = 80;
 /// Most surface area the 42-direction polytope may add before the 162-direction one is taken.
 pub const MAX_AREA_EXCESS: f64 = 0.03;
 
-/// The icosahedron's vertices refined `levels` times by edge midpoints, on the unit sphere
-/// (12, 42, 162, ... points).
+/// The icosahedron's vertices refined `levels` (at least 1) times by edge midpoints, on the
+/// unit sphere (42, 162, ... points): the pieces' icosphere, refined further.
 fn sphere_directions(levels: usize) -> Vec<Vector3<f64>> {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut pts: Vec<Vector3<f64>> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .iter()
-    .map(|p| Vector3::new(p[0], p[1], p[2]).normalize())
-    .collect();
-    for _ in 0..levels {
+    let mut pts: Vec<Vector3<f64>> = icosphere().0.iter().map(|p| p.coords).collect();
+    for _ in 1..levels {
         let ps: Vec<Point3<f64>> = pts.iter().map(|v| Point3::from(*v)).collect();
         // Fixed input; should the hull routine ever fail, fewer directions still bound.
         let Ok((_, tris)) = parry3d_f64::transformation::try_convex_hull(&ps) else {
