@@ -3,6 +3,8 @@
 //! Both only ever replace segments whose replacement passed [`MotionValidity`], so a valid
 //! input path yields a valid output path; neither lengthens the path.
 
+use std::collections::HashSet;
+
 use rand::{Rng, RngExt};
 
 use crate::space::JointSpace;
@@ -28,6 +30,10 @@ pub fn path_is_valid<M: MotionValidity>(validity: &M, path: &[Vec<f64>]) -> bool
 /// Random shortcutting: `attempts` times, pick two non-adjacent waypoints `i < j` at random and,
 /// if the straight motion between them is valid, drop the waypoints in between.
 ///
+/// A pair of waypoints refused once is not checked again (the validity is a function of the two
+/// configurations, so a second check would only repeat the first); when every pair of the
+/// current path has been refused, shortcutting stops early.
+///
 /// By the triangle inequality the result is never longer than the input. The input is assumed
 /// valid; only the new straight segments are checked.
 pub fn shortcut<M: MotionValidity, R: Rng + ?Sized>(
@@ -37,15 +43,32 @@ pub fn shortcut<M: MotionValidity, R: Rng + ?Sized>(
     rng: &mut R,
 ) -> Vec<Vec<f64>> {
     let mut out = path.to_vec();
+    // Each waypoint's index in `path`, and the pairs of them refused so far.
+    let mut ids: Vec<usize> = (0..out.len()).collect();
+    let mut refused: HashSet<(usize, usize)> = HashSet::new();
     for _ in 0..attempts {
-        if out.len() < 3 {
+        let n = out.len();
+        if n < 3 {
             break;
         }
-        let n = out.len();
-        let i = rng.random_range(0..n - 2);
-        let j = rng.random_range(i + 2..n);
+        let draw = |rng: &mut R| {
+            let i = rng.random_range(0..n - 2);
+            (i, rng.random_range(i + 2..n))
+        };
+        // A few redraws past refused pairs; an attempt that keeps drawing them is spent, and
+        // shortcutting ends when every pair of the path has been refused.
+        let fresh = |&(i, j): &(usize, usize)| !refused.contains(&(ids[i], ids[j]));
+        let Some((i, j)) = (0..8).map(|_| draw(rng)).find(fresh) else {
+            if (0..n - 2).all(|i| (i + 2..n).all(|j| !fresh(&(i, j)))) {
+                break;
+            }
+            continue;
+        };
         if validity.is_motion_valid(&out[i], &out[j]) {
             out.drain(i + 1..j);
+            ids.drain(i + 1..j);
+        } else {
+            refused.insert((ids[i], ids[j]));
         }
     }
     out

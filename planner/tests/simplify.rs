@@ -57,3 +57,36 @@ fn shortcut_is_deterministic_for_a_seed() {
     assert_eq!(run(), run());
     assert!(!path_is_valid(&checker, &[]));
 }
+
+/// Refuses every motion longer than one unit, counting the checks.
+struct ShortOnly(std::cell::Cell<usize>);
+
+impl argus_planner::StateValidity for ShortOnly {
+    fn is_valid(&self, _: &[f64]) -> bool {
+        true
+    }
+}
+
+impl argus_planner::MotionValidity for ShortOnly {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.0.set(self.0.get() + 1);
+        (a[0] - b[0]).abs() <= 1.0
+    }
+}
+
+#[test]
+fn shortcut_checks_each_refused_pair_once() {
+    // Unit steps: every shortcut spans two or more units and is refused.
+    let path: Vec<Vec<f64>> = (0..6).map(|k| vec![k as f64]).collect();
+    let v = ShortOnly(std::cell::Cell::new(0));
+    let out = shortcut(&v, &path, 1000, &mut ChaCha8Rng::seed_from_u64(3));
+    assert_eq!(out, path);
+    // 6 waypoints: 10 pairs (i, j ≥ i + 2), each checked once, then shortcutting stops.
+    assert_eq!(v.0.get(), 10);
+    // A path that can shrink: checks never repeat a refused pair of waypoints.
+    let path: Vec<Vec<f64>> = (0..12).map(|k| vec![0.25 * k as f64]).collect();
+    let v = ShortOnly(std::cell::Cell::new(0));
+    let out = shortcut(&v, &path, 1000, &mut ChaCha8Rng::seed_from_u64(3));
+    assert!(out.len() < path.len());
+    assert!(v.0.get() <= 11 * 10 / 2, "{} checks", v.0.get());
+}

@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use argus_planner::timing::{TimingOptions, Trajectory, time_optimal};
+use argus_planner::replan::TimedMotion;
+use argus_planner::timing::{TimingOptions, Trajectory};
 use argus_planner::{
     And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
     Termination,
@@ -207,7 +208,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     // `[limits]`, else URDF velocities and twice those per second as accelerations.
     let limits = argus_scenarios::run::joint_limits(&loaded)?;
     let t_time = Instant::now();
-    let traj = time_optimal(&path, &limits, &TimingOptions::default())?;
+    // At rest at every waypoint, each segment's optimum is bang-coast-bang in closed form
+    // (the same motion `argus run` commands).
+    let motion = TimedMotion::rest_to_rest(&path, &limits, 0.0)?;
+    let traj = motion.sample(0.0, motion.t_end(), TimingOptions::default().rate_hz);
     let time_ms = ms(t_time);
     let out = json!({
         "status": "found",
