@@ -549,3 +549,61 @@ fn memo_round(k: KnownGeometry, slots: usize) {
         "{valid} {invalid}"
     );
 }
+
+/// Motions through the edge of a collision (with the arm itself or the table), with free end
+/// points: each passes a random
+/// colliding configuration `c` on the boundary of the colliding set (end points `c + αu`
+/// and `c − βu`). Every motion reported free stays free when sampled densely, and many that
+/// collide only between their end points are refused (the margins are what refuses them:
+/// with the pair margins or the link margins zeroed this test fails).
+#[test]
+fn motions_past_a_collision_are_refused() {
+    use rand::{RngExt, SeedableRng};
+    let k = known(load(""));
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let (mut free, mut caught) = (0, 0);
+    let random = |rng: &mut rand_chacha::ChaCha8Rng| {
+        [
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.5..1.5),
+            rng.random_range(-2.8..2.8f64),
+        ]
+    };
+    let lerp = |a: &[f64], b: &[f64], t: f64| -> Vec<f64> {
+        a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
+    };
+    for _ in 0..20_000 {
+        // c: a colliding configuration on the boundary of the self-collision set.
+        let (q0, q1) = (random(&mut rng), random(&mut rng));
+        if !k.is_valid(&q0) || k.is_valid(&q1) {
+            continue;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if k.is_valid(&lerp(&q0, &q1, mid)) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let c = lerp(&q0, &q1, hi);
+        let u: Vec<f64> = (0..3).map(|_| rng.random_range(-0.3..0.3)).collect();
+        let (alpha, beta) = (rng.random_range(0.2..1.0), rng.random_range(0.2..1.0));
+        let a: Vec<f64> = c.iter().zip(&u).map(|(c, u)| c + alpha * u).collect();
+        let b: Vec<f64> = c.iter().zip(&u).map(|(c, u)| c - beta * u).collect();
+        if !(k.is_valid(&a) && k.is_valid(&b)) {
+            continue;
+        }
+        let collides = (0..=2000).any(|i| !k.is_valid(&lerp(&a, &b, i as f64 / 2000.0)));
+        if k.is_motion_valid(&a, &b) {
+            assert!(!collides, "free motion {a:?} -> {b:?} collides");
+            free += 1;
+        } else if collides {
+            caught += 1;
+        }
+    }
+    // Motions this close to a collision are refused: none is reported free here (with the
+    // margins zeroed, some are, and collide).
+    assert!(caught > 20, "free {free}, caught {caught}");
+}

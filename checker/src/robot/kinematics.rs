@@ -54,22 +54,39 @@ impl RobotModel {
     /// Geometry upstream of a joint does not move with it. A prismatic mimic driven by an
     /// unbounded (continuous) joint makes the bound infinite.
     pub fn motion_bounds(&self, source: GeometrySource) -> Vec<f64> {
-        let n = self.dof();
-        let mut bounds = vec![0.0; n];
-        for (li, link) in self.links.iter().enumerate() {
-            let shapes = link_shapes(link, source);
-            if shapes.is_empty() {
-                continue;
-            }
-            let levers = self.link_levers(li);
-            for shape in shapes {
-                let b = shape_bound(shape);
-                for (k, (fixed, per_radius)) in levers.iter().enumerate() {
-                    bounds[k] = f64::max(bounds[k], fixed + per_radius * b);
-                }
+        let mut bounds = vec![0.0; self.dof()];
+        for link in self.link_motion_bounds(source) {
+            for (b, l) in bounds.iter_mut().zip(link) {
+                *b = f64::max(*b, l);
             }
         }
         bounds
+    }
+
+    /// [`RobotModel::motion_bounds`] link by link: per link (index of
+    /// [`RobotModel::links`]), per configuration index `k`, `r_{L,k}` such that a straight
+    /// step `Δq` moves every point of link L's `source` geometry by at most
+    /// `Σ_k |Δq_k| r_{L,k}` (all zeros for a link without such geometry). Links near the base
+    /// move less than the hand: per-link margins certify their motions sooner.
+    pub fn link_motion_bounds(&self, source: GeometrySource) -> Vec<Vec<f64>> {
+        let n = self.dof();
+        (0..self.links.len())
+            .map(|li| {
+                let mut bounds = vec![0.0; n];
+                let shapes = link_shapes(&self.links[li], source);
+                if shapes.is_empty() {
+                    return bounds;
+                }
+                let levers = self.link_levers(li);
+                for shape in shapes {
+                    let b = shape_bound(shape);
+                    for (k, (fixed, per_radius)) in levers.iter().enumerate() {
+                        bounds[k] = f64::max(bounds[k], fixed + per_radius * b);
+                    }
+                }
+                bounds
+            })
+            .collect()
     }
 
     /// Lever arms of link `link`: per configuration index `k`, `(a_k, b_k)` such that along
@@ -77,11 +94,20 @@ impl RobotModel {
     /// moves with speed at most `Σ_k |dq_k/dt| (a_k + b_k ρ)`, whatever the configuration
     /// (the chain argument of [`RobotModel::motion_bounds`], for one link).
     pub fn link_levers(&self, link: usize) -> Vec<(f64, f64)> {
+        self.levers_below(link, None)
+    }
+
+    /// [`RobotModel::link_levers`] relative to the frame of `ancestor` (a link on the chain
+    /// from the root to `link`, or `None`: the world): only the joints between them count.
+    fn levers_below(&self, link: usize, ancestor: Option<usize>) -> Vec<(f64, f64)> {
         let mut levers = vec![(0.0, 0.0); self.dof()];
         // Distance bound from the current joint's child-link origin to `link`'s origin.
         let mut dist = 0.0;
-        let mut parent = self.links[link].parent_joint;
-        while let Some(j) = parent {
+        let mut current = link;
+        while Some(current) != ancestor {
+            let Some(j) = self.links[current].parent_joint else {
+                break;
+            };
             let joint = &self.joints[j];
             let rule = &self.rules[j];
             if let Some(k) = rule.config {
@@ -99,9 +125,47 @@ impl RobotModel {
             if joint.kind == JointKind::Prismatic {
                 dist += self.max_travel(j);
             }
-            parent = self.links[joint.parent_link].parent_joint;
+            current = joint.parent_link;
         }
         levers
+    }
+
+    /// Per configuration index `k`, `r_k` such that over a straight step `Δq` the distance
+    /// between any point of link `a`'s `source` geometry and any point of link `b`'s changes
+    /// by at most `Σ_k |Δq_k| r_k`. Only the joints between the two links and their nearest
+    /// common ancestor count (the chain argument of [`RobotModel::motion_bounds`] in that
+    /// ancestor's frame, which moves both links alike): two links of the wrist move little
+    /// relative to each other when the shoulder swings them both.
+    pub fn pair_motion_bounds(&self, a: usize, b: usize, source: GeometrySource) -> Vec<f64> {
+        let mut above_a = vec![false; self.links.len()];
+        let mut l = Some(a);
+        while let Some(i) = l {
+            above_a[i] = true;
+            l = self.links[i]
+                .parent_joint
+                .map(|j| self.joints[j].parent_link);
+        }
+        let mut common = Some(b);
+        while let Some(i) = common.filter(|&i| !above_a[i]) {
+            common = self.links[i]
+                .parent_joint
+                .map(|j| self.joints[j].parent_link);
+        }
+        let mut bounds = vec![0.0; self.dof()];
+        for link in [a, b] {
+            let levers = self.levers_below(link, common);
+            let mut own = vec![0.0f64; self.dof()];
+            for shape in link_shapes(&self.links[link], source) {
+                let r = shape_bound(shape);
+                for (o, (fixed, per_radius)) in own.iter_mut().zip(&levers) {
+                    *o = o.max(fixed + per_radius * r);
+                }
+            }
+            for (b, o) in bounds.iter_mut().zip(own) {
+                *b += o;
+            }
+        }
+        bounds
     }
 
     /// Largest |value| joint `j` can take (with the validation slack on its driver).

@@ -240,3 +240,80 @@ fn motion_bounds_cover_every_piece_vertex() {
         assert!(worst > 0.2, "bound suspiciously loose: {worst}");
     }
 }
+
+/// Per link and per pair of links, the bounds hold vertex by vertex on random steps, are no
+/// looser than the robot-wide bound, ignore the joints above a pair's common ancestor, and
+/// are not vacuous.
+#[test]
+fn link_and_pair_motion_bounds_hold_on_random_steps() {
+    let robot = load_str(ARM3, &LoadOptions::default());
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let source = GeometrySource::Visual;
+    let whole = robot.motion_bounds(source);
+    let per_link = robot.link_motion_bounds(source);
+    assert_eq!(per_link.len(), robot.links().len());
+    for r in &per_link {
+        assert!(r.iter().zip(&whole).all(|(l, w)| l <= w));
+    }
+    let idx = |name: &str| robot.links().iter().position(|l| l.name == name).unwrap();
+    let (l2, l3, jaw) = (idx("l2"), idx("l3"), idx("jaw"));
+    // l2 and l3 meet at l2: only j3 (index 2) moves one relative to the other.
+    let r23 = robot.pair_motion_bounds(l2, l3, source);
+    assert_eq!((r23[0], r23[1]), (0.0, 0.0));
+    assert!(r23[2] > 0.0);
+    // The jaw follows j1 through its mimic: j1 counts for (l3, jaw).
+    assert!(robot.pair_motion_bounds(l3, jaw, source)[0] > 0.0);
+    let verts: Vec<Vec<Point3<f64>>> = (0..robot.links().len())
+        .map(|l| {
+            robot
+                .shapes(source)
+                .into_iter()
+                .filter(|(owner, _)| *owner == l)
+                .flat_map(|(_, s)| ConvexPiece::from_placed(s).unwrap())
+                .flat_map(|p| p.vertices)
+                .collect()
+        })
+        .collect();
+    let with_geometry: Vec<usize> = (0..verts.len()).filter(|&l| !verts[l].is_empty()).collect();
+    let limits: Vec<_> = (0..3).map(|k| robot.active_joint(k).limits).collect();
+    let (mut pa, mut pb) = (Vec::new(), Vec::new());
+    let mut worst: f64 = 0.0;
+    for _ in 0..200 {
+        let q: Vec<f64> = limits
+            .iter()
+            .map(|l| rng.random_range(l.lower..l.upper))
+            .collect();
+        let q2: Vec<f64> = q
+            .iter()
+            .zip(&limits)
+            .map(|(v, l)| (v + rng.random_range(-0.3..0.3)).clamp(l.lower, l.upper))
+            .collect();
+        robot.link_poses(&q, &mut pa);
+        robot.link_poses(&q2, &mut pb);
+        let allowed = |r: &[f64]| (0..3).map(|k| (q2[k] - q[k]).abs() * r[k]).sum::<f64>();
+        for &l in &with_geometry {
+            let a = allowed(&per_link[l]);
+            for v in &verts[l] {
+                assert!((pb[l] * v - pa[l] * v).norm() <= a + 1e-9);
+            }
+        }
+        for (i, &a) in with_geometry.iter().enumerate() {
+            for &b in &with_geometry[i + 1..] {
+                let r = robot.pair_motion_bounds(a, b, source);
+                let limit = allowed(&r);
+                for va in &verts[a] {
+                    for vb in &verts[b] {
+                        let before = (pa[a] * va - pa[b] * vb).norm();
+                        let after = (pb[a] * va - pb[b] * vb).norm();
+                        let change = (after - before).abs();
+                        assert!(change <= limit + 1e-9, "{a}-{b}: {change} > {limit}");
+                        if limit > 0.0 {
+                            worst = worst.max(change / limit);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(worst > 0.2, "pair bounds suspiciously loose: {worst}");
+}

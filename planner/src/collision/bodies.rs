@@ -182,6 +182,35 @@ impl Body {
     }
 }
 
+/// The clearance a check demands: one margin for everything, or, in a motion check, one per
+/// robot link (index = [`RobotModel::links`] index) against static objects and one per
+/// checked link pair (index in [`SelfCollision::checked_pairs`](super::SelfCollision::checked_pairs)).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Margins<'a> {
+    Uniform(f64),
+    Motion { links: &'a [f64], pairs: &'a [f64] },
+}
+
+impl Margins<'_> {
+    /// The clearance between `link` and a static object.
+    #[inline]
+    pub(crate) fn link(&self, link: usize) -> f64 {
+        match self {
+            Margins::Uniform(m) => *m,
+            Margins::Motion { links, .. } => links[link],
+        }
+    }
+
+    /// The clearance of checked pair number `pair`.
+    #[inline]
+    pub(crate) fn pair(&self, pair: usize) -> f64 {
+        match self {
+            Margins::Uniform(m) => *m,
+            Margins::Motion { pairs, .. } => pairs[pair],
+        }
+    }
+}
+
 /// The robot's `<collision>` geometry (attached shapes included) as parry solids, one body
 /// per link (index = [`RobotModel::links`] index), each with a bounding sphere in the link
 /// frame. Cheap to clone (shapes are shared).

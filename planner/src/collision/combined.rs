@@ -7,7 +7,7 @@ use argus_checker::geometry::Shape;
 use argus_checker::{CheckerError, GeometrySource, RobotModel};
 use nalgebra::Isometry3;
 
-use super::bodies::RobotBodies;
+use super::bodies::{Margins, RobotBodies};
 use super::memo::MotionMemo;
 use super::sampling::{ContactSampling, Scratch, with_scratch};
 use super::self_collision::SelfCollision;
@@ -21,11 +21,11 @@ pub const DEFAULT_MAX_STEP_M: f64 = 0.005;
 /// Largest number of pieces a motion is split into; longer motions are reported invalid.
 const MAX_PIECES: f64 = 1e7;
 
-/// Finest steps per interval at the coarsest level of the motion check. Small: a midpoint
-/// grown by a few centimetres already meets the next link or the table near the cell's
-/// obstacles, and then costs its refinement too (2 measured cheapest on the default cell,
-/// `cargo bench --bench planner`; 16 cost 10 % more).
-const COARSE_PIECES: u64 = 2;
+/// Finest steps per interval at the coarsest level of the motion check. With per-link and
+/// per-pair margins a midpoint certifies intervals of 15 cm of travel on the default cell;
+/// 32 measured cheapest there (shortcutting its path: 2 costs 4×, 8 about 15 % more, 128
+/// about 40 % more).
+const COARSE_PIECES: u64 = 32;
 
 /// What makes a configuration invalid, with names for messages.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,15 +93,17 @@ enum Hit {
 /// robot is free of itself (if a [`SelfCollision`] is set) and of the static objects (if a
 /// [`StaticGeometry`] is set). All tests are exact (parry3d) on the `<collision>` geometry.
 ///
-/// As a [`MotionValidity`] it **samples** the straight joint-space segment, at a resolution
-/// derived from [`RobotModel::motion_bounds`]: between consecutive samples no robot point
-/// moves more than `max_step_m` (bound `Σ_k |Δq_k| r_k`). Since each sample is exact but the
-/// motion in between is not seen, every sample (end points included) must keep the robot
-/// `max_step_m / 2` away from the static objects and two checked links `max_step_m` apart
-/// (every shape grown by `max_step_m / 2`). Then any configuration between two samples lies
-/// within `max_step_m / 2` of one of them, so a motion reported free has no colliding
-/// configuration anywhere on it. The price: motions starting or ending closer than that to an
-/// obstacle are rejected. Joint limits are checked at the end points (the box is convex).
+/// As a [`MotionValidity`] it certifies the straight joint-space segment interval by
+/// interval from per-link travel bounds ([`RobotModel::link_motion_bounds`]: over a step `Δq`
+/// no point of link L moves more than `τ_L = Σ_k |Δq_k| r_{L,k}`). An interval is certified by
+/// its midpoint configuration when every link keeps half its travel over the interval from
+/// the static objects and every checked pair the sum of both halves from each other: every
+/// configuration of the interval then lies within those distances of the midpoint's, so none
+/// collides. Intervals that are not certified are halved until the largest link travel over
+/// one is at most `max_step_m`; a midpoint that collides, or an interval that small still not
+/// certified, makes the motion invalid. The price: motions passing closer than about
+/// `max_step_m / 2` to an obstacle are rejected. Joint limits are checked at the end points
+/// (the box is convex).
 ///
 /// Motion verdicts are memoised (a bounded table keyed by the exact bits of `a` and `b`, see
 /// `collision/memo.rs`): the same motion asked again — the replanner re-validating the rest
@@ -116,7 +118,10 @@ pub struct KnownGeometry {
     bodies: RobotBodies,
     self_collision: Option<SelfCollision>,
     statics: Option<StaticGeometry>,
-    bounds: Vec<f64>,
+    /// Per link, then per checked self pair, per configuration index: how far a step moves
+    /// the link ([`RobotModel::link_motion_bounds`]) or changes the pair's distances
+    /// ([`RobotModel::pair_motion_bounds`]).
+    travel_bounds: Vec<Vec<f64>>,
     max_step_m: f64,
     memo: MotionMemo,
 }
@@ -130,13 +135,13 @@ impl KnownGeometry {
     /// geometry that cannot be converted.
     pub fn new(robot: Arc<RobotModel>) -> Result<Self> {
         let bodies = RobotBodies::new(&robot)?;
-        let bounds = robot.motion_bounds(GeometrySource::Collision);
+        let link_bounds = robot.link_motion_bounds(GeometrySource::Collision);
         Ok(Self {
             robot,
             bodies,
             self_collision: None,
             statics: None,
-            bounds,
+            travel_bounds: link_bounds,
             max_step_m: DEFAULT_MAX_STEP_M,
             memo: MotionMemo::default(),
         })
@@ -148,11 +153,14 @@ impl KnownGeometry {
         disabled: &[(String, String)],
         sampling: &ContactSampling,
     ) -> Result<Self> {
-        self.self_collision = Some(SelfCollision::with_sampling(
-            &self.robot,
-            disabled,
-            sampling,
-        )?);
+        let pairs = SelfCollision::with_sampling(&self.robot, disabled, sampling)?;
+        self.travel_bounds.truncate(self.robot.links().len());
+        self.travel_bounds
+            .extend(pairs.checked_pairs().iter().map(|&(a, b)| {
+                self.robot
+                    .pair_motion_bounds(a, b, GeometrySource::Collision)
+            }));
+        self.self_collision = Some(pairs);
         self.memo = self.memo.emptied();
         Ok(self)
     }
@@ -214,19 +222,19 @@ impl KnownGeometry {
     fn first_hit(
         &self,
         poses: &[Isometry3<f64>],
-        self_margin: f64,
-        static_margin: f64,
+        self_margin: Margins<'_>,
+        static_margin: Margins<'_>,
     ) -> Option<Hit> {
         if let Some((a, b)) = self
             .self_collision
             .as_ref()
-            .and_then(|s| s.colliding_pair_within(poses, self_margin))
+            .and_then(|s| s.colliding_pair_with(poses, self_margin))
         {
             return Some(Hit::SelfPair(a, b));
         }
         self.statics
             .as_ref()
-            .and_then(|s| s.colliding_within(poses, &self.bodies, static_margin))
+            .and_then(|s| s.colliding_with(poses, &self.bodies, static_margin))
             .map(|(l, o)| Hit::Static(l, o))
     }
 
@@ -252,7 +260,7 @@ impl KnownGeometry {
         }
         let mut poses = Vec::new();
         self.robot.link_poses(q, &mut poses);
-        let kind = match self.first_hit(&poses, 0.0, 0.0)? {
+        let kind = match self.first_hit(&poses, Margins::Uniform(0.0), Margins::Uniform(0.0))? {
             Hit::SelfPair(a, b) => CollisionKind::SelfCollision {
                 a: self.bodies.link_name(a).to_string(),
                 b: self.bodies.link_name(b).to_string(),
@@ -270,22 +278,18 @@ impl KnownGeometry {
         Some(Collision { kind })
     }
 
-    /// Whether the configuration at parameter `t` of `a → b` keeps `self_margin` between
-    /// checked link pairs and `static_margin` to static objects.
-    fn clear_at(
-        &self,
-        s: &mut Scratch,
-        a: &[f64],
-        b: &[f64],
-        t: f64,
-        self_margin: f64,
-        static_margin: f64,
-    ) -> bool {
+    /// Whether the configuration at parameter `t` of `a → b` keeps every link `grow` times its
+    /// travel bound (`s.travel`) from the static objects and every checked pair `grow` times
+    /// its own from each other (`grow = 0`: the configuration itself is free).
+    fn clear_at(&self, s: &mut Scratch, a: &[f64], b: &[f64], t: f64, grow: f64) -> bool {
         s.q.clear();
         s.q.extend(a.iter().zip(b).map(|(x, y)| x + t * (y - x)));
         self.robot.link_poses(&s.q, &mut s.poses);
-        self.first_hit(&s.poses, self_margin, static_margin)
-            .is_none()
+        s.margins.clear();
+        s.margins.extend(s.travel.iter().map(|t| grow * t));
+        let (links, pairs) = s.margins.split_at(self.robot.links().len());
+        let m = Margins::Motion { links, pairs };
+        self.first_hit(&s.poses, m, m).is_none()
     }
 }
 
@@ -299,7 +303,8 @@ impl StateValidity for KnownGeometry {
         }
         with_scratch(|s| {
             self.robot.link_poses(q, &mut s.poses);
-            self.first_hit(&s.poses, 0.0, 0.0).is_none()
+            let none = Margins::Uniform(0.0);
+            self.first_hit(&s.poses, none, none).is_none()
         })
     }
 }
@@ -313,27 +318,33 @@ impl KnownGeometry {
         if !self.has_geometry_checks() {
             return true;
         }
-        let travel: f64 = self
-            .bounds
-            .iter()
-            .zip(a.iter().zip(b))
-            .map(|(r, (x, y))| r * (y - x).abs())
-            .sum();
-        let pieces = (travel / self.max_step_m).ceil().max(1.0);
-        if !(pieces.is_finite() && pieces <= MAX_PIECES) {
-            return false;
-        }
-        let n = pieces as u64;
-        let step = self.max_step_m;
+        let n_bounds = self.travel_bounds.len();
         with_scratch(|s| {
-            // End points as states (no margin needed for a configuration itself).
-            if !self.clear_at(s, a, b, 1.0, 0.0, 0.0) || !self.clear_at(s, a, b, 0.0, 0.0, 0.0) {
+            // Per link and per pair, how far the motion may move them.
+            s.travel.clear();
+            s.travel.extend(self.travel_bounds.iter().map(|r| {
+                r.iter()
+                    .zip(a.iter().zip(b))
+                    .map(|(r, (x, y))| r * (y - x).abs())
+                    .sum::<f64>()
+            }));
+            let travel = s.travel.iter().copied().fold(0.0, f64::max);
+            let pieces = (travel / self.max_step_m).ceil().max(1.0);
+            if !(pieces.is_finite() && pieces <= MAX_PIECES) || s.travel.len() != n_bounds {
                 return false;
             }
-            // Intervals of travel ℓ are certified by their midpoint with margins ℓ (self pairs:
-            // both links move up to ℓ/2) and ℓ/2 (static objects); intervals that are not are
-            // halved, down to ℓ <= max_step (the flat sampling's spacing and margins). Start
-            // at COARSE_PIECES steps; a midpoint that is itself in collision ends the check.
+            let n = pieces as u64;
+            let step = self.max_step_m;
+            // End points as states (no margin needed for a configuration itself).
+            if !self.clear_at(s, a, b, 1.0, 0.0) || !self.clear_at(s, a, b, 0.0, 0.0) {
+                return false;
+            }
+            // An interval of width w is certified by its midpoint when every link keeps half
+            // its travel over the interval, w/2 · travel_L, from the static objects, and every
+            // pair half of its own from each other (no configuration of the interval is
+            // farther from the midpoint's); intervals that are not are halved, down to a
+            // largest travel <= max_step (the flat sampling's spacing and margins). Start at
+            // COARSE_PIECES steps; a midpoint that is itself in collision ends the check.
             let mut level = std::mem::take(&mut s.level);
             let mut next = std::mem::take(&mut s.next);
             level.clear();
@@ -345,12 +356,12 @@ impl KnownGeometry {
             'levels: while !level.is_empty() {
                 next.clear();
                 for &(t0, t1) in &level {
-                    let ell = travel * (t1 - t0);
+                    let w = t1 - t0;
                     let mid = 0.5 * (t0 + t1);
-                    if self.clear_at(s, a, b, mid, ell, 0.5 * ell) {
+                    if self.clear_at(s, a, b, mid, 0.5 * w) {
                         continue;
                     }
-                    if ell <= step || !self.clear_at(s, a, b, mid, 0.0, 0.0) {
+                    if travel * w <= step || !self.clear_at(s, a, b, mid, 0.0) {
                         free = false;
                         break 'levels;
                     }

@@ -97,6 +97,11 @@ pub(crate) struct Scratch {
     pub level: Vec<(f64, f64)>,
     /// Those of the next level.
     pub next: Vec<(f64, f64)>,
+    /// Per link, then per checked self pair: the travel bounds of the motion being checked
+    /// (metres over the whole motion).
+    pub travel: Vec<f64>,
+    /// The margins of the interval being certified, in the same layout.
+    pub margins: Vec<f64>,
 }
 
 thread_local! {

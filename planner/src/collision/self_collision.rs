@@ -16,7 +16,7 @@ use argus_checker::RobotModel;
 use argus_checker::robot::JointKind;
 use nalgebra::Isometry3;
 
-use super::bodies::RobotBodies;
+use super::bodies::{Margins, RobotBodies};
 use super::sampling::{ContactSampling, with_scratch};
 use crate::error::{PlannerError, Result};
 
@@ -157,15 +157,25 @@ impl SelfCollision {
         poses: &[Isometry3<f64>],
         margin: f64,
     ) -> Option<(usize, usize)> {
+        self.colliding_pair_with(poses, Margins::Uniform(margin))
+    }
+
+    /// As [`SelfCollision::colliding_pair_within`], with the pair's margin from `margins`.
+    pub(crate) fn colliding_pair_with(
+        &self,
+        poses: &[Isometry3<f64>],
+        margins: Margins<'_>,
+    ) -> Option<(usize, usize)> {
         self.checked
             .iter()
-            .copied()
-            .find(|&(a, b)| match (poses.get(a), poses.get(b)) {
+            .enumerate()
+            .find(|&(i, &(a, b))| match (poses.get(a), poses.get(b)) {
                 (Some(pa), Some(pb)) => {
-                    self.bodies.links[a].hits(pa, &self.bodies.links[b], pb, margin)
+                    self.bodies.links[a].hits(pa, &self.bodies.links[b], pb, margins.pair(i))
                 }
                 _ => true,
             })
+            .map(|(_, &pair)| pair)
     }
 
     /// Whether `robot` (the model this checker was built from) at configuration `q` is free

@@ -15,7 +15,7 @@ use argus_checker::RobotModel;
 use argus_checker::geometry::Shape;
 use nalgebra::Isometry3;
 
-use super::bodies::{Body, Part, RobotBodies};
+use super::bodies::{Body, Margins, Part, RobotBodies};
 use super::sampling::ContactSampling;
 use super::self_collision::DisableReason;
 use crate::error::{PlannerError, Result};
@@ -189,6 +189,16 @@ impl StaticGeometry {
         robot: &RobotBodies,
         margin: f64,
     ) -> Option<(usize, usize)> {
+        self.colliding_with(poses, robot, Margins::Uniform(margin))
+    }
+
+    /// As [`StaticGeometry::colliding_within`], with each link's margin from `margins`.
+    pub(crate) fn colliding_with(
+        &self,
+        poses: &[Isometry3<f64>],
+        robot: &RobotBodies,
+        margins: Margins<'_>,
+    ) -> Option<(usize, usize)> {
         let identity = Isometry3::identity();
         let n_obj = self.len();
         for (link, (body, pose)) in robot.links.iter().zip(poses).enumerate() {
@@ -204,7 +214,7 @@ impl StaticGeometry {
                 {
                     continue;
                 }
-                if body.hits(pose, obstacle, &identity, margin) {
+                if body.hits(pose, obstacle, &identity, margins.link(link)) {
                     return Some((link, object));
                 }
             }
