@@ -11,8 +11,8 @@
 //! bound, misses H (and the robot stays in the box shrunk by the interval's 3-D half-travel),
 //! no configuration of the interval meets H.
 //!
-//! The check tries the whole segment first, then halves what is not certified, breadth
-//! first. An interval whose midpoint itself meets H makes the motion invalid; one still not
+//! The check starts with intervals grown by at most [`FIRST_GROWTH`], then halves what is not
+//! certified, breadth first. An interval whose midpoint itself meets H makes the motion invalid; one still not
 //! certified when its growth is below [`MIN_GROWTH`] (the robot passes closer than that to H,
 //! or the bound is too loose there), or a motion needing more than [`MAX_SAMPLES`] queries,
 //! is reported not free: never free without a proof.
@@ -24,6 +24,11 @@ use crate::motion::{Interval, MotionCheck};
 
 /// Growth (metres) below which an interval is no longer halved.
 pub const MIN_GROWTH: f64 = 1e-4;
+
+/// Growth (metres) of the intervals a motion check starts with: coarser ones nearly always
+/// meet H and cost the most (the default cell's shortcut: 0.05 and 0.2 cost 20 % more, 0.4
+/// twice as much).
+pub const FIRST_GROWTH: f64 = 0.1;
 
 /// Most cover queries one motion check makes.
 pub const MAX_SAMPLES: usize = 100_000;
@@ -110,7 +115,8 @@ impl Checker {
         if !(scratch.speed.iter().all(|s| s.is_finite()) && metres.is_finite()) {
             return result(false, None, checked);
         }
-        let outcome = self.halve(a, b, 1, scratch, |s, w| {
+        let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e6) as usize;
+        let outcome = self.halve(a, b, first, scratch, |s, w| {
             for (g, v) in s.grow.iter_mut().zip(&s.speed) {
                 *g = 0.5 * w * v;
             }
