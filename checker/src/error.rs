@@ -83,10 +83,12 @@ pub enum CheckerError {
         selected: &'static str,
     },
     /// A mesh file is missing or unreadable.
-    #[error("link '{link}': mesh {path}: {reason}")]
+    #[error("link '{link}', {element}: mesh {path}: {reason}")]
     Mesh {
         /// The link that references the mesh.
         link: String,
+        /// The referencing element (`visual[i]` or `collision[i]`).
+        element: String,
         /// The mesh file (resolved path, or the URI when it could not be resolved).
         path: PathBuf,
         /// What went wrong.

@@ -1,4 +1,5 @@
-//! Mesh files: STL (binary and ASCII) and Wavefront OBJ, scaled, cached by resolved path.
+//! Mesh files: STL (binary and ASCII), Wavefront OBJ and COLLADA, read with `mesh-loader`,
+//! scaled, cached by resolved path. COLLADA scenes are placed by [`super::collada`].
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -16,6 +17,8 @@ pub(crate) enum MeshFormat {
     Stl,
     /// Wavefront OBJ (all objects merged, polygons triangulated).
     Obj,
+    /// COLLADA: every geometry instance of the visual scene, in metres, Z up.
+    Collada,
 }
 
 impl MeshFormat {
@@ -26,6 +29,8 @@ impl MeshFormat {
             Some(MeshFormat::Stl)
         } else if ext.eq_ignore_ascii_case("obj") {
             Some(MeshFormat::Obj)
+        } else if ext.eq_ignore_ascii_case("dae") {
+            Some(MeshFormat::Collada)
         } else {
             None
         }
@@ -55,6 +60,7 @@ impl MeshCache {
             None => {
                 let mesh = read_mesh(path, format).map_err(|reason| CheckerError::Mesh {
                     link: link.to_string(),
+                    element: element.to_string(),
                     path: path.to_path_buf(),
                     reason,
                 })?;
@@ -92,68 +98,55 @@ impl MeshCache {
 
 /// Reads a mesh file; the error is a human-readable reason.
 fn read_mesh(path: &Path, format: MeshFormat) -> std::result::Result<TriMesh, String> {
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     match format {
-        MeshFormat::Stl => read_stl(path),
-        MeshFormat::Obj => read_obj(path),
-    }
-}
-
-fn read_stl(path: &Path) -> std::result::Result<TriMesh, String> {
-    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
-    let mut reader = std::io::BufReader::new(file);
-    let mesh = stl_io::read_stl(&mut reader).map_err(|e| format!("invalid STL: {e}"))?;
-    let vertices = mesh
-        .vertices
-        .iter()
-        .map(|v| Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])))
-        .collect();
-    let n = mesh.vertices.len();
-    let mut triangles = Vec::with_capacity(mesh.faces.len());
-    for f in &mesh.faces {
-        if f.vertices.iter().any(|&i| i >= n) {
-            return Err("invalid STL: triangle index out of range".into());
+        MeshFormat::Stl => {
+            merged(mesh_loader::stl::from_slice(&bytes).map_err(|e| format!("invalid STL: {e}"))?)
         }
-        triangles.push(f.vertices.map(|i| i as u32));
+        MeshFormat::Obj => {
+            // Materials are not needed: no .mtl file is opened.
+            let no_materials = |_: &Path| -> std::io::Result<Vec<u8>> {
+                Err(std::io::Error::other("materials are not read"))
+            };
+            merged(
+                mesh_loader::obj::from_slice(&bytes, Some(path), no_materials)
+                    .map_err(|e| format!("invalid OBJ: {e}"))?,
+            )
+        }
+        MeshFormat::Collada => super::collada::read(&bytes),
     }
-    Ok(TriMesh {
-        vertices,
-        triangles,
-    })
 }
 
-fn read_obj(path: &Path) -> std::result::Result<TriMesh, String> {
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: false,
-        ignore_points: true,
-        ignore_lines: true,
-    };
-    let (models, _materials) =
-        tobj::load_obj(path, &options).map_err(|e| format!("invalid OBJ: {e}"))?;
+/// All meshes of `scene` as one, corners shared where their coordinates are equal.
+fn merged(scene: mesh_loader::Scene) -> std::result::Result<TriMesh, String> {
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
-    for model in &models {
-        let m = &model.mesh;
-        let first = vertices.len();
-        let count = m.positions.len() / 3;
-        vertices.extend(
-            m.positions
-                .chunks_exact(3)
-                .map(|c| Point3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2]))),
-        );
-        for t in m.indices.chunks_exact(3) {
-            if t.iter().any(|&i| i as usize >= count) {
-                return Err(format!(
-                    "invalid OBJ: object '{}' index out of range",
-                    model.name
-                ));
+    let mut index: HashMap<[u32; 3], u32> = HashMap::new();
+    for mesh in &scene.meshes {
+        for f in &mesh.faces {
+            let mut t = [0u32; 3];
+            for (slot, &k) in t.iter_mut().zip(f) {
+                let v = *mesh
+                    .vertices
+                    .get(k as usize)
+                    .ok_or("a triangle index is out of range")?;
+                let key = v.map(f32::to_bits);
+                *slot = match index.get(&key) {
+                    Some(&i) => i,
+                    None => {
+                        let i = u32::try_from(vertices.len()).map_err(|_| "too many vertices")?;
+                        vertices.push(Point3::new(
+                            f64::from(v[0]),
+                            f64::from(v[1]),
+                            f64::from(v[2]),
+                        ));
+                        index.insert(key, i);
+                        i
+                    }
+                };
             }
-            let shift = |i: u32| (first + i as usize) as u32;
-            triangles.push([shift(t[0]), shift(t[1]), shift(t[2])]);
+            triangles.push(t);
         }
-    }
-    if vertices.len() > u32::MAX as usize {
-        return Err("too many vertices".into());
     }
     Ok(TriMesh {
         vertices,
@@ -187,17 +180,21 @@ pub(crate) mod test_files {
             .collect()
     }
 
-    /// Writes the cube as binary STL.
+    /// Writes the cube as binary STL (80-byte header, count, 50 bytes per triangle).
     pub fn write_binary_stl(path: &Path) {
-        let tris: Vec<stl_io::Triangle> = cube_triangles()
-            .into_iter()
-            .map(|t| stl_io::Triangle {
-                normal: stl_io::Normal::new([0.0, 0.0, 0.0]),
-                vertices: t.map(stl_io::Vertex::new),
-            })
-            .collect();
-        let mut file = std::fs::File::create(path).unwrap();
-        stl_io::write_stl(&mut file, tris.iter()).unwrap();
+        let tris = cube_triangles();
+        let mut bytes = vec![0u8; 80];
+        bytes.extend((tris.len() as u32).to_le_bytes());
+        for t in tris {
+            bytes.extend([0u8; 12]);
+            for v in t {
+                for c in v {
+                    bytes.extend(c.to_le_bytes());
+                }
+            }
+            bytes.extend([0u8; 2]);
+        }
+        std::fs::write(path, bytes).unwrap();
     }
 
     /// Writes the cube as ASCII STL.
@@ -277,7 +274,7 @@ mod tests {
         ] {
             let m = cache.load(p, f, [1.0; 3], "l", "visual[0]").unwrap();
             assert_eq!(m.triangles.len(), 12, "{}", p.display());
-            assert!(m.vertices.len() >= 8);
+            assert_eq!(m.vertices.len(), 8, "shared corners once");
             assert_eq!(extent(&m), [1.0; 3]);
             let s = cache.load(p, f, [2.0, 1.0, 0.5], "l", "visual[0]").unwrap();
             assert_eq!(extent(&s), [2.0, 1.0, 0.5]);
@@ -285,7 +282,11 @@ mod tests {
             assert!(Arc::ptr_eq(&s, &again));
         }
         assert_eq!(MeshFormat::of("x.OBJ"), Some(MeshFormat::Obj));
-        assert_eq!(MeshFormat::of("package://p/x.dae"), None);
+        assert_eq!(
+            MeshFormat::of("package://p/x.DAE"),
+            Some(MeshFormat::Collada)
+        );
+        assert_eq!(MeshFormat::of("package://p/x.ply"), None);
     }
 
     #[test]
@@ -294,8 +295,16 @@ mod tests {
         let mut cache = MeshCache::default();
         let missing = tmp.path().join("missing.stl");
         match cache.load(&missing, MeshFormat::Stl, [1.0; 3], "l", "visual[0]") {
-            Err(CheckerError::Mesh { link, path, .. }) => {
-                assert_eq!((link.as_str(), path), ("l", missing));
+            Err(CheckerError::Mesh {
+                link,
+                element,
+                path,
+                ..
+            }) => {
+                assert_eq!(
+                    (link.as_str(), element.as_str(), path),
+                    ("l", "visual[0]", missing)
+                );
             }
             other => panic!("{other:?}"),
         }

@@ -1,8 +1,8 @@
 //! The robot model: a URDF loaded into links, joints and shapes, with forward kinematics.
 //!
 //! [`RobotModel::from_urdf_file`] reads the URDF (via `urdf-rs`), checks its structure (one
-//! root, no cycles, every joint between existing links), loads meshes (STL binary/ASCII and
-//! OBJ; `package://`, `file://` and relative paths) and fixes the configuration: the joints
+//! root, no cycles, every joint between existing links), loads meshes (STL binary/ASCII, OBJ and
+//! COLLADA; `package://`, `file://` and relative paths) and fixes the configuration: the joints
 //! named in [`LoadOptions::joints`], or every movable non-mimic joint in document order.
 //! Movable joints outside the configuration are held at 0 clamped into their limits; mimic
 //! joints follow their drivers. [`RobotModel::link_poses`] computes world-from-link poses and
@@ -10,6 +10,7 @@
 //!
 //! Geometry is never silently dropped: an element the loader cannot represent is an error.
 
+mod collada;
 #[cfg(test)]
 pub(crate) mod fixtures;
 mod kinematics;

@@ -468,7 +468,7 @@ fn convert_geometry(
             };
             let format = MeshFormat::of(filename).ok_or_else(|| {
                 unsupported(format!(
-                    "mesh '{filename}': only .stl and .obj files are supported"
+                    "mesh '{filename}': only .stl, .obj and .dae files are supported"
                 ))
             })?;
             let scale = scale.map_or([1.0; 3], |s| s.0);
@@ -480,6 +480,7 @@ fn convert_geometry(
             let file = package_path::resolve(filename, dir, &opts.package_dirs).map_err(|u| {
                 CheckerError::Mesh {
                     link: link.to_string(),
+                    element: element.to_string(),
                     path: u.path,
                     reason: u.reason,
                 }

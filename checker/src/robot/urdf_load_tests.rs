@@ -301,8 +301,8 @@ fn missing_and_unsupported_meshes_are_errors() {
         }
         other => panic!("{other:?}"),
     }
-    std::fs::write(tmp.path().join("arm.dae"), "<COLLADA/>").unwrap();
-    let xml = mesh_robot(&[r#"<box size="1 1 1"/>"#, r#"<mesh filename="arm.dae"/>"#]);
+    std::fs::write(tmp.path().join("arm.ply"), "ply").unwrap();
+    let xml = mesh_robot(&[r#"<box size="1 1 1"/>"#, r#"<mesh filename="arm.ply"/>"#]);
     match RobotModel::from_urdf_str(&xml, tmp.path(), &Default::default()) {
         Err(CheckerError::UnsupportedGeometry {
             link,
@@ -310,7 +310,25 @@ fn missing_and_unsupported_meshes_are_errors() {
             reason,
         }) => {
             assert_eq!((link.as_str(), element.as_str()), ("base", "visual[1]"));
-            assert!(reason.contains("arm.dae"));
+            assert!(
+                reason.contains("arm.ply") && reason.contains(".dae"),
+                "{reason}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    // A COLLADA file that places nothing: an error naming the link and the file.
+    std::fs::write(tmp.path().join("arm.dae"), r#"<COLLADA version="1.4.1"/>"#).unwrap();
+    let xml = mesh_robot(&[r#"<box size="1 1 1"/>"#, r#"<mesh filename="arm.dae"/>"#]);
+    match RobotModel::from_urdf_str(&xml, tmp.path(), &Default::default()) {
+        Err(e @ CheckerError::Mesh { .. }) => {
+            let text = e.to_string();
+            assert!(
+                text.contains("'base', visual[1]")
+                    && text.contains("arm.dae")
+                    && text.contains("<scene>"),
+                "{text}"
+            );
         }
         other => panic!("{other:?}"),
     }
