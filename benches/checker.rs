@@ -113,6 +113,7 @@ fn scene_update(c: &mut Criterion) {
             for k in 0..4 {
                 black_box(argus_scenarios::load::render_frames(
                     &l.scenario,
+                    &l.world,
                     &l.checker,
                     k,
                 ));

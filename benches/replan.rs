@@ -26,7 +26,7 @@ use image::RgbImage;
 /// obstacles there (the others left out), with sensor noise.
 fn frames(l: &LoadedScenario, q: &[f64], person: Option<[f64; 3]>) -> Vec<RgbImage> {
     let mut objects = static_objects(&l.scenario);
-    objects.push(robot_object(l.checker.robot(), q));
+    objects.push(robot_object(&l.world, q));
     let obstacles: Vec<_> = l
         .scenario
         .obstacle

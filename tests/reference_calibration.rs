@@ -21,7 +21,7 @@ fn reference_from_frames_with_the_robot_in_them() {
     let states = [[-0.8, 0.0, 0.0], [0.0, 0.9, 0.3], [0.9, -0.6, 1.0]];
     let mut csv = String::from("# frame, x, y, yaw\n");
     for (k, q) in states.iter().enumerate() {
-        let img = render_view(cam, &[robot_object(loaded.checker.robot(), q)], BACKGROUND);
+        let img = render_view(cam, &[robot_object(&loaded.world, q)], BACKGROUND);
         let name = format!("f{k}.png");
         img.save(dir.path().join(&name)).unwrap();
         csv.push_str(&format!("{name},{},{},{}\n", q[0], q[1], q[2]));

@@ -219,7 +219,7 @@ fn write_recording(dir: &Path, frames: usize, cam2_frames: usize) {
         let t = k as f64 / 30.0;
         let ms = (t * 1000.0).round() as u64;
         let mut objects = static_objects(&loaded.scenario);
-        objects.push(robot_object(loaded.checker.robot(), &start));
+        objects.push(robot_object(&loaded.world, &start));
         let obstacles = obstacles_at(&loaded, t);
         objects.extend(argus_scenarios::load::obstacle_objects(&obstacles));
         for (c, cam) in loaded.checker.cameras().iter().enumerate() {

@@ -30,8 +30,11 @@ pub struct LoadedScenario {
     pub path: PathBuf,
     /// Its folder (relative paths start here).
     pub dir: PathBuf,
-    /// The checker, references set.
+    /// The checker, references set. Its robot has the selected geometry only.
     pub checker: Checker,
+    /// The robot as the synthetic world renders it and truth measures it: its visual
+    /// geometry (its selected geometry, if it has no visual one).
+    pub world: RobotModel,
     /// Warnings from setting the checker up (partial camera views).
     pub warnings: Vec<Warning>,
     /// Raw current frame per camera, in camera order.
@@ -98,8 +101,14 @@ fn checker_err(
     }
 }
 
-/// Loads the robot of `scenario` (URDF, base pose, joint order, attached shapes).
-pub fn load_robot(scenario: &Scenario, path: &Path, dir: &Path) -> Result<RobotModel> {
+/// Loads the robot of `scenario` (URDF, base pose, joint order, attached shapes) with
+/// `geometry` only (`None`: both kinds).
+pub fn load_robot(
+    scenario: &Scenario,
+    path: &Path,
+    dir: &Path,
+    geometry: Option<GeometrySource>,
+) -> Result<RobotModel> {
     let r = &scenario.robot;
     let opts = LoadOptions {
         package_dirs: r
@@ -109,6 +118,7 @@ pub fn load_robot(scenario: &Scenario, path: &Path, dir: &Path) -> Result<RobotM
             .collect(),
         joints: r.joints.clone(),
         base: pose(r.base_position, r.base_rpy),
+        geometry,
     };
     let urdf = scenario.resolve(dir, &r.urdf);
     let mut robot =
@@ -215,10 +225,15 @@ pub fn check_len(path: &Path, field: &str, q: &[f64], robot: &RobotModel) -> Res
     robot.validate_config(q).map_err(checker_err(path, field))
 }
 
-/// Renders camera `cam`'s reference (static objects) and current (static, robot at the
-/// scenario's current configuration, obstacles) frames, with the scenario's noise.
-pub fn render_frames(scenario: &Scenario, checker: &Checker, cam: usize) -> (RgbImage, RgbImage) {
-    let mut dynamic = vec![robot_object(checker.robot(), &scenario.robot.current)];
+/// Renders camera `cam`'s reference (static objects) and current (static, the `world` robot
+/// at the scenario's current configuration, obstacles) frames, with the scenario's noise.
+pub fn render_frames(
+    scenario: &Scenario,
+    world: &RobotModel,
+    checker: &Checker,
+    cam: usize,
+) -> (RgbImage, RgbImage) {
+    let mut dynamic = vec![robot_object(world, &scenario.robot.current)];
     dynamic.extend(obstacle_objects(&scenario.obstacle));
     let camera = &checker.cameras()[cam];
     // The static objects once, then the robot and the obstacles over a copy.
@@ -262,12 +277,22 @@ pub fn obstacle_objects(obstacles: &[ObjectSection]) -> Vec<RenderObject> {
         .collect()
 }
 
-/// The robot's visual geometry at `q` as one render object.
+/// The geometry the synthetic world shows of `robot`: visual when it has any, else the
+/// geometry it was loaded with.
+pub fn world_source(robot: &RobotModel) -> GeometrySource {
+    if robot.shapes(GeometrySource::Visual).is_empty() {
+        robot.body_source()
+    } else {
+        GeometrySource::Visual
+    }
+}
+
+/// The robot's world geometry ([`world_source`]) at `q` as one render object.
 pub fn robot_object(robot: &RobotModel, q: &[f64]) -> RenderObject {
     let mut poses = Vec::new();
     robot.link_poses(q, &mut poses);
     let mut triangles = Vec::new();
-    for (link, s) in robot.shapes(GeometrySource::Visual) {
+    for (link, s) in robot.shapes(world_source(robot)) {
         tessellate(&s.shape, &(poses[link] * s.origin), &mut triangles);
     }
     RenderObject {
@@ -320,19 +345,37 @@ fn check_obstacles_outside_statics(scenario: &Scenario, path: &Path) -> Result<(
     Ok(())
 }
 
+/// The robot of the synthetic world: `robot` itself when it was loaded with its visual
+/// geometry, else the same description loaded with its visual geometry (`robot` again when
+/// it has none).
+fn world_robot(
+    scenario: &Scenario,
+    path: &Path,
+    dir: &Path,
+    robot: &RobotModel,
+) -> Result<RobotModel> {
+    if robot.has_loaded(GeometrySource::Visual) {
+        return Ok(robot.clone());
+    }
+    let visual = load_robot(scenario, path, dir, Some(GeometrySource::Visual))?;
+    if visual.shapes(GeometrySource::Visual).is_empty() {
+        return Ok(robot.clone());
+    }
+    Ok(visual)
+}
+
 /// Loads a scenario file into a checker with frames.
 pub fn load(path: &Path) -> Result<LoadedScenario> {
     let (scenario, dir) = crate::schema::load_scenario_file(path)?;
-    let robot = load_robot(&scenario, path, &dir)?;
-    robot
-        .check_geometry(checker_config(&scenario).geometry)
-        .map_err(checker_err(
-            path,
-            format!(
-                "robot.urdf ({})",
-                scenario.resolve(&dir, &scenario.robot.urdf).display()
-            ),
-        ))?;
+    let selected = checker_config(&scenario).geometry;
+    let robot = load_robot(&scenario, path, &dir, Some(selected))?;
+    robot.check_geometry(selected).map_err(checker_err(
+        path,
+        format!(
+            "robot.urdf ({})",
+            scenario.resolve(&dir, &scenario.robot.urdf).display()
+        ),
+    ))?;
     check_len(path, "robot.current", &scenario.robot.current, &robot)?;
     if let Some(p) = &scenario.plan {
         check_len(path, "plan.start", &p.start, &robot)?;
@@ -341,8 +384,9 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
     for (k, c) in scenario.check.iter().enumerate() {
         check_len(path, &format!("check[{k}].q"), &c.q, &robot)?;
     }
+    let world = world_robot(&scenario, path, &dir, &robot)?;
     // An obstacle touching the robot where the frames were taken cannot be told apart.
-    let robot_now = truth::robot_solids(&robot, GeometrySource::Visual, &scenario.robot.current);
+    let robot_now = truth::robot_solids(&world, world_source(&world), &scenario.robot.current);
     for (k, o) in scenario.obstacle.iter().enumerate() {
         let p = placed(o);
         if let Some(s) = truth::solid(&p.shape, &p.origin)
@@ -399,7 +443,7 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
                     (refs, cur)
                 }
                 CameraFrames::Rendered => {
-                    let (r, c) = render_frames(&scenario, &checker, k);
+                    let (r, c) = render_frames(&scenario, &world, &checker, k);
                     (vec![r], c)
                 }
             })
@@ -420,6 +464,7 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
         path: path.to_path_buf(),
         dir,
         checker,
+        world,
         warnings,
         current_frames,
     })

@@ -86,8 +86,12 @@ fn write_frames(
     let total = 2 * loaded.checker.cameras().len();
     progress(0, total);
     for (k, cam) in loaded.checker.cameras().iter().enumerate() {
-        let (reference, current) =
-            argus_scenarios::load::render_frames(&loaded.scenario, &loaded.checker, k);
+        let (reference, current) = argus_scenarios::load::render_frames(
+            &loaded.scenario,
+            &loaded.world,
+            &loaded.checker,
+            k,
+        );
         for (img, kind) in [(reference, "reference"), (current, "current")] {
             let name = format!("{}_{kind}.png", cam.name());
             img.save_with_format(dir.join(&name), image::ImageFormat::Png)?;

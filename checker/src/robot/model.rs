@@ -115,6 +115,14 @@ impl GeometrySource {
         }
     }
 
+    /// 0 for visual, 1 for collision.
+    pub(crate) fn index(&self) -> usize {
+        match self {
+            GeometrySource::Visual => 0,
+            GeometrySource::Collision => 1,
+        }
+    }
+
     /// The other kind.
     pub fn other(&self) -> GeometrySource {
         match self {
@@ -134,6 +142,10 @@ pub struct LoadOptions {
     pub joints: Option<Vec<String>>,
     /// World-from-root-link transform.
     pub base: Isometry3<f64>,
+    /// The one kind of geometry to load (`None`: both). Mesh files of the other kind are not
+    /// opened; its elements are only counted, so that a link described by the other kind
+    /// alone is still caught ([`RobotModel::check_geometry`]).
+    pub geometry: Option<GeometrySource>,
 }
 
 /// How a joint's value follows from a configuration:
@@ -175,6 +187,10 @@ pub struct RobotModel {
     /// Per joint: how its value is computed.
     pub(crate) rules: Vec<ValueRule>,
     pub(crate) base: Isometry3<f64>,
+    /// The kinds of geometry loaded, `[visual, collision]`.
+    pub(crate) loaded: [bool; 2],
+    /// Per link, the `[visual, collision]` elements its URDF declares (loaded or not).
+    pub(crate) declared: Vec<[usize; 2]>,
 }
 
 impl RobotModel {
@@ -259,7 +275,7 @@ impl RobotModel {
     }
 
     /// Fixes a tool or workpiece to `link` (`shape.origin` is link-from-shape). The shape is
-    /// appended to both the visual and the collision geometry of the link.
+    /// appended to the visual and the collision geometry of the link (each if loaded).
     pub fn attach(&mut self, link: &str, shape: PlacedShape) -> Result<()> {
         let index = self
             .link_index(link)
@@ -285,8 +301,12 @@ impl RobotModel {
                 reason: "must be finite".into(),
             });
         }
-        l.visual.push(shape.clone());
-        l.collision.push(shape);
+        if self.loaded[0] {
+            l.visual.push(shape.clone());
+        }
+        if self.loaded[1] {
+            l.collision.push(shape);
+        }
         Ok(())
     }
 
@@ -304,12 +324,41 @@ impl RobotModel {
         true
     }
 
+    /// Whether `source` geometry was loaded (see [`LoadOptions::geometry`]); when it was not,
+    /// [`RobotModel::shapes`] has none of it.
+    pub fn has_loaded(&self, source: GeometrySource) -> bool {
+        self.loaded[source.index()]
+    }
+
+    /// The geometry exact known-geometry checks (self-collision, static objects) use: the
+    /// collision geometry when it was loaded, else the visual.
+    pub fn body_source(&self) -> GeometrySource {
+        if self.has_loaded(GeometrySource::Collision) {
+            GeometrySource::Collision
+        } else {
+            GeometrySource::Visual
+        }
+    }
+
     /// Checks that `source` geometry describes the whole robot: an error names a link that has
     /// geometry of the other kind only (its body would be missing from every silhouette: a
-    /// false "free" through it), or says that the robot has no `source` geometry at all.
+    /// false "free" through it; counted from the URDF when the other kind was not loaded), or
+    /// says that the robot has no `source` geometry at all or that it was not loaded.
     pub fn check_geometry(&self, source: GeometrySource) -> Result<()> {
-        for l in &self.links {
-            if link_shapes(l, source).is_empty() && !link_shapes(l, source.other()).is_empty() {
+        if !self.has_loaded(source) {
+            return Err(CheckerError::NoGeometry {
+                robot: self.name.clone(),
+                selected: source.as_str(),
+            });
+        }
+        for (i, l) in self.links.iter().enumerate() {
+            let other = self
+                .declared
+                .get(i)
+                .map_or(0, |d| d[source.other().index()]);
+            if link_shapes(l, source).is_empty()
+                && (other > 0 || !link_shapes(l, source.other()).is_empty())
+            {
                 return Err(CheckerError::MissingGeometry {
                     link: l.name.clone(),
                     selected: source.as_str(),

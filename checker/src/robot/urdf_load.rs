@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::mesh_load::{MeshCache, MeshFormat};
 use super::model::{
-    Joint, JointKind, JointLimits, Link, LoadOptions, Mimic, RobotModel, ValueRule,
+    GeometrySource, Joint, JointKind, JointLimits, Link, LoadOptions, Mimic, RobotModel, ValueRule,
 };
 use super::package_path;
 use crate::geometry::{PlacedShape, Shape};
@@ -76,9 +76,16 @@ fn build(xml: &str, path: &Path, dir: &Path, opts: &LoadOptions) -> Result<Robot
         links[j.child_link].parent_joint = Some(ji);
     }
     let mut cache = MeshCache::default();
+    let loaded = match opts.geometry {
+        None => [true, true],
+        Some(GeometrySource::Visual) => [true, false],
+        Some(GeometrySource::Collision) => [false, true],
+    };
+    let mut declared = Vec::with_capacity(links.len());
     for (link, &u) in links.iter_mut().zip(&order) {
         let l = &urdf.links[u];
-        for (i, v) in l.visual.iter().enumerate() {
+        declared.push([l.visual.len(), l.collision.len()]);
+        for (i, v) in l.visual.iter().enumerate().filter(|_| loaded[0]) {
             let element = format!("visual[{i}]");
             let placed = convert_geometry(
                 &link.name,
@@ -91,7 +98,7 @@ fn build(xml: &str, path: &Path, dir: &Path, opts: &LoadOptions) -> Result<Robot
             )?;
             link.visual.push(placed);
         }
-        for (i, c) in l.collision.iter().enumerate() {
+        for (i, c) in l.collision.iter().enumerate().filter(|_| loaded[1]) {
             let element = format!("collision[{i}]");
             let placed = convert_geometry(
                 &link.name,
@@ -112,6 +119,8 @@ fn build(xml: &str, path: &Path, dir: &Path, opts: &LoadOptions) -> Result<Robot
         active,
         rules,
         base: opts.base,
+        loaded,
+        declared,
     })
 }
 

@@ -338,3 +338,59 @@ fn missing_and_unsupported_meshes_are_errors() {
         Err(CheckerError::UnsupportedGeometry { .. })
     ));
 }
+
+/// Only the selected kind of geometry is loaded: the other kind's mesh files are never
+/// opened (a missing file there is no error), yet a link described by the other kind alone
+/// is still refused, and asking for the kind not loaded is an error.
+#[test]
+fn only_the_selected_geometry_is_loaded() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_binary_stl(&tmp.path().join("cube.stl"));
+    let xml = r#"<robot name="two">
+      <link name="base">
+        <visual><geometry><mesh filename="gone.dae"/></geometry></visual>
+        <collision><geometry><mesh filename="cube.stl"/></geometry></collision>
+      </link>
+      <link name="tool"><visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>
+      <joint name="j" type="fixed"><parent link="base"/><child link="tool"/></joint>
+    </robot>"#;
+    let with = |g: Option<GeometrySource>| {
+        let opts = LoadOptions {
+            geometry: g,
+            ..Default::default()
+        };
+        RobotModel::from_urdf_str(xml, tmp.path(), &opts)
+    };
+    // Both kinds (the default), or visual only: the missing visual mesh is an error.
+    for g in [None, Some(GeometrySource::Visual)] {
+        match with(g) {
+            Err(CheckerError::Mesh { element, .. }) => assert_eq!(element, "visual[0]"),
+            other => panic!("{other:?}"),
+        }
+    }
+    let robot = with(Some(GeometrySource::Collision)).unwrap();
+    assert!(robot.has_loaded(GeometrySource::Collision));
+    assert!(!robot.has_loaded(GeometrySource::Visual));
+    assert!(robot.shapes(GeometrySource::Visual).is_empty());
+    assert_eq!(robot.shapes(GeometrySource::Collision).len(), 1);
+    assert_eq!(robot.body_source(), GeometrySource::Collision);
+    // `tool` has visual geometry only: counted from the URDF, refused.
+    match robot.check_geometry(GeometrySource::Collision) {
+        Err(CheckerError::MissingGeometry { link, .. }) => assert_eq!(link, "tool"),
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        robot.check_geometry(GeometrySource::Visual),
+        Err(CheckerError::NoGeometry { .. })
+    ));
+    // Attached shapes go to the loaded kind only.
+    let mut robot = robot;
+    let tool = crate::geometry::PlacedShape {
+        shape: Shape::Sphere { radius: 0.05 },
+        origin: nalgebra::Isometry3::identity(),
+    };
+    robot.attach("tool", tool).unwrap();
+    assert!(robot.shapes(GeometrySource::Visual).is_empty());
+    assert_eq!(robot.shapes(GeometrySource::Collision).len(), 2);
+    robot.check_geometry(GeometrySource::Collision).unwrap();
+}

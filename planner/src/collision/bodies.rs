@@ -5,8 +5,8 @@
 //! a +90° rotation about x (as in the scenarios' ground truth). Meshes become their convex
 //! hull.
 
+use argus_checker::RobotModel;
 use argus_checker::geometry::{Shape, to_parry};
-use argus_checker::{GeometrySource, RobotModel};
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
@@ -211,7 +211,8 @@ impl Margins<'_> {
     }
 }
 
-/// The robot's `<collision>` geometry (attached shapes included) as parry solids, one body
+/// The robot's collision geometry ([`RobotModel::body_source`]: the visual one when only that
+/// was loaded; attached shapes included) as parry solids, one body
 /// per link (index = [`RobotModel::links`] index), each with a bounding sphere in the link
 /// frame. Cheap to clone (shapes are shared).
 #[derive(Debug, Clone)]
@@ -225,7 +226,7 @@ impl RobotBodies {
     /// mesh hull, invalid sizes) is an error naming its link.
     pub fn new(robot: &RobotModel) -> Result<Self> {
         let mut parts: Vec<Vec<Part>> = vec![Vec::new(); robot.links().len()];
-        for (link, placed) in robot.shapes(GeometrySource::Collision) {
+        for (link, placed) in robot.shapes(robot.body_source()) {
             let owner = format!("link '{}'", robot.links()[link].name);
             parts[link].push(Part::new(&placed.shape, &placed.origin, &owner)?);
         }

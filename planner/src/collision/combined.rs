@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use argus_checker::geometry::Shape;
-use argus_checker::{CheckerError, GeometrySource, RobotModel};
+use argus_checker::{CheckerError, RobotModel};
 use nalgebra::Isometry3;
 
 use super::bodies::{Margins, RobotBodies};
@@ -91,7 +91,8 @@ enum Hit {
 
 /// Validity from the known geometry: `q` is valid when it is within the joint limits, the
 /// robot is free of itself (if a [`SelfCollision`] is set) and of the static objects (if a
-/// [`StaticGeometry`] is set). All tests are exact (parry3d) on the `<collision>` geometry.
+/// [`StaticGeometry`] is set). All tests are exact (parry3d) on the collision geometry
+/// ([`RobotModel::body_source`]).
 ///
 /// As a [`MotionValidity`] it certifies the straight joint-space segment interval by
 /// interval from per-link travel bounds ([`RobotModel::link_motion_bounds`]: over a step `Δq`
@@ -135,7 +136,7 @@ impl KnownGeometry {
     /// geometry that cannot be converted.
     pub fn new(robot: Arc<RobotModel>) -> Result<Self> {
         let bodies = RobotBodies::new(&robot)?;
-        let link_bounds = robot.link_motion_bounds(GeometrySource::Collision);
+        let link_bounds = robot.link_motion_bounds(robot.body_source());
         Ok(Self {
             robot,
             bodies,
@@ -158,7 +159,7 @@ impl KnownGeometry {
         self.travel_bounds
             .extend(pairs.checked_pairs().iter().map(|&(a, b)| {
                 self.robot
-                    .pair_motion_bounds(a, b, GeometrySource::Collision)
+                    .pair_motion_bounds(a, b, self.robot.body_source())
             }));
         self.self_collision = Some(pairs);
         self.memo = self.memo.emptied();

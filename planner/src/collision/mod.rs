@@ -1,5 +1,6 @@
 //! Known-geometry validity: joint limits, self-collision and static (modelled) obstacles,
-//! checked exactly with parry3d on the robot's `<collision>` geometry.
+//! checked exactly with parry3d on the robot's collision geometry (its visual geometry when
+//! only that was loaded).
 //!
 //! The image-space predicate only sees what the cameras see *relative to their reference
 //! frames*; geometry that is part of those frames (tables, fences, the robot's own links) is

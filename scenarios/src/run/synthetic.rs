@@ -2,7 +2,7 @@
 //! with the robot where its commanded motion has it, camera `[[fault]]`s are applied, and the
 //! executed motion is graded against the moving obstacles with parry3d.
 
-use argus_checker::{GeometrySource, LiveFrame};
+use argus_checker::LiveFrame;
 use argus_planner::replan::ImageReplanner;
 use image::{Rgb, RgbImage};
 
@@ -11,6 +11,7 @@ use super::{RunEvent, RunLog, RunOptions, run_section};
 use crate::error::{Result, ScenarioError};
 use crate::load::{
     BACKGROUND, LoadedScenario, obstacle_objects, placed, robot_object, static_objects,
+    world_source,
 };
 use crate::render::{add_noise, render_view};
 use crate::schema::{FaultKind, ObjectSection};
@@ -113,9 +114,9 @@ fn keyframe_speed(loaded: &LoadedScenario) -> f64 {
 
 /// Robot–obstacle clearance at time `tau` (0 when touching; infinite without obstacles).
 fn clearance(loaded: &LoadedScenario, rp: &ImageReplanner, tau: f64) -> f64 {
-    let robot = loaded.checker.robot();
+    let robot = &loaded.world;
     let q = rp.replanner().motion().state(tau).0;
-    let robot_now = truth::robot_solids(robot, GeometrySource::Collision, &q);
+    let robot_now = truth::robot_solids(robot, world_source(robot), &q);
     let obstacles = obstacle_solids(&obstacles_at(loaded, tau));
     if obstacles.is_empty() {
         return f64::INFINITY;
@@ -225,7 +226,6 @@ pub(super) fn simulate(
     check_obstacle_solids(loaded)?;
     let mut rp = super::replanner(loaded, opts)?;
     let checker = &loaded.checker;
-    let robot = checker.robot();
     let statics = static_objects(&loaded.scenario);
     let render = loaded.scenario.render.unwrap_or_default();
     let linger = opts.linger.unwrap_or(0.5);
@@ -241,7 +241,7 @@ pub(super) fn simulate(
     let mut min_distance = f64::INFINITY;
     let mut collision_at = None;
     let mut last_t = 0.0;
-    let bounds = robot.motion_bounds(GeometrySource::Collision);
+    let bounds = loaded.world.motion_bounds(world_source(&loaded.world));
     let v_obstacles = keyframe_speed(loaded);
     let mut keeper = Keeper::new(opts.keep_frames);
     for frame in 0..frames {
@@ -249,7 +249,7 @@ pub(super) fn simulate(
         last_t = t;
         let q = rp.replanner().motion().state(t).0;
         let mut objects = statics.clone();
-        objects.push(robot_object(robot, &q));
+        objects.push(robot_object(&loaded.world, &q));
         objects.extend(obstacle_objects(&obstacles_at(loaded, t)));
         let mut images: Vec<Option<RgbImage>> = Vec::with_capacity(names.len());
         let mut stamps = vec![t; names.len()];

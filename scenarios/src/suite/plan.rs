@@ -12,7 +12,6 @@
 //! bound is bisected; a piece shorter than [`MIN_TRAVEL`] that still fails it is counted as a
 //! collision (a contact closer than that is one).
 
-use argus_checker::GeometrySource;
 use argus_planner::{
     And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
     RrtConnect, Termination,
@@ -22,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::error::{Result, ScenarioError};
-use crate::load::{LoadedScenario, placed};
+use crate::load::{LoadedScenario, placed, world_source};
 use crate::schema::{PlanExpect, PlanSection};
 use crate::truth::{self, Solid};
 
@@ -166,7 +165,8 @@ fn statics(loaded: &LoadedScenario, start: &[f64]) -> (Vec<Solid>, Vec<(usize, u
             truth::solid(&p.shape, &p.origin)
         })
         .collect();
-    let body = truth::robot_solids(loaded.checker.robot(), GeometrySource::Visual, start);
+    let world = &loaded.world;
+    let body = truth::robot_solids(world, world_source(world), start);
     let mut touching = Vec::new();
     for (i, b) in body.iter().enumerate() {
         for (s, st) in solids.iter().enumerate() {
@@ -186,7 +186,7 @@ fn clearance(
     statics: &[Solid],
     skip: &[(usize, usize)],
 ) -> (f64, Vec<Solid>) {
-    let body = truth::robot_solids(robot, GeometrySource::Visual, q);
+    let body = truth::robot_solids(robot, world_source(robot), q);
     let mut d = truth::distance(&body, covered);
     for (i, b) in body.iter().enumerate() {
         for (s, st) in statics.iter().enumerate() {
@@ -208,8 +208,8 @@ fn validate_path(
     truth: &PathTruth<'_>,
     out: &mut PlanOutcome,
 ) {
-    let robot = loaded.checker.robot();
-    let bounds = robot.motion_bounds(GeometrySource::Visual);
+    let robot = &loaded.world;
+    let bounds = robot.motion_bounds(world_source(robot));
     let Some(first) = path.first() else {
         return;
     };
