@@ -29,8 +29,8 @@ fn scenario_files() -> Vec<PathBuf> {
 }
 
 /// The scenarios `cargo test` runs (every feature of the library once; each well under a
-/// second).
-const FAST: [&str; 10] = [
+/// second, the vendor UR5e's about two).
+const FAST: [&str; 12] = [
     "border_obstacle",
     "distorted_cameras",
     "figure3",
@@ -41,6 +41,8 @@ const FAST: [&str; 10] = [
     "three_cameras",
     "ur5_mesh",
     "ur5_theta2_hidden_two",
+    "ur5e_collision",
+    "ur5e_visual",
 ];
 
 /// Runs `file` and asserts it passes: no false negative, every expectation met, the plan as

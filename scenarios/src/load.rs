@@ -35,6 +35,8 @@ pub struct LoadedScenario {
     /// The robot as the synthetic world renders it and truth measures it: its visual
     /// geometry (its selected geometry, if it has no visual one).
     pub world: RobotModel,
+    /// `world`'s geometry converted for truth queries, on first use.
+    world_body: std::sync::OnceLock<truth::RobotBody>,
     /// Warnings from setting the checker up (partial camera views).
     pub warnings: Vec<Warning>,
     /// Raw current frame per camera, in camera order.
@@ -465,12 +467,20 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
         dir,
         checker,
         world,
+        world_body: std::sync::OnceLock::new(),
         warnings,
         current_frames,
     })
 }
 
 impl LoadedScenario {
+    /// The world robot ([`LoadedScenario::world`]) at `q` as truth solids.
+    pub fn world_solids(&self, q: &[f64]) -> Vec<truth::Solid> {
+        self.world_body
+            .get_or_init(|| truth::RobotBody::new(&self.world, world_source(&self.world)))
+            .at(&self.world, q)
+    }
+
     /// The scene images of the current frames at the scenario's current configuration.
     pub fn scene(&self) -> Result<argus_checker::Scene> {
         self.scene_with(&self.checker)

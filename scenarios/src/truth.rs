@@ -41,15 +41,51 @@ pub fn solid(shape: &Shape, pose: &Isometry3<f64>) -> Option<Solid> {
     })
 }
 
-/// The robot's `source` geometry at `q` as solids (attached shapes included).
+/// The robot's `source` geometry at `q` as solids (attached shapes included). Converts every
+/// shape (a mesh's convex hull is computed): for many configurations use [`RobotBody`].
 pub fn robot_solids(robot: &RobotModel, source: GeometrySource, q: &[f64]) -> Vec<Solid> {
-    let mut poses = Vec::new();
-    robot.link_poses(q, &mut poses);
-    robot
-        .shapes(source)
-        .into_iter()
-        .filter_map(|(link, ps)| solid(&ps.shape, &(poses[link] * ps.origin)))
-        .collect()
+    RobotBody::new(robot, source).at(robot, q)
+}
+
+/// A robot's geometry converted for parry once, placed at any configuration.
+#[derive(Clone)]
+pub struct RobotBody {
+    /// Per shape: its link, the parry shape and the link-from-shape pose (frame fix included).
+    parts: Vec<(usize, SharedShape, Isometry3<f64>)>,
+}
+
+impl std::fmt::Debug for RobotBody {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "RobotBody({} parts)", self.parts.len())
+    }
+}
+
+impl RobotBody {
+    /// The `source` geometry of `robot` (attached shapes included).
+    pub fn new(robot: &RobotModel, source: GeometrySource) -> Self {
+        let parts = robot
+            .shapes(source)
+            .into_iter()
+            .filter_map(|(link, ps)| {
+                let (shape, fix) = parry_shape(&ps.shape)?;
+                Some((link, shape, ps.origin * fix))
+            })
+            .collect();
+        RobotBody { parts }
+    }
+
+    /// The solids at configuration `q` of `robot` (the model this body was made from).
+    pub fn at(&self, robot: &RobotModel, q: &[f64]) -> Vec<Solid> {
+        let mut poses = Vec::new();
+        robot.link_poses(q, &mut poses);
+        self.parts
+            .iter()
+            .map(|(link, shape, origin)| Solid {
+                shape: shape.clone(),
+                pose: poses[*link] * origin,
+            })
+            .collect()
+    }
 }
 
 /// Whether any solid of `a` intersects any solid of `b` (a failed query counts as intersecting).

@@ -114,9 +114,8 @@ fn keyframe_speed(loaded: &LoadedScenario) -> f64 {
 
 /// Robot–obstacle clearance at time `tau` (0 when touching; infinite without obstacles).
 fn clearance(loaded: &LoadedScenario, rp: &ImageReplanner, tau: f64) -> f64 {
-    let robot = &loaded.world;
     let q = rp.replanner().motion().state(tau).0;
-    let robot_now = truth::robot_solids(robot, world_source(robot), &q);
+    let robot_now = loaded.world_solids(&q);
     let obstacles = obstacle_solids(&obstacles_at(loaded, tau));
     if obstacles.is_empty() {
         return f64::INFINITY;

@@ -22,7 +22,7 @@ use serde::Serialize;
 use argus_checker::{Case, CheckerError, Method, Reason, Scene};
 
 use crate::error::{Result, ScenarioError};
-use crate::load::{LoadedScenario, placed, world_source};
+use crate::load::{LoadedScenario, placed};
 use crate::schema::CheckCase;
 use crate::truth::{self, Solid};
 
@@ -357,7 +357,7 @@ pub fn run_scenario_with(
         let w = other
             .check(&other_scene, &q, &mut other_scratch)
             .map_err(err("sampled configuration".into()))?;
-        let body = truth::robot_solids(&loaded.world, world_source(&loaded.world), &q);
+        let body = loaded.world_solids(&q);
         if truth::intersects(&body, &covered) {
             report.true_collisions += 1;
             if !v.collision {

@@ -152,9 +152,13 @@ pub(crate) fn run_plan(
     Ok(out)
 }
 
+/// Gap (metres) below which a robot solid counts as touching a static object: a mesh base
+/// standing on its pedestal is a rounding error away from it.
+const TOUCHING: f64 = 1e-6;
+
 /// Static objects as solids, with the (robot solid, static) pairs touching at `start` left
-/// out (a base standing on its pedestal): the known geometry excludes contacts present
-/// everywhere, and a valid start has no other.
+/// out (a base standing on its pedestal, closer than [`TOUCHING`] or intersecting): the known
+/// geometry excludes contacts present everywhere, and a valid start has no other.
 fn statics(loaded: &LoadedScenario, start: &[f64]) -> (Vec<Solid>, Vec<(usize, usize)>) {
     let solids: Vec<Solid> = loaded
         .scenario
@@ -165,12 +169,11 @@ fn statics(loaded: &LoadedScenario, start: &[f64]) -> (Vec<Solid>, Vec<(usize, u
             truth::solid(&p.shape, &p.origin)
         })
         .collect();
-    let world = &loaded.world;
-    let body = truth::robot_solids(world, world_source(world), start);
+    let body = loaded.world_solids(start);
     let mut touching = Vec::new();
     for (i, b) in body.iter().enumerate() {
         for (s, st) in solids.iter().enumerate() {
-            if truth::intersects(std::slice::from_ref(b), std::slice::from_ref(st)) {
+            if truth::distance(std::slice::from_ref(b), std::slice::from_ref(st)) <= TOUCHING {
                 touching.push((i, s));
             }
         }
@@ -180,13 +183,13 @@ fn statics(loaded: &LoadedScenario, start: &[f64]) -> (Vec<Solid>, Vec<(usize, u
 
 /// Clearance of the robot at `q` to `covered` and the statics (pairs in `skip` left out).
 fn clearance(
-    robot: &argus_checker::RobotModel,
+    loaded: &LoadedScenario,
     q: &[f64],
     covered: &[Solid],
     statics: &[Solid],
     skip: &[(usize, usize)],
 ) -> (f64, Vec<Solid>) {
-    let body = truth::robot_solids(robot, world_source(robot), q);
+    let body = loaded.world_solids(q);
     let mut d = truth::distance(&body, covered);
     for (i, b) in body.iter().enumerate() {
         for (s, st) in statics.iter().enumerate() {
@@ -216,7 +219,7 @@ fn validate_path(
     let (statics, skip) = statics(loaded, first);
     let mut min = f64::INFINITY;
     let mut eval = |q: &[f64], out: &mut PlanOutcome| {
-        let (d, body) = clearance(robot, q, truth.covered, &statics, &skip);
+        let (d, body) = clearance(loaded, q, truth.covered, &statics, &skip);
         out.validated_samples += 1;
         if truth::intersects(&body, truth.excluded) {
             out.excluded_hits += 1;
