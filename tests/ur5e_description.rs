@@ -68,9 +68,9 @@ fn visual_and_collision_silhouettes_agree_in_every_camera_and_pose() {
     assert_eq!(visual.shapes(GeometrySource::Visual).len(), 7);
     assert_eq!(collision.shapes(GeometrySource::Collision).len(), 7);
     let poses = [
-        vec![0.0, -1.2, 1.4, -1.8, -1.5708, 0.0],
-        vec![-0.9, -1.2, 1.4, -1.8, -1.5708, 0.0],
-        vec![1.2, -1.6, 1.0, -1.8, -1.5708, 0.0],
+        vec![0.0, -1.2, 1.4, -1.8, -std::f64::consts::FRAC_PI_2, 0.0],
+        vec![-0.9, -1.2, 1.4, -1.8, -std::f64::consts::FRAC_PI_2, 0.0],
+        vec![1.2, -1.6, 1.0, -1.8, -std::f64::consts::FRAC_PI_2, 0.0],
         vec![0.4, -2.2, 2.0, 0.6, 1.0, 2.0],
     ];
     let (mut inner, mut outer): (f64, f64) = (1.0, 1.0);
