@@ -29,19 +29,27 @@ fn planning_shows_progress_only_on_a_terminal() {
     let dir = tempfile::tempdir().unwrap();
     let o = argus(&["plan", "--seed", "3", "--time-limit", "60"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(!stderr(&o).contains("planning ("), "piped: {}", stderr(&o));
+    assert!(
+        !stderr(&o).contains("motion checks"),
+        "piped: {}",
+        stderr(&o)
+    );
     let Some(tty) = on_a_terminal("plan --seed 3 --time-limit 60") else {
         println!("skipped the terminal half: util-linux `script` is not installed");
         return;
     };
+    // Each stage is drawn at least once, however fast (planning the default cell takes a few
+    // milliseconds).
     assert!(
-        tty.contains("planning (rrt-connect):") && tty.contains("motion checks"),
+        tty.contains("planning (rrt-connect):")
+            && tty.contains("shortening the path:")
+            && tty.contains("motion checks"),
         "{tty}"
     );
     assert!(tty.contains("status: found"), "{tty}");
     let quiet = on_a_terminal("plan --seed 3 --time-limit 60 --quiet").unwrap();
     assert!(quiet.contains("status: found"), "{quiet}");
-    assert!(!quiet.contains("planning ("), "{quiet}");
+    assert!(!quiet.contains("motion checks"), "{quiet}");
 }
 
 /// `argus ARGS` on a terminal shows `label [...] done/total unit` and, with `--quiet`,

@@ -28,6 +28,10 @@ pub fn spinner<T>(
         ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
+    // Drawn once before the work starts, so that a stage faster than a thread's start still
+    // shows on a terminal.
+    pb.set_message(format!("{label}: {}", status()));
+    pb.tick();
     let done = AtomicBool::new(false);
     let out = std::thread::scope(|s| {
         s.spawn(|| {
