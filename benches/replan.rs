@@ -89,8 +89,8 @@ fn replanner(l: &LoadedScenario, known: &Arc<argus_planner::KnownGeometry>) -> I
         known.clone(),
         ReplanTask {
             limits,
-            start: plan.start,
-            goal: plan.goal,
+            start: plan.start.to_vec(),
+            goal: plan.goal.to_vec(),
             t0: 0.0,
         },
         ReplanConfig {

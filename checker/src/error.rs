@@ -102,6 +102,36 @@ pub enum CheckerError {
         /// The movable joints of the robot, comma-separated.
         known: String,
     },
+    /// A configuration given by joint name lacks a configuration joint.
+    #[error("joint '{name}' is missing from the named configuration (given: {given})")]
+    MissingJoint {
+        /// The configuration joint not given.
+        name: String,
+        /// The names given, comma-separated.
+        given: String,
+    },
+    /// A named configuration gives a mimic or held joint a value its configuration does not.
+    #[error(
+        "joint '{joint}': {value} given, but the configuration makes it {expected} (it follows '{driver}')"
+    )]
+    JointDisagrees {
+        /// The mimic or held joint.
+        joint: String,
+        /// The value given.
+        value: f64,
+        /// The value the configuration gives it.
+        expected: f64,
+        /// The joint it follows (itself for a held joint).
+        driver: String,
+    },
+    /// An SRDF file is unreadable or malformed.
+    #[error("{path}: {reason}")]
+    Srdf {
+        /// The SRDF file.
+        path: std::path::PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
     /// A link name given by the user is not a link of the robot.
     #[error("unknown link '{name}'")]
     UnknownLink {

@@ -9,14 +9,14 @@ use rayon::prelude::*;
 
 use argus_checker::camera::{Camera, CameraInfo, Distortion, Intrinsics as CamIntrinsics};
 use argus_checker::geometry::{PlacedShape, Shape, WorkspaceBox};
-use argus_checker::robot::LoadOptions;
+use argus_checker::robot::{LoadOptions, Srdf};
 use argus_checker::{Checker, CheckerConfig, CheckerError, GeometrySource, RobotModel, Warning};
 
 use crate::error::{Result, ScenarioError};
 use crate::render::{Canvas, Lens, RenderObject, add_noise, tessellate};
 use crate::schema::{
-    CameraFrames, CameraOrientation, CameraSection, GeometryKind, Intrinsics, ObjectSection,
-    Scenario, ShapeSpec,
+    CameraFrames, CameraOrientation, CameraSection, Config, ConfigError, GeometryKind, Intrinsics,
+    ObjectSection, Scenario, ShapeSpec,
 };
 use crate::truth;
 
@@ -37,6 +37,11 @@ pub struct LoadedScenario {
     pub world: RobotModel,
     /// `world`'s geometry converted for truth queries, on first use.
     world_body: std::sync::OnceLock<truth::RobotBody>,
+    /// The robot's SRDF (`[robot] srdf`), if any.
+    pub srdf: Option<Srdf>,
+    /// Per configuration field given by name (`plan.goal`), the names that are no joint of
+    /// the robot and were ignored.
+    pub ignored_joints: Vec<(String, Vec<String>)>,
     /// Warnings from setting the checker up (partial camera views).
     pub warnings: Vec<Warning>,
     /// Raw current frame per camera, in camera order.
@@ -366,9 +371,52 @@ fn world_robot(
     Ok(visual)
 }
 
+/// Resolves the configurations given by joint name or SRDF state; the SRDF's disabled pairs
+/// join `[robot] disabled_collisions`. Returns the names ignored, per field.
+fn resolve_configs(
+    scenario: &mut Scenario,
+    robot: &RobotModel,
+    srdf: Option<&Srdf>,
+    path: &Path,
+) -> Result<Vec<(String, Vec<String>)>> {
+    if let Some(s) = srdf {
+        for d in &s.disabled_collisions {
+            let pair = [d.link1.clone(), d.link2.clone()];
+            if !scenario.robot.disabled_collisions.contains(&pair) {
+                scenario.robot.disabled_collisions.push(pair);
+            }
+        }
+    }
+    let mut fields: Vec<(String, &mut Config)> =
+        vec![("robot.current".into(), &mut scenario.robot.current)];
+    if let Some(p) = &mut scenario.plan {
+        fields.push(("plan.start".into(), &mut p.start));
+        fields.push(("plan.goal".into(), &mut p.goal));
+    }
+    for (k, c) in scenario.check.iter_mut().enumerate() {
+        fields.push((format!("check[{k}].q"), &mut c.q));
+    }
+    let mut ignored = Vec::new();
+    for (field, config) in fields {
+        match config.resolve(robot, srdf) {
+            Ok(names) if names.is_empty() => {}
+            Ok(names) => ignored.push((field, names)),
+            Err(ConfigError::Robot(e)) => return Err(checker_err(path, field)(e)),
+            Err(e) => {
+                return Err(ScenarioError::Invalid {
+                    path: path.to_path_buf(),
+                    field,
+                    reason: e.to_string(),
+                });
+            }
+        }
+    }
+    Ok(ignored)
+}
+
 /// Loads a scenario file into a checker with frames.
 pub fn load(path: &Path) -> Result<LoadedScenario> {
-    let (scenario, dir) = crate::schema::load_scenario_file(path)?;
+    let (mut scenario, dir) = crate::schema::load_scenario_file(path)?;
     let selected = checker_config(&scenario).geometry;
     let robot = load_robot(&scenario, path, &dir, Some(selected))?;
     robot.check_geometry(selected).map_err(checker_err(
@@ -378,6 +426,13 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
             scenario.resolve(&dir, &scenario.robot.urdf).display()
         ),
     ))?;
+    let srdf = match &scenario.robot.srdf {
+        None => None,
+        Some(f) => Some(
+            Srdf::from_file(&scenario.resolve(&dir, f)).map_err(checker_err(path, "robot.srdf"))?,
+        ),
+    };
+    let ignored_joints = resolve_configs(&mut scenario, &robot, srdf.as_ref(), path)?;
     check_len(path, "robot.current", &scenario.robot.current, &robot)?;
     if let Some(p) = &scenario.plan {
         check_len(path, "plan.start", &p.start, &robot)?;
@@ -468,6 +523,8 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
         checker,
         world,
         world_body: std::sync::OnceLock::new(),
+        srdf,
+        ignored_joints,
         warnings,
         current_frames,
     })

@@ -9,7 +9,7 @@ use argus_checker::{Case, Verdict};
 use argus_scenarios::schema::CheckCase;
 use serde_json::json;
 
-use super::configs::{parse_q, read_configs};
+use super::configs::{parse_config, read_configs};
 
 /// Arguments of `argus check`.
 #[derive(clap::Args, Debug)]
@@ -55,10 +55,11 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
     }
+    super::warn_ignored_joints(&loaded);
     let mut entries: Vec<Entry> = Vec::new();
     for c in &args.configs {
         entries.push(Entry {
-            q: parse_q(c, "--config")?,
+            q: parse_config(c, "--config", loaded.checker.robot(), loaded.srdf.as_ref())?,
             expected: None,
         });
     }
@@ -71,7 +72,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     }
     if args.configs.is_empty() && args.configs_file.is_none() {
         entries.extend(loaded.scenario.check.iter().map(|c| Entry {
-            q: c.q.clone(),
+            q: c.q.to_vec(),
             expected: Some((c.collision, c.case)),
         }));
         if entries.is_empty() {

@@ -4,6 +4,50 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 
+/// A configuration from the command line: `q1,q2,...` in joint order, `name=value,...` by
+/// joint name (any order; names that are no joint of the robot are ignored with a warning on
+/// stderr), or the name of a group state of the scenario's SRDF (`home`).
+pub fn parse_config(
+    text: &str,
+    what: &str,
+    robot: &argus_checker::RobotModel,
+    srdf: Option<&argus_checker::robot::Srdf>,
+) -> Result<Vec<f64>> {
+    use argus_scenarios::schema::{Config, ConfigSpec};
+    let t = text.trim();
+    let spec = if t.contains('=') {
+        let mut named = std::collections::BTreeMap::new();
+        for pair in t.split(',') {
+            let (name, value) = pair
+                .split_once('=')
+                .with_context(|| format!("{what}: '{pair}' is not name=value"))?;
+            let value = value
+                .trim()
+                .parse::<f64>()
+                .with_context(|| format!("{what}: '{}' is not a number", value.trim()))?;
+            if named.insert(name.trim().to_string(), value).is_some() {
+                bail!("{what}: joint '{}' given twice", name.trim());
+            }
+        }
+        ConfigSpec::Named(named)
+    } else if t.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') && !t.contains(',') {
+        ConfigSpec::State(t.to_string())
+    } else {
+        return parse_q(t, what);
+    };
+    let mut config = Config::from_spec(spec);
+    let ignored = config
+        .resolve(robot, srdf)
+        .map_err(|e| anyhow::anyhow!("{what}: {e}"))?;
+    if !ignored.is_empty() {
+        eprintln!(
+            "warning: {what}: not joints of the robot, ignored: {}",
+            ignored.join(", ")
+        );
+    }
+    Ok(config.to_vec())
+}
+
 /// Parses `q1,q2,...` (`what` names the option in errors).
 pub fn parse_q(text: &str, what: &str) -> Result<Vec<f64>> {
     text.split(',')

@@ -20,3 +20,15 @@ pub fn write_atomically(file: &std::path::Path, text: &str) -> anyhow::Result<()
     std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", file.display()))?;
     std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))
 }
+
+/// One warning line per scenario field whose joint names include some that are no joint of
+/// the robot (they were ignored).
+pub fn warn_ignored_joints(loaded: &argus_scenarios::LoadedScenario) {
+    for (field, names) in &loaded.ignored_joints {
+        eprintln!(
+            "warning: {}: {field}: not joints of the robot, ignored: {}",
+            loaded.path.display(),
+            names.join(", ")
+        );
+    }
+}

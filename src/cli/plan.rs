@@ -15,17 +15,18 @@ use argus_planner::{
 use rand::SeedableRng;
 use serde_json::json;
 
-use super::configs::parse_q;
+use super::configs::parse_config;
 
 /// Arguments of `argus plan`.
 #[derive(clap::Args, Debug)]
 pub struct PlanArgs {
     /// The scenario file (default: the embedded default cell).
     pub scenario: Option<PathBuf>,
-    /// Start configuration `q1,q2,...` (default: the scenario's `[plan] start`).
+    /// Start configuration: `q1,q2,...`, `joint=value,...` or an SRDF state's name (default:
+    /// the scenario's `[plan] start`).
     #[arg(long, allow_hyphen_values = true)]
     pub start: Option<String>,
-    /// Goal configuration (default: the scenario's `[plan] goal`).
+    /// Goal configuration, in the same forms (default: the scenario's `[plan] goal`).
     #[arg(long, allow_hyphen_values = true)]
     pub goal: Option<String>,
     /// `rrt-connect`, `prm` or `lazy-prm` (default: the scenario's, else rrt-connect).
@@ -66,6 +67,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         .as_deref()
         .map(argus_viz::StagedDir::new)
         .transpose()?;
+    super::warn_ignored_joints(&loaded);
     let checker = &loaded.checker;
     let robot = checker.robot();
     let plan = loaded.scenario.plan.as_ref();
@@ -74,7 +76,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 what: &str|
      -> Result<Vec<f64>> {
         match (given, from_plan) {
-            (Some(s), _) => parse_q(s, &format!("--{what}")),
+            (Some(s), _) => parse_config(s, &format!("--{what}"), robot, loaded.srdf.as_ref()),
             (None, Some(q)) => Ok(q.clone()),
             (None, None) => bail!(
                 "{}: no {what} configuration: add a [plan] section with start = [..] and goal = [..], or give --start and --goal",
@@ -82,8 +84,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
             ),
         }
     };
-    let start = pick(&args.start, plan.map(|p| &p.start), "start")?;
-    let goal = pick(&args.goal, plan.map(|p| &p.goal), "goal")?;
+    let start = pick(&args.start, plan.map(|p| &*p.start), "start")?;
+    let goal = pick(&args.goal, plan.map(|p| &*p.goal), "goal")?;
     let names = robot.joint_names().join(", ");
     robot
         .validate_config(&start)

@@ -9,6 +9,8 @@
 //! [`RobotModel::motion_bounds`] bounds how fast any point of the geometry can move.
 //!
 //! Geometry is never silently dropped: an element the loader cannot represent is an error.
+//! Configurations may also be given by joint name ([`RobotModel::config_from_names`]), and an
+//! SRDF ([`Srdf`]) supplies disabled collision pairs and named states.
 
 mod collada;
 #[cfg(test)]
@@ -16,10 +18,14 @@ pub(crate) mod fixtures;
 mod kinematics;
 mod mesh_load;
 mod model;
+mod named;
 mod package_path;
+mod srdf;
 mod urdf_load;
 
 pub use model::{
     GeometrySource, Joint, JointKind, JointLimits, LIMIT_SLACK, Link, LoadOptions, Mimic,
     RobotModel,
 };
+pub use named::{NAMED_TOLERANCE, NamedConfig};
+pub use srdf::{DisabledCollision, GroupState, Srdf};

@@ -168,8 +168,8 @@ pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageRepl
         known,
         ReplanTask {
             limits: joint_limits(loaded)?,
-            start: plan.start.clone(),
-            goal: plan.goal.clone(),
+            start: plan.start.to_vec(),
+            goal: plan.goal.to_vec(),
             t0: 0.0,
         },
         config,

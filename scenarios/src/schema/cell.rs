@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::config::Config;
 use super::rules::Rules;
 use crate::error::Result;
 
@@ -33,8 +34,9 @@ pub struct RobotSection {
     /// URDF's movable joints in document order.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub joints: Option<Vec<String>>,
-    /// Joint state at which the current frames were taken (`current`), one value per joint.
-    pub current: Vec<f64>,
+    /// Joint state at which the current frames were taken (`current`): values in joint
+    /// order, a table by joint name, or an SRDF state's name (see [`Config`]).
+    pub current: Config,
     /// Which URDF geometry makes the robot's silhouettes (`geometry`, default `"visual"`).
     #[serde(default)]
     pub geometry: GeometryKind,
@@ -43,6 +45,11 @@ pub struct RobotSection {
     /// joined and always-touching pairs are excluded automatically.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub disabled_collisions: Vec<[String; 2]>,
+    /// MoveIt's semantic description (`srdf`, a path, optional): its `<disable_collisions>`
+    /// pairs are added to `disabled_collisions`, its `<group_state>`s are configurations by
+    /// name (`goal = "home"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub srdf: Option<String>,
 }
 
 /// Which URDF geometry elements to use: `"visual"` or `"collision"`.

@@ -18,6 +18,7 @@
 
 mod camera;
 mod cell;
+mod config;
 mod dynamic;
 mod params;
 mod rules;
@@ -32,6 +33,7 @@ use serde::{Deserialize, Serialize};
 
 pub use camera::{CameraFrames, CameraOrientation, CameraSection, Intrinsics, PinholeIntrinsics};
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
+pub use config::{Config, ConfigError, ConfigSpec};
 pub use dynamic::{FaultKind, FaultSection, KeyframeSection, LimitsSection, RunSection};
 pub use params::{CheckerSection, MethodKind, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
@@ -210,18 +212,22 @@ impl Scenario {
         Ok(())
     }
 
-    /// All joint vectors of the file have as many entries as `robot.current`.
+    /// All joint lists of the file have as many entries as a `robot.current` list (forms by
+    /// name are checked against the robot when it is loaded).
     fn validate_joint_vectors(&self, r: &Rules<'_>) -> Result<()> {
-        let dof = self.robot.current.len();
-        let mut vectors: Vec<(String, usize)> = Vec::new();
+        let list = |c: &Config| matches!(c.spec(), ConfigSpec::List(_)).then(|| c.len());
+        let Some(dof) = list(&self.robot.current) else {
+            return Ok(());
+        };
+        let mut vectors: Vec<(String, Option<usize>)> = Vec::new();
         if let Some(plan) = &self.plan {
-            vectors.push(("plan.start".into(), plan.start.len()));
-            vectors.push(("plan.goal".into(), plan.goal.len()));
+            vectors.push(("plan.start".into(), list(&plan.start)));
+            vectors.push(("plan.goal".into(), list(&plan.goal)));
         }
         for (i, c) in self.check.iter().enumerate() {
-            vectors.push((format!("check[{i}].q"), c.q.len()));
+            vectors.push((format!("check[{i}].q"), list(&c.q)));
         }
-        for (field, len) in vectors {
+        for (field, len) in vectors.into_iter().filter_map(|(f, l)| Some((f, l?))) {
             r.ensure(len == dof, &field, || {
                 format!("has {len} joint values but `robot.current` has {dof}")
             })?;

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::config::Config;
 use super::rules::Rules;
 use crate::error::Result;
 
@@ -11,10 +12,10 @@ use crate::error::Result;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlanSection {
-    /// Start configuration, one value per joint (`start`).
-    pub start: Vec<f64>,
+    /// Start configuration (`start`; see [`Config`]).
+    pub start: Config,
     /// Goal configuration (`goal`).
-    pub goal: Vec<f64>,
+    pub goal: Config,
     /// Planner (`planner`, optional; the command chooses when missing).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub planner: Option<PlannerKind>,
@@ -93,7 +94,7 @@ impl PlanSection {
 #[serde(deny_unknown_fields)]
 pub struct CheckSection {
     /// The configuration (`q`).
-    pub q: Vec<f64>,
+    pub q: Config,
     /// Expected verdict (`collision`): true = collision, false = free.
     pub collision: bool,
     /// Expected case of the predicate (`case`, optional): `"a"`..`"d"`.
@@ -240,7 +241,7 @@ mod tests {
     fn case_must_agree_with_verdict_under_the_paper() {
         let r = Rules::new(Path::new("s.toml"));
         let c = CheckSection {
-            q: vec![0.0],
+            q: vec![0.0].into(),
             collision: true,
             case: Some(CheckCase::A),
         };
@@ -253,8 +254,8 @@ mod tests {
         // Under the θ-hull `collision` is the hull's verdict.
         assert!(c.validate("check[2]", &r, false).is_ok());
         let p = PlanSection {
-            start: vec![],
-            goal: vec![],
+            start: vec![].into(),
+            goal: vec![].into(),
             planner: None,
             time_limit: Some(0.0),
             seed: None,

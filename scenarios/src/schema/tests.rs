@@ -221,7 +221,7 @@ fn full_example_parses_every_value() {
     let plan = s.plan.as_ref().unwrap();
     assert_eq!(
         (plan.start.clone(), plan.goal.clone()),
-        (vec![0.0, 0.0], vec![1.0, 0.5])
+        (vec![0.0, 0.0].into(), vec![1.0, 0.5].into())
     );
     assert_eq!(
         (plan.planner, plan.time_limit, plan.seed),
@@ -230,7 +230,7 @@ fn full_example_parses_every_value() {
     assert_eq!(
         s.check[0],
         CheckSection {
-            q: vec![0.3, 0.1],
+            q: vec![0.3, 0.1].into(),
             collision: true,
             case: Some(CheckCase::C)
         }

@@ -286,7 +286,7 @@ pub fn run_scenario_with(
         let ok =
             v.collision == c.collision && c.case.is_none_or(|e| Some(check_case(e)) == paper_case);
         checks.push(CheckOutcome {
-            q: c.q.clone(),
+            q: c.q.to_vec(),
             expected_collision: c.collision,
             expected_case: c.case.map(|e| case_str(check_case(e)).to_string()),
             collision: v.collision,
