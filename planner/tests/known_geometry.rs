@@ -607,3 +607,53 @@ fn motions_past_a_collision_are_refused() {
     // margins zeroed, some are, and collide).
     assert!(caught > 20, "free {free}, caught {caught}");
 }
+
+/// A prismatic slide mimicking a continuous wheel has unbounded travel, which makes the bound
+/// of the joint above it infinite. A motion that leaves that joint still must not turn
+/// `∞ · 0` into NaN and certify itself: sliding the box through a plate is refused.
+#[test]
+fn an_unbounded_mimic_travel_never_certifies_a_motion() {
+    let urdf = r#"<robot name="slider">
+      <link name="base"/><link name="wheel_link"/><link name="arm"/>
+      <link name="slider"><collision><geometry><box size="0.05 0.05 0.05"/></geometry></collision></link>
+      <joint name="wheel" type="continuous"><parent link="base"/><child link="wheel_link"/><axis xyz="0 0 1"/></joint>
+      <joint name="swing" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+      <joint name="slide" type="prismatic"><parent link="arm"/><child link="slider"/><axis xyz="1 0 0"/>
+        <limit lower="-10" upper="10" velocity="1" effort="1"/><mimic joint="wheel" multiplier="0.1"/></joint>
+    </robot>"#;
+    let robot =
+        Arc::new(RobotModel::from_urdf_str(urdf, Path::new("."), &LoadOptions::default()).unwrap());
+    let plate = vec![(
+        "plate".to_string(),
+        Shape::Box {
+            size: Vector3::new(0.01, 1.0, 1.0),
+        },
+        Isometry3::translation(0.8, 0.0, 0.0),
+    )];
+    let k = with_objects(&robot, plate).unwrap();
+    let (a, b) = ([0.0, 0.0], [10.0, 0.0]);
+    assert!(k.is_valid(&a) && k.is_valid(&b));
+    assert!(!k.is_valid(&[8.0, 0.0]), "the plate is in the way");
+    assert!(!k.is_motion_valid(&a, &b));
+    assert!(!k.is_motion_valid(&a, &[10.0, 1e-9]));
+}
+
+/// A link described by its visual geometry only, in a robot checked by its collision
+/// geometry, would be missing from every known-geometry check: refused.
+#[test]
+fn a_link_without_collision_geometry_is_refused() {
+    let urdf = r#"<robot name="half">
+      <link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+      <link name="tool"><visual><geometry><sphere radius="0.05"/></geometry></visual></link>
+      <joint name="j" type="revolute"><parent link="base"/><child link="tool"/><axis xyz="0 0 1"/>
+        <origin xyz="0.3 0 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+    </robot>"#;
+    let robot = RobotModel::from_urdf_str(urdf, Path::new("."), &LoadOptions::default()).unwrap();
+    match KnownGeometry::new(Arc::new(robot)) {
+        Err(PlannerError::InvalidGeometry { reason, .. }) => {
+            assert!(reason.contains("tool"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -354,7 +354,7 @@ fn check_obstacles_outside_statics(scenario: &Scenario, path: &Path) -> Result<(
 
 /// The robot of the synthetic world: `robot` itself when it was loaded with its visual
 /// geometry, else the same description loaded with its visual geometry (`robot` again when
-/// it has none).
+/// that does not describe every link).
 fn world_robot(
     scenario: &Scenario,
     path: &Path,
@@ -365,7 +365,8 @@ fn world_robot(
         return Ok(robot.clone());
     }
     let visual = load_robot(scenario, path, dir, Some(GeometrySource::Visual))?;
-    if visual.shapes(GeometrySource::Visual).is_empty() {
+    // The visual geometry must describe every link, else the world is the selected robot.
+    if visual.check_geometry(GeometrySource::Visual).is_err() {
         return Ok(robot.clone());
     }
     Ok(visual)

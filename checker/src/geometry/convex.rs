@@ -236,18 +236,29 @@ impl ConvexPiece {
     }
 
     /// Scales the piece about its centroid until every point of `must_contain` is inside.
+    ///
+    /// The points are grouped into small clusters with bounding spheres (consecutive in
+    /// Morton order); a face skips a cluster whose sphere lies inside its half-space, which
+    /// the cluster's points then do too. The scale is the one testing every point against
+    /// every face gives.
     fn inflate_to_contain(&mut self, must_contain: &[Point3<f64>]) {
         let c = self.bounding_sphere.0;
+        let clusters = Clusters::new(must_contain);
         let mut worst: f64 = 1.0;
         for f in &self.faces {
             let h = f.offset - f.normal.dot(&c.coords);
             if h <= 0.0 {
                 continue;
             }
-            for p in must_contain {
-                let over = f.normal.dot(&p.coords) - f.offset;
-                if over > 0.0 {
-                    worst = worst.max(1.0 + over / h);
+            for (centre, radius, points) in clusters.iter() {
+                if f.normal.dot(&centre.coords) + radius <= f.offset {
+                    continue;
+                }
+                for p in points {
+                    let over = f.normal.dot(&p.coords) - f.offset;
+                    if over > 0.0 {
+                        worst = worst.max(1.0 + over / h);
+                    }
                 }
             }
         }
@@ -261,6 +272,69 @@ impl ConvexPiece {
             }
             self.bounding_sphere.1 *= s;
         }
+    }
+}
+
+/// Points in clusters of at most [`Clusters::SIZE`], consecutive in Morton order, each with a
+/// bounding sphere (centre, radius) that contains all of its points.
+struct Clusters {
+    points: Vec<Point3<f64>>,
+    spheres: Vec<(Point3<f64>, f64)>,
+}
+
+impl Clusters {
+    const SIZE: usize = 32;
+
+    fn new(points: &[Point3<f64>]) -> Self {
+        let (mut lo, mut hi) = (Point3::origin(), Point3::origin());
+        if let Some(first) = points.first() {
+            (lo, hi) = (*first, *first);
+        }
+        for p in points {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let extent = (hi - lo).map(|e| if e > 0.0 { e } else { 1.0 });
+        let key = |p: &Point3<f64>| -> u64 {
+            let q = |a: usize| (((p[a] - lo[a]) / extent[a]) * 1023.0).clamp(0.0, 1023.0) as u64;
+            let spread = |mut v: u64| {
+                let mut out = 0;
+                for bit in 0..10 {
+                    out |= (v & 1) << (3 * bit);
+                    v >>= 1;
+                }
+                out
+            };
+            spread(q(0)) | spread(q(1)) << 1 | spread(q(2)) << 2
+        };
+        let mut sorted = points.to_vec();
+        sorted.sort_by_cached_key(key);
+        let spheres = sorted
+            .chunks(Self::SIZE)
+            .map(|chunk| {
+                let centre = Point3::from(
+                    chunk.iter().map(|p| p.coords).sum::<Vector3<f64>>() / chunk.len() as f64,
+                );
+                let radius = chunk
+                    .iter()
+                    .map(|p| (p - centre).norm())
+                    .fold(0.0, f64::max);
+                // Rounding of the few flops above: never smaller than the points need.
+                (centre, radius * (1.0 + 1e-12) + 1e-12)
+            })
+            .collect();
+        Clusters {
+            points: sorted,
+            spheres,
+        }
+    }
+
+    /// Each cluster's sphere and points.
+    fn iter(&self) -> impl Iterator<Item = (&Point3<f64>, f64, &[Point3<f64>])> {
+        self.spheres
+            .iter()
+            .zip(self.points.chunks(Self::SIZE))
+            .map(|((c, r), p)| (c, *r, p))
     }
 }
 
@@ -491,6 +565,54 @@ fn raw_hull(points: &[Point3<f64>]) -> Result<ConvexPiece> {
 mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
+
+    /// The clustered containment repair scales exactly as testing every point against every
+    /// face does, on random clouds with points outside the hull of a subset.
+    #[test]
+    fn clustered_inflation_equals_the_brute_force_scale() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        for _ in 0..20 {
+            let n = rng.random_range(50..3000);
+            let points: Vec<Point3<f64>> = (0..n)
+                .map(|_| {
+                    Point3::new(
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-0.3..0.3),
+                        rng.random_range(-2.0..2.0),
+                    )
+                })
+                .collect();
+            let base = raw_hull(&points[..n / 3]).unwrap();
+            let mut fast = base.clone();
+            fast.inflate_to_contain(&points);
+            // Brute force: the largest over faces and points of 1 + over / h.
+            let c = base.bounding_sphere.0;
+            let mut worst: f64 = 1.0;
+            for f in &base.faces {
+                let h = f.offset - f.normal.dot(&c.coords);
+                if h > 0.0 {
+                    for p in &points {
+                        let over = f.normal.dot(&p.coords) - f.offset;
+                        if over > 0.0 {
+                            worst = worst.max(1.0 + over / h);
+                        }
+                    }
+                }
+            }
+            assert!(worst > 1.0, "some points lie outside");
+            let s = worst * (1.0 + 1e-12);
+            for (a, b) in fast.vertices.iter().zip(&base.vertices) {
+                assert_eq!(*a, c + (*b - c) * s);
+            }
+            for p in &points {
+                assert!(
+                    fast.faces
+                        .iter()
+                        .all(|f| f.normal.dot(&p.coords) <= f.offset + 1e-12)
+                );
+            }
+        }
+    }
 
     fn unit_dirs(n: usize, seed: u64) -> Vec<Vector3<f64>> {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);

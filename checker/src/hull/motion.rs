@@ -115,7 +115,7 @@ impl Checker {
         if !(scratch.speed.iter().all(|s| s.is_finite()) && metres.is_finite()) {
             return result(false, None, checked);
         }
-        let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e6) as usize;
+        let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e4) as usize;
         let outcome = self.halve(a, b, first, scratch, |s, w| {
             for (g, v) in s.grow.iter_mut().zip(&s.speed) {
                 *g = 0.5 * w * v;

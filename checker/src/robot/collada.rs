@@ -51,10 +51,16 @@ pub(crate) fn read(bytes: &[u8]) -> Result<TriMesh, String> {
         return Err("the root element is not <COLLADA>".into());
     }
     let (unit, up) = asset(root)?;
-    // Ids are unique in a valid document; should one repeat, the first element keeps it.
+    // Ids are unique in a valid document. Should one repeat, the first element keeps it for
+    // the scene graph; a repeated geometry id is refused (the geometry parser keeps the last).
     let mut by_id: HashMap<&str, Node> = HashMap::new();
     for n in doc.descendants() {
         if let Some(id) = n.attribute("id") {
+            if n.has_tag_name("geometry")
+                && by_id.get(id).is_some_and(|g| g.has_tag_name("geometry"))
+            {
+                return Err(format!("two <geometry> elements have the id '{id}'"));
+            }
             by_id.entry(id).or_insert(n);
         }
     }

@@ -151,6 +151,15 @@ fn unsupported_documents_are_refused_with_a_reason() {
         r##"<node id="short"><translate>1 2</translate><instance_geometry url="#tri"/></node>"##;
     let e = err(doc("", "", short));
     assert!(e.contains("expected 3"), "{e}");
+    let twice = doc("", "", ONCE).replace(
+        "</library_geometries>",
+        &format!(
+            "{}</library_geometries>",
+            &GEOMETRY[GEOMETRY.find("<geometry").unwrap()
+                ..GEOMETRY.find("</library_geometries>").unwrap()]
+        ),
+    );
+    assert!(err(twice).contains("two <geometry>"));
     assert!(read(b"<robot/>").unwrap_err().contains("<COLLADA>"));
     assert!(read(b"<COLLADA").unwrap_err().contains("invalid XML"));
 }

@@ -137,35 +137,62 @@ impl RobotModel {
     /// ancestor's frame, which moves both links alike): two links of the wrist move little
     /// relative to each other when the shoulder swings them both.
     pub fn pair_motion_bounds(&self, a: usize, b: usize, source: GeometrySource) -> Vec<f64> {
-        let mut above_a = vec![false; self.links.len()];
-        let mut l = Some(a);
-        while let Some(i) = l {
-            above_a[i] = true;
-            l = self.links[i]
-                .parent_joint
-                .map(|j| self.joints[j].parent_link);
-        }
-        let mut common = Some(b);
-        while let Some(i) = common.filter(|&i| !above_a[i]) {
-            common = self.links[i]
-                .parent_joint
-                .map(|j| self.joints[j].parent_link);
-        }
-        let mut bounds = vec![0.0; self.dof()];
-        for link in [a, b] {
-            let levers = self.levers_below(link, common);
-            let mut own = vec![0.0f64; self.dof()];
-            for shape in link_shapes(&self.links[link], source) {
-                let r = shape_bound(shape);
-                for (o, (fixed, per_radius)) in own.iter_mut().zip(&levers) {
-                    *o = o.max(fixed + per_radius * r);
+        self.pairs_motion_bounds(&[(a, b)], source)
+            .pop()
+            .unwrap_or_default()
+    }
+
+    /// [`RobotModel::pair_motion_bounds`] of every pair in `pairs`, in order (each link's
+    /// shapes bounded once).
+    pub fn pairs_motion_bounds(
+        &self,
+        pairs: &[(usize, usize)],
+        source: GeometrySource,
+    ) -> Vec<Vec<f64>> {
+        let mut radii: Vec<Option<Vec<f64>>> = vec![None; self.links.len()];
+        let mut radii_of = |link: usize| -> Vec<f64> {
+            radii[link]
+                .get_or_insert_with(|| {
+                    link_shapes(&self.links[link], source)
+                        .iter()
+                        .map(shape_bound)
+                        .collect()
+                })
+                .clone()
+        };
+        pairs
+            .iter()
+            .map(|&(a, b)| {
+                let mut above_a = vec![false; self.links.len()];
+                let mut l = Some(a);
+                while let Some(i) = l {
+                    above_a[i] = true;
+                    l = self.links[i]
+                        .parent_joint
+                        .map(|j| self.joints[j].parent_link);
                 }
-            }
-            for (b, o) in bounds.iter_mut().zip(own) {
-                *b += o;
-            }
-        }
-        bounds
+                let mut common = Some(b);
+                while let Some(i) = common.filter(|&i| !above_a[i]) {
+                    common = self.links[i]
+                        .parent_joint
+                        .map(|j| self.joints[j].parent_link);
+                }
+                let mut bounds = vec![0.0; self.dof()];
+                for link in [a, b] {
+                    let levers = self.levers_below(link, common);
+                    let mut own = vec![0.0f64; self.dof()];
+                    for r in radii_of(link) {
+                        for (o, (fixed, per_radius)) in own.iter_mut().zip(&levers) {
+                            *o = o.max(fixed + per_radius * r);
+                        }
+                    }
+                    for (b, o) in bounds.iter_mut().zip(own) {
+                        *b += o;
+                    }
+                }
+                bounds
+            })
+            .collect()
     }
 
     /// Largest |value| joint `j` can take (with the validation slack on its driver).

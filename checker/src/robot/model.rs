@@ -331,9 +331,14 @@ impl RobotModel {
     }
 
     /// The geometry exact known-geometry checks (self-collision, static objects) use: the
-    /// collision geometry when it was loaded, else the visual.
+    /// collision geometry when it was loaded and the robot has some, else the visual.
     pub fn body_source(&self) -> GeometrySource {
-        if self.has_loaded(GeometrySource::Collision) {
+        let has = |source| {
+            self.links
+                .iter()
+                .any(|l| !link_shapes(l, source).is_empty())
+        };
+        if self.has_loaded(GeometrySource::Collision) && has(GeometrySource::Collision) {
             GeometrySource::Collision
         } else {
             GeometrySource::Visual

@@ -135,6 +135,15 @@ impl KnownGeometry {
     /// [`PlannerError::InvalidGeometry`](crate::PlannerError::InvalidGeometry) for collision
     /// geometry that cannot be converted.
     pub fn new(robot: Arc<RobotModel>) -> Result<Self> {
+        // A link described only by the other kind would be missing from every check.
+        if let Err(e @ CheckerError::MissingGeometry { .. }) =
+            robot.check_geometry(robot.body_source())
+        {
+            return Err(crate::PlannerError::InvalidGeometry {
+                owner: format!("robot '{}'", robot.name()),
+                reason: e.to_string(),
+            });
+        }
         let bodies = RobotBodies::new(&robot)?;
         let link_bounds = robot.link_motion_bounds(robot.body_source());
         Ok(Self {
@@ -156,11 +165,11 @@ impl KnownGeometry {
     ) -> Result<Self> {
         let pairs = SelfCollision::with_sampling(&self.robot, disabled, sampling)?;
         self.travel_bounds.truncate(self.robot.links().len());
-        self.travel_bounds
-            .extend(pairs.checked_pairs().iter().map(|&(a, b)| {
-                self.robot
-                    .pair_motion_bounds(a, b, self.robot.body_source())
-            }));
+        let source = self.robot.body_source();
+        self.travel_bounds.extend(
+            self.robot
+                .pairs_motion_bounds(pairs.checked_pairs(), source),
+        );
         self.self_collision = Some(pairs);
         self.memo = self.memo.emptied();
         Ok(self)
@@ -323,15 +332,22 @@ impl KnownGeometry {
         with_scratch(|s| {
             // Per link and per pair, how far the motion may move them.
             s.travel.clear();
+            // A joint that does not move adds nothing, even where its bound is infinite (a
+            // prismatic mimic of a continuous joint); any other infinite or NaN travel
+            // refuses the motion below.
             s.travel.extend(self.travel_bounds.iter().map(|r| {
                 r.iter()
                     .zip(a.iter().zip(b))
+                    .filter(|(_, (x, y))| x != y)
                     .map(|(r, (x, y))| r * (y - x).abs())
                     .sum::<f64>()
             }));
             let travel = s.travel.iter().copied().fold(0.0, f64::max);
             let pieces = (travel / self.max_step_m).ceil().max(1.0);
-            if !(pieces.is_finite() && pieces <= MAX_PIECES) || s.travel.len() != n_bounds {
+            if !(pieces.is_finite() && pieces <= MAX_PIECES)
+                || s.travel.len() != n_bounds
+                || !s.travel.iter().all(|t| t.is_finite())
+            {
                 return false;
             }
             let n = pieces as u64;
