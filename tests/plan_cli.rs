@@ -122,6 +122,14 @@ fn the_default_cell_plan_is_free_against_the_truth_and_keeps_the_limits() {
         q.len() + 1,
         "CSV: header and one line per sample"
     );
+    // Outputs name the configuration's joints: a `joints` array, `q_<name>` CSV columns.
+    let names = robot.joint_names();
+    assert_eq!(out["joints"], serde_json::json!(names));
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.starts_with("t,q_shoulder_pan_joint,") && header.ends_with(",qd_wrist_3_joint"),
+        "{header}"
+    );
 }
 
 #[test]

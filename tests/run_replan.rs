@@ -389,7 +389,12 @@ fn argus_run_prints_the_event_log_and_writes_the_executed_trajectory() {
     assert!(text.contains("cam1 no contrast"), "{text}");
     assert!(text.contains("never touched an obstacle"), "{text}");
     let csv = std::fs::read_to_string(&out).unwrap();
-    assert!(csv.starts_with("t,q0,"), "{}", &csv[..40.min(csv.len())]);
+    // Columns named by the robot's joints.
+    assert!(
+        csv.starts_with("t,q_shoulder_pan_joint,"),
+        "{}",
+        &csv[..40.min(csv.len())]
+    );
     // JSON has one event per frame set with the fields the report needs.
     let o = common::argus(
         &[

@@ -93,7 +93,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         .iter()
         .map(|c| c.name().to_string())
         .collect();
-    let out = to_json(&log, &names);
+    let joints: Vec<&str> = loaded.checker.robot().joint_names();
+    let mut out = to_json(&log, &names);
+    out["joints"] = serde_json::json!(joints);
     if args.json {
         println!("{out}");
     } else {
@@ -109,7 +111,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     }
     if let Some(file) = &args.out {
         let text = match file.extension().and_then(|e| e.to_str()) {
-            Some("csv") => log.executed.to_csv(),
+            Some("csv") => log.executed.to_csv_named(&joints)?,
             _ => serde_json::to_string_pretty(&out)?,
         };
         super::write_atomically(file, &text)?;
