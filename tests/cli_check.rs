@@ -287,3 +287,60 @@ fn a_camera_seeing_part_of_the_box_is_a_warning() {
         stderr(&o)
     );
 }
+
+/// `--configs` with a header of joint names: columns in any order, extra joints ignored with
+/// one warning, the same verdicts as the positional file; a missing joint is one error line.
+#[test]
+fn a_configs_file_with_a_header_of_joint_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/library/default_cell/scenario.toml");
+    let plain = dir.path().join("plain.csv");
+    std::fs::write(
+        &plain,
+        "-0.9,-1.2,1.4,-1.8,-1.5708,0.0\n0.8,-1.0,1.4,-1.8,-1.5708,0.0\n",
+    )
+    .unwrap();
+    let named = dir.path().join("named.csv");
+    std::fs::write(
+        &named,
+        "# joint states as logged\nwrist_3_joint,gripper,elbow_joint,shoulder_pan_joint,wrist_2_joint,shoulder_lift_joint,wrist_1_joint\n\
+         0.0,0.04,1.4,-0.9,-1.5708,-1.2,-1.8\n0.0,0.04,1.4,0.8,-1.5708,-1.0,-1.8\n",
+    )
+    .unwrap();
+    let run = |f: &std::path::Path| {
+        argus(
+            &[
+                "check",
+                scenario.to_str().unwrap(),
+                "--configs",
+                f.to_str().unwrap(),
+                "--json",
+            ],
+            dir.path(),
+        )
+    };
+    let (a, b) = (run(&plain), run(&named));
+    assert_eq!(a.status.code(), Some(0), "{}", stderr(&a));
+    assert_eq!(b.status.code(), Some(0), "{}", stderr(&b));
+    let verdicts = |o: &std::process::Output| -> Vec<(serde_json::Value, serde_json::Value)> {
+        stdout(o)
+            .lines()
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+            .map(|v| (v["q"].clone(), v["collision"].clone()))
+            .collect()
+    };
+    assert_eq!(verdicts(&a), verdicts(&b));
+    assert_eq!(verdicts(&a).len(), 2);
+    let warn = stderr(&b);
+    assert_eq!(warn.matches("gripper").count(), 1, "{warn}");
+    std::fs::write(&named, "elbow_joint,shoulder_pan_joint\n1.4,0.0\n").unwrap();
+    let o = run(&named);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("named.csv:2") && err.contains("'shoulder_lift_joint'"),
+        "{err}"
+    );
+}

@@ -19,7 +19,8 @@ pub struct CheckArgs {
     /// A configuration to check, `q1,q2,...` in the order of `[robot] joints` (repeatable).
     #[arg(long = "config", value_name = "Q", allow_hyphen_values = true)]
     pub configs: Vec<String>,
-    /// A file with one configuration per line (comma-separated, `#` comments).
+    /// A file with one configuration per line (comma-separated, `#` comments; a first line of
+    /// joint names makes the columns those joints, in any order).
     #[arg(long = "configs", value_name = "FILE")]
     pub configs_file: Option<PathBuf>,
     /// One JSON object per configuration and line.
@@ -65,7 +66,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     }
     if let Some(f) = &args.configs_file {
         entries.extend(
-            read_configs(f)?
+            read_configs(f, Some(loaded.checker.robot()))?
                 .into_iter()
                 .map(|q| Entry { q, expected: None }),
         );

@@ -59,17 +59,67 @@ pub fn parse_q(text: &str, what: &str) -> Result<Vec<f64>> {
         .collect()
 }
 
-/// Reads one configuration per line (comma-separated, no header, `#` starts a comment).
-pub fn read_configs(path: &Path) -> Result<Vec<Vec<f64>>> {
+/// Reads one configuration per line (comma-separated, `#` starts a comment). The first line
+/// may be a header naming joints (any order; names that are no joint of `robot` are ignored
+/// with one warning on stderr): each line then gives the values of those joints.
+pub fn read_configs(
+    path: &Path,
+    robot: Option<&argus_checker::RobotModel>,
+) -> Result<Vec<Vec<f64>>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let mut out = Vec::new();
+    let mut header: Option<Vec<String>> = None;
+    let mut warned = false;
     for (n, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
         if line.is_empty() {
             continue;
         }
-        out.push(parse_q(line, &format!("{}:{}", path.display(), n + 1))?);
+        let at = format!("{}:{}", path.display(), n + 1);
+        let is_header = out.is_empty()
+            && header.is_none()
+            && line.split(',').any(|v| {
+                v.trim()
+                    .starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            });
+        if is_header {
+            let names: Vec<String> = line.split(',').map(|v| v.trim().to_string()).collect();
+            let mut seen = std::collections::BTreeSet::new();
+            if let Some(dup) = names.iter().find(|n| !seen.insert(n.as_str())) {
+                bail!("{at}: joint '{dup}' named twice in the header");
+            }
+            header = Some(names);
+            continue;
+        }
+        let values = parse_q(line, &at)?;
+        let Some(names) = &header else {
+            out.push(values);
+            continue;
+        };
+        if values.len() != names.len() {
+            bail!(
+                "{at}: {} values, the header names {} joints",
+                values.len(),
+                names.len()
+            );
+        }
+        let Some(robot) = robot else {
+            bail!("{at}: a header of joint names needs the robot");
+        };
+        let named = names.iter().cloned().zip(values).collect();
+        let c = robot
+            .config_from_names(&named)
+            .map_err(|e| anyhow::anyhow!("{at}: {e}"))?;
+        if !c.ignored.is_empty() && !warned {
+            eprintln!(
+                "warning: {}: not joints of the robot, ignored: {}",
+                path.display(),
+                c.ignored.join(", ")
+            );
+            warned = true;
+        }
+        out.push(c.q);
     }
     if out.is_empty() {
         bail!("{}: no configurations", path.display());
@@ -93,11 +143,11 @@ mod tests {
         let f = dir.path().join("q.csv");
         std::fs::write(&f, "# header comment\n0,1\n\n2,3 # trailing\n").unwrap();
         assert_eq!(
-            read_configs(&f).unwrap(),
+            read_configs(&f, None).unwrap(),
             vec![vec![0.0, 1.0], vec![2.0, 3.0]]
         );
         std::fs::write(&f, "0,1\n2,zz\n").unwrap();
-        let e = read_configs(&f).unwrap_err().to_string();
+        let e = read_configs(&f, None).unwrap_err().to_string();
         assert!(e.contains("q.csv:2"), "{e}");
     }
 }
