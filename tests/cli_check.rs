@@ -344,3 +344,41 @@ fn a_configs_file_with_a_header_of_joint_names() {
         "{err}"
     );
 }
+
+/// A camera far larger than any real one is one error line (it was an aborted allocation),
+/// and so is a coverage voxel whose count overflows.
+#[test]
+fn oversized_cameras_and_voxel_counts_are_one_error_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
+    let text = std::fs::read_to_string(library.join("default_cell/scenario.toml"))
+        .unwrap()
+        .replacen("width = 640", "width = 1000000000", 1)
+        .replace(
+            "\"../robots/ur5.urdf\"",
+            &format!("\"{}\"", library.join("robots/ur5.urdf").display()),
+        );
+    let file = dir.path().join("huge.toml");
+    std::fs::write(&file, text).unwrap();
+    for args in [
+        vec!["check", file.to_str().unwrap()],
+        vec![
+            "coverage",
+            library.join("default_cell/scenario.toml").to_str().unwrap(),
+            "--voxel",
+            "4.76837158203125e-07",
+        ],
+    ] {
+        let o = argus(
+            &args.iter().map(|s| s.as_ref()).collect::<Vec<&str>>(),
+            dir.path(),
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.contains("at most 16384") || err.contains("choose a larger voxel"),
+            "{err}"
+        );
+    }
+}

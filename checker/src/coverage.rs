@@ -126,14 +126,16 @@ impl Coverage {
         let extent = workspace.max - workspace.min;
         let dims: [usize; 3] =
             std::array::from_fn(|k| ((extent[k] / voxel).ceil() as usize).max(1));
-        let total = dims.iter().product::<usize>();
-        if total > 1 << 24 {
+        // In floating point: the product of three large counts overflows an integer.
+        let count = dims.iter().map(|&d| d as f64).product::<f64>();
+        if count > (1u64 << 24) as f64 {
             return Err(CheckerError::InvalidParameter {
                 what: "voxel".into(),
                 value: voxel.to_string(),
-                reason: format!("{total} voxels; choose a larger voxel"),
+                reason: format!("{count:.3e} voxels; choose a larger voxel"),
             });
         }
+        let total = dims.iter().product::<usize>();
         let cell = Vector3::new(
             extent.x / dims[0] as f64,
             extent.y / dims[1] as f64,
@@ -409,6 +411,23 @@ mod tests {
             0.02,
         )
         .unwrap()
+    }
+
+    #[test]
+    fn voxel_counts_too_large_to_multiply_are_refused() {
+        let cams = [
+            camera("a", [4.0, 0.0, 2.0], [0.0, 0.0, 0.5]),
+            camera("b", [0.0, 4.0, 2.0], [0.0, 0.0, 0.5]),
+        ];
+        // 2²² voxels per axis: 2⁶⁶ in all, which wraps to 0 as a 64-bit product.
+        let voxel = 1.0 / (1u64 << 22) as f64;
+        match Coverage::compute(&cams, &unit_box(), 1, voxel, &[]) {
+            Err(CheckerError::InvalidParameter { what, reason, .. }) => {
+                assert_eq!(what, "voxel");
+                assert!(reason.contains("e19"), "{reason}");
+            }
+            other => panic!("{:?}", other.map(|c| c.dims)),
+        }
     }
 
     #[test]

@@ -109,10 +109,17 @@ fn finite3(what: &str, v: [f64; 3]) -> Result<()> {
 }
 
 impl Camera {
+    /// Widest or tallest image a camera may have, pixels (real cameras: up to about 14 000).
+    pub const MAX_SIDE: u32 = 16_384;
+
+    /// Most pixels a camera may have (64 MP; real cameras: 12 MP and more fit). Every image
+    /// of a camera (rectification maps, masks, tables) is allocated at this size.
+    pub const MAX_PIXELS: u64 = 64_000_000;
+
     /// Validates and builds a camera.
     ///
-    /// `fx`, `fy` must be finite and positive, `cx`, `cy` finite, `width`, `height` positive,
-    /// distortion coefficients finite and the pose finite; otherwise
+    /// `fx`, `fy` must be finite and positive, `cx`, `cy` finite, `width`, `height` positive
+    /// and within [`Camera::MAX_SIDE`] and [`Camera::MAX_PIXELS`], distortion coefficients finite and the pose finite; otherwise
     /// [`CheckerError::InvalidParameter`] names the parameter, e.g. `camera 'cam0' fx`.
     pub fn new(
         name: impl Into<String>,
@@ -137,6 +144,21 @@ impl Camera {
             if value == 0 {
                 return Err(invalid(what(p), value, "must be > 0"));
             }
+            if value > Self::MAX_SIDE {
+                return Err(invalid(
+                    what(p),
+                    value,
+                    &format!("at most {} pixels", Self::MAX_SIDE),
+                ));
+            }
+        }
+        let pixels = u64::from(i.width) * u64::from(i.height);
+        if pixels > Self::MAX_PIXELS {
+            return Err(invalid(
+                what("width × height"),
+                pixels,
+                &format!("at most {} pixels (64 MP)", Self::MAX_PIXELS),
+            ));
         }
         if let Some(d) = &distortion {
             let names = ["k1", "k2", "p1", "p2", "k3"];
@@ -347,6 +369,29 @@ mod tests {
             cy: 238.7,
             width: 640,
             height: 480,
+        }
+    }
+
+    #[test]
+    fn image_sizes_are_capped_but_admit_real_cameras() {
+        let with = |width: u32, height: u32| {
+            let i = Intrinsics {
+                width,
+                height,
+                ..intrinsics()
+            };
+            Camera::new("cam", i, None, Isometry3::identity())
+        };
+        // 12 MP and a 61 MP sensor load.
+        assert!(with(4000, 3000).is_ok());
+        assert!(with(9504, 6336).is_ok());
+        for (w, h) in [(1_000_000_000, 480), (640, 20_000), (16_000, 16_000)] {
+            match with(w, h) {
+                Err(CheckerError::InvalidParameter { what, .. }) => {
+                    assert!(what.starts_with("camera 'cam'"), "{what}");
+                }
+                other => panic!("{w}x{h}: {other:?}"),
+            }
         }
     }
 
