@@ -382,3 +382,46 @@ fn oversized_cameras_and_voxel_counts_are_one_error_line() {
         );
     }
 }
+
+/// Leaving the workspace box is a collision with its own case value under both methods (the
+/// paper's method used to print the images' case "a", which means free).
+#[test]
+fn a_configuration_outside_the_box_has_its_own_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/library/outside_workspace/scenario.toml");
+    let paper = dir.path().join("paper.toml");
+    let text = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace("[checker]", "[checker]\nmethod = \"paper\"");
+    let robots = file.parent().unwrap().join("../robots");
+    std::fs::write(
+        &paper,
+        text.replace("\"../robots/", &format!("\"{}/", robots.display())),
+    )
+    .unwrap();
+    for f in [&file, &paper] {
+        let o = argus(
+            &[
+                "check",
+                f.to_str().unwrap(),
+                "--config",
+                "1.3,0,0",
+                "--json",
+            ],
+            dir.path(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+        assert_eq!(
+            (&v["collision"], &v["case"], &v["reason"]),
+            (
+                &serde_json::json!(true),
+                &serde_json::json!("outside"),
+                &serde_json::json!("outside_workspace")
+            ),
+            "{}",
+            f.display()
+        );
+    }
+}

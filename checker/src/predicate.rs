@@ -121,8 +121,12 @@ pub struct Verdict {
 }
 
 impl Verdict {
-    /// The case letter (`"a"` .. `"d"`), or `"hull"` under the θ-hull.
+    /// `"outside"` when the robot leaves the workspace box (whatever the images say), else
+    /// the case letter (`"a"` .. `"d"`), or `"hull"` under the θ-hull.
     pub fn case_str(&self) -> &'static str {
+        if self.reason == Reason::OutsideWorkspace {
+            return "outside";
+        }
         self.case.map_or("hull", |c| c.as_str())
     }
 }
