@@ -129,7 +129,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "reason": "known_geometry", "message": c.to_string(),
                 "camera": null, "link": known_link(&c),
             });
-            emit(&args, &out, None, &robot.joint_names())?;
+            emit(&args, out, None, &robot.joint_names())?;
             if let Some(v) = viz.take() {
                 let ends = [start.clone(), goal.clone()];
                 super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
@@ -145,7 +145,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "camera": r.cameras.first(), "link": r.links.first(),
                 "cameras": r.cameras, "links": r.links,
             });
-            emit(&args, &out, None, &robot.joint_names())?;
+            emit(&args, out, None, &robot.joint_names())?;
             if let Some(v) = viz.take() {
                 let ends = [start.clone(), goal.clone()];
                 super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
@@ -200,7 +200,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
             "status": solution.status.as_str(), "path": [], "time_s": planning_s, "checks": checks,
             "timing_ms": timing(0.0),
         });
-        emit(&args, &out, None, &robot.joint_names())?;
+        emit(&args, out, None, &robot.joint_names())?;
         if let Some(v) = viz {
             let ends = [start.clone(), goal.clone()];
             super::viz::write_plan(v, &loaded, &scene, &ends, None, solution.status.as_str())?;
@@ -228,7 +228,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         "checks": checks,
         "timing_ms": timing(time_ms),
     });
-    emit(&args, &out, Some(&traj), &robot.joint_names())?;
+    emit(&args, out, Some(&traj), &robot.joint_names())?;
     if let Some(v) = viz {
         super::viz::write_plan(v, &loaded, &scene, &path, Some(&traj), "found")?;
     }
@@ -262,11 +262,10 @@ fn known_link(c: &argus_planner::collision::Collision) -> Option<String> {
 /// columns `q_<name>`, `qd_<name>`).
 fn emit(
     args: &PlanArgs,
-    out: &serde_json::Value,
+    mut out: serde_json::Value,
     traj: Option<&Trajectory>,
     joints: &[&str],
 ) -> Result<()> {
-    let mut out = out.clone();
     out["joints"] = json!(joints);
     let out = &out;
     if args.json {

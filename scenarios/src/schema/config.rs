@@ -39,31 +39,17 @@ pub struct Config {
 }
 
 /// Why a configuration could not be resolved (the loader names the file and field).
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     /// A named state without `[robot] srdf`.
+    #[error("named state '{0}' needs [robot] srdf (the file with its <group_state>)")]
     NoSrdf(String),
     /// A named state the SRDF does not have; the names it has.
+    #[error("no group state '{0}' in the SRDF (states: {states})", states = .1.join(", "))]
     UnknownState(String, Vec<String>),
     /// The robot refused the values.
+    #[error(transparent)]
     Robot(argus_checker::CheckerError),
-}
-
-impl std::fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            ConfigError::NoSrdf(s) => write!(
-                f,
-                "named state '{s}' needs [robot] srdf (the file with its <group_state>)"
-            ),
-            ConfigError::UnknownState(s, known) => write!(
-                f,
-                "no group state '{s}' in the SRDF (states: {})",
-                known.join(", ")
-            ),
-            ConfigError::Robot(e) => write!(f, "{e}"),
-        }
-    }
 }
 
 impl Config {
