@@ -301,15 +301,43 @@ impl Checker {
 
     /// Sets the reference frames (raw, static environment only) of camera `cam`.
     pub fn set_reference(&mut self, cam: usize, raw: &[RgbImage]) -> Result<()> {
-        let rect = raw
+        let band = self.reference_band(cam, raw)?;
+        self.set_reference_band(cam, band)
+    }
+
+    /// The reference band of camera `cam` from its raw reference frames (static environment
+    /// only), without installing it: bands of several cameras can be built in parallel.
+    pub fn reference_band(&self, cam: usize, raw: &[RgbImage]) -> Result<ReferenceBand> {
+        for (k, r) in raw.iter().enumerate() {
+            self.check_image(cam, &format!("reference frame {k}"), r)?;
+        }
+        let name = self.cameras[cam].name();
+        if self.rectifiers[cam].is_identity() {
+            return ReferenceBand::new(name, raw);
+        }
+        let rect: Vec<RgbImage> = raw
             .iter()
-            .enumerate()
-            .map(|(k, r)| {
-                self.check_image(cam, &format!("reference frame {k}"), r)?;
-                Ok(self.rectifiers[cam].rectify(r))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        self.references[cam] = Some(ReferenceBand::new(self.cameras[cam].name(), &rect)?);
+            .map(|r| self.rectifiers[cam].rectify(r))
+            .collect();
+        ReferenceBand::new(name, &rect)
+    }
+
+    /// Installs `band` ([`Checker::reference_band`]) as camera `cam`'s reference; a band of
+    /// another size is refused.
+    pub fn set_reference_band(&mut self, cam: usize, band: ReferenceBand) -> Result<()> {
+        let c = &self.cameras[cam];
+        let (width, height) = band.dimensions();
+        if (width, height) != (c.width(), c.height()) {
+            return Err(CheckerError::ImageSize {
+                what: "reference band".into(),
+                camera: c.name().into(),
+                width,
+                height,
+                expected_width: c.width(),
+                expected_height: c.height(),
+            });
+        }
+        self.references[cam] = Some(band);
         Ok(())
     }
 

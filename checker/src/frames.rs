@@ -11,7 +11,8 @@ pub struct ReferenceBand {
     width: u32,
     height: u32,
     lo: Vec<[u8; 3]>,
-    hi: Vec<[u8; 3]>,
+    /// The upper bounds; `None` when they equal `lo` (a single reference frame).
+    hi: Option<Vec<[u8; 3]>>,
 }
 
 impl ReferenceBand {
@@ -24,6 +25,14 @@ impl ReferenceBand {
             })?;
         let (width, height) = first.dimensions();
         let mut lo: Vec<[u8; 3]> = first.pixels().map(|p| p.0).collect();
+        if images.len() == 1 {
+            return Ok(ReferenceBand {
+                width,
+                height,
+                lo,
+                hi: None,
+            });
+        }
         let mut hi = lo.clone();
         for (k, img) in images.iter().enumerate().skip(1) {
             if img.dimensions() != (width, height) {
@@ -47,7 +56,7 @@ impl ReferenceBand {
             width,
             height,
             lo,
-            hi,
+            hi: Some(hi),
         })
     }
 
@@ -64,8 +73,9 @@ impl ReferenceBand {
         let raw = current.as_raw();
         // Per byte: outside [lo − t, hi + t]? (saturating bounds make impossible sides false.)
         let mut out = vec![0u8; 3 * w];
+        let upper = self.hi.as_deref().unwrap_or(&self.lo);
         for y in 0..self.height as usize {
-            let (lo, hi) = (&self.lo[y * w..(y + 1) * w], &self.hi[y * w..(y + 1) * w]);
+            let (lo, hi) = (&self.lo[y * w..(y + 1) * w], &upper[y * w..(y + 1) * w]);
             let px = &raw[3 * y * w..3 * (y + 1) * w];
             let lo = lo.as_flattened();
             let hi = hi.as_flattened();
@@ -164,6 +174,29 @@ mod tests {
             (fg.get(0, 0), fg.get(1, 0), fg.get(2, 0), fg.get(3, 0)),
             (false, true, false, true)
         );
+    }
+
+    #[test]
+    fn one_reference_frame_gives_the_band_of_that_frame_twice() {
+        let mut a = RgbImage::from_pixel(70, 3, Rgb([100, 90, 80]));
+        a.put_pixel(65, 2, Rgb([0, 255, 7]));
+        let one = ReferenceBand::new("cam", std::slice::from_ref(&a)).unwrap();
+        let two = ReferenceBand::new("cam", &[a.clone(), a.clone()]).unwrap();
+        let mut cur = a.clone();
+        for (x, y, v) in [
+            (0, 0, 126),
+            (1, 0, 125),
+            (64, 1, 74),
+            (65, 2, 30),
+            (69, 2, 54),
+        ] {
+            cur.put_pixel(x, y, Rgb([v, 90, 80]));
+        }
+        for t in [0, 25, 255] {
+            let (f1, f2) = (one.foreground(&cur, t), two.foreground(&cur, t));
+            assert!((0..3).all(|y| (0..70).all(|x| f1.get(x, y) == f2.get(x, y))));
+        }
+        assert_eq!(one.foreground(&cur, 25).count(), 4);
     }
 
     #[test]

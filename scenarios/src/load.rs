@@ -240,16 +240,45 @@ pub fn render_frames(
     checker: &Checker,
     cam: usize,
 ) -> (RgbImage, RgbImage) {
-    let mut dynamic = vec![robot_object(world, &scenario.robot.current)];
-    dynamic.extend(obstacle_objects(&scenario.obstacle));
+    render_scene_frames(scenario, &SceneObjects::new(scenario, world), checker, cam)
+}
+
+/// What the synthetic frames show, tessellated once for every camera.
+#[derive(Clone, Debug)]
+pub struct SceneObjects {
+    /// The static objects (in the reference and the current frames).
+    pub statics: Vec<RenderObject>,
+    /// The robot at the current configuration and the obstacles (current frames only).
+    pub dynamic: Vec<RenderObject>,
+}
+
+impl SceneObjects {
+    /// The objects of `scenario` with the `world` robot at its current configuration.
+    pub fn new(scenario: &Scenario, world: &RobotModel) -> Self {
+        let mut dynamic = vec![robot_object(world, &scenario.robot.current)];
+        dynamic.extend(obstacle_objects(&scenario.obstacle));
+        SceneObjects {
+            statics: static_objects(scenario),
+            dynamic,
+        }
+    }
+}
+
+/// [`render_frames`] of already tessellated `objects`.
+pub fn render_scene_frames(
+    scenario: &Scenario,
+    objects: &SceneObjects,
+    checker: &Checker,
+    cam: usize,
+) -> (RgbImage, RgbImage) {
     let camera = &checker.cameras()[cam];
-    // The static objects once, then the robot and the obstacles over a copy.
+    // The static objects once, then the robot and the obstacles over them.
     let mut canvas = Canvas::new(camera, BACKGROUND);
     let lens = Lens::new(camera, &canvas);
-    canvas.draw(camera, &static_objects(scenario));
+    canvas.draw(camera, &objects.statics);
     let mut reference = canvas.image_with(&lens);
-    canvas.draw(camera, &dynamic);
-    let mut current = canvas.image_with(&lens);
+    canvas.draw(camera, &objects.dynamic);
+    let mut current = canvas.into_image_with(&lens);
     if let Some(r) = &scenario.render {
         add_noise(
             &mut reference,
@@ -474,6 +503,7 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
         .with_static_geometry(&statics)
         .map_err(checker_err(path, "static"))?;
     // Every camera's frames at once (read, or rendered).
+    let rendered = std::sync::OnceLock::new();
     let frames: Vec<(Vec<RgbImage>, RgbImage)> = scenario
         .camera
         .par_iter()
@@ -501,7 +531,8 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
                     (refs, cur)
                 }
                 CameraFrames::Rendered => {
-                    let (r, c) = render_frames(&scenario, &world, &checker, k);
+                    let objects = rendered.get_or_init(|| SceneObjects::new(&scenario, &world));
+                    let (r, c) = render_scene_frames(&scenario, objects, &checker, k);
                     (vec![r], c)
                 }
             })
@@ -509,12 +540,21 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
         .collect::<Vec<Result<_>>>()
         .into_iter()
         .collect::<Result<_>>()?;
+    // Every camera's reference band at once, then installed in order.
+    let bands = frames
+        .par_iter()
+        .enumerate()
+        .map(|(k, (refs, _))| {
+            checker
+                .reference_band(k, refs)
+                .map_err(checker_err(path, format!("camera[{k}].reference")))
+        })
+        .collect::<Vec<Result<_>>>();
     let mut current_frames = Vec::with_capacity(frames.len());
-    for (k, (refs, cur)) in frames.into_iter().enumerate() {
-        let field = format!("camera[{k}]");
+    for (k, (band, (_, cur))) in bands.into_iter().zip(frames).enumerate() {
         checker
-            .set_reference(k, &refs)
-            .map_err(checker_err(path, format!("{field}.reference")))?;
+            .set_reference_band(k, band?)
+            .map_err(checker_err(path, format!("camera[{k}].reference")))?;
         current_frames.push(cur);
     }
     Ok(LoadedScenario {

@@ -21,14 +21,18 @@ pub struct RenderObject {
 
 /// A depth and colour buffer for one camera, drawn on object by object: the reference and
 /// the current frame of a cell share the static objects, which are drawn once.
+///
+/// Depth is kept as inverse depth (`1/z`, 0 where nothing is drawn), so the buffer starts as
+/// zeroed memory and the pages nothing is drawn on are never touched.
 #[derive(Clone, Debug)]
 pub struct Canvas {
     width: usize,
     height: usize,
     margin: f64,
     background: [u8; 3],
-    depth: Vec<f64>,
-    color: Vec<[u8; 3]>,
+    inv_depth: Vec<f32>,
+    /// RGB bytes, row-major (the layout of an `RgbImage`).
+    color: Vec<u8>,
 }
 
 impl Canvas {
@@ -37,13 +41,19 @@ impl Canvas {
         let margin = distortion_margin(cam);
         let cw = cam.width() as usize + 2 * margin;
         let ch = cam.height() as usize + 2 * margin;
+        let mut color = vec![0u8; 3 * cw * ch];
+        if background != [0, 0, 0] {
+            for px in color.chunks_exact_mut(3) {
+                px.copy_from_slice(&background);
+            }
+        }
         Canvas {
             width: cw,
             height: ch,
             margin: margin as f64,
             background,
-            depth: vec![f64::INFINITY; cw * ch],
-            color: vec![background; cw * ch],
+            inv_depth: vec![0.0; cw * ch],
+            color,
         }
     }
 
@@ -63,16 +73,42 @@ impl Canvas {
 
     /// The image through `lens` (made for this canvas's camera): faster for several images.
     pub fn image_with(&self, lens: &Lens) -> RgbImage {
-        let mut img = RgbImage::new(lens.width, lens.height);
-        let Some(index) = &lens.index else {
-            // No distortion: the canvas is the image, pixel for pixel.
-            for (px, c) in img.pixels_mut().zip(&self.color) {
-                *px = Rgb(*c);
+        match &lens.index {
+            None => self.as_image(self.color.clone()),
+            Some(index) => self.through(index, lens),
+        }
+    }
+
+    /// The image through `lens`, consuming the canvas (no copy without distortion).
+    pub fn into_image_with(self, lens: &Lens) -> RgbImage {
+        match &lens.index {
+            None => {
+                let (w, h) = (self.width as u32, self.height as u32);
+                // The buffer holds exactly 3·w·h bytes by construction.
+                RgbImage::from_raw(w, h, self.color).unwrap_or_else(|| RgbImage::new(w, h))
             }
-            return img;
-        };
+            Some(index) => self.through(index, lens),
+        }
+    }
+
+    fn as_image(&self, color: Vec<u8>) -> RgbImage {
+        let (w, h) = (self.width as u32, self.height as u32);
+        // The buffer holds exactly 3·w·h bytes by construction.
+        RgbImage::from_raw(w, h, color).unwrap_or_else(|| RgbImage::new(w, h))
+    }
+
+    fn through(&self, index: &[usize], lens: &Lens) -> RgbImage {
+        let mut img = RgbImage::new(lens.width, lens.height);
         for (px, &i) in img.pixels_mut().zip(index) {
-            *px = Rgb(self.color.get(i).copied().unwrap_or(self.background));
+            *px = Rgb(if i < self.inv_depth.len() {
+                [
+                    self.color[3 * i],
+                    self.color[3 * i + 1],
+                    self.color[3 * i + 2],
+                ]
+            } else {
+                self.background
+            });
         }
         img
     }
@@ -131,7 +167,8 @@ impl Lens {
 pub fn render_view(cam: &Camera, objects: &[RenderObject], background: [u8; 3]) -> RgbImage {
     let mut canvas = Canvas::new(cam, background);
     canvas.draw(cam, objects);
-    canvas.image(cam)
+    let lens = Lens::new(cam, &canvas);
+    canvas.into_image_with(&lens)
 }
 
 /// Canvas margin (pixels) that covers every raw pixel's undistorted position.
@@ -197,7 +234,14 @@ fn draw_triangle(canvas: &mut Canvas, cam: &Camera, tri: &[Point3<f64>; 3], colo
     }
 }
 
+/// A projected vertex: pixel coordinates and inverse depth `(x, y, 1/z)`.
+type ScreenPoint = (f64, f64, f64);
+
 /// Fills a screen-space triangle (x, y, 1/z), sampling pixel centres.
+///
+/// A pixel is inside when every edge value has the sign of the area (or is zero). Each row
+/// tests only the pixels within a pixel of the span the edges bound, so it fills exactly the
+/// pixels a test of every pixel of the bounding box would (a test compares the two).
 fn fill(
     canvas: &mut Canvas,
     a: (f64, f64, f64),
@@ -213,33 +257,73 @@ fn fill(
     let x1 = a.0.max(b.0).max(c.0).ceil().min(canvas.width as f64 - 1.0);
     let y0 = a.1.min(b.1).min(c.1).floor().max(0.0);
     let y1 = a.1.max(b.1).max(c.1).ceil().min(canvas.height as f64 - 1.0);
-    if x0 > x1 || y0 > y1 {
+    if !(x0 <= x1 && y0 <= y1) {
         return;
     }
-    let edge = |p: (f64, f64, f64), q: (f64, f64, f64), x: f64, y: f64| {
-        (q.0 - p.0) * (y - p.1) - (q.1 - p.1) * (x - p.0)
-    };
-    // A pixel is inside when every edge value has the sign of the area (or is zero): the
-    // same pixels as testing the barycentric weights `edge / area` for `< 0`.
-    let inside = |e: f64| if area > 0.0 { e >= 0.0 } else { e <= 0.0 };
+    let positive = area > 0.0;
+    let inside = |e: f64| if positive { e >= 0.0 } else { e <= 0.0 };
+    let edges = [(b, c), (c, a), (a, b)];
     for y in y0 as usize..=y1 as usize {
         let yf = y as f64;
-        for x in x0 as usize..=x1 as usize {
+        let Some((lo, hi)) = row_span(&edges, positive, yf, x0, x1) else {
+            continue;
+        };
+        let row = y * canvas.width;
+        for x in lo..=hi {
             let xf = x as f64;
             let (e0, e1, e2) = (edge(b, c, xf, yf), edge(c, a, xf, yf), edge(a, b, xf, yf));
             if !(inside(e0) && inside(e1) && inside(e2)) {
                 continue;
             }
             let (w0, w1, w2) = (e0 / area, e1 / area, e2 / area);
-            let inv_z = w0 * a.2 + w1 * b.2 + w2 * c.2;
-            let z = 1.0 / inv_z;
-            let i = y * canvas.width + x;
-            if z < canvas.depth[i] {
-                canvas.depth[i] = z;
-                canvas.color[i] = color;
+            let inv_z = (w0 * a.2 + w1 * b.2 + w2 * c.2) as f32;
+            let i = row + x;
+            if inv_z > canvas.inv_depth[i] {
+                canvas.inv_depth[i] = inv_z;
+                canvas.color[3 * i..3 * i + 3].copy_from_slice(&color);
             }
         }
     }
+}
+
+/// The edge function of `p → q` at `(x, y)`.
+fn edge(p: (f64, f64, f64), q: (f64, f64, f64), x: f64, y: f64) -> f64 {
+    (q.0 - p.0) * (y - p.1) - (q.1 - p.1) * (x - p.0)
+}
+
+/// The pixel columns of row `y` (within `x0..=x1`) that may lie inside every edge: each
+/// edge's crossing of the row, widened by a pixel either side against rounding. `None` when
+/// an edge excludes the whole row.
+fn row_span(
+    edges: &[(ScreenPoint, ScreenPoint); 3],
+    positive: bool,
+    y: f64,
+    x0: f64,
+    x1: f64,
+) -> Option<(usize, usize)> {
+    let (mut lo, mut hi) = (x0, x1);
+    for &(p, q) in edges {
+        // e(x) = c − d·(x − p.x), inside where its sign is the area's.
+        let (c, d) = ((q.0 - p.0) * (y - p.1), q.1 - p.1);
+        if d == 0.0 {
+            let e = c;
+            if positive && e < 0.0 || !positive && e > 0.0 {
+                return None;
+            }
+            continue;
+        }
+        let root = p.0 + c / d;
+        if !root.is_finite() {
+            continue;
+        }
+        // Inside for x ≥ root when e grows with x in the area's sign, else x ≤ root.
+        if (d < 0.0) == positive {
+            lo = lo.max(root.floor() - 1.0);
+        } else {
+            hi = hi.min(root.ceil() + 1.0);
+        }
+    }
+    (lo <= hi).then_some((lo as usize, hi as usize))
 }
 
 /// Adds Gaussian noise of standard deviation `sigma` (grey levels) to every channel,
@@ -257,5 +341,74 @@ pub fn add_noise(img: &mut RgbImage, sigma: f64, seed: u64) {
             let g = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
             *c = (*c as f64 + sigma * g).round().clamp(0.0, 255.0) as u8;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The plain rule: every pixel centre of the bounding box tested against the three edges.
+    fn covered_reference(w: usize, h: usize, t: [(f64, f64, f64); 3]) -> Vec<bool> {
+        let [a, b, c] = t;
+        let mut out = vec![false; w * h];
+        let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+        if area.abs() < 1e-12 {
+            return out;
+        }
+        let inside = |e: f64| if area > 0.0 { e >= 0.0 } else { e <= 0.0 };
+        for y in 0..h {
+            for x in 0..w {
+                let (xf, yf) = (x as f64, y as f64);
+                out[y * w + x] = inside(edge(b, c, xf, yf))
+                    && inside(edge(c, a, xf, yf))
+                    && inside(edge(a, b, xf, yf));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn row_spans_fill_exactly_the_pixels_of_the_plain_rule() {
+        let (w, h) = (64usize, 48usize);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut filled = 0;
+        for k in 0..4000 {
+            let mut v = || {
+                // Mostly inside, some far outside, some on pixel centres exactly, slivers.
+                let (x, y): (f64, f64) = match k % 4 {
+                    0 => (rng.random_range(-10.0..74.0), rng.random_range(-10.0..58.0)),
+                    1 => (rng.random_range(-1e4..1e4), rng.random_range(-1e4..1e4)),
+                    2 => (
+                        rng.random_range(-2..66) as f64,
+                        rng.random_range(-2..50) as f64,
+                    ),
+                    _ => (
+                        rng.random_range(0.0..64.0),
+                        20.0 + rng.random_range(0.0..1e-3),
+                    ),
+                };
+                (x, y, rng.random_range(0.1..2.0))
+            };
+            let t = [v(), v(), v()];
+            let mut canvas = Canvas {
+                width: w,
+                height: h,
+                margin: 0.0,
+                background: [0, 0, 0],
+                inv_depth: vec![0.0; w * h],
+                color: vec![0; 3 * w * h],
+            };
+            fill(&mut canvas, t[0], t[1], t[2], [255, 1, 1]);
+            let got: Vec<bool> = canvas.inv_depth.iter().map(|&d| d > 0.0).collect();
+            let want = covered_reference(w, h, t);
+            assert_eq!(got, want, "triangle {k}: {t:?}");
+            filled += got.iter().filter(|&&f| f).count();
+        }
+        assert!(
+            filled > 100_000,
+            "the triangles must cover pixels: {filled}"
+        );
     }
 }
