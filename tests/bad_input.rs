@@ -284,3 +284,55 @@ fn an_obstacle_inside_a_static_object_is_named() {
         "{line}"
     );
 }
+
+/// `argus check` on a copy of `ros_camera_models` whose `file` camera_info is edited.
+fn camera_info_error(file: &str, edit: impl Fn(&str) -> String) -> String {
+    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
+    let src = lib.join("ros_camera_models");
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["cam0.yaml", "cam1.yaml", "cam2.yaml", "cam3.yaml"] {
+        let text = std::fs::read_to_string(src.join(name)).unwrap();
+        let text = if name == file { edit(&text) } else { text };
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    let urdf = lib.join("robots/ur5.urdf");
+    let scenario = std::fs::read_to_string(src.join("scenario.toml"))
+        .unwrap()
+        .replace(
+            "\"../robots/ur5.urdf\"",
+            &format!("{:?}", urdf.display().to_string()),
+        );
+    let path = dir.path().join("scenario.toml");
+    std::fs::write(&path, scenario).unwrap();
+    one_error_line(&argus(&["check", path.to_str().unwrap()], dir.path()))
+}
+
+#[test]
+fn camera_info_combinations_argus_cannot_use_are_one_error_naming_file_and_field() {
+    let line = camera_info_error("cam1.yaml", |t| t.replace("equidistant", "kannala_brandt"));
+    assert!(
+        line.contains("scenario.toml")
+            && line.contains("camera[1].camera_info")
+            && line.contains("cam1.yaml")
+            && line.contains("'kannala_brandt' is not supported"),
+        "{line}"
+    );
+    let line = camera_info_error("cam0.yaml", |t| t.replace("d: [0.42, -0.9,", "d: [0.42,"));
+    assert!(
+        line.contains("camera[0].camera_info") && line.contains("rational_polynomial needs 8"),
+        "{line}"
+    );
+    // The second camera of a stereo pair as a rectified stream.
+    let line = camera_info_error("cam2.yaml", |t| {
+        t.replace("[185.0, 0.0, 157.0, 0.0,", "[185.0, 0.0, 157.0, -22.2,")
+    });
+    assert!(
+        line.contains("camera[2].camera_info") && line.contains("Tx = -22.2"),
+        "{line}"
+    );
+    let line = camera_info_error("cam3.yaml", |t| t.replace("x_offset: 80", "x_offset: 400"));
+    assert!(
+        line.contains("camera[3].camera_info") && line.contains("leaves the calibrated 800x600"),
+        "{line}"
+    );
+}

@@ -30,13 +30,14 @@ fn scenario_files() -> Vec<PathBuf> {
 
 /// The scenarios `cargo test` runs (every feature of the library once; each well under a
 /// second, the vendor UR5e's about two).
-const FAST: [&str; 12] = [
+const FAST: [&str; 13] = [
     "border_obstacle",
     "distorted_cameras",
     "figure3",
     "figure5",
     "no_path",
     "outside_workspace",
+    "ros_camera_models",
     "static_hides_box_theta2",
     "three_cameras",
     "ur5_mesh",
@@ -406,6 +407,30 @@ fn the_distorted_cameras_need_rectification() {
         .fold(0.0, f64::max);
         assert!(shift > 10.0, "{}: {shift} px", cam.name());
     }
+}
+
+#[test]
+fn ros_camera_models_has_every_camera_model() {
+    let file = library().join("ros_camera_models/scenario.toml");
+    let loaded = argus_scenarios::load(&file).unwrap();
+    let cams = loaded.checker.cameras();
+    let model = |k: usize| cams[k].distortion().map(|d| d.model());
+    assert_eq!(model(0), Some("rational_polynomial"));
+    assert_eq!(model(1), Some("equidistant"));
+    // The rectified stream: P's focal length, no distortion, the optical axis turned by R.
+    assert_eq!(model(2), None);
+    assert_eq!(cams[2].intrinsics().fx, 185.0);
+    let look = |k: usize| cams[k].world_from_optical().rotation * nalgebra::Vector3::z();
+    let raw_axis = (nalgebra::Point3::new(0.0, 0.0, 0.75) - cams[2].center()).normalize();
+    let turn = look(2).angle(&raw_axis).to_degrees();
+    assert!((turn - 3.0).abs() < 1e-6, "{turn}°");
+    // The binned window of the 800x600 sensor.
+    let k3 = cams[3].intrinsics();
+    assert_eq!(
+        (k3.width, k3.height, k3.fx, k3.cx, k3.cy),
+        (320, 240, 200.0, 160.5, 119.0)
+    );
+    assert_eq!(model(3), Some("plumb_bob"));
 }
 
 #[test]

@@ -7,7 +7,9 @@ use image::RgbImage;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
-use argus_checker::camera::{Camera, CameraInfo, Distortion, Intrinsics as CamIntrinsics};
+use argus_checker::camera::{
+    Camera, CameraInfo, Distortion, ImageStream, Intrinsics as CamIntrinsics,
+};
 use argus_checker::geometry::{PlacedShape, Shape, WorkspaceBox};
 use argus_checker::robot::{LoadOptions, Srdf};
 use argus_checker::{Checker, CheckerConfig, CheckerError, GeometrySource, RobotModel, Warning};
@@ -16,7 +18,7 @@ use crate::error::{Result, ScenarioError};
 use crate::render::{Canvas, Lens, RenderObject, add_noise, tessellate};
 use crate::schema::{
     CameraFrames, CameraOrientation, CameraSection, Config, ConfigError, GeometryKind, Intrinsics,
-    ObjectSection, Scenario, ShapeSpec,
+    ObjectSection, Scenario, ShapeSpec, Stream,
 };
 use crate::truth;
 
@@ -156,35 +158,38 @@ pub fn load_camera(
         CameraOrientation::LookAt { target, up } => Camera::pose_look_at(c.position, target, up),
     }
     .map_err(checker_err(path, &field))?;
-    let (intrinsics, distortion) = match &c.intrinsics {
-        Intrinsics::Inline(p) => (
-            CamIntrinsics {
+    match &c.intrinsics {
+        Intrinsics::Inline(p) => {
+            let intrinsics = CamIntrinsics {
                 fx: p.fx,
                 fy: p.fy,
                 cx: p.cx,
                 cy: p.cy,
                 width: p.width,
                 height: p.height,
-            },
-            p.distortion.map(|d| Distortion {
+            };
+            let distortion = p.distortion.map(|d| Distortion::PlumbBob {
                 k1: d[0],
                 k2: d[1],
                 p1: d[2],
                 p2: d[3],
                 k3: d[4],
-            }),
-        ),
-        Intrinsics::CameraInfo(file) => {
-            let f = scenario.resolve(dir, file);
-            let info =
-                CameraInfo::load(&f).map_err(checker_err(path, format!("{field}.camera_info")))?;
-            let d = info
-                .distortion(&f)
-                .map_err(checker_err(path, format!("{field}.camera_info")))?;
-            (info.intrinsics(), d)
+            });
+            Camera::new(c.name.clone(), intrinsics, distortion, pose)
+                .map_err(checker_err(path, &field))
         }
-    };
-    Camera::new(c.name.clone(), intrinsics, distortion, pose).map_err(checker_err(path, &field))
+        Intrinsics::CameraInfo { file, stream } => {
+            let f = scenario.resolve(dir, file);
+            let at = format!("{field}.camera_info");
+            let info = CameraInfo::load(&f).map_err(checker_err(path, &at))?;
+            let stream = match stream {
+                Stream::Raw => ImageStream::Raw,
+                Stream::Rect => ImageStream::Rectified,
+            };
+            info.camera_for(stream, c.name.clone(), pose, &f)
+                .map_err(checker_err(path, &at))
+        }
+    }
 }
 
 /// The checker parameters of the scenario.

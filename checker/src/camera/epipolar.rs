@@ -47,7 +47,7 @@ mod tests {
             height: 480,
         };
         let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
-        let d = Distortion {
+        let d = Distortion::PlumbBob {
             k1: -0.2,
             k2: 0.05,
             p1: 0.0,

@@ -1,4 +1,5 @@
-//! Calibrated cameras: pinhole model, `plumb_bob` distortion, ROS `camera_info` files, image
+//! Calibrated cameras: pinhole model, lens distortion (`plumb_bob`, `rational_polynomial`,
+//! `equidistant`), ROS `camera_info` files (raw or rectified streams), image
 //! rectification and two-view epipolar geometry.
 //!
 //! Conventions (fixed for the whole crate): SI units; world right-handed with z up; pixels as
@@ -13,7 +14,7 @@ mod pinhole;
 mod rectify;
 mod view;
 
-pub use camera_info::CameraInfo;
+pub use camera_info::{CameraInfo, ImageStream, Roi};
 pub use distortion::Distortion;
 pub use epipolar::{epipole, fundamental_matrix};
 pub use pinhole::{Camera, Intrinsics, NEAR_PLANE};

@@ -76,7 +76,7 @@ impl Intrinsics {
     }
 }
 
-/// A calibrated camera: name, intrinsics, optional `plumb_bob` distortion and pose.
+/// A calibrated camera: name, intrinsics, optional lens distortion and pose.
 ///
 /// Build it with [`Camera::new`], which validates the parameters. Both pose directions are
 /// cached.
@@ -161,8 +161,7 @@ impl Camera {
             ));
         }
         if let Some(d) = &distortion {
-            let names = ["k1", "k2", "p1", "p2", "k3"];
-            for (p, value) in names.iter().zip(d.coefficients()) {
+            for (p, value) in d.coefficients() {
                 if !value.is_finite() {
                     return Err(invalid(what(p), value, "must be finite"));
                 }
@@ -499,7 +498,7 @@ mod tests {
         let mut k = intrinsics();
         k.height = 0;
         assert!(Camera::new("c", k, None, pose).is_err());
-        let d = Distortion {
+        let d = Distortion::PlumbBob {
             k1: f64::NAN,
             k2: 0.0,
             p1: 0.0,
@@ -517,7 +516,7 @@ mod tests {
 
     #[test]
     fn distorted_and_undistorted_pixels_are_inverse() {
-        let d = Distortion {
+        let d = Distortion::PlumbBob {
             k1: -0.28,
             k2: 0.07,
             p1: 1e-4,

@@ -185,7 +185,7 @@ mod tests {
     fn identity_copies_and_is_all_valid() {
         for d in [
             None,
-            Some(Distortion {
+            Some(Distortion::PlumbBob {
                 k1: 0.0,
                 k2: 0.0,
                 p1: 0.0,
@@ -206,7 +206,7 @@ mod tests {
 
     #[test]
     fn distorted_pattern_rectifies_back() {
-        let d = Distortion {
+        let d = Distortion::PlumbBob {
             k1: -0.28,
             k2: 0.07,
             p1: 1e-4,
@@ -245,7 +245,7 @@ mod tests {
     #[test]
     fn strong_distortion_invalidates_corners() {
         // Strong barrel distortion folds back beyond r ≈ 0.75: corners have no faithful source.
-        let barrel = Distortion {
+        let barrel = Distortion::PlumbBob {
             k1: -0.6,
             k2: 0.0,
             p1: 0.0,
@@ -259,7 +259,7 @@ mod tests {
         assert!(r.valid().get(160, 120));
         assert!(r.valid().count() < 320 * 240);
         // Pincushion distortion pushes the corners' sources out of the raw image.
-        let pincushion = Distortion {
+        let pincushion = Distortion::PlumbBob {
             k1: 0.3,
             k2: 0.0,
             p1: 0.0,
@@ -275,7 +275,7 @@ mod tests {
 
     #[test]
     fn small_raw_image_is_sampled_safely() {
-        let d = Distortion {
+        let d = Distortion::PlumbBob {
             k1: -0.28,
             k2: 0.07,
             p1: 0.0,

@@ -47,7 +47,7 @@ fn a_known_point_lands_where_the_camera_model_says() {
         [200, 10, 10]
     );
     // A distorted camera puts it at the distorted position of that pixel.
-    let d = cam(Some(Distortion {
+    let d = cam(Some(Distortion::PlumbBob {
         k1: -0.25,
         k2: 0.05,
         p1: 0.001,

@@ -39,8 +39,26 @@ pub struct CameraSection {
 pub enum Intrinsics {
     /// `width`, `height`, `fx`, `fy`, `cx`, `cy` and optional `distortion` in the section.
     Inline(PinholeIntrinsics),
-    /// `camera_info = "file.yaml"`: a ROS camera_info file, relative to the scenario file.
-    CameraInfo(String),
+    /// `camera_info = "file.yaml"`: a ROS camera_info file, relative to the scenario file,
+    /// and `stream` (`"raw"`, the default, or `"rect"`): whether the frames are the camera's
+    /// raw images or the ROS pipeline's rectified ones.
+    CameraInfo {
+        /// The file.
+        file: String,
+        /// What the frames are.
+        stream: Stream,
+    },
+}
+
+/// Which images a `camera_info` camera's frames are (`stream`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stream {
+    /// `"raw"`: the camera's raw (distorted) images (`image_raw`); the file's `K` and `D`.
+    #[default]
+    Raw,
+    /// `"rect"`: rectified images (`image_rect`); the file's `P` and `R`.
+    Rect,
 }
 
 /// Pinhole intrinsics with optional plumb_bob distortion (OpenCV pixel convention).
@@ -98,7 +116,7 @@ impl CameraSection {
         let f = |key: &str| format!("{prefix}.{key}");
         r.non_empty(&f("name"), &self.name)?;
         match &self.intrinsics {
-            Intrinsics::CameraInfo(file) => r.non_empty(&f("camera_info"), file)?,
+            Intrinsics::CameraInfo { file, .. } => r.non_empty(&f("camera_info"), file)?,
             Intrinsics::Inline(k) => {
                 r.ensure(k.width > 0, &f("width"), || "must be > 0".into())?;
                 r.ensure(k.height > 0, &f("height"), || "must be > 0".into())?;
@@ -220,6 +238,8 @@ struct RawCamera {
     distortion: Option<[f64; 5]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     camera_info: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    stream: Option<Stream>,
     position: [f64; 3],
     #[serde(default, skip_serializing_if = "Option::is_none")]
     orientation: Option<[f64; 4]>,
@@ -262,7 +282,16 @@ impl RawCamera {
                     given.join(", ")
                 ));
             }
-            return Ok(Intrinsics::CameraInfo(file.clone()));
+            return Ok(Intrinsics::CameraInfo {
+                file: file.clone(),
+                stream: self.stream.unwrap_or_default(),
+            });
+        }
+        if self.stream.is_some() {
+            return Err(
+                "`stream` belongs to `camera_info` (inline intrinsics describe the frames as they are)"
+                    .into(),
+            );
         }
         match (self.width, self.height, self.fx, self.fy, self.cx, self.cy) {
             (Some(width), Some(height), Some(fx), Some(fy), Some(cx), Some(cy)) => {
@@ -351,6 +380,7 @@ impl From<CameraSection> for RawCamera {
             cy: None,
             distortion: None,
             camera_info: None,
+            stream: None,
             position: c.position,
             orientation: None,
             look_at: None,
@@ -359,7 +389,10 @@ impl From<CameraSection> for RawCamera {
             current: None,
         };
         match c.intrinsics {
-            Intrinsics::CameraInfo(file) => raw.camera_info = Some(file),
+            Intrinsics::CameraInfo { file, stream } => {
+                raw.camera_info = Some(file);
+                raw.stream = (stream != Stream::Raw).then_some(stream);
+            }
             Intrinsics::Inline(k) => {
                 raw.width = Some(k.width);
                 raw.height = Some(k.height);
@@ -439,6 +472,38 @@ mod tests {
     }
 
     #[test]
+    fn stream_belongs_to_camera_info() {
+        let info = "name = \"c\"\ncamera_info = \"c.yaml\"\nposition = [2.0, 0.0, 1.5]\n\
+                    orientation = [0, 0, 0, 1]\n";
+        let raw = camera(info).unwrap();
+        let rect = camera(&format!("{info}stream = \"rect\"")).unwrap();
+        assert_eq!(
+            rect.intrinsics,
+            Intrinsics::CameraInfo {
+                file: "c.yaml".into(),
+                stream: Stream::Rect
+            }
+        );
+        assert!(matches!(
+            raw.intrinsics,
+            Intrinsics::CameraInfo {
+                stream: Stream::Raw,
+                ..
+            }
+        ));
+        // Round trip through the raw form keeps the stream.
+        let text = toml::to_string(&rect).unwrap();
+        assert_eq!(camera(&text).unwrap(), rect);
+        let e = camera(&format!("{info}stream = \"rectified\"")).unwrap_err();
+        assert!(e.contains("rectified") && e.contains("rect"), "{e}");
+        let e = camera(&format!(
+            "{INLINE}orientation = [0, 0, 0, 1]\nstream = \"rect\""
+        ))
+        .unwrap_err();
+        assert!(e.contains("`stream` belongs to `camera_info`"), "{e}");
+    }
+
+    #[test]
     fn exclusive_and_missing_keys_name_the_camera() {
         let both = camera(&format!(
             "{INLINE}camera_info = \"cam0.yaml\"\norientation = [0, 0, 0, 1]"
@@ -459,7 +524,10 @@ mod tests {
         );
         assert_eq!(
             info.unwrap().intrinsics,
-            Intrinsics::CameraInfo("c.yaml".into())
+            Intrinsics::CameraInfo {
+                file: "c.yaml".into(),
+                stream: Stream::Raw
+            }
         );
         let pose = camera(&format!(
             "{INLINE}orientation = [0, 0, 0, 1]\nlook_at = [0, 0, 0]"

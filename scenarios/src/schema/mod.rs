@@ -31,7 +31,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-pub use camera::{CameraFrames, CameraOrientation, CameraSection, Intrinsics, PinholeIntrinsics};
+pub use camera::{
+    CameraFrames, CameraOrientation, CameraSection, Intrinsics, PinholeIntrinsics, Stream,
+};
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use config::{Config, ConfigError, ConfigSpec};
 pub use dynamic::{FaultKind, FaultSection, KeyframeSection, LimitsSection, RunSection};

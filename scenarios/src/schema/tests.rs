@@ -177,7 +177,10 @@ fn full_example_parses_every_value() {
     assert_eq!(s.camera[0].frames, frames);
     assert_eq!(
         s.camera[1].intrinsics,
-        Intrinsics::CameraInfo("cam1.yaml".into())
+        Intrinsics::CameraInfo {
+            file: "cam1.yaml".into(),
+            stream: Stream::Raw
+        }
     );
     let look = CameraOrientation::LookAt {
         target: [0.0, 0.0, 0.5],
