@@ -360,7 +360,73 @@ fn a_malformed_recording_is_an_error_naming_the_file() {
         argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap_err();
     let msg = err.to_string();
     assert!(
-        msg.contains("joints.csv") && msg.contains("header must be t,"),
+        msg.contains("joints.csv") && msg.contains("header: the first column must be t"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_recording_names_its_joints_in_any_order_with_extra_ones_ignored() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rec = tmp.path().join("rec");
+    write_recording(&rec, 3, 3);
+    let path = recorded_scenario(tmp.path());
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let positional = argus_scenarios::run::read_recording(&loaded, &rec).unwrap();
+    assert!(positional.ignored_joints.is_empty());
+    // The same joint states, columns reversed, with a gripper joint the robot does not have.
+    let text = std::fs::read_to_string(rec.join("joints.csv")).unwrap();
+    let reorder = |line: &str, extra: &str| {
+        let cols: Vec<&str> = line.split(',').collect();
+        let mut out = vec![cols[0]];
+        out.extend(cols[1..].iter().rev());
+        out.push(extra);
+        out.join(",")
+    };
+    let mut lines = text.lines();
+    let mut csv = reorder(lines.next().unwrap(), "finger_joint") + "\n";
+    for l in lines {
+        csv += &(reorder(l, "0.04") + "\n");
+    }
+    std::fs::write(rec.join("joints.csv"), &csv).unwrap();
+    let named = argus_scenarios::run::read_recording(&loaded, &rec).unwrap();
+    assert_eq!(named.ignored_joints, vec!["finger_joint".to_string()]);
+    assert_eq!(named.sets.len(), 3);
+    for (a, b) in positional.sets.iter().zip(&named.sets) {
+        assert_eq!(a.q, b.q);
+    }
+    let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
+    assert_eq!(
+        log.ignored_joints,
+        Some((rec.join("joints.csv"), vec!["finger_joint".to_string()]))
+    );
+    // argus run says so once.
+    let o = common::argus(&["run", path.to_str().unwrap(), "--quiet"], tmp.path());
+    let err = common::stderr(&o);
+    assert_eq!(
+        err.matches("not joints of the robot, ignored: finger_joint")
+            .count(),
+        1,
+        "{err}"
+    );
+    // A missing joint and a joint named twice are errors naming the joint.
+    let names = loaded.checker.robot().joint_names();
+    let missing = csv.replacen(&format!(",{}", names[0]), ",elbow_typo", 1);
+    std::fs::write(rec.join("joints.csv"), missing).unwrap();
+    let msg = argus_scenarios::run::read_recording(&loaded, &rec)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains(&format!("joint '{}' is missing", names[0])),
+        "{msg}"
+    );
+    let twice = csv.replacen(",finger_joint", &format!(",{}", names[1]), 1);
+    std::fs::write(rec.join("joints.csv"), twice).unwrap();
+    let msg = argus_scenarios::run::read_recording(&loaded, &rec)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains(&format!("joint '{}' named twice", names[1])),
         "{msg}"
     );
 }

@@ -88,6 +88,13 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         let bar = super::progress::bar(args.quiet, "run", "frame sets");
         argus_scenarios::run::run(&loaded, &opts, &mut |d, n| bar.update(d, n))?
     };
+    if let Some((file, names)) = &log.ignored_joints {
+        eprintln!(
+            "warning: {}: not joints of the robot, ignored: {}",
+            file.display(),
+            names.join(", ")
+        );
+    }
     let names: Vec<String> = loaded
         .checker
         .cameras()

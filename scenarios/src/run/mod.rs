@@ -7,6 +7,7 @@ mod keep;
 mod recorded;
 mod synthetic;
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use argus_planner::replan::{FrameReport, ImageReplanner, ReplanConfig, ReplanTask, SafetyConfig};
@@ -49,6 +50,9 @@ pub struct RunLog {
     pub truth_collision_at: Option<f64>,
     /// The frame sets [`RunOptions::keep_frames`] asked for, in frame order.
     pub kept: Vec<KeptFrame>,
+    /// A recording's `joints.csv` header names that are no joint of the robot (ignored), with
+    /// the file; `None` when there were none.
+    pub ignored_joints: Option<(PathBuf, Vec<String>)>,
 }
 
 /// Options of a run that are not in the scenario file.

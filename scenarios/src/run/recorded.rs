@@ -1,6 +1,9 @@
 //! Recorded sequences: per-camera folders of PNG frames named by capture time in milliseconds
 //! (`cam0/001033.png` was captured at 1.033 s), and `joints.csv` with header
-//! `t,<joint names>` and one row per frame set. Each row's frame set holds, per camera, the
+//! `t,<joint names>` and one row per frame set. The joint names may come in any order and
+//! include joints that are not the robot's (ignored, listed in [`Recording::ignored_joints`])
+//! and mimic joints (checked against their mimic relation); every configuration joint must be
+//! named. Each row's frame set holds, per camera, the
 //! newest frame captured no later than the row's time (none: missing; too old: stale, by the
 //! health check). The recorded robot did what it did: argus reports per frame set what it would
 //! command from the recorded joint state, and the executed trajectory is the recorded one.
@@ -34,6 +37,8 @@ pub struct Recording {
     pub dir: PathBuf,
     /// The frame sets in time order.
     pub sets: Vec<RecordedFrameSet>,
+    /// Names in the `joints.csv` header that are no joint of the robot (ignored).
+    pub ignored_joints: Vec<String>,
 }
 
 fn bad(loaded: &LoadedScenario, file: &Path, reason: impl Into<String>) -> ScenarioError {
@@ -63,13 +68,31 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
     })?;
     let cols: Vec<&str> = header.split(',').map(str::trim).collect();
     let names = robot.joint_names();
-    if cols.first() != Some(&"t") || cols[1..] != names[..] {
-        return Err(bad(
+    let header_error = |why: String| {
+        bad(
             loaded,
             &csv_path,
-            format!("header must be t,{}", names.join(",")),
+            format!(
+                "header: {why} (expected t,<joint names>, e.g. t,{})",
+                names.join(",")
+            ),
+        )
+    };
+    if cols.first() != Some(&"t") || cols.len() < 2 {
+        return Err(header_error(
+            "the first column must be t, then joint names".into(),
         ));
     }
+    let given = &cols[1..];
+    let mut seen = std::collections::BTreeSet::new();
+    if let Some(dup) = given.iter().find(|n| !seen.insert(**n)) {
+        return Err(header_error(format!("joint '{dup}' named twice")));
+    }
+    if let Some(missing) = names.iter().find(|n| !seen.contains(**n)) {
+        return Err(header_error(format!("joint '{missing}' is missing")));
+    }
+    // The robot's joints in its own order need no look-up by name.
+    let positional = given == names.as_slice();
     // Frames per camera: (capture time, file), sorted.
     let mut frames: Vec<Vec<(f64, PathBuf)>> = Vec::new();
     for cam in &loaded.scenario.camera {
@@ -106,6 +129,7 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
         frames.push(list);
     }
     let mut sets = Vec::new();
+    let mut ignored = Vec::new();
     let mut last_t = f64::NEG_INFINITY;
     for (n, line) in lines {
         let values: Vec<f64> = line
@@ -129,10 +153,24 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
             ));
         }
         last_t = t;
-        let q = values[1..].to_vec();
-        robot
-            .validate_config(&q)
-            .map_err(|e| bad(loaded, &csv_path, format!("line {}: {e}", n + 1)))?;
+        let at =
+            |e: argus_checker::CheckerError| bad(loaded, &csv_path, format!("line {}: {e}", n + 1));
+        let q = if positional {
+            let q = values[1..].to_vec();
+            robot.validate_config(&q).map_err(at)?;
+            q
+        } else {
+            let named = given
+                .iter()
+                .map(|n| n.to_string())
+                .zip(values[1..].iter().copied())
+                .collect();
+            let c = robot.config_from_names(&named).map_err(at)?;
+            if ignored.is_empty() {
+                ignored = c.ignored;
+            }
+            c.q
+        };
         let chosen = frames
             .iter()
             .map(|list| {
@@ -152,6 +190,7 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
     Ok(Recording {
         dir: dir.to_path_buf(),
         sets,
+        ignored_joints: ignored,
     })
 }
 
@@ -257,5 +296,7 @@ pub(super) fn play(
         truth_min_distance: None,
         truth_collision_at: None,
         kept: keeper.finish(),
+        ignored_joints: (!rec.ignored_joints.is_empty())
+            .then(|| (rec.dir.join("joints.csv"), rec.ignored_joints.clone())),
     })
 }

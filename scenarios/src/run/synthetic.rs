@@ -338,5 +338,6 @@ pub(super) fn simulate(
         truth_min_distance: min_distance.is_finite().then_some(min_distance),
         truth_collision_at: collision_at,
         kept: keeper.finish(),
+        ignored_joints: None,
     })
 }

@@ -35,7 +35,8 @@ pub struct RunSection {
     /// A recorded sequence instead of a synthetic one (`recording`, optional): a folder with
     /// one sub-folder per camera (named like the camera) of PNG frames whose file stems are
     /// their capture times in milliseconds, and `joints.csv` with header `t,<joint names>`
-    /// and one row per frame set (time in seconds, the joint state at capture).
+    /// (joints in any order, extra names ignored) and one row per frame set (time in seconds,
+    /// the joint state at capture).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub recording: Option<String>,
 }
