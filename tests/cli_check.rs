@@ -282,10 +282,54 @@ fn a_camera_seeing_part_of_the_box_is_a_warning() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("warning: camera 'cam0' sees only"),
+        stderr(&o).contains(&format!(
+            "warning: {}: camera 'cam0' sees only",
+            path.display()
+        )),
         "{}",
         stderr(&o)
     );
+}
+
+#[test]
+fn a_link_whose_visual_geometry_sticks_out_of_its_collision_geometry_is_warned_about() {
+    // The body's collision box is 4 cm shorter at the top than its visual box.
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = PLANAR_URDF.replace(
+        r#"<collision><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></collision>"#,
+        r#"<collision><origin xyz="0 0 0.48"/><geometry><box size="0.3 0.3 0.96"/></geometry></collision>"#,
+    );
+    assert_ne!(urdf, PLANAR_URDF);
+    std::fs::write(dir.path().join("planar.urdf"), &urdf).unwrap();
+    let scenario = FIGURE5.replace(
+        "current = [0.0, 0.0, 0.0]",
+        "current = [0.0, 0.0, 0.0]\ngeometry = \"collision\"",
+    );
+    let path = dir.path().join("scenario.toml");
+    std::fs::write(&path, scenario).unwrap();
+    let want = "link 'body': its visual geometry reaches 4.0 cm outside the collision geometry argus checks with";
+    for args in [
+        vec!["check", path.to_str().unwrap(), "--config", "0,0,0"],
+        vec![
+            "plan",
+            path.to_str().unwrap(),
+            "--start",
+            "-0.6,-0.6,0",
+            "--goal",
+            "-0.6,0.6,0",
+        ],
+    ] {
+        let o = argus(&args, dir.path());
+        let err = stderr(&o);
+        assert_eq!(err.matches(want).count(), 1, "{args:?}: {err}");
+    }
+    // The collision geometry contains the visual one the other way round: no warning.
+    std::fs::write(dir.path().join("planar.urdf"), PLANAR_URDF).unwrap();
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "0,0,0"],
+        dir.path(),
+    );
+    assert!(!stderr(&o).contains("reaches"), "{}", stderr(&o));
 }
 
 /// `--configs` with a header of joint names: columns in any order, extra joints ignored with

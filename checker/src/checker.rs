@@ -17,7 +17,7 @@ use crate::mask::{Mask, PixelRect};
 use crate::occlusion::{HiddenDepth, StaticGeometry};
 use crate::predicate::{CameraHit, Reason, Verdict, classify};
 use crate::reconstruct::{DepthMap, Reconstructor};
-use crate::robot::RobotModel;
+use crate::robot::{GeometrySource, RobotModel};
 use crate::scene::{Scene, SceneCamera};
 use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch};
 use crate::{CheckerError, Result};
@@ -44,7 +44,21 @@ pub enum Warning {
         /// Pixels in the ring.
         ring: usize,
     },
+    /// On a link, the geometry of the other kind reaches outside the selected geometry by more
+    /// than [`GEOMETRY_DEVIATION_WARNING`]: the robot may occupy space the check never tests.
+    GeometryDeviation {
+        /// The link.
+        link: String,
+        /// The geometry argus checks with.
+        selected: GeometrySource,
+        /// How far (m) the other kind reaches outside it (at least).
+        deviation: f64,
+    },
 }
+
+/// One-sided deviation (m) between a link's two kinds of geometry above which
+/// [`Warning::GeometryDeviation`] is raised.
+pub const GEOMETRY_DEVIATION_WARNING: f64 = 0.01;
 
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -61,6 +75,18 @@ impl std::fmt::Display for Warning {
             } => write!(
                 f,
                 "camera '{camera}': {pixels} foreground pixels in the {ring}-pixel ring just outside the robot image (calibration drift or joint-state offset?)"
+            ),
+            Warning::GeometryDeviation {
+                link,
+                selected,
+                deviation,
+            } => write!(
+                f,
+                "link '{link}': its {} geometry reaches {:.1} cm outside the {} geometry argus checks with (select geometry = \"{}\", or pad the link)",
+                selected.other().as_str(),
+                deviation * 100.0,
+                selected.as_str(),
+                selected.other().as_str()
             ),
         }
     }

@@ -101,7 +101,7 @@ pub mod silhouette;
 mod static_hits;
 
 pub use camera::Camera;
-pub use checker::{Checker, CollisionReport, QueryScratch, Warning};
+pub use checker::{Checker, CollisionReport, GEOMETRY_DEVIATION_WARNING, QueryScratch, Warning};
 pub use config::{CheckerConfig, Method};
 pub use coverage::Coverage;
 pub use error::{CheckerError, Result};

@@ -12,7 +12,10 @@ use argus_checker::camera::{
 };
 use argus_checker::geometry::{PlacedShape, Shape, WorkspaceBox};
 use argus_checker::robot::{LoadOptions, Srdf};
-use argus_checker::{Checker, CheckerConfig, CheckerError, GeometrySource, RobotModel, Warning};
+use argus_checker::{
+    Checker, CheckerConfig, CheckerError, GEOMETRY_DEVIATION_WARNING, GeometrySource, RobotModel,
+    Warning,
+};
 
 use crate::error::{Result, ScenarioError};
 use crate::render::{Canvas, Lens, RenderObject, add_noise, tessellate};
@@ -406,6 +409,31 @@ fn world_robot(
     Ok(visual)
 }
 
+/// Where the world robot was loaded with the other kind of geometry (the checker's robot has
+/// only the selected kind), the links whose other kind reaches outside the selected one by
+/// more than [`GEOMETRY_DEVIATION_WARNING`]. With the visual geometry selected the collision
+/// geometry is never opened, so nothing is compared.
+fn geometry_warnings(
+    robot: &RobotModel,
+    selected: GeometrySource,
+    world: &RobotModel,
+) -> Vec<Warning> {
+    let other = selected.other();
+    if !world.has_loaded(other) || world_source(world) != other {
+        return Vec::new();
+    }
+    robot
+        .geometry_deviation(selected, world, other)
+        .into_iter()
+        .filter(|d| d.deviation > GEOMETRY_DEVIATION_WARNING)
+        .map(|d| Warning::GeometryDeviation {
+            link: d.link,
+            selected,
+            deviation: d.deviation,
+        })
+        .collect()
+}
+
 /// Resolves the configurations given by joint name or SRDF state; the SRDF's disabled pairs
 /// join `[robot] disabled_collisions`. Returns the names ignored, per field.
 fn resolve_configs(
@@ -502,8 +530,10 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
         .map_err(checker_err(path, "workspace"))?;
     check_obstacles_outside_statics(&scenario, path)?;
     let statics: Vec<PlacedShape> = scenario.static_objects.iter().map(placed).collect();
-    let (checker, warnings) = Checker::new(robot, cameras, ws, checker_config(&scenario))
+    let deviations = geometry_warnings(&robot, selected, &world);
+    let (checker, mut warnings) = Checker::new(robot, cameras, ws, checker_config(&scenario))
         .map_err(checker_err(path, "camera"))?;
+    warnings.extend(deviations);
     let mut checker = checker
         .with_static_geometry(&statics)
         .map_err(checker_err(path, "static"))?;

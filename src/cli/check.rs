@@ -53,10 +53,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         .as_deref()
         .map(argus_viz::StagedDir::new)
         .transpose()?;
-    for w in &loaded.warnings {
-        eprintln!("warning: {w}");
-    }
-    super::warn_ignored_joints(&loaded);
+    super::warn_loaded(&loaded);
     let mut entries: Vec<Entry> = Vec::new();
     for c in &args.configs {
         entries.push(Entry {

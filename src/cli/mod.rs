@@ -21,9 +21,13 @@ pub fn write_atomically(file: &std::path::Path, text: &str) -> anyhow::Result<()
     std::fs::rename(&tmp, file).with_context(|| format!("cannot write {}", file.display()))
 }
 
-/// One warning line per scenario field whose joint names include some that are no joint of
-/// the robot (they were ignored).
-pub fn warn_ignored_joints(loaded: &argus_scenarios::LoadedScenario) {
+/// The load's warnings, one line each (cameras that see only part of the box, links whose
+/// other kind of geometry reaches outside the selected one), and one line per scenario field
+/// whose joint names include some that are no joint of the robot (they were ignored).
+pub fn warn_loaded(loaded: &argus_scenarios::LoadedScenario) {
+    for w in &loaded.warnings {
+        eprintln!("warning: {}: {w}", loaded.path.display());
+    }
     for (field, names) in &loaded.ignored_joints {
         eprintln!(
             "warning: {}: {field}: not joints of the robot, ignored: {}",

@@ -67,7 +67,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         .as_deref()
         .map(argus_viz::StagedDir::new)
         .transpose()?;
-    super::warn_ignored_joints(&loaded);
+    super::warn_loaded(&loaded);
     let checker = &loaded.checker;
     let robot = checker.robot();
     let plan = loaded.scenario.plan.as_ref();

@@ -83,7 +83,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             KeepFrames::None
         },
     };
-    super::warn_ignored_joints(&loaded);
+    super::warn_loaded(&loaded);
     let log = {
         let bar = super::progress::bar(args.quiet, "run", "frame sets");
         argus_scenarios::run::run(&loaded, &opts, &mut |d, n| bar.update(d, n))?

@@ -183,6 +183,50 @@ impl Distortion {
         ((xd, yd), j)
     }
 
+    /// The ideal normalized radius up to which the model's radial part is a faithful lens: the
+    /// distorted radius grows with the ideal one, the radial scale is positive (no point is
+    /// mirrored through the centre) and a rational model's denominator stays positive. Beyond
+    /// it (strong barrel distortion folding back, a pole, coefficients no lens has) a source
+    /// pixel found by the model is not where the ray images, so callers treat it as none.
+    /// Scanned in steps of 1e-3 up to 10 (84° off the axis); `f64::INFINITY` when the model
+    /// stays faithful that far.
+    pub fn valid_radius(&self) -> f64 {
+        const STEP: f64 = 1e-3;
+        const LIMIT: f64 = 10.0;
+        let faithful = |r: f64| -> bool {
+            let r2 = r * r;
+            match *self {
+                Distortion::Equidistant { k1, k2, k3, k4 } => {
+                    let t = r.atan();
+                    let t2 = t * t;
+                    let td = t * (1.0 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4))));
+                    let dtd =
+                        1.0 + t2 * (3.0 * k1 + t2 * (5.0 * k2 + t2 * (7.0 * k3 + t2 * 9.0 * k4)));
+                    (r == 0.0 || td > 0.0) && dtd > 0.0
+                }
+                Distortion::PlumbBob { k1, k2, k3, .. } => {
+                    radial_faithful(r2, [k1, k2, k3, 0.0, 0.0, 0.0])
+                }
+                Distortion::RationalPolynomial {
+                    k1,
+                    k2,
+                    k3,
+                    k4,
+                    k5,
+                    k6,
+                    ..
+                } => radial_faithful(r2, [k1, k2, k3, k4, k5, k6]),
+            }
+        };
+        let steps = (LIMIT / STEP) as usize;
+        for i in 0..=steps {
+            if !faithful(i as f64 * STEP) {
+                return (i.saturating_sub(1)) as f64 * STEP;
+            }
+        }
+        f64::INFINITY
+    }
+
     /// Inverts [`Distortion::distort`]: the ideal normalized point that distorts to `(xd, yd)`.
     ///
     /// Newton's method started at `(xd, yd)`, stopping when the residual is below 1e-12 or
@@ -212,7 +256,7 @@ impl Distortion {
                 break;
             }
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if det.abs() < 1e-300 {
+            if det.is_nan() || det.abs() < 1e-300 {
                 break;
             }
             let dx = (j[1][1] * ex - j[0][1] * ey) / det;
@@ -224,15 +268,29 @@ impl Distortion {
     }
 }
 
+/// Whether the radial part `R = (1 + k1 s + k2 s² + k3 s³) / (1 + k4 s + k5 s² + k6 s³)` at
+/// `s = r²` is a faithful lens there: denominator and scale positive, and the distorted radius
+/// `q = r R` growing (`q' = R + 2 r² dR/ds > 0`).
+fn radial_faithful(r2: f64, [k1, k2, k3, k4, k5, k6]: [f64; 6]) -> bool {
+    let n = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    let dn = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
+    let d = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
+    let dd = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
+    let radial = n / d;
+    let d_radial = (dn * d - n * dd) / (d * d);
+    d > 0.0 && radial > 0.0 && radial + 2.0 * r2 * d_radial > 0.0
+}
+
 /// The fisheye model: `(xd, yd) = F(r) (x, y)` with `F = θd / r`, and its Jacobian
 /// `F I + (F'(r) / r) (x, y)ᵀ(x, y)`.
 fn equidistant(x: f64, y: f64, k: [f64; 4]) -> ((f64, f64), [[f64; 2]; 2]) {
     let r2 = x * x + y * y;
     let r = r2.sqrt();
     let (f, g) = if r < SMALL_RADIUS {
-        // θd / r = 1 + (k1 − 1/3) r² + O(r⁴).
+        // θd / r = 1 + a r² + b r⁴ + O(r⁶), a = k1 − 1/3, b = k2 − k1 + 1/5.
         let a = k[0] - 1.0 / 3.0;
-        (1.0 + a * r2, 2.0 * a)
+        let b = k[1] - k[0] + 0.2;
+        (1.0 + r2 * (a + b * r2), 2.0 * a + 4.0 * b * r2)
     } else {
         let t = r.atan();
         let t2 = t * t;

@@ -17,6 +17,6 @@ mod view;
 pub use camera_info::{CameraInfo, ImageStream, Roi};
 pub use distortion::Distortion;
 pub use epipolar::{epipole, fundamental_matrix};
-pub use pinhole::{Camera, Intrinsics, NEAR_PLANE};
+pub use pinhole::{Camera, Intrinsics, NEAR_PLANE, RawSource};
 pub use rectify::Rectifier;
 pub use view::WorkspaceView;

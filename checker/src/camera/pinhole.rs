@@ -90,6 +90,19 @@ pub struct Camera {
     pub distortion: Option<Distortion>,
     world_from_optical: Isometry3<f64>,
     optical_from_world: Isometry3<f64>,
+    rectified_from: Option<RawSource>,
+}
+
+/// The raw camera a rectified stream was made from (ROS `image_proc`): which rectified pixels
+/// had a raw source, and so show the scene rather than the black fill.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RawSource {
+    /// Intrinsics (and size) of the raw images.
+    pub intrinsics: Intrinsics,
+    /// Their distortion.
+    pub distortion: Option<Distortion>,
+    /// `R`: rectified-frame coordinates of a raw optical-frame vector (`X_rect = R X_raw`).
+    pub rotation: Rotation3<f64>,
 }
 
 fn invalid(what: String, value: impl std::fmt::Display, reason: &str) -> CheckerError {
@@ -183,7 +196,42 @@ impl Camera {
             distortion,
             optical_from_world: world_from_optical.inverse(),
             world_from_optical,
+            rectified_from: None,
         })
+    }
+
+    /// This camera (a rectified stream: no distortion of its own) as made from the raw camera
+    /// `source`: its rectifier then counts the pixels without a raw source as unseen.
+    pub fn rectified_from(mut self, source: RawSource) -> Result<Self> {
+        let what = |p: &str| format!("camera '{}' {p}", self.name);
+        if self.distortion.is_some() {
+            return Err(invalid(
+                what("distortion"),
+                "given",
+                "a rectified stream has no distortion of its own",
+            ));
+        }
+        // The source must itself be a valid camera.
+        Camera::new(
+            self.name.clone(),
+            source.intrinsics,
+            source.distortion,
+            Isometry3::identity(),
+        )?;
+        if !source.rotation.matrix().iter().all(|c| c.is_finite()) {
+            return Err(invalid(
+                what("R"),
+                format!("{:?}", source.rotation),
+                "must be finite",
+            ));
+        }
+        self.rectified_from = Some(source);
+        Ok(self)
+    }
+
+    /// The raw camera a rectified stream was made from, if this is one.
+    pub fn raw_source(&self) -> Option<&RawSource> {
+        self.rectified_from.as_ref()
     }
 
     /// The pose at `position` with rotation `q = [qx, qy, qz, qw]` (ROS order) rotating

@@ -5,7 +5,9 @@
 
 use image::{Rgb, RgbImage};
 
-use super::pinhole::Camera;
+use nalgebra::Vector3;
+
+use super::pinhole::{Camera, RawSource};
 use crate::mask::Mask;
 
 /// Largest round-trip error (pixels) for a source to count as valid; beyond the radius where
@@ -22,6 +24,46 @@ pub struct Rectifier {
     valid: Mask,
 }
 
+/// The pixels of a rectified stream that had a raw source: the ray through the pixel, turned
+/// back into the raw optical frame (`Rᵀ`), in front of the camera, within the lens model's
+/// faithful radius, and imaged inside the raw image.
+fn rectified_stream_valid(camera: &Camera, source: &RawSource) -> Mask {
+    let (width, height) = (camera.width(), camera.height());
+    let k = camera.intrinsics();
+    let raw = &source.intrinsics;
+    let (max_u, max_v) = (raw.width as f64 - 1.0, raw.height as f64 - 1.0);
+    let back = source.rotation.inverse();
+    let faithful = source
+        .distortion
+        .as_ref()
+        .map_or(f64::INFINITY, |d| d.valid_radius());
+    let mut valid = Mask::new(width, height);
+    for v in 0..height {
+        for u in 0..width {
+            let (x, y) = k.normalize(u as f64, v as f64);
+            let ray = back * Vector3::new(x, y, 1.0);
+            if ray.z.is_nan() || ray.z <= 0.0 {
+                continue;
+            }
+            let (xr, yr) = (ray.x / ray.z, ray.y / ray.z);
+            let radius = xr.hypot(yr);
+            if radius.is_nan() || radius >= faithful {
+                continue;
+            }
+            let (xd, yd) = match &source.distortion {
+                Some(d) => d.distort(xr, yr),
+                None => (xr, yr),
+            };
+            let src = raw.denormalize(xd, yd);
+            if src.x >= 0.0 && src.x <= max_u && src.y >= 0.0 && src.y <= max_v {
+                valid.set(u, v, true);
+            }
+        }
+    }
+    valid.update_bbox();
+    valid
+}
+
 impl Rectifier {
     /// Builds the map for `camera`: output pixel `(u, v)` samples the raw image at
     /// `camera.distorted_pixel(u, v)`.
@@ -32,6 +74,14 @@ impl Rectifier {
     /// the region where strong barrel distortion folds back on itself).
     pub fn new(camera: &Camera) -> Self {
         let (width, height) = (camera.width(), camera.height());
+        if let Some(source) = camera.raw_source() {
+            return Rectifier {
+                width,
+                height,
+                map: Vec::new(),
+                valid: rectified_stream_valid(camera, source),
+            };
+        }
         let Some(d) = camera.distortion().filter(|d| !d.is_zero()) else {
             return Rectifier {
                 width,
@@ -42,6 +92,7 @@ impl Rectifier {
         };
         let k = camera.intrinsics();
         let (max_u, max_v) = (width as f64 - 1.0, height as f64 - 1.0);
+        let faithful = d.valid_radius();
         let mut map = Vec::with_capacity(width as usize * height as usize);
         let mut valid = Mask::new(width, height);
         for v in 0..height {
@@ -51,7 +102,10 @@ impl Rectifier {
                 let src = k.denormalize(xd, yd);
                 map.push([src.x as f32, src.y as f32]);
                 let inside = src.x >= 0.0 && src.x <= max_u && src.y >= 0.0 && src.y <= max_v;
-                if !inside || j[0][0] * j[1][1] - j[0][1] * j[1][0] <= 0.0 {
+                let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+                let radius = x.hypot(y);
+                let folded = det.is_nan() || det <= 0.0 || radius.is_nan() || radius >= faithful;
+                if !inside || folded {
                     continue;
                 }
                 let (xb, yb) = d.undistort(xd, yd);
@@ -179,6 +233,97 @@ mod tests {
             let p = cam.undistorted_pixel(u as f64, v as f64);
             Rgb(pattern(p.x, p.y).map(|c| c.round() as u8))
         })
+    }
+
+    #[test]
+    fn no_valid_pixel_reads_a_source_mirrored_or_past_a_pole() {
+        use rand::{RngExt, SeedableRng};
+        // The reviewer's models: a rational lens whose scale turns negative (sources mirrored
+        // through the centre), one past its denominator's zero, a folding fisheye; then random
+        // coefficients on a wide field of view.
+        let mut models = vec![
+            Distortion::RationalPolynomial {
+                k1: -4.0,
+                k2: 0.0,
+                p1: 0.0,
+                p2: 0.0,
+                k3: 0.0,
+                k4: -2.0,
+                k5: 0.0,
+                k6: 0.0,
+            },
+            Distortion::RationalPolynomial {
+                k1: -2.2,
+                k2: 0.0,
+                p1: 0.0,
+                p2: 0.0,
+                k3: 0.0,
+                k4: -2.0,
+                k5: 0.0,
+                k6: 0.0,
+            },
+            Distortion::Equidistant {
+                k1: -1.0,
+                k2: 0.0,
+                k3: 0.0,
+                k4: 0.0,
+            },
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut c = || rng.random_range(-1.0..1.0);
+        for _ in 0..30 {
+            models.push(Distortion::RationalPolynomial {
+                k1: c(),
+                k2: c(),
+                p1: 0.01 * c(),
+                p2: 0.01 * c(),
+                k3: c(),
+                k4: c(),
+                k5: c(),
+                k6: c(),
+            });
+            models.push(Distortion::Equidistant {
+                k1: c(),
+                k2: c(),
+                k3: c(),
+                k4: c(),
+            });
+        }
+        let k = Intrinsics {
+            fx: 100.0,
+            fy: 100.0,
+            cx: 159.5,
+            cy: 119.5,
+            width: 320,
+            height: 240,
+        };
+        for (m, d) in models.iter().enumerate() {
+            let cam = Camera::new("cam", k, Some(*d), Isometry3::identity()).unwrap();
+            let r = Rectifier::new(&cam);
+            let faithful = d.valid_radius();
+            for (u, v) in r.valid().iter_ones() {
+                let (x, y) = k.normalize(u as f64, v as f64);
+                let (xd, yd) = d.distort(x, y);
+                // The source lies on the pixel's side of the centre, the lens is faithful out
+                // to the pixel's radius, and a rational denominator is positive there.
+                assert!(
+                    x * xd + y * yd > 0.0,
+                    "model {m} ({d:?}): ({u},{v}) mirrored"
+                );
+                assert!(x.hypot(y) < faithful, "model {m}: ({u},{v})");
+                if let Distortion::RationalPolynomial { k4, k5, k6, .. } = *d {
+                    let s = x * x + y * y;
+                    assert!(
+                        1.0 + s * (k4 + s * (k5 + s * k6)) > 0.0,
+                        "model {m}: ({u},{v})"
+                    );
+                }
+            }
+        }
+        // The first model keeps its faithful centre.
+        let cam = Camera::new("cam", k, Some(models[0]), Isometry3::identity()).unwrap();
+        let r = Rectifier::new(&cam);
+        assert!(r.valid().get(160, 120) && !r.valid().get(151, 59));
     }
 
     #[test]

@@ -13,6 +13,7 @@
 //! SRDF ([`Srdf`]) supplies disabled collision pairs and named states.
 
 mod collada;
+mod deviation;
 #[cfg(test)]
 pub(crate) mod fixtures;
 mod kinematics;
@@ -23,6 +24,7 @@ mod package_path;
 mod srdf;
 mod urdf_load;
 
+pub use deviation::LinkDeviation;
 pub use model::{
     GeometrySource, Joint, JointKind, JointLimits, LIMIT_SLACK, Link, LoadOptions, Mimic,
     RobotModel,
