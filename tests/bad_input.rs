@@ -336,3 +336,51 @@ fn camera_info_combinations_argus_cannot_use_are_one_error_naming_file_and_field
         "{line}"
     );
 }
+
+#[test]
+fn out_files_are_checked_before_the_work_and_never_clobber_a_neighbour() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
+    // A folder that does not exist: one error before any work (nothing on stdout: neither
+    // the plan summary nor the run's event log was printed).
+    let missing = dir.path().join("missing/p.json");
+    for args in [
+        vec!["plan", "--out", missing.to_str().unwrap()],
+        vec![
+            "run",
+            lib.join("person_walks_in/scenario.toml").to_str().unwrap(),
+            "--quiet",
+            "--out",
+            missing.to_str().unwrap(),
+        ],
+    ] {
+        let o = argus(&args, dir.path());
+        let line = one_error_line(&o);
+        assert!(
+            line.contains(&format!("cannot write {}", missing.display())),
+            "{args:?}: {line}"
+        );
+        assert!(stdout(&o).is_empty(), "{args:?}: {}", stdout(&o));
+    }
+    // Files named like the old temporary names survive, and JSON and CSV written side by
+    // side hold what they should.
+    for old in ["p.partial", "r.partial"] {
+        std::fs::write(dir.path().join(old), "keep").unwrap();
+    }
+    let o = argus(&["plan", "--quiet", "--out", "p.json"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = argus(&["plan", "--quiet", "--out", "p.csv"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("p.json")).unwrap()).unwrap();
+    assert_eq!(json["status"], "found");
+    let csv = std::fs::read_to_string(dir.path().join("p.csv")).unwrap();
+    assert!(csv.starts_with("t,"), "{csv}");
+    for old in ["p.partial", "r.partial"] {
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join(old)).unwrap(),
+            "keep"
+        );
+    }
+    assert!(hidden_entries(dir.path()).is_empty());
+}

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
+use super::out_file::OutFile;
 use anyhow::{Context, Result, bail};
 use argus_planner::replan::TimedMotion;
 use argus_planner::timing::{TimingOptions, Trajectory};
@@ -59,6 +60,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         Some(p) => p.clone(),
         None => argus_scenarios::embedded::default_scenario()?,
     };
+    // A path that cannot be written fails before any work.
+    let mut out_file = args.out.as_deref().map(OutFile::create).transpose()?;
     let t_load = Instant::now();
     let loaded = argus_scenarios::load(&path)?;
     let load_ms = ms(t_load);
@@ -129,7 +132,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "reason": "known_geometry", "message": c.to_string(),
                 "camera": null, "link": known_link(&c),
             });
-            emit(&args, out, None, &robot.joint_names())?;
+            emit(&args, out, None, &robot.joint_names(), out_file.take())?;
             if let Some(v) = viz.take() {
                 let ends = [start.clone(), goal.clone()];
                 super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
@@ -145,7 +148,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
                 "camera": r.cameras.first(), "link": r.links.first(),
                 "cameras": r.cameras, "links": r.links,
             });
-            emit(&args, out, None, &robot.joint_names())?;
+            emit(&args, out, None, &robot.joint_names(), out_file.take())?;
             if let Some(v) = viz.take() {
                 let ends = [start.clone(), goal.clone()];
                 super::viz::write_plan(v, &loaded, &scene, &ends, None, status.as_str())?;
@@ -171,6 +174,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         format!("{s} state and {m} motion checks")
     };
     let label = format!("planning ({})", kind.as_str());
+    // Known geometry (collision models, always-colliding pairs), start and goal checks.
+    let setup_ms = ms(t0);
     let t_plan = Instant::now();
     let solution = super::progress::spinner(args.quiet, &label, checks, || {
         planner.solve(&start, &goal, &term)
@@ -189,8 +194,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let planning_s = t0.elapsed().as_secs_f64();
     let timing = |time_ms: f64| {
         json!({
-            "load": load_ms, "scene": scene_ms, "plan": plan_ms, "shortcut": shortcut_ms,
-            "time_parametrize": time_ms,
+            "load": load_ms, "scene": scene_ms, "setup": setup_ms, "plan": plan_ms,
+            "shortcut": shortcut_ms, "time_parametrize": time_ms,
             "total": load_ms + scene_ms + ms(t0),
         })
     };
@@ -200,7 +205,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
             "status": solution.status.as_str(), "path": [], "time_s": planning_s, "checks": checks,
             "timing_ms": timing(0.0),
         });
-        emit(&args, out, None, &robot.joint_names())?;
+        emit(&args, out, None, &robot.joint_names(), out_file.take())?;
         if let Some(v) = viz {
             let ends = [start.clone(), goal.clone()];
             super::viz::write_plan(v, &loaded, &scene, &ends, None, solution.status.as_str())?;
@@ -228,7 +233,13 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         "checks": checks,
         "timing_ms": timing(time_ms),
     });
-    emit(&args, out, Some(&traj), &robot.joint_names())?;
+    emit(
+        &args,
+        out,
+        Some(&traj),
+        &robot.joint_names(),
+        out_file.take(),
+    )?;
     if let Some(v) = viz {
         super::viz::write_plan(v, &loaded, &scene, &path, Some(&traj), "found")?;
     }
@@ -265,6 +276,7 @@ fn emit(
     mut out: serde_json::Value,
     traj: Option<&Trajectory>,
     joints: &[&str],
+    out_file: Option<OutFile>,
 ) -> Result<()> {
     out["joints"] = json!(joints);
     let out = &out;
@@ -273,17 +285,17 @@ fn emit(
     } else {
         print_summary(out);
     }
-    if let Some(file) = &args.out {
-        let text = match (file.extension().and_then(|e| e.to_str()), traj) {
+    if let Some(file) = out_file {
+        let text = match (file.path().extension().and_then(|e| e.to_str()), traj) {
             (Some("csv"), Some(t)) => t.to_csv_named(joints)?,
             (Some("csv"), None) => bail!(
                 "{}: no trajectory to write (status {})",
-                file.display(),
+                file.path().display(),
                 out["status"]
             ),
             _ => serde_json::to_string_pretty(out)?,
         };
-        super::write_atomically(file, &text)?;
+        file.commit(text.as_bytes())?;
     }
     Ok(())
 }
@@ -326,9 +338,10 @@ fn print_summary(out: &serde_json::Value) {
     if let Some(t) = out["timing_ms"].as_object() {
         let f = |k: &str| t.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
         println!(
-            "stages: load {:.1} ms, scene {:.1} ms, plan {:.1} ms, shortcut {:.1} ms, time-parametrize {:.1} ms; total {:.1} ms",
+            "stages: load {:.1} ms, scene {:.1} ms, setup {:.1} ms, plan {:.1} ms, shortcut {:.1} ms, time-parametrize {:.1} ms; total {:.1} ms",
             f("load"),
             f("scene"),
+            f("setup"),
             f("plan"),
             f("shortcut"),
             f("time_parametrize"),

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use super::out_file::OutFile;
 use anyhow::{Context, Result, bail};
 use image::{GrayImage, Luma};
 
@@ -30,6 +31,13 @@ pub struct ReferenceArgs {
 
 /// Runs the command.
 pub fn run(args: ReferenceArgs) -> Result<ExitCode> {
+    // Output paths that cannot be written fail before any work.
+    let out_file = OutFile::create(&args.out)?;
+    let never_free_file = args
+        .never_free
+        .as_deref()
+        .map(OutFile::create)
+        .transpose()?;
     let loaded = argus_scenarios::load(&args.scenario)?;
     let checker = &loaded.checker;
     let Some(cam) = checker
@@ -70,21 +78,15 @@ pub fn run(args: ReferenceArgs) -> Result<ExitCode> {
         frames.push((img, q));
     }
     let built = checker.build_reference(cam, &frames)?;
-    let tmp = args.out.with_extension("partial.png");
-    built
-        .image
-        .save(&tmp)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
-    std::fs::rename(&tmp, &args.out)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    out_file.commit(&png(&built.image, &args.out)?)?;
     let unseen = built.never_free.count();
-    if let Some(p) = &args.never_free {
+    if let Some(file) = never_free_file {
         let (w, h) = (built.never_free.width(), built.never_free.height());
         let m = GrayImage::from_fn(w, h, |x, y| {
             Luma([if built.never_free.get(x, y) { 255 } else { 0 }])
         });
-        m.save(p)
-            .with_context(|| format!("cannot write {}", p.display()))?;
+        let bytes = png(&m, file.path())?;
+        file.commit(&bytes)?;
     }
     println!(
         "{}: reference from {} frames written",
@@ -97,4 +99,17 @@ pub fn run(args: ReferenceArgs) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `img` encoded as PNG (`path` names errors).
+fn png<P, C>(img: &image::ImageBuffer<P, C>, path: &std::path::Path) -> Result<Vec<u8>>
+where
+    P: image::PixelWithColorType,
+    [P::Subpixel]: image::EncodableLayout,
+    C: std::ops::Deref<Target = [P::Subpixel]>,
+{
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut bytes, image::ImageFormat::Png)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(bytes.into_inner())
 }

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use super::out_file::OutFile;
 use anyhow::{Result, bail};
 use argus_planner::PlannerKind;
 use argus_scenarios::run::{KeepFrames, RunLog, RunOptions};
@@ -63,8 +64,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             );
         }
     }
-    // The report folder is checked before the run: a folder that cannot be written fails
-    // at once, and nothing is left of it.
+    // The output file and the report folder are checked before the run: a path that cannot
+    // be written fails at once, and nothing is left of it.
+    let out_file = args.out.as_deref().map(OutFile::create).transpose()?;
     let report = args
         .report
         .as_deref()
@@ -117,12 +119,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             println!("report: {}", index.display());
         }
     }
-    if let Some(file) = &args.out {
-        let text = match file.extension().and_then(|e| e.to_str()) {
+    if let Some(file) = out_file {
+        let text = match file.path().extension().and_then(|e| e.to_str()) {
             Some("csv") => log.executed.to_csv_named(&joints)?,
             _ => serde_json::to_string_pretty(&out)?,
         };
-        super::write_atomically(file, &text)?;
+        file.commit(text.as_bytes())?;
     }
     Ok(if log.truth_collision_at.is_some() {
         ExitCode::from(3)

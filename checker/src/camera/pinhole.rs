@@ -242,7 +242,9 @@ impl Camera {
         q: [f64; 4],
     ) -> Result<Isometry3<f64>> {
         finite3("camera position", position)?;
-        let quat = Quaternion::new(q[3], q[0], q[1], q[2]);
+        // Only the direction matters: scaled to its largest entry, no square overflows.
+        let m = q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let quat = Quaternion::new(q[3], q[0], q[1], q[2]) / if m > 0.0 { m } else { 1.0 };
         let norm = quat.norm();
         if !(norm.is_finite() && norm > 1e-12) {
             return Err(invalid(
@@ -271,10 +273,12 @@ impl Camera {
         finite3("camera position", position)?;
         finite3("camera look-at target", target)?;
         finite3("camera up vector", up)?;
+        // `up` is a direction: scaled to its largest entry, no square overflows.
+        let m = up.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let (p, t, up_v) = (
             Vector3::from(position),
             Vector3::from(target),
-            Vector3::from(up),
+            Vector3::from(up) / if m > 0.0 { m } else { 1.0 },
         );
         let view = t - p;
         let dist = view.norm();
@@ -417,6 +421,17 @@ mod tests {
             width: 640,
             height: 480,
         }
+    }
+
+    #[test]
+    fn huge_quaternions_and_up_vectors_are_directions() {
+        let a = Camera::pose_from_position_quaternion([0.0; 3], [1e200, 1e200, 0.0, 0.0]).unwrap();
+        let b = Camera::pose_from_position_quaternion([0.0; 3], [1.0, 1.0, 0.0, 0.0]).unwrap();
+        assert!(a.rotation.angle_to(&b.rotation) < 1e-12);
+        let c = Camera::pose_look_at([2.0, 0.0, 1.0], [0.0; 3], [0.0, 0.0, 1e300]).unwrap();
+        let d = Camera::pose_look_at([2.0, 0.0, 1.0], [0.0; 3], [0.0, 0.0, 1.0]).unwrap();
+        assert!(c.rotation.angle_to(&d.rotation) < 1e-12);
+        assert!(Camera::pose_from_position_quaternion([0.0; 3], [0.0; 4]).is_err());
     }
 
     #[test]

@@ -129,18 +129,19 @@ impl CameraSection {
                 }
             }
         }
-        r.all_finite(&f("position"), &self.position)?;
+        r.coordinates(&f("position"), &self.position)?;
         match self.orientation {
             CameraOrientation::Quaternion(q) => {
                 r.all_finite(&f("orientation"), &q)?;
-                let norm2: f64 = q.iter().map(|x| x * x).sum();
-                r.ensure(norm2 > 1e-12, &f("orientation"), || {
+                // Only the direction matters: scaled to its largest entry, no square overflows.
+                r.ensure(q.iter().any(|&x| x != 0.0), &f("orientation"), || {
                     "quaternion must be non-zero".into()
                 })?;
             }
             CameraOrientation::LookAt { target, up } => {
-                r.all_finite(&f("look_at"), &target)?;
+                r.coordinates(&f("look_at"), &target)?;
                 r.all_finite(&f("up"), &up)?;
+                let up = rescaled(up);
                 let view = [0, 1, 2].map(|i| target[i] - self.position[i]);
                 let vn = norm(view);
                 r.ensure(vn > 1e-9, &f("look_at"), || {
@@ -165,6 +166,13 @@ impl CameraSection {
         }
         Ok(())
     }
+}
+
+/// `v` divided by its largest absolute entry (a direction, scaled so no square overflows);
+/// zero stays zero.
+fn rescaled(v: [f64; 3]) -> [f64; 3] {
+    let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if m > 0.0 { v.map(|x| x / m) } else { v }
 }
 
 fn norm(v: [f64; 3]) -> f64 {
@@ -469,6 +477,38 @@ mod tests {
             "{INLINE}orientation = [0, 0, 0, 1]\nreference = 3\ncurrent = \"c.png\""
         ));
         assert!(e.unwrap_err().contains("a path string or a list"));
+    }
+
+    #[test]
+    fn huge_directions_are_directions_and_far_positions_are_named() {
+        let rules = Rules::new(Path::new("s.toml"));
+        // A quaternion or an up vector scaled by 1e200 is the same direction.
+        let q = camera(&format!("{INLINE}orientation = [1e200, 1e200, 0, 0]")).unwrap();
+        assert!(q.validate("camera[0]", &rules).is_ok());
+        let up = camera(&format!(
+            "{INLINE}look_at = [0.0, 0.0, 0.5]\nup = [0, 0, 1e300]"
+        ))
+        .unwrap();
+        assert!(up.validate("camera[0]", &rules).is_ok());
+        let zero = camera(&format!("{INLINE}orientation = [0, 0, 0, 0]")).unwrap();
+        let e = zero.validate("camera[0]", &rules).unwrap_err().to_string();
+        assert!(
+            e.contains("camera[0].orientation") && e.contains("non-zero"),
+            "{e}"
+        );
+        // A camera 1e300 m away is refused by its position, not by its up vector.
+        let far = camera(
+            &(INLINE.replace(
+                "position = [2.0, 0.0, 1.5]",
+                "position = [-1e300, 0.0, 2.0]",
+            ) + "look_at = [0.0, 0.0, 0.5]"),
+        )
+        .unwrap();
+        let e = far.validate("camera[0]", &rules).unwrap_err().to_string();
+        assert!(
+            e.contains("camera[0].position") && e.contains("-1e300 m is more than 10 km"),
+            "{e}"
+        );
     }
 
     #[test]

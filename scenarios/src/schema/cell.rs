@@ -70,7 +70,7 @@ impl RobotSection {
         for (name, dir) in &self.package_dirs {
             r.non_empty(&format!("robot.package_dirs.{name}"), dir)?;
         }
-        r.all_finite("robot.base_position", &self.base_position)?;
+        r.coordinates("robot.base_position", &self.base_position)?;
         r.all_finite("robot.base_rpy", &self.base_rpy)?;
         r.all_finite("robot.current", &self.current)?;
         for (i, [a, b]) in self.disabled_collisions.iter().enumerate() {
@@ -118,8 +118,8 @@ fn default_tolerance() -> f64 {
 impl WorkspaceSection {
     /// Checks the corners and the tolerance.
     pub(crate) fn validate(&self, r: &Rules<'_>) -> Result<()> {
-        r.all_finite("workspace.min", &self.min)?;
-        r.all_finite("workspace.max", &self.max)?;
+        r.coordinates("workspace.min", &self.min)?;
+        r.coordinates("workspace.max", &self.max)?;
         for (axis, name) in ["x", "y", "z"].iter().enumerate() {
             let (lo, hi) = (self.min[axis], self.max[axis]);
             r.ensure(lo < hi, "workspace.max", || {

@@ -107,7 +107,7 @@ impl KeyframeSection {
     /// Checks finiteness.
     pub(crate) fn validate(&self, field: &str, r: &Rules<'_>) -> Result<()> {
         r.non_negative(&format!("{field}.t"), self.t)?;
-        r.all_finite(&format!("{field}.position"), &self.position)?;
+        r.coordinates(&format!("{field}.position"), &self.position)?;
         if let Some(rpy) = &self.rpy {
             r.all_finite(&format!("{field}.rpy"), rpy)?;
         }

@@ -11,6 +11,10 @@ pub(crate) struct Rules<'a> {
     path: &'a Path,
 }
 
+/// How far (m) from the world origin a position in a scenario may be: a work cell is metres
+/// across; beyond this, products of coordinates lose their meaning.
+pub const MAX_COORDINATE_M: f64 = 1.0e4;
+
 impl<'a> Rules<'a> {
     /// Rules reporting errors against `path`.
     pub(crate) fn new(path: &'a Path) -> Self {
@@ -70,6 +74,23 @@ impl<'a> Rules<'a> {
         match vs.iter().position(|v| !v.is_finite()) {
             None => Ok(()),
             Some(i) => Err(self.fail(field, format!("entry {i} must be finite, got {}", vs[i]))),
+        }
+    }
+
+    /// Every entry of `vs` is a coordinate in metres within [`MAX_COORDINATE_M`] of the
+    /// origin (finite, and small enough that products of coordinates cannot overflow).
+    pub(crate) fn coordinates(&self, field: &str, vs: &[f64]) -> Result<()> {
+        self.all_finite(field, vs)?;
+        match vs.iter().position(|v| v.abs() > MAX_COORDINATE_M) {
+            None => Ok(()),
+            Some(i) => Err(self.fail(
+                field,
+                format!(
+                    "entry {i} = {:e} m is more than {} km from the origin",
+                    vs[i],
+                    MAX_COORDINATE_M / 1000.0
+                ),
+            )),
         }
     }
 

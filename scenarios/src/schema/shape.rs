@@ -179,7 +179,7 @@ impl ObjectSection {
             r.non_empty(&format!("{prefix}.name"), name)?;
         }
         self.shape.validate(prefix, r)?;
-        r.all_finite(&format!("{prefix}.position"), &self.position)?;
+        r.coordinates(&format!("{prefix}.position"), &self.position)?;
         r.all_finite(&format!("{prefix}.rpy"), &self.rpy)
     }
 }
@@ -266,7 +266,7 @@ impl Attached {
     pub(crate) fn validate(&self, prefix: &str, r: &Rules<'_>) -> Result<()> {
         r.non_empty(&format!("{prefix}.link"), &self.link)?;
         self.shape.validate(prefix, r)?;
-        r.all_finite(&format!("{prefix}.position"), &self.position)?;
+        r.coordinates(&format!("{prefix}.position"), &self.position)?;
         r.all_finite(&format!("{prefix}.rpy"), &self.rpy)
     }
 }
