@@ -22,7 +22,7 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion};
 use serde::Deserialize;
-use serde_yaml::Value;
+use serde_norway::Value;
 
 use super::distortion::Distortion;
 use super::pinhole::{Camera, Intrinsics, RawSource};
@@ -522,7 +522,7 @@ fn optional_u32(doc: &Value, name: &str) -> std::result::Result<u32, String> {
 
 /// The first non-empty YAML document.
 fn first_document(yaml: &str) -> std::result::Result<Value, String> {
-    for document in serde_yaml::Deserializer::from_str(yaml) {
+    for document in serde_norway::Deserializer::from_str(yaml) {
         let value =
             Value::deserialize(document).map_err(|e| format!("YAML does not parse: {e}"))?;
         if !value.is_null() {
