@@ -111,6 +111,24 @@ pub struct QueryScratch {
     /// Buffers and piece order of θ-hull queries.
     pub(crate) hull: crate::hull::query::HullScratch,
     pub(crate) piece_order: Vec<usize>,
+    /// When motion checks must stop (not certified: reported not free).
+    pub(crate) deadline: Option<std::time::Instant>,
+    /// Whether the last motion check stopped at the deadline.
+    pub(crate) cut_short: bool,
+}
+
+impl QueryScratch {
+    /// Motion checks made with this scratch stop at `deadline`: a motion not certified by then
+    /// is reported not free ([`QueryScratch::cut_short`] says so). `None`: no deadline.
+    pub fn set_deadline(&mut self, deadline: Option<std::time::Instant>) {
+        self.deadline = deadline;
+    }
+
+    /// Whether the last motion check stopped at the deadline before deciding (its verdict is
+    /// then "not free": not certified).
+    pub fn cut_short(&self) -> bool {
+        self.cut_short
+    }
 }
 
 /// The multi-camera image-space collision checker.
@@ -301,6 +319,8 @@ impl Checker {
                 states: vec![0; crate::ThetaHull::scratch_len(self.cameras.len())],
             },
             piece_order: (0..self.geometry.pieces().len()).collect(),
+            deadline: None,
+            cut_short: false,
         }
     }
 

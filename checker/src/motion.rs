@@ -75,7 +75,9 @@ impl Checker {
     }
 
     /// Checks the straight joint-space motion from `a` to `b` against `scene` (see the module
-    /// docs). A motion reported free has no colliding configuration on it.
+    /// docs). A motion reported free has no colliding configuration on it. A check still
+    /// undecided at the scratch's deadline ([`QueryScratch::set_deadline`]) is reported not
+    /// free.
     pub fn check_motion(
         &self,
         scene: &Scene,
@@ -180,10 +182,18 @@ impl Checker {
         level.clear();
         level.extend((0..first).map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)));
         let mut outcome = None;
+        scratch.cut_short = false;
+        let deadline = scratch.deadline;
         'levels: while !level.is_empty() {
             next.clear();
             for &(t0, t1) in &level {
                 let mid = 0.5 * (t0 + t1);
+                // Past the deadline the motion is not certified: not free.
+                if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                    scratch.cut_short = true;
+                    outcome = Some(mid);
+                    break 'levels;
+                }
                 for ((q, x), y) in scratch.q.iter_mut().zip(a).zip(b) {
                     *q = x + mid * (y - x);
                 }

@@ -6,6 +6,7 @@
 
 use std::cell::RefCell;
 use std::sync::Arc;
+use std::time::Instant;
 
 use argus_checker::{Checker, QueryScratch, Scene};
 
@@ -21,12 +22,24 @@ thread_local! {
 pub struct ImageValidity<'a> {
     checker: &'a Checker,
     scene: &'a Scene,
+    deadline: Option<Instant>,
 }
 
 impl<'a> ImageValidity<'a> {
     /// Validity of configurations against `scene`.
     pub fn new(checker: &'a Checker, scene: &'a Scene) -> Self {
-        ImageValidity { checker, scene }
+        ImageValidity {
+            checker,
+            scene,
+            deadline: None,
+        }
+    }
+
+    /// Motion checks stop at `deadline`: one still undecided then is not valid (not
+    /// certified), so no single check outlasts a planning time limit.
+    pub fn with_deadline(mut self, deadline: Instant) -> Self {
+        self.deadline = Some(deadline);
+        self
     }
 
     /// The checker.
@@ -59,12 +72,21 @@ fn state_free(checker: &Checker, scene: &Scene, q: &[f64]) -> bool {
     with_scratch(checker, |s| checker.is_free(scene, q, s).unwrap_or(false))
 }
 
-fn motion_free(checker: &Checker, scene: &Scene, a: &[f64], b: &[f64]) -> bool {
+fn motion_free(
+    checker: &Checker,
+    scene: &Scene,
+    a: &[f64],
+    b: &[f64],
+    deadline: Option<Instant>,
+) -> bool {
     with_scratch(checker, |s| {
-        checker
+        s.set_deadline(deadline);
+        let free = checker
             .check_motion(scene, a, b, s)
             .map(|m| m.free)
-            .unwrap_or(false)
+            .unwrap_or(false);
+        s.set_deadline(None);
+        free
     })
 }
 
@@ -76,7 +98,7 @@ impl StateValidity for ImageValidity<'_> {
 
 impl MotionValidity for ImageValidity<'_> {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
-        motion_free(self.checker, self.scene, a, b)
+        motion_free(self.checker, self.scene, a, b, self.deadline)
     }
 }
 
@@ -112,6 +134,6 @@ impl StateValidity for SharedImageValidity {
 
 impl MotionValidity for SharedImageValidity {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
-        motion_free(&self.checker, &self.scene, a, b)
+        motion_free(&self.checker, &self.scene, a, b, None)
     }
 }

@@ -8,6 +8,7 @@ use std::collections::HashSet;
 use rand::{Rng, RngExt};
 
 use crate::space::JointSpace;
+use crate::termination::Termination;
 use crate::validity::MotionValidity;
 
 /// Total joint-space length of a path (0 for fewer than two waypoints).
@@ -42,13 +43,25 @@ pub fn shortcut<M: MotionValidity, R: Rng + ?Sized>(
     attempts: usize,
     rng: &mut R,
 ) -> Vec<Vec<f64>> {
+    shortcut_until(validity, path, attempts, rng, &Termination::unbounded())
+}
+
+/// [`shortcut`] that stops when `term`'s deadline passes (the path so far is valid: every
+/// segment it replaced was checked).
+pub fn shortcut_until<M: MotionValidity, R: Rng + ?Sized>(
+    validity: &M,
+    path: &[Vec<f64>],
+    attempts: usize,
+    rng: &mut R,
+    term: &Termination,
+) -> Vec<Vec<f64>> {
     let mut out = path.to_vec();
     // Each waypoint's index in `path`, and the pairs of them refused so far.
     let mut ids: Vec<usize> = (0..out.len()).collect();
     let mut refused: HashSet<(usize, usize)> = HashSet::new();
     for _ in 0..attempts {
         let n = out.len();
-        if n < 3 {
+        if n < 3 || term.deadline_passed() {
             break;
         }
         let draw = |rng: &mut R| {
@@ -85,6 +98,25 @@ pub fn smooth<M: MotionValidity>(
     passes: usize,
     factor: f64,
 ) -> Vec<Vec<f64>> {
+    smooth_until(
+        space,
+        validity,
+        path,
+        passes,
+        factor,
+        &Termination::unbounded(),
+    )
+}
+
+/// [`smooth`] that stops when `term`'s deadline passes.
+pub fn smooth_until<M: MotionValidity>(
+    space: &JointSpace,
+    validity: &M,
+    path: &[Vec<f64>],
+    passes: usize,
+    factor: f64,
+    term: &Termination,
+) -> Vec<Vec<f64>> {
     let mut out = path.to_vec();
     if out.len() < 3 || !(factor > 0.0 && factor <= 1.0) {
         return out;
@@ -95,6 +127,9 @@ pub fn smooth<M: MotionValidity>(
     for _ in 0..passes {
         let mut changed = false;
         for i in 1..out.len() - 1 {
+            if term.deadline_passed() {
+                return out;
+            }
             space.interpolate(&out[i - 1], &out[i + 1], 0.5, &mut mid);
             space.interpolate(&out[i], &mid, factor, &mut cand);
             let old = space.distance(&out[i - 1], &out[i]) + space.distance(&out[i], &out[i + 1]);
@@ -125,7 +160,29 @@ pub fn simplify<M: MotionValidity, R: Rng + ?Sized>(
     smooth_passes: usize,
     rng: &mut R,
 ) -> Vec<Vec<f64>> {
-    let p = shortcut(validity, path, shortcut_attempts, rng);
-    let p = smooth(space, validity, &p, smooth_passes, 0.5);
-    shortcut(validity, &p, shortcut_attempts / 4 + 1, rng)
+    let unbounded = Termination::unbounded();
+    simplify_until(
+        space,
+        validity,
+        path,
+        shortcut_attempts,
+        smooth_passes,
+        rng,
+        &unbounded,
+    )
+}
+
+/// [`simplify`] that stops when `term`'s deadline passes, with the valid path reached so far.
+pub fn simplify_until<M: MotionValidity, R: Rng + ?Sized>(
+    space: &JointSpace,
+    validity: &M,
+    path: &[Vec<f64>],
+    shortcut_attempts: usize,
+    smooth_passes: usize,
+    rng: &mut R,
+    term: &Termination,
+) -> Vec<Vec<f64>> {
+    let p = shortcut_until(validity, path, shortcut_attempts, rng, term);
+    let p = smooth_until(space, validity, &p, smooth_passes, 0.5, term);
+    shortcut_until(validity, &p, shortcut_attempts / 4 + 1, rng, term)
 }

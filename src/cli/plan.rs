@@ -117,8 +117,17 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let scene = loaded.scene()?;
     let scene_ms = ms(t_scene);
     let t0 = Instant::now();
+    // The time limit covers everything from here: set-up, planning, shortcutting, and every
+    // single motion check (one still undecided at the deadline is not certified). A finite
+    // limit too large for a Duration is as good as none.
+    let term = Termination::time(Duration::try_from_secs_f64(time_limit).unwrap_or(Duration::MAX));
     let known = loaded.known_geometry()?;
-    let validity = Counted::new(And(ImageValidity::new(checker, &scene), &known));
+    let image = ImageValidity::new(checker, &scene);
+    let image = match term.deadline_instant() {
+        Some(d) => image.with_deadline(d),
+        None => image,
+    };
+    let validity = Counted::new(And(image, &known));
     let space = JointSpace::from_robot(robot)?;
     // Start and goal first: a collision there is an answer with the camera and link at fault.
     for (q, status) in [
@@ -167,8 +176,6 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         )?),
         _ => AnyPlanner::new(kind, space.clone(), &validity, seed)?,
     };
-    // A finite limit too large for a Duration is as good as none.
-    let term = Termination::time(Duration::try_from_secs_f64(time_limit).unwrap_or(Duration::MAX));
     let checks = || {
         let (s, m) = (validity.state_checks(), validity.motion_checks());
         format!("{s} state and {m} motion checks")
@@ -185,7 +192,15 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let t_short = Instant::now();
     let path = if solution.is_found() {
         super::progress::spinner(args.quiet, "shortening the path", checks, || {
-            argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng)
+            argus_planner::simplify::simplify_until(
+                &space,
+                &validity,
+                &solution.path,
+                30,
+                2,
+                &mut rng,
+                &term,
+            )
         })
     } else {
         Vec::new()

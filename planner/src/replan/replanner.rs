@@ -349,7 +349,13 @@ impl<V: Validity + Sync> Replanner<V> {
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let path = if self.config.shortcut_attempts > 0 {
-            simplify::shortcut(v, &solution.path, self.config.shortcut_attempts, &mut rng)
+            simplify::shortcut_until(
+                v,
+                &solution.path,
+                self.config.shortcut_attempts,
+                &mut rng,
+                &term,
+            )
         } else {
             solution.path
         };
