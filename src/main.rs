@@ -35,6 +35,7 @@ enum Command {
 
 fn main() -> ExitCode {
     quiet_on_closed_pipe();
+    cli::interrupt::install();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return usage_error(&e),

@@ -384,3 +384,48 @@ fn out_files_are_checked_before_the_work_and_never_clobber_a_neighbour() {
     }
     assert!(hidden_entries(dir.path()).is_empty());
 }
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_leaves_no_staging_folder_or_temporary_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_argus"))
+        .args([
+            "run",
+            lib.join("person_walks_in/scenario.toml").to_str().unwrap(),
+            "--quiet",
+            "--report",
+            "rep",
+            "--out",
+            "r.json",
+        ])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until both outputs are staged (the run takes seconds), then interrupt it.
+    let started = std::time::Instant::now();
+    while hidden_entries(dir.path()).len() < 2 {
+        assert!(
+            started.elapsed().as_secs() < 30,
+            "{:?}",
+            hidden_entries(dir.path())
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert!(
+        hidden_entries(dir.path()).is_empty(),
+        "{:?}",
+        hidden_entries(dir.path())
+    );
+    assert!(!dir.path().join("rep").exists() && !dir.path().join("r.json").exists());
+}

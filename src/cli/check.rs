@@ -51,7 +51,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     let viz = args
         .viz
         .as_deref()
-        .map(argus_viz::StagedDir::new)
+        .map(super::interrupt::staged)
         .transpose()?;
     super::warn_loaded(&loaded);
     let mut entries: Vec<Entry> = Vec::new();

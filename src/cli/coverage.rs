@@ -47,7 +47,7 @@ pub fn run(args: CoverageArgs) -> Result<ExitCode> {
     let viz = args
         .viz
         .as_deref()
-        .map(argus_viz::StagedDir::new)
+        .map(super::interrupt::staged)
         .transpose()?;
     let cameras = scenario
         .camera

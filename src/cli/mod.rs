@@ -3,6 +3,7 @@
 pub mod check;
 pub mod configs;
 pub mod coverage;
+pub mod interrupt;
 pub mod out_file;
 pub mod plan;
 pub mod progress;

@@ -33,6 +33,7 @@ impl OutFile {
             .suffix(".partial")
             .tempfile_in(dir)
             .with_context(|| format!("cannot write {}", path.display()))?;
+        super::interrupt::register(tmp.path());
         Ok(OutFile {
             path: path.to_path_buf(),
             tmp,

@@ -68,7 +68,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let mut viz = args
         .viz
         .as_deref()
-        .map(argus_viz::StagedDir::new)
+        .map(super::interrupt::staged)
         .transpose()?;
     super::warn_loaded(&loaded);
     let checker = &loaded.checker;

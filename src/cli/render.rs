@@ -56,6 +56,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         .map_or_else(|| "frames".into(), |n| n.to_string_lossy().into_owned());
     let tmp = parent.join(format!(".{base}.partial-{}", std::process::id()));
     std::fs::create_dir(&tmp).map_err(|e| folder_err("cannot be created", &e))?;
+    super::interrupt::register(&tmp);
     let bar = super::progress::bar(args.quiet, "render", "frames");
     let result = write_frames(&loaded, &tmp, &mut |d, n| bar.update(d, n))
         .map_err(|e| folder_err("cannot be written", &e))

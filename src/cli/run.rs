@@ -70,7 +70,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let report = args
         .report
         .as_deref()
-        .map(argus_viz::StagedDir::new)
+        .map(super::interrupt::staged)
         .transpose()?;
     let opts = RunOptions {
         duration: args.duration,

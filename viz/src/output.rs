@@ -71,6 +71,12 @@ impl StagedDir {
         &self.target
     }
 
+    /// The hidden staging folder (removed when the stage is dropped unfinished; a caller that
+    /// may be interrupted removes it too).
+    pub fn staging(&self) -> &Path {
+        &self.staging
+    }
+
     fn stage(&mut self, name: &str) -> Result<PathBuf> {
         let plain = Path::new(name).file_name().is_some_and(|f| f == name);
         if !plain || name.starts_with('.') {
