@@ -6,7 +6,7 @@ mod common;
 
 use argus_checker::Coverage;
 use argus_checker::geometry::WorkspaceBox;
-use argus_viz::coverage_view::{FAIL, FAIL_HATCH, View, covered_color};
+use argus_viz::coverage_view::{FAIL_HATCH, View, covered_color, fail_color};
 use common::*;
 
 fn coverage_json(scenario: &str, extra: &[&str]) -> (tempfile::TempDir, serde_json::Value) {
@@ -128,8 +128,8 @@ fn views_paint_what_the_coverage_says() {
     let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).unwrap();
     let cov = Coverage::compute(&cams, &ws, 0, 0.1, &[]).unwrap();
     for (file, view, size) in [
-        ("coverage_top.png", View::Top, (566, 34 + 30 * 16 + 60)),
-        ("coverage_side.png", View::Side, (578, 34 + 12 * 16 + 60)),
+        ("coverage_top.png", View::Top, (568, 34 + 30 * 16 + 60)),
+        ("coverage_side.png", View::Side, (580, 34 + 12 * 16 + 60)),
     ] {
         let img = image::open(out.join(file)).unwrap().to_rgb8();
         assert_eq!(img.dimensions(), size, "{file}");
@@ -143,7 +143,11 @@ fn views_paint_what_the_coverage_says() {
                 // The diagonal is hatched, the pixel beside it is the base colour.
                 let (diag, base) = (img.get_pixel(x, y).0, img.get_pixel(x + 1, y).0);
                 if min < 2 {
-                    assert_eq!((diag, base), (FAIL_HATCH, FAIL), "{file} cell ({a}, {b})");
+                    assert_eq!(
+                        (diag, base),
+                        (FAIL_HATCH, fail_color(min, 2)),
+                        "{file} cell ({a}, {b})"
+                    );
                     fail += 1;
                 } else {
                     assert_eq!(base, covered_color(min, 2, 2), "{file} cell ({a}, {b})");

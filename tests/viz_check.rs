@@ -6,6 +6,7 @@ mod common;
 
 use argus_checker::mask::Mask;
 use argus_viz::draw::{self, outline};
+use argus_viz::overlay;
 use common::*;
 
 fn png(path: &std::path::Path) -> image::RgbImage {
@@ -119,10 +120,41 @@ fn overlays_put_each_label_where_the_masks_say() {
                 outlined += 1;
             }
         }
-        // Everywhere else: the frame, dimmed.
+        // Everywhere else: the frame, dimmed — but for the configurations' numbers (#1, #2),
+        // each drawn in its outline's colour above the outline.
         let mut rest = Mask::full(cam.width(), cam.height());
         for m in [&any_t, &sc.occupied, &sc.robot] {
             rest.and_not_assign(m);
+        }
+        let mut labels = image::RgbImage::new(cam.width(), cam.height());
+        let mut numbered = 0;
+        for (k, m) in t.iter().enumerate() {
+            if let Some(b) = m.bbox() {
+                let (x, y) = overlay::label_origin(&b);
+                argus_viz::font::draw_text(&mut labels, x, y, &overlay::label(k), 1, [1, 1, 1]);
+                let color = [draw::FREE, draw::COLLISION][k];
+                numbered += labels
+                    .enumerate_pixels()
+                    .filter(|(x, y, p)| {
+                        p.0 == [1, 1, 1] && rest.get(*x, *y) && img.get_pixel(*x, *y).0 == color
+                    })
+                    .count();
+                for p in labels.pixels_mut() {
+                    if p.0 == [1, 1, 1] {
+                        p.0 = [2, 2, 2];
+                    }
+                }
+            }
+        }
+        assert!(
+            numbered > 10,
+            "{}: the outlines are numbered ({numbered})",
+            cam.name()
+        );
+        for (x, y, p) in labels.enumerate_pixels() {
+            if p.0 != [0, 0, 0] {
+                rest.set(x, y, false);
+            }
         }
         let frame = &loaded.current_frames[k];
         for (x, y) in ones(&rest) {
@@ -147,25 +179,26 @@ fn overlays_put_each_label_where_the_masks_say() {
     // The montage: two 320x240 tiles side by side under 4 header lines (title, legend, two
     // verdicts), each tile exactly the camera's picture.
     let m = png(&out.join("montage.png"));
-    assert_eq!(m.height(), 2 * 8 + 4 * 18 + (18 + 240 + 8));
+    let line = argus_viz::montage::LINE;
+    assert_eq!(m.height(), 2 * 8 + 4 * line + (line + 240 + 8));
     assert!(m.width() >= 8 + 2 * (320 + 8), "{}", m.width());
     for (k, name) in ["cam0", "cam1"].iter().enumerate() {
         let tile = png(&out.join(format!("{name}.png")));
-        let (x0, y0) = (8 + k as u32 * (320 + 8), 2 * 8 + 4 * 18 + 18);
+        let (x0, y0) = (8 + k as u32 * (320 + 8), 2 * 8 + 4 * line + line);
         for (x, y, p) in tile.enumerate_pixels() {
             assert_eq!(m.get_pixel(x0 + x, y0 + y), p, "{name} tile at ({x}, {y})");
         }
     }
     // The verdict lines are written in the verdicts' colours (some text pixels of each).
     let count = |row: u32, color: [u8; 3]| {
-        (row..row + 18)
+        (row..row + line)
             .flat_map(|y| (0..m.width()).map(move |x| (x, y)))
             .filter(|&(x, y)| m.get_pixel(x, y).0 == color)
             .count()
     };
-    assert!(count(8 + 2 * 18, draw::FREE) > 100);
-    assert!(count(8 + 3 * 18, draw::COLLISION) > 100);
-    assert_eq!(count(8 + 2 * 18, draw::COLLISION), 0);
+    assert!(count(8 + 2 * line, draw::FREE) > 100);
+    assert!(count(8 + 3 * line, draw::COLLISION) > 100);
+    assert_eq!(count(8 + 2 * line, draw::COLLISION), 0);
 }
 
 #[test]
@@ -191,7 +224,7 @@ fn viz_into_an_existing_folder_keeps_its_files() {
     // [[check]] entries: title, legend and four verdict lines.
     assert_eq!(
         png(&out.join("montage.png")).height(),
-        2 * 8 + 6 * 18 + (18 + 240 + 8)
+        2 * 8 + 6 * argus_viz::montage::LINE + (argus_viz::montage::LINE + 240 + 8)
     );
 }
 

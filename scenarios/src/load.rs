@@ -55,8 +55,9 @@ pub struct LoadedScenario {
 
 /// Colour of the empty scene (no object on the ray).
 pub const BACKGROUND: [u8; 3] = [40, 40, 40];
-/// Colour of the robot in rendered frames.
-pub const ROBOT_COLOR: [u8; 3] = [230, 140, 40];
+/// Colour of the robot in rendered frames: a cool light grey, no hue of the overlays (blue
+/// obstacles, orange pseudo-obstacles, teal hull, purple unseen) even when dimmed.
+pub const ROBOT_COLOR: [u8; 3] = [175, 182, 196];
 
 /// Colour of the k-th static object.
 pub fn static_color(k: usize) -> [u8; 3] {
@@ -64,12 +65,14 @@ pub fn static_color(k: usize) -> [u8; 3] {
     [g, g, g]
 }
 
-/// Colour of the k-th obstacle.
+/// Colour of the k-th obstacle: tans and browns (no overlay hue), always more than 25 grey
+/// levels from every static object's grey in some channel (blue 70 against greys from 95 up;
+/// red at least 170 against the darker ones).
 pub fn obstacle_color(k: usize) -> [u8; 3] {
     [
-        40 + (k as u32 * 53 % 120) as u8,
-        90 + (k as u32 * 31 % 60) as u8,
-        220,
+        170 + (k as u32 * 37 % 60) as u8,
+        120 + (k as u32 * 23 % 50) as u8,
+        70,
     ]
 }
 

@@ -7,7 +7,7 @@ use anyhow::Result;
 use argus_planner::replan::Action;
 use argus_scenarios::LoadedScenario;
 use argus_scenarios::run::{KeptFrame, RunLog};
-use argus_viz::draw::{CURRENT_ROBOT, FREE, INK, INTERSECTION, OBSTACLE, PSEUDO};
+use argus_viz::draw::{CURRENT_ROBOT, FREE, INK, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN_TEXT};
 use argus_viz::montage::{Line, line, montage};
 use argus_viz::report::{Figure, FrameRow, RunReport, html};
 use argus_viz::run_plot::{self, FrameSample, action_color};
@@ -22,12 +22,15 @@ pub const SNAPSHOT_CHANGES: usize = 10;
 
 fn legend() -> Line {
     vec![
-        ("BLUE OBSTACLE  ".into(), OBSTACLE),
-        ("ORANGE PSEUDO  ".into(), PSEUDO),
-        ("PURPLE UNSEEN  ".into(), [200, 120, 200]),
-        ("WHITE ROBOT  ".into(), CURRENT_ROBOT),
-        ("GREEN-YELLOW PATH AHEAD  ".into(), FREE),
-        ("RED INTERSECTION".into(), INTERSECTION),
+        ("blue obstacle O  ".into(), OBSTACLE),
+        ("orange pseudo P  ".into(), PSEUDO),
+        ("purple unseen  ".into(), UNSEEN_TEXT),
+        ("white robot  ".into(), CURRENT_ROBOT),
+        ("green-yellow path ahead  ".into(), FREE),
+        (
+            "red hit (a collision needs O in >= C - theta cameras)".into(),
+            INTERSECTION,
+        ),
     ]
 }
 
@@ -69,12 +72,12 @@ fn snapshot(loaded: &LoadedScenario, log: &RunLog, kf: &KeptFrame) -> Result<Rgb
             Some(h) if !h.is_ok() => format!("{} {}", cam.name(), h.as_str()),
             _ => cam.name().to_string(),
         };
-        tiles.push((caption.to_ascii_uppercase(), img));
+        tiles.push((caption, img));
     }
     let mut header = vec![
         line(
             format!(
-                "{}  FRAME {}  T {:.3} S  {}",
+                "{}  frame {}  t {:.3} s  {}",
                 loaded.scenario.name,
                 kf.frame,
                 kf.t,
@@ -85,12 +88,12 @@ fn snapshot(loaded: &LoadedScenario, log: &RunLog, kf: &KeptFrame) -> Result<Rgb
         legend(),
     ];
     if let Some(e) = event {
-        let mut info = format!("LATENCY {:.1} MS", e.report.latency_s() * 1e3);
+        let mut info = format!("latency {:.1} ms", e.report.latency_s() * 1e3);
         if let Some(d) = e.truth_distance {
-            info.push_str(&format!("  TRUTH DISTANCE {d:.3} M"));
+            info.push_str(&format!("  truth distance {d:.3} m"));
         }
         if e.report.decision.unavoidable {
-            info.push_str("  STOPPING PATH NOT FREE");
+            info.push_str("  stopping path not free");
         }
         header.push(line(info, INK));
     }

@@ -4,7 +4,9 @@
 use anyhow::Result;
 use argus_checker::{Checker, Scene, Verdict};
 use argus_scenarios::LoadedScenario;
-use argus_viz::draw::{COLLISION, CURRENT_ROBOT, FREE, HULL, INK, INTERSECTION, OBSTACLE, PSEUDO};
+use argus_viz::draw::{
+    COLLISION, CURRENT_ROBOT, FREE, HULL, INK, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN_TEXT,
+};
 use argus_viz::montage::{Line, line, montage};
 use argus_viz::{StagedDir, overlay};
 
@@ -23,20 +25,24 @@ pub fn file_stem(name: &str) -> String {
 
 /// The colour legend line of the overlays (`hull`: the θ-hull's image instead of P).
 fn legend(path: bool, hull: bool) -> Line {
-    let mut l = vec![("BLUE OBSTACLE  ".to_string(), OBSTACLE)];
+    let mut l = vec![("blue obstacle O  ".to_string(), OBSTACLE)];
     if hull {
-        l.push(("TEAL THETA-HULL  ".to_string(), HULL));
+        l.push(("teal theta-hull  ".to_string(), HULL));
     } else {
-        l.push(("ORANGE PSEUDO-OBSTACLE  ".to_string(), PSEUDO));
+        l.push(("orange pseudo-obstacle P  ".to_string(), PSEUDO));
     }
-    l.push(("WHITE CURRENT ROBOT  ".to_string(), CURRENT_ROBOT));
+    l.push(("purple unseen  ".to_string(), UNSEEN_TEXT));
+    l.push(("white current robot  ".to_string(), CURRENT_ROBOT));
     if path {
-        l.push(("GREEN START TO YELLOW GOAL  ".into(), FREE));
+        l.push(("green start to yellow goal  ".into(), FREE));
     } else {
-        l.push(("GREEN FREE  ".into(), FREE));
-        l.push(("MAGENTA COLLISION  ".into(), COLLISION));
+        l.push(("green free  ".into(), FREE));
+        l.push(("magenta collision  ".into(), COLLISION));
     }
-    l.push(("RED INTERSECTION".into(), INTERSECTION));
+    l.push((
+        "red hit (a collision needs O in >= C - theta cameras)".into(),
+        INTERSECTION,
+    ));
     l
 }
 
@@ -69,19 +75,19 @@ fn cameras_where(
 /// The header line of one checked configuration: verdict, Table 1 case, cameras.
 pub fn verdict_line(checker: &Checker, k: usize, q: &[f64], v: &Verdict) -> Line {
     let mut text = format!(
-        "#{} [{}]  {}  CASE {}",
+        "#{} [{}]  {}  case {}",
         k + 1,
         fmt_q(q),
-        if v.collision { "COLLISION" } else { "FREE" },
-        v.case_str().to_ascii_uppercase(),
+        if v.collision { "collision" } else { "free" },
+        v.case_str(),
     );
     if v.reason == argus_checker::Reason::OutsideWorkspace {
-        text.push_str("  OUTSIDE WORKSPACE");
+        text.push_str("  outside the workspace");
     }
     match &v.hull {
         Some(w) => text.push_str(&format!(
-            "  LINK {} MEETS THE HULL AT ({:.2}, {:.2}, {:.2})",
-            checker.robot().links()[w.link].name.to_ascii_uppercase(),
+            "  link {} meets the hull at ({:.2}, {:.2}, {:.2}) m",
+            checker.robot().links()[w.link].name,
             w.point.x,
             w.point.y,
             w.point.z
@@ -101,16 +107,16 @@ fn title(loaded: &LoadedScenario, what: &str) -> Line {
     let theta = loaded.checker.config().theta;
     let rule = match loaded.checker.config().method {
         argus_checker::Method::Hull => format!(
-            "THETA-HULL: O IN {}, O/R/UNSEEN IN ALL, PER POINT",
+            "theta-hull: O in {}, O/R/unseen in all, per point",
             c - theta
         ),
         argus_checker::Method::Paper => {
-            format!("COLLISION NEEDS O IN {} AND O/P IN ALL", c - theta)
+            format!("collision needs O in {} and O/P in all", c - theta)
         }
     };
     line(
         format!(
-            "ARGUS {what}: {}   C = {c}, THETA = {theta}, {rule}",
+            "argus {what}: {}   C = {c}, theta = {theta}, {rule}",
             loaded.scenario.name
         ),
         INK,
@@ -131,7 +137,7 @@ pub fn write_check(
         out.write_png(&format!("{}.png", file_stem(cam.name())), &img)?;
         tiles.push((cam.name().to_string(), img));
     }
-    let mut header = vec![title(loaded, "CHECK"), legend(false, scene.hull.is_some())];
+    let mut header = vec![title(loaded, "check"), legend(false, scene.hull.is_some())];
     header.extend(
         checked
             .iter()
@@ -161,20 +167,16 @@ pub fn write_plan(
         out.write_png(&format!("{}.png", file_stem(cam.name())), &img)?;
         tiles.push((cam.name().to_string(), img));
     }
-    let mut header = vec![title(loaded, "PLAN"), legend(true, scene.hull.is_some())];
-    let mut info = format!(
-        "STATUS {}  {} WAYPOINTS",
-        status.to_ascii_uppercase(),
-        path.len()
-    );
+    let mut header = vec![title(loaded, "plan"), legend(true, scene.hull.is_some())];
+    let mut info = format!("status {}  {} waypoints", status, path.len());
     if let Some(t) = traj {
-        info.push_str(&format!("  DURATION {:.2} S", t.duration_s));
+        info.push_str(&format!("  duration {:.2} s", t.duration_s));
     }
     header.push(line(info, INK));
     if let (Some(a), Some(b)) = (path.first(), path.last()) {
-        header.push(line(format!("START [{}]", fmt_q(a)), FREE));
+        header.push(line(format!("start [{}]", fmt_q(a)), FREE));
         header.push(line(
-            format!("GOAL  [{}]", fmt_q(b)),
+            format!("goal  [{}]", fmt_q(b)),
             overlay::path_color(1, 2),
         ));
     }

@@ -2,9 +2,10 @@
 //! cameras that see a voxel of that column (solid voxels left out), and hatched red where the
 //! guarantee fails somewhere in the column (fewer than C − θ cameras).
 //!
-//! Colours: a failing column is dark red with light red diagonals; a covered column goes from
-//! yellow (exactly C − θ cameras: the robot may hide nothing more) to green (all C cameras);
-//! a column of solid voxels only is grey.
+//! Colours: a failing column is red with light red diagonals, darker the fewer cameras see it
+//! (0 cameras darkest); a covered column goes from yellow (exactly C − θ cameras: the robot
+//! may hide nothing more) to green (all C cameras); a column of solid voxels only is grey.
+//! Axes are in metres.
 
 use argus_checker::Coverage;
 use image::{Rgb, RgbImage};
@@ -21,7 +22,8 @@ pub enum View {
     Side,
 }
 
-/// Failing column, base colour.
+/// Failing column seen by no camera, base colour (columns seen by some cameras, but fewer
+/// than C − θ, are lighter: [`fail_color`]).
 pub const FAIL: [u8; 3] = [110, 10, 10];
 /// Failing column, hatching.
 pub const FAIL_HATCH: [u8; 3] = [255, 90, 90];
@@ -64,6 +66,18 @@ pub fn covered_color(count: usize, needed: usize, cameras: usize) -> [u8; 3] {
     std::array::from_fn(|c| (a[c] as f32 * (1.0 - t) + b[c] as f32 * t).round() as u8)
 }
 
+/// The base colour of a failing column seen by `count < needed` cameras: from [`FAIL`] (none)
+/// towards a lighter red (`needed − 1`).
+pub fn fail_color(count: usize, needed: usize) -> [u8; 3] {
+    let t = if needed > 1 {
+        count.min(needed - 1) as f32 / (needed - 1) as f32
+    } else {
+        0.0
+    };
+    let b = [200u8, 60, 40];
+    std::array::from_fn(|c| (FAIL[c] as f32 * (1.0 - t) + b[c] as f32 * t).round() as u8)
+}
+
 /// Per cell of the view: the fewest cameras over the column's non-solid voxels (`None` when
 /// all are solid).
 pub fn column_minimum(cov: &Coverage, view: View, a: usize, b: usize) -> Option<usize> {
@@ -91,8 +105,8 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
     let (x0, y0) = (40u32, 34u32);
     let legend_h = 60;
     let title = match view {
-        View::Top => "TOP VIEW: X RIGHT, Y UP, FEWEST CAMERAS OVER Z",
-        View::Side => "SIDE VIEW: X RIGHT, Z UP, FEWEST CAMERAS OVER Y",
+        View::Top => "top view: x right, y up; fewest cameras over z",
+        View::Side => "side view: x right, z up; fewest cameras over y",
     };
     let grid_w = na as u32 * cell;
     let w = (x0 + grid_w + 16).max(text_width(title, 2) + 16).max(420);
@@ -115,8 +129,8 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
                 Some(c) if c >= needed => {
                     rect(&mut img, x, y, cell, cell, covered_color(c, needed, cams))
                 }
-                Some(_) => {
-                    rect(&mut img, x, y, cell, cell, FAIL);
+                Some(c) => {
+                    rect(&mut img, x, y, cell, cell, fail_color(c, needed));
                     for d in 0..cell {
                         // Two diagonals, so even a small cell shows the mark.
                         for (dx, dy) in [(d, d), (cell - 1 - d, d)] {
@@ -130,13 +144,14 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
     let lo = cov.origin;
     let hi: [f64; 3] = std::array::from_fn(|k| lo[k] + cov.dims[k] as f64 * cov.cell[k]);
     let (b_lo, b_hi, b_name) = match view {
-        View::Top => (lo.y, hi[1], "Y"),
-        View::Side => (lo.z, hi[2], "Z"),
+        View::Top => (lo.y, hi[1], "y"),
+        View::Side => (lo.z, hi[2], "z"),
     };
     let gy1 = y0 + nb as u32 * cell;
     draw_text(&mut img, 2, y0 as i64, &format!("{b_hi:.1}"), 1, INK);
-    draw_text(&mut img, 2, gy1 as i64 - 7, &format!("{b_lo:.1}"), 1, INK);
-    draw_text(&mut img, 8, (y0 + gy1) as i64 / 2, b_name, 2, INK);
+    draw_text(&mut img, 2, gy1 as i64 - 10, &format!("{b_lo:.1}"), 1, INK);
+    draw_text(&mut img, 2, (y0 + gy1) as i64 / 2 - 10, b_name, 2, INK);
+    draw_text(&mut img, 2, (y0 + gy1) as i64 / 2 + 12, "(m)", 1, INK);
     draw_text(
         &mut img,
         x0 as i64,
@@ -156,33 +171,35 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
     );
     draw_text(
         &mut img,
-        (x0 + grid_w / 2) as i64,
+        (x0 + grid_w / 2) as i64 - 20,
         gy1 as i64 + 4,
-        "X",
+        "x (m)",
         2,
         INK,
     );
     // Legend: one swatch per camera count, then the failure mark.
     let ly = gy1 + 24;
     let mut x = 8u32;
-    draw_text(&mut img, x as i64, ly as i64 + 3, "CAMERAS:", 2, INK);
-    x += text_width("CAMERAS:", 2) + 8;
+    draw_text(&mut img, x as i64, ly as i64, "cameras:", 2, INK);
+    x += text_width("cameras:", 2) + 8;
     for c in 0..=cams {
         let color = if c >= needed {
             covered_color(c, needed, cams)
         } else {
-            FAIL
+            fail_color(c, needed)
         };
         rect(&mut img, x, ly, 18, 18, color);
         let s = c.to_string();
-        draw_text(&mut img, (x + 22) as i64, ly as i64 + 3, &s, 2, INK);
+        draw_text(&mut img, (x + 22) as i64, ly as i64, &s, 2, INK);
         x += 30 + text_width(&s, 2);
     }
     draw_text(
         &mut img,
         8,
         ly as i64 + 24,
-        &format!("RED X: GUARANTEE FAILS (FEWER THAN C-THETA = {needed})"),
+        &format!(
+            "red, crossed: the guarantee fails (fewer than C - theta = {needed} cameras); grey: solid"
+        ),
         1,
         FAIL_HATCH,
     );

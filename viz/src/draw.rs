@@ -21,6 +21,9 @@ pub const COLLISION: [u8; 3] = [255, 60, 220];
 pub const HULL: [u8; 3] = [0, 170, 160];
 /// Pixels a camera cannot vouch for (no source after rectification, noise-suppressed).
 pub const UNSEEN: [u8; 3] = [70, 0, 70];
+/// The unseen colour for text and legend marks on the dark paper (lighter than [`UNSEEN`],
+/// which is a tint on dimmed frames).
+pub const UNSEEN_TEXT: [u8; 3] = [200, 120, 200];
 /// Background of montages and views.
 pub const PAPER: [u8; 3] = [24, 24, 28];
 /// Text on montages and views.

@@ -1,174 +1,141 @@
-//! A built-in 5×7 bitmap font for labels (no system fonts): printable ASCII, lower case drawn
-//! as upper case, anything else as `?`.
+//! Labels in embedded-graphics' 6×10 monospace font (printable ASCII with lower case, no
+//! system fonts), each font pixel drawn as a `scale`×`scale` square; other characters are
+//! drawn as `?`.
 
+use std::convert::Infallible;
+
+use embedded_graphics::mono_font::MonoTextStyle;
+use embedded_graphics::mono_font::ascii::FONT_6X10;
+use embedded_graphics::pixelcolor::Rgb888;
+use embedded_graphics::prelude::*;
+use embedded_graphics::text::{Baseline, Text};
 use image::{Rgb, RgbImage};
 
-/// Glyph width in font pixels.
-pub const GLYPH_W: u32 = 5;
-/// Glyph height in font pixels.
-pub const GLYPH_H: u32 = 7;
-/// Horizontal advance per character in font pixels (glyph plus one column of spacing).
+/// Horizontal advance per character in font pixels (the glyph cell, spacing included).
 pub const ADVANCE: u32 = 6;
+/// Line height in font pixels.
+pub const LINE: u32 = 10;
 
-/// Rows of each glyph from ' ' (0x20) to '`' (0x60), bit 4 = leftmost column.
-const GLYPHS: [[u8; 7]; 65] = [
-    [0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00], // ' '
-    [0x04, 0x04, 0x04, 0x04, 0x04, 0x00, 0x04], // !
-    [0x0A, 0x0A, 0x00, 0x00, 0x00, 0x00, 0x00], // "
-    [0x0A, 0x0A, 0x1F, 0x0A, 0x1F, 0x0A, 0x0A], // #
-    [0x04, 0x0F, 0x14, 0x0E, 0x05, 0x1E, 0x04], // $
-    [0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03], // %
-    [0x0C, 0x12, 0x14, 0x08, 0x15, 0x12, 0x0D], // &
-    [0x0C, 0x04, 0x08, 0x00, 0x00, 0x00, 0x00], // '
-    [0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02], // (
-    [0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08], // )
-    [0x00, 0x04, 0x15, 0x0E, 0x15, 0x04, 0x00], // *
-    [0x00, 0x04, 0x04, 0x1F, 0x04, 0x04, 0x00], // +
-    [0x00, 0x00, 0x00, 0x00, 0x0C, 0x04, 0x08], // ,
-    [0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00], // -
-    [0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C], // .
-    [0x00, 0x01, 0x02, 0x04, 0x08, 0x10, 0x00], // /
-    [0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E], // 0
-    [0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E], // 1
-    [0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F], // 2
-    [0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E], // 3
-    [0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02], // 4
-    [0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E], // 5
-    [0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E], // 6
-    [0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08], // 7
-    [0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E], // 8
-    [0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C], // 9
-    [0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x0C, 0x00], // :
-    [0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x04, 0x08], // ;
-    [0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02], // <
-    [0x00, 0x00, 0x1F, 0x00, 0x1F, 0x00, 0x00], // =
-    [0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08], // >
-    [0x0E, 0x11, 0x01, 0x02, 0x04, 0x00, 0x04], // ?
-    [0x0E, 0x11, 0x01, 0x0D, 0x15, 0x15, 0x0E], // @
-    [0x0E, 0x11, 0x11, 0x11, 0x1F, 0x11, 0x11], // A
-    [0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E], // B
-    [0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E], // C
-    [0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C], // D
-    [0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F], // E
-    [0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10], // F
-    [0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F], // G
-    [0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11], // H
-    [0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E], // I
-    [0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C], // J
-    [0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11], // K
-    [0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F], // L
-    [0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11], // M
-    [0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11], // N
-    [0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E], // O
-    [0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10], // P
-    [0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D], // Q
-    [0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11], // R
-    [0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E], // S
-    [0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04], // T
-    [0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E], // U
-    [0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04], // V
-    [0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A], // W
-    [0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11], // X
-    [0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04], // Y
-    [0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F], // Z
-    [0x0E, 0x08, 0x08, 0x08, 0x08, 0x08, 0x0E], // [
-    [0x00, 0x10, 0x08, 0x04, 0x02, 0x01, 0x00], // \
-    [0x0E, 0x02, 0x02, 0x02, 0x02, 0x02, 0x0E], // ]
-    [0x04, 0x0A, 0x11, 0x00, 0x00, 0x00, 0x00], // ^
-    [0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x1F], // _
-    [0x08, 0x04, 0x02, 0x00, 0x00, 0x00, 0x00], // `
-];
-
-/// Rows of `{ | } ~`.
-const GLYPHS_TAIL: [[u8; 7]; 4] = [
-    [0x02, 0x04, 0x04, 0x08, 0x04, 0x04, 0x02], // {
-    [0x04, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04], // |
-    [0x08, 0x04, 0x04, 0x02, 0x04, 0x04, 0x08], // }
-    [0x00, 0x00, 0x08, 0x15, 0x02, 0x00, 0x00], // ~
-];
-
-/// The 7 rows of the glyph drawn for `c` (bit 4 = leftmost column).
-pub fn glyph(c: char) -> [u8; 7] {
-    let c = c.to_ascii_uppercase();
-    match c as u32 {
-        0x20..=0x60 => GLYPHS[(c as u32 - 0x20) as usize],
-        0x7B..=0x7E => GLYPHS_TAIL[(c as u32 - 0x7B) as usize],
-        _ => GLYPHS['?' as usize - 0x20],
-    }
-}
-
-/// Width in image pixels of `text` drawn at `scale` (no trailing spacing column).
+/// Width in image pixels of `text` drawn at `scale`.
 pub fn text_width(text: &str, scale: u32) -> u32 {
-    let n = text.chars().count() as u32;
-    if n == 0 { 0 } else { (n * ADVANCE - 1) * scale }
+    text.chars().count() as u32 * ADVANCE * scale.max(1)
 }
 
 /// Height in image pixels of one line at `scale`.
 pub fn text_height(scale: u32) -> u32 {
-    GLYPH_H * scale
+    LINE * scale.max(1)
+}
+
+/// An image as a drawing target whose pixels are `scale`×`scale` squares at an offset;
+/// pixels outside the image are skipped.
+struct Scaled<'a> {
+    img: &'a mut RgbImage,
+    x: i64,
+    y: i64,
+    scale: i64,
+}
+
+impl OriginDimensions for Scaled<'_> {
+    fn size(&self) -> Size {
+        Size::new(self.img.width(), self.img.height())
+    }
+}
+
+impl DrawTarget for Scaled<'_> {
+    type Color = Rgb888;
+    type Error = Infallible;
+
+    fn draw_iter<I>(&mut self, pixels: I) -> Result<(), Infallible>
+    where
+        I: IntoIterator<Item = Pixel<Rgb888>>,
+    {
+        let (w, h) = (i64::from(self.img.width()), i64::from(self.img.height()));
+        for Pixel(p, c) in pixels {
+            for dy in 0..self.scale {
+                for dx in 0..self.scale {
+                    let px = self.x + i64::from(p.x) * self.scale + dx;
+                    let py = self.y + i64::from(p.y) * self.scale + dy;
+                    if (0..w).contains(&px) && (0..h).contains(&py) {
+                        self.img
+                            .put_pixel(px as u32, py as u32, Rgb([c.r(), c.g(), c.b()]));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Draws `text` with its top-left corner at `(x, y)`, each font pixel a `scale`×`scale`
 /// square; pixels outside the image are skipped.
 pub fn draw_text(img: &mut RgbImage, x: i64, y: i64, text: &str, scale: u32, color: [u8; 3]) {
-    let s = scale.max(1) as i64;
-    for (n, c) in text.chars().enumerate() {
-        let gx = x + n as i64 * ADVANCE as i64 * s;
-        for (row, bits) in glyph(c).iter().enumerate() {
-            for col in 0..GLYPH_W as i64 {
-                if bits >> (GLYPH_W as i64 - 1 - col) & 1 == 0 {
-                    continue;
-                }
-                for dy in 0..s {
-                    for dx in 0..s {
-                        let (px, py) = (gx + col * s + dx, y + row as i64 * s + dy);
-                        if px >= 0
-                            && py >= 0
-                            && (px as u32) < img.width()
-                            && (py as u32) < img.height()
-                        {
-                            img.put_pixel(px as u32, py as u32, Rgb(color));
-                        }
-                    }
-                }
+    let shown: String = text
+        .chars()
+        .map(|c| {
+            if c.is_ascii() && !c.is_ascii_control() {
+                c
+            } else {
+                '?'
             }
-        }
-    }
+        })
+        .collect();
+    let style = MonoTextStyle::new(&FONT_6X10, Rgb888::new(color[0], color[1], color[2]));
+    let mut target = Scaled {
+        img,
+        x,
+        y,
+        scale: i64::from(scale.max(1)),
+    };
+    // Drawing into an image cannot fail (the error type is Infallible).
+    let _ = Text::with_baseline(&shown, Point::zero(), style, Baseline::Top).draw(&mut target);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn lit(img: &RgbImage, color: [u8; 3]) -> Vec<(u32, u32)> {
+        img.enumerate_pixels()
+            .filter(|(_, _, p)| p.0 == color)
+            .map(|(x, y, _)| (x, y))
+            .collect()
+    }
+
     #[test]
-    fn glyphs_are_distinct_and_fit_five_columns() {
-        let chars: Vec<char> = (0x20u8..=0x60).chain(0x7B..=0x7E).map(char::from).collect();
-        for (a, &ca) in chars.iter().enumerate() {
-            assert!(glyph(ca).iter().all(|r| *r < 32), "{ca}");
-            for &cb in &chars[a + 1..] {
-                assert_ne!(glyph(ca), glyph(cb), "{ca} and {cb} look alike");
-            }
-        }
-        assert_eq!(glyph('a'), glyph('A'));
-        assert_eq!(glyph('é'), glyph('?'));
+    fn lower_case_is_its_own_and_names_keep_their_case() {
+        let draw = |t: &str| {
+            let mut img = RgbImage::new(40, 12);
+            draw_text(&mut img, 0, 0, t, 1, [255, 255, 255]);
+            lit(&img, [255, 255, 255])
+        };
+        assert_ne!(draw("cam0"), draw("CAM0"));
+        assert_ne!(draw("a"), draw("A"));
+        assert_eq!(draw("é"), draw("?"));
+        assert!(!draw("x").is_empty());
     }
 
     #[test]
     fn text_lands_where_measured() {
-        let mut img = RgbImage::new(40, 20);
-        draw_text(&mut img, 2, 3, "IT", 2, [255, 0, 0]);
-        assert_eq!(text_width("IT", 2), 22);
-        let lit: Vec<(u32, u32)> = img
-            .enumerate_pixels()
-            .filter(|(_, _, p)| p.0 == [255, 0, 0])
-            .map(|(x, y, _)| (x, y))
-            .collect();
-        let (x0, x1) = (lit.iter().map(|p| p.0).min(), lit.iter().map(|p| p.0).max());
-        let (y0, y1) = (lit.iter().map(|p| p.1).min(), lit.iter().map(|p| p.1).max());
-        // 'I' starts at column 1 of its glyph; 'T' fills its top row to column 4.
-        assert_eq!((x0, x1), (Some(2 + 2), Some(2 + 21)));
-        assert_eq!((y0, y1), (Some(3), Some(3 + 13)));
-        // The 'I' glyph is 3 wide in its top row: 6 image pixels at scale 2.
-        assert_eq!(lit.iter().filter(|p| p.1 == 3 && p.0 < 12).count(), 6);
+        let mut img = RgbImage::new(60, 30);
+        draw_text(&mut img, 2, 3, "Ig", 2, [255, 0, 0]);
+        assert_eq!(text_width("Ig", 2), 24);
+        assert_eq!(text_height(2), 20);
+        let px = lit(&img, [255, 0, 0]);
+        let (x0, x1) = (
+            px.iter().map(|p| p.0).min().unwrap(),
+            px.iter().map(|p| p.0).max().unwrap(),
+        );
+        let (y0, y1) = (
+            px.iter().map(|p| p.1).min().unwrap(),
+            px.iter().map(|p| p.1).max().unwrap(),
+        );
+        // Inside the measured box, and filling most of it.
+        assert!(
+            x0 >= 2 && x1 < 2 + 24 && y0 >= 3 && y1 < 3 + 20,
+            "{x0} {x1} {y0} {y1}"
+        );
+        assert!(x1 - x0 >= 14 && y1 - y0 >= 14, "{x0} {x1} {y0} {y1}");
+        // Every lit square is a whole 2×2 block.
+        assert_eq!(px.len() % 4, 0);
     }
 }

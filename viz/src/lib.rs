@@ -7,7 +7,7 @@
 //!   outlined, and generated robot images of queried configurations (or of samples along a
 //!   planned path) outlined with their intersections red;
 //! * [`montage`]: every camera in one picture under a header written with the built-in
-//!   bitmap [`font`] (no system fonts);
+//!   [`font`] (embedded-graphics' 6×10 monospace, no system fonts);
 //! * [`coverage_view`]: top and side views of a camera [`Coverage`](argus_checker::Coverage);
 //! * [`plot`]: joint positions and velocities of a trajectory (SVG, plotters);
 //! * [`run_plot`]: a run's timeline, latency histogram and ground-truth distance (SVG);
@@ -19,11 +19,11 @@
 //! ```
 //! use argus_viz::{draw, font, montage};
 //! let tile = image::RgbImage::from_pixel(64, 48, image::Rgb(draw::OBSTACLE));
-//! let header = vec![montage::line("FREE, CASE A", draw::FREE)];
-//! let tiles = vec![("CAM0".to_string(), tile.clone()), ("CAM1".to_string(), tile)];
+//! let header = vec![montage::line("free, case a", draw::FREE)];
+//! let tiles = vec![("cam0".to_string(), tile.clone()), ("cam1".to_string(), tile)];
 //! let m = montage::montage(&header, &tiles);
 //! assert_eq!(m.dimensions(), montage::montage_size(&header, &tiles));
-//! assert_eq!(font::text_width("CASE A", 1), 35);
+//! assert_eq!(font::text_width("case a", 1), 36);
 //! ```
 #![warn(missing_docs)]
 

@@ -16,8 +16,8 @@ use crate::font::{draw_text, text_width};
 pub const MARGIN: u32 = 8;
 /// Font scale of the header and captions.
 pub const SCALE: u32 = 2;
-/// Height of one text line.
-pub const LINE: u32 = 18;
+/// Height of one text line (the font's 10 rows at [`SCALE`], and 4 px of leading).
+pub const LINE: u32 = crate::font::LINE * SCALE + 4;
 
 /// A line of text in coloured pieces.
 pub type Line = Vec<(String, [u8; 3])>;
@@ -99,7 +99,7 @@ mod tests {
         let tiles: Vec<(String, RgbImage)> = (0..3)
             .map(|k| {
                 (
-                    format!("CAM{k}"),
+                    format!("cam{k}"),
                     RgbImage::from_pixel(30, 20, image::Rgb([k as u8 * 50 + 10, 0, 0])),
                 )
             })
@@ -108,17 +108,17 @@ mod tests {
         assert_eq!(grid(3), (2, 2));
         assert_eq!(grid(4), (2, 2));
         assert_eq!(grid(5), (3, 2));
-        // Width: the header line (7 chars: 41 · 2 = 82 px + 16) beats the grid (8 + 2 · 38).
+        // Width: the header line (7 chars: 42 · 2 = 84 px + 16) beats the grid (8 + 2 · 38).
         assert_eq!(
             montage_size(&header, &tiles),
-            (98, 16 + 18 + 2 * (18 + 20 + 8))
+            (100, 16 + 24 + 2 * (24 + 20 + 8))
         );
         let m = montage(&header, &tiles);
-        assert_eq!(m.dimensions(), (98, 126));
+        assert_eq!(m.dimensions(), (100, 144));
         for k in 0..3 {
             let (x, y) = tile_origin(&header, &tiles, k);
             assert_eq!(m.get_pixel(x + 5, y + 5).0, [k as u8 * 50 + 10, 0, 0]);
         }
-        assert_eq!(tile_origin(&header, &tiles, 1), (8 + 38, 16 + 18 + 18));
+        assert_eq!(tile_origin(&header, &tiles, 1), (8 + 38, 16 + 24 + 24));
     }
 }

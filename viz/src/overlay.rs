@@ -1,12 +1,13 @@
 //! Per-camera pictures in the style of the paper's Figure 3: the current (rectified) frame
 //! dimmed, obstacle pixels O blue, pseudo-obstacle pixels P orange, pixels the camera cannot
 //! vouch for dark purple, the current robot image R outlined white, and generated robot images
-//! T of queried configurations outlined (green when free, magenta in collision) with their
+//! T of queried configurations outlined (green when free, magenta in collision) and numbered
+//! (`#1`, `#2`, … as in the header), with their
 //! intersections T ∩ (O ∪ P ∪ unseen) red, drawn last. Under the θ-hull, the hull's image
 //! (teal) takes the place of P, and intersections are those of T with it (the verdict itself
 //! is decided in 3-D).
 
-use argus_checker::mask::Mask;
+use argus_checker::mask::{Mask, PixelRect};
 use argus_checker::{Checker, Scene, Verdict};
 use image::RgbImage;
 
@@ -15,6 +16,7 @@ use crate::draw::{
     outline,
 };
 use crate::error::{Result, VizError};
+use crate::font::{draw_text, text_height};
 
 /// The colour a configuration's outline gets.
 pub fn verdict_color(v: &Verdict) -> [u8; 3] {
@@ -92,14 +94,43 @@ pub fn check_overlay(
     configs: &[(Vec<f64>, Verdict)],
 ) -> Result<RgbImage> {
     let mut img = scene_layers(checker, scene, cam, raw)?;
+    let untouched = dim(&checker.rectify(cam, raw)?);
     let mut all_hits = Mask::new(img.width(), img.height());
-    for (q, v) in configs {
+    let mut labels = Vec::with_capacity(configs.len());
+    for (k, (q, v)) in configs.iter().enumerate() {
         let (t, hits) = robot_image_and_hits(checker, scene, cam, q)?;
         fill(&mut img, &outline(&t), verdict_color(v));
         all_hits.or_assign(&hits);
+        if let Some(b) = t.bbox() {
+            labels.push((k, b, verdict_color(v)));
+        }
     }
     fill(&mut img, &all_hits, INTERSECTION);
+    // Each outline numbered as in the header (#1, #2, …) above its top-left corner, drawn
+    // only on the plain frame: a label never covers a mask pixel.
+    for (k, b, color) in labels {
+        let (x, y) = label_origin(&b);
+        let mut text = RgbImage::new(img.width(), img.height());
+        draw_text(&mut text, x, y, &label(k), 1, [255, 255, 255]);
+        for (px, py, p) in text.enumerate_pixels() {
+            if p.0 != [0, 0, 0] && img.get_pixel(px, py) == untouched.get_pixel(px, py) {
+                img.put_pixel(px, py, image::Rgb(color));
+            }
+        }
+    }
     Ok(img)
+}
+
+/// The label of the `k`-th (0-based) checked configuration: `#1`, `#2`, …
+pub fn label(k: usize) -> String {
+    format!("#{}", k + 1)
+}
+
+/// Where (top-left, font scale 1) the label of a configuration whose robot image has the
+/// bounding box `b` is drawn: just above the box's top-left corner.
+pub fn label_origin(b: &PixelRect) -> (i64, i64) {
+    let y = i64::from(b.y0) - i64::from(text_height(1)) - 1;
+    (i64::from(b.x0), y.max(0))
 }
 
 /// Colour of sample `k` of `n` along a path: green at the start to yellow at the goal.
