@@ -125,9 +125,10 @@ fn the_path_is_drawn_into_every_camera_and_the_trajectory_plotted() {
     }
     assert!(checked > 1000, "{checked}");
     let m = png(&out.join("montage.png"));
-    // 2x2 tiles of 640x480 under five header lines (title, legend, status, start, goal).
+    // 2x2 tiles of 640x480 under six header lines (title, two legend lines, status, start,
+    // goal).
     let line = argus_viz::montage::LINE;
-    assert_eq!(m.height(), 2 * 8 + 5 * line + 2 * (line + 480 + 8));
+    assert_eq!(m.height(), 2 * 8 + 6 * line + 2 * (line + 480 + 8));
     assert_eq!(m.width(), 8 + 2 * (640 + 8));
     let svg = std::fs::read_to_string(out.join("trajectory.svg")).unwrap();
     assert!(svg.starts_with("<svg"));

@@ -20,17 +20,21 @@ use super::run::percentile;
 /// first and the last).
 pub const SNAPSHOT_CHANGES: usize = 10;
 
-fn legend() -> Line {
-    vec![
-        ("blue obstacle O  ".into(), OBSTACLE),
-        ("orange pseudo P  ".into(), PSEUDO),
-        ("purple unseen  ".into(), UNSEEN_TEXT),
-        ("white robot  ".into(), CURRENT_ROBOT),
-        ("green-yellow path ahead  ".into(), FREE),
-        (
-            "red hit (a collision needs O in >= C - theta cameras)".into(),
-            INTERSECTION,
-        ),
+fn legend() -> [Line; 2] {
+    [
+        vec![
+            ("blue obstacle O  ".into(), OBSTACLE),
+            ("orange pseudo P  ".into(), PSEUDO),
+            ("purple unseen  ".into(), UNSEEN_TEXT),
+            ("white robot".into(), CURRENT_ROBOT),
+        ],
+        vec![
+            ("green-yellow path ahead  ".into(), FREE),
+            (
+                "red hit (a collision needs O in >= C - theta cameras)".into(),
+                INTERSECTION,
+            ),
+        ],
     ]
 }
 
@@ -74,19 +78,17 @@ fn snapshot(loaded: &LoadedScenario, log: &RunLog, kf: &KeptFrame) -> Result<Rgb
         };
         tiles.push((caption, img));
     }
-    let mut header = vec![
-        line(
-            format!(
-                "{}  frame {}  t {:.3} s  {}",
-                loaded.scenario.name,
-                kf.frame,
-                kf.t,
-                kf.action.as_str()
-            ),
-            action_color(kf.action.as_str()),
+    let mut header = vec![line(
+        format!(
+            "{}  frame {}  t {:.3} s  {}",
+            loaded.scenario.name,
+            kf.frame,
+            kf.t,
+            kf.action.as_str()
         ),
-        legend(),
-    ];
+        action_color(kf.action.as_str()),
+    )];
+    header.extend(legend());
     if let Some(e) = event {
         let mut info = format!("latency {:.1} ms", e.report.latency_s() * 1e3);
         if let Some(d) = e.truth_distance {

@@ -23,27 +23,29 @@ pub fn file_stem(name: &str) -> String {
         .collect()
 }
 
-/// The colour legend line of the overlays (`hull`: the θ-hull's image instead of P).
-fn legend(path: bool, hull: bool) -> Line {
-    let mut l = vec![("blue obstacle O  ".to_string(), OBSTACLE)];
+/// The colour legend of the overlays, two lines: the scene's layers, then what the queried
+/// configurations are drawn with (`hull`: the θ-hull's image instead of P).
+fn legend(path: bool, hull: bool) -> [Line; 2] {
+    let mut layers = vec![("blue obstacle O  ".to_string(), OBSTACLE)];
     if hull {
-        l.push(("teal theta-hull  ".to_string(), HULL));
+        layers.push(("teal theta-hull  ".to_string(), HULL));
     } else {
-        l.push(("orange pseudo-obstacle P  ".to_string(), PSEUDO));
+        layers.push(("orange pseudo-obstacle P  ".to_string(), PSEUDO));
     }
-    l.push(("purple unseen  ".to_string(), UNSEEN_TEXT));
-    l.push(("white current robot  ".to_string(), CURRENT_ROBOT));
+    layers.push(("purple unseen  ".to_string(), UNSEEN_TEXT));
+    layers.push(("white current robot".to_string(), CURRENT_ROBOT));
+    let mut queried = Vec::new();
     if path {
-        l.push(("green start to yellow goal  ".into(), FREE));
+        queried.push(("green start to yellow goal  ".to_string(), FREE));
     } else {
-        l.push(("green free  ".into(), FREE));
-        l.push(("magenta collision  ".into(), COLLISION));
+        queried.push(("green free  ".to_string(), FREE));
+        queried.push(("magenta collision  ".to_string(), COLLISION));
     }
-    l.push((
-        "red hit (a collision needs O in >= C - theta cameras)".into(),
+    queried.push((
+        "red hit (a collision needs O in >= C - theta cameras)".to_string(),
         INTERSECTION,
     ));
-    l
+    [layers, queried]
 }
 
 fn fmt_q(q: &[f64]) -> String {
@@ -137,7 +139,8 @@ pub fn write_check(
         out.write_png(&format!("{}.png", file_stem(cam.name())), &img)?;
         tiles.push((cam.name().to_string(), img));
     }
-    let mut header = vec![title(loaded, "check"), legend(false, scene.hull.is_some())];
+    let mut header = vec![title(loaded, "check")];
+    header.extend(legend(false, scene.hull.is_some()));
     header.extend(
         checked
             .iter()
@@ -167,7 +170,8 @@ pub fn write_plan(
         out.write_png(&format!("{}.png", file_stem(cam.name())), &img)?;
         tiles.push((cam.name().to_string(), img));
     }
-    let mut header = vec![title(loaded, "plan"), legend(true, scene.hull.is_some())];
+    let mut header = vec![title(loaded, "plan")];
+    header.extend(legend(true, scene.hull.is_some()));
     let mut info = format!("status {}  {} waypoints", status, path.len());
     if let Some(t) = traj {
         info.push_str(&format!("  duration {:.2} s", t.duration_s));
