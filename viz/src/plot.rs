@@ -10,6 +10,9 @@ use crate::error::{Result, VizError};
 /// Size of the SVG, pixels.
 pub const PLOT_SIZE: (u32, u32) = (960, 640);
 
+/// Width (pixels) of the key column right of each chart.
+const KEY_WIDTH: u32 = 170;
+
 fn plot_err(what: &str) -> impl Fn(String) -> VizError + '_ {
     move |message| VizError::Plot {
         what: what.into(),
@@ -29,7 +32,7 @@ fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 }
 
 /// The SVG text of two stacked charts: positions (rad or m) and velocities over time, one line
-/// per joint, labelled with `joint_names`.
+/// per joint, labelled with `joint_names` in a key beside each chart (never over a curve).
 pub fn trajectory_svg(traj: &Trajectory, joint_names: &[&str]) -> Result<String> {
     let mut svg = String::new();
     {
@@ -39,11 +42,13 @@ pub fn trajectory_svg(traj: &Trajectory, joint_names: &[&str]) -> Result<String>
         let (top, bottom) = root.split_vertically(PLOT_SIZE.1 / 2);
         let duration = traj.duration_s.max(1e-6);
         for (area, title, unit, data) in [
-            (&top, "joint positions", "q", &traj.q),
-            (&bottom, "joint velocities", "qd", &traj.qd),
+            (&top, "joint positions", "q [rad or m]", &traj.q),
+            (&bottom, "joint velocities", "qd [rad/s or m/s]", &traj.qd),
         ] {
+            // The key has its own column to the right: it never covers a curve.
+            let (plot, key) = area.split_horizontally(PLOT_SIZE.0 - KEY_WIDTH);
             let yr = range(data.iter().flatten().copied());
-            let mut chart = ChartBuilder::on(area)
+            let mut chart = ChartBuilder::on(&plot)
                 .caption(title, ("sans-serif", 18))
                 .margin(12)
                 .x_label_area_size(32)
@@ -66,18 +71,16 @@ pub fn trajectory_svg(traj: &Trajectory, joint_names: &[&str]) -> Result<String>
                         traj.t.iter().zip(data).map(|(t, q)| (*t, q[j])),
                         color.stroke_width(2),
                     ))
-                    .map_err(|x| e(x.to_string()))?
-                    .label(name)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                    });
-            }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
+                    .map_err(|x| e(x.to_string()))?;
+                let y = 44 + 20 * j as i32;
+                key.draw(&PathElement::new(
+                    vec![(4, y), (22, y)],
+                    color.stroke_width(2),
+                ))
                 .map_err(|x| e(x.to_string()))?;
+                key.draw(&Text::new(name, (28, y - 7), ("sans-serif", 13)))
+                    .map_err(|x| e(x.to_string()))?;
+            }
         }
         root.present().map_err(|x| e(x.to_string()))?;
     }
@@ -112,8 +115,54 @@ mod tests {
             "shoulder",
             "elbow",
             "t [s]",
+            "q [rad or m]",
+            "qd [rad/s or m/s]",
         ] {
             assert!(svg.contains(label), "{label}");
+        }
+        // The curves stay left of the key column, the key's marks and names right of it.
+        let edge = (PLOT_SIZE.0 - KEY_WIDTH) as f64;
+        let xs = |points: &str| -> Vec<f64> {
+            points
+                .split_whitespace()
+                .filter_map(|p| p.split(',').next()?.parse().ok())
+                .collect()
+        };
+        let (mut curves, mut marks) = (0, 0);
+        for el in svg.split("<polyline").skip(1) {
+            if !el.contains("stroke-width=\"2\"") {
+                continue;
+            }
+            let points = el
+                .split("points=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap();
+            let x = xs(points);
+            if x.len() > 2 {
+                curves += 1;
+                assert!(x.iter().all(|&v| v < edge), "a curve enters the key");
+            } else {
+                marks += 1;
+                assert!(x.iter().all(|&v| v >= edge), "a key mark over the chart");
+            }
+        }
+        assert_eq!((curves, marks), (4, 4));
+        for el in svg.split("<text").skip(1) {
+            if el.contains("shoulder") || el.contains("elbow") {
+                let x: f64 = el
+                    .split("x=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                assert!(x >= edge, "a joint name over the chart");
+            }
         }
     }
 }
