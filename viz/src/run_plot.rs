@@ -74,8 +74,11 @@ fn time_range(frames: &[FrameSample]) -> std::ops::Range<f64> {
     t0..t1.max(t0 + p)
 }
 
-/// The timeline: latency per frame set as bars coloured by action (with a legend of the
-/// actions that occur) above one strip per camera, red where its frame was unhealthy.
+/// Width (pixels) of the timeline's key column.
+const KEY_WIDTH: u32 = 120;
+
+/// The timeline: latency per frame set as bars coloured by action (with a key of the actions
+/// that occur in a column of its own, never over a bar) above one strip per camera, red where its frame was unhealthy.
 pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> {
     let e = err("timeline");
     let strip = 22u32;
@@ -88,7 +91,9 @@ pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> 
         let p = period(frames);
         let tr = time_range(frames);
         let max_ms = frames.iter().map(|f| f.latency_s * 1e3).fold(1.0, f64::max);
-        let mut chart = ChartBuilder::on(&top)
+        // The key has its own column to the right: it never covers a bar.
+        let (plot, key) = top.split_horizontally(RUN_PLOT_WIDTH - KEY_WIDTH);
+        let mut chart = ChartBuilder::on(&plot)
             .caption(
                 "latency per frame set, coloured by action",
                 ("sans-serif", 18),
@@ -104,6 +109,7 @@ pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> 
             .y_desc("latency [ms]")
             .draw()
             .map_err(|x| e(x.to_string()))?;
+        let mut row = 0;
         for action in ACTIONS {
             if !frames.iter().any(|f| f.action == action) {
                 continue;
@@ -113,21 +119,19 @@ pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> 
                 .draw_series(frames.iter().filter(|f| f.action == action).map(|f| {
                     Rectangle::new([(f.t, 0.0), (f.t + p * 0.9, f.latency_s * 1e3)], c.filled())
                 }))
-                .map_err(|x| e(x.to_string()))?
-                .label(action)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
+                .map_err(|x| e(x.to_string()))?;
+            let y = 44 + 20 * row;
+            key.draw(&Rectangle::new([(4, y - 5), (16, y + 5)], c.filled()))
+                .map_err(|x| e(x.to_string()))?;
+            key.draw(&Text::new(action, (22, y - 7), ("sans-serif", 13)))
+                .map_err(|x| e(x.to_string()))?;
+            row += 1;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|x| e(x.to_string()))?;
         // Camera health strips, aligned with the chart's plotting area.
         let n = cameras.len().max(1) as f64;
         let mut strips = ChartBuilder::on(&bottom)
             .margin_left(12)
-            .margin_right(12)
+            .margin_right(12 + KEY_WIDTH)
             .y_label_area_size(56)
             .build_cartesian_2d(tr, 0.0..n)
             .map_err(|x| e(x.to_string()))?;
@@ -294,8 +298,31 @@ mod tests {
         assert_eq!(svg.matches(red).count(), 6, "red strips");
         let [r, g, b] = action_color("stopped");
         let stopped = format!("fill=\"#{r:02X}{g:02X}{b:02X}\"");
-        // Six bars and the legend mark.
+        // Six bars and the key mark: the bars left of the key column, the mark in it.
         assert_eq!(svg.matches(&stopped).count(), 7);
+        let edge = (RUN_PLOT_WIDTH - KEY_WIDTH) as f64;
+        let (mut bars, mut marks) = (0, 0);
+        for el in svg.split("<rect").skip(1).filter(|el| {
+            el.split('>')
+                .next()
+                .is_some_and(|tag| tag.contains(&stopped))
+        }) {
+            let x: f64 = el
+                .split("x=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap();
+            if x >= edge {
+                marks += 1;
+            } else {
+                bars += 1;
+            }
+        }
+        assert_eq!((bars, marks), (6, 1));
         for s in ["kept", "stopped", "cam0", "cam1", "latency [ms]"] {
             assert!(svg.contains(s), "{s}");
         }
