@@ -109,9 +109,17 @@ fn overlays_put_each_label_where_the_masks_say() {
             orange += 1;
         }
         // Outlines: green for the free configuration, magenta for the collision (off the red).
+        // (The current robot's outline shows through as white dashes where they meet.)
+        let mut dashes = outline(&sc.robot);
+        for (x, y) in ones(&dashes.clone()) {
+            if !overlay::is_dash(x, y) {
+                dashes.set(x, y, false);
+            }
+        }
         for (m, color) in t.iter().zip([draw::FREE, draw::COLLISION]) {
             let mut o = outline(m);
             o.and_not_assign(&hits);
+            o.and_not_assign(&dashes);
             for other in t.iter().filter(|x| *x != m) {
                 o.and_not_assign(&outline(other));
             }
@@ -254,5 +262,44 @@ fn an_unwritable_viz_folder_is_one_error_and_leaves_nothing() {
             entries(dir.path()),
             ["planar.urdf", "scenario.toml", "taken"]
         );
+    }
+}
+
+#[test]
+fn a_checked_configuration_at_the_current_one_leaves_the_current_outline_visible() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let out = dir.path().join("viz");
+    let o = argus(
+        &[
+            "check",
+            path.to_str().unwrap(),
+            "--config",
+            "0,0,0",
+            "--viz",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let scene = loaded.scene().unwrap();
+    for (k, cam) in loaded.checker.cameras().iter().enumerate() {
+        let img = png(&out.join(format!("{}.png", cam.name())));
+        let t = outline(&loaded.checker.robot_image(k, &[0.0, 0.0, 0.0]).unwrap());
+        let r = outline(&scene.cameras[k].robot);
+        let (mut white, mut green) = (0, 0);
+        for (x, y) in ones(&r) {
+            if !t.get(x, y) {
+                continue;
+            }
+            let p = img.get_pixel(x, y).0;
+            if overlay::is_dash(x, y) {
+                white += usize::from(p == draw::CURRENT_ROBOT);
+            } else {
+                green += usize::from(p == draw::FREE);
+            }
+        }
+        // Where the two outlines run together, both show: white dashes between green.
+        assert!(white > 20 && green > 20, "{}: {white} {green}", cam.name());
     }
 }

@@ -106,6 +106,14 @@ pub fn check_overlay(
         }
     }
     fill(&mut img, &all_hits, INTERSECTION);
+    // Where an outline runs along the current robot's (a configuration at or near the
+    // current one), the current robot's shows through as white dashes.
+    let current = outline(&scene_camera(checker, scene, cam)?.robot);
+    for (x, y) in current.iter_ones() {
+        if is_dash(x, y) && !all_hits.get(x, y) && x < img.width() && y < img.height() {
+            img.put_pixel(x, y, image::Rgb(CURRENT_ROBOT));
+        }
+    }
     // Each outline numbered as in the header (#1, #2, …) above its top-left corner, drawn
     // only on the plain frame: a label never covers a mask pixel.
     for (k, b, color) in labels {
@@ -119,6 +127,12 @@ pub fn check_overlay(
         }
     }
     Ok(img)
+}
+
+/// Whether pixel `(x, y)` of the current robot's outline is redrawn white over the checked
+/// configurations' outlines (every other pair of pixels along a diagonal pattern).
+pub fn is_dash(x: u32, y: u32) -> bool {
+    (x + y) % 4 < 2
 }
 
 /// The label of the `k`-th (0-based) checked configuration: `#1`, `#2`, …
