@@ -47,14 +47,27 @@ fn progress(args: &ScenariosArgs, total: usize) -> indicatif::ProgressBar {
     bar
 }
 
-/// The default library folder.
-fn default_dir() -> PathBuf {
-    let here = PathBuf::from("scenarios/library");
-    if here.is_dir() {
-        here
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library")
+/// The default library folder: `scenarios/library` here, else the source tree's this binary
+/// was built from; when neither exists (a binary installed from a package), an error saying
+/// to give the folder.
+fn default_dir() -> Result<PathBuf> {
+    library_in(
+        Path::new("scenarios/library"),
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library"),
+    )
+}
+
+fn library_in(here: &Path, built_from: &Path) -> Result<PathBuf> {
+    for dir in [here, built_from] {
+        if dir.is_dir() {
+            return Ok(dir.to_path_buf());
+        }
     }
+    anyhow::bail!(
+        "no scenario library in {} or {}: give the library folder (scenarios/library of the argus source repository) as DIR",
+        here.display(),
+        built_from.display()
+    )
 }
 
 /// Subfolders of `dir` holding a `scenario.toml` (not `robots/`), sorted by name.
@@ -80,7 +93,10 @@ fn scenario_files(dir: &Path, filter: Option<&str>) -> Result<Vec<(String, PathB
 
 /// Runs the command: exit 1 on any false negative or failed expectation, else 0.
 pub fn run(args: ScenariosArgs) -> Result<ExitCode> {
-    let dir = args.dir.clone().unwrap_or_else(default_dir);
+    let dir = match &args.dir {
+        Some(d) => d.clone(),
+        None => default_dir()?,
+    };
     let files = scenario_files(&dir, args.filter.as_deref())?;
     if files.is_empty() {
         match args.filter.as_deref() {
@@ -192,5 +208,25 @@ fn plan_cell(r: &ScenarioReport) -> String {
             format!("found, {} hits in {} q", p.collisions, p.validated_samples)
         }
         Some(p) => format!("{} (want {})", p.status, p.expected),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_library_is_found_here_then_where_built_else_named_in_the_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let (here, built) = (dir.path().join("here"), dir.path().join("built"));
+        let e = library_in(&here, &built).unwrap_err().to_string();
+        assert!(
+            e.contains("no scenario library") && e.contains("as DIR"),
+            "{e}"
+        );
+        std::fs::create_dir(&built).unwrap();
+        assert_eq!(library_in(&here, &built).unwrap(), built);
+        std::fs::create_dir(&here).unwrap();
+        assert_eq!(library_in(&here, &built).unwrap(), here);
     }
 }
