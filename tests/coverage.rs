@@ -128,8 +128,8 @@ fn views_paint_what_the_coverage_says() {
     let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).unwrap();
     let cov = Coverage::compute(&cams, &ws, 0, 0.1, &[]).unwrap();
     for (file, view, size) in [
-        ("coverage_top.png", View::Top, (568, 34 + 30 * 16 + 60)),
-        ("coverage_side.png", View::Side, (580, 34 + 12 * 16 + 60)),
+        ("coverage_top.png", View::Top, (568, 34 + 30 * 16 + 72)),
+        ("coverage_side.png", View::Side, (580, 34 + 12 * 16 + 72)),
     ] {
         let img = image::open(out.join(file)).unwrap().to_rgb8();
         assert_eq!(img.dimensions(), size, "{file}");
@@ -200,4 +200,78 @@ fn an_unwritable_coverage_folder_is_one_error_and_leaves_nothing() {
     );
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--voxel"), "{}", stderr(&o));
+}
+
+/// The columns that meet a static box are outlined where they border columns that do not;
+/// the columns that meet it are exactly those whose voxels overlap the box (to a voxel).
+#[test]
+fn views_outline_static_objects() {
+    use argus_checker::geometry::{PlacedShape, Shape};
+    use argus_viz::coverage_view::{STATIC_EDGE, column_meets_static, coverage_view};
+    use nalgebra::{Isometry3, Vector3};
+    let (_dir, path) = write_scenario(&turned());
+    let (scenario, sdir) = argus_scenarios::load_scenario_file(&path).unwrap();
+    let cams: Vec<_> = scenario
+        .camera
+        .iter()
+        .enumerate()
+        .map(|(k, c)| argus_scenarios::load::load_camera(&scenario, k, c, &path, &sdir).unwrap())
+        .collect();
+    let w = &scenario.workspace;
+    let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).unwrap();
+    // A 0.3 × 0.2 × 0.2 m box near the middle of the box's floor.
+    let centre = (ws.min.coords + ws.max.coords) / 2.0;
+    let boxed = PlacedShape {
+        shape: Shape::Box {
+            size: Vector3::new(0.3, 0.2, 0.2),
+        },
+        origin: Isometry3::translation(centre.x, centre.y, ws.min.z + 0.1),
+    };
+    let cov = Coverage::compute(&cams, &ws, 0, 0.1, std::slice::from_ref(&boxed)).unwrap();
+    let (img, layout) = coverage_view(&cov, View::Top);
+    let (mut inside, mut edges) = (0, 0);
+    for a in 0..layout.na {
+        for b in 0..layout.nb {
+            // Voxel columns overlapping the box's footprint meet it; those a voxel away do not.
+            let lo = cov.origin.x + a as f64 * cov.cell.x;
+            let ylo = cov.origin.y + b as f64 * cov.cell.y;
+            let overlaps = lo < centre.x + 0.15 - 1e-9
+                && lo + cov.cell.x > centre.x - 0.15 + 1e-9
+                && ylo < centre.y + 0.1 - 1e-9
+                && ylo + cov.cell.y > centre.y - 0.1 + 1e-9;
+            let far = lo > centre.x + 0.15 + 1e-9
+                || lo + cov.cell.x < centre.x - 0.15 - 1e-9
+                || ylo > centre.y + 0.1 + 1e-9
+                || ylo + cov.cell.y < centre.y - 0.1 - 1e-9;
+            let meets = column_meets_static(&cov, View::Top, a, b);
+            if overlaps {
+                assert!(meets, "cell ({a}, {b}) overlaps the box");
+            }
+            if far {
+                assert!(!meets, "cell ({a}, {b}) is away from the box");
+            }
+            let (x, y) = layout.cell_origin(a, b);
+            let mid = y + layout.cell / 2;
+            if meets {
+                inside += 1;
+                // The left edge is outlined where the left neighbour does not meet the box.
+                let left = a > 0 && column_meets_static(&cov, View::Top, a - 1, b);
+                if !left {
+                    assert_eq!(img.get_pixel(x, mid).0, STATIC_EDGE, "cell ({a}, {b})");
+                    edges += 1;
+                }
+            } else {
+                // A cell that does not meet the box carries no outline.
+                for dy in 0..layout.cell {
+                    for dx in 0..layout.cell {
+                        assert_ne!(img.get_pixel(x + dx, y + dy).0, STATIC_EDGE);
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        inside >= 6 && edges >= 2,
+        "{inside} cells, {edges} left edges"
+    );
 }

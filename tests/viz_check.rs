@@ -184,15 +184,19 @@ fn overlays_put_each_label_where_the_masks_say() {
     }
     assert!(background > 100_000, "{background}");
 
-    // The montage: two 320x240 tiles side by side under 5 header lines (title, two legend
-    // lines, two verdicts), each tile exactly the camera's picture.
+    // The montage: two 320x240 tiles side by side under at least 5 header lines (title, two
+    // legend lines, two verdicts; long ones wrapped to the grid's width), each tile exactly
+    // the camera's picture.
     let m = png(&out.join("montage.png"));
     let line = argus_viz::montage::LINE;
-    assert_eq!(m.height(), 2 * 8 + 5 * line + (line + 240 + 8));
+    let header = m.height() - 2 * 8 - (line + 240 + 8);
+    assert_eq!(header % line, 0, "{}", m.height());
+    let lines = header / line;
+    assert!(lines >= 5, "{lines} header lines");
     assert!(m.width() >= 8 + 2 * (320 + 8), "{}", m.width());
     for (k, name) in ["cam0", "cam1"].iter().enumerate() {
         let tile = png(&out.join(format!("{name}.png")));
-        let (x0, y0) = (8 + k as u32 * (320 + 8), 2 * 8 + 5 * line + line);
+        let (x0, y0) = (8 + k as u32 * (320 + 8), 2 * 8 + lines * line + line);
         for (x, y, p) in tile.enumerate_pixels() {
             assert_eq!(m.get_pixel(x0 + x, y0 + y), p, "{name} tile at ({x}, {y})");
         }
@@ -204,9 +208,15 @@ fn overlays_put_each_label_where_the_masks_say() {
             .filter(|&(x, y)| m.get_pixel(x, y).0 == color)
             .count()
     };
-    assert!(count(8 + 3 * line, draw::FREE) > 100);
-    assert!(count(8 + 4 * line, draw::COLLISION) > 100);
-    assert_eq!(count(8 + 3 * line, draw::COLLISION), 0);
+    // A verdict line is in one colour: some line is free only, some collision only (the
+    // legend's line names both colours).
+    let rows = |a: [u8; 3], b: [u8; 3]| {
+        (0..lines)
+            .filter(|&n| count(8 + n * line, a) > 100 && count(8 + n * line, b) == 0)
+            .count()
+    };
+    assert!(rows(draw::FREE, draw::COLLISION) >= 1);
+    assert!(rows(draw::COLLISION, draw::FREE) >= 1);
 }
 
 #[test]
@@ -229,11 +239,13 @@ fn viz_into_an_existing_folder_keeps_its_files() {
         entries(&out),
         ["cam0.png", "cam1.png", "montage.png", "notes.txt"]
     );
-    // [[check]] entries: title, two legend lines and four verdict lines.
-    assert_eq!(
-        png(&out.join("montage.png")).height(),
-        2 * 8 + 7 * argus_viz::montage::LINE + (argus_viz::montage::LINE + 240 + 8)
-    );
+    // [[check]] entries: title, two legend lines and four verdict lines (long lines wrapped
+    // to the grid's width).
+    let line = argus_viz::montage::LINE;
+    let h = png(&out.join("montage.png")).height();
+    let header = h - 2 * 8 - (line + 240 + 8);
+    assert_eq!(header % line, 0, "{h}");
+    assert!(header / line >= 7, "{h}");
 }
 
 #[test]

@@ -69,6 +69,7 @@ pub struct Coverage {
     pub cameras: Vec<CameraCoverage>,
     seen: Vec<u64>,
     solid: Vec<bool>,
+    statics: Vec<bool>,
 }
 
 impl Coverage {
@@ -150,7 +151,9 @@ impl Coverage {
             cameras: Vec::with_capacity(cameras.len()),
             seen: vec![0; total],
             solid: vec![false; total],
+            statics: vec![false; total],
         };
+        let half = cell / 2.0;
         let steps = total * (cameras.len() + 1);
         let mut tick = |done: usize| {
             if done % Self::PROGRESS_STEP == 0 || done == steps {
@@ -160,6 +163,7 @@ impl Coverage {
         for idx in 0..total {
             let p = cov.centre_of(idx);
             cov.solid[idx] = statics.is_solid(&p);
+            cov.statics[idx] = cov.solid[idx] || statics.may_meet_box(&p, &half);
             tick(idx + 1);
         }
         let open = cov.solid.iter().filter(|s| !**s).count().max(1);
@@ -257,6 +261,13 @@ impl Coverage {
     /// Whether voxel `idx`'s centre lies inside static geometry.
     pub fn is_solid(&self, idx: usize) -> bool {
         self.solid[idx]
+    }
+
+    /// Whether voxel `idx` may meet a static object (its convex container; for pictures that
+    /// outline the objects: a voxel that does is always marked, one near an object's edge may
+    /// be too).
+    pub fn meets_static(&self, idx: usize) -> bool {
+        self.statics[idx]
     }
 
     /// Whether camera `cam` sees voxel `idx`'s centre.

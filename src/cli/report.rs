@@ -7,8 +7,9 @@ use anyhow::Result;
 use argus_planner::replan::Action;
 use argus_scenarios::LoadedScenario;
 use argus_scenarios::run::{KeptFrame, RunLog};
-use argus_viz::draw::{CURRENT_ROBOT, FREE, INK, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN_TEXT};
-use argus_viz::montage::{Line, line, montage};
+use argus_viz::draw::INK;
+use argus_viz::legend::{Queried, legend};
+use argus_viz::montage::{line, montage};
 use argus_viz::report::{Figure, FrameRow, RunReport, html};
 use argus_viz::run_plot::{self, FrameSample, action_color};
 use argus_viz::{StagedDir, overlay};
@@ -19,24 +20,6 @@ use super::run::percentile;
 /// How many frame sets whose action or camera health changed get a snapshot (besides the
 /// first and the last).
 pub const SNAPSHOT_CHANGES: usize = 10;
-
-fn legend() -> [Line; 2] {
-    [
-        vec![
-            ("blue obstacle O  ".into(), OBSTACLE),
-            ("orange pseudo P  ".into(), PSEUDO),
-            ("purple unseen  ".into(), UNSEEN_TEXT),
-            ("white robot".into(), CURRENT_ROBOT),
-        ],
-        vec![
-            ("green-yellow path ahead  ".into(), FREE),
-            (
-                "red hit (a collision needs O in >= C - theta cameras)".into(),
-                INTERSECTION,
-            ),
-        ],
-    ]
-}
 
 /// The unhealthy cameras of frame set `frame` as `name: detail`.
 fn failures(log: &RunLog, frame: usize, cameras: &[String]) -> Vec<String> {
@@ -88,7 +71,11 @@ fn snapshot(loaded: &LoadedScenario, log: &RunLog, kf: &KeptFrame) -> Result<Rgb
         ),
         action_color(kf.action.as_str()),
     )];
-    header.extend(legend());
+    header.extend(legend(
+        &kf.scene,
+        event.map(|e| e.report.reach_m),
+        Queried::PathAhead,
+    ));
     if let Some(e) = event {
         let mut info = format!("latency {:.1} ms", e.report.latency_s() * 1e3);
         if let Some(d) = e.truth_distance {

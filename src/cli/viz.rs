@@ -4,9 +4,8 @@
 use anyhow::Result;
 use argus_checker::{Checker, Scene, Verdict};
 use argus_scenarios::LoadedScenario;
-use argus_viz::draw::{
-    COLLISION, CURRENT_ROBOT, FREE, HULL, INK, INTERSECTION, OBSTACLE, PSEUDO, UNSEEN_TEXT,
-};
+use argus_viz::draw::{FREE, INK};
+use argus_viz::legend::{Queried, legend};
 use argus_viz::montage::{Line, line, montage};
 use argus_viz::{StagedDir, overlay};
 
@@ -21,31 +20,6 @@ pub fn file_stem(name: &str) -> String {
             }
         })
         .collect()
-}
-
-/// The colour legend of the overlays, two lines: the scene's layers, then what the queried
-/// configurations are drawn with (`hull`: the θ-hull's image instead of P).
-fn legend(path: bool, hull: bool) -> [Line; 2] {
-    let mut layers = vec![("blue obstacle O  ".to_string(), OBSTACLE)];
-    if hull {
-        layers.push(("teal theta-hull  ".to_string(), HULL));
-    } else {
-        layers.push(("orange pseudo-obstacle P  ".to_string(), PSEUDO));
-    }
-    layers.push(("purple unseen  ".to_string(), UNSEEN_TEXT));
-    layers.push(("white current robot".to_string(), CURRENT_ROBOT));
-    let mut queried = Vec::new();
-    if path {
-        queried.push(("green start to yellow goal  ".to_string(), FREE));
-    } else {
-        queried.push(("green free  ".to_string(), FREE));
-        queried.push(("magenta collision  ".to_string(), COLLISION));
-    }
-    queried.push((
-        "red hit (a collision needs O in >= C - theta cameras)".to_string(),
-        INTERSECTION,
-    ));
-    [layers, queried]
 }
 
 fn fmt_q(q: &[f64]) -> String {
@@ -140,7 +114,7 @@ pub fn write_check(
         tiles.push((cam.name().to_string(), img));
     }
     let mut header = vec![title(loaded, "check")];
-    header.extend(legend(false, scene.hull.is_some()));
+    header.extend(legend(scene, None, Queried::Verdicts));
     header.extend(
         checked
             .iter()
@@ -171,7 +145,7 @@ pub fn write_plan(
         tiles.push((cam.name().to_string(), img));
     }
     let mut header = vec![title(loaded, "plan")];
-    header.extend(legend(true, scene.hull.is_some()));
+    header.extend(legend(scene, None, Queried::Path));
     let mut info = format!("status {}  {} waypoints", status, path.len());
     if let Some(t) = traj {
         info.push_str(&format!("  duration {:.2} s", t.duration_s));

@@ -5,6 +5,7 @@
 //! Colours: a failing column is red with light red diagonals, darker the fewer cameras see it
 //! (0 cameras darkest); a covered column goes from yellow (exactly C − θ cameras: the robot
 //! may hide nothing more) to green (all C cameras); a column of solid voxels only is grey.
+//! The columns that meet a static object are outlined light blue.
 //! Axes are in metres.
 
 use argus_checker::Coverage;
@@ -29,6 +30,8 @@ pub const FAIL: [u8; 3] = [110, 10, 10];
 pub const FAIL_HATCH: [u8; 3] = [255, 90, 90];
 /// A column of solid voxels only.
 pub const SOLID: [u8; 3] = [110, 110, 110];
+/// The outline of the columns that meet a static object.
+pub const STATIC_EDGE: [u8; 3] = [120, 220, 255];
 
 /// Where the cells of a view are drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,6 +98,56 @@ pub fn column_minimum(cov: &Coverage, view: View, a: usize, b: usize) -> Option<
         .min()
 }
 
+/// Per cell of the view: whether a voxel of the column may meet a static object.
+pub fn column_meets_static(cov: &Coverage, view: View, a: usize, b: usize) -> bool {
+    let n = match view {
+        View::Top => cov.dims[2],
+        View::Side => cov.dims[1],
+    };
+    (0..n).any(|c| {
+        cov.meets_static(match view {
+            View::Top => cov.index(a, b, c),
+            View::Side => cov.index(a, c, b),
+        })
+    })
+}
+
+/// Outlines, two pixels wide inside the cells, where a column meeting a static object borders
+/// one that does not (or the grid's edge).
+fn outline_statics(img: &mut RgbImage, cov: &Coverage, view: View, layout: &ViewLayout) {
+    let (na, nb) = (layout.na, layout.nb);
+    let inside = |a: isize, b: isize| {
+        a >= 0
+            && b >= 0
+            && (a as usize) < na
+            && (b as usize) < nb
+            && column_meets_static(cov, view, a as usize, b as usize)
+    };
+    let t = 2.min(layout.cell);
+    let c = layout.cell;
+    for a in 0..na {
+        for b in 0..nb {
+            let (ai, bi) = (a as isize, b as isize);
+            if !inside(ai, bi) {
+                continue;
+            }
+            let (x, y) = layout.cell_origin(a, b);
+            if !inside(ai - 1, bi) {
+                rect(img, x, y, t, c, STATIC_EDGE);
+            }
+            if !inside(ai + 1, bi) {
+                rect(img, x + c - t, y, t, c, STATIC_EDGE);
+            }
+            if !inside(ai, bi + 1) {
+                rect(img, x, y, c, t, STATIC_EDGE);
+            }
+            if !inside(ai, bi - 1) {
+                rect(img, x, y + c - t, c, t, STATIC_EDGE);
+            }
+        }
+    }
+}
+
 /// Draws a view and returns it with its layout.
 pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
     let (na, nb) = match view {
@@ -103,7 +156,7 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
     };
     let cell = (480 / na.max(nb).max(1) as u32).clamp(3, 24);
     let (x0, y0) = (40u32, 34u32);
-    let legend_h = 60;
+    let legend_h = 72;
     let title = match view {
         View::Top => "top view: x right, y up; fewest cameras over z",
         View::Side => "side view: x right, z up; fewest cameras over y",
@@ -141,6 +194,7 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
             }
         }
     }
+    outline_statics(&mut img, cov, view, &layout);
     let lo = cov.origin;
     let hi: [f64; 3] = std::array::from_fn(|k| lo[k] + cov.dims[k] as f64 * cov.cell[k]);
     let (b_lo, b_hi, b_name) = match view {
@@ -202,6 +256,14 @@ pub fn coverage_view(cov: &Coverage, view: View) -> (RgbImage, ViewLayout) {
         ),
         1,
         FAIL_HATCH,
+    );
+    draw_text(
+        &mut img,
+        8,
+        ly as i64 + 36,
+        "light blue outline: static objects",
+        1,
+        STATIC_EDGE,
     );
     (img, layout)
 }

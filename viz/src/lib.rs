@@ -6,6 +6,7 @@
 //!   dimmed, obstacle pixels blue, pseudo-obstacle pixels orange, the current robot image
 //!   outlined, and generated robot images of queried configurations (or of samples along a
 //!   planned path) outlined with their intersections red;
+//! * [`legend`]: the overlays' colour legend, saying when a live scene's layers are grown;
 //! * [`montage`]: every camera in one picture under a header written with the built-in
 //!   [`font`] (embedded-graphics' 6×10 monospace, no system fonts);
 //! * [`coverage_view`]: top and side views of a camera [`Coverage`](argus_checker::Coverage);
@@ -31,6 +32,7 @@ pub mod coverage_view;
 pub mod draw;
 mod error;
 pub mod font;
+pub mod legend;
 pub mod montage;
 pub mod output;
 pub mod overlay;

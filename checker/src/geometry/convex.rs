@@ -164,6 +164,15 @@ impl ConvexPiece {
             .all(|f| f.normal.dot(&p.coords) <= f.offset + slack)
     }
 
+    /// Whether the axis-aligned box of centre `c` and half-extents `h` may meet the piece: no
+    /// face plane separates them (a superset of the boxes that do; near edges and corners a
+    /// box that misses may pass).
+    pub fn may_meet_box(&self, c: &Point3<f64>, h: &Vector3<f64>) -> bool {
+        self.faces
+            .iter()
+            .all(|f| f.normal.dot(&c.coords) <= f.offset + f.normal.abs().dot(h))
+    }
+
     /// Builds a piece from hull triangles (outward orientation is enforced here).
     fn from_triangles(vertices: Vec<Point3<f64>>, triangles: &[[u32; 3]]) -> Result<ConvexPiece> {
         if vertices.len() > u16::MAX as usize || triangles.len() > u16::MAX as usize {

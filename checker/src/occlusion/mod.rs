@@ -110,6 +110,16 @@ impl StaticGeometry {
         })
     }
 
+    /// Whether the axis-aligned box of centre `c` and half-extents `h` may meet an object's
+    /// convex container (meshes by their hull). For pictures that outline the objects, never
+    /// for a guarantee.
+    pub fn may_meet_box(&self, c: &Point3<f64>, h: &nalgebra::Vector3<f64>) -> bool {
+        self.objects.iter().any(|o| {
+            let (centre, r) = o.outer.bounding_sphere;
+            (c - centre).norm() <= r + h.norm() && o.outer.may_meet_box(c, h)
+        })
+    }
+
     /// Whether static geometry hides `p` from an eye at `eye`: the segment from `eye` to `p`,
     /// up to just short of `p`, meets it (a point on a surface facing the eye is seen). Meshes
     /// count by their convex hull (more hidden, never less).
