@@ -19,9 +19,14 @@ use argus_planner::{And, ImageValidity, JointSpace, Planner, RrtConnect, Termina
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let scenario = match args.first() {
-        Some(p) => PathBuf::from(p),
-        None => argus_scenarios::embedded::default_scenario()?,
+    // The embedded default cell is written to a temporary folder, removed when dropped.
+    let default_cell = match args.first() {
+        Some(_) => None,
+        None => Some(argus_scenarios::embedded::DefaultCell::write()?),
+    };
+    let scenario = match (&default_cell, args.first()) {
+        (Some(cell), _) => cell.path().to_path_buf(),
+        (None, p) => PathBuf::from(p.context("no scenario")?),
     };
     // Robot, cameras, workspace, parameters and reference frames, all from one file.
     let loaded = argus_scenarios::load(&scenario)?;

@@ -285,6 +285,87 @@ fn an_obstacle_inside_a_static_object_is_named() {
     );
 }
 
+/// A camera inside a static solid sees nothing: `check` and `coverage` refuse it (coverage
+/// called the solid's voxels "guaranteed, 100 %"); a static box filling the workspace with the
+/// cameras outside is no error, and coverage says nothing there can be watched.
+#[test]
+fn a_camera_inside_a_static_object_is_named() {
+    let around_cam1 = |s: &str| {
+        format!(
+            "{s}[[static]]\nname = \"housing\"\nshape = \"sphere\"\nradius = 0.3\nposition = [0.0, -4.1, 2.0]\n"
+        )
+    };
+    let line = check_error(|u| u.to_string(), around_cam1);
+    assert!(
+        line.contains("scenario.toml")
+            && line.contains("camera 'cam1' is inside static object 'housing'"),
+        "{line}"
+    );
+    let (dir, path) = write_scenario(&around_cam1(FIGURE5));
+    let o = argus(&["coverage", path.to_str().unwrap()], dir.path());
+    let line = one_error_line(&o);
+    assert!(
+        line.contains("camera 'cam1' is inside static object 'housing'"),
+        "{line}"
+    );
+    // A solid filling the whole workspace box (the cameras outside it) leaves nothing to watch.
+    let filled = |s: &str| {
+        format!(
+            "{s}[[static]]\nname = \"block\"\nshape = \"box\"\nsize = [20.0, 20.0, 20.0]\nposition = [0.0, 0.0, -8.5]\n"
+        )
+    };
+    let text = filled(FIGURE5);
+    let (dir, path) = write_scenario(&text);
+    let o = argus(&["coverage", path.to_str().unwrap()], dir.path());
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    assert_eq!(o.status.code(), Some(0), "{}{out}", stderr(&o));
+    assert!(
+        out.contains("nothing in the workspace can be watched"),
+        "{out}"
+    );
+    assert!(!out.contains("guarantee holds in"), "{out}");
+}
+
+/// A lens model that leaves (almost) no rectified pixel with a raw source: the camera vouches
+/// for nothing, and argus says so instead of checking with it (it neither warned nor refused);
+/// a milder one that loses the image's corners warns with the fraction it sees.
+#[test]
+fn a_camera_whose_rectified_image_is_empty_is_refused() {
+    let with = |d: &'static str| {
+        move |s: &str| {
+            s.replacen(
+                "cy = 119.5\n",
+                &format!("cy = 119.5\ndistortion = {d}\n"),
+                1,
+            )
+        }
+    };
+    let line = check_error(|u| u.to_string(), with("[1e12, 0.0, 0.0, 0.0, 0.0]"));
+    assert!(
+        line.contains("scenario.toml")
+            && line.contains("camera 'cam0' sees none of the workspace box"),
+        "{line}"
+    );
+    let (dir, path) = write_scenario(&with("[0.8, 0.0, 0.0, 0.0, 0.0]")(FIGURE5));
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning") && stderr(&o).contains("camera 'cam0' sees only"),
+        "{}",
+        stderr(&o)
+    );
+    // Without the lens the camera sees the whole box: no warning.
+    let (dir, path) = write_scenario(FIGURE5);
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
+        dir.path(),
+    );
+    assert!(!stderr(&o).contains("sees only"), "{}", stderr(&o));
+}
+
 /// `argus check` on a copy of `ros_camera_models` whose `file` camera_info is edited.
 fn camera_info_error(file: &str, edit: impl Fn(&str) -> String) -> String {
     let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");

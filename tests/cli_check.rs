@@ -332,6 +332,36 @@ fn a_link_whose_visual_geometry_sticks_out_of_its_collision_geometry_is_warned_a
     assert!(!stderr(&o).contains("reaches"), "{}", stderr(&o));
 }
 
+/// A line of a `--configs` file with the wrong number of values is named by file and line
+/// number (a long file's error said only "configuration has 5 values").
+#[test]
+fn a_configs_line_of_the_wrong_length_is_named_by_its_line() {
+    let (dir, path) = write_scenario(&figure5_paper());
+    let csv = dir.path().join("q.csv");
+    let mut text = String::from("# x, y, yaw\n");
+    for _ in 0..1000 {
+        text.push_str("-0.7,0.7,0\n");
+    }
+    text.push_str("0.7,-0.8\n");
+    std::fs::write(&csv, text).unwrap();
+    let o = argus(
+        &[
+            "check",
+            path.to_str().unwrap(),
+            "--configs",
+            csv.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("q.csv:1002: 2 values, the robot has 3 joints"),
+        "{err}"
+    );
+}
+
 /// `--configs` with a header of joint names: columns in any order, extra joints ignored with
 /// one warning, the same verdicts as the positional file; a missing joint is one error line.
 #[test]

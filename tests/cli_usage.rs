@@ -116,3 +116,37 @@ fn a_closed_pipe_ends_argus_quietly() {
     );
     assert_ne!(o.status.code(), Some(101), "{err}");
 }
+
+/// Without a scenario, `check`, `coverage`, `run` and `plan` work on the embedded default cell
+/// from any folder (as an installed binary would), and leave nothing in the temporary folder.
+#[test]
+fn commands_without_a_scenario_use_the_embedded_cell_and_clean_up() {
+    let cwd = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [
+        &["check"][..],
+        &["coverage", "--voxel", "0.2"],
+        &["run", "--duration", "0.1"],
+        &["plan"],
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_argus"))
+            .args(args)
+            .current_dir(cwd.path())
+            .env("TMPDIR", tmp.path())
+            .output()
+            .unwrap();
+        // `run` exits 2 when the robot did not arrive within its 0.1 s.
+        assert!(
+            matches!(o.status.code(), Some(0 | 2)),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            String::from_utf8_lossy(&o.stdout).contains("default_cell") || args[0] != "coverage",
+            "{args:?}"
+        );
+        let left: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+    assert_eq!(std::fs::read_dir(cwd.path()).unwrap().count(), 0);
+}

@@ -366,6 +366,25 @@ fn a_malformed_recording_is_an_error_naming_the_file() {
 }
 
 #[test]
+fn a_wrong_size_recorded_frame_is_an_error_naming_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rec = tmp.path().join("rec");
+    write_recording(&rec, 2, 2);
+    let second = rec.join("cam1/000033.png");
+    assert!(second.is_file());
+    image::RgbImage::new(32, 24).save(&second).unwrap();
+    let path = recorded_scenario(tmp.path());
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let err =
+        argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("cam1/000033.png") && msg.contains("image is 32x24, camera 'cam1' is 320x240"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn a_recording_names_its_joints_in_any_order_with_extra_ones_ignored() {
     let tmp = tempfile::tempdir().unwrap();
     let rec = tmp.path().join("rec");

@@ -52,8 +52,8 @@ fn the_path_is_drawn_into_every_camera_and_the_trajectory_plotted() {
         ]
     );
 
-    let scenario = argus_scenarios::embedded::default_scenario().unwrap();
-    let loaded = argus_scenarios::load(&scenario).unwrap();
+    let cell = argus_scenarios::embedded::DefaultCell::write().unwrap();
+    let loaded = argus_scenarios::load(cell.path()).unwrap();
     let checker = &loaded.checker;
     let scene = loaded.scene().unwrap();
     let samples = samples_along(&path, PATH_SAMPLES);

@@ -188,9 +188,12 @@ impl Checker {
             }
         }
         let mut warnings = Vec::new();
+        let rectifiers: Vec<Rectifier> = cameras.iter().map(Rectifier::new).collect();
+        // What a camera sees counts only where its rectified image has a raw source.
         let views: Vec<WorkspaceView> = cameras
             .iter()
-            .map(|c| c.workspace_view(&workspace))
+            .zip(&rectifiers)
+            .map(|(c, r)| c.workspace_view_within(&workspace, Some(r.valid())))
             .collect();
         for (c, v) in cameras.iter().zip(&views) {
             if v.fraction_seen <= 0.0 {
@@ -208,7 +211,6 @@ impl Checker {
         let geometry = RobotGeometry::new(&robot, config.geometry)?;
         let image_geometry = RobotGeometry::exact(&robot, config.geometry)?;
         let motion_bounds = robot.motion_bounds(config.geometry);
-        let rectifiers: Vec<Rectifier> = cameras.iter().map(Rectifier::new).collect();
         let unseen = rectifiers.iter().map(|r| r.valid().complement()).collect();
         let references = vec![None; cameras.len()];
         let hidden = vec![None; cameras.len()];

@@ -191,7 +191,9 @@ pub enum CheckerError {
         cameras: usize,
     },
     /// A camera sees none of the workspace box.
-    #[error("camera '{camera}' sees none of the workspace box")]
+    #[error(
+        "camera '{camera}' sees none of the workspace box (in its image, where the rectified image has a raw pixel)"
+    )]
     CameraSeesNoWorkspace {
         /// The camera.
         camera: String,

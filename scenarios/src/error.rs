@@ -82,6 +82,17 @@ pub enum ScenarioError {
         /// How deep, millimetres.
         depth_mm: f64,
     },
+    /// A camera's centre lies inside a static object's solid: it could see nothing, and a
+    /// coverage of it would call the solid's voxels guaranteed.
+    #[error("{}: camera '{camera}' is inside static object '{static_name}'", path.display())]
+    CameraInsideStatic {
+        /// The scenario file.
+        path: PathBuf,
+        /// The camera's name.
+        camera: String,
+        /// The static object's name (or `static[index]`).
+        static_name: String,
+    },
     /// A configuration in the scenario has the wrong number of joint values for the robot.
     #[error("{}: {field} has {given} values, the robot has {required} joints", path.display())]
     JointCount {

@@ -392,6 +392,30 @@ fn check_obstacles_outside_statics(scenario: &Scenario, path: &Path) -> Result<(
     Ok(())
 }
 
+/// No camera may sit inside a static object's solid (primitives; a mesh is solid nowhere).
+pub fn check_cameras_outside_statics(
+    scenario: &Scenario,
+    cameras: &[Camera],
+    path: &Path,
+) -> Result<()> {
+    for (j, s) in scenario.static_objects.iter().enumerate() {
+        let ps = placed(s);
+        let Some(b) = truth::solid(&ps.shape, &ps.origin) else {
+            continue;
+        };
+        for cam in cameras {
+            if b.shape.contains_point(&b.pose, &cam.center()) {
+                return Err(ScenarioError::CameraInsideStatic {
+                    path: path.to_path_buf(),
+                    camera: cam.name().to_string(),
+                    static_name: s.name.clone().unwrap_or_else(|| format!("static[{j}]")),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The robot of the synthetic world: `robot` itself when it was loaded with its visual
 /// geometry, else the same description loaded with its visual geometry (`robot` again when
 /// that does not describe every link).
@@ -532,6 +556,7 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
     let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance)
         .map_err(checker_err(path, "workspace"))?;
     check_obstacles_outside_statics(&scenario, path)?;
+    check_cameras_outside_statics(&scenario, &cameras, path)?;
     let statics: Vec<PlacedShape> = scenario.static_objects.iter().map(placed).collect();
     let deviations = geometry_warnings(&robot, selected, &world);
     let (checker, mut warnings) = Checker::new(robot, cameras, ws, checker_config(&scenario))

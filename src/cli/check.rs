@@ -14,8 +14,8 @@ use super::configs::{parse_config, read_configs};
 /// Arguments of `argus check`.
 #[derive(clap::Args, Debug)]
 pub struct CheckArgs {
-    /// The scenario file.
-    pub scenario: PathBuf,
+    /// The scenario file (default: the embedded default cell).
+    pub scenario: Option<PathBuf>,
     /// A configuration to check, `q1,q2,...` in the order of `[robot] joints` (repeatable).
     #[arg(long = "config", value_name = "Q", allow_hyphen_values = true)]
     pub configs: Vec<String>,
@@ -47,7 +47,8 @@ fn case_of(c: CheckCase) -> Case {
 
 /// Runs the command.
 pub fn run(args: CheckArgs) -> Result<ExitCode> {
-    let loaded = argus_scenarios::load(&args.scenario)?;
+    let (path, _default_cell) = super::scenario_or_default(args.scenario.as_deref())?;
+    let loaded = argus_scenarios::load(&path)?;
     let viz = args
         .viz
         .as_deref()
@@ -76,7 +77,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         if entries.is_empty() {
             anyhow::bail!(
                 "{}: nothing to check: give --config q1,q2,... or --configs FILE, or add [[check]] entries",
-                args.scenario.display()
+                path.display()
             );
         }
     }

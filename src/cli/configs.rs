@@ -94,6 +94,16 @@ pub fn read_configs(
         }
         let values = parse_q(line, &at)?;
         let Some(names) = &header else {
+            if let Some(robot) = robot
+                && values.len() != robot.dof()
+            {
+                bail!(
+                    "{at}: {} values, the robot has {} joints ({})",
+                    values.len(),
+                    robot.dof(),
+                    robot.joint_names().join(", ")
+                );
+            }
             out.push(values);
             continue;
         };

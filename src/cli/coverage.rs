@@ -18,8 +18,8 @@ use serde_json::json;
 /// Arguments of `argus coverage`.
 #[derive(clap::Args, Debug)]
 pub struct CoverageArgs {
-    /// The scenario file.
-    pub scenario: PathBuf,
+    /// The scenario file (default: the embedded default cell).
+    pub scenario: Option<PathBuf>,
     /// Voxel edge length, metres (each axis of the box is tiled by ⌈extent / voxel⌉ cells).
     #[arg(long, default_value_t = 0.05)]
     pub voxel: f64,
@@ -36,7 +36,8 @@ pub struct CoverageArgs {
 
 /// Runs the command.
 pub fn run(args: CoverageArgs) -> Result<ExitCode> {
-    let path = &args.scenario;
+    let (path, _default_cell) = super::scenario_or_default(args.scenario.as_deref())?;
+    let path = &path;
     let (scenario, dir) = argus_scenarios::load_scenario_file(path)?;
     if !(args.voxel.is_finite() && args.voxel > 0.0) {
         bail!(
@@ -64,6 +65,7 @@ pub fn run(args: CoverageArgs) -> Result<ExitCode> {
     let w = &scenario.workspace;
     let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance)
         .with_context(|| format!("{}: workspace", path.display()))?;
+    argus_scenarios::load::check_cameras_outside_statics(&scenario, &cameras, path)?;
     let statics: Vec<_> = scenario.static_objects.iter().map(placed).collect();
     let config = checker_config(&scenario);
     let cov = {
@@ -164,6 +166,10 @@ fn print_summary(
         .map(|(k, n)| format!("{k}: {:.1} %", *n as f64 * 100.0 / open.max(1) as f64))
         .collect();
     println!("voxels by cameras seeing them: {}", hist.join(", "));
+    if open == 0 {
+        println!("no voxel is outside static geometry: nothing in the workspace can be watched");
+        return;
+    }
     println!(
         "guarantee holds in {:.1} % of the workspace ({:.1} % seen by all {c} cameras, the whole theta left for the robot)",
         cov.guaranteed_fraction() * 100.0,

@@ -56,10 +56,7 @@ pub struct PlanArgs {
 
 /// Runs the command.
 pub fn run(args: PlanArgs) -> Result<ExitCode> {
-    let path = match &args.scenario {
-        Some(p) => p.clone(),
-        None => argus_scenarios::embedded::default_scenario()?,
-    };
+    let (path, _default_cell) = super::scenario_or_default(args.scenario.as_deref())?;
     // A path that cannot be written fails before any work.
     let mut out_file = args.out.as_deref().map(OutFile::create).transpose()?;
     let t_load = Instant::now();

@@ -14,8 +14,8 @@ use serde_json::json;
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
     /// The scenario file (with [plan], and [run] / [[keyframe]] / [[fault]] for a synthetic
-    /// run or `[run] recording` for a recorded one).
-    pub scenario: PathBuf,
+    /// run or `[run] recording` for a recorded one; default: the embedded default cell).
+    pub scenario: Option<PathBuf>,
     /// Simulated seconds (default: the scenario's `[run] duration`).
     #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
@@ -53,7 +53,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         .as_deref()
         .map(PlannerKind::parse)
         .transpose()?;
-    let loaded = argus_scenarios::load(&args.scenario)?;
+    let (path, _default_cell) = super::scenario_or_default(args.scenario.as_deref())?;
+    let loaded = argus_scenarios::load(&path)?;
     if let Some(d) = args.duration {
         let rate = argus_scenarios::run::run_section(&loaded).frame_rate;
         if argus_scenarios::run::frame_count(d, rate).is_none() {

@@ -4,6 +4,7 @@ use nalgebra::Point3;
 
 use super::pinhole::{Camera, NEAR_PLANE};
 use crate::geometry::WorkspaceBox;
+use crate::mask::Mask;
 
 /// Samples per axis of the grid used for [`WorkspaceView::fraction_seen`].
 const SAMPLES: usize = 16;
@@ -32,6 +33,12 @@ pub struct WorkspaceView {
 impl Camera {
     /// How much of the box grown by its tolerance this camera sees (rectified pinhole model).
     pub fn workspace_view(&self, ws: &WorkspaceBox) -> WorkspaceView {
+        self.workspace_view_within(ws, None)
+    }
+
+    /// [`workspace_view`](Self::workspace_view) counting a sample seen only where its nearest
+    /// pixel is set in `valid` (the rectified image's pixels with a raw source), when given.
+    pub fn workspace_view_within(&self, ws: &WorkspaceBox, valid: Option<&Mask>) -> WorkspaceView {
         let (lo, hi) = (ws.grown_min(), ws.grown_max());
         let step = |k: usize| k as f64 / (SAMPLES - 1) as f64;
         let mut seen = 0usize;
@@ -43,8 +50,13 @@ impl Camera {
                         lo.y + (hi.y - lo.y) * step(j),
                         lo.z + (hi.z - lo.z) * step(k),
                     );
-                    if let Some(px) = self.project(&p) {
-                        if self.intrinsics.contains(px.x, px.y) {
+                    if let Some(px) = self.project(&p)
+                        && self.intrinsics.contains(px.x, px.y)
+                    {
+                        let (w, h) = (self.intrinsics.width, self.intrinsics.height);
+                        let u = (px.x.round().max(0.0) as u32).min(w - 1);
+                        let v = (px.y.round().max(0.0) as u32).min(h - 1);
+                        if valid.is_none_or(|m| m.get(u, v)) {
                             seen += 1;
                         }
                     }

@@ -209,12 +209,28 @@ pub(super) fn play(
         let images: Vec<Option<(f64, RgbImage)>> = set
             .frames
             .iter()
-            .map(|f| {
+            .zip(loaded.checker.cameras())
+            .map(|(f, cam)| {
                 f.as_ref()
                     .map(|(stamp, file)| {
-                        image::open(file)
-                            .map(|i| (*stamp, i.to_rgb8()))
-                            .map_err(|e| bad(loaded, file, e.to_string()))
+                        let img = image::open(file)
+                            .map_err(|e| bad(loaded, file, e.to_string()))?
+                            .to_rgb8();
+                        if img.dimensions() != (cam.width(), cam.height()) {
+                            return Err(bad(
+                                loaded,
+                                file,
+                                format!(
+                                    "image is {}x{}, camera '{}' is {}x{}",
+                                    img.width(),
+                                    img.height(),
+                                    cam.name(),
+                                    cam.width(),
+                                    cam.height()
+                                ),
+                            ));
+                        }
+                        Ok((*stamp, img))
                     })
                     .transpose()
             })
