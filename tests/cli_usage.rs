@@ -29,7 +29,7 @@ fn usage_errors_are_one_line_and_exit_1() {
     assert!(line.contains("'abc'") && line.contains("--seed"), "{line}");
     let line = one_error_line(&argus(&[], dir.path()));
     assert!(line.contains("command is required"), "{line}");
-    let line = one_error_line(&argus(&["check"], dir.path()));
+    let line = one_error_line(&argus(&["render"], dir.path()));
     assert!(line.contains("SCENARIO"), "{line}");
     for ok in [&["--help"][..], &["--version"], &["plan", "--help"]] {
         let o = argus(ok, dir.path());

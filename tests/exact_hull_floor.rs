@@ -165,7 +165,7 @@ fn the_exact_theta_hull_bounds_what_silhouettes_can_achieve() {
         }
         // Each refused sample: does a lattice point inside the robot lie in the exact hull, in
         // the hull with the calibration allowance?
-        let hull = ascene.hull.as_deref().unwrap();
+        let hull = ascene.hull().unwrap();
         let found: Vec<(bool, bool)> = refused
             .par_iter()
             .map(|body| {

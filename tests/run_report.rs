@@ -57,8 +57,8 @@ fn the_run_keeps_the_first_the_changes_and_the_last_frame_set() {
         assert_eq!(kf.action, e.report.decision.action);
         assert_eq!(kf.t, e.report.decision.t);
         assert_eq!(kf.images.len(), 4);
-        assert_eq!(kf.scene.cameras.len(), 4);
-        assert_eq!(kf.scene.current, e.report.q_capture);
+        assert_eq!(kf.scene.cameras().len(), 4);
+        assert_eq!(kf.scene.current(), e.report.q_capture);
         assert!(!kf.ahead.is_empty());
     }
     // cam1 is dark (a black frame, not a missing one) in the frame set where it failed.

@@ -245,15 +245,18 @@ fn without_pseudo_obstacles(
     checker: &argus_checker::Checker,
 ) -> impl Fn(&mut argus_checker::Scene) + '_ {
     move |scene: &mut argus_checker::Scene| {
-        for (k, cam) in scene.cameras.iter_mut().enumerate() {
-            let (w, h) = (cam.foreground.width(), cam.foreground.height());
+        for k in 0..scene.cameras().len() {
+            let Some(cam) = scene.camera_mut(k) else {
+                continue;
+            };
+            let (w, h) = (cam.foreground().width(), cam.foreground().height());
+            // O = F ∖ R as before, but no pseudo-obstacles and no robot pixels.
             *cam = SceneCamera::new(
-                cam.foreground.clone(),
-                cam.robot.clone(),
+                cam.obstacle().clone(),
+                Mask::new(w, h),
                 Mask::new(w, h),
                 checker.unseen(k),
             );
-            cam.robot = Mask::new(w, h);
         }
     }
 }

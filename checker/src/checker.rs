@@ -545,11 +545,7 @@ impl Checker {
                 }
             })
             .collect();
-        Ok(Scene {
-            cameras,
-            current: current.to_vec(),
-            hull: None,
-        })
+        Ok(Scene::new(cameras, current.to_vec()))
     }
 
     /// The robot image of camera `cam` at `q`, dilated by the robot margin.
@@ -577,19 +573,19 @@ impl Checker {
     /// counted. Warns when the sliver covers at least 2 % of the ring (and 20 pixels).
     pub fn calibration_check(&self, scene: &Scene) -> Vec<Warning> {
         scene
-            .cameras
+            .cameras()
             .iter()
             .zip(&self.cameras)
             .filter_map(|(sc, cam)| {
-                let inner = sc.robot.dilate_square(3);
+                let inner = sc.robot().dilate_square(3);
                 let mut ring = inner.clone();
-                ring.and_not_assign(&sc.robot);
-                let mut outer = sc.robot.dilate_square(8);
+                ring.and_not_assign(&sc.robot());
+                let mut outer = sc.robot().dilate_square(8);
                 outer.and_not_assign(&inner);
-                outer.and_assign(&sc.foreground);
+                outer.and_assign(&sc.foreground());
                 let touching = outer.dilate_square(5);
                 let mut sliver = ring.clone();
-                sliver.and_assign(&sc.foreground);
+                sliver.and_assign(&sc.foreground());
                 sliver.and_not_assign(&touching);
                 let (pixels, ring_px) = (sliver.count(), ring.count());
                 (pixels >= 20 && pixels * 50 >= ring_px).then(|| Warning::CalibrationRing {
@@ -655,13 +651,9 @@ impl Checker {
     /// under the paper's method.
     pub(crate) fn scene_hull<'s>(&self, scene: &'s Scene) -> Result<Option<&'s ThetaHull>> {
         match self.config.method {
-            Method::Paper if scene.hull.is_some() => Err(CheckerError::SceneForHull),
+            Method::Paper if scene.hull().is_some() => Err(CheckerError::SceneForHull),
             Method::Paper => Ok(None),
-            Method::Hull => scene
-                .hull
-                .as_deref()
-                .map(Some)
-                .ok_or(CheckerError::SceneWithoutHull),
+            Method::Hull => scene.hull().map(Some).ok_or(CheckerError::SceneWithoutHull),
         }
     }
 
@@ -774,7 +766,7 @@ impl Checker {
         fast: bool,
         scratch: &mut QueryScratch,
     ) -> CameraHit {
-        let sc = &scene.cameras[k];
+        let sc = &scene.cameras()[k];
         let nothing = PixelRect {
             x0: 0,
             y0: 0,
@@ -784,14 +776,14 @@ impl Checker {
         // With nothing to hit, only the out-of-view flags matter: a one-pixel region of
         // interest lets pieces wholly inside the image be skipped.
         let roi = Roi {
-            rect: sc.occupied.bbox().unwrap_or(nothing),
-            blocks: Some(&sc.occupied_blocks),
+            rect: sc.occupied().bbox().unwrap_or(nothing),
+            blocks: Some(&sc.occupied_blocks()),
         };
         // Once pseudo-obstacle pixels are known to be hit, only obstacle pixels can change the
         // answer: the remaining pieces are looked at only where obstacle pixels are.
         let obstacle_roi = Roi {
-            rect: sc.obstacle.bbox().unwrap_or(nothing),
-            blocks: Some(&sc.obstacle_blocks),
+            rect: sc.obstacle().bbox().unwrap_or(nothing),
+            blocks: Some(&sc.obstacle_blocks()),
         };
         let pseudo_known = Cell::new(false);
         // Block level first, piece by piece: a piece is rasterized in pixels only in the rows
@@ -807,22 +799,22 @@ impl Checker {
             &mut scratch.silhouette,
             |y, a, b| {
                 if pseudo_known.get() {
-                    sc.obstacle_blocks.any_in_span(y, a, b)
+                    sc.obstacle_blocks().any_in_span(y, a, b)
                 } else {
-                    sc.occupied_blocks.any_in_span(y, a, b)
+                    sc.occupied_blocks().any_in_span(y, a, b)
                 }
             },
             |y, a, b| {
                 if pseudo_known.get() {
                     // Only obstacle pixels are left to find (the stream stops at the first).
-                    obstacle = obstacle || sc.obstacle.any_in_span(y, a, b);
+                    obstacle = obstacle || sc.obstacle().any_in_span(y, a, b);
                     return obstacle;
                 }
-                if !sc.occupied.any_in_span(y, a, b) {
+                if !sc.occupied().any_in_span(y, a, b) {
                     return false;
                 }
-                obstacle = obstacle || sc.obstacle.any_in_span(y, a, b);
-                if sc.pseudo_or_unseen.any_in_span(y, a, b) {
+                obstacle = obstacle || sc.obstacle().any_in_span(y, a, b);
+                if sc.pseudo_or_unseen().any_in_span(y, a, b) {
                     pseudo_known.set(true);
                 }
                 obstacle && (fast || pseudo_known.get())
@@ -887,11 +879,11 @@ impl Checker {
             let g = RobotGeometry::from_pieces(pieces);
             let (mut obstacle, mut pseudo) = (false, false);
             for (k, cam) in self.cameras.iter().enumerate() {
-                let sc = &scene.cameras[k];
+                let sc = &scene.cameras()[k];
                 let mut s = g.scratch();
                 g.spans(cam, &scratch.poses, half, None, &mut s, |y, a, b| {
-                    obstacle |= sc.obstacle.any_in_span(y, a, b);
-                    pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
+                    obstacle |= sc.obstacle().any_in_span(y, a, b);
+                    pseudo |= sc.pseudo_or_unseen().any_in_span(y, a, b);
                     obstacle
                 });
                 if let Some(hidden) = self.hidden[k].as_deref().filter(|_| !obstacle && !pseudo) {
@@ -936,15 +928,20 @@ impl Checker {
     /// Checks that `scene` has this checker's cameras and every mask a query or the θ-hull
     /// reads has the camera's size (the fields are public).
     pub fn validate_scene(&self, scene: &Scene) -> Result<()> {
-        if scene.cameras.len() != self.cameras.len() {
+        if scene.cameras().len() != self.cameras().len() {
             return Err(CheckerError::CameraCountMismatch {
                 what: "scene cameras".into(),
-                given: scene.cameras.len(),
+                given: scene.cameras().len(),
                 cameras: self.cameras.len(),
             });
         }
-        for (sc, c) in scene.cameras.iter().zip(&self.cameras) {
-            for m in [&sc.occupied, &sc.obstacle, &sc.robot, &sc.pseudo_or_unseen] {
+        for (sc, c) in scene.cameras().iter().zip(self.cameras()) {
+            for m in [
+                &sc.occupied(),
+                &sc.obstacle(),
+                &sc.robot(),
+                &sc.pseudo_or_unseen(),
+            ] {
                 let (w, h) = (m.width(), m.height());
                 if (w, h) != (c.width(), c.height()) {
                     return Err(CheckerError::ImageSize {

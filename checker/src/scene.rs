@@ -33,36 +33,91 @@ fn blocks(m: &Mask) -> Mask {
 }
 
 /// One camera's labelled images for one frame set.
+///
+/// The derived masks (`obstacle`, `pseudo_or_unseen`, `occupied` and the block summaries the
+/// predicates skip by) are built by the constructors and kept in step by every method that
+/// changes the scene; the fields are private so that nothing can leave them stale (a stale
+/// block summary would let a check skip real obstacle pixels).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SceneCamera {
-    /// Foreground F: the (noise-suppressed) difference image.
-    pub foreground: Mask,
-    /// Current robot image R (dilated by the robot margin).
-    pub robot: Mask,
-    /// Obstacle pixels O = F ∖ R.
-    pub obstacle: Mask,
-    /// Pseudo-obstacle pixels P ⊆ R.
-    pub pseudo: Mask,
-    /// P ∪ pixels this camera cannot vouch for (invalid area of a rectified image).
-    pub pseudo_or_unseen: Mask,
-    /// O ∪ P ∪ unseen: everything a generated robot image must avoid in this camera.
-    pub occupied: Mask,
-    /// `occupied` at one pixel per [`ROI_BLOCK`]² block (set when any pixel of the block is).
-    pub occupied_blocks: Mask,
-    /// `obstacle` at one pixel per [`ROI_BLOCK`]² block.
-    pub obstacle_blocks: Mask,
+    foreground: Mask,
+    robot: Mask,
+    obstacle: Mask,
+    pseudo: Mask,
+    pseudo_or_unseen: Mask,
+    occupied: Mask,
+    occupied_blocks: Mask,
+    obstacle_blocks: Mask,
 }
 
-/// The scene images of every camera for one frame set, with the joint state at capture.
+/// The scene images of every camera for one frame set, with the joint state at capture and,
+/// under the θ-hull, the hull built from them.
+///
+/// Built by the checker ([`crate::Checker::scene`] and its relatives). Editing a camera's
+/// images through [`Scene::camera_mut`] drops the hull, so that a hull never describes other
+/// images than the scene's: [`crate::Checker::rebuild_hull`] builds it again (with the reach
+/// it had).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
+    cameras: Vec<SceneCamera>,
+    current: Vec<f64>,
+    hull: Option<std::sync::Arc<crate::hull::ThetaHull>>,
+    reach: f64,
+}
+
+impl Scene {
+    /// A scene of `cameras` (in camera order) taken at joint state `current`, without a hull
+    /// (the paper's method; under the θ-hull, [`crate::Checker::rebuild_hull`] adds it).
+    pub fn new(cameras: Vec<SceneCamera>, current: Vec<f64>) -> Scene {
+        Scene {
+            cameras,
+            current,
+            hull: None,
+            reach: 0.0,
+        }
+    }
+
     /// Per camera, in camera order.
-    pub cameras: Vec<SceneCamera>,
+    pub fn cameras(&self) -> &[SceneCamera] {
+        &self.cameras
+    }
+
+    /// Camera `k`'s images, for editing (tests, tools); drops the hull (see the type's docs).
+    pub fn camera_mut(&mut self, k: usize) -> Option<&mut SceneCamera> {
+        self.hull = None;
+        self.cameras.get_mut(k)
+    }
+
+    /// Every camera's images, for editing; drops the hull (see the type's docs).
+    pub(crate) fn cameras_mut(&mut self) -> &mut [SceneCamera] {
+        self.hull = None;
+        &mut self.cameras
+    }
+
     /// The robot's joint state when the frames were taken.
-    pub current: Vec<f64>,
-    /// The θ-hull of these images, when the checker's method is the hull (built with the
-    /// scene; [`crate::Checker::rebuild_hull`] after editing the images).
-    pub hull: Option<std::sync::Arc<crate::hull::ThetaHull>>,
+    pub fn current(&self) -> &[f64] {
+        &self.current
+    }
+
+    /// The θ-hull of these images, when the checker's method is the hull.
+    pub fn hull(&self) -> Option<&crate::hull::ThetaHull> {
+        self.hull.as_deref()
+    }
+
+    /// The 3-D dilation the hull is (or is to be) built with, metres (0 outside live scenes).
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+
+    /// Installs the hull built from these images with dilation `reach`.
+    pub(crate) fn set_hull(
+        &mut self,
+        hull: Option<std::sync::Arc<crate::hull::ThetaHull>>,
+        reach: f64,
+    ) {
+        self.hull = hull;
+        self.reach = reach;
+    }
 }
 
 impl SceneCamera {
@@ -89,9 +144,7 @@ impl SceneCamera {
             obstacle_blocks,
         }
     }
-}
 
-impl SceneCamera {
     /// A camera that cannot vouch for anything (failed frame health): every pixel is obstacle
     /// and pseudo-obstacle, so every generated robot image hits it and counts as seeing an
     /// obstacle there.
@@ -108,6 +161,62 @@ impl SceneCamera {
             occupied_blocks: Mask::full(w.div_ceil(ROI_BLOCK), h.div_ceil(ROI_BLOCK)),
             obstacle_blocks: Mask::full(w.div_ceil(ROI_BLOCK), h.div_ceil(ROI_BLOCK)),
         }
+    }
+
+    /// Foreground F: the (noise-suppressed) difference image.
+    pub fn foreground(&self) -> &Mask {
+        &self.foreground
+    }
+
+    /// Current robot image R (dilated by the robot margin).
+    pub fn robot(&self) -> &Mask {
+        &self.robot
+    }
+
+    /// Obstacle pixels O = F ∖ R (grown, in a live scene under the paper's method).
+    pub fn obstacle(&self) -> &Mask {
+        &self.obstacle
+    }
+
+    /// Pseudo-obstacle pixels P ⊆ R (grown, in a live scene under the paper's method; the
+    /// grown pixels may leave R).
+    pub fn pseudo(&self) -> &Mask {
+        &self.pseudo
+    }
+
+    /// P ∪ pixels this camera cannot vouch for (invalid area of a rectified image, pixels
+    /// noise suppression removed, an untrusted camera's every pixel).
+    pub fn pseudo_or_unseen(&self) -> &Mask {
+        &self.pseudo_or_unseen
+    }
+
+    /// O ∪ P ∪ unseen: everything a generated robot image must avoid in this camera.
+    pub fn occupied(&self) -> &Mask {
+        &self.occupied
+    }
+
+    /// `occupied` at one pixel per [`ROI_BLOCK`]² block (set when any pixel of the block is).
+    pub(crate) fn occupied_blocks(&self) -> &Mask {
+        &self.occupied_blocks
+    }
+
+    /// `obstacle` at one pixel per [`ROI_BLOCK`]² block.
+    pub(crate) fn obstacle_blocks(&self) -> &Mask {
+        &self.obstacle_blocks
+    }
+
+    /// Sets the current robot image R (a tool or test that models a broken robot mask), and
+    /// derives O, P ∩ R, P ∪ unseen and the block summaries again.
+    pub fn set_robot(&mut self, robot: Mask) {
+        let mut unseen = self.pseudo_or_unseen.clone();
+        unseen.and_not_assign(&self.pseudo);
+        let empty = || Mask::new(0, 0);
+        *self = SceneCamera::new(
+            std::mem::replace(&mut self.foreground, empty()),
+            robot,
+            std::mem::replace(&mut self.pseudo, empty()),
+            &unseen,
+        );
     }
 
     /// Grows obstacle and pseudo-obstacle pixels by `px` pixels (square structuring element)
@@ -127,16 +236,11 @@ impl SceneCamera {
         self.set_grown(o, p);
     }
 
-    /// Replaces obstacle and pseudo-obstacle pixels by grown versions (each must contain the
-    /// one it replaces) and updates the derived masks.
+    /// Adds grown obstacle and pseudo-obstacle pixels (the present ones are kept: growing
+    /// never removes a pixel) and updates the derived masks.
     pub fn set_grown(&mut self, obstacle: Mask, pseudo: Mask) {
-        debug_assert!({
-            let mut lost = self.obstacle.clone();
-            lost.and_not_assign(&obstacle);
-            lost.is_empty()
-        });
-        self.obstacle = obstacle;
-        self.pseudo = pseudo;
+        self.obstacle.or_assign(&obstacle);
+        self.pseudo.or_assign(&pseudo);
         self.pseudo_or_unseen.or_assign(&self.pseudo);
         self.occupied = self.pseudo_or_unseen.clone();
         self.occupied.or_assign(&self.obstacle);

@@ -117,9 +117,12 @@ fn a_failed_camera_vouches_for_nothing() {
     assert_eq!(frozen.health[..2], [CameraHealth::Ok, CameraHealth::Ok]);
     assert_eq!(frozen.health[2], CameraHealth::Frozen);
     assert_eq!(frozen.untrusted().collect::<Vec<_>>(), vec![2]);
-    let cam2 = &frozen.scene.cameras[2];
-    let all = (cam2.obstacle.width() * cam2.obstacle.height()) as usize;
-    assert_eq!((cam2.obstacle.count(), cam2.occupied.count()), (all, all));
+    let cam2 = &frozen.scene.cameras()[2];
+    let all = (cam2.obstacle().width() * cam2.obstacle().height()) as usize;
+    assert_eq!(
+        (cam2.obstacle().count(), cam2.occupied().count()),
+        (all, all)
+    );
 
     let mut s = checker.scratch();
     // The robot standing still: free only because cam0 and cam1 see nothing in its way, never
@@ -159,7 +162,7 @@ fn a_failed_camera_vouches_for_nothing() {
             .unwrap();
         assert_eq!(got.health[cam].as_str(), want, "{:?}", got.health);
         assert_eq!(got.untrusted().collect::<Vec<_>>(), vec![cam]);
-        assert_eq!(got.scene.cameras[cam].occupied.count(), 320 * 240);
+        assert_eq!(got.scene.cameras()[cam].occupied().count(), 320 * 240);
     }
 }
 
@@ -181,12 +184,12 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
     let plain = checker.scene(&images, &current).unwrap();
     let hidden = obstacle_mask(&checker.cameras()[0], std::slice::from_ref(&cube));
     let mut behind = hidden.clone();
-    behind.and_not_assign(&plain.cameras[0].obstacle);
+    behind.and_not_assign(&plain.cameras()[0].obstacle());
     assert!(
         !behind.is_empty(),
         "the cube must be (partly) hidden in cam0"
     );
-    assert!(!plain.cameras[0].pseudo.is_empty());
+    assert!(!plain.cameras()[0].pseudo().is_empty());
     let mut monitor = HealthMonitor::new(3);
     let mut set = live(&images, 1.0);
     set[1] = LiveFrame {
@@ -203,8 +206,8 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
             &mut monitor,
         )
         .unwrap();
-    let mut lost = plain.cameras[0].pseudo.clone();
-    lost.and_not_assign(&got.scene.cameras[0].pseudo);
+    let mut lost = plain.cameras()[0].pseudo().clone();
+    lost.and_not_assign(&got.scene.cameras()[0].pseudo());
     assert!(
         lost.is_empty(),
         "cam0 lost {} pseudo-obstacle pixels",

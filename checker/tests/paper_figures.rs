@@ -31,27 +31,27 @@ fn scene_with(obstacles: &[Obstacle]) -> (argus_checker::Checker, Scene) {
 fn figure_3_occluded_object_is_reconstructed_in_camera_0() {
     let obstacles = [cube_at(0.6, 0.0, 0.15)];
     let (checker, scene) = scene_with(&obstacles);
-    let (c0, c1) = (&scene.cameras[0], &scene.cameras[1]);
+    let (c0, c1) = (&scene.cameras()[0], &scene.cameras()[1]);
     // Hidden behind the robot in Camera 0: no obstacle pixel there, but pseudo-obstacles.
     assert!(
-        c0.obstacle.is_empty(),
+        c0.obstacle().is_empty(),
         "the object should be hidden in camera 0"
     );
-    assert!(!c1.obstacle.is_empty(), "camera 1 sees the object");
+    assert!(!c1.obstacle().is_empty(), "camera 1 sees the object");
     assert!(
-        !c0.pseudo.is_empty(),
+        !c0.pseudo().is_empty(),
         "camera 0 reconstructs the hidden object"
     );
     let (u, v) = pixel(&checker.cameras()[0], [0.6, 0.0, 0.075]);
     assert!(
-        c0.pseudo.get(u, v),
+        c0.pseudo().get(u, v),
         "the hidden object's own pixel is pseudo-obstacle"
     );
     // Camera 1's scene holds only the obstacle: Camera 0 sees no object to reconstruct from.
-    assert!(c1.pseudo.is_empty());
+    assert!(c1.pseudo().is_empty());
     // Pseudo-obstacles are a subset of the current robot image.
-    let mut outside = c0.pseudo.clone();
-    outside.and_not_assign(&c0.robot);
+    let mut outside = c0.pseudo().clone();
+    outside.and_not_assign(&c0.robot());
     assert!(outside.is_empty());
     // The robot driving onto the hidden object collides (case c), not free.
     let mut s = checker.scratch();
@@ -64,7 +64,7 @@ fn figure_3_occluded_object_is_reconstructed_in_camera_0() {
 fn figure_4_robot_next_to_pseudo_obstacles_is_not_immobile() {
     let (checker, scene) = scene_with(&hidden_objects());
     assert!(
-        !scene.cameras[0].pseudo.is_empty() && !scene.cameras[1].pseudo.is_empty(),
+        !scene.cameras()[0].pseudo().is_empty() && !scene.cameras()[1].pseudo().is_empty(),
         "pseudo-obstacles in both cameras"
     );
     let mut s = checker.scratch();

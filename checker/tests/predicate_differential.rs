@@ -27,7 +27,7 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
     let half = 0.5 + ch.config().robot_margin_px as f64;
     ch.cameras()
         .iter()
-        .zip(&scene.cameras)
+        .zip(scene.cameras())
         .enumerate()
         .map(|(cam_index, (cam, sc))| {
             let mut raster = Rasterizer::new(cam.width(), cam.height());
@@ -55,8 +55,8 @@ fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<
                         half,
                         rows,
                         |y, a, b| {
-                            hit.obstacle |= sc.obstacle.any_in_span(y, a, b);
-                            hit.pseudo |= sc.pseudo_or_unseen.any_in_span(y, a, b);
+                            hit.obstacle |= sc.obstacle().any_in_span(y, a, b);
+                            hit.pseudo |= sc.pseudo_or_unseen().any_in_span(y, a, b);
                             false
                         },
                     )
@@ -326,11 +326,7 @@ fn scattered_masks_match_the_plain_reference() {
                 SceneCamera::new(foreground, robot, pseudo, &Mask::new(w, h))
             })
             .collect();
-        let scene = Scene {
-            cameras,
-            current: sc.current.clone(),
-            hull: None,
-        };
+        let scene = Scene::new(cameras, sc.current.clone());
         let mut s = ch.scratch();
         for _ in 0..80 {
             let q = random_q(&mut rng);

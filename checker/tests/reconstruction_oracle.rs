@@ -17,8 +17,12 @@ fn fast_reconstruction_equals_the_naive_oracle() {
         let ch = &sc.checker;
         let fg = foreground(ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
-        let robot: Vec<Mask> = scene.cameras.iter().map(|c| c.robot.clone()).collect();
-        let objects: Vec<Mask> = scene.cameras.iter().map(|c| c.obstacle.clone()).collect();
+        let robot: Vec<Mask> = scene.cameras().iter().map(|c| c.robot().clone()).collect();
+        let objects: Vec<Mask> = scene
+            .cameras()
+            .iter()
+            .map(|c| c.obstacle().clone())
+            .collect();
         let naive = pseudo_obstacles_naive(
             ch.cameras(),
             ch.depth_maps(),
@@ -27,9 +31,10 @@ fn fast_reconstruction_equals_the_naive_oracle() {
             ch.config().needed(ch.cameras().len()),
             ch.config().epipolar_tolerance_px,
         );
-        for (k, (fast, slow)) in scene.cameras.iter().zip(&naive).enumerate() {
+        for (k, (fast, slow)) in scene.cameras().iter().zip(&naive).enumerate() {
             assert_eq!(
-                &fast.pseudo, slow,
+                fast.pseudo(),
+                slow,
                 "seed {seed} camera {k}: fast and naive pseudo-obstacles differ"
             );
             total_pseudo += slow.count();
@@ -56,10 +61,10 @@ fn naive_hits(
             let mut s = ch.geometry().scratch();
             let half = 0.5 + ch.config().robot_margin_px as f64;
             let (_, rep) = ch.geometry().mask(cam, &poses, half, &mut s);
-            let sc = &scene.cameras[k];
+            let sc = &scene.cameras()[k];
             CameraHit {
-                obstacle: t.intersects(&sc.obstacle),
-                pseudo: t.intersects(&sc.pseudo_or_unseen) || rep.unseen(),
+                obstacle: t.intersects(&sc.obstacle()),
+                pseudo: t.intersects(&sc.pseudo_or_unseen()) || rep.unseen(),
                 unseen: rep.unseen(),
             }
         })

@@ -77,7 +77,7 @@ fn the_voxel_hull_contains_every_point_of_the_definition() {
     for seed in 0..12 {
         let (sc, scene) = hull_scene(5000 + seed);
         let ch = &sc.checker;
-        let hull = scene.hull.as_deref().expect("a hull scene has a hull");
+        let hull = scene.hull().expect("a hull scene has a hull");
         // Uniform points, and points near the obstacles where the hull lives.
         for k in 0..20000 {
             let p = sample_point(&mut rng, ch, &sc.obstacles, k, 0.3);
@@ -102,7 +102,7 @@ fn refined_queries_keep_every_point_the_tolerance_allows_and_drop_some_voxel_poi
     for seed in 0..10 {
         let (sc, scene) = hull_scene(7000 + seed);
         let ch = &sc.checker;
-        let hull = scene.hull.as_deref().unwrap();
+        let hull = scene.hull().unwrap();
         let grid = hull.grid();
         for k in 0..20000 {
             let p = sample_point(&mut rng, ch, &sc.obstacles, k, 0.3);
@@ -143,7 +143,7 @@ fn refined_answers_do_not_depend_on_query_order_or_threads() {
             .map(|k| sample_point(&mut rng, &sc.checker, &sc.obstacles, k, 0.3))
             .collect();
         // Fresh copies: nothing remembered yet.
-        let fresh = || scene.hull.as_deref().unwrap().clone();
+        let fresh = || scene.hull().unwrap().clone();
         let (a, b, c) = (fresh(), fresh(), fresh());
         let forward: Vec<bool> = points.iter().map(|p| a.contains(p)).collect();
         let parallel: Vec<bool> = points.par_iter().map(|p| b.contains(p)).collect();
@@ -196,7 +196,7 @@ fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
         let ch = sc.checker.with_static_geometry(&statics).unwrap();
         let fg = foreground(&ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
-        let hull = scene.hull.as_deref().unwrap();
+        let hull = scene.hull().unwrap();
         for k in 0..20000 {
             let p = sample_point(&mut rng, &ch, &sc.obstacles, k, 0.4);
             if ch.in_theta_hull(&scene, &p) {
@@ -258,12 +258,15 @@ fn a_live_scene_carries_the_hull_dilated_by_the_reach() {
     let live = ch
         .live_scene(&live_frames, 0.0, &sc.current, reach, &health, &mut monitor)
         .unwrap();
-    let grown = live.scene.hull.as_deref().unwrap();
-    let hull = still.hull.as_deref().unwrap();
+    let grown = live.scene.hull().unwrap();
+    let hull = still.hull().unwrap();
     assert_eq!(grown.reach(), reach);
     // The images are not grown; the voxels (over the box grown by the reach) hold the same
     // definition.
-    assert_eq!(live.scene.cameras[0].obstacle, still.cameras[0].obstacle);
+    assert_eq!(
+        live.scene.cameras()[0].obstacle(),
+        still.cameras()[0].obstacle()
+    );
     assert_eq!(
         *grown,
         ch.theta_hull_with_reach(&live.scene, reach).unwrap()
@@ -310,7 +313,7 @@ fn no_false_free_and_every_exact_hull_collision_is_a_paper_collision() {
             .filter(|(_, m)| **m <= theta)
             .map(|(o, _)| o.clone())
             .collect();
-        let hull = scene.hull.as_deref().unwrap();
+        let hull = scene.hull().unwrap();
         let (mut s, mut ps) = (ch.scratch(), paper.scratch());
         for k in 0..120 {
             let q = if k % 2 == 0 {
@@ -399,7 +402,7 @@ fn free_hull_motions_have_no_colliding_configuration() {
 fn the_hull_image_shows_every_voxel() {
     let (sc, scene) = hull_scene(5700);
     let ch = &sc.checker;
-    let hull = scene.hull.as_deref().unwrap();
+    let hull = scene.hull().unwrap();
     assert!(hull.leaf_count() > 0);
     for (k, cam) in ch.cameras().iter().enumerate() {
         let img = ch.hull_image(&scene, k).unwrap();

@@ -113,7 +113,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
                 && (v.case.is_none() || case.is_none_or(|c| Some(case_of(c)) == v.case))
         });
         disagree += usize::from(!ok);
-        let sets = match (&v.hull, &scene.hull) {
+        let sets = match (&v.hull, &scene.hull()) {
             (Some(w), Some(h)) => {
                 let (lo, hi) = h.grid().leaf_box(w.voxel);
                 checker.footprint_sets(&scene, &lo, &hi)

@@ -117,13 +117,13 @@ pub fn overlay_hits(
     k: usize,
     t: &argus_checker::mask::Mask,
 ) -> argus_checker::mask::Mask {
-    let sc = &scene.cameras[k];
+    let sc = &scene.cameras()[k];
     let avoid = match checker.hull_image(scene, k) {
         Some(mut h) => {
-            h.or_assign(&sc.obstacle);
+            h.or_assign(&sc.obstacle());
             h
         }
-        None => sc.occupied.clone(),
+        None => sc.occupied().clone(),
     };
     let mut hits = t.clone();
     hits.and_assign(&avoid);

@@ -29,7 +29,7 @@ pub enum Queried {
 /// before the robot is at rest when the images were grown for it (a run; `None` otherwise).
 pub fn legend(scene: &Scene, reach_m: Option<f64>, queried: Queried) -> [Line; 2] {
     let mut layers = Vec::new();
-    match &scene.hull {
+    match &scene.hull() {
         Some(hull) => {
             layers.push(("blue obstacle O  ".to_string(), OBSTACLE));
             let reach = hull.reach();
@@ -82,11 +82,10 @@ mod tests {
 
     fn paper_scene() -> Scene {
         let m = Mask::new(4, 4);
-        Scene {
-            cameras: vec![SceneCamera::new(m.clone(), m.clone(), m.clone(), &m)],
-            current: vec![0.0],
-            hull: None,
-        }
+        Scene::new(
+            vec![SceneCamera::new(m.clone(), m.clone(), m.clone(), &m)],
+            vec![0.0],
+        )
     }
 
     #[test]

@@ -34,7 +34,7 @@ impl PixelSet {
 
 /// Whether camera `sc` counts as seeing an obstacle everywhere (its obstacle pixels fill it).
 pub(crate) fn everywhere(sc: &SceneCamera) -> bool {
-    sc.obstacle.count() == sc.obstacle.width() as usize * sc.obstacle.height() as usize
+    sc.obstacle().count() == sc.obstacle().width() as usize * sc.obstacle().height() as usize
 }
 
 impl Checker {
@@ -45,7 +45,7 @@ impl Checker {
     pub fn pixel_sets(&self, scene: &Scene, x: &Point3<f64>) -> Vec<PixelSet> {
         self.cameras
             .iter()
-            .zip(&scene.cameras)
+            .zip(scene.cameras())
             .map(|(cam, sc)| {
                 if everywhere(sc) {
                     return PixelSet::Obstacle;
@@ -59,11 +59,11 @@ impl Checker {
                     return PixelSet::Unseen;
                 }
                 let (u, v) = (u as u32, v as u32);
-                if sc.obstacle.get(u, v) {
+                if sc.obstacle().get(u, v) {
                     PixelSet::Obstacle
-                } else if sc.robot.get(u, v) {
+                } else if sc.robot().get(u, v) {
                     PixelSet::Robot
-                } else if sc.pseudo_or_unseen.get(u, v)
+                } else if sc.pseudo_or_unseen().get(u, v)
                     || self.statics.hides(&cam.center(), x) && !self.statics.is_solid(x)
                 {
                     PixelSet::Unseen
@@ -153,7 +153,7 @@ impl Checker {
         let tol = self.config.hull_tolerance() + 1e-6;
         self.cameras
             .iter()
-            .zip(&scene.cameras)
+            .zip(scene.cameras())
             .map(|(cam, sc)| {
                 if everywhere(sc) {
                     return PixelSet::Obstacle;
@@ -166,11 +166,11 @@ impl Checker {
                 let (x0, x1) = (x0.max(0.0) as u32, x1.min(w - 1.0).max(0.0) as u32);
                 let (y0, y1) = (y0.max(0.0) as u32, y1.min(h - 1.0).max(0.0) as u32);
                 let any = |m: &crate::mask::Mask| (y0..=y1).any(|y| m.any_in_span(y, x0, x1));
-                if any(&sc.obstacle) {
+                if any(&sc.obstacle()) {
                     PixelSet::Obstacle
-                } else if any(&sc.robot) {
+                } else if any(&sc.robot()) {
                     PixelSet::Robot
-                } else if outside || any(&sc.pseudo_or_unseen) {
+                } else if outside || any(&sc.pseudo_or_unseen()) {
                     PixelSet::Unseen
                 } else {
                     PixelSet::Free
@@ -186,7 +186,7 @@ impl Checker {
     /// clipped to the image — what argus believes may be occupied, as that camera sees it.
     /// `None` without a hull; voxels reaching the near plane are left out of the picture.
     pub fn hull_image(&self, scene: &Scene, cam: usize) -> Option<crate::mask::Mask> {
-        let hull = scene.hull.as_deref()?;
+        let hull = scene.hull()?;
         let c = self.cameras.get(cam)?;
         let (w, h) = (c.width(), c.height());
         let mut m = crate::mask::Mask::new(w, h);

@@ -42,14 +42,14 @@ impl Checker {
         }
         let mut grid = self.empty_hull_grid(reach)?;
         let tables: Vec<(AreaTable, AreaTable, bool)> = scene
-            .cameras
+            .cameras()
             .par_iter()
             .map(|sc| {
-                let mut masked = sc.obstacle.clone();
-                masked.or_assign(&sc.robot);
-                masked.or_assign(&sc.pseudo_or_unseen);
+                let mut masked = sc.obstacle().clone();
+                masked.or_assign(&sc.robot());
+                masked.or_assign(&sc.pseudo_or_unseen());
                 (
-                    AreaTable::new(&sc.obstacle),
+                    AreaTable::new(&sc.obstacle()),
                     AreaTable::new(&masked),
                     everywhere(sc),
                 )
@@ -120,11 +120,12 @@ impl Checker {
     ///
     /// As [`Checker::theta_hull_with_reach`].
     pub fn rebuild_hull(&self, scene: &mut Scene) -> Result<()> {
-        let reach = scene.hull.as_ref().map_or(0.0, |h| h.reach());
-        scene.hull = match self.config.method {
+        let reach = scene.reach();
+        let hull = match self.config.method {
             crate::Method::Hull => Some(Arc::new(self.theta_hull_with_reach(scene, reach)?)),
             crate::Method::Paper => None,
         };
+        scene.set_hull(hull, reach);
         Ok(())
     }
 }

@@ -164,21 +164,20 @@ impl Checker {
         }
         let untrusted: Vec<bool> = status.iter().map(|h| !h.is_ok()).collect();
         let mut scene = self.scene_from_parts(foreground, Some(removed), current, &untrusted)?;
-        let mut growth = vec![Some(0); scene.cameras.len()];
+        let mut growth = vec![Some(0); scene.cameras().len()];
         if self.config.method == crate::Method::Hull {
             // The θ-hull moves in 3-D: the hull of the frames themselves, dilated by the reach
             // (built over the box grown by it), instead of grown pixels.
             // A reach that is negative or not a number is an error, never a smaller dilation.
-            scene.hull = Some(std::sync::Arc::new(
-                self.theta_hull_with_reach(&scene, reach)?,
-            ));
+            let hull = std::sync::Arc::new(self.theta_hull_with_reach(&scene, reach)?);
+            scene.set_hull(Some(hull), reach);
             return Ok(LiveScene {
                 scene,
                 health: status,
                 growth_px: growth,
             });
         }
-        for (k, cam) in scene.cameras.iter_mut().enumerate() {
+        for (k, cam) in scene.cameras_mut().iter_mut().enumerate() {
             if untrusted[k] || reach <= 0.0 {
                 continue;
             }
@@ -196,8 +195,8 @@ impl Checker {
                 diagonal: f64::from(c.width()).hypot(f64::from(c.height())),
             };
             let depth = &self.depth_maps()[k];
-            let (o, ro) = g.apply(&cam.obstacle, depth);
-            let (p, rp) = g.apply(&cam.pseudo, depth);
+            let (o, ro) = g.apply(&cam.obstacle(), depth);
+            let (p, rp) = g.apply(&cam.pseudo(), depth);
             cam.set_grown(o, p);
             growth[k] = ro.zip(rp).map(|(a, b)| a.max(b));
         }

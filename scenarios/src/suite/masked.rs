@@ -60,7 +60,7 @@ pub fn is_masked(
             field: format!("obstacle[{index}]"),
             source: Box::new(e),
         })?;
-    let obstacle = &scene.cameras[cam].obstacle;
+    let obstacle = &scene.cameras()[cam].obstacle();
     // The flat colour `obstacle_objects` gives its first (here: only) object.
     let color = obstacle_color(0);
     for (x, y, px) in img.enumerate_pixels() {
