@@ -70,7 +70,7 @@ fn overlays_put_each_label_where_the_masks_say() {
         for m in &t {
             any_t.or_assign(m);
             let mut h = m.clone();
-            h.and_assign(&sc.occupied());
+            h.and_assign(sc.occupied());
             hits.or_assign(&h);
         }
         // Intersections are red.
@@ -98,7 +98,7 @@ fn overlays_put_each_label_where_the_masks_say() {
         // Pseudo-obstacle pixels off the outlines and generated images are orange.
         let mut p_only = sc.pseudo().clone();
         p_only.and_not_assign(&any_t);
-        p_only.and_not_assign(&outline(&sc.robot()));
+        p_only.and_not_assign(&outline(sc.robot()));
         for (x, y) in ones(&p_only) {
             assert_eq!(
                 img.get_pixel(x, y).0,
@@ -110,7 +110,7 @@ fn overlays_put_each_label_where_the_masks_say() {
         }
         // Outlines: green for the free configuration, magenta for the collision (off the red).
         // (The current robot's outline shows through as white dashes where they meet.)
-        let mut dashes = outline(&sc.robot());
+        let mut dashes = outline(sc.robot());
         for (x, y) in ones(&dashes.clone()) {
             if !overlay::is_dash(x, y) {
                 dashes.set(x, y, false);
@@ -131,7 +131,7 @@ fn overlays_put_each_label_where_the_masks_say() {
         // Everywhere else: the frame, dimmed — but for the configurations' numbers (#1, #2),
         // each drawn in its outline's colour above the outline.
         let mut rest = Mask::full(cam.width(), cam.height());
-        for m in [&any_t, &sc.occupied(), &sc.robot()] {
+        for m in [&any_t, sc.occupied(), sc.robot()] {
             rest.and_not_assign(m);
         }
         let mut labels = image::RgbImage::new(cam.width(), cam.height());
@@ -298,7 +298,7 @@ fn a_checked_configuration_at_the_current_one_leaves_the_current_outline_visible
     for (k, cam) in loaded.checker.cameras().iter().enumerate() {
         let img = png(&out.join(format!("{}.png", cam.name())));
         let t = outline(&loaded.checker.robot_image(k, &[0.0, 0.0, 0.0]).unwrap());
-        let r = outline(&scene.cameras()[k].robot());
+        let r = outline(scene.cameras()[k].robot());
         let (mut white, mut green) = (0, 0);
         for (x, y) in ones(&r) {
             if !t.get(x, y) {

@@ -96,7 +96,7 @@ fn the_path_is_drawn_into_every_camera_and_the_trajectory_plotted() {
                 only.and_not_assign(other);
             }
         }
-        only.and_not_assign(&scene.cameras()[k].occupied());
+        only.and_not_assign(scene.cameras()[k].occupied());
         only.and_not_assign(&scene.cameras()[k].robot().dilate_square(1));
         if let Some((x, y)) = only.iter_ones().next() {
             let p = img.get_pixel(x, y).0;
@@ -112,7 +112,7 @@ fn the_path_is_drawn_into_every_camera_and_the_trajectory_plotted() {
         for m in &t {
             hull.and_not_assign(&m.dilate_square(1));
         }
-        hull.and_not_assign(&scene.cameras()[k].obstacle());
+        hull.and_not_assign(scene.cameras()[k].obstacle());
         hull.and_not_assign(&scene.cameras()[k].robot().dilate_square(1));
         let mut tinted = 0;
         for (x, y) in hull.iter_ones().step_by(7) {

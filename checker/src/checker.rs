@@ -579,13 +579,13 @@ impl Checker {
             .filter_map(|(sc, cam)| {
                 let inner = sc.robot().dilate_square(3);
                 let mut ring = inner.clone();
-                ring.and_not_assign(&sc.robot());
+                ring.and_not_assign(sc.robot());
                 let mut outer = sc.robot().dilate_square(8);
                 outer.and_not_assign(&inner);
-                outer.and_assign(&sc.foreground());
+                outer.and_assign(sc.foreground());
                 let touching = outer.dilate_square(5);
                 let mut sliver = ring.clone();
-                sliver.and_assign(&sc.foreground());
+                sliver.and_assign(sc.foreground());
                 sliver.and_not_assign(&touching);
                 let (pixels, ring_px) = (sliver.count(), ring.count());
                 (pixels >= 20 && pixels * 50 >= ring_px).then(|| Warning::CalibrationRing {
@@ -777,13 +777,13 @@ impl Checker {
         // interest lets pieces wholly inside the image be skipped.
         let roi = Roi {
             rect: sc.occupied().bbox().unwrap_or(nothing),
-            blocks: Some(&sc.occupied_blocks()),
+            blocks: Some(sc.occupied_blocks()),
         };
         // Once pseudo-obstacle pixels are known to be hit, only obstacle pixels can change the
         // answer: the remaining pieces are looked at only where obstacle pixels are.
         let obstacle_roi = Roi {
             rect: sc.obstacle().bbox().unwrap_or(nothing),
-            blocks: Some(&sc.obstacle_blocks()),
+            blocks: Some(sc.obstacle_blocks()),
         };
         let pseudo_known = Cell::new(false);
         // Block level first, piece by piece: a piece is rasterized in pixels only in the rows

@@ -184,7 +184,7 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
     let plain = checker.scene(&images, &current).unwrap();
     let hidden = obstacle_mask(&checker.cameras()[0], std::slice::from_ref(&cube));
     let mut behind = hidden.clone();
-    behind.and_not_assign(&plain.cameras()[0].obstacle());
+    behind.and_not_assign(plain.cameras()[0].obstacle());
     assert!(
         !behind.is_empty(),
         "the cube must be (partly) hidden in cam0"
@@ -207,7 +207,7 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
         )
         .unwrap();
     let mut lost = plain.cameras()[0].pseudo().clone();
-    lost.and_not_assign(&got.scene.cameras()[0].pseudo());
+    lost.and_not_assign(got.scene.cameras()[0].pseudo());
     assert!(
         lost.is_empty(),
         "cam0 lost {} pseudo-obstacle pixels",

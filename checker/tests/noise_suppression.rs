@@ -56,7 +56,7 @@ fn a_pole_opened_away_in_one_camera_is_still_an_obstacle() {
         "near camera keeps the pole"
     );
     let mut left = pole_far.clone();
-    left.and_assign(&scene.cameras()[1].obstacle());
+    left.and_assign(scene.cameras()[1].obstacle());
     assert!(
         left.is_empty(),
         "far camera loses the pole to the opening: {left:?} of {pole_far:?} left, first {:?}",
@@ -64,9 +64,9 @@ fn a_pole_opened_away_in_one_camera_is_still_an_obstacle() {
     );
     // The removed pixels count as unseen there.
     let mut removed = pole_far.clone();
-    removed.and_not_assign(&scene.cameras()[1].robot());
+    removed.and_not_assign(scene.cameras()[1].robot());
     let mut covered = removed.clone();
-    covered.and_not_assign(&scene.cameras()[1].pseudo_or_unseen());
+    covered.and_not_assign(scene.cameras()[1].pseudo_or_unseen());
     assert!(
         covered.is_empty(),
         "removed pole pixels must count as unseen"

@@ -51,7 +51,7 @@ fn figure_3_occluded_object_is_reconstructed_in_camera_0() {
     assert!(c1.pseudo().is_empty());
     // Pseudo-obstacles are a subset of the current robot image.
     let mut outside = c0.pseudo().clone();
-    outside.and_not_assign(&c0.robot());
+    outside.and_not_assign(c0.robot());
     assert!(outside.is_empty());
     // The robot driving onto the hidden object collides (case c), not free.
     let mut s = checker.scratch();

@@ -63,8 +63,8 @@ fn naive_hits(
             let (_, rep) = ch.geometry().mask(cam, &poses, half, &mut s);
             let sc = &scene.cameras()[k];
             CameraHit {
-                obstacle: t.intersects(&sc.obstacle()),
-                pseudo: t.intersects(&sc.pseudo_or_unseen()) || rep.unseen(),
+                obstacle: t.intersects(sc.obstacle()),
+                pseudo: t.intersects(sc.pseudo_or_unseen()) || rep.unseen(),
                 unseen: rep.unseen(),
             }
         })

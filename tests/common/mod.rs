@@ -120,7 +120,7 @@ pub fn overlay_hits(
     let sc = &scene.cameras()[k];
     let avoid = match checker.hull_image(scene, k) {
         Some(mut h) => {
-            h.or_assign(&sc.obstacle());
+            h.or_assign(sc.obstacle());
             h
         }
         None => sc.occupied().clone(),

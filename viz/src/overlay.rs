@@ -45,19 +45,19 @@ fn scene_layers(checker: &Checker, scene: &Scene, cam: usize, raw: &RgbImage) ->
     let sc = scene_camera(checker, scene, cam)?;
     let mut img = dim(&checker.rectify(cam, raw)?);
     let mut unseen = sc.pseudo_or_unseen().clone();
-    unseen.and_not_assign(&sc.pseudo());
+    unseen.and_not_assign(sc.pseudo());
     fill(&mut img, &unseen, UNSEEN);
     match checker.hull_image(scene, cam) {
         Some(h) => {
             blend(&mut img, &h, HULL, 0.6);
-            fill(&mut img, &sc.obstacle(), OBSTACLE);
+            fill(&mut img, sc.obstacle(), OBSTACLE);
         }
         None => {
-            fill(&mut img, &sc.obstacle(), OBSTACLE);
-            fill(&mut img, &sc.pseudo(), PSEUDO);
+            fill(&mut img, sc.obstacle(), OBSTACLE);
+            fill(&mut img, sc.pseudo(), PSEUDO);
         }
     }
-    fill(&mut img, &outline(&sc.robot()), CURRENT_ROBOT);
+    fill(&mut img, &outline(sc.robot()), CURRENT_ROBOT);
     Ok(img)
 }
 
@@ -74,10 +74,10 @@ pub fn robot_image_and_hits(
     let mut hits = t.clone();
     match checker.hull_image(scene, cam) {
         Some(mut h) => {
-            h.or_assign(&sc.obstacle());
+            h.or_assign(sc.obstacle());
             hits.and_assign(&h);
         }
-        None => hits.and_assign(&sc.occupied()),
+        None => hits.and_assign(sc.occupied()),
     }
     Ok((t, hits))
 }
@@ -108,7 +108,7 @@ pub fn check_overlay(
     fill(&mut img, &all_hits, INTERSECTION);
     // Where an outline runs along the current robot's (a configuration at or near the
     // current one), the current robot's shows through as white dashes.
-    let current = outline(&scene_camera(checker, scene, cam)?.robot());
+    let current = outline(scene_camera(checker, scene, cam)?.robot());
     for (x, y) in current.iter_ones() {
         if is_dash(x, y) && !all_hits.get(x, y) && x < img.width() && y < img.height() {
             img.put_pixel(x, y, image::Rgb(CURRENT_ROBOT));

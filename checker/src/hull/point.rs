@@ -166,11 +166,11 @@ impl Checker {
                 let (x0, x1) = (x0.max(0.0) as u32, x1.min(w - 1.0).max(0.0) as u32);
                 let (y0, y1) = (y0.max(0.0) as u32, y1.min(h - 1.0).max(0.0) as u32);
                 let any = |m: &crate::mask::Mask| (y0..=y1).any(|y| m.any_in_span(y, x0, x1));
-                if any(&sc.obstacle()) {
+                if any(sc.obstacle()) {
                     PixelSet::Obstacle
-                } else if any(&sc.robot()) {
+                } else if any(sc.robot()) {
                     PixelSet::Robot
-                } else if outside || any(&sc.pseudo_or_unseen()) {
+                } else if outside || any(sc.pseudo_or_unseen()) {
                     PixelSet::Unseen
                 } else {
                     PixelSet::Free

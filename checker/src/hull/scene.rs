@@ -46,10 +46,10 @@ impl Checker {
             .par_iter()
             .map(|sc| {
                 let mut masked = sc.obstacle().clone();
-                masked.or_assign(&sc.robot());
-                masked.or_assign(&sc.pseudo_or_unseen());
+                masked.or_assign(sc.robot());
+                masked.or_assign(sc.pseudo_or_unseen());
                 (
-                    AreaTable::new(&sc.obstacle()),
+                    AreaTable::new(sc.obstacle()),
                     AreaTable::new(&masked),
                     everywhere(sc),
                 )

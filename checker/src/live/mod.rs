@@ -195,8 +195,8 @@ impl Checker {
                 diagonal: f64::from(c.width()).hypot(f64::from(c.height())),
             };
             let depth = &self.depth_maps()[k];
-            let (o, ro) = g.apply(&cam.obstacle(), depth);
-            let (p, rp) = g.apply(&cam.pseudo(), depth);
+            let (o, ro) = g.apply(cam.obstacle(), depth);
+            let (p, rp) = g.apply(cam.pseudo(), depth);
             cam.set_grown(o, p);
             growth[k] = ro.zip(rp).map(|(a, b)| a.max(b));
         }
