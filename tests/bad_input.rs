@@ -366,6 +366,70 @@ fn a_camera_whose_rectified_image_is_empty_is_refused() {
     assert!(!stderr(&o).contains("sees only"), "{}", stderr(&o));
 }
 
+/// Walls between the cameras and the cell hide the workspace box: argus warns for each camera
+/// how little it sees past the static objects (check said nothing and went on).
+#[test]
+fn static_objects_hiding_a_cameras_view_are_warned_about() {
+    let lid = |s: &str| {
+        format!(
+            "{s}[[static]]\nname = \"wall0\"\nshape = \"box\"\nsize = [0.05, 8.0, 6.0]\nposition = [-2.5, 0.0, 1.0]\n\
+             [[static]]\nname = \"wall1\"\nshape = \"box\"\nsize = [8.0, 0.05, 6.0]\nposition = [0.0, -2.5, 1.0]\n"
+        )
+    };
+    let (dir, path) = write_scenario(&lid(FIGURE5));
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
+        dir.path(),
+    );
+    let err = stderr(&o);
+    for cam in ["cam0", "cam1"] {
+        assert!(
+            err.contains(&format!(
+                "camera '{cam}' sees only 0.0 % of the workspace box past the static objects"
+            )),
+            "{err}"
+        );
+    }
+    // Without the lid: no such warning.
+    let (dir, path) = write_scenario(FIGURE5);
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
+        dir.path(),
+    );
+    assert!(
+        !stderr(&o).contains("past the static objects"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Cameras that are each within the caps but together would need more memory than argus may
+/// use are refused before anything is allocated (eight 64 MP cameras aborted the process).
+#[test]
+fn cameras_needing_too_much_memory_are_one_error() {
+    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
+    let text = std::fs::read_to_string(lib.join("eight_cameras/scenario.toml")).unwrap();
+    let text = text
+        .replace("width = 320", "width = 8000")
+        .replace("height = 240", "height = 8000")
+        .replace("[checker]", "[checker]\nmethod = \"paper\"")
+        .replace(
+            "\"../robots/",
+            &format!("\"{}/", lib.join("robots").display()),
+        );
+    let (dir, path) = write_scenario(&text);
+    let started = std::time::Instant::now();
+    let o = argus(&["check", path.to_str().unwrap()], dir.path());
+    let line = one_error_line(&o);
+    assert!(
+        line.contains("8 cameras of 512.0 MP in all need about")
+            && line.contains("GiB under the paper method, more than the")
+            && line.contains("or the theta-hull"),
+        "{line}"
+    );
+    assert!(started.elapsed().as_secs() < 10, "refused only after work");
+}
+
 /// `argus check` on a copy of `ros_camera_models` whose `file` camera_info is edited.
 fn camera_info_error(file: &str, edit: impl Fn(&str) -> String) -> String {
     let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
@@ -464,49 +528,89 @@ fn out_files_are_checked_before_the_work_and_never_clobber_a_neighbour() {
         );
     }
     assert!(hidden_entries(dir.path()).is_empty());
+    // The file has an ordinary file's mode (a temporary file's is private to its owner).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = |f: &str| {
+            std::fs::metadata(dir.path().join(f))
+                .unwrap()
+                .permissions()
+                .mode()
+                & 0o777
+        };
+        // p.partial was written by std::fs::write: the umask's mode for a new file.
+        assert_eq!(mode("p.json"), mode("p.partial"));
+    }
+    // An existing folder as --out: one error before the work.
+    std::fs::create_dir(dir.path().join("adir")).unwrap();
+    let o = argus(
+        &[
+            "run",
+            lib.join("person_walks_in/scenario.toml").to_str().unwrap(),
+            "--quiet",
+            "--out",
+            "adir",
+        ],
+        dir.path(),
+    );
+    let line = one_error_line(&o);
+    assert!(line.contains("cannot write adir: it is a folder"), "{line}");
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
 }
 
 #[cfg(unix)]
 #[test]
 fn ctrl_c_leaves_no_staging_folder_or_temporary_file() {
-    let dir = tempfile::tempdir().unwrap();
     let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_argus"))
-        .args([
-            "run",
-            lib.join("person_walks_in/scenario.toml").to_str().unwrap(),
-            "--quiet",
-            "--report",
-            "rep",
-            "--out",
-            "r.json",
-        ])
-        .current_dir(dir.path())
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    // Wait until both outputs are staged (the run takes seconds), then interrupt it.
-    let started = std::time::Instant::now();
-    while hidden_entries(dir.path()).len() < 2 {
+    let scenario = lib.join("person_walks_in/scenario.toml");
+    // SIGINT (Ctrl-C) and SIGTERM (`kill`, `timeout`), on a library scenario and on the
+    // embedded cell (whose temporary folder must go too).
+    for (signal, scenario) in [
+        ("-INT", Some(scenario.to_str().unwrap())),
+        ("-TERM", Some(scenario.to_str().unwrap())),
+        ("-TERM", None),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let mut args = vec!["run"];
+        args.extend(scenario);
+        args.extend(["--quiet", "--report", "rep", "--out", "r.json"]);
+        if scenario.is_none() {
+            args.extend(["--duration", "100"]);
+        }
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_argus"))
+            .args(&args)
+            .current_dir(dir.path())
+            .env("TMPDIR", tmp.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // Wait until both outputs are staged (the run takes seconds), then interrupt it.
+        let started = std::time::Instant::now();
+        while hidden_entries(dir.path()).len() < 2 {
+            assert!(
+                started.elapsed().as_secs() < 30,
+                "{:?}",
+                hidden_entries(dir.path())
+            );
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let kill = std::process::Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{signal} {args:?}: {status:?}");
         assert!(
-            started.elapsed().as_secs() < 30,
-            "{:?}",
+            hidden_entries(dir.path()).is_empty(),
+            "{signal} {args:?}: {:?}",
             hidden_entries(dir.path())
         );
-        std::thread::sleep(std::time::Duration::from_millis(20));
+        assert!(!dir.path().join("rep").exists() && !dir.path().join("r.json").exists());
+        let left: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().collect();
+        assert!(left.is_empty(), "{signal} {args:?}: {left:?}");
     }
-    let kill = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "{status:?}");
-    assert!(
-        hidden_entries(dir.path()).is_empty(),
-        "{:?}",
-        hidden_entries(dir.path())
-    );
-    assert!(!dir.path().join("rep").exists() && !dir.path().join("r.json").exists());
 }

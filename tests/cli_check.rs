@@ -357,7 +357,36 @@ fn a_configs_line_of_the_wrong_length_is_named_by_its_line() {
     let err = stderr(&o);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(
-        err.contains("q.csv:1002: 2 values, the robot has 3 joints"),
+        err.contains("q.csv:1002: configuration has 2 values, the robot has 3 joints"),
+        "{err}"
+    );
+    // A value outside its joint's limits is named by its line too, and on the command line
+    // by its option.
+    let mut text = String::from("-0.7,0.7,0\n").repeat(500);
+    text.push_str("0.7,-0.8,99\n");
+    std::fs::write(&csv, text).unwrap();
+    let o = argus(
+        &[
+            "check",
+            path.to_str().unwrap(),
+            "--configs",
+            csv.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("q.csv:501: joint ") && err.contains("outside its limits"),
+        "{err}"
+    );
+    let o = argus(
+        &["check", path.to_str().unwrap(), "--config", "0.7,-0.8,99"],
+        dir.path(),
+    );
+    let err = stderr(&o);
+    assert!(
+        err.starts_with("error: --config: joint ") && err.contains("outside its limits"),
         "{err}"
     );
 }

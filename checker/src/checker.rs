@@ -44,6 +44,14 @@ pub enum Warning {
         /// Pixels in the ring.
         ring: usize,
     },
+    /// Known static objects hide most of what a camera would see of the workspace box: it
+    /// can vouch for little (obstacles behind the objects are masked there).
+    HiddenByStatics {
+        /// The camera.
+        camera: String,
+        /// Fraction of the grown box it sees past the static objects.
+        fraction: f64,
+    },
     /// On a link, the geometry of the other kind reaches outside the selected geometry by more
     /// than [`GEOMETRY_DEVIATION_WARNING`]: the robot may occupy space the check never tests.
     GeometryDeviation {
@@ -66,6 +74,11 @@ impl std::fmt::Display for Warning {
             Warning::PartialView { camera, fraction } => write!(
                 f,
                 "camera '{camera}' sees only {:.1} % of the workspace box",
+                fraction * 100.0
+            ),
+            Warning::HiddenByStatics { camera, fraction } => write!(
+                f,
+                "camera '{camera}' sees only {:.1} % of the workspace box past the static objects",
                 fraction * 100.0
             ),
             Warning::CalibrationRing {
@@ -168,8 +181,10 @@ impl Checker {
     /// all (the sample grid includes the box's own corners and faces, where rounding decides).
     pub const FULL_VIEW: f64 = 0.999;
 
-    /// Sets up the checker. Fails on fewer than 2 cameras, θ ≥ C, duplicate camera names, or a
-    /// camera that sees none of the workspace box; warns about partial views. A cell with
+    /// Sets up the checker. Fails on fewer than 2 cameras, θ ≥ C, duplicate camera names, a
+    /// camera that sees none of the workspace box, or cameras whose images would need more
+    /// memory than [`crate::memory::memory_limit`] (estimated before anything is allocated);
+    /// warns about partial views. A cell with
     /// static objects adds them with [`Checker::with_static_geometry`].
     pub fn new(
         robot: RobotModel,
@@ -178,6 +193,23 @@ impl Checker {
         config: CheckerConfig,
     ) -> Result<(Self, Vec<Warning>)> {
         config.validate(cameras.len())?;
+        let (needed, limit) = (
+            crate::memory::estimated_bytes(&cameras, config.method),
+            crate::memory::memory_limit(),
+        );
+        if needed > limit {
+            return Err(CheckerError::TooMuchMemory {
+                cameras: cameras.len(),
+                megapixels: cameras
+                    .iter()
+                    .map(|c| f64::from(c.width()) * f64::from(c.height()))
+                    .sum::<f64>()
+                    / 1e6,
+                method: config.method,
+                needed_gib: needed as f64 / f64::from(1u32 << 30),
+                limit_gib: limit as f64 / f64::from(1u32 << 30),
+            });
+        }
         for (k, c) in cameras.iter().enumerate() {
             if cameras[..k].iter().any(|o| o.name() == c.name()) {
                 return Err(CheckerError::InvalidParameter {

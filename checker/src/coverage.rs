@@ -76,13 +76,25 @@ impl Coverage {
     /// Most cameras a coverage can describe (one bit each).
     pub const MAX_CAMERAS: usize = 64;
 
+    /// Most voxels a coverage computes (2²⁴).
+    pub const MAX_VOXELS: usize = 1 << 24;
+
+    /// How many voxels of about `voxel` metres tile `workspace` (in floating point: the
+    /// product of three large counts overflows an integer).
+    pub fn voxel_count(workspace: &WorkspaceBox, voxel: f64) -> f64 {
+        let extent = workspace.max - workspace.min;
+        (0..3)
+            .map(|k| (extent[k] / voxel).ceil().max(1.0))
+            .product()
+    }
+
     /// Voxel tests between two progress calls of [`compute_with_progress`](Self::compute_with_progress).
     pub const PROGRESS_STEP: usize = 1 << 14;
 
     /// Computes the coverage of `workspace` by `cameras` on voxels of about `voxel` metres
     /// (each axis tiled by `ceil(extent / voxel)` equal cells), with `occluders` the known
     /// static geometry. Errors: an invalid static shape, `voxel` not finite and positive, more than
-    /// [`Coverage::MAX_CAMERAS`] or no cameras, θ ≥ C, or more than 2²⁴ voxels.
+    /// [`Coverage::MAX_CAMERAS`] or no cameras, θ ≥ C, or more than [`Coverage::MAX_VOXELS`].
     pub fn compute(
         cameras: &[Camera],
         workspace: &WorkspaceBox,
@@ -127,13 +139,15 @@ impl Coverage {
         let extent = workspace.max - workspace.min;
         let dims: [usize; 3] =
             std::array::from_fn(|k| ((extent[k] / voxel).ceil() as usize).max(1));
-        // In floating point: the product of three large counts overflows an integer.
-        let count = dims.iter().map(|&d| d as f64).product::<f64>();
-        if count > (1u64 << 24) as f64 {
+        let count = Self::voxel_count(workspace, voxel);
+        if count > Self::MAX_VOXELS as f64 {
             return Err(CheckerError::InvalidParameter {
                 what: "voxel".into(),
-                value: voxel.to_string(),
-                reason: format!("{count:.3e} voxels; choose a larger voxel"),
+                value: format!("{voxel:e}"),
+                reason: format!(
+                    "{count:.3e} voxels, at most {}; choose a larger voxel",
+                    Self::MAX_VOXELS
+                ),
             });
         }
         let total = dims.iter().product::<usize>();

@@ -190,6 +190,24 @@ pub enum CheckerError {
         /// Number of cameras.
         cameras: usize,
     },
+    /// The cameras' images would need more memory than argus may use.
+    #[error(
+        "{cameras} cameras of {megapixels:.1} MP in all need about {needed_gib:.1} GiB under the {} method, more than the {limit_gib:.1} GiB argus may use here; use fewer or smaller cameras{}",
+        method.as_str(),
+        if *method == crate::Method::Paper { " or the theta-hull" } else { "" }
+    )]
+    TooMuchMemory {
+        /// Number of cameras.
+        cameras: usize,
+        /// Their pixels in all, millions.
+        megapixels: f64,
+        /// The collision method.
+        method: crate::Method,
+        /// The estimate, GiB.
+        needed_gib: f64,
+        /// The limit, GiB.
+        limit_gib: f64,
+    },
     /// A camera sees none of the workspace box.
     #[error(
         "camera '{camera}' sees none of the workspace box (in its image, where the rectified image has a raw pixel)"

@@ -89,6 +89,7 @@ pub mod hull;
 pub mod hull_raster;
 pub mod live;
 pub mod mask;
+pub mod memory;
 mod motion;
 pub mod occlusion;
 pub mod predicate;

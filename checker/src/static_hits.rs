@@ -25,7 +25,37 @@ use crate::geometry::PlacedShape;
 use crate::occlusion::{HiddenDepth, OpticalPiece, StaticGeometry, far_in_window, reach_bound};
 use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch, sphere_image_rect};
 
+/// A camera that sees less than this fraction of the workspace box past the static objects
+/// gets [`crate::Warning::HiddenByStatics`].
+pub const STATIC_VIEW_WARNING: f64 = 0.5;
+
 impl Checker {
+    /// One warning per camera whose view of the workspace box the static objects hide for the
+    /// most part (it sees less than [`STATIC_VIEW_WARNING`] of the box's sample points, counted
+    /// as [`crate::camera::WorkspaceView::fraction_seen`] is, past the static objects).
+    pub fn static_view_warnings(&self) -> Vec<crate::Warning> {
+        if self.statics.is_empty() {
+            return Vec::new();
+        }
+        self.cameras
+            .iter()
+            .zip(&self.rectifiers)
+            .filter_map(|(c, r)| {
+                let eye = c.center();
+                let accept = |p: &nalgebra::Point3<f64>, (u, v): (u32, u32)| {
+                    r.valid().get(u, v) && !self.statics.hides(&eye, p)
+                };
+                let fraction = c
+                    .workspace_view_where(&self.workspace, &accept)
+                    .fraction_seen;
+                (fraction < STATIC_VIEW_WARNING).then(|| crate::Warning::HiddenByStatics {
+                    camera: c.name().into(),
+                    fraction,
+                })
+            })
+            .collect()
+    }
+
     /// This checker with `shapes` (world poses) as the cell's known static geometry: points
     /// they hide from a camera count, for that camera, as points it cannot vouch for. A
     /// checker of a cell with static objects must be given them: without them an obstacle

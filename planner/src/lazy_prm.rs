@@ -36,9 +36,10 @@ pub struct LazyPrmStats {
 
 /// The Lazy PRM planner; see the [module documentation](self).
 ///
-/// A query reports [`PlannerStatus::NoPath`] when no candidate path survives and the budget
-/// (iterations/deadline, or `max_nodes`) does not allow more samples, and
-/// [`PlannerStatus::Timeout`] if the deadline passes while candidate paths are being checked.
+/// A query reports [`PlannerStatus::Timeout`] when the deadline passes without a path (while
+/// candidate paths are checked, or when no more samples may be drawn), and
+/// [`PlannerStatus::NoPath`] when no candidate path survives and the iteration budget or
+/// `max_nodes` allows no more samples.
 /// One iteration is one sample.
 #[derive(Debug, Clone)]
 pub struct LazyPrm<V> {
@@ -303,11 +304,8 @@ impl<V: Validity> Planner for LazyPrm<V> {
                 }
             }
             let Some(n) = self.config.next_batch(term, iterations, self.roadmap.len()) else {
-                return Ok(Solution::failed(
-                    PlannerStatus::NoPath,
-                    iterations,
-                    self.roadmap.len(),
-                ));
+                let status = self.config.exhausted(term);
+                return Ok(Solution::failed(status, iterations, self.roadmap.len()));
             };
             self.grow(n);
             iterations += n as u64;

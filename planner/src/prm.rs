@@ -61,6 +61,18 @@ impl RoadmapConfig {
         )
     }
 
+    /// How a query ends that found no path when [`next_batch`](Self::next_batch) allows no
+    /// more samples: [`PlannerStatus::Timeout`] when the deadline has passed (more time might
+    /// have found one), else [`PlannerStatus::NoPath`] (the iteration budget or the node cap
+    /// is spent).
+    pub(crate) fn exhausted(&self, term: &Termination) -> PlannerStatus {
+        if term.deadline_passed() {
+            PlannerStatus::Timeout
+        } else {
+            PlannerStatus::NoPath
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<()> {
         self.connection.validate()?;
         if self.batch == 0 {
@@ -107,8 +119,8 @@ impl Components {
 ///
 /// A query adds start and goal as roadmap nodes, then grows the roadmap in batches until they
 /// are in one connected component (then A* gives the shortest roadmap path), the termination
-/// condition holds, or the roadmap reaches `max_nodes` (both reported as
-/// [`PlannerStatus::NoPath`]). One iteration is one sample.
+/// condition holds, or the roadmap reaches `max_nodes` ([`PlannerStatus::Timeout`] when the
+/// deadline passed, else [`PlannerStatus::NoPath`]). One iteration is one sample.
 #[derive(Debug, Clone)]
 pub struct Prm<V> {
     space: JointSpace,
@@ -235,11 +247,8 @@ impl<V: Validity + Sync> Planner for Prm<V> {
                 }
             }
             let Some(n) = self.config.next_batch(term, iterations, self.roadmap.len()) else {
-                return Ok(Solution::failed(
-                    PlannerStatus::NoPath,
-                    iterations,
-                    self.roadmap.len(),
-                ));
+                let status = self.config.exhausted(term);
+                return Ok(Solution::failed(status, iterations, self.roadmap.len()));
             };
             self.grow(n);
             iterations += n as u64;

@@ -7,11 +7,12 @@ use std::fmt;
 pub enum PlannerStatus {
     /// A valid path from start to goal was found.
     Found,
-    /// The planner exhausted its budget (or roadmap) without connecting start and goal.
-    /// Reported by the roadmap planners, whose roadmap shows no connection.
+    /// The roadmap planners spent their iteration budget (or roadmap size) without connecting
+    /// start and goal: their roadmap shows no connection.
     NoPath,
-    /// The budget ran out before a path was found (reported by RRT-Connect, which cannot tell
-    /// "no path" from "not found yet").
+    /// The time limit passed before a path was found (any planner; RRT-Connect also reports
+    /// it when its iteration budget is spent, as it cannot tell "no path" from "not found
+    /// yet").
     Timeout,
     /// The start configuration is itself invalid.
     StartInCollision,

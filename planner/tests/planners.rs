@@ -106,7 +106,8 @@ fn time_limit_terminates() {
             t0.elapsed() < Duration::from_secs(5),
             "{kind} overran its deadline"
         );
-        assert_ne!(sol.status, PlannerStatus::Found);
+        // Out of time is a timeout for every planner (PRM said "no path").
+        assert_eq!(sol.status, PlannerStatus::Timeout, "{kind}");
     }
 }
 

@@ -565,6 +565,7 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
     let mut checker = checker
         .with_static_geometry(&statics)
         .map_err(checker_err(path, "static"))?;
+    warnings.extend(checker.static_view_warnings());
     // Every camera's frames at once (read, or rendered).
     let rendered = std::sync::OnceLock::new();
     let frames: Vec<(Vec<RgbImage>, RgbImage)> = scenario

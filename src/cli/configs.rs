@@ -33,7 +33,7 @@ pub fn parse_config(
     } else if t.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') && !t.contains(',') {
         ConfigSpec::State(t.to_string())
     } else {
-        return parse_q(t, what);
+        return checked(parse_q(t, what)?, robot, what);
     };
     let mut config = Config::from_spec(spec);
     let ignored = config
@@ -45,7 +45,20 @@ pub fn parse_config(
             ignored.join(", ")
         );
     }
-    Ok(config.to_vec())
+    checked(config.to_vec(), robot, what)
+}
+
+/// `q` when it is a configuration of `robot` (one value per joint, within the limits); else
+/// an error naming `at` (the option, or file and line).
+fn checked(q: Vec<f64>, robot: &argus_checker::RobotModel, at: &str) -> Result<Vec<f64>> {
+    robot.validate_config(&q).map_err(|e| {
+        if q.len() == robot.dof() {
+            anyhow::anyhow!("{at}: {e}")
+        } else {
+            anyhow::anyhow!("{at}: {e} (joints: {})", robot.joint_names().join(", "))
+        }
+    })?;
+    Ok(q)
 }
 
 /// Parses `q1,q2,...` (`what` names the option in errors).
@@ -94,17 +107,10 @@ pub fn read_configs(
         }
         let values = parse_q(line, &at)?;
         let Some(names) = &header else {
-            if let Some(robot) = robot
-                && values.len() != robot.dof()
-            {
-                bail!(
-                    "{at}: {} values, the robot has {} joints ({})",
-                    values.len(),
-                    robot.dof(),
-                    robot.joint_names().join(", ")
-                );
-            }
-            out.push(values);
+            out.push(match robot {
+                Some(robot) => checked(values, robot, &at)?,
+                None => values,
+            });
             continue;
         };
         if values.len() != names.len() {
@@ -129,7 +135,7 @@ pub fn read_configs(
             );
             warned = true;
         }
-        out.push(c.q);
+        out.push(checked(c.q, robot, &at)?);
     }
     if out.is_empty() {
         bail!("{}: no configurations", path.display());

@@ -21,7 +21,7 @@ pub struct CoverageArgs {
     /// The scenario file (default: the embedded default cell).
     pub scenario: Option<PathBuf>,
     /// Voxel edge length, metres (each axis of the box is tiled by ⌈extent / voxel⌉ cells).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     pub voxel: f64,
     /// Also write coverage_top.png and coverage_side.png into DIR.
     #[arg(long, value_name = "DIR")]
@@ -67,6 +67,14 @@ pub fn run(args: CoverageArgs) -> Result<ExitCode> {
         .with_context(|| format!("{}: workspace", path.display()))?;
     argus_scenarios::load::check_cameras_outside_statics(&scenario, &cameras, path)?;
     let statics: Vec<_> = scenario.static_objects.iter().map(placed).collect();
+    let count = Coverage::voxel_count(&ws, args.voxel);
+    if count > Coverage::MAX_VOXELS as f64 {
+        bail!(
+            "--voxel {:e}: {count:.3e} voxels over the workspace box, at most {}; choose a larger voxel",
+            args.voxel,
+            Coverage::MAX_VOXELS
+        );
+    }
     let config = checker_config(&scenario);
     let cov = {
         let bar = super::progress::bar(args.quiet, "coverage", "voxel tests");

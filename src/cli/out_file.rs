@@ -28,9 +28,16 @@ impl OutFile {
         if name.is_empty() {
             anyhow::bail!("cannot write {}: not a file name", path.display());
         }
-        let tmp = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(".partial")
+        if path.is_dir() {
+            anyhow::bail!("cannot write {}: it is a folder", path.display());
+        }
+        let prefix = format!(".{name}.");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".partial");
+        // An ordinary file's mode (the umask applies), not a temporary file's private one.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let tmp = builder
             .tempfile_in(dir)
             .with_context(|| format!("cannot write {}", path.display()))?;
         super::interrupt::register(tmp.path());

@@ -37,7 +37,7 @@ pub struct PlanArgs {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Planning time limit in seconds (default: the scenario's, else 1).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub time_limit: Option<f64>,
     /// Print JSON instead of a summary.
     #[arg(long)]

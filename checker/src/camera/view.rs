@@ -39,6 +39,16 @@ impl Camera {
     /// [`workspace_view`](Self::workspace_view) counting a sample seen only where its nearest
     /// pixel is set in `valid` (the rectified image's pixels with a raw source), when given.
     pub fn workspace_view_within(&self, ws: &WorkspaceBox, valid: Option<&Mask>) -> WorkspaceView {
+        self.workspace_view_where(ws, &|_, (u, v)| valid.is_none_or(|m| m.get(u, v)))
+    }
+
+    /// [`workspace_view`](Self::workspace_view) counting a sample point `p` in the image, at
+    /// nearest pixel `(u, v)`, as seen only when `accept(p, (u, v))`.
+    pub fn workspace_view_where(
+        &self,
+        ws: &WorkspaceBox,
+        accept: &dyn Fn(&Point3<f64>, (u32, u32)) -> bool,
+    ) -> WorkspaceView {
         let (lo, hi) = (ws.grown_min(), ws.grown_max());
         let step = |k: usize| k as f64 / (SAMPLES - 1) as f64;
         let mut seen = 0usize;
@@ -56,7 +66,7 @@ impl Camera {
                         let (w, h) = (self.intrinsics.width, self.intrinsics.height);
                         let u = (px.x.round().max(0.0) as u32).min(w - 1);
                         let v = (px.y.round().max(0.0) as u32).min(h - 1);
-                        if valid.is_none_or(|m| m.get(u, v)) {
+                        if accept(&p, (u, v)) {
                             seen += 1;
                         }
                     }
