@@ -9,6 +9,9 @@ use crate::mask::Mask;
 /// Samples per axis of the grid used for [`WorkspaceView::fraction_seen`].
 const SAMPLES: usize = 16;
 
+/// Whether a sample point, imaged at the given nearest pixel, counts as seen.
+pub type SampleFilter<'a> = dyn Fn(&Point3<f64>, (u32, u32)) -> bool + 'a;
+
 /// What a camera sees of the grown workspace box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorkspaceView {
@@ -47,7 +50,7 @@ impl Camera {
     pub fn workspace_view_where(
         &self,
         ws: &WorkspaceBox,
-        accept: &dyn Fn(&Point3<f64>, (u32, u32)) -> bool,
+        accept: &SampleFilter<'_>,
     ) -> WorkspaceView {
         let (lo, hi) = (ws.grown_min(), ws.grown_max());
         let step = |k: usize| k as f64 / (SAMPLES - 1) as f64;
