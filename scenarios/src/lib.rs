@@ -5,7 +5,7 @@
 //! synthetic obstacles, rendering, safety and planning parameters, and regression
 //! expectations).
 //!
-//! [`schema`] owns every key of that file (documented in the repository README, "Scenario format");
+//! [`schema`] owns every key of that file (documented in the repository's `docs/scenario-format.md`);
 //! [`parse_scenario`] and [`load_scenario_file`] turn text or a file into a validated
 //! [`Scenario`], and [`ScenarioError`] says what went wrong, naming the file and the field.
 #![warn(missing_docs)]

@@ -65,7 +65,7 @@ impl Checker {
     /// and the box. (Like the area outside the image, what static geometry hides is not grown:
     /// an object that stays hidden is covered wherever it is, one that comes out from behind a
     /// static object during the window is not.) The cell must be laid out so that people reach the robot only through the
-    /// watched box (see README, "Re-planning").
+    /// watched box (see docs/replanning.md).
     pub fn growth_px(&self, reach: f64) -> Vec<Option<u32>> {
         self.cameras
             .iter()

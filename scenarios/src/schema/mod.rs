@@ -14,7 +14,7 @@
 //! vectors of the file (`robot.current`, `plan.start`, `plan.goal`, `check[i].q`) have the
 //! same length.
 //!
-//! The keys and their defaults are documented in the repository README ("Scenario format").
+//! The keys and their defaults are documented in the repository's `docs/scenario-format.md`.
 
 mod camera;
 mod cell;
