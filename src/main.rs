@@ -63,6 +63,7 @@ fn main() -> ExitCode {
 /// the Rust runtime sets to "ignore" before `main`.
 fn quiet_on_closed_pipe() {
     #[cfg(unix)]
+    #[allow(unsafe_code)]
     // SAFETY: called once at the start of `main`, before any thread is spawned; `signal`
     // with `SIG_DFL` only restores the default disposition of one signal.
     unsafe {

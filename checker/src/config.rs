@@ -117,14 +117,14 @@ impl CheckerConfig {
                 "must be finite and >= 0.001",
             ));
         }
-        if let Some(t) = self.hull_tolerance_px {
-            if !(t.is_finite() && t >= f64::from(self.robot_margin_px) && t <= 1000.0) {
-                return Err(bad(
-                    "hull_tolerance_px",
-                    t,
-                    "must be finite, at least robot_margin_px and at most 1000",
-                ));
-            }
+        if let Some(t) = self.hull_tolerance_px
+            && !(t.is_finite() && t >= f64::from(self.robot_margin_px) && t <= 1000.0)
+        {
+            return Err(bad(
+                "hull_tolerance_px",
+                t,
+                "must be finite, at least robot_margin_px and at most 1000",
+            ));
         }
         Ok(())
     }

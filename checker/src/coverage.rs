@@ -170,7 +170,7 @@ impl Coverage {
         let half = cell / 2.0;
         let steps = total * (cameras.len() + 1);
         let mut tick = |done: usize| {
-            if done % Self::PROGRESS_STEP == 0 || done == steps {
+            if done.is_multiple_of(Self::PROGRESS_STEP) || done == steps {
                 progress(done, steps);
             }
         };

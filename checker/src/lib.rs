@@ -76,7 +76,8 @@
 //! assert_eq!((away.collision, away.case), (false, Some(Case::A)));
 //! # Ok::<(), argus_checker::CheckerError>(())
 //! ```
-#![warn(missing_docs)]
+#![warn(unreachable_pub, clippy::unwrap_used)]
+#![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod camera;
 mod checker;
@@ -115,3 +116,4 @@ pub use predicate::{CameraHit, Case, Reason, Verdict};
 pub use reference::BuiltReference;
 pub use robot::{GeometrySource, RobotModel};
 pub use scene::{Scene, SceneCamera};
+pub use static_hits::STATIC_VIEW_WARNING;

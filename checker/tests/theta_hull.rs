@@ -62,7 +62,7 @@ fn sample_point(
     spread: f64,
 ) -> Point3<f64> {
     let (lo, hi) = (ch.workspace().grown_min(), ch.workspace().grown_max());
-    if k % 2 == 0 {
+    if k.is_multiple_of(2) {
         Point3::from(Vector3::from_fn(|a, _| rng.random_range(lo[a]..hi[a])))
     } else {
         let o = &obstacles[rng.random_range(0..obstacles.len())];

@@ -37,7 +37,8 @@
 //! assert_eq!(solution.path.last().map(Vec::as_slice), Some(&[0.9, 0.5][..]));
 //! # Ok::<(), argus_planner::PlannerError>(())
 //! ```
-#![warn(missing_docs)]
+#![warn(unreachable_pub, clippy::unwrap_used)]
+#![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod collision;
 mod error;

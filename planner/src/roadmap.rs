@@ -75,7 +75,7 @@ pub(crate) struct Edge {
 }
 
 impl Edge {
-    pub fn other(&self, n: usize) -> usize {
+    pub(crate) fn other(&self, n: usize) -> usize {
         if self.a as usize == n {
             self.b as usize
         } else {
@@ -124,7 +124,7 @@ impl Ord for Open {
 }
 
 impl Roadmap {
-    pub fn new(space: &JointSpace) -> Self {
+    pub(crate) fn new(space: &JointSpace) -> Self {
         Self {
             nn: KdTree::for_space(space),
             node_state: Vec::new(),
@@ -133,11 +133,11 @@ impl Roadmap {
         }
     }
 
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.nn.len()
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.nn.clear();
         self.node_state.clear();
         self.adjacency.clear();
@@ -145,20 +145,20 @@ impl Roadmap {
     }
 
     /// Existing nodes a new node at `q` should try to connect to, closest first.
-    pub fn candidates(&self, q: &[f64], connection: Connection) -> Vec<(usize, f64)> {
+    pub(crate) fn candidates(&self, q: &[f64], connection: Connection) -> Vec<(usize, f64)> {
         match connection {
             Connection::KNearest(k) => self.nn.k_nearest(q, k),
             Connection::Radius(r) => self.nn.within_radius(q, r),
         }
     }
 
-    pub fn add_node(&mut self, q: &[f64], state: CheckState) -> usize {
+    pub(crate) fn add_node(&mut self, q: &[f64], state: CheckState) -> usize {
         self.node_state.push(state);
         self.adjacency.push(Vec::new());
         self.nn.insert(q)
     }
 
-    pub fn add_edge(&mut self, a: usize, b: usize, length: f64, state: CheckState) -> usize {
+    pub(crate) fn add_edge(&mut self, a: usize, b: usize, length: f64, state: CheckState) -> usize {
         let id = self.edges.len();
         self.edges.push(Edge {
             a: a as u32,
@@ -173,7 +173,7 @@ impl Roadmap {
 
     /// A* from `start` to `goal`. `edge_cost` returns `None` for unusable edges; nodes for which
     /// `node_ok` is false are never entered; `heuristic` must not overestimate the remaining cost.
-    pub fn astar(
+    pub(crate) fn astar(
         &self,
         start: usize,
         goal: usize,
@@ -231,7 +231,7 @@ impl Roadmap {
     }
 
     /// The coordinates of the nodes of a graph path.
-    pub fn waypoints(&self, path: &GraphPath) -> Vec<Vec<f64>> {
+    pub(crate) fn waypoints(&self, path: &GraphPath) -> Vec<Vec<f64>> {
         path.nodes
             .iter()
             .map(|&i| self.nn.point(i).to_vec())

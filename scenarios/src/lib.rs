@@ -8,7 +8,8 @@
 //! [`schema`] owns every key of that file (documented in the repository's `docs/scenario-format.md`);
 //! [`parse_scenario`] and [`load_scenario_file`] turn text or a file into a validated
 //! [`Scenario`], and [`ScenarioError`] says what went wrong, naming the file and the field.
-#![warn(missing_docs)]
+#![warn(unreachable_pub, clippy::unwrap_used)]
+#![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod embedded;
 pub mod error;

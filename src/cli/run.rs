@@ -13,8 +13,9 @@ use serde_json::json;
 /// Arguments of `argus run`.
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
-    /// The scenario file (with [plan], and [run] / [[keyframe]] / [[fault]] for a synthetic
-    /// run or `[run] recording` for a recorded one; default: the embedded default cell).
+    /// The scenario file (with `[plan]`, and `[run]`, `[[keyframe]]`, `[[fault]]` for a
+    /// synthetic run or `[run] recording` for a recorded one; default: the embedded default
+    /// cell).
     pub scenario: Option<PathBuf>,
     /// Simulated seconds (default: the scenario's `[run] duration`).
     #[arg(long, allow_hyphen_values = true)]

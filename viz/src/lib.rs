@@ -26,7 +26,8 @@
 //! assert_eq!(m.dimensions(), montage::montage_size(&header, &tiles));
 //! assert_eq!(font::text_width("case a", 1), 36);
 //! ```
-#![warn(missing_docs)]
+#![warn(unreachable_pub, clippy::unwrap_used)]
+#![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod coverage_view;
 pub mod draw;

@@ -575,10 +575,10 @@ fn matrix(
         field(m, "data").map_err(|_| format!("missing field {name}.data"))?,
         name,
     )?;
-    if let Some((r, c)) = shape {
-        if (rows, cols) != (r, c) {
-            return Err(format!("{name} is {rows}x{cols}, expected {r}x{c}"));
-        }
+    if let Some((r, c)) = shape
+        && (rows, cols) != (r, c)
+    {
+        return Err(format!("{name} is {rows}x{cols}, expected {r}x{c}"));
     }
     if rows.checked_mul(cols) != Some(data.len() as u64) {
         return Err(format!(

@@ -10,7 +10,7 @@ use crate::mask::Mask;
 const SAMPLES: usize = 16;
 
 /// Whether a sample point, imaged at the given nearest pixel, counts as seen.
-pub type SampleFilter<'a> = dyn Fn(&Point3<f64>, (u32, u32)) -> bool + 'a;
+pub(super) type SampleFilter<'a> = dyn Fn(&Point3<f64>, (u32, u32)) -> bool + 'a;
 
 /// What a camera sees of the grown workspace box.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -13,10 +13,10 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use super::shape::{PlacedShape, Shape};
 use crate::{CheckerError, Result};
 
-pub mod bounded;
+pub(super) mod bounded;
 
 /// Sides of the polygon circumscribing a cylinder's circle.
-pub const CYLINDER_SIDES: usize = 12;
+pub(super) const CYLINDER_SIDES: usize = 12;
 
 /// One face plane of a piece: `normal · x <= offset` inside.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,7 +52,7 @@ pub struct ConvexPiece {
 
 impl ConvexPiece {
     /// The pieces that together contain `placed` (in the parent frame of `placed.origin`); a
-    /// mesh with a large hull as a bounded outer polytope of it (see [`bounded`]), for queries
+    /// mesh with a large hull as a bounded outer polytope of it (module `bounded`), for queries
     /// whose cost grows with the vertices.
     pub fn from_placed(placed: &PlacedShape) -> Result<Vec<ConvexPiece>> {
         Self::from_placed_with(placed, true)

@@ -23,15 +23,15 @@ use crate::checker::{Checker, QueryScratch};
 use crate::motion::{Interval, MotionCheck};
 
 /// Growth (metres) below which an interval is no longer halved.
-pub const MIN_GROWTH: f64 = 1e-4;
+pub(super) const MIN_GROWTH: f64 = 1e-4;
 
 /// Growth (metres) of the intervals a motion check starts with: coarser ones nearly always
 /// meet H and cost the most (the default cell's shortcut: 0.05 and 0.2 cost 20 % more, 0.4
 /// twice as much).
-pub const FIRST_GROWTH: f64 = 0.1;
+pub(super) const FIRST_GROWTH: f64 = 0.1;
 
 /// Most cover queries one motion check makes.
-pub const MAX_SAMPLES: usize = 100_000;
+pub(super) const MAX_SAMPLES: usize = 100_000;
 
 impl Checker {
     /// Per link, `S_L` of the motion `a → b` (see the module docs) times `scale` (1 except

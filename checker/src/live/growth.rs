@@ -40,7 +40,7 @@ pub(crate) struct Growth {
 
 impl Growth {
     /// The radius for a pixel whose cone meets the box nearest at `z0` (`None`: unbounded).
-    pub fn radius(&self, z0: Option<f64>) -> Option<u32> {
+    pub(super) fn radius(&self, z0: Option<f64>) -> Option<u32> {
         let z = (z0.unwrap_or(self.z_min) - self.reach).max(self.z_min);
         let r = self.scale / z;
         (r.is_finite() && r < self.diagonal).then(|| r.ceil() as u32)
@@ -48,7 +48,7 @@ impl Growth {
 
     /// `m` with every set pixel dilated by its own radius; also the largest radius used
     /// (`None`: unbounded, and the result is the whole image).
-    pub fn apply(&self, m: &Mask, depth: &DepthMap) -> (Mask, Option<u32>) {
+    pub(super) fn apply(&self, m: &Mask, depth: &DepthMap) -> (Mask, Option<u32>) {
         if self.reach <= 0.0 || m.bbox().is_none() {
             return (m.clone(), Some(0));
         }

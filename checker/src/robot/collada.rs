@@ -29,7 +29,7 @@ use roxmltree::{Document, Node};
 use crate::geometry::TriMesh;
 
 /// Deepest node nesting followed (instanced nodes included).
-pub const MAX_DEPTH: usize = 64;
+pub(super) const MAX_DEPTH: usize = 64;
 
 /// One geometry placed by the scene: its id and the document-from-geometry transform.
 struct Instance<'a> {

@@ -6,7 +6,7 @@ use super::{LoadOptions, RobotModel};
 
 /// A planar 2-link arm: `shoulder` (z, at 0.1 above the base) and `elbow` (z, 1 m further
 /// along link1's x), both revolute in [-3, 3] and [-2, 2]; a fixed `tool` 0.5 m past the elbow.
-pub const TWO_LINK_ARM: &str = r#"
+pub(crate) const TWO_LINK_ARM: &str = r#"
 <robot name="arm2">
   <link name="base">
     <visual><geometry><box size="0.2 0.2 0.1"/></geometry></visual>
@@ -41,7 +41,7 @@ pub const TWO_LINK_ARM: &str = r#"
 "#;
 
 /// Loads `xml` with the current directory as base folder, panicking on error.
-pub fn load_str(xml: &str, opts: &LoadOptions) -> RobotModel {
+pub(crate) fn load_str(xml: &str, opts: &LoadOptions) -> RobotModel {
     match RobotModel::from_urdf_str(xml, Path::new("."), opts) {
         Ok(r) => r,
         Err(e) => panic!("fixture does not load: {e}"),
@@ -49,7 +49,7 @@ pub fn load_str(xml: &str, opts: &LoadOptions) -> RobotModel {
 }
 
 /// Loads `xml`, returning the error (panicking if it loads).
-pub fn load_err(xml: &str, opts: &LoadOptions) -> crate::CheckerError {
+pub(crate) fn load_err(xml: &str, opts: &LoadOptions) -> crate::CheckerError {
     match RobotModel::from_urdf_str(xml, Path::new("."), opts) {
         Ok(_) => panic!("fixture unexpectedly loads"),
         Err(e) => e,

@@ -23,7 +23,7 @@ pub(crate) enum MeshFormat {
 
 impl MeshFormat {
     /// The format of a file name or URI by its extension (case-insensitive), if supported.
-    pub fn of(name: &str) -> Option<MeshFormat> {
+    pub(super) fn of(name: &str) -> Option<MeshFormat> {
         let ext = Path::new(name).extension()?.to_str()?;
         if ext.eq_ignore_ascii_case("stl") {
             Some(MeshFormat::Stl)
@@ -47,7 +47,7 @@ pub(crate) struct MeshCache {
 impl MeshCache {
     /// The mesh at `path` with `scale` applied to its vertices; each file is read once.
     /// `link` and `element` name the referencing element in errors.
-    pub fn load(
+    pub(super) fn load(
         &mut self,
         path: &Path,
         format: MeshFormat,
@@ -160,7 +160,7 @@ pub(crate) mod test_files {
     use std::path::Path;
 
     /// The 12 triangles of the unit cube `[-0.5, 0.5]^3`.
-    pub fn cube_triangles() -> Vec<[[f32; 3]; 3]> {
+    pub(crate) fn cube_triangles() -> Vec<[[f32; 3]; 3]> {
         let c = |k: usize| {
             let b = |bit: usize| if k & bit == 0 { -0.5 } else { 0.5 };
             [b(1), b(2), b(4)]
@@ -181,7 +181,7 @@ pub(crate) mod test_files {
     }
 
     /// Writes the cube as binary STL (80-byte header, count, 50 bytes per triangle).
-    pub fn write_binary_stl(path: &Path) {
+    pub(crate) fn write_binary_stl(path: &Path) {
         let tris = cube_triangles();
         let mut bytes = vec![0u8; 80];
         bytes.extend((tris.len() as u32).to_le_bytes());
@@ -198,7 +198,7 @@ pub(crate) mod test_files {
     }
 
     /// Writes the cube as ASCII STL.
-    pub fn write_ascii_stl(path: &Path) {
+    pub(crate) fn write_ascii_stl(path: &Path) {
         let mut s = String::from("solid cube\n");
         for t in cube_triangles() {
             s.push_str("  facet normal 0 0 0\n    outer loop\n");
@@ -212,7 +212,7 @@ pub(crate) mod test_files {
     }
 
     /// Writes the cube as OBJ with quad faces, split into two objects.
-    pub fn write_obj(path: &Path) {
+    pub(crate) fn write_obj(path: &Path) {
         let mut s = String::new();
         for k in 0..8 {
             let b = |bit: usize| if k & bit == 0 { -0.5 } else { 0.5 };

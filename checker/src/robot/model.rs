@@ -165,7 +165,7 @@ pub(crate) struct ValueRule {
 impl ValueRule {
     /// The joint value for configuration `q`.
     #[inline]
-    pub fn value(&self, q: &[f64]) -> f64 {
+    pub(crate) fn value(&self, q: &[f64]) -> f64 {
         let driver = match self.config {
             Some(k) => q[k],
             None => self.held,

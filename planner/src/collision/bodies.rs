@@ -41,7 +41,7 @@ impl std::fmt::Debug for Part {
 
 impl Part {
     /// `shape` placed at owner-from-shape `origin`; `owner` names it in errors.
-    pub fn new(shape: &Shape, origin: &Isometry3<f64>, owner: &str) -> Result<Self> {
+    pub(crate) fn new(shape: &Shape, origin: &Isometry3<f64>, owner: &str) -> Result<Self> {
         let invalid = |reason: String| PlannerError::InvalidGeometry {
             owner: owner.to_string(),
             reason,
@@ -135,7 +135,7 @@ pub(crate) struct Body {
 
 impl Body {
     /// A body of `parts`, its sphere centred at the mean of the parts' centres.
-    pub fn new(parts: Vec<Part>) -> Self {
+    pub(crate) fn new(parts: Vec<Part>) -> Self {
         if parts.is_empty() {
             return Self::default();
         }
@@ -155,14 +155,14 @@ impl Body {
     }
 
     /// Whether the body has any geometry.
-    pub fn is_empty(&self) -> bool {
+    pub(crate) fn is_empty(&self) -> bool {
         self.parts.is_empty()
     }
 
     /// Whether this body at `pa` and `other` at `pb` come closer than `margin`: bounding
     /// spheres first, then part by part.
     #[inline]
-    pub fn hits(
+    pub(crate) fn hits(
         &self,
         pa: &Isometry3<f64>,
         other: &Body,

@@ -25,7 +25,7 @@ pub(crate) struct Polyline {
 impl Polyline {
     /// Validates `path` (non-empty, `dof` finite entries per waypoint) and removes consecutive
     /// duplicates. The first and last waypoints are kept exactly.
-    pub fn new(path: &[Vec<f64>], dof: usize) -> Result<Self> {
+    pub(super) fn new(path: &[Vec<f64>], dof: usize) -> Result<Self> {
         let last = path.last().ok_or(PlannerError::EmptyPath)?;
         for (waypoint, q) in path.iter().enumerate() {
             if q.len() != dof {
@@ -76,13 +76,13 @@ impl Polyline {
     }
 
     /// Number of straight segments (zero for a single-point path).
-    pub fn segments(&self) -> usize {
+    pub(super) fn segments(&self) -> usize {
         self.lengths.len()
     }
 
     /// The point at fraction `frac ∈ [0, 1]` along segment `seg` (clamped), computed as
     /// `w_i + frac (w_{i+1} - w_i)` so that it lies on the segment up to rounding.
-    pub fn point(&self, seg: usize, frac: f64) -> Vec<f64> {
+    pub(super) fn point(&self, seg: usize, frac: f64) -> Vec<f64> {
         let frac = frac.clamp(0.0, 1.0);
         let (a, b) = (&self.waypoints[seg], &self.waypoints[seg + 1]);
         a.iter().zip(b).map(|(a, b)| a + frac * (b - a)).collect()
@@ -130,7 +130,7 @@ pub(crate) struct Grid {
 impl Grid {
     /// Lays `per_segment` intervals on each segment of `poly` (Chebyshev–Lobatto spacing);
     /// neighbouring segments share their corner grid point. `poly` must have at least one segment.
-    pub fn new(poly: &Polyline, per_segment: usize) -> Self {
+    pub(super) fn new(poly: &Polyline, per_segment: usize) -> Self {
         let mut intervals = Vec::with_capacity(poly.segments() * per_segment);
         let mut rest = vec![0];
         for (seg, &length) in poly.lengths.iter().enumerate() {
@@ -164,7 +164,7 @@ impl Grid {
     }
 
     /// Number of grid points, `K + 1`.
-    pub fn points(&self) -> usize {
+    pub(super) fn points(&self) -> usize {
         self.intervals.len() + 1
     }
 }

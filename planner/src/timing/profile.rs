@@ -41,7 +41,7 @@ pub(crate) struct Profile {
 
 impl Profile {
     /// Total duration.
-    pub fn duration(&self) -> f64 {
+    pub(super) fn duration(&self) -> f64 {
         self.t.last().copied().unwrap_or(0.0)
     }
 }

@@ -13,7 +13,7 @@ pub(crate) struct Rules<'a> {
 
 /// How far (m) from the world origin a position in a scenario may be: a work cell is metres
 /// across; beyond this, products of coordinates lose their meaning.
-pub const MAX_COORDINATE_M: f64 = 1.0e4;
+pub(super) const MAX_COORDINATE_M: f64 = 1.0e4;
 
 impl<'a> Rules<'a> {
     /// Rules reporting errors against `path`.

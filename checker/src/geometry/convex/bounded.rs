@@ -17,10 +17,10 @@ use super::{ConvexPiece, hull_piece, icosphere, raw_hull};
 use crate::Result;
 
 /// Hulls with at most this many vertices are kept exact.
-pub const MAX_VERTICES: usize = 80;
+pub(crate) const MAX_VERTICES: usize = 80;
 
 /// Most surface area the 42-direction polytope may add before the 162-direction one is taken.
-pub const MAX_AREA_EXCESS: f64 = 0.03;
+pub(crate) const MAX_AREA_EXCESS: f64 = 0.03;
 
 /// The icosahedron's vertices refined `levels` (at least 1) times by edge midpoints, on the
 /// unit sphere (42, 162, ... points): the pieces' icosphere, refined further.
