@@ -15,7 +15,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use argus_planner::{And, ImageValidity, JointSpace, Planner, RrtConnect, Termination};
+use argus_planner::{ImageValidity, JointSpace, PlanSettings, PlanSetup, Termination};
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -37,9 +37,11 @@ fn main() -> Result<()> {
         .plan
         .clone()
         .context("the scenario has no [plan] start and goal")?;
+    // Demo frames go to a temporary folder removed at the end.
+    let demo = tempfile::tempdir()?;
     let frames_dir = match args.get(1) {
         Some(d) => PathBuf::from(d),
-        None => write_demo_frames(&loaded)?,
+        None => write_demo_frames(&loaded, demo.path())?,
     };
     let mut sets: Vec<PathBuf> = std::fs::read_dir(&frames_dir)
         .with_context(|| format!("cannot read {}", frames_dir.display()))?
@@ -59,14 +61,20 @@ fn main() -> Result<()> {
             .map(|c| read_png(&set.join(format!("{}.png", c.name()))))
             .collect::<Result<Vec<_>>>()?;
         let scene = checker.scene(&frames, &loaded.scenario.robot.current)?;
-        let validity = And(&known, ImageValidity::new(checker, &scene));
-        let mut planner = RrtConnect::new(space.clone(), &validity, 0.5, n as u64 + 1)?;
-        let solution = planner.solve(&plan.start, &plan.goal, &Termination::iterations(20_000))?;
+        // The image predicate first, then the known geometry (the order `argus plan` uses).
+        let validity = argus_planner::And(ImageValidity::new(checker, &scene), &known);
+        let settings = PlanSettings {
+            seed: n as u64 + 1,
+            ..PlanSettings::default()
+        };
+        let setup = PlanSetup::new(space.clone(), validity, settings);
+        let report = setup.solve(&plan.start, &plan.goal, &Termination::iterations(20_000))?;
         println!(
-            "frame set {}: {} ({} waypoints)",
+            "frame set {}: {} ({} waypoints, {} checks)",
             set.display(),
-            solution.status.as_str(),
-            solution.path.len()
+            report.status.as_str(),
+            report.path.len(),
+            report.state_checks + report.motion_checks
         );
     }
     Ok(())
@@ -78,9 +86,8 @@ fn read_png(path: &Path) -> Result<image::RgbImage> {
         .to_rgb8())
 }
 
-/// Three frame sets of the scenario's current frames under the system's temporary folder.
-fn write_demo_frames(loaded: &argus_scenarios::LoadedScenario) -> Result<PathBuf> {
-    let root = std::env::temp_dir().join(format!("argus-embed-{}", std::process::id()));
+/// Three frame sets of the scenario's current frames in `root`.
+fn write_demo_frames(loaded: &argus_scenarios::LoadedScenario, root: &Path) -> Result<PathBuf> {
     for n in 0..3 {
         let set = root.join(format!("{n:03}"));
         std::fs::create_dir_all(&set)?;
@@ -88,5 +95,5 @@ fn write_demo_frames(loaded: &argus_scenarios::LoadedScenario) -> Result<PathBuf
             frame.save(set.join(format!("{}.png", cam.name())))?;
         }
     }
-    Ok(root)
+    Ok(root.to_path_buf())
 }

@@ -1,5 +1,6 @@
-//! The planners' full validity for a loaded scenario: joint limits, self-collision and the
-//! known static objects (parry3d), and the multi-camera image predicate.
+//! The known geometry of a loaded scenario for the planners: joint limits, self-collision and
+//! the known static objects (parry3d). The planners' full validity is
+//! [`ScenarioValidity`]: the image predicate, then this.
 
 use std::sync::Arc;
 
@@ -9,8 +10,9 @@ use argus_planner::{And, ImageValidity};
 use crate::error::{Result, ScenarioError};
 use crate::load::{LoadedScenario, placed};
 
-/// Known geometry, then the image predicate (the cheaper test first).
-pub type ScenarioValidity<'a> = And<&'a KnownGeometry, ImageValidity<'a>>;
+/// The image predicate, then the known geometry: the order `argus plan`, the suite and the
+/// runs use (see [`And`] for why the image predicate goes first).
+pub type ScenarioValidity<'a> = And<ImageValidity<'a>, &'a KnownGeometry>;
 
 impl LoadedScenario {
     /// Self-collision (adjacent, rigidly joined and always-touching link pairs excluded) and

@@ -10,10 +10,9 @@ use anyhow::{Context, Result, bail};
 use argus_planner::replan::TimedMotion;
 use argus_planner::timing::{TimingOptions, Trajectory};
 use argus_planner::{
-    And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
+    And, ImageValidity, JointSpace, PlanSettings, PlanSetup, PlannerKind, PlannerStatus,
     Termination,
 };
-use rand::SeedableRng;
 use serde_json::json;
 
 use super::configs::parse_config;
@@ -93,16 +92,16 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     robot
         .validate_config(&goal)
         .with_context(|| format!("--goal (joints: {names})"))?;
+    let defaults = PlanSettings::default();
     let kind = match (&args.planner, plan.and_then(|p| p.planner)) {
         (Some(s), _) => PlannerKind::parse(s)?,
-        (None, Some(k)) => match k {
-            argus_scenarios::PlannerKind::RrtConnect => PlannerKind::RrtConnect,
-            argus_scenarios::PlannerKind::Prm => PlannerKind::Prm,
-            argus_scenarios::PlannerKind::LazyPrm => PlannerKind::LazyPrm,
-        },
-        (None, None) => PlannerKind::RrtConnect,
+        (None, Some(k)) => k.into(),
+        (None, None) => defaults.planner,
     };
-    let seed = args.seed.or(plan.and_then(|p| p.seed)).unwrap_or(1);
+    let seed = args
+        .seed
+        .or(plan.and_then(|p| p.seed))
+        .unwrap_or(defaults.seed);
     let time_limit = args
         .time_limit
         .or(plan.and_then(|p| p.time_limit))
@@ -124,8 +123,14 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         Some(d) => image.with_deadline(d),
         None => image,
     };
-    let validity = Counted::new(And(image, &known));
     let space = JointSpace::from_robot(robot)?;
+    let settings = PlanSettings {
+        planner: kind,
+        seed,
+        ..defaults
+    };
+    let setup = PlanSetup::new(space, And(image, &known), settings);
+    let validity = setup.validity();
     // Start and goal first: a collision there is an answer with the camera and link at fault.
     for (q, status) in [
         (&start, PlannerStatus::StartInCollision),
@@ -162,17 +167,6 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
             return Ok(ExitCode::from(2));
         }
     }
-    let mut planner = match kind {
-        // Short extensions: every one is a conservative image-space motion check, whose cost
-        // grows with its length and which fails more often the longer it is.
-        PlannerKind::RrtConnect => AnyPlanner::RrtConnect(argus_planner::RrtConnect::new(
-            space.clone(),
-            &validity,
-            rrt_range(),
-            seed,
-        )?),
-        _ => AnyPlanner::new(kind, space.clone(), &validity, seed)?,
-    };
     let checks = || {
         let (s, m) = (validity.state_checks(), validity.motion_checks());
         format!("{s} state and {m} motion checks")
@@ -182,22 +176,13 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let setup_ms = ms(t0);
     let t_plan = Instant::now();
     let solution = super::progress::spinner(args.quiet, &label, checks, || {
-        planner.solve(&start, &goal, &term)
+        setup.plan(&start, &goal, &term)
     })?;
     let plan_ms = ms(t_plan);
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let t_short = Instant::now();
     let path = if solution.is_found() {
         super::progress::spinner(args.quiet, "shortening the path", checks, || {
-            argus_planner::simplify::simplify_until(
-                &space,
-                &validity,
-                &solution.path,
-                30,
-                2,
-                &mut rng,
-                &term,
-            )
+            setup.simplify(&solution.path, &term)
         })
     } else {
         Vec::new()
@@ -226,10 +211,13 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     }
     // `[limits]`, else URDF velocities and twice those per second as accelerations.
     let limits = argus_scenarios::run::joint_limits(&loaded)?;
+    let setup = setup.with_limits(limits);
     let t_time = Instant::now();
     // At rest at every waypoint, each segment's optimum is bang-coast-bang in closed form
     // (the same motion `argus run` commands).
-    let motion = TimedMotion::rest_to_rest(&path, &limits, 0.0)?;
+    let motion: TimedMotion = setup
+        .time(&path)?
+        .context("a set-up with limits times every path")?;
     let traj = motion.sample(0.0, motion.t_end(), TimingOptions::default().rate_hz);
     let time_ms = ms(t_time);
     let out = json!({
@@ -261,14 +249,6 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
 /// Milliseconds since `t`.
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
-}
-
-/// RRT-Connect's extension step in joint space (radians): `ARGUS_RRT_RANGE` or 0.5.
-fn rrt_range() -> f64 {
-    std::env::var("ARGUS_RRT_RANGE")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0.5)
 }
 
 /// The robot link named in a known-geometry collision.

@@ -65,7 +65,8 @@ impl Default for ReplanConfig {
             seed: 1,
             iterations: 2_000,
             time_limit: None,
-            rrt_range: 0.5,
+            rrt_range: crate::PlanSettings::default().rrt_range,
+            // Fewer than a one-off plan's: re-planning happens while the robot waits.
             shortcut_attempts: 10,
             goal_tolerance: 1e-6,
             roadmap: RoadmapConfig::default(),

@@ -136,10 +136,12 @@ pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageRepl
         })?;
     let run = run_section(loaded);
     let safety = loaded.scenario.safety.unwrap_or_default();
-    let planner = opts.planner.unwrap_or(match run.planner.or(plan.planner) {
-        Some(crate::PlannerKind::RrtConnect) => PlannerKind::RrtConnect,
-        Some(crate::PlannerKind::Prm) => PlannerKind::Prm,
-        Some(crate::PlannerKind::LazyPrm) | None => PlannerKind::LazyPrm,
+    // Runs re-plan with Lazy PRM unless told otherwise: its roadmap is kept between frame
+    // sets.
+    let planner = opts.planner.unwrap_or_else(|| {
+        run.planner
+            .or(plan.planner)
+            .map_or(PlannerKind::LazyPrm, Into::into)
     });
     let config = ReplanConfig {
         latency: safety.latency,

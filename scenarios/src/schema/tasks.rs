@@ -62,6 +62,16 @@ impl PlanExpect {
     }
 }
 
+impl From<PlannerKind> for argus_planner::PlannerKind {
+    fn from(k: PlannerKind) -> Self {
+        match k {
+            PlannerKind::RrtConnect => argus_planner::PlannerKind::RrtConnect,
+            PlannerKind::Prm => argus_planner::PlannerKind::Prm,
+            PlannerKind::LazyPrm => argus_planner::PlannerKind::LazyPrm,
+        }
+    }
+}
+
 /// The `planner` key: `"rrt-connect"`, `"prm"` or `"lazy-prm"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -13,11 +13,8 @@
 //! collision (a contact closer than that is one).
 
 use argus_planner::{
-    And, AnyPlanner, Counted, ImageValidity, JointSpace, Planner, PlannerKind, PlannerStatus,
-    RrtConnect, Termination,
+    And, ImageValidity, JointSpace, PlanSettings, PlanSetup, PlannerStatus, Termination,
 };
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::error::{Result, ScenarioError};
@@ -31,8 +28,6 @@ pub const MAX_JOINT_STEP: f64 = 0.5 * std::f64::consts::PI / 180.0;
 pub const MIN_TRAVEL: f64 = 1e-4;
 /// Iteration budget when `[plan]` gives no `max_iterations`.
 pub const DEFAULT_ITERATIONS: u64 = 2000;
-/// RRT-Connect's extension step (rad), the same as `argus plan`'s default.
-pub const RRT_RANGE: f64 = 0.5;
 /// Collision configurations kept in a report.
 const KEEP: usize = 10;
 
@@ -77,14 +72,6 @@ pub(crate) struct PathTruth<'a> {
     pub excluded: &'a [Solid],
 }
 
-fn planner_kind(p: &PlanSection) -> PlannerKind {
-    match p.planner {
-        None | Some(crate::PlannerKind::RrtConnect) => PlannerKind::RrtConnect,
-        Some(crate::PlannerKind::Prm) => PlannerKind::Prm,
-        Some(crate::PlannerKind::LazyPrm) => PlannerKind::LazyPrm,
-    }
-}
-
 /// The robot's joint space (unbounded joints over one turn), as `argus plan` builds it.
 pub fn joint_space(robot: &argus_checker::RobotModel) -> argus_planner::Result<JointSpace> {
     JointSpace::from_robot(robot)
@@ -105,21 +92,25 @@ pub(crate) fn run_plan(
     let checker = &loaded.checker;
     let robot = checker.robot();
     let known = loaded.known_geometry()?;
-    let validity = Counted::new(And(ImageValidity::new(checker, scene), &known));
     let space = joint_space(robot).map_err(planner_err)?;
-    let kind = planner_kind(plan);
-    let seed = plan.seed.unwrap_or(1);
-    let max_iterations = plan.max_iterations.unwrap_or(DEFAULT_ITERATIONS);
-    let mut planner = match kind {
-        PlannerKind::RrtConnect => AnyPlanner::RrtConnect(
-            RrtConnect::new(space.clone(), &validity, RRT_RANGE, seed).map_err(planner_err)?,
-        ),
-        _ => AnyPlanner::new(kind, space.clone(), &validity, seed).map_err(planner_err)?,
+    let defaults = PlanSettings::default();
+    let settings = PlanSettings {
+        planner: plan.planner.map_or(defaults.planner, Into::into),
+        seed: plan.seed.unwrap_or(defaults.seed),
+        ..defaults
     };
+    let (kind, seed) = (settings.planner, settings.seed);
+    let setup = PlanSetup::new(
+        space,
+        And(ImageValidity::new(checker, scene), &known),
+        settings,
+    );
+    let max_iterations = plan.max_iterations.unwrap_or(DEFAULT_ITERATIONS);
     let term = Termination::iterations(max_iterations);
-    let solution = planner
+    let report = setup
         .solve(&plan.start, &plan.goal, &term)
         .map_err(planner_err)?;
+    let solution = &report.solution;
     let mut out = PlanOutcome {
         planner: kind.as_str().into(),
         seed,
@@ -136,11 +127,8 @@ pub(crate) fn run_plan(
         ok: false,
     };
     if solution.is_found() {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let path =
-            argus_planner::simplify::simplify(&space, &validity, &solution.path, 30, 2, &mut rng);
-        out.waypoints = path.len();
-        validate_path(loaded, &path, truth, &mut out);
+        out.waypoints = report.path.len();
+        validate_path(loaded, &report.path, truth, &mut out);
     }
     out.ok = match plan.expect {
         PlanExpect::Found => solution.is_found() && out.collisions == 0,
