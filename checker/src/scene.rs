@@ -36,7 +36,7 @@ fn blocks(m: &Mask) -> Mask {
 ///
 /// The derived masks (`obstacle`, `pseudo_or_unseen`, `occupied` and the block summaries the
 /// predicates skip by) are built by the constructors and kept in step by every method that
-/// changes the scene; the fields are private so that nothing can leave them stale (a stale
+/// changes the scene (`grow`, `set_grown`, which only ever add pixels); the fields are private so that nothing can leave them stale (a stale
 /// block summary would let a check skip real obstacle pixels).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SceneCamera {
@@ -203,20 +203,6 @@ impl SceneCamera {
     /// `obstacle` at one pixel per [`ROI_BLOCK`]² block.
     pub(crate) fn obstacle_blocks(&self) -> &Mask {
         &self.obstacle_blocks
-    }
-
-    /// Sets the current robot image R (a tool or test that models a broken robot mask), and
-    /// derives O, P ∩ R, P ∪ unseen and the block summaries again.
-    pub fn set_robot(&mut self, robot: Mask) {
-        let mut unseen = self.pseudo_or_unseen.clone();
-        unseen.and_not_assign(&self.pseudo);
-        let empty = || Mask::new(0, 0);
-        *self = SceneCamera::new(
-            std::mem::replace(&mut self.foreground, empty()),
-            robot,
-            std::mem::replace(&mut self.pseudo, empty()),
-            &unseen,
-        );
     }
 
     /// Grows obstacle and pseudo-obstacle pixels by `px` pixels (square structuring element)

@@ -144,9 +144,6 @@ impl<V: Validity + Sync> PlanSetup<V> {
     /// stopping where `term` says.
     pub fn simplify(&self, path: &[Vec<f64>], term: &Termination) -> Vec<Vec<f64>> {
         let s = &self.settings;
-        if s.shortcut_attempts == 0 && s.smooth_passes == 0 {
-            return path.to_vec();
-        }
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
         crate::simplify::simplify_until(
             &self.space,
