@@ -32,7 +32,9 @@ pub const STATIC_VIEW_WARNING: f64 = 0.5;
 impl Checker {
     /// One warning per camera whose view of the workspace box the static objects hide for the
     /// most part (it sees less than [`STATIC_VIEW_WARNING`] of the box's sample points, counted
-    /// as [`crate::camera::WorkspaceView::fraction_seen`] is, past the static objects).
+    /// as [`crate::camera::WorkspaceView::fraction_seen`] is, past the static objects). A point
+    /// counts as hidden where the camera's per-pixel hidden-depth bound says it may be (a
+    /// lookup per point, not a ray cast).
     pub fn static_view_warnings(&self) -> Vec<crate::Warning> {
         if self.statics.is_empty() {
             return Vec::new();
@@ -40,10 +42,14 @@ impl Checker {
         self.cameras
             .iter()
             .zip(&self.rectifiers)
-            .filter_map(|(c, r)| {
+            .zip(&self.hidden)
+            .filter_map(|((c, r), hidden)| {
                 let eye = c.center();
                 let accept = |p: &nalgebra::Point3<f64>, (u, v): (u32, u32)| {
-                    r.valid().get(u, v) && !self.statics.hides(&eye, p)
+                    r.valid().get(u, v)
+                        && hidden
+                            .as_deref()
+                            .is_none_or(|h| (p - eye).norm() < f64::from(h.get(u, v)))
                 };
                 let fraction = c
                     .workspace_view_where(&self.workspace, &accept)
