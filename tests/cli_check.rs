@@ -527,4 +527,23 @@ fn a_configuration_outside_the_box_has_its_own_case() {
             f.display()
         );
     }
+    // The table keeps its columns: the reason starts where its header does, also after the
+    // longest case name ("outside" overflowed a 4-wide column).
+    let o = argus(
+        &[
+            "check",
+            file.to_str().unwrap(),
+            "--config",
+            "1.3,0,0",
+            "--config",
+            "0,0,0",
+        ],
+        dir.path(),
+    );
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    let col = |l: &str, word: &str| l.find(word).unwrap_or_else(|| panic!("{word} in {l}"));
+    let reason = col(lines[0], "reason");
+    assert_eq!(col(lines[1], "outside_workspace"), reason, "{out}");
+    assert_eq!(col(lines[2], "images"), reason, "{out}");
 }

@@ -187,6 +187,8 @@ fn json_line(
     out
 }
 
+/// The columns are as wide as their longest entry: `collision`, `outside`,
+/// `outside_workspace` (17).
 fn print_header(checker: &argus_checker::Checker, width: usize) {
     let cams: Vec<String> = checker
         .cameras()
@@ -194,7 +196,7 @@ fn print_header(checker: &argus_checker::Checker, width: usize) {
         .map(|c| format!("{:>6}", c.name()))
         .collect();
     println!(
-        "{:<width$} {:<9} {:<4} {:<17} {}",
+        "{:<width$} {:<9} {:<7} {:<17} {}",
         "configuration",
         "verdict",
         "case",
@@ -231,7 +233,7 @@ fn print_row(e: &Entry, v: &Verdict, sets: &[PixelSet], ok: bool, width: usize) 
         ),
     };
     println!(
-        "{:<width$} {:<9} {:<4} {:<17} {}{}",
+        "{:<width$} {:<9} {:<7} {:<17} {}{}",
         format!("[{}]", fmt_q(&e.q)),
         verdict,
         v.case_str(),
