@@ -100,6 +100,20 @@ fn the_summary_names_every_camera_and_the_failing_region() {
     assert!(out.contains("smallest object sure to be seen"), "{out}");
 }
 
+/// The scenario file's cameras and workspace box, loaded as `argus coverage` loads them.
+fn cameras_and_box(path: &std::path::Path) -> (Vec<argus_checker::Camera>, WorkspaceBox) {
+    let (scenario, sdir) = argus_scenarios::load_scenario_file(path).unwrap();
+    let cams = scenario
+        .camera
+        .iter()
+        .enumerate()
+        .map(|(k, c)| argus_scenarios::load::load_camera(&scenario, k, c, path, &sdir).unwrap())
+        .collect();
+    let w = &scenario.workspace;
+    let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).unwrap();
+    (cams, ws)
+}
+
 #[test]
 fn views_paint_what_the_coverage_says() {
     let (dir, path) = write_scenario(&turned());
@@ -117,15 +131,7 @@ fn views_paint_what_the_coverage_says() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // The same coverage from the library.
-    let (scenario, sdir) = argus_scenarios::load_scenario_file(&path).unwrap();
-    let cams: Vec<_> = scenario
-        .camera
-        .iter()
-        .enumerate()
-        .map(|(k, c)| argus_scenarios::load::load_camera(&scenario, k, c, &path, &sdir).unwrap())
-        .collect();
-    let w = &scenario.workspace;
-    let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).unwrap();
+    let (cams, ws) = cameras_and_box(&path);
     let cov = Coverage::compute(&cams, &ws, 0, 0.1, &[]).unwrap();
     for (file, view, size) in [
         ("coverage_top.png", View::Top, (568, 34 + 30 * 16 + 72)),
@@ -210,15 +216,7 @@ fn views_outline_static_objects() {
     use argus_viz::coverage_view::{STATIC_EDGE, column_meets_static, coverage_view};
     use nalgebra::{Isometry3, Vector3};
     let (_dir, path) = write_scenario(&turned());
-    let (scenario, sdir) = argus_scenarios::load_scenario_file(&path).unwrap();
-    let cams: Vec<_> = scenario
-        .camera
-        .iter()
-        .enumerate()
-        .map(|(k, c)| argus_scenarios::load::load_camera(&scenario, k, c, &path, &sdir).unwrap())
-        .collect();
-    let w = &scenario.workspace;
-    let ws = WorkspaceBox::new(w.min.into(), w.max.into(), w.tolerance).unwrap();
+    let (cams, ws) = cameras_and_box(&path);
     // A 0.3 × 0.2 × 0.2 m box near the middle of the box's floor.
     let centre = (ws.min.coords + ws.max.coords) / 2.0;
     let boxed = PlacedShape {

@@ -87,6 +87,16 @@ pub fn trajectory_svg(traj: &Trajectory, joint_names: &[&str]) -> Result<String>
     Ok(svg)
 }
 
+/// The `x` attribute of the SVG element whose text follows its tag name (tests).
+#[cfg(test)]
+pub(crate) fn svg_x(el: &str) -> f64 {
+    el.split("x=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .and_then(|v| v.parse().ok())
+        .expect("an element with a numeric x")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,16 +162,7 @@ mod tests {
         assert_eq!((curves, marks), (4, 4));
         for el in svg.split("<text").skip(1) {
             if el.contains("shoulder") || el.contains("elbow") {
-                let x: f64 = el
-                    .split("x=\"")
-                    .nth(1)
-                    .unwrap()
-                    .split('"')
-                    .next()
-                    .unwrap()
-                    .parse()
-                    .unwrap();
-                assert!(x >= edge, "a joint name over the chart");
+                assert!(svg_x(el) >= edge, "a joint name over the chart");
             }
         }
     }

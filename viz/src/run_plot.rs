@@ -307,16 +307,7 @@ mod tests {
                 .next()
                 .is_some_and(|tag| tag.contains(&stopped))
         }) {
-            let x: f64 = el
-                .split("x=\"")
-                .nth(1)
-                .unwrap()
-                .split('"')
-                .next()
-                .unwrap()
-                .parse()
-                .unwrap();
-            if x >= edge {
+            if crate::plot::svg_x(el) >= edge {
                 marks += 1;
             } else {
                 bars += 1;
