@@ -313,6 +313,52 @@ fn recorded_frames_named_in_upper_case_are_read() {
 }
 
 #[test]
+fn recorded_jpeg_frames_are_read_and_notes_beside_them_ignored() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rec = tmp.path().join("rec");
+    write_recording(&rec, 6, 6);
+    for entry in std::fs::read_dir(rec.join("cam1")).unwrap() {
+        let p = entry.unwrap().path();
+        let img = image::open(&p).unwrap().to_rgb8();
+        let ext = if p.file_stem().unwrap() == "000000" { "JPG" } else { "jpeg" };
+        img.save(p.with_extension(ext)).unwrap();
+        std::fs::remove_file(&p).unwrap();
+    }
+    std::fs::write(rec.join("cam1/notes.txt"), "lens cleaned").unwrap();
+    std::fs::write(rec.join("cam1/.DS_Store"), "").unwrap();
+    let path = recorded_scenario(tmp.path());
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
+    assert_eq!(log.events.len(), 6);
+    for e in &log.events {
+        assert!(
+            e.report.health[1].is_ok(),
+            "frame {}: {:?}",
+            e.frame,
+            e.report.health
+        );
+    }
+}
+
+#[test]
+fn a_recorded_frame_in_a_format_argus_does_not_read_is_an_error_naming_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rec = tmp.path().join("rec");
+    write_recording(&rec, 2, 2);
+    let png = rec.join("cam0/000033.png");
+    std::fs::rename(&png, png.with_extension("bmp")).unwrap();
+    let path = recorded_scenario(tmp.path());
+    let loaded = argus_scenarios::load(&path).unwrap();
+    let err =
+        argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("cam0/000033.bmp") && msg.contains("frames must be PNG or JPEG"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn a_recorded_sequence_gets_a_report_without_ground_truth() {
     let tmp = tempfile::tempdir().unwrap();
     write_recording(&tmp.path().join("rec"), 12, 6);

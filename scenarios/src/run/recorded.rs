@@ -104,25 +104,31 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
             let p = entry
                 .map_err(|e| bad(loaded, &folder, e.to_string()))?
                 .path();
-            // `.png` in any case: cameras and tools write `.PNG` too.
-            let png = p
-                .extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-            if !png {
-                continue;
-            }
-            let ms: u64 = p
+            let stem_ms: Option<u64> = p
                 .file_stem()
                 .and_then(|s| s.to_str())
-                .and_then(|s| s.parse().ok())
-                .ok_or_else(|| {
-                    bad(
+                .and_then(|s| s.parse().ok());
+            let ms = match (frame_format(&p), stem_ms) {
+                (FrameFile::Image, Some(ms)) => ms,
+                (FrameFile::Image, None) => {
+                    return Err(bad(
                         loaded,
                         &p,
                         "frame file names must be capture times in milliseconds, e.g. 001033.png",
-                    )
-                })?;
+                    ))
+                }
+                // A file named like a frame in a format argus does not read would
+                // otherwise be skipped and its camera reported "missing" every time.
+                (FrameFile::Unreadable, Some(_)) => {
+                    return Err(bad(
+                        loaded,
+                        &p,
+                        "frames must be PNG or JPEG files (.png, .jpg, .jpeg)",
+                    ))
+                }
+                // Notes, hidden files and the like beside the frames.
+                (FrameFile::Unreadable, None) | (FrameFile::Other, _) => continue,
+            };
             list.push((ms as f64 / 1000.0, p));
         }
         list.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -192,6 +198,30 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
         sets,
         ignored_joints: ignored,
     })
+}
+
+/// What a file in a camera folder of a recording is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FrameFile {
+    /// PNG or JPEG (any case: cameras and tools write `.PNG` and `.JPG` too).
+    Image,
+    /// Another image format argus does not read.
+    Unreadable,
+    /// Anything else: no extension, or not an image.
+    Other,
+}
+
+fn frame_format(p: &Path) -> FrameFile {
+    let Some(ext) = p.extension().and_then(|e| e.to_str()) else {
+        return FrameFile::Other;
+    };
+    let ext = ext.to_ascii_lowercase();
+    match ext.as_str() {
+        "png" | "jpg" | "jpeg" => FrameFile::Image,
+        "bmp" | "tif" | "tiff" | "webp" | "gif" | "ppm" | "pgm" | "pnm" | "exr" | "hdr"
+        | "raw" | "heic" | "avif" => FrameFile::Unreadable,
+        _ => FrameFile::Other,
+    }
 }
 
 /// Plays a recording through the replanner.
