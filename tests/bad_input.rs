@@ -614,3 +614,39 @@ fn ctrl_c_leaves_no_staging_folder_or_temporary_file() {
         assert!(left.is_empty(), "{signal} {args:?}: {left:?}");
     }
 }
+
+/// The longest run of digits in `s`.
+fn longest_digit_run(s: &str) -> usize {
+    s.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn huge_and_tiny_numbers_are_printed_short_in_messages() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let path = path.to_str().unwrap();
+    let at = |args: &[&str], shown: &str| {
+        let o = argus(args, dir.path());
+        let line = one_error_line(&o);
+        assert!(line.contains(shown), "{args:?}: {line}");
+        assert!(longest_digit_run(&line) <= 17, "{args:?}: {line}");
+    };
+    at(&["check", path, "--config", "1e300,0,0"], "1e300");
+    at(&["plan", "--time-limit", "-1e300"], "-1e300");
+    at(&["run", "--duration", "-1e300"], "-1e300");
+    let edited = |from: &str, to: &str, shown: &str| {
+        let text = FIGURE5.replacen(from, to, 1);
+        assert_ne!(text, FIGURE5, "{from}");
+        let (d, p) = write_scenario(&text);
+        let o = argus(&["check", p.to_str().unwrap()], d.path());
+        let line = one_error_line(&o);
+        assert!(line.contains(shown), "{line}");
+        assert!(longest_digit_run(&line) <= 17, "{line}");
+    };
+    edited("size = [0.15, 0.15, 0.15]", "size = [0.15, -1e300, 0.15]", "-1e300");
+    edited("fx = 260.0", "fx = -1e300", "-1e300");
+    edited("theta = 1", "theta = 1\nhull_voxel_m = 1e-300", "1e-300");
+    edited("theta = 1", "theta = 1\nhull_tolerance_px = 1e300", "1e300");
+}

@@ -2,7 +2,7 @@
 //! `--configs` CSV, each mutated at random (proptest, fixed seed, bounded case count), fed to
 //! `argus check` under a 3 GB address-space limit. Every run must end with exit 0, 1 or 2 —
 //! never a panic (101), never an abort or a signal from an allocation past the caps — and a
-//! refusal (exit 1) is one `error:` line.
+//! refusal (exit 1) is one `error:` line with no number printed as hundreds of digits.
 
 mod common;
 
@@ -139,6 +139,13 @@ fn run_case(which: usize, edits: &[(f64, usize, usize)]) -> Result<(), TestCaseE
         let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning")).collect();
         prop_assert_eq!(lines.len(), 1, "{}", err);
         prop_assert!(lines[0].starts_with("error: "), "{}", err);
+        // Numbers such as 1e308 are printed short, not as 309 digits.
+        let run = lines[0]
+            .split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max()
+            .unwrap_or(0);
+        prop_assert!(run <= 24, "{}", err);
     }
     Ok(())
 }

@@ -93,7 +93,7 @@ impl CheckerConfig {
         }
         let bad = |what: &str, v: f64, reason: &str| CheckerError::InvalidParameter {
             what: format!("checker {what}"),
-            value: format!("{v}"),
+            value: format!("{v:?}"),
             reason: reason.into(),
         };
         if !(self.epipolar_tolerance_px.is_finite() && self.epipolar_tolerance_px >= 0.0) {

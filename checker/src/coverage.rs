@@ -119,7 +119,7 @@ impl Coverage {
         if !(voxel.is_finite() && voxel > 0.0) {
             return Err(CheckerError::InvalidParameter {
                 what: "voxel".into(),
-                value: voxel.to_string(),
+                value: format!("{voxel:?}"),
                 reason: "must be finite and > 0".into(),
             });
         }

@@ -147,7 +147,7 @@ pub enum CheckerError {
         required: usize,
     },
     /// A configuration value is NaN or infinite.
-    #[error("joint '{joint}' value {value} is not finite")]
+    #[error("joint '{joint}' value {value:?} is not finite")]
     NotFinite {
         /// The joint.
         joint: String,
@@ -155,7 +155,7 @@ pub enum CheckerError {
         value: f64,
     },
     /// A configuration value is outside the joint's limits.
-    #[error("joint '{joint}' value {value} is outside its limits [{min}, {max}]")]
+    #[error("joint '{joint}' value {value:?} is outside its limits [{min:?}, {max:?}]")]
     OutOfLimit {
         /// The joint.
         joint: String,

@@ -16,7 +16,7 @@ pub enum PlannerError {
         required: usize,
     },
     /// A joint value lies outside the space's bounds.
-    #[error("joint {joint} = {value} is outside [{min}, {max}]")]
+    #[error("joint {joint} = {value:?} is outside [{min:?}, {max:?}]")]
     OutOfBounds {
         /// Index of the joint.
         joint: usize,
@@ -28,7 +28,7 @@ pub enum PlannerError {
         max: f64,
     },
     /// A joint value (or bound, or weight) is NaN or infinite.
-    #[error("joint {joint} = {value} is not finite")]
+    #[error("joint {joint} = {value:?} is not finite")]
     NotFinite {
         /// Index of the joint.
         joint: usize,
@@ -36,7 +36,7 @@ pub enum PlannerError {
         value: f64,
     },
     /// A joint's bounds are not ordered (`lower > upper`).
-    #[error("joint {joint} has lower bound {lower} above upper bound {upper}")]
+    #[error("joint {joint} has lower bound {lower:?} above upper bound {upper:?}")]
     InvertedBounds {
         /// Index of the joint.
         joint: usize,
@@ -49,7 +49,7 @@ pub enum PlannerError {
     #[error("a joint space needs at least one joint")]
     EmptySpace,
     /// A per-joint distance weight is negative, zero, or not finite.
-    #[error("weight of joint {joint} = {value} must be finite and positive")]
+    #[error("weight of joint {joint} = {value:?} must be finite and positive")]
     InvalidWeight {
         /// Index of the joint.
         joint: usize,
@@ -57,7 +57,7 @@ pub enum PlannerError {
         value: f64,
     },
     /// A numeric planner parameter is out of its allowed range.
-    #[error("parameter {name} = {value} is invalid: {reason}")]
+    #[error("parameter {name} = {value:?} is invalid: {reason}")]
     InvalidParameter {
         /// Name of the parameter, e.g. `range`.
         name: &'static str,
@@ -94,7 +94,7 @@ pub enum PlannerError {
         reason: String,
     },
     /// A joint's velocity or acceleration limit is zero, negative, or not finite.
-    #[error("{kind} limit of joint {joint} = {value} must be finite and positive")]
+    #[error("{kind} limit of joint {joint} = {value:?} must be finite and positive")]
     InvalidLimit {
         /// Index of the joint.
         joint: usize,
@@ -117,7 +117,7 @@ pub enum PlannerError {
         required: usize,
     },
     /// A path waypoint has a NaN or infinite joint value.
-    #[error("waypoint {waypoint}, joint {joint} = {value} is not finite")]
+    #[error("waypoint {waypoint}, joint {joint} = {value:?} is not finite")]
     NonFiniteWaypoint {
         /// Index of the waypoint in the path as given.
         waypoint: usize,

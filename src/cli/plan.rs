@@ -107,7 +107,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         .or(plan.and_then(|p| p.time_limit))
         .unwrap_or(1.0);
     if !(time_limit.is_finite() && time_limit > 0.0) {
-        bail!("--time-limit {time_limit}: must be a positive number of seconds");
+        bail!("--time-limit {time_limit:?}: must be a positive number of seconds");
     }
     let t_scene = Instant::now();
     let scene = loaded.scene()?;

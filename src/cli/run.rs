@@ -47,7 +47,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     if let Some(d) = args.duration
         && !(d.is_finite() && d > 0.0)
     {
-        bail!("--duration {d}: must be a positive number of seconds");
+        bail!("--duration {d:?}: must be a positive number of seconds");
     }
     let planner = args
         .planner

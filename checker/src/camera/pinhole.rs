@@ -145,12 +145,12 @@ impl Camera {
         let i = &intrinsics;
         for (p, value) in [("fx", i.fx), ("fy", i.fy)] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(what(p), value, "must be finite and > 0"));
+                return Err(invalid(what(p), format!("{value:?}"), "must be finite and > 0"));
             }
         }
         for (p, value) in [("cx", i.cx), ("cy", i.cy)] {
             if !value.is_finite() {
-                return Err(invalid(what(p), value, "must be finite"));
+                return Err(invalid(what(p), format!("{value:?}"), "must be finite"));
             }
         }
         for (p, value) in [("width", i.width), ("height", i.height)] {
@@ -176,7 +176,7 @@ impl Camera {
         if let Some(d) = &distortion {
             for (p, value) in d.coefficients() {
                 if !value.is_finite() {
-                    return Err(invalid(what(p), value, "must be finite"));
+                    return Err(invalid(what(p), format!("{value:?}"), "must be finite"));
                 }
             }
         }

@@ -78,7 +78,7 @@ impl Shape {
             } else {
                 Err(crate::CheckerError::InvalidParameter {
                     what: format!("{what} {name}"),
-                    value: format!("{v}"),
+                    value: format!("{v:?}"),
                     reason: "must be finite and positive".into(),
                 })
             }

@@ -35,7 +35,7 @@ impl WorkspaceBox {
         if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(crate::CheckerError::InvalidParameter {
                 what: "workspace tolerance".into(),
-                value: format!("{tolerance}"),
+                value: format!("{tolerance:?}"),
                 reason: "must be finite and >= 0".into(),
             });
         }

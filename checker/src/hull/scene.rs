@@ -36,7 +36,7 @@ impl Checker {
         if !(reach.is_finite() && reach >= 0.0) {
             return Err(CheckerError::InvalidParameter {
                 what: "hull reach".into(),
-                value: format!("{reach}"),
+                value: format!("{reach:?}"),
                 reason: "must be finite and >= 0".into(),
             });
         }

@@ -42,7 +42,7 @@ impl HealthConfig {
     pub fn validate(&self) -> Result<()> {
         let bad = |what: &str, v: f64, reason: &str| CheckerError::InvalidParameter {
             what: format!("health {what}"),
-            value: format!("{v}"),
+            value: format!("{v:?}"),
             reason: reason.into(),
         };
         if !(self.max_frame_age.is_finite() && self.max_frame_age > 0.0) {

@@ -163,7 +163,7 @@ impl FaultSection {
             r.ensure(
                 u.is_finite() && u > self.from,
                 &format!("{field}.until"),
-                || format!("must be after `from` ({}), got {u}", self.from),
+                || format!("must be after `from` ({:?}), got {u:?}", self.from),
             )?;
         }
         match self.delay {

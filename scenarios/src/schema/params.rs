@@ -108,7 +108,7 @@ impl CheckerSection {
         r.ensure(
             self.hull_voxel_m.is_finite() && self.hull_voxel_m >= 0.001,
             "checker.hull_voxel_m",
-            || format!("must be finite and >= 0.001, got {}", self.hull_voxel_m),
+            || format!("must be finite and >= 0.001, got {:?}", self.hull_voxel_m),
         )?;
         if let Some(t) = self.hull_tolerance_px {
             r.ensure(
@@ -116,7 +116,7 @@ impl CheckerSection {
                 "checker.hull_tolerance_px",
                 || {
                     format!(
-                        "must be finite, at least robot_margin_px ({}) and at most 1000, got {t}",
+                        "must be finite, at least robot_margin_px ({}) and at most 1000, got {t:?}",
                         self.robot_margin_px
                     )
                 },
@@ -191,7 +191,7 @@ impl SafetySection {
         r.ensure(
             self.blinded_fraction > 0.0 && self.blinded_fraction <= 1.0,
             "safety.blinded_fraction",
-            || format!("must lie in (0, 1], got {}", self.blinded_fraction),
+            || format!("must lie in (0, 1], got {:?}", self.blinded_fraction),
         )?;
         r.positive("safety.max_frame_age", self.max_frame_age)
     }

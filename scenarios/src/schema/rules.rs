@@ -51,21 +51,21 @@ impl<'a> Rules<'a> {
     /// `v` is finite.
     pub(crate) fn finite(&self, field: &str, v: f64) -> Result<()> {
         self.ensure(v.is_finite(), field, || {
-            format!("must be a finite number, got {v}")
+            format!("must be a finite number, got {v:?}")
         })
     }
 
     /// `v` is finite and > 0.
     pub(crate) fn positive(&self, field: &str, v: f64) -> Result<()> {
         self.ensure(v.is_finite() && v > 0.0, field, || {
-            format!("must be finite and > 0, got {v}")
+            format!("must be finite and > 0, got {v:?}")
         })
     }
 
     /// `v` is finite and >= 0.
     pub(crate) fn non_negative(&self, field: &str, v: f64) -> Result<()> {
         self.ensure(v.is_finite() && v >= 0.0, field, || {
-            format!("must be finite and >= 0, got {v}")
+            format!("must be finite and >= 0, got {v:?}")
         })
     }
 
@@ -73,7 +73,7 @@ impl<'a> Rules<'a> {
     pub(crate) fn all_finite(&self, field: &str, vs: &[f64]) -> Result<()> {
         match vs.iter().position(|v| !v.is_finite()) {
             None => Ok(()),
-            Some(i) => Err(self.fail(field, format!("entry {i} must be finite, got {}", vs[i]))),
+            Some(i) => Err(self.fail(field, format!("entry {i} must be finite, got {:?}", vs[i]))),
         }
     }
 
@@ -100,7 +100,7 @@ impl<'a> Rules<'a> {
             None => Ok(()),
             Some(i) => Err(self.fail(
                 field,
-                format!("entry {i} must be finite and > 0, got {}", vs[i]),
+                format!("entry {i} must be finite and > 0, got {:?}", vs[i]),
             )),
         }
     }
