@@ -5,8 +5,9 @@
 use std::hint::black_box;
 use std::time::Duration;
 
+use argus_cell::ImageValidity;
 use argus_planner::timing::{JointLimits, TimingOptions, time_optimal};
-use argus_planner::{And, ImageValidity, JointSpace, Planner, RrtConnect, Termination};
+use argus_planner::{And, JointSpace, Planner, RrtConnect, Termination};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 

@@ -13,8 +13,9 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Duration;
 
+use argus_cell::{ImageReplanner, ReplanTask, SafetyConfig};
 use argus_checker::{HealthConfig, LiveFrame};
-use argus_planner::replan::{Action, ImageReplanner, ReplanConfig, ReplanTask, SafetyConfig};
+use argus_planner::replan::{Action, ReplanConfig};
 use argus_planner::{JointLimits, MotionValidity, PlannerKind};
 use argus_scenarios::LoadedScenario;
 use argus_scenarios::load::{BACKGROUND, obstacle_objects, robot_object, static_objects};
@@ -80,7 +81,7 @@ fn live(images: &[RgbImage], t: f64) -> Vec<LiveFrame<'_>> {
         .collect()
 }
 
-fn replanner(l: &LoadedScenario, known: &Arc<argus_planner::KnownGeometry>) -> ImageReplanner {
+fn replanner(l: &LoadedScenario, known: &Arc<argus_cell::KnownGeometry>) -> ImageReplanner {
     let plan = l.scenario.plan.clone().unwrap();
     let dof = plan.start.len();
     let limits = JointLimits::new(vec![1.5; dof], vec![30.0; dof]).unwrap();

@@ -15,7 +15,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use argus_planner::{ImageValidity, JointSpace, PlanSettings, PlanSetup, Termination};
+use argus_cell::ImageValidity;
+use argus_planner::{PlanSettings, PlanSetup, Termination};
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -52,7 +53,7 @@ fn main() -> Result<()> {
     if sets.is_empty() {
         bail!("{}: no frame-set folders", frames_dir.display());
     }
-    let space = JointSpace::from_robot(checker.robot())?;
+    let space = argus_cell::joint_space(checker.robot())?;
     for (n, set) in sets.iter().enumerate() {
         // One frame per camera, in camera order.
         let frames = checker

@@ -645,7 +645,11 @@ fn huge_and_tiny_numbers_are_printed_short_in_messages() {
         assert!(line.contains(shown), "{line}");
         assert!(longest_digit_run(&line) <= 17, "{line}");
     };
-    edited("size = [0.15, 0.15, 0.15]", "size = [0.15, -1e300, 0.15]", "-1e300");
+    edited(
+        "size = [0.15, 0.15, 0.15]",
+        "size = [0.15, -1e300, 0.15]",
+        "-1e300",
+    );
     edited("fx = 260.0", "fx = -1e300", "-1e300");
     edited("theta = 1", "theta = 1\nhull_voxel_m = 1e-300", "1e-300");
     edited("theta = 1", "theta = 1\nhull_tolerance_px = 1e300", "1e300");

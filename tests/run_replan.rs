@@ -320,7 +320,11 @@ fn recorded_jpeg_frames_are_read_and_notes_beside_them_ignored() {
     for entry in std::fs::read_dir(rec.join("cam1")).unwrap() {
         let p = entry.unwrap().path();
         let img = image::open(&p).unwrap().to_rgb8();
-        let ext = if p.file_stem().unwrap() == "000000" { "JPG" } else { "jpeg" };
+        let ext = if p.file_stem().unwrap() == "000000" {
+            "JPG"
+        } else {
+            "jpeg"
+        };
         img.save(p.with_extension(ext)).unwrap();
         std::fs::remove_file(&p).unwrap();
     }

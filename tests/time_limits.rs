@@ -8,8 +8,8 @@ mod common;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use argus_planner::Termination;
 use argus_planner::simplify::simplify_until;
-use argus_planner::{JointSpace, Termination};
 use common::*;
 
 fn default_cell() -> argus_scenarios::LoadedScenario {
@@ -43,8 +43,8 @@ fn a_motion_check_past_its_deadline_is_not_certified() {
 fn shortcutting_stops_at_the_deadline_with_the_path_it_has() {
     let l = default_cell();
     let scene = l.scene().unwrap();
-    let space = JointSpace::from_robot(l.checker.robot()).unwrap();
-    let validity = argus_planner::ImageValidity::new(&l.checker, &scene);
+    let space = argus_cell::joint_space(l.checker.robot()).unwrap();
+    let validity = argus_cell::ImageValidity::new(&l.checker, &scene);
     let plan = l.scenario.plan.as_ref().unwrap();
     // A detour through the current configuration: shortcutting would straighten it.
     let path = vec![

@@ -7,8 +7,9 @@
 
 use std::path::Path;
 
+use argus_cell::ImageValidity;
 use argus_planner::{
-    And, ImageValidity, JointSpace, MotionValidity, Planner, RrtConnect, StateValidity, Termination,
+    And, JointSpace, MotionValidity, Planner, RrtConnect, StateValidity, Termination,
 };
 use rand::{RngExt, SeedableRng};
 

@@ -72,27 +72,6 @@ pub enum PlannerError {
         /// The name that was given.
         name: String,
     },
-    /// A link name (e.g. in a list of disabled collision pairs) is not a link of the robot.
-    #[error("unknown link '{name}'")]
-    UnknownLink {
-        /// The name that was given.
-        name: String,
-    },
-    /// An object name (e.g. in a list of ignored contacts) is not a known static object.
-    #[error("unknown static object '{name}'")]
-    UnknownObject {
-        /// The name that was given.
-        name: String,
-    },
-    /// Collision geometry that cannot be used: invalid sizes, a non-finite pose, a mesh whose
-    /// convex hull is degenerate, or a duplicated object name.
-    #[error("geometry of {owner}: {reason}")]
-    InvalidGeometry {
-        /// The owner, e.g. `link 'forearm'` or `object 'table'`.
-        owner: String,
-        /// What is wrong.
-        reason: String,
-    },
     /// A joint's velocity or acceleration limit is zero, negative, or not finite.
     #[error("{kind} limit of joint {joint} = {value:?} must be finite and positive")]
     InvalidLimit {
@@ -134,45 +113,17 @@ pub enum PlannerError {
         /// Number of interior-point iterations that were run.
         iterations: u32,
     },
-    /// The image checker refused its input (frames, joint state) while re-planning.
-    #[error("checker: {0}")]
-    Checker(#[source] SharedCheckerError),
-}
-
-/// A [`CheckerError`](argus_checker::CheckerError) shared so that [`PlannerError`] stays
-/// `Clone`; two are equal when they are the same error.
-#[derive(Debug, Clone)]
-pub struct SharedCheckerError(pub std::sync::Arc<argus_checker::CheckerError>);
-
-impl PartialEq for SharedCheckerError {
-    fn eq(&self, other: &Self) -> bool {
-        std::sync::Arc::ptr_eq(&self.0, &other.0)
-    }
-}
-
-impl std::fmt::Display for SharedCheckerError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.0.fmt(f)
-    }
-}
-
-impl std::error::Error for SharedCheckerError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        self.0.source()
-    }
-}
-
-impl From<argus_checker::CheckerError> for PlannerError {
-    fn from(e: argus_checker::CheckerError) -> Self {
-        PlannerError::Checker(SharedCheckerError(std::sync::Arc::new(e)))
-    }
 }
 
 /// Shorthand for results carrying a [`PlannerError`].
 pub type Result<T> = std::result::Result<T, PlannerError>;
 
-/// Checks that `value` is finite and strictly positive, naming it `name` otherwise.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
+/// Checks that `value` is finite and strictly positive.
+///
+/// # Errors
+///
+/// [`PlannerError::InvalidParameter`] naming `name` otherwise.
+pub fn require_positive(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {

@@ -1,10 +1,9 @@
 //! # argus-planner
 //!
-//! Joint-space motion planning for camera-supervised work cells, modelled on OMPL's `base`
+//! Joint-space motion planning over any validity checker, modelled on OMPL's `base`
 //! split: a [`JointSpace`] (bounds, metric, sampling), validity traits ([`StateValidity`],
-//! [`MotionValidity`]) that any checker can implement — the argus multi-camera image-space
-//! predicate is one such checker, but this crate knows nothing of its internals — a
-//! [`Termination`] budget, and planners behind one [`Planner`] trait:
+//! [`MotionValidity`]) that any checker can implement, a [`Termination`] budget, and planners
+//! behind one [`Planner`] trait:
 //!
 //! * [`RrtConnect`] — bidirectional RRT, single query;
 //! * [`Prm`] — probabilistic roadmap, multi-query, parallel deterministic construction;
@@ -12,9 +11,8 @@
 //!   generation the caller bumps when new camera frames arrive, and only edges on candidate
 //!   paths are re-checked.
 //!
-//! Known geometry — joint limits, self-collision, modelled static obstacles such as tables —
-//! is checked exactly by [`KnownGeometry`] (module [`collision`]) and combined with any other
-//! checker by [`And`].
+//! Two checkers combine with [`And`]. The crate knows nothing of cameras or robots: the
+//! `argus-cell` crate joins it to the argus image checker and to the robot's known geometry.
 //!
 //! Paths can be post-processed with [`simplify`](mod@simplify) (shortcutting, smoothing) and
 //! turned into time-optimal trajectories under joint velocity and acceleration limits with
@@ -40,9 +38,7 @@
 #![warn(unreachable_pub, clippy::unwrap_used)]
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
-pub mod collision;
 mod error;
-pub mod image_validity;
 pub mod lazy_prm;
 pub mod nn;
 pub mod planner;
@@ -58,9 +54,7 @@ pub mod termination;
 pub mod timing;
 pub mod validity;
 
-pub use collision::{And, KnownGeometry, SelfCollision, StaticGeometry};
-pub use error::{PlannerError, Result};
-pub use image_validity::{ImageValidity, SharedImageValidity};
+pub use error::{PlannerError, Result, require_positive};
 pub use lazy_prm::{LazyPrm, LazyPrmStats};
 pub use nn::KdTree;
 pub use planner::{AnyPlanner, Planner, PlannerKind};
@@ -74,4 +68,6 @@ pub use termination::Termination;
 pub use timing::{
     JointLimits, TimingOptions, TimingStats, Trajectory, time_optimal, time_optimal_with_stats,
 };
-pub use validity::{Counted, DiscreteMotion, FnValidity, MotionValidity, StateValidity, Validity};
+pub use validity::{
+    And, Counted, DiscreteMotion, FnValidity, MotionValidity, StateValidity, Validity,
+};

@@ -4,7 +4,7 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::{Result, positive};
+use crate::error::{Result, require_positive as positive};
 use crate::nn::KdTree;
 use crate::planner::{Planner, check_query};
 use crate::space::JointSpace;

@@ -65,25 +65,6 @@ impl JointSpace {
         })
     }
 
-    /// The space of a robot's active joints, bounded by their limits; a continuous joint
-    /// (no limits) gets `[-π, π]`.
-    ///
-    /// # Errors
-    ///
-    /// Inverted or non-finite limits.
-    pub fn from_robot(robot: &argus_checker::RobotModel) -> Result<Self> {
-        let pi = std::f64::consts::PI;
-        let (mut lo, mut hi, mut names) = (Vec::new(), Vec::new(), Vec::new());
-        for k in 0..robot.dof() {
-            let j = robot.active_joint(k);
-            let (a, b) = (j.limits.lower, j.limits.upper);
-            lo.push(if a.is_finite() { a } else { -pi });
-            hi.push(if b.is_finite() { b } else { pi });
-            names.push(j.name.clone());
-        }
-        Self::new(lo, hi, names)
-    }
-
     /// Builds an unnamed space of `dof` joints, each bounded by `[lower, upper]`.
     pub fn uniform(dof: usize, lower: f64, upper: f64) -> Result<Self> {
         Self::new(vec![lower; dof], vec![upper; dof], Vec::new())

@@ -8,7 +8,7 @@
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::error::{Result, positive};
+use crate::error::{Result, require_positive as positive};
 use crate::space::JointSpace;
 
 /// Whether a single configuration is free (collision-free and otherwise admissible).
@@ -243,5 +243,27 @@ mod tests {
         assert_eq!(counted.state_checks(), 1);
         assert_eq!(m.motion_checks(), 1);
         assert!(DiscreteMotion::new(space(), &counted, 0.0).is_err());
+    }
+}
+
+/// Both checkers must accept: `And(a, b)` is valid when `a` and `b` are, checked in that
+/// order, so put first the side that rejects most cheaply per call. (In a camera cell the image
+/// predicate goes first: on the default cell it rejects about half the motions RRT-Connect
+/// tries, at about a millisecond each, while exact known geometry rejects one in twenty and its
+/// sweep of a motion that passes costs more than that.) Motions are checked by each side's own
+/// [`MotionValidity`], e.g. one side's conservative sweep and a [`DiscreteMotion`] around the
+/// other.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct And<A, B>(pub A, pub B);
+
+impl<A: StateValidity, B: StateValidity> StateValidity for And<A, B> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.0.is_valid(q) && self.1.is_valid(q)
+    }
+}
+
+impl<A: MotionValidity, B: MotionValidity> MotionValidity for And<A, B> {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.0.is_motion_valid(a, b) && self.1.is_motion_valid(a, b)
     }
 }

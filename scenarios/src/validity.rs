@@ -4,8 +4,9 @@
 
 use std::sync::Arc;
 
-use argus_planner::collision::{ContactSampling, KnownGeometry};
-use argus_planner::{And, ImageValidity};
+use argus_cell::ImageValidity;
+use argus_cell::known_geometry::{ContactSampling, KnownGeometry};
+use argus_planner::And;
 
 use crate::error::{Result, ScenarioError};
 use crate::load::{LoadedScenario, placed};
@@ -19,7 +20,7 @@ impl LoadedScenario {
     /// the `[[static]]` objects (contacts present in every sampled configuration, such as the
     /// base on its pedestal, excluded), with the robot's collision geometry.
     pub fn known_geometry(&self) -> Result<KnownGeometry> {
-        let planner_err = |e: argus_planner::PlannerError| ScenarioError::Planner {
+        let planner_err = |e: argus_cell::CellError| ScenarioError::Planner {
             path: self.path.clone(),
             field: "robot (collision geometry, disabled_collisions)".into(),
             message: e.to_string(),

@@ -7,12 +7,10 @@ use std::time::{Duration, Instant};
 
 use super::out_file::OutFile;
 use anyhow::{Context, Result, bail};
+use argus_cell::ImageValidity;
 use argus_planner::replan::TimedMotion;
 use argus_planner::timing::{TimingOptions, Trajectory};
-use argus_planner::{
-    And, ImageValidity, JointSpace, PlanSettings, PlanSetup, PlannerKind, PlannerStatus,
-    Termination,
-};
+use argus_planner::{And, PlanSettings, PlanSetup, PlannerKind, PlannerStatus, Termination};
 use serde_json::json;
 
 use super::configs::parse_config;
@@ -123,7 +121,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         Some(d) => image.with_deadline(d),
         None => image,
     };
-    let space = JointSpace::from_robot(robot)?;
+    let space = argus_cell::joint_space(robot)?;
     let settings = PlanSettings {
         planner: kind,
         seed,
@@ -252,8 +250,8 @@ fn ms(t: Instant) -> f64 {
 }
 
 /// The robot link named in a known-geometry collision.
-fn known_link(c: &argus_planner::collision::Collision) -> Option<String> {
-    use argus_planner::collision::CollisionKind;
+fn known_link(c: &argus_cell::known_geometry::Collision) -> Option<String> {
+    use argus_cell::known_geometry::CollisionKind;
     match &c.kind {
         CollisionKind::SelfCollision { a, .. } => Some(a.clone()),
         CollisionKind::Static { link, .. } => Some(link.clone()),

@@ -145,7 +145,11 @@ impl Camera {
         let i = &intrinsics;
         for (p, value) in [("fx", i.fx), ("fy", i.fy)] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(what(p), format!("{value:?}"), "must be finite and > 0"));
+                return Err(invalid(
+                    what(p),
+                    format!("{value:?}"),
+                    "must be finite and > 0",
+                ));
             }
         }
         for (p, value) in [("cx", i.cx), ("cy", i.cy)] {

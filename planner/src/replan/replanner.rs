@@ -3,7 +3,7 @@
 //! safely along its path when no new plan comes; resume once one does.
 //!
 //! The replanner is generic over the validity of one frame set (`V`), so it knows nothing of
-//! cameras: [`ImageReplanner`](super::ImageReplanner) builds that validity from live frames.
+//! cameras: the cell crate's `ImageReplanner` builds that validity from live frames.
 //! Decisions are made in the frame's time: the robot keeps executing the old motion for the
 //! reaction latency `latency` after the capture time `t`, so a new motion starts from the state
 //! at `t + latency` at the earliest:
@@ -154,7 +154,7 @@ impl<V: Validity + Sync> Replanner<V> {
         space.validate(start)?;
         space.validate(goal)?;
         limits.validate(space.dof())?;
-        crate::error::positive("latency", config.latency)?;
+        crate::error::require_positive("latency", config.latency)?;
         Ok(Replanner {
             space,
             limits,

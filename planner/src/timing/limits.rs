@@ -90,7 +90,7 @@ impl Default for TimingOptions {
 impl TimingOptions {
     /// Checks the options, naming the parameter at fault.
     pub fn validate(&self) -> Result<()> {
-        crate::error::positive("rate_hz", self.rate_hz)?;
+        crate::error::require_positive("rate_hz", self.rate_hz)?;
         if self.grid_per_segment < 2 {
             return Err(PlannerError::InvalidParameter {
                 name: "grid_per_segment",

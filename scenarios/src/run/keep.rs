@@ -4,8 +4,9 @@
 
 use std::sync::Arc;
 
+use argus_cell::FrameReport;
 use argus_checker::Scene;
-use argus_planner::replan::{Action, FrameReport};
+use argus_planner::replan::Action;
 use image::RgbImage;
 
 /// Which frame sets a run keeps (in [`RunLog::kept`](super::RunLog::kept)).

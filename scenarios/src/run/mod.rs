@@ -10,7 +10,8 @@ mod synthetic;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use argus_planner::replan::{FrameReport, ImageReplanner, ReplanConfig, ReplanTask, SafetyConfig};
+use argus_cell::{FrameReport, ImageReplanner, ReplanTask, SafetyConfig};
+use argus_planner::replan::ReplanConfig;
 use argus_planner::timing::{JointLimits, Trajectory};
 use argus_planner::{PlannerKind, RoadmapConfig};
 
@@ -85,11 +86,7 @@ pub fn joint_limits(loaded: &LoadedScenario) -> Result<JointLimits> {
     JointLimits::new(velocity, acceleration).map_err(|e| planner_err(loaded, "limits", e))
 }
 
-fn planner_err(
-    loaded: &LoadedScenario,
-    field: &str,
-    e: argus_planner::PlannerError,
-) -> ScenarioError {
+fn planner_err(loaded: &LoadedScenario, field: &str, e: impl std::fmt::Display) -> ScenarioError {
     ScenarioError::Planner {
         path: loaded.path.clone(),
         field: field.into(),

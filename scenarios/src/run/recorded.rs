@@ -115,7 +115,7 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
                         loaded,
                         &p,
                         "frame file names must be capture times in milliseconds, e.g. 001033.png",
-                    ))
+                    ));
                 }
                 // A file named like a frame in a format argus does not read would
                 // otherwise be skipped and its camera reported "missing" every time.
@@ -124,7 +124,7 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
                         loaded,
                         &p,
                         "frames must be PNG or JPEG files (.png, .jpg, .jpeg)",
-                    ))
+                    ));
                 }
                 // Notes, hidden files and the like beside the frames.
                 (FrameFile::Unreadable, None) | (FrameFile::Other, _) => continue,
@@ -218,8 +218,8 @@ fn frame_format(p: &Path) -> FrameFile {
     let ext = ext.to_ascii_lowercase();
     match ext.as_str() {
         "png" | "jpg" | "jpeg" => FrameFile::Image,
-        "bmp" | "tif" | "tiff" | "webp" | "gif" | "ppm" | "pgm" | "pnm" | "exr" | "hdr"
-        | "raw" | "heic" | "avif" => FrameFile::Unreadable,
+        "bmp" | "tif" | "tiff" | "webp" | "gif" | "ppm" | "pgm" | "pnm" | "exr" | "hdr" | "raw"
+        | "heic" | "avif" => FrameFile::Unreadable,
         _ => FrameFile::Other,
     }
 }

@@ -2,8 +2,8 @@
 //! with the robot where its commanded motion has it, camera `[[fault]]`s are applied, and the
 //! executed motion is graded against the moving obstacles with parry3d.
 
+use argus_cell::ImageReplanner;
 use argus_checker::LiveFrame;
-use argus_planner::replan::ImageReplanner;
 use image::{Rgb, RgbImage};
 
 use super::keep::Keeper;

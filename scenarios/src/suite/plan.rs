@@ -12,9 +12,8 @@
 //! bound is bisected; a piece shorter than [`MIN_TRAVEL`] that still fails it is counted as a
 //! collision (a contact closer than that is one).
 
-use argus_planner::{
-    And, ImageValidity, JointSpace, PlanSettings, PlanSetup, PlannerStatus, Termination,
-};
+use argus_cell::{ImageValidity, joint_space};
+use argus_planner::{And, PlanSettings, PlanSetup, PlannerStatus, Termination};
 use serde::Serialize;
 
 use crate::error::{Result, ScenarioError};
@@ -72,11 +71,6 @@ pub(crate) struct PathTruth<'a> {
     pub excluded: &'a [Solid],
 }
 
-/// The robot's joint space (unbounded joints over one turn), as `argus plan` builds it.
-pub fn joint_space(robot: &argus_checker::RobotModel) -> argus_planner::Result<JointSpace> {
-    JointSpace::from_robot(robot)
-}
-
 /// Plans `plan` on `loaded` against `scene` and validates the result against `truth`.
 pub(crate) fn run_plan(
     loaded: &LoadedScenario,
@@ -84,7 +78,7 @@ pub(crate) fn run_plan(
     plan: &PlanSection,
     truth: &PathTruth<'_>,
 ) -> Result<PlanOutcome> {
-    let planner_err = |e: argus_planner::PlannerError| ScenarioError::Planner {
+    let planner_err = |e: argus_cell::CellError| ScenarioError::Planner {
         path: loaded.path.clone(),
         field: "plan".into(),
         message: e.to_string(),
@@ -109,7 +103,7 @@ pub(crate) fn run_plan(
     let term = Termination::iterations(max_iterations);
     let report = setup
         .solve(&plan.start, &plan.goal, &term)
-        .map_err(planner_err)?;
+        .map_err(|e| planner_err(e.into()))?;
     let solution = &report.solution;
     let mut out = PlanOutcome {
         planner: kind.as_str().into(),

@@ -8,7 +8,9 @@ use nalgebra::Isometry3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::{PlannerError, Result};
+use argus_planner::PlannerError;
+
+use crate::error::Result;
 
 /// Default number of random configurations of the "always in collision" analysis (as in
 /// MoveIt's setup assistant).
@@ -44,7 +46,8 @@ impl ContactSampling {
                 name: "samples",
                 value: 0.0,
                 reason: "at least one configuration is needed to call a pair always colliding",
-            });
+            }
+            .into());
         }
         Ok(())
     }

@@ -18,7 +18,7 @@ use nalgebra::Isometry3;
 use super::bodies::{Body, Margins, Part, RobotBodies};
 use super::sampling::ContactSampling;
 use super::self_collision::DisableReason;
-use crate::error::{PlannerError, Result};
+use crate::error::{CellError, Result};
 
 /// A link–object pair that is not checked, with the reason
 /// ([`DisableReason::AlwaysColliding`] or [`DisableReason::User`]).
@@ -52,7 +52,7 @@ impl StaticGeometry {
     /// Objects `(name, shape, world-from-shape pose)`; meshes are used as their convex hull.
     ///
     /// # Errors
-    /// [`PlannerError::InvalidGeometry`] naming the object for invalid sizes, a non-finite
+    /// [`CellError::InvalidGeometry`] naming the object for invalid sizes, a non-finite
     /// pose, a degenerate mesh hull, or a name used twice.
     pub fn new(objects: Vec<(String, Shape, Isometry3<f64>)>) -> Result<Self> {
         let mut names: Vec<String> = Vec::with_capacity(objects.len());
@@ -60,7 +60,7 @@ impl StaticGeometry {
         for (name, shape, pose) in objects {
             let owner = format!("object '{name}'");
             if names.contains(&name) {
-                return Err(PlannerError::InvalidGeometry {
+                return Err(CellError::InvalidGeometry {
                     owner,
                     reason: "the name is used by another object".into(),
                 });
@@ -107,8 +107,8 @@ impl StaticGeometry {
     /// must be given this robot's poses and bodies.
     ///
     /// # Errors
-    /// [`PlannerError::UnknownLink`] / [`PlannerError::UnknownObject`] for names in `user`,
-    /// [`PlannerError::InvalidParameter`] for zero samples.
+    /// [`CellError::UnknownLink`] / [`CellError::UnknownObject`] for names in `user`,
+    /// [`PlannerError::InvalidParameter`](argus_planner::PlannerError::InvalidParameter) (as [`CellError::Planner`]) for zero samples.
     pub fn ignore_contacts(
         &mut self,
         robot: &RobotModel,
@@ -124,12 +124,12 @@ impl StaticGeometry {
             let link = robot
                 .link_index(link_name)
                 .filter(|&l| l < bodies.len())
-                .ok_or_else(|| PlannerError::UnknownLink {
+                .ok_or_else(|| CellError::UnknownLink {
                     name: link_name.clone(),
                 })?;
             let object =
                 self.object_index(object_name)
-                    .ok_or_else(|| PlannerError::UnknownObject {
+                    .ok_or_else(|| CellError::UnknownObject {
                         name: object_name.clone(),
                     })?;
             if !mask[link * n_obj + object] {

@@ -12,8 +12,9 @@ use super::memo::MotionMemo;
 use super::sampling::{ContactSampling, Scratch, with_scratch};
 use super::self_collision::SelfCollision;
 use super::static_geometry::StaticGeometry;
-use crate::error::{Result, positive};
-use crate::validity::{MotionValidity, StateValidity};
+use argus_planner::{MotionValidity, StateValidity, require_positive as positive};
+
+use crate::error::Result;
 
 /// Default largest displacement of any robot point between two motion samples, in metres.
 pub const DEFAULT_MAX_STEP_M: f64 = 0.005;
@@ -132,14 +133,14 @@ impl KnownGeometry {
     /// [`KnownGeometry::with_statics`]. `max_step_m` starts at [`DEFAULT_MAX_STEP_M`].
     ///
     /// # Errors
-    /// [`PlannerError::InvalidGeometry`](crate::PlannerError::InvalidGeometry) for collision
+    /// [`CellError::InvalidGeometry`](crate::CellError::InvalidGeometry) for collision
     /// geometry that cannot be converted.
     pub fn new(robot: Arc<RobotModel>) -> Result<Self> {
         // A link described only by the other kind would be missing from every check.
         if let Err(e @ CheckerError::MissingGeometry { .. }) =
             robot.check_geometry(robot.body_source())
         {
-            return Err(crate::PlannerError::InvalidGeometry {
+            return Err(crate::CellError::InvalidGeometry {
                 owner: format!("robot '{}'", robot.name()),
                 reason: e.to_string(),
             });
@@ -402,28 +403,5 @@ impl MotionValidity for KnownGeometry {
         let verdict = self.is_motion_valid_unmemoised(a, b);
         self.memo.put(a, b, verdict);
         verdict
-    }
-}
-
-/// Both checkers must accept: `And(a, b)` is valid when `a` and `b` are (checked in that
-/// order, so put first the side that rejects most cheaply). For planning, the image predicate
-/// goes first: on the default cell it rejects about half the motions RRT-Connect tries, at
-/// about a millisecond each, while [`KnownGeometry`] rejects one in twenty and its sweep of a
-/// motion that passes costs more than that; its state check is cheaper, but planners check
-/// far fewer states than motions. Motions are checked by each side's own [`MotionValidity`]: e.g.
-/// [`KnownGeometry`]'s conservative sampling and a
-/// [`DiscreteMotion`](crate::DiscreteMotion) around the image predicate.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct And<A, B>(pub A, pub B);
-
-impl<A: StateValidity, B: StateValidity> StateValidity for And<A, B> {
-    fn is_valid(&self, q: &[f64]) -> bool {
-        self.0.is_valid(q) && self.1.is_valid(q)
-    }
-}
-
-impl<A: MotionValidity, B: MotionValidity> MotionValidity for And<A, B> {
-    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
-        self.0.is_motion_valid(a, b) && self.1.is_motion_valid(a, b)
     }
 }

@@ -11,10 +11,9 @@
 //! * [`StaticGeometry`] — named world-fixed shapes, minus contacts that always occur (the base
 //!   standing on its pedestal) and user-ignored contacts;
 //! * [`KnownGeometry`] — joint limits ∧ self-collision-free ∧ static-free as a
-//!   [`StateValidity`](crate::StateValidity) and conservative
-//!   [`MotionValidity`](crate::MotionValidity), with [`KnownGeometry::explain`] naming the
+//!   [`StateValidity`](argus_planner::StateValidity) and conservative
+//!   [`MotionValidity`](argus_planner::MotionValidity), with [`KnownGeometry::explain`] naming the
 //!   culprit;
-//! * [`And`] — conjunction of two checkers (e.g. known geometry ∧ image predicate).
 //!
 //! All checks take `&self`, are `Sync`, and do not allocate: per-thread scratch buffers hold
 //! the link poses and interpolated configurations.
@@ -28,7 +27,7 @@ mod self_collision;
 mod static_geometry;
 
 pub use bodies::RobotBodies;
-pub use combined::{And, Collision, CollisionKind, DEFAULT_MAX_STEP_M, KnownGeometry};
+pub use combined::{Collision, CollisionKind, DEFAULT_MAX_STEP_M, KnownGeometry};
 pub use sampling::{ContactSampling, DEFAULT_SAMPLES};
 pub use self_collision::{DisableReason, DisabledPair, SelfCollision};
 pub use static_geometry::{IgnoredContact, StaticGeometry};

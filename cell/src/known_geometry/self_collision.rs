@@ -18,7 +18,7 @@ use nalgebra::Isometry3;
 
 use super::bodies::{Margins, RobotBodies};
 use super::sampling::{ContactSampling, with_scratch};
-use crate::error::{PlannerError, Result};
+use crate::error::{CellError, Result};
 
 /// Why a pair of links is not checked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -62,8 +62,8 @@ impl SelfCollision {
     /// seed 0); `disabled` names further pairs to skip.
     ///
     /// # Errors
-    /// [`PlannerError::UnknownLink`] for a name in `disabled` that is not a link,
-    /// [`PlannerError::InvalidGeometry`] for geometry that cannot be converted.
+    /// [`CellError::UnknownLink`] for a name in `disabled` that is not a link,
+    /// [`CellError::InvalidGeometry`] for geometry that cannot be converted.
     pub fn new(robot: &RobotModel, disabled: &[(String, String)]) -> Result<Self> {
         Self::with_sampling(robot, disabled, &ContactSampling::default())
     }
@@ -199,7 +199,7 @@ fn resolve_user_pairs(
     let index = |name: &str| {
         robot
             .link_index(name)
-            .ok_or_else(|| PlannerError::UnknownLink {
+            .ok_or_else(|| CellError::UnknownLink {
                 name: name.to_string(),
             })
     };

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use argus_checker::{Checker, QueryScratch, Scene};
 
-use crate::validity::{MotionValidity, StateValidity};
+use argus_planner::{MotionValidity, StateValidity};
 
 thread_local! {
     /// One query scratch per thread, reused across checks (no allocation per query).

@@ -12,7 +12,7 @@ use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
 use super::bounds::{Bound, far_apart};
-use crate::error::{PlannerError, Result};
+use crate::error::{CellError, Result};
 
 /// One convex solid in its owner's frame (a link frame, or the world).
 #[derive(Clone)]
@@ -42,7 +42,7 @@ impl std::fmt::Debug for Part {
 impl Part {
     /// `shape` placed at owner-from-shape `origin`; `owner` names it in errors.
     pub(crate) fn new(shape: &Shape, origin: &Isometry3<f64>, owner: &str) -> Result<Self> {
-        let invalid = |reason: String| PlannerError::InvalidGeometry {
+        let invalid = |reason: String| CellError::InvalidGeometry {
             owner: owner.to_string(),
             reason,
         };

@@ -15,12 +15,12 @@ use std::time::Instant;
 
 use argus_checker::{CameraHealth, Checker, HealthConfig, HealthMonitor, LiveFrame};
 
-use super::replanner::{Decision, ReplanConfig, Replanner};
-use crate::collision::{And, KnownGeometry};
-use crate::error::{Result, positive};
+use argus_planner::replan::{Decision, ReplanConfig, Replanner};
+use argus_planner::{And, JointLimits, require_positive as positive};
+
+use crate::error::Result;
 use crate::image_validity::SharedImageValidity;
-use crate::space::JointSpace;
-use crate::timing::JointLimits;
+use crate::known_geometry::KnownGeometry;
 
 /// The validity of one frame set: the image predicate ∧ known geometry (image side first, see
 /// [`And`]).
@@ -117,7 +117,7 @@ impl ImageReplanner {
         positive("v_max", safety.v_max)?;
         positive("frame_period", safety.frame_period)?;
         safety.health.validate()?;
-        let space = JointSpace::from_robot(checker.robot())?;
+        let space = crate::joint_space(checker.robot())?;
         let cameras = checker.cameras().len();
         let stop_time = task
             .limits

@@ -6,12 +6,13 @@ use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
+use argus_cell::CellError;
+use argus_cell::known_geometry::{
+    CollisionKind, ContactSampling, DisableReason, KnownGeometry, SelfCollision, StaticGeometry,
+};
 use argus_checker::RobotModel;
 use argus_checker::geometry::{PlacedShape, Shape, TriMesh};
 use argus_checker::robot::LoadOptions;
-use argus_planner::collision::{
-    CollisionKind, ContactSampling, DisableReason, KnownGeometry, SelfCollision, StaticGeometry,
-};
 use argus_planner::{
     And, DiscreteMotion, FnValidity, JointSpace, MotionValidity, PlannerError, StateValidity,
 };
@@ -80,7 +81,7 @@ const REACH_DOWN: [f64; 3] = [0.0, 0.5, 0.5];
 
 fn sampling() -> ContactSampling {
     ContactSampling {
-        samples: argus_planner::collision::DEFAULT_SAMPLES,
+        samples: argus_cell::known_geometry::DEFAULT_SAMPLES,
         seed: 11,
     }
 }
@@ -221,11 +222,11 @@ fn always_colliding_rigid_and_adjacent_through_fixed_joints() {
             }
         )
         .err(),
-        Some(PlannerError::InvalidParameter {
+        Some(CellError::Planner(PlannerError::InvalidParameter {
             name: "samples",
             value: 0.0,
             reason: "at least one configuration is needed to call a pair always colliding",
-        })
+        }))
     );
 }
 
@@ -249,7 +250,7 @@ fn user_disabled_pairs_are_honoured_and_unknown_names_rejected() {
     let err = SelfCollision::new(&robot, &strings(&[("link0", "nope")])).err();
     assert_eq!(
         err,
-        Some(PlannerError::UnknownLink {
+        Some(CellError::UnknownLink {
             name: "nope".into()
         })
     );
@@ -307,26 +308,26 @@ fn user_ignored_contacts_and_unknown_names() {
     assert!(reasons.contains(&DisableReason::User));
     assert_eq!(
         with(&[("link2", "fence")]).err(),
-        Some(PlannerError::UnknownObject {
+        Some(CellError::UnknownObject {
             name: "fence".into()
         })
     );
     assert_eq!(
         with(&[("arm", "table")]).err(),
-        Some(PlannerError::UnknownLink { name: "arm".into() })
+        Some(CellError::UnknownLink { name: "arm".into() })
     );
     let mut twice = cell();
     twice.push(twice[1].clone());
     assert!(matches!(
         with_objects(&robot, twice),
-        Err(PlannerError::InvalidGeometry { owner, .. }) if owner == "object 'table'"
+        Err(CellError::InvalidGeometry { owner, .. }) if owner == "object 'table'"
     ));
 }
 
 fn with_objects(
     robot: &Arc<RobotModel>,
     objects: Vec<(String, Shape, Isometry3<f64>)>,
-) -> Result<KnownGeometry, PlannerError> {
+) -> Result<KnownGeometry, CellError> {
     KnownGeometry::new(robot.clone()).and_then(|k| k.with_statics(objects, &[], &sampling()))
 }
 
@@ -414,7 +415,7 @@ fn degenerate_mesh_hull_is_an_error_naming_the_link() {
         )
         .unwrap();
     match SelfCollision::new(&robot, &[]) {
-        Err(PlannerError::InvalidGeometry { owner, .. }) => assert_eq!(owner, "link 'link2'"),
+        Err(CellError::InvalidGeometry { owner, .. }) => assert_eq!(owner, "link 'link2'"),
         other => panic!("{other:?}"),
     }
 }
@@ -651,7 +652,7 @@ fn a_link_without_collision_geometry_is_refused() {
     </robot>"#;
     let robot = RobotModel::from_urdf_str(urdf, Path::new("."), &LoadOptions::default()).unwrap();
     match KnownGeometry::new(Arc::new(robot)) {
-        Err(PlannerError::InvalidGeometry { reason, .. }) => {
+        Err(CellError::InvalidGeometry { reason, .. }) => {
             assert!(reason.contains("tool"), "{reason}")
         }
         other => panic!("{other:?}"),

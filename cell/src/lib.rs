@@ -1,0 +1,30 @@
+//! # argus-cell
+//!
+//! A camera-supervised work cell as a planning problem: this crate joins the generic planner
+//! (`argus-planner`, which knows no robot and no camera) to the argus image checker
+//! (`argus-checker`, which knows no planner). It holds what only a cell needs:
+//!
+//! * [`joint_space`] — a robot's active joints as a planner [`JointSpace`](argus_planner::JointSpace);
+//! * [`known_geometry`] — what is modelled and checked exactly: joint limits, self-collision
+//!   and static objects ([`KnownGeometry`]);
+//! * [`image_validity`] — the image checker's predicate as a planner validity
+//!   ([`ImageValidity`], [`SharedImageValidity`]);
+//! * [`live_replan`] — the live re-planning loop with its one safety configuration (growth by
+//!   the distance a person covers, reach, frame health): [`ImageReplanner`].
+//!
+//! Dependence runs one way: `argus-checker` and `argus-planner` → `argus-cell` → the scenario
+//! suite, the pictures and the command-line tool.
+#![warn(unreachable_pub, clippy::unwrap_used)]
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
+mod error;
+pub mod image_validity;
+pub mod known_geometry;
+pub mod live_replan;
+mod space;
+
+pub use error::{CellError, Result, SharedCheckerError};
+pub use image_validity::{ImageValidity, SharedImageValidity};
+pub use known_geometry::{KnownGeometry, SelfCollision, StaticGeometry};
+pub use live_replan::{FrameReport, FrameValidity, ImageReplanner, ReplanTask, SafetyConfig};
+pub use space::joint_space;
