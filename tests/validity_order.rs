@@ -21,7 +21,7 @@ fn image_first_gives_the_verdicts_and_plans_of_known_geometry_first() {
     let scene = l.scene().unwrap();
     let known = l.known_geometry().unwrap();
     let image = ImageValidity::new(&l.checker, &scene);
-    let image_first = And(image, &known);
+    let image_first = And(image.clone(), &known);
     let known_first = And(&known, image);
     let robot = l.checker.robot();
     let (lo, hi): (Vec<f64>, Vec<f64>) = (0..robot.dof())

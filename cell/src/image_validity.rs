@@ -3,26 +3,34 @@
 //! when the checker's conservative image-space motion check does. [`ImageValidity`] borrows
 //! checker and scene; [`SharedImageValidity`] shares them, for holders that outlive one frame
 //! (the replanner's roadmap).
+//!
+//! A check the checker refuses (a configuration of the wrong length, a scene from another
+//! checker) answers "not valid" and keeps the first such error: [`StateValidity::failure`]
+//! gives it to the planner, which reports it as an error instead of a collision.
 
 use std::cell::RefCell;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
 use argus_checker::{Checker, QueryScratch, Scene};
 
-use argus_planner::{MotionValidity, StateValidity};
+use argus_planner::{MotionValidity, StateValidity, ValidityError};
 
 thread_local! {
     /// One query scratch per thread, reused across checks (no allocation per query).
     static SCRATCH: RefCell<Option<QueryScratch>> = const { RefCell::new(None) };
 }
 
+/// The first error a validity's checks met; clones share it.
+type FirstError = Arc<OnceLock<ValidityError>>;
+
 /// The image predicate over one scene.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct ImageValidity<'a> {
     checker: &'a Checker,
     scene: &'a Scene,
     deadline: Option<Instant>,
+    failure: FirstError,
 }
 
 impl<'a> ImageValidity<'a> {
@@ -32,6 +40,7 @@ impl<'a> ImageValidity<'a> {
             checker,
             scene,
             deadline: None,
+            failure: FirstError::default(),
         }
     }
 
@@ -67,24 +76,35 @@ fn with_scratch<R>(checker: &Checker, f: impl FnOnce(&mut QueryScratch) -> R) ->
     })
 }
 
-/// Invalid input (wrong length, NaN, outside limits) is not a valid state.
-fn state_free(checker: &Checker, scene: &Scene, q: &[f64]) -> bool {
-    with_scratch(checker, |s| checker.is_free(scene, q, s).unwrap_or(false))
+/// `verdict`'s answer; an error is "not free", kept in `failure` unless one is kept already.
+fn free_or_record(verdict: argus_checker::Result<bool>, failure: &FirstError) -> bool {
+    verdict.unwrap_or_else(|e| {
+        // Only the first error is kept: a later one is the same fault seen again.
+        let _ = failure.set(ValidityError::new(e));
+        false
+    })
+}
+
+/// Invalid input (wrong length, NaN, a scene of another checker) is not a valid state.
+fn state_free(checker: &Checker, scene: &Scene, q: &[f64], failure: &FirstError) -> bool {
+    with_scratch(checker, |s| {
+        free_or_record(checker.is_free(scene, q, s), failure)
+    })
 }
 
 fn motion_free(
     checker: &Checker,
     scene: &Scene,
-    a: &[f64],
-    b: &[f64],
+    (a, b): (&[f64], &[f64]),
     deadline: Option<Instant>,
+    failure: &FirstError,
 ) -> bool {
     with_scratch(checker, |s| {
         s.set_deadline(deadline);
-        let free = checker
-            .check_motion(scene, a, b, s)
-            .map(|m| m.free)
-            .unwrap_or(false);
+        let free = free_or_record(
+            checker.check_motion(scene, a, b, s).map(|m| m.free),
+            failure,
+        );
         s.set_deadline(None);
         free
     })
@@ -92,13 +112,23 @@ fn motion_free(
 
 impl StateValidity for ImageValidity<'_> {
     fn is_valid(&self, q: &[f64]) -> bool {
-        state_free(self.checker, self.scene, q)
+        state_free(self.checker, self.scene, q, &self.failure)
+    }
+
+    fn failure(&self) -> Option<ValidityError> {
+        self.failure.get().cloned()
     }
 }
 
 impl MotionValidity for ImageValidity<'_> {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
-        motion_free(self.checker, self.scene, a, b, self.deadline)
+        motion_free(
+            self.checker,
+            self.scene,
+            (a, b),
+            self.deadline,
+            &self.failure,
+        )
     }
 }
 
@@ -107,12 +137,17 @@ impl MotionValidity for ImageValidity<'_> {
 pub struct SharedImageValidity {
     checker: Arc<Checker>,
     scene: Arc<Scene>,
+    failure: FirstError,
 }
 
 impl SharedImageValidity {
     /// Validity of configurations against `scene`.
     pub fn new(checker: Arc<Checker>, scene: Arc<Scene>) -> Self {
-        SharedImageValidity { checker, scene }
+        SharedImageValidity {
+            checker,
+            scene,
+            failure: FirstError::default(),
+        }
     }
 
     /// The checker.
@@ -128,12 +163,16 @@ impl SharedImageValidity {
 
 impl StateValidity for SharedImageValidity {
     fn is_valid(&self, q: &[f64]) -> bool {
-        state_free(&self.checker, &self.scene, q)
+        state_free(&self.checker, &self.scene, q, &self.failure)
+    }
+
+    fn failure(&self) -> Option<ValidityError> {
+        self.failure.get().cloned()
     }
 }
 
 impl MotionValidity for SharedImageValidity {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
-        motion_free(&self.checker, &self.scene, a, b, None)
+        motion_free(&self.checker, &self.scene, (a, b), None, &self.failure)
     }
 }

@@ -164,8 +164,25 @@ impl ImageReplanner {
     /// # Errors
     ///
     /// Frames of the wrong number or size, a camera without reference, an invalid measured
-    /// state, planner parameter errors.
+    /// state, planner parameter errors, a check that met an error. On every error the
+    /// commanded motion ([`Replanner::motion`] of [`replanner`](Self::replanner)) is already a
+    /// safe stop from `t` plus the latency: an error means "not free: stop", never "keep the
+    /// trajectory".
     pub fn on_frames(
+        &mut self,
+        t: f64,
+        frames: &[LiveFrame<'_>],
+        measured: Option<&[f64]>,
+    ) -> Result<FrameReport> {
+        let report = self.decide(t, frames, measured);
+        if report.is_err() {
+            // Nothing certified the rest of the motion in this frame set's world: stop.
+            self.core.stop(t);
+        }
+        report
+    }
+
+    fn decide(
         &mut self,
         t: f64,
         frames: &[LiveFrame<'_>],

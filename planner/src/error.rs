@@ -105,6 +105,10 @@ pub enum PlannerError {
         /// The offending value.
         value: f64,
     },
+    /// A validity check met an error (e.g. the image checker refused its input): the query's
+    /// verdicts cannot be trusted, neither "free" nor "in collision".
+    #[error(transparent)]
+    Validity(ValidityError),
     /// The time-optimal trajectory solver did not produce a usable solution.
     #[error("time-optimal solver failed: {status} after {iterations} iterations")]
     TimingSolverFailed {
@@ -113,6 +117,41 @@ pub enum PlannerError {
         /// Number of interior-point iterations that were run.
         iterations: u32,
     },
+}
+
+/// An error a validity met while checking, shared so that [`PlannerError`] stays `Clone`; two
+/// are equal when they are the same error.
+#[derive(Debug, Clone)]
+pub struct ValidityError(std::sync::Arc<dyn std::error::Error + Send + Sync>);
+
+impl ValidityError {
+    /// Wraps `error`.
+    pub fn new(error: impl std::error::Error + Send + Sync + 'static) -> Self {
+        ValidityError(std::sync::Arc::new(error))
+    }
+
+    /// The error itself (downcast it to the validity's own error type).
+    pub fn get(&self) -> &(dyn std::error::Error + Send + Sync + 'static) {
+        &*self.0
+    }
+}
+
+impl PartialEq for ValidityError {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl std::fmt::Display for ValidityError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for ValidityError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0.source()
+    }
 }
 
 /// Shorthand for results carrying a [`PlannerError`].

@@ -21,7 +21,7 @@ use crate::roadmap::{CheckState, Roadmap};
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::validity::Validity;
+use crate::validity::{Validity, check_failure};
 
 /// Counts of checks a [`LazyPrm`] has made since construction (or [`LazyPrm::reset_stats`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -254,6 +254,19 @@ impl<V: Validity> LazyPrm<V> {
 
 impl<V: Validity> Planner for LazyPrm<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
+        let solution = self.query(start, goal, term)?;
+        check_failure(&self.validity)?;
+        Ok(solution)
+    }
+
+    fn name(&self) -> &'static str {
+        "lazy-prm"
+    }
+}
+
+impl<V: Validity> LazyPrm<V> {
+    /// The query itself; [`Planner::solve`] adds the validity's failure check.
+    fn query(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
         self.space.validate(start)?;
         self.space.validate(goal)?;
         self.stats.node_checks += 1;
@@ -310,9 +323,5 @@ impl<V: Validity> Planner for LazyPrm<V> {
             self.grow(n);
             iterations += n as u64;
         }
-    }
-
-    fn name(&self) -> &'static str {
-        "lazy-prm"
     }
 }

@@ -54,7 +54,7 @@ pub mod termination;
 pub mod timing;
 pub mod validity;
 
-pub use error::{PlannerError, Result, require_positive};
+pub use error::{PlannerError, Result, ValidityError, require_positive};
 pub use lazy_prm::{LazyPrm, LazyPrmStats};
 pub use nn::KdTree;
 pub use planner::{AnyPlanner, Planner, PlannerKind};
@@ -70,4 +70,5 @@ pub use timing::{
 };
 pub use validity::{
     And, Counted, DiscreteMotion, FnValidity, MotionValidity, StateValidity, Validity,
+    check_failure,
 };

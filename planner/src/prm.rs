@@ -16,7 +16,7 @@ use crate::roadmap::{CheckState, Connection, Roadmap};
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::validity::Validity;
+use crate::validity::{Validity, check_failure};
 
 /// Parameters shared by [`Prm`] and [`crate::LazyPrm`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,6 +219,19 @@ impl<V: Validity + Sync> Prm<V> {
 
 impl<V: Validity + Sync> Planner for Prm<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
+        let solution = self.query(start, goal, term)?;
+        check_failure(&self.validity)?;
+        Ok(solution)
+    }
+
+    fn name(&self) -> &'static str {
+        "prm"
+    }
+}
+
+impl<V: Validity + Sync> Prm<V> {
+    /// The query itself; [`Planner::solve`] adds the validity's failure check.
+    fn query(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
         if let Some(status) = check_query(&self.space, &self.validity, start, goal)? {
             return Ok(Solution::failed(status, 0, self.roadmap.len()));
         }
@@ -253,9 +266,5 @@ impl<V: Validity + Sync> Planner for Prm<V> {
             self.grow(n);
             iterations += n as u64;
         }
-    }
-
-    fn name(&self) -> &'static str {
-        "prm"
     }
 }

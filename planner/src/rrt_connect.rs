@@ -10,7 +10,7 @@ use crate::planner::{Planner, check_query};
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::validity::Validity;
+use crate::validity::{Validity, check_failure};
 
 /// One search tree: points in a k-d tree plus a parent index per node (root's parent is itself).
 struct Tree {
@@ -137,6 +137,19 @@ impl<V: Validity> RrtConnect<V> {
 
 impl<V: Validity> Planner for RrtConnect<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
+        let solution = self.query(start, goal, term)?;
+        check_failure(&self.validity)?;
+        Ok(solution)
+    }
+
+    fn name(&self) -> &'static str {
+        "rrt-connect"
+    }
+}
+
+impl<V: Validity> RrtConnect<V> {
+    /// The query itself; [`Planner::solve`] adds the validity's failure check.
+    fn query(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
         if let Some(status) = check_query(&self.space, &self.validity, start, goal)? {
             return Ok(Solution::failed(status, 0, 0));
         }
@@ -208,9 +221,5 @@ impl<V: Validity> Planner for RrtConnect<V> {
         }
         let nodes = trees[0].nn.len() + trees[1].nn.len();
         Ok(Solution::failed(PlannerStatus::Timeout, iterations, nodes))
-    }
-
-    fn name(&self) -> &'static str {
-        "rrt-connect"
     }
 }

@@ -21,7 +21,7 @@ use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
 use crate::timing::JointLimits;
-use crate::validity::{Counted, Validity};
+use crate::validity::{Counted, Validity, check_failure};
 
 /// The planner and post-processing settings of a [`PlanSetup`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -142,10 +142,14 @@ impl<V: Validity + Sync> PlanSetup<V> {
 
     /// The simplification stage: `path` shortcut and smoothed (seeded by the settings' seed),
     /// stopping where `term` says.
-    pub fn simplify(&self, path: &[Vec<f64>], term: &Termination) -> Vec<Vec<f64>> {
+    ///
+    /// # Errors
+    ///
+    /// [`PlannerError::Validity`](crate::PlannerError::Validity) when a check met an error.
+    pub fn simplify(&self, path: &[Vec<f64>], term: &Termination) -> Result<Vec<Vec<f64>>> {
         let s = &self.settings;
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
-        crate::simplify::simplify_until(
+        let path = crate::simplify::simplify_until(
             &self.space,
             &self.validity,
             path,
@@ -153,7 +157,9 @@ impl<V: Validity + Sync> PlanSetup<V> {
             s.smooth_passes,
             &mut rng,
             term,
-        )
+        );
+        check_failure(&self.validity)?;
+        Ok(path)
     }
 
     /// The timing stage: `path` rest to rest at every waypoint under the set-up's limits
@@ -174,7 +180,7 @@ impl<V: Validity + Sync> PlanSetup<V> {
         times.plan_ms = ms(t);
         let (path, motion) = if solution.is_found() {
             let t = Instant::now();
-            let path = self.simplify(&solution.path, term);
+            let path = self.simplify(&solution.path, term)?;
             times.shortcut_ms = ms(t);
             let t = Instant::now();
             let motion = self.time(&path)?;

@@ -8,13 +8,21 @@
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::error::{Result, require_positive as positive};
+use crate::error::{PlannerError, Result, ValidityError, require_positive as positive};
 use crate::space::JointSpace;
 
 /// Whether a single configuration is free (collision-free and otherwise admissible).
 pub trait StateValidity {
     /// `true` if configuration `q` is valid. `q` has the joint space's length.
     fn is_valid(&self, q: &[f64]) -> bool;
+
+    /// The first error this validity met in any of its checks, state or motion (a checker
+    /// that refused its input answers "not valid" and keeps the error here). Planners and
+    /// [`PlanSetup`](crate::PlanSetup) report it as [`PlannerError::Validity`], so a broken
+    /// check is never taken for a collision. None by default.
+    fn failure(&self) -> Option<ValidityError> {
+        None
+    }
 }
 
 /// Whether the straight joint-space motion between two configurations is free.
@@ -33,6 +41,10 @@ impl<T: StateValidity + ?Sized> StateValidity for &T {
     fn is_valid(&self, q: &[f64]) -> bool {
         (**self).is_valid(q)
     }
+
+    fn failure(&self) -> Option<ValidityError> {
+        (**self).failure()
+    }
 }
 
 impl<T: MotionValidity + ?Sized> MotionValidity for &T {
@@ -44,6 +56,10 @@ impl<T: MotionValidity + ?Sized> MotionValidity for &T {
 impl<T: StateValidity + ?Sized> StateValidity for std::sync::Arc<T> {
     fn is_valid(&self, q: &[f64]) -> bool {
         (**self).is_valid(q)
+    }
+
+    fn failure(&self) -> Option<ValidityError> {
+        (**self).failure()
     }
 }
 
@@ -113,6 +129,10 @@ impl<S: StateValidity> DiscreteMotion<S> {
 impl<S: StateValidity> StateValidity for DiscreteMotion<S> {
     fn is_valid(&self, q: &[f64]) -> bool {
         self.state.is_valid(q)
+    }
+
+    fn failure(&self) -> Option<ValidityError> {
+        self.state.failure()
     }
 }
 
@@ -205,6 +225,10 @@ impl<V: StateValidity> StateValidity for Counted<V> {
         self.states.fetch_add(1, Ordering::Relaxed);
         self.inner.is_valid(q)
     }
+
+    fn failure(&self) -> Option<ValidityError> {
+        self.inner.failure()
+    }
 }
 
 impl<V: MotionValidity> MotionValidity for Counted<V> {
@@ -259,6 +283,23 @@ pub struct And<A, B>(pub A, pub B);
 impl<A: StateValidity, B: StateValidity> StateValidity for And<A, B> {
     fn is_valid(&self, q: &[f64]) -> bool {
         self.0.is_valid(q) && self.1.is_valid(q)
+    }
+
+    fn failure(&self) -> Option<ValidityError> {
+        self.0.failure().or_else(|| self.1.failure())
+    }
+}
+
+/// `Err` with `validity`'s first error, if it met one: what a planner returns instead of a
+/// status that a broken check would have decided.
+///
+/// # Errors
+///
+/// [`PlannerError::Validity`] carrying [`StateValidity::failure`].
+pub fn check_failure<V: StateValidity + ?Sized>(validity: &V) -> Result<()> {
+    match validity.failure() {
+        Some(e) => Err(PlannerError::Validity(e)),
+        None => Ok(()),
     }
 }
 

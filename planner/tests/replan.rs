@@ -240,3 +240,80 @@ fn every_kept_motion_is_valid_in_the_world_that_kept_it() {
         }
     }
 }
+
+/// A world that is free until `broken_from`, then every check fails with an error.
+struct Breaking {
+    broken: bool,
+    error: argus_planner::ValidityError,
+}
+
+#[derive(Debug)]
+struct CheckerGone;
+
+impl std::fmt::Display for CheckerGone {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("the checker is gone")
+    }
+}
+
+impl std::error::Error for CheckerGone {}
+
+impl StateValidity for Breaking {
+    fn is_valid(&self, _: &[f64]) -> bool {
+        !self.broken
+    }
+
+    fn failure(&self) -> Option<argus_planner::ValidityError> {
+        self.broken.then(|| self.error.clone())
+    }
+}
+
+impl MotionValidity for Breaking {
+    fn is_motion_valid(&self, _: &[f64], _: &[f64]) -> bool {
+        !self.broken
+    }
+}
+
+#[test]
+fn a_validity_error_is_an_error_and_the_robot_stops() {
+    for kind in [
+        PlannerKind::RrtConnect,
+        PlannerKind::LazyPrm,
+        PlannerKind::Prm,
+    ] {
+        let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+        let config = ReplanConfig {
+            latency: LATENCY,
+            planner: kind,
+            iterations: 3_000,
+            ..ReplanConfig::default()
+        };
+        let (start, goal) = ([0.1, 0.5], [0.9, 0.5]);
+        let mut rp = Replanner::new(space, limits(), &start, &goal, 0.0, config).unwrap();
+        let error = argus_planner::ValidityError::new(CheckerGone);
+        let world = |broken| Breaking {
+            broken,
+            error: error.clone(),
+        };
+        assert_eq!(rp.step(0.0, world(false)).unwrap().action, Action::Resumed);
+        assert!(rp.heads_for_goal());
+        let t = 0.3;
+        match rp.step(t, world(true)) {
+            Err(argus_planner::PlannerError::Validity(e)) => {
+                assert_eq!(e, error, "{kind}");
+                assert!(e.get().downcast_ref::<CheckerGone>().is_some());
+            }
+            other => panic!("{kind}: {other:?}"),
+        }
+        // The commanded motion is a stop from t + latency, no longer the way to the goal.
+        let m = rp.motion();
+        assert!(!rp.heads_for_goal(), "{kind}");
+        let (q_react, _) = m.state(t + LATENCY);
+        let (q_end, qd_end) = m.state(m.t_end());
+        assert!(qd_end.iter().all(|v| *v == 0.0));
+        let ahead = q_end[0] - q_react[0];
+        assert!((0.0..0.2).contains(&ahead), "{kind}: braked over {ahead}");
+        let stop = 0.5_f64.hypot(0.5) / 2.0;
+        assert!(m.t_end() <= t + LATENCY + stop + 1e-9, "{kind}");
+    }
+}

@@ -181,7 +181,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let path = if solution.is_found() {
         super::progress::spinner(args.quiet, "shortening the path", checks, || {
             setup.simplify(&solution.path, &term)
-        })
+        })?
     } else {
         Vec::new()
     };

@@ -18,8 +18,14 @@
 //! this frame's world, the decision says so (`unavoidable`). That is not by itself a collision:
 //! the stretch was certified by the previous frame against everything that could reach it
 //! until the robot is at rest (that is what the growth for motion between frames is for), and
-//! this frame's world is grown for a later window; but it means the margin is used up. With a planner limited by iterations the decisions
-//! are deterministic for a seed; with a time budget they depend on the machine's speed.
+//! this frame's world is grown for a later window; but it means the margin is used up. With a
+//! planner limited by iterations the decisions are deterministic for a seed; with a time budget
+//! they depend on the machine's speed.
+//!
+//! **An error stops the robot.** When a step fails (a validity that met an error, a planner
+//! refusing its input), the commanded motion becomes a safe stop from `t + latency` before the
+//! error is returned: a caller that logs it and goes on executing [`Replanner::motion`] stops,
+//! and never keeps a trajectory nothing certified.
 
 use rand::SeedableRng;
 
@@ -31,7 +37,7 @@ use crate::space::JointSpace;
 use crate::status::PlannerStatus;
 use crate::termination::Termination;
 use crate::timing::JointLimits;
-use crate::validity::Validity;
+use crate::validity::{Validity, check_failure};
 use crate::{LazyPrm, RrtConnect, simplify};
 
 /// Parameters of the [`Replanner`].
@@ -130,8 +136,8 @@ pub struct Replanner<V> {
     goal: Vec<f64>,
     config: ReplanConfig,
     motion: TimedMotion,
-    lazy: Option<LazyPrm<V>>,
-    validity: Option<V>,
+    /// Lazy PRM's roadmap, kept across frame sets; built on the first (Lazy PRM only).
+    roadmap: Option<LazyPrm<V>>,
     attempts: u64,
     moving: bool,
 }
@@ -161,8 +167,7 @@ impl<V: Validity + Sync> Replanner<V> {
             goal: goal.to_vec(),
             config,
             motion: TimedMotion::stationary(start, t0),
-            lazy: None,
-            validity: None,
+            roadmap: None,
             attempts: 0,
             moving: false,
         })
@@ -195,7 +200,7 @@ impl<V: Validity + Sync> Replanner<V> {
 
     /// Lazy PRM roadmap size (nodes, edges), when that planner is used and has been built.
     pub fn roadmap_size(&self) -> Option<(usize, usize)> {
-        self.lazy
+        self.roadmap
             .as_ref()
             .map(|l| (l.roadmap_nodes(), l.roadmap_edges()))
     }
@@ -209,34 +214,11 @@ impl<V: Validity + Sync> Replanner<V> {
         Ok(())
     }
 
-    /// Installs the validity of a new frame set.
-    fn install(&mut self, validity: V) -> Result<()> {
-        if self.config.planner == PlannerKind::LazyPrm {
-            match &mut self.lazy {
-                Some(l) => {
-                    l.set_validity(validity);
-                    l.bump_generation();
-                }
-                None => {
-                    self.lazy = Some(LazyPrm::new(
-                        self.space.clone(),
-                        validity,
-                        self.config.roadmap,
-                        self.config.seed,
-                    )?);
-                }
-            }
-        } else {
-            self.validity = Some(validity);
-        }
-        Ok(())
-    }
-
-    fn current(&self) -> Option<&V> {
-        self.lazy
-            .as_ref()
-            .map(LazyPrm::validity)
-            .or(self.validity.as_ref())
+    /// Commands a safe stop: the robot follows the commanded motion until the reaction latency
+    /// after `t` has passed, then brakes along its path and stays at rest.
+    pub fn stop(&mut self, t: f64) {
+        self.motion = self.motion.brake_at(t + self.config.latency);
+        self.moving = false;
     }
 
     /// Index of the first invalid segment of `path` (a lone point: its state).
@@ -252,15 +234,48 @@ impl<V: Validity + Sync> Replanner<V> {
     ///
     /// # Errors
     ///
-    /// Planner errors (invalid parameters); a failed search is a decision, not an error.
+    /// Planner errors (invalid parameters) and [`PlannerError::Validity`](crate::PlannerError::Validity)
+    /// when a check met an error; the robot is then commanded to stop (see the module docs). A
+    /// failed search is a decision, not an error.
     pub fn step(&mut self, t: f64, validity: V) -> Result<Decision> {
-        self.install(validity)?;
-        let Some(v) = self.current() else {
-            unreachable!("install always sets a validity")
+        let decided = if self.config.planner == PlannerKind::LazyPrm {
+            self.step_on_roadmap(t, validity)
+        } else {
+            self.decide(t, &mut Search::Fresh(&validity))
         };
+        if decided.is_err() {
+            self.stop(t);
+        }
+        decided
+    }
+
+    /// [`step`](Self::step) with Lazy PRM: the roadmap takes the new validity (and forgets its
+    /// verdicts), or is built on the first frame set.
+    fn step_on_roadmap(&mut self, t: f64, validity: V) -> Result<Decision> {
+        let mut lazy = match self.roadmap.take() {
+            Some(mut lazy) => {
+                lazy.set_validity(validity);
+                lazy
+            }
+            None => LazyPrm::new(
+                self.space.clone(),
+                validity,
+                self.config.roadmap,
+                self.config.seed,
+            )?,
+        };
+        let decided = self.decide(t, &mut Search::Roadmap(&mut lazy));
+        self.roadmap = Some(lazy);
+        decided
+    }
+
+    /// The decision for the frame set at `t`, searching with `search`.
+    fn decide(&mut self, t: f64, search: &mut Search<'_, V>) -> Result<Decision> {
+        let v = search.validity();
         let remaining = self.motion.rests_from(t);
         let path: Vec<Vec<f64>> = remaining.iter().map(|(_, q)| q.clone()).collect();
         let bad = Self::first_invalid(v, &path);
+        check_failure(v)?;
         let segments_checked = bad.map_or(path.len().saturating_sub(1), |k| k + 1);
         let mut decision = Decision {
             t,
@@ -295,7 +310,8 @@ impl<V: Validity + Sync> Replanner<V> {
         decision.unavoidable = Self::first_invalid(v, &forced).is_some();
         decision.plan_start = Some((t_start, q_start.clone()));
         let was_moving = self.moving;
-        let (status, path) = self.plan(&q_start)?;
+        check_failure(search.validity())?;
+        let (status, path) = self.plan(search, &q_start)?;
         decision.plan_status = Some(status);
         match path {
             Some(path) => {
@@ -322,32 +338,33 @@ impl<V: Validity + Sync> Replanner<V> {
     }
 
     /// One planning attempt from `start` to the goal under the current validity.
-    fn plan(&mut self, start: &[f64]) -> Result<(PlannerStatus, Option<Vec<Vec<f64>>>)> {
+    fn plan(
+        &mut self,
+        search: &mut Search<'_, V>,
+        start: &[f64],
+    ) -> Result<(PlannerStatus, Option<Vec<Vec<f64>>>)> {
         let seed = self.config.seed.wrapping_add(self.attempts);
         self.attempts += 1;
         let mut term = Termination::iterations(self.config.iterations);
         if let Some(limit) = self.config.time_limit {
             term = term.with_time(limit);
         }
-        let goal = self.goal.clone();
-        let solution = match (&mut self.lazy, &self.validity) {
-            (Some(lazy), _) => lazy.solve(start, &goal, &term)?,
-            (None, Some(v)) => match self.config.planner {
+        let goal = &self.goal;
+        let solution = match search {
+            Search::Roadmap(lazy) => lazy.solve(start, goal, &term)?,
+            Search::Fresh(v) => match self.config.planner {
                 PlannerKind::RrtConnect => {
-                    RrtConnect::new(self.space.clone(), v, self.config.rrt_range, seed)?
-                        .solve(start, &goal, &term)?
+                    RrtConnect::new(self.space.clone(), *v, self.config.rrt_range, seed)?
+                        .solve(start, goal, &term)?
                 }
-                kind => AnyPlanner::new(kind, self.space.clone(), v, seed)?
-                    .solve(start, &goal, &term)?,
+                kind => AnyPlanner::new(kind, self.space.clone(), *v, seed)?
+                    .solve(start, goal, &term)?,
             },
-            (None, None) => unreachable!("install always sets a validity"),
         };
         if !solution.is_found() {
             return Ok((solution.status, None));
         }
-        let Some(v) = self.current() else {
-            unreachable!("install always sets a validity")
-        };
+        let v = search.validity();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let path = if self.config.shortcut_attempts > 0 {
             simplify::shortcut_until(
@@ -360,6 +377,26 @@ impl<V: Validity + Sync> Replanner<V> {
         } else {
             solution.path
         };
+        check_failure(v)?;
         Ok((PlannerStatus::Found, Some(path)))
+    }
+}
+
+/// How one decision searches: with a new single-query planner over the frame set's validity,
+/// or on Lazy PRM's roadmap, which holds the validity itself.
+enum Search<'a, V> {
+    /// RRT-Connect or PRM, built for this attempt.
+    Fresh(&'a V),
+    /// Lazy PRM's roadmap, kept across frame sets.
+    Roadmap(&'a mut LazyPrm<V>),
+}
+
+impl<V: Validity> Search<'_, V> {
+    /// The frame set's validity.
+    fn validity(&self) -> &V {
+        match self {
+            Search::Fresh(v) => v,
+            Search::Roadmap(lazy) => lazy.validity(),
+        }
     }
 }
