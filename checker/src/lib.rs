@@ -103,7 +103,10 @@ pub mod silhouette;
 mod static_hits;
 
 pub use camera::Camera;
-pub use checker::{Checker, CollisionReport, GEOMETRY_DEVIATION_WARNING, QueryScratch, Warning};
+pub use checker::{
+    Background, CameraRig, Checker, CollisionReport, GEOMETRY_DEVIATION_WARNING, QueryScratch,
+    Warning,
+};
 pub use config::{CheckerConfig, Method};
 pub use coverage::Coverage;
 pub use error::{CheckerError, Result};

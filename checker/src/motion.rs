@@ -62,14 +62,11 @@ impl Checker {
             .map(|((x, y), r)| (x - y).abs() * r)
             .sum();
         let factor = self
-            .cameras
+            .cameras()
             .iter()
-            .zip(&self.views)
+            .zip(self.views())
             .filter(|(_, v)| v.all_in_front)
-            .map(|(c, v)| {
-                let k = c.intrinsics();
-                k.fx.max(k.fy) * (1.0 + v.max_abs_x.powi(2) + v.max_abs_y.powi(2)).sqrt() / v.z_min
-            })
+            .map(|(c, v)| c.image_speed(v.max_abs_x, v.max_abs_y) / v.z_min)
             .fold(0.0, f64::max);
         (d * factor, d)
     }
@@ -129,7 +126,7 @@ impl Checker {
                 return Ok(result(false, Some(t), checked));
             }
         }
-        for (f, v) in scratch.forced.iter_mut().zip(&self.views) {
+        for (f, v) in scratch.forced.iter_mut().zip(self.views()) {
             *f = !v.all_in_front;
         }
         // Start at intervals of at most COARSE_STEPS finest steps: coarser samples, grown by

@@ -27,7 +27,7 @@ impl Checker {
         cam: usize,
         frames: &[(RgbImage, Vec<f64>)],
     ) -> Result<BuiltReference> {
-        let camera = &self.cameras[cam];
+        let camera = &self.cameras()[cam];
         let (w, h) = (camera.width(), camera.height());
         if frames.is_empty() {
             return Err(CheckerError::MissingReference {
@@ -81,7 +81,7 @@ impl Checker {
 
     /// A rectified-geometry mask carried over to raw pixels (nearest rectified pixel).
     fn raw_mask(&self, cam: usize, rect: &Mask) -> Mask {
-        let camera = &self.cameras[cam];
+        let camera = &self.cameras()[cam];
         if camera.distortion().is_none_or(|d| d.is_zero()) {
             return rect.clone();
         }

@@ -39,11 +39,12 @@ impl Checker {
         if self.statics.is_empty() {
             return Vec::new();
         }
-        self.cameras
+        self.cameras()
             .iter()
-            .zip(&self.rectifiers)
             .zip(&self.hidden)
-            .filter_map(|((c, r), hidden)| {
+            .enumerate()
+            .filter_map(|(k, (c, hidden))| {
+                let r = self.rig.rectifier(k);
                 let eye = c.center();
                 let accept = |p: &nalgebra::Point3<f64>, (u, v): (u32, u32)| {
                     r.valid().get(u, v)
@@ -69,7 +70,7 @@ impl Checker {
     pub fn with_static_geometry(mut self, shapes: &[PlacedShape]) -> Result<Self> {
         let statics = StaticGeometry::new(shapes)?;
         self.hidden = self
-            .cameras
+            .cameras()
             .par_iter()
             .map(|c| statics.hidden_depth(c))
             .collect();
@@ -84,12 +85,12 @@ impl Checker {
         let mut poses = Vec::new();
         self.robot.link_poses(&q, &mut poses);
         let mut scratch = self.scratch();
-        self.fixed_hidden = (0..self.cameras.len())
+        self.fixed_hidden = (0..self.cameras().len())
             .map(|k| {
                 self.hidden[k].as_deref().is_some_and(|hidden| {
                     statically_hidden(
                         &self.geometry,
-                        &self.cameras[k],
+                        &self.cameras()[k],
                         &poses,
                         0.5,
                         0.0,
@@ -123,7 +124,7 @@ impl Checker {
         self.fixed_hidden[k]
             || crate::static_hits::statically_hidden(
                 &self.geometry,
-                &self.cameras[k],
+                &self.cameras()[k],
                 &scratch.poses,
                 half - self.config.robot_margin_px as f64,
                 slack,

@@ -39,3 +39,52 @@ fn a_band_installs_only_on_a_camera_of_its_size() {
     assert_eq!(installed.count(), 1);
     assert!((0..120).all(|y| (0..160).all(|x| installed.get(x, y) == set.get(x, y))));
 }
+
+#[test]
+fn a_background_is_refreshed_whole_and_clones_share_the_rig() {
+    let cameras = vec![
+        camera("a", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 160, 120, 150.0),
+        camera("b", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 320, 240, 260.0),
+    ];
+    let mut checker = planar_checker(cameras, CheckerConfig::default());
+    let grey = |w, h, v| RgbImage::from_pixel(w, h, Rgb([v, v, v]));
+    for (k, (w, h)) in [(160, 120), (320, 240)].into_iter().enumerate() {
+        checker.set_reference(k, &[grey(w, h, 40)]).unwrap();
+    }
+    assert!(checker.background().is_complete());
+    let frame = grey(160, 120, 200);
+    assert_eq!(checker.foreground(0, &frame).unwrap().count(), 160 * 120);
+
+    // A background captured with the cell verified empty, under brighter light.
+    let mut other = planar_checker(checker.cameras().to_vec(), CheckerConfig::default());
+    for (k, (w, h)) in [(160, 120), (320, 240)].into_iter().enumerate() {
+        other.set_reference(k, &[grey(w, h, 200)]).unwrap();
+    }
+    let clone = checker.clone();
+    checker.set_background(other.background().clone()).unwrap();
+    assert_eq!(checker.foreground(0, &frame).unwrap().count(), 0);
+    // The clone keeps its own background, and shares the rig.
+    assert_eq!(clone.foreground(0, &frame).unwrap().count(), 160 * 120);
+    assert!(std::sync::Arc::ptr_eq(clone.rig(), checker.rig()));
+
+    // A background of another camera count or band size is refused, the old one kept.
+    let e = checker
+        .set_background(argus_checker::Background::new(3))
+        .unwrap_err();
+    assert!(matches!(e, CheckerError::CameraCountMismatch { .. }), "{e}");
+    // Bands of another size: a cell whose first camera is 320 x 240.
+    let bigger = vec![
+        camera("a", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 320, 240, 300.0),
+        camera("b", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 320, 240, 260.0),
+    ];
+    let mut foreign = planar_checker(bigger, CheckerConfig::default());
+    foreign.set_reference(0, &[grey(320, 240, 90)]).unwrap();
+    let e = checker
+        .set_background(foreign.background().clone())
+        .unwrap_err();
+    assert!(
+        matches!(&e, CheckerError::ImageSize { camera, .. } if camera == "a"),
+        "{e}"
+    );
+    assert_eq!(checker.foreground(0, &frame).unwrap().count(), 0);
+}

@@ -34,6 +34,27 @@ pub struct WorkspaceView {
 }
 
 impl Camera {
+    /// How fast the image of a point can move, in pixels per metre of 3-D motion at unit
+    /// optical depth (divide by the depth, at least the point's): while the point keeps
+    /// normalised coordinates `|X/Z| <= x_bar` and `|Y/Z| <= y_bar`, its image moves at most
+    /// `max(fx, fy) · √(1 + x̄² + ȳ²) / Z` pixels per metre (the pinhole projection's
+    /// derivative, bounded over that region; docs/motion-bounds.md). The one image-speed bound
+    /// of the checker: the motion check takes the region from the box corners (the robot stays
+    /// in the box), live growth from the image corners (a person stays in view).
+    pub fn image_speed(&self, x_bar: f64, y_bar: f64) -> f64 {
+        let k = self.intrinsics();
+        k.fx.max(k.fy) * (1.0 + x_bar * x_bar + y_bar * y_bar).sqrt()
+    }
+
+    /// The largest normalised coordinates `(|X/Z|, |Y/Z|)` of a point imaged inside the image
+    /// (`[-0.5, width - 0.5] x [-0.5, height - 0.5]`).
+    pub fn image_corner_extent(&self) -> (f64, f64) {
+        let i = self.intrinsics();
+        let x = (i.cx + 0.5).max(f64::from(self.width()) - 0.5 - i.cx) / i.fx;
+        let y = (i.cy + 0.5).max(f64::from(self.height()) - 0.5 - i.cy) / i.fy;
+        (x, y)
+    }
+
     /// How much of the box grown by its tolerance this camera sees (rectified pinhole model).
     pub fn workspace_view(&self, ws: &WorkspaceBox) -> WorkspaceView {
         self.workspace_view_within(ws, None)

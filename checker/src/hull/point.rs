@@ -43,7 +43,7 @@ impl Checker {
     /// no obstacle can be there (scenarios refuse obstacles reaching into static objects), and
     /// the static-occlusion bound is proven only for points outside them.
     pub fn pixel_sets(&self, scene: &Scene, x: &Point3<f64>) -> Vec<PixelSet> {
-        self.cameras
+        self.cameras()
             .iter()
             .zip(scene.cameras())
             .map(|(cam, sc)| {
@@ -82,7 +82,7 @@ impl Checker {
             return false;
         }
         let sets = self.pixel_sets(scene, x);
-        let needed = self.config.needed(self.cameras.len());
+        let needed = self.config.needed(self.cameras().len());
         !sets.contains(&PixelSet::Free)
             && sets.iter().filter(|s| **s == PixelSet::Obstacle).count() >= needed
     }
@@ -107,7 +107,7 @@ impl Checker {
                 _ => {}
             }
         }
-        obstacle >= self.config.needed(self.cameras.len())
+        obstacle >= self.config.needed(self.cameras().len())
     }
 }
 
@@ -151,7 +151,7 @@ impl Checker {
         hi: &Point3<f64>,
     ) -> Vec<PixelSet> {
         let tol = self.config.hull_tolerance() + 1e-6;
-        self.cameras
+        self.cameras()
             .iter()
             .zip(scene.cameras())
             .map(|(cam, sc)| {
@@ -187,7 +187,7 @@ impl Checker {
     /// `None` without a hull; voxels reaching the near plane are left out of the picture.
     pub fn hull_image(&self, scene: &Scene, cam: usize) -> Option<crate::mask::Mask> {
         let hull = scene.hull()?;
-        let c = self.cameras.get(cam)?;
+        let c = self.cameras().get(cam)?;
         let (w, h) = (c.width(), c.height());
         let mut m = crate::mask::Mask::new(w, h);
         let g = nalgebra::Vector3::repeat(hull.reach());

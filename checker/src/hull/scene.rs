@@ -60,7 +60,7 @@ impl Checker {
             .enumerate()
             .map(|(k, (obstacle, masked, everywhere))| {
                 CameraSets::new(
-                    &self.cameras[k],
+                    &self.cameras()[k],
                     obstacle,
                     masked,
                     everywhere,
@@ -69,7 +69,7 @@ impl Checker {
             })
             .collect();
         let tolerance_px = self.config.hull_tolerance();
-        let needed = self.config.needed(self.cameras.len());
+        let needed = self.config.needed(self.cameras().len());
         let stats = build(&mut grid, &cams, needed, tolerance_px);
         let partial = grid.partial_count();
         Ok(ThetaHull {
@@ -159,7 +159,7 @@ impl Checker {
         };
         let (lo, hi) = hull.grid().leaf_box(witness.voxel);
         let cameras = self
-            .cameras
+            .cameras()
             .iter()
             .zip(self.footprint_sets(scene, &lo, &hi))
             .filter(|(_, s)| *s == super::PixelSet::Obstacle)

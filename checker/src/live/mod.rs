@@ -67,32 +67,23 @@ impl Checker {
     /// static object during the window is not.) The cell must be laid out so that people reach the robot only through the
     /// watched box (see docs/replanning.md).
     pub fn growth_px(&self, reach: f64) -> Vec<Option<u32>> {
-        self.cameras
+        self.cameras()
             .iter()
-            .zip(&self.views)
-            .enumerate()
-            .map(|(k, (c, v))| {
+            .zip(self.views())
+            .map(|(c, v)| {
                 if reach.is_nan() || reach <= 0.0 {
                     return Some(0);
                 }
                 if !v.all_in_front {
                     return None;
                 }
-                let px = reach * self.image_factor(k) / v.z_min;
+                let (x_bar, y_bar) = c.image_corner_extent();
+                let px = reach * c.image_speed(x_bar, y_bar) / v.z_min;
                 let diagonal = f64::from(c.width()).hypot(f64::from(c.height()));
                 // Past the image diagonal every pixel is reached anyway.
                 (px.is_finite() && px < diagonal).then(|| px.ceil() as u32)
             })
             .collect()
-    }
-
-    /// `max(fx, fy) · √(1 + x̄² + ȳ²)` of camera `k`, x̄ and ȳ at the image corners.
-    fn image_factor(&self, k: usize) -> f64 {
-        let c = &self.cameras[k];
-        let i = c.intrinsics();
-        let x = (i.cx + 0.5).max(f64::from(c.width()) - 0.5 - i.cx) / i.fx;
-        let y = (i.cy + 0.5).max(f64::from(c.height()) - 0.5 - i.cy) / i.fy;
-        i.fx.max(i.fy) * (1.0 + x * x + y * y).sqrt()
     }
 
     /// Builds the scene from one live frame set: `frames` (one per camera, camera order)
@@ -115,11 +106,11 @@ impl Checker {
         health: &HealthConfig,
         monitor: &mut HealthMonitor,
     ) -> Result<LiveScene> {
-        if frames.len() != self.cameras.len() {
+        if frames.len() != self.cameras().len() {
             return Err(CheckerError::CameraCountMismatch {
                 what: "live frames".into(),
                 given: frames.len(),
-                cameras: self.cameras.len(),
+                cameras: self.cameras().len(),
             });
         }
         health.validate()?;
@@ -143,11 +134,11 @@ impl Checker {
         let mut foreground = Vec::with_capacity(parts.len());
         let mut removed = Vec::with_capacity(parts.len());
         for (k, part) in parts.into_iter().enumerate() {
-            let c = &self.cameras[k];
+            let c = &self.cameras()[k];
             match part {
                 Some((fg, gone)) => {
                     let valid = (c.width() as usize * c.height() as usize)
-                        .saturating_sub(self.unseen[k].count())
+                        .saturating_sub(self.rig.unseen(k).count())
                         .max(1);
                     let fraction = (fg.count() + gone.count()) as f64 / valid as f64;
                     if fraction > health.blinded_fraction {
@@ -181,15 +172,18 @@ impl Checker {
             if untrusted[k] || reach <= 0.0 {
                 continue;
             }
-            let c = &self.cameras[k];
-            let v = &self.views[k];
+            let c = &self.cameras()[k];
+            let v = &self.views()[k];
             if !v.all_in_front {
                 cam.grow(None);
                 growth[k] = None;
                 continue;
             }
             let g = growth::Growth {
-                scale: reach * self.image_factor(k),
+                scale: {
+                    let (x_bar, y_bar) = c.image_corner_extent();
+                    reach * c.image_speed(x_bar, y_bar)
+                },
                 reach,
                 z_min: v.z_min,
                 diagonal: f64::from(c.width()).hypot(f64::from(c.height())),

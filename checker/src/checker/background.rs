@@ -1,0 +1,173 @@
+//! The background: each camera's reference band (what its pixels look like with only the
+//! static environment in view), apart from the rig so that it can be refreshed — only from
+//! captures verified free of the robot and of people ([`crate::reference`] builds such
+//! references for robots that cannot leave the view), never from live frames — and the
+//! foreground of a frame against it (**frames become masks**).
+
+use image::RgbImage;
+
+use crate::frames::{ReferenceBand, suppress_noise};
+use crate::mask::Mask;
+use crate::{CheckerError, Result};
+
+use super::Checker;
+
+/// One reference band per camera (`None` until set).
+#[derive(Clone, Debug, Default)]
+pub struct Background {
+    bands: Vec<Option<ReferenceBand>>,
+}
+
+impl Background {
+    /// A background of `cameras` cameras, none set yet.
+    pub fn new(cameras: usize) -> Self {
+        Background {
+            bands: vec![None; cameras],
+        }
+    }
+
+    /// Camera `k`'s band, if set.
+    pub fn band(&self, k: usize) -> Option<&ReferenceBand> {
+        self.bands.get(k).and_then(Option::as_ref)
+    }
+
+    /// Whether every camera has a band.
+    pub fn is_complete(&self) -> bool {
+        self.bands.iter().all(Option::is_some)
+    }
+}
+
+impl Checker {
+    /// The background (every camera's reference band).
+    pub fn background(&self) -> &Background {
+        &self.background
+    }
+
+    /// Replaces the whole background, e.g. by one captured while the cell was verified free
+    /// of the robot and of people; a background of another camera count or band size is
+    /// refused and the old one kept.
+    pub fn set_background(&mut self, background: Background) -> Result<()> {
+        if background.bands.len() != self.cameras().len() {
+            return Err(CheckerError::CameraCountMismatch {
+                what: "background bands".into(),
+                given: background.bands.len(),
+                cameras: self.cameras().len(),
+            });
+        }
+        for (k, band) in background.bands.iter().enumerate() {
+            if let Some(band) = band {
+                self.check_band(k, band)?;
+            }
+        }
+        self.background = background;
+        Ok(())
+    }
+
+    fn check_band(&self, cam: usize, band: &ReferenceBand) -> Result<()> {
+        let c = &self.cameras()[cam];
+        let (width, height) = band.dimensions();
+        if (width, height) != (c.width(), c.height()) {
+            return Err(CheckerError::ImageSize {
+                what: "reference band".into(),
+                camera: c.name().into(),
+                width,
+                height,
+                expected_width: c.width(),
+                expected_height: c.height(),
+            });
+        }
+        Ok(())
+    }
+
+    pub(crate) fn check_image(&self, cam: usize, what: &str, img: &RgbImage) -> Result<()> {
+        let c = &self.cameras()[cam];
+        if img.dimensions() != (c.width(), c.height()) {
+            return Err(CheckerError::ImageSize {
+                what: what.into(),
+                camera: c.name().into(),
+                width: img.width(),
+                height: img.height(),
+                expected_width: c.width(),
+                expected_height: c.height(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Rectifies a raw frame of camera `cam` (a copy when the camera has no distortion).
+    pub fn rectify(&self, cam: usize, raw: &RgbImage) -> Result<RgbImage> {
+        self.check_image(cam, "frame", raw)?;
+        Ok(self.rig.rectifier(cam).rectify(raw))
+    }
+
+    /// Sets the reference frames (raw, static environment only) of camera `cam`.
+    pub fn set_reference(&mut self, cam: usize, raw: &[RgbImage]) -> Result<()> {
+        let band = self.reference_band(cam, raw)?;
+        self.set_reference_band(cam, band)
+    }
+
+    /// The reference band of camera `cam` from its raw reference frames (static environment
+    /// only), without installing it: bands of several cameras can be built in parallel.
+    pub fn reference_band(&self, cam: usize, raw: &[RgbImage]) -> Result<ReferenceBand> {
+        for (k, r) in raw.iter().enumerate() {
+            self.check_image(cam, &format!("reference frame {k}"), r)?;
+        }
+        let name = self.cameras()[cam].name();
+        if self.rig.rectifier(cam).is_identity() {
+            return ReferenceBand::new(name, raw);
+        }
+        let rect: Vec<RgbImage> = raw
+            .iter()
+            .map(|r| self.rig.rectifier(cam).rectify(r))
+            .collect();
+        ReferenceBand::new(name, &rect)
+    }
+
+    /// Installs `band` ([`Checker::reference_band`]) as camera `cam`'s reference; a band of
+    /// another size is refused.
+    pub fn set_reference_band(&mut self, cam: usize, band: ReferenceBand) -> Result<()> {
+        self.check_band(cam, &band)?;
+        self.background.bands[cam] = Some(band);
+        Ok(())
+    }
+
+    /// The foreground of a raw current frame of camera `cam` against its reference, with
+    /// noise suppression.
+    pub fn foreground(&self, cam: usize, raw: &RgbImage) -> Result<Mask> {
+        Ok(self.foreground_and_removed(cam, raw)?.0)
+    }
+
+    /// The suppressed foreground and the foreground pixels noise suppression removed. Removed
+    /// pixels are "masked" (an obstacle there is not seen as object): the scene counts them
+    /// with the pixels this camera cannot vouch for.
+    pub(crate) fn foreground_and_removed(
+        &self,
+        cam: usize,
+        raw: &RgbImage,
+    ) -> Result<(Mask, Mask)> {
+        let reference =
+            self.background.bands[cam]
+                .as_ref()
+                .ok_or_else(|| CheckerError::MissingReference {
+                    camera: self.cameras()[cam].name().into(),
+                })?;
+        self.check_image(cam, "frame", raw)?;
+        let rectifier = &self.rig.rectifier(cam);
+        let mut fg = if rectifier.is_identity() {
+            reference.foreground(raw, self.config.threshold)
+        } else {
+            reference.foreground(&rectifier.rectify(raw), self.config.threshold)
+        };
+        if self.rig.unseen(cam).bbox().is_some() {
+            fg.and_not_assign(self.rig.unseen(cam));
+        }
+        if self.config.opening_px == 0 && self.config.min_blob_px <= 1 {
+            let none = Mask::new(fg.width(), fg.height());
+            return Ok((fg, none));
+        }
+        let kept = suppress_noise(fg.clone(), self.config.opening_px, self.config.min_blob_px);
+        let mut removed = fg;
+        removed.and_not_assign(&kept);
+        Ok((kept, removed))
+    }
+}
