@@ -26,7 +26,7 @@ fn scene_robot_images_use_exact_hulls_and_queries_bounded_ones() {
     let q = &l.scenario.robot.current;
     let mut poses = Vec::new();
     ch.robot().link_poses(q, &mut poses);
-    let half = 0.5 + f64::from(ch.config().robot_margin_px);
+    let half = ch.config().robot_half_px();
     let mut larger = 0;
     for (k, cam) in ch.cameras().iter().enumerate() {
         let image = ch.robot_image(k, q).unwrap();

@@ -289,72 +289,76 @@ fn a_recorded_sequence_is_played_back_and_a_camera_whose_frames_stop_is_stale() 
     assert_eq!(log.executed.q.len(), 12);
 }
 
-#[test]
-fn recorded_frames_named_in_upper_case_are_read() {
+/// Plays a recording of `frames` frame sets after `edit` changed its folder.
+fn play_edited(
+    frames: usize,
+    edit: impl FnOnce(&Path),
+) -> Result<RunLog, argus_scenarios::ScenarioError> {
     let tmp = tempfile::tempdir().unwrap();
     let rec = tmp.path().join("rec");
-    write_recording(&rec, 6, 6);
-    for entry in std::fs::read_dir(rec.join("cam0")).unwrap() {
-        let p = entry.unwrap().path();
-        std::fs::rename(&p, p.with_extension("PNG")).unwrap();
-    }
+    write_recording(&rec, frames, frames);
+    edit(&rec);
     let path = recorded_scenario(tmp.path());
     let loaded = argus_scenarios::load(&path).unwrap();
-    let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
-    assert_eq!(log.events.len(), 6);
+    argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {})
+}
+
+/// Every frame set of `log` found camera `k`'s frame.
+fn camera_always_healthy(log: &RunLog, k: usize) {
     for e in &log.events {
         assert!(
-            e.report.health[0].is_ok(),
+            e.report.health[k].is_ok(),
             "frame {}: {:?}",
             e.frame,
             e.report.health
         );
     }
+}
+
+/// Calls `f` on every file in `folder`.
+fn each_file(folder: &Path, f: impl Fn(&Path)) {
+    for entry in std::fs::read_dir(folder).unwrap() {
+        f(&entry.unwrap().path());
+    }
+}
+
+#[test]
+fn recorded_frames_named_in_upper_case_are_read() {
+    let log = play_edited(6, |rec| {
+        each_file(&rec.join("cam0"), |p| {
+            std::fs::rename(p, p.with_extension("PNG")).unwrap()
+        })
+    })
+    .unwrap();
+    assert_eq!(log.events.len(), 6);
+    camera_always_healthy(&log, 0);
 }
 
 #[test]
 fn recorded_jpeg_frames_are_read_and_notes_beside_them_ignored() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rec = tmp.path().join("rec");
-    write_recording(&rec, 6, 6);
-    for entry in std::fs::read_dir(rec.join("cam1")).unwrap() {
-        let p = entry.unwrap().path();
-        let img = image::open(&p).unwrap().to_rgb8();
-        let ext = if p.file_stem().unwrap() == "000000" {
-            "JPG"
-        } else {
-            "jpeg"
-        };
-        img.save(p.with_extension(ext)).unwrap();
-        std::fs::remove_file(&p).unwrap();
-    }
-    std::fs::write(rec.join("cam1/notes.txt"), "lens cleaned").unwrap();
-    std::fs::write(rec.join("cam1/.DS_Store"), "").unwrap();
-    let path = recorded_scenario(tmp.path());
-    let loaded = argus_scenarios::load(&path).unwrap();
-    let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
+    let log = play_edited(6, |rec| {
+        each_file(&rec.join("cam1"), |p| {
+            let img = image::open(p).unwrap().to_rgb8();
+            let first = p.file_stem().unwrap() == "000000";
+            img.save(p.with_extension(if first { "JPG" } else { "jpeg" }))
+                .unwrap();
+            std::fs::remove_file(p).unwrap();
+        });
+        std::fs::write(rec.join("cam1/notes.txt"), "lens cleaned").unwrap();
+        std::fs::write(rec.join("cam1/.DS_Store"), "").unwrap();
+    })
+    .unwrap();
     assert_eq!(log.events.len(), 6);
-    for e in &log.events {
-        assert!(
-            e.report.health[1].is_ok(),
-            "frame {}: {:?}",
-            e.frame,
-            e.report.health
-        );
-    }
+    camera_always_healthy(&log, 1);
 }
 
 #[test]
 fn a_recorded_frame_in_a_format_argus_does_not_read_is_an_error_naming_it() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rec = tmp.path().join("rec");
-    write_recording(&rec, 2, 2);
-    let png = rec.join("cam0/000033.png");
-    std::fs::rename(&png, png.with_extension("bmp")).unwrap();
-    let path = recorded_scenario(tmp.path());
-    let loaded = argus_scenarios::load(&path).unwrap();
-    let err =
-        argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap_err();
+    let err = play_edited(2, |rec| {
+        let png = rec.join("cam0/000033.png");
+        std::fs::rename(&png, png.with_extension("bmp")).unwrap();
+    })
+    .unwrap_err();
     let msg = err.to_string();
     assert!(
         msg.contains("cam0/000033.bmp") && msg.contains("frames must be PNG or JPEG"),

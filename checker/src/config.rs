@@ -74,6 +74,12 @@ impl CheckerConfig {
     /// Default leaf voxel edge of the θ-hull, metres.
     pub const DEFAULT_HULL_VOXEL_M: f64 = 0.02;
 
+    /// Half the side, in pixels, of the square each robot pixel covers in a generated robot
+    /// image: the pixel's own half (0.5) plus the robot margin.
+    pub fn robot_half_px(&self) -> f64 {
+        0.5 + f64::from(self.robot_margin_px)
+    }
+
     /// The θ-hull's footprint tolerance in pixels.
     pub fn hull_tolerance(&self) -> f64 {
         self.hull_tolerance_px

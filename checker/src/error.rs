@@ -280,5 +280,25 @@ pub enum CheckerError {
     },
 }
 
+impl CheckerError {
+    /// [`CheckerError::ImageSize`]: `what` of camera `camera` is `got` (width, height) where
+    /// `expected` was needed.
+    pub fn image_size(
+        what: impl Into<String>,
+        camera: impl Into<String>,
+        got: (u32, u32),
+        expected: (u32, u32),
+    ) -> Self {
+        CheckerError::ImageSize {
+            what: what.into(),
+            camera: camera.into(),
+            width: got.0,
+            height: got.1,
+            expected_width: expected.0,
+            expected_height: expected.1,
+        }
+    }
+}
+
 /// Result with [`CheckerError`].
 pub type Result<T, E = CheckerError> = std::result::Result<T, E>;

@@ -36,14 +36,12 @@ impl ReferenceBand {
         let mut hi = lo.clone();
         for (k, img) in images.iter().enumerate().skip(1) {
             if img.dimensions() != (width, height) {
-                return Err(CheckerError::ImageSize {
-                    what: format!("reference frame {k}"),
-                    camera: camera.into(),
-                    width: img.width(),
-                    height: img.height(),
-                    expected_width: width,
-                    expected_height: height,
-                });
+                return Err(CheckerError::image_size(
+                    format!("reference frame {k}"),
+                    camera,
+                    img.dimensions(),
+                    (width, height),
+                ));
             }
             for ((l, h), p) in lo.iter_mut().zip(hi.iter_mut()).zip(img.pixels()) {
                 for c in 0..3 {

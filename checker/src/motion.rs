@@ -109,7 +109,7 @@ impl Checker {
             });
         }
         let leaves = leaves as usize;
-        let margin = 0.5 + self.config.robot_margin_px as f64;
+        let margin = self.config.robot_half_px();
         let mut checked = 0;
         let result = |free: bool, at: Option<f64>, checked: usize| MotionCheck {
             free,

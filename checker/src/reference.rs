@@ -36,16 +36,7 @@ impl Checker {
         }
         let mut masks = Vec::with_capacity(frames.len());
         for (k, (img, q)) in frames.iter().enumerate() {
-            if img.dimensions() != (w, h) {
-                return Err(CheckerError::ImageSize {
-                    what: format!("reference input frame {k}"),
-                    camera: camera.name().into(),
-                    width: img.width(),
-                    height: img.height(),
-                    expected_width: w,
-                    expected_height: h,
-                });
-            }
+            camera.check_size(&format!("reference input frame {k}"), img.dimensions())?;
             let rect_mask = self.robot_image(cam, q)?.dilate_square(1);
             masks.push(self.raw_mask(cam, &rect_mask));
         }

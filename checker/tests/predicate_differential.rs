@@ -24,7 +24,7 @@ use rand::{RngExt, SeedableRng};
 fn reference_hits(ch: &Checker, scene: &argus_checker::Scene, q: &[f64]) -> Vec<CameraHit> {
     let mut poses = Vec::new();
     ch.robot().link_poses(q, &mut poses);
-    let half = 0.5 + ch.config().robot_margin_px as f64;
+    let half = ch.config().robot_half_px();
     ch.cameras()
         .iter()
         .zip(scene.cameras())

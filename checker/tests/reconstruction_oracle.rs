@@ -59,7 +59,7 @@ fn naive_hits(
             ch.robot().link_poses(q, &mut poses);
             let cam = &ch.cameras()[k];
             let mut s = ch.geometry().scratch();
-            let half = 0.5 + ch.config().robot_margin_px as f64;
+            let half = ch.config().robot_half_px();
             let (_, rep) = ch.geometry().mask(cam, &poses, half, &mut s);
             let sc = &scene.cameras()[k];
             CameraHit {

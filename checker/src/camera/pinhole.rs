@@ -317,6 +317,17 @@ impl Camera {
         &self.name
     }
 
+    /// `Ok` when `size` (width, height) is this camera's image size, else
+    /// [`CheckerError::ImageSize`] naming `what` and the camera.
+    pub fn check_size(&self, what: &str, size: (u32, u32)) -> Result<()> {
+        let expected = (self.width(), self.height());
+        if size == expected {
+            Ok(())
+        } else {
+            Err(CheckerError::image_size(what, self.name(), size, expected))
+        }
+    }
+
     /// The pinhole intrinsics.
     pub fn intrinsics(&self) -> &Intrinsics {
         &self.intrinsics

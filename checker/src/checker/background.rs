@@ -64,34 +64,11 @@ impl Checker {
     }
 
     fn check_band(&self, cam: usize, band: &ReferenceBand) -> Result<()> {
-        let c = &self.cameras()[cam];
-        let (width, height) = band.dimensions();
-        if (width, height) != (c.width(), c.height()) {
-            return Err(CheckerError::ImageSize {
-                what: "reference band".into(),
-                camera: c.name().into(),
-                width,
-                height,
-                expected_width: c.width(),
-                expected_height: c.height(),
-            });
-        }
-        Ok(())
+        self.cameras()[cam].check_size("reference band", band.dimensions())
     }
 
     pub(crate) fn check_image(&self, cam: usize, what: &str, img: &RgbImage) -> Result<()> {
-        let c = &self.cameras()[cam];
-        if img.dimensions() != (c.width(), c.height()) {
-            return Err(CheckerError::ImageSize {
-                what: what.into(),
-                camera: c.name().into(),
-                width: img.width(),
-                height: img.height(),
-                expected_width: c.width(),
-                expected_height: c.height(),
-            });
-        }
-        Ok(())
+        self.cameras()[cam].check_size(what, img.dimensions())
     }
 
     /// Rectifies a raw frame of camera `cam` (a copy when the camera has no distortion).

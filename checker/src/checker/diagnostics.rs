@@ -151,7 +151,7 @@ impl Checker {
             .filter(|(_, h)| h.obstacle)
             .map(|(c, _)| c.name().to_string())
             .collect();
-        let half = 0.5 + self.config.robot_margin_px as f64;
+        let half = self.config.robot_half_px();
         let (mut with_obstacle, mut with_pseudo) = (Vec::new(), Vec::new());
         for (li, link) in self.robot.links().iter().enumerate() {
             let pieces: Vec<_> = self

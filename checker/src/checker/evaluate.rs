@@ -45,7 +45,7 @@ impl Checker {
                 hull: witness,
             });
         }
-        let half = 0.5 + self.config.robot_margin_px as f64;
+        let half = self.config.robot_half_px();
         let cameras: Vec<CameraHit> = (0..self.cameras().len())
             .map(|k| self.camera_hit(scene, k, half, 0.0, false, scratch))
             .collect();
@@ -84,7 +84,7 @@ impl Checker {
             return Ok(self.hull_free_at_poses(hull, false, 0.0, scratch));
         }
         scratch.forced.iter_mut().for_each(|f| *f = false);
-        let half = 0.5 + self.config.robot_margin_px as f64;
+        let half = self.config.robot_half_px();
         Ok(self.free_at_poses(scene, half, 0.0, scratch))
     }
 

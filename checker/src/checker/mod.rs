@@ -232,17 +232,7 @@ impl Checker {
                 &sc.robot(),
                 &sc.pseudo_or_unseen(),
             ] {
-                let (w, h) = (m.width(), m.height());
-                if (w, h) != (c.width(), c.height()) {
-                    return Err(CheckerError::ImageSize {
-                        what: "scene".into(),
-                        camera: c.name().into(),
-                        width: w,
-                        height: h,
-                        expected_width: c.width(),
-                        expected_height: c.height(),
-                    });
-                }
+                c.check_size("scene", (m.width(), m.height()))?;
             }
         }
         Ok(())

@@ -61,18 +61,8 @@ impl Checker {
                 cameras: self.cameras().len(),
             });
         }
-        for (k, f) in foreground.iter().enumerate() {
-            let c = &self.cameras()[k];
-            if (f.width(), f.height()) != (c.width(), c.height()) {
-                return Err(CheckerError::ImageSize {
-                    what: "foreground mask".into(),
-                    camera: c.name().into(),
-                    width: f.width(),
-                    height: f.height(),
-                    expected_width: c.width(),
-                    expected_height: c.height(),
-                });
-            }
+        for (f, c) in foreground.iter().zip(self.cameras()) {
+            c.check_size("foreground mask", (f.width(), f.height()))?;
         }
         self.robot.validate_config(current)?;
         let robot: Vec<Mask> = (0..self.cameras().len())
@@ -142,7 +132,7 @@ impl Checker {
         let mut poses = Vec::new();
         self.robot.link_poses(q, &mut poses);
         let mut s = self.image_geometry.scratch();
-        let half = 0.5 + self.config.robot_margin_px as f64;
+        let half = self.config.robot_half_px();
         // Exact hulls: a larger image would turn obstacle pixels next to the robot into robot
         // pixels (masked) and weaken the θ assumption.
         self.image_geometry
