@@ -6,7 +6,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use argus_cell::ImageValidity;
-use argus_planner::timing::{JointLimits, TimingOptions, time_optimal};
+use argus_planner::timing::{TimingLimits, TimingOptions, time_optimal};
 use argus_planner::{And, JointSpace, Planner, RrtConnect, Termination};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
@@ -65,7 +65,7 @@ fn planning(c: &mut Criterion) {
             ))
         })
     });
-    let limits = JointLimits {
+    let limits = TimingLimits {
         velocity: (0..robot.dof())
             .map(|k| robot.active_joint(k).limits.velocity)
             .collect(),

@@ -16,7 +16,7 @@ use std::time::Duration;
 use argus_cell::{ImageReplanner, ReplanTask, SafetyConfig};
 use argus_checker::{HealthConfig, LiveFrame};
 use argus_planner::replan::{Action, ReplanConfig};
-use argus_planner::{JointLimits, MotionValidity, PlannerKind};
+use argus_planner::{MotionValidity, PlannerKind, TimingLimits};
 use argus_scenarios::LoadedScenario;
 use argus_scenarios::load::{BACKGROUND, obstacle_objects, robot_object, static_objects};
 use argus_scenarios::render::{add_noise, render_view};
@@ -84,7 +84,7 @@ fn live(images: &[RgbImage], t: f64) -> Vec<LiveFrame<'_>> {
 fn replanner(l: &LoadedScenario, known: &Arc<argus_cell::KnownGeometry>) -> ImageReplanner {
     let plan = l.scenario.plan.clone().unwrap();
     let dof = plan.start.len();
-    let limits = JointLimits::new(vec![1.5; dof], vec![30.0; dof]).unwrap();
+    let limits = TimingLimits::new(vec![1.5; dof], vec![30.0; dof]).unwrap();
     ImageReplanner::new(
         Arc::new(l.checker.clone()),
         known.clone(),

@@ -16,7 +16,7 @@ use std::time::Instant;
 use argus_checker::{CameraHealth, Checker, HealthConfig, HealthMonitor, LiveFrame};
 
 use argus_planner::replan::{Decision, ReplanConfig, Replanner};
-use argus_planner::{And, JointLimits, require_positive as positive};
+use argus_planner::{And, TimingLimits, require_positive as positive};
 
 use crate::error::Result;
 use crate::image_validity::SharedImageValidity;
@@ -55,7 +55,7 @@ impl Default for SafetyConfig {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplanTask {
     /// Joint velocity and acceleration limits of the trajectories.
-    pub limits: JointLimits,
+    pub limits: TimingLimits,
     /// Start configuration (at rest).
     pub start: Vec<f64>,
     /// Goal configuration.

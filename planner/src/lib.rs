@@ -66,7 +66,7 @@ pub use space::JointSpace;
 pub use status::{PlannerStatus, Solution};
 pub use termination::Termination;
 pub use timing::{
-    JointLimits, TimingOptions, TimingStats, Trajectory, time_optimal, time_optimal_with_stats,
+    TimingLimits, TimingOptions, TimingStats, Trajectory, time_optimal, time_optimal_with_stats,
 };
 pub use validity::{
     And, Counted, DiscreteMotion, FnValidity, MotionValidity, StateValidity, Validity,

@@ -20,7 +20,7 @@ use crate::rrt_connect::RrtConnect;
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::timing::JointLimits;
+use crate::timing::TimingLimits;
 use crate::validity::{Counted, Validity, check_failure};
 
 /// The planner and post-processing settings of a [`PlanSetup`].
@@ -89,7 +89,7 @@ pub struct PlanSetup<V> {
     space: JointSpace,
     validity: Counted<V>,
     settings: PlanSettings,
-    limits: Option<JointLimits>,
+    limits: Option<TimingLimits>,
 }
 
 impl<V: Validity + Sync> PlanSetup<V> {
@@ -104,7 +104,7 @@ impl<V: Validity + Sync> PlanSetup<V> {
     }
 
     /// The same set-up timing its paths with `limits`.
-    pub fn with_limits(mut self, limits: JointLimits) -> Self {
+    pub fn with_limits(mut self, limits: TimingLimits) -> Self {
         self.limits = Some(limits);
         self
     }

@@ -3,7 +3,8 @@
 
 use argus_planner::replan::{Action, ReplanConfig, Replanner, TimedMotion};
 use argus_planner::{
-    DiscreteMotion, FnValidity, JointLimits, JointSpace, MotionValidity, PlannerKind, StateValidity,
+    DiscreteMotion, FnValidity, JointSpace, MotionValidity, PlannerKind, StateValidity,
+    TimingLimits,
 };
 
 const PERIOD: f64 = 1.0 / 30.0;
@@ -34,8 +35,8 @@ fn world(
     .unwrap()
 }
 
-fn limits() -> JointLimits {
-    JointLimits::new(vec![0.5, 0.5], vec![2.0, 2.0]).unwrap()
+fn limits() -> TimingLimits {
+    TimingLimits::new(vec![0.5, 0.5], vec![2.0, 2.0]).unwrap()
 }
 
 struct Run {

@@ -4,7 +4,7 @@
 mod common;
 
 use argus_planner::replan::TimedMotion;
-use argus_planner::timing::JointLimits;
+use argus_planner::timing::TimingLimits;
 use argus_planner::{
     AnyPlanner, PlanSettings, PlanSetup, Planner, PlannerKind, PlannerStatus, RrtConnect,
     Termination,
@@ -25,7 +25,7 @@ fn solve_equals_the_stages_assembled_by_hand() {
                     seed,
                     ..PlanSettings::default()
                 };
-                let limits = JointLimits::uniform(space.dof(), 1.0, 2.0).unwrap();
+                let limits = TimingLimits::uniform(space.dof(), 1.0, 2.0).unwrap();
                 let term = Termination::iterations(5_000);
                 let setup = PlanSetup::new(space.clone(), checker(&space, &world), settings)
                     .with_limits(limits.clone());

@@ -3,18 +3,18 @@
 
 use argus_planner::timing::reference;
 use argus_planner::{
-    JointLimits, PlannerError, TimingOptions, Trajectory, time_optimal, time_optimal_with_stats,
+    PlannerError, TimingLimits, TimingOptions, Trajectory, time_optimal, time_optimal_with_stats,
 };
 
 /// A named test path with its limits.
 struct Case {
     name: &'static str,
     path: Vec<Vec<f64>>,
-    limits: JointLimits,
+    limits: TimingLimits,
 }
 
-fn limits(v: &[f64], a: &[f64]) -> JointLimits {
-    JointLimits::new(v.to_vec(), a.to_vec()).expect("test limits are valid")
+fn limits(v: &[f64], a: &[f64]) -> TimingLimits {
+    TimingLimits::new(v.to_vec(), a.to_vec()).expect("test limits are valid")
 }
 
 fn cases() -> Vec<Case> {
@@ -274,14 +274,14 @@ fn structured_errors() {
     let lim = limits(&[1.0, 1.0], &[1.0, 1.0]);
     let path = vec![vec![0.0, 0.0], vec![1.0, 0.0]];
     assert_eq!(
-        JointLimits::new(vec![1.0, 0.0], vec![1.0, 1.0]),
+        TimingLimits::new(vec![1.0, 0.0], vec![1.0, 1.0]),
         Err(PlannerError::InvalidLimit {
             joint: 1,
             kind: "velocity",
             value: 0.0
         })
     );
-    let bad = JointLimits {
+    let bad = TimingLimits {
         velocity: vec![1.0, 1.0],
         acceleration: vec![f64::NAN, 1.0],
     };
@@ -290,7 +290,7 @@ fn structured_errors() {
         Err(PlannerError::InvalidLimit { joint: 0, kind: "acceleration", value }) if value.is_nan()
     ));
     for value in [-1.0, f64::INFINITY] {
-        let bad = JointLimits {
+        let bad = TimingLimits {
             velocity: vec![1.0, value],
             acceleration: vec![1.0, 1.0],
         };
@@ -304,7 +304,7 @@ fn structured_errors() {
         );
     }
     assert_eq!(
-        JointLimits::new(vec![1.0, 1.0], vec![1.0]),
+        TimingLimits::new(vec![1.0, 1.0], vec![1.0]),
         Err(PlannerError::DofMismatch {
             input: 1,
             required: 2

@@ -14,7 +14,7 @@
 
 use crate::error::{PlannerError, Result};
 use crate::timing::reference::segment_limits;
-use crate::timing::{JointLimits, Trajectory};
+use crate::timing::{TimingLimits, Trajectory};
 
 /// Relative margin applied to the path limits, so rounding never exceeds a joint limit.
 const MARGIN: f64 = 1e-9;
@@ -115,7 +115,7 @@ impl TimedMotion {
     /// # Errors
     ///
     /// An empty path, waypoints of the wrong length or not finite, or invalid limits.
-    pub fn rest_to_rest(path: &[Vec<f64>], limits: &JointLimits, t0: f64) -> Result<Self> {
+    pub fn rest_to_rest(path: &[Vec<f64>], limits: &TimingLimits, t0: f64) -> Result<Self> {
         let first = path.first().ok_or(PlannerError::EmptyPath)?;
         limits.validate(limits.dof())?;
         let dof = limits.dof();
@@ -143,7 +143,7 @@ impl TimedMotion {
     }
 
     /// Appends the rest-to-rest segment from the current end to `to`.
-    fn push_segment(&mut self, to: &[f64], limits: &JointLimits) {
+    fn push_segment(&mut self, to: &[f64], limits: &TimingLimits) {
         let from = self.end();
         let delta: Vec<f64> = to.iter().zip(&from).map(|(b, a)| b - a).collect();
         let length = delta.iter().map(|d| d * d).sum::<f64>().sqrt();

@@ -3,8 +3,8 @@
 use super::*;
 use crate::timing::reference::closed_form_duration;
 
-fn limits() -> JointLimits {
-    JointLimits::new(vec![1.0, 2.0], vec![2.0, 3.0]).unwrap()
+fn limits() -> TimingLimits {
+    TimingLimits::new(vec![1.0, 2.0], vec![2.0, 3.0]).unwrap()
 }
 
 fn path() -> Vec<Vec<f64>> {
@@ -18,7 +18,7 @@ fn path() -> Vec<Vec<f64>> {
 }
 
 /// Largest |q̇_j| / vmax_j and |q̈_j| / amax_j over a fine sampling (finite differences for q̈).
-fn usage(m: &TimedMotion, l: &JointLimits, t0: f64, t1: f64) -> (f64, f64) {
+fn usage(m: &TimedMotion, l: &TimingLimits, t0: f64, t1: f64) -> (f64, f64) {
     let dt = 1e-4;
     let (mut v, mut a) = (0.0_f64, 0.0_f64);
     let mut t = t0;

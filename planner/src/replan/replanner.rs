@@ -36,7 +36,7 @@ use crate::prm::RoadmapConfig;
 use crate::space::JointSpace;
 use crate::status::PlannerStatus;
 use crate::termination::Termination;
-use crate::timing::JointLimits;
+use crate::timing::TimingLimits;
 use crate::validity::{Validity, check_failure};
 use crate::{LazyPrm, RrtConnect, simplify};
 
@@ -132,7 +132,7 @@ pub struct Decision {
 /// Keeps a robot's commanded motion valid as the world changes (see the module docs).
 pub struct Replanner<V> {
     space: JointSpace,
-    limits: JointLimits,
+    limits: TimingLimits,
     goal: Vec<f64>,
     config: ReplanConfig,
     motion: TimedMotion,
@@ -151,7 +151,7 @@ impl<V: Validity + Sync> Replanner<V> {
     /// Start or goal outside the space, invalid limits or parameters.
     pub fn new(
         space: JointSpace,
-        limits: JointLimits,
+        limits: TimingLimits,
         start: &[f64],
         goal: &[f64],
         t0: f64,

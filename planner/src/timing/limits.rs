@@ -5,17 +5,17 @@ use crate::error::{PlannerError, Result};
 /// Symmetric per-joint kinematic limits: `|q̇_j| ≤ velocity[j]` and `|q̈_j| ≤ acceleration[j]`.
 ///
 /// Every entry must be finite and strictly positive, and both vectors must have one entry per
-/// joint. [`JointLimits::new`] checks the first two conditions; [`JointLimits::validate`] also
+/// joint. [`TimingLimits::new`] checks the first two conditions; [`TimingLimits::validate`] also
 /// checks the number of joints against a path.
 #[derive(Debug, Clone, PartialEq)]
-pub struct JointLimits {
+pub struct TimingLimits {
     /// Maximum joint speed, one entry per joint (units of the joint per second).
     pub velocity: Vec<f64>,
     /// Maximum joint acceleration, one entry per joint (units of the joint per second²).
     pub acceleration: Vec<f64>,
 }
 
-impl JointLimits {
+impl TimingLimits {
     /// Builds limits from per-joint velocity and acceleration bounds, validating them.
     pub fn new(velocity: Vec<f64>, acceleration: Vec<f64>) -> Result<Self> {
         let limits = Self {

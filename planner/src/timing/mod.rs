@@ -2,7 +2,7 @@
 //!
 //! [`time_optimal`] turns a piecewise-linear path (the waypoints a planner returns) into the
 //! fastest trajectory that tracks it exactly under per-joint velocity and acceleration limits
-//! ([`JointLimits`]), sampled at a fixed rate ([`Trajectory`]).
+//! ([`TimingLimits`]), sampled at a fixed rate ([`Trajectory`]).
 //!
 //! The path is parameterised by joint-space arc length `s`, and the optimal `ṡ(s)` is found with
 //! the second-order-cone program of Verscheure et al. (2009), solved by Clarabel. The direction
@@ -15,9 +15,9 @@
 //! The [`reference`](mod@reference) module gives solver-free time-optimal durations to compare against.
 //!
 //! ```
-//! use argus_planner::{time_optimal, JointLimits, TimingOptions};
+//! use argus_planner::{time_optimal, TimingLimits, TimingOptions};
 //!
-//! let limits = JointLimits::new(vec![1.0, 1.0], vec![2.0, 2.0])?;
+//! let limits = TimingLimits::new(vec![1.0, 1.0], vec![2.0, 2.0])?;
 //! let path = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0]];
 //! let traj = time_optimal(&path, &limits, &TimingOptions::default())?;
 //! assert_eq!(traj.q.first(), path.first());
@@ -34,7 +34,7 @@ pub mod reference;
 mod sample;
 mod socp;
 
-pub use limits::{JointLimits, TimingOptions};
+pub use limits::{TimingLimits, TimingOptions};
 pub use sample::Trajectory;
 
 use crate::error::Result;
@@ -59,7 +59,7 @@ use crate::error::Result;
 /// solved.
 pub fn time_optimal(
     path: &[Vec<f64>],
-    limits: &JointLimits,
+    limits: &TimingLimits,
     opts: &TimingOptions,
 ) -> Result<Trajectory> {
     time_optimal_with_stats(path, limits, opts).map(|(trajectory, _)| trajectory)
@@ -81,7 +81,7 @@ pub struct TimingStats {
 /// [`time_optimal`], also returning the solver's statistics.
 pub fn time_optimal_with_stats(
     path: &[Vec<f64>],
-    limits: &JointLimits,
+    limits: &TimingLimits,
     opts: &TimingOptions,
 ) -> Result<(Trajectory, TimingStats)> {
     opts.validate()?;

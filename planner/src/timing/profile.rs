@@ -18,7 +18,7 @@
 //! This repair assumes `q'' = 0` (straight segments); curved paths would also need the
 //! `q'' b` term bounded here.
 
-use super::limits::JointLimits;
+use super::limits::TimingLimits;
 use super::path::Grid;
 use crate::error::{PlannerError, Result};
 
@@ -47,7 +47,7 @@ impl Profile {
 }
 
 /// Largest admissible `ṡ²` at each grid point from the velocity limits of adjacent intervals.
-fn velocity_bounds(grid: &Grid, limits: &JointLimits) -> Vec<f64> {
+fn velocity_bounds(grid: &Grid, limits: &TimingLimits) -> Vec<f64> {
     let mut bmax = vec![f64::INFINITY; grid.points()];
     for (k, iv) in grid.intervals.iter().enumerate() {
         for (point, dq) in [(k, &iv.dq_start), (k + 1, &iv.dq_end)] {
@@ -62,7 +62,7 @@ fn velocity_bounds(grid: &Grid, limits: &JointLimits) -> Vec<f64> {
 }
 
 /// Largest admissible `|s̈|` on each interval from the acceleration limits (straight segments).
-fn acceleration_bounds(grid: &Grid, limits: &JointLimits) -> Vec<f64> {
+fn acceleration_bounds(grid: &Grid, limits: &TimingLimits) -> Vec<f64> {
     grid.intervals
         .iter()
         .map(|iv| {
@@ -77,7 +77,7 @@ fn acceleration_bounds(grid: &Grid, limits: &JointLimits) -> Vec<f64> {
 }
 
 /// Does interval `k` of the profile respect every joint limit (with `q'' = 0`)?
-fn interval_ok(grid: &Grid, limits: &JointLimits, sd: &[f64], a: f64, k: usize) -> bool {
+fn interval_ok(grid: &Grid, limits: &TimingLimits, sd: &[f64], a: f64, k: usize) -> bool {
     let iv = &grid.intervals[k];
     let speed_ok = |dq: &[f64], sd: f64| {
         dq.iter()
@@ -97,7 +97,7 @@ fn interval_ok(grid: &Grid, limits: &JointLimits, sd: &[f64], a: f64, k: usize) 
 }
 
 /// Builds a limit-respecting profile from the solver's `b` (see the module docs).
-pub(crate) fn repair(grid: &Grid, limits: &JointLimits, b_raw: &[f64]) -> Result<Profile> {
+pub(crate) fn repair(grid: &Grid, limits: &TimingLimits, b_raw: &[f64]) -> Result<Profile> {
     let points = grid.points();
     let bmax = velocity_bounds(grid, limits);
     let mut amax: Vec<f64> = acceleration_bounds(grid, limits)

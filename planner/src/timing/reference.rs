@@ -13,13 +13,13 @@
 //! grid (maximal acceleration forward from the start, maximal braking backward from the end,
 //! capped by `V²`, taking the pointwise minimum of `ṡ²`), the classic numerical method.
 
-use super::limits::JointLimits;
+use super::limits::TimingLimits;
 use super::path::Polyline;
 use crate::error::{PlannerError, Result};
 
 /// Path-speed and path-acceleration limits `(V, A)` of a straight segment with unit direction
 /// `dir` (as described in the module docs). Joints that do not move impose no limit.
-pub fn segment_limits(dir: &[f64], limits: &JointLimits) -> (f64, f64) {
+pub fn segment_limits(dir: &[f64], limits: &TimingLimits) -> (f64, f64) {
     let bound = |max: &[f64]| {
         dir.iter()
             .zip(max)
@@ -31,13 +31,13 @@ pub fn segment_limits(dir: &[f64], limits: &JointLimits) -> (f64, f64) {
 }
 
 /// Validates `path` against `limits` and returns its segments.
-fn polyline(path: &[Vec<f64>], limits: &JointLimits) -> Result<Polyline> {
+fn polyline(path: &[Vec<f64>], limits: &TimingLimits) -> Result<Polyline> {
     limits.validate(limits.dof())?;
     Polyline::new(path, limits.dof())
 }
 
 /// Closed-form time-optimal duration of `path` (rest at every waypoint), in seconds.
-pub fn closed_form_duration(path: &[Vec<f64>], limits: &JointLimits) -> Result<f64> {
+pub fn closed_form_duration(path: &[Vec<f64>], limits: &TimingLimits) -> Result<f64> {
     let poly = polyline(path, limits)?;
     Ok(poly
         .directions
@@ -58,7 +58,7 @@ pub fn closed_form_duration(path: &[Vec<f64>], limits: &JointLimits) -> Result<f
 /// `points_per_segment` equal intervals per segment, in seconds.
 pub fn numerical_duration(
     path: &[Vec<f64>],
-    limits: &JointLimits,
+    limits: &TimingLimits,
     points_per_segment: usize,
 ) -> Result<f64> {
     if points_per_segment < 2 {

@@ -27,7 +27,7 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
-use super::limits::JointLimits;
+use super::limits::TimingLimits;
 use super::path::Grid;
 use crate::error::{PlannerError, Result};
 
@@ -73,7 +73,7 @@ impl Rows {
 }
 
 /// Per-segment scales `(β, A)` of `grid` under `limits` (see the module docs).
-fn segment_scales(grid: &Grid, limits: &JointLimits) -> Vec<(f64, f64)> {
+fn segment_scales(grid: &Grid, limits: &TimingLimits) -> Vec<(f64, f64)> {
     let segments = grid.intervals.last().map_or(0, |iv| iv.segment + 1);
     // (V, A, L) per segment, accumulated over its intervals.
     let mut acc = vec![(f64::INFINITY, f64::INFINITY, 0.0); segments];
@@ -97,7 +97,7 @@ fn segment_scales(grid: &Grid, limits: &JointLimits) -> Vec<(f64, f64)> {
 }
 
 /// Builds and solves the SOCP on `grid` under `limits`.
-pub(crate) fn solve(grid: &Grid, limits: &JointLimits) -> Result<SocpSolution> {
+pub(crate) fn solve(grid: &Grid, limits: &TimingLimits) -> Result<SocpSolution> {
     let kk = grid.intervals.len();
     let points = grid.points();
     let scales = segment_scales(grid, limits);

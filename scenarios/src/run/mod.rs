@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use argus_cell::{FrameReport, ImageReplanner, ReplanTask, SafetyConfig};
 use argus_planner::replan::ReplanConfig;
-use argus_planner::timing::{JointLimits, Trajectory};
+use argus_planner::timing::{TimingLimits, Trajectory};
 use argus_planner::{PlannerKind, RoadmapConfig};
 
 use crate::error::{Result, ScenarioError};
@@ -73,7 +73,7 @@ pub struct RunOptions {
 
 /// The joint limits for trajectories: `[limits]`, else the URDF velocity limits and twice
 /// those per second as accelerations.
-pub fn joint_limits(loaded: &LoadedScenario) -> Result<JointLimits> {
+pub fn joint_limits(loaded: &LoadedScenario) -> Result<TimingLimits> {
     let robot = loaded.checker.robot();
     let urdf: Vec<f64> = (0..robot.dof())
         .map(|k| robot.active_joint(k).limits.velocity)
@@ -83,7 +83,7 @@ pub fn joint_limits(loaded: &LoadedScenario) -> Result<JointLimits> {
     let acceleration = limits
         .acceleration
         .unwrap_or_else(|| velocity.iter().map(|v| 2.0 * v).collect());
-    JointLimits::new(velocity, acceleration).map_err(|e| planner_err(loaded, "limits", e))
+    TimingLimits::new(velocity, acceleration).map_err(|e| planner_err(loaded, "limits", e))
 }
 
 fn planner_err(loaded: &LoadedScenario, field: &str, e: impl std::fmt::Display) -> ScenarioError {
