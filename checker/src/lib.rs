@@ -101,6 +101,7 @@ pub mod robot;
 pub mod scene;
 pub mod silhouette;
 mod static_hits;
+pub mod testing;
 
 pub use camera::Camera;
 pub use checker::{

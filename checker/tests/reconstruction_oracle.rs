@@ -5,7 +5,7 @@ mod common;
 
 use argus_checker::mask::Mask;
 use argus_checker::predicate::{CameraHit, classify};
-use argus_checker::reconstruct::pseudo_obstacles_naive;
+use argus_checker::testing::pseudo_obstacles_naive;
 use common::*;
 use rand::{RngExt, SeedableRng};
 

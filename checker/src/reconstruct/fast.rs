@@ -309,7 +309,7 @@ impl Reconstructor {
     }
 
     /// Pseudo-obstacle pixels of every camera, identical to
-    /// [`super::pseudo_obstacles_naive`] with the same arguments.
+    /// [`crate::testing::pseudo_obstacles_naive`] with the same arguments.
     pub fn pseudo_obstacles(
         &self,
         cameras: &[Camera],

@@ -2,12 +2,11 @@
 
 mod depth;
 mod fast;
-mod oracle;
+pub(crate) mod oracle;
 mod region;
 
 pub use depth::DepthMap;
 pub use fast::Reconstructor;
-pub use oracle::pseudo_obstacles_naive;
 pub use region::{
     COARSE, RegionScratch, RegionSource, coarse_mask, frustum_points, region_hits, region_hits_with,
 };

@@ -1,0 +1,13 @@
+//! Reference implementations (oracles) that the fast paths are tested against: plain, slow,
+//! written for clarity, not for queries. Each fast path either equals its oracle or is more
+//! conservative, and a differential test on randomized scenes shows it.
+//!
+//! * [`pseudo_obstacles_naive`] — the paper's pseudo-obstacles pixel by pixel and region by
+//!   region; the oracle of [`Reconstructor`](crate::reconstruct::Reconstructor)
+//!   (`checker/tests/reconstruction_oracle.rs`).
+//! * The θ-hull's rule point by point is [`Checker::in_theta_hull`](crate::Checker::in_theta_hull)
+//!   and, with the pixel tolerance, [`Checker::in_tolerance_hull`](crate::Checker::in_tolerance_hull)
+//!   (`hull/point.rs`); they stay on the checker because pictures and explanations use them
+//!   too. The voxel hull and its queries are tested against them (`checker/tests/theta_hull.rs`).
+
+pub use crate::reconstruct::oracle::pseudo_obstacles_naive;
