@@ -136,7 +136,7 @@ impl CheckerConfig {
     }
 
     /// C − θ: how many cameras must see an obstacle for a collision.
-    pub fn needed(&self, cameras: usize) -> usize {
+    pub fn min_obstacle_cameras(&self, cameras: usize) -> usize {
         cameras - self.theta
     }
 }

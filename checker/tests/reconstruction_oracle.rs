@@ -28,7 +28,7 @@ fn fast_reconstruction_equals_the_naive_oracle() {
             ch.depth_maps(),
             &robot,
             &objects,
-            ch.config().needed(ch.cameras().len()),
+            ch.config().min_obstacle_cameras(ch.cameras().len()),
             ch.config().epipolar_tolerance_px,
         );
         for (k, (fast, slow)) in scene.cameras().iter().zip(&naive).enumerate() {

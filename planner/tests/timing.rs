@@ -1,7 +1,7 @@
 //! Time-optimal trajectory generation: limits at every sample, path following, optimality
 //! against solver-free references, degenerate inputs, structured errors and CSV output.
 
-use argus_planner::timing::reference;
+use argus_planner::timing::closed_form;
 use argus_planner::{
     PlannerError, TimingLimits, TimingOptions, Trajectory, time_optimal, time_optimal_with_stats,
 };
@@ -197,8 +197,8 @@ fn limits_path_and_optimality_on_fixed_paths() {
         let (traj, stats) =
             time_optimal_with_stats(&case.path, &case.limits, &opts).expect("timing succeeds");
         check(&traj, &case);
-        let closed = reference::closed_form_duration(&case.path, &case.limits).unwrap();
-        let numerical = reference::numerical_duration(&case.path, &case.limits, 200_000).unwrap();
+        let closed = closed_form::closed_form_duration(&case.path, &case.limits).unwrap();
+        let numerical = closed_form::numerical_duration(&case.path, &case.limits, 200_000).unwrap();
         let ref_err = (numerical - closed).abs() / closed;
         let err = (traj.duration_s - numerical) / numerical;
         eprintln!(
@@ -237,7 +237,7 @@ fn finer_grid_and_other_rates() {
         };
         let traj = time_optimal(&case.path, &case.limits, &opts).unwrap();
         check(&traj, case);
-        let closed = reference::closed_form_duration(&case.path, &case.limits).unwrap();
+        let closed = closed_form::closed_form_duration(&case.path, &case.limits).unwrap();
         assert!(traj.duration_s >= closed * (1.0 - 1e-6));
         if grid_per_segment >= 400 {
             assert!((traj.duration_s - closed) / closed <= 0.005);
@@ -338,7 +338,7 @@ fn structured_errors() {
         ));
     }
     assert!(matches!(
-        reference::closed_form_duration(&[vec![f64::INFINITY, 0.0]], &lim),
+        closed_form::closed_form_duration(&[vec![f64::INFINITY, 0.0]], &lim),
         Err(PlannerError::NonFiniteWaypoint {
             waypoint: 0,
             joint: 0,
@@ -408,7 +408,7 @@ fn badly_scaled_limits_and_segments() {
         };
         let (traj, stats) = time_optimal_with_stats(&case.path, &case.limits, &opts).unwrap();
         check(&traj, &case);
-        let closed = reference::closed_form_duration(&case.path, &case.limits).unwrap();
+        let closed = closed_form::closed_form_duration(&case.path, &case.limits).unwrap();
         let err = traj.duration_s / closed - 1.0;
         eprintln!(
             "vmax {v}, amax {a}, path scale {scale}: T = {} s, closed form {closed} s ({:+.4}%), \

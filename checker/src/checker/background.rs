@@ -6,7 +6,7 @@
 
 use image::RgbImage;
 
-use crate::frames::{ReferenceBand, suppress_noise};
+use crate::difference::{ReferenceBand, suppress_noise};
 use crate::mask::Mask;
 use crate::{CheckerError, Result};
 

@@ -115,7 +115,7 @@ impl Checker {
         // the robot only if the obstacle cameras reach C − θ. The order changes only the
         // work, not the verdict.
         let c = self.cameras().len();
-        let needed = self.config.needed(c);
+        let needed = self.config.min_obstacle_cameras(c);
         let mut with_obstacle = 0;
         scratch.clean.clear();
         for n in 0..c {

@@ -93,7 +93,7 @@ impl Checker {
                 self.depth_maps(),
                 &robot,
                 &objects,
-                self.config.needed(self.cameras().len()),
+                self.config.min_obstacle_cameras(self.cameras().len()),
             )
         };
         let cameras = foreground

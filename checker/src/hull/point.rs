@@ -82,7 +82,7 @@ impl Checker {
             return false;
         }
         let sets = self.pixel_sets(scene, x);
-        let needed = self.config.needed(self.cameras().len());
+        let needed = self.config.min_obstacle_cameras(self.cameras().len());
         !sets.contains(&PixelSet::Free)
             && sets.iter().filter(|s| **s == PixelSet::Obstacle).count() >= needed
     }
@@ -107,7 +107,7 @@ impl Checker {
                 _ => {}
             }
         }
-        obstacle >= self.config.needed(self.cameras().len())
+        obstacle >= self.config.min_obstacle_cameras(self.cameras().len())
     }
 }
 

@@ -69,7 +69,7 @@ impl Checker {
             })
             .collect();
         let tolerance_px = self.config.hull_tolerance();
-        let needed = self.config.needed(self.cameras().len());
+        let needed = self.config.min_obstacle_cameras(self.cameras().len());
         let stats = build(&mut grid, &cams, needed, tolerance_px);
         let partial = grid.partial_count();
         Ok(ThetaHull {

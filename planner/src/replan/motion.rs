@@ -13,7 +13,7 @@
 //! segment: the robot never leaves the path it was validated on.
 
 use crate::error::{PlannerError, Result};
-use crate::timing::reference::segment_limits;
+use crate::timing::closed_form::segment_limits;
 use crate::timing::{TimingLimits, Trajectory};
 
 /// Relative margin applied to the path limits, so rounding never exceeds a joint limit.

@@ -1,7 +1,7 @@
 //! Tests of [`TimedMotion`]: exact states, limits, safe stops, splicing.
 
 use super::*;
-use crate::timing::reference::closed_form_duration;
+use crate::timing::closed_form::closed_form_duration;
 
 fn limits() -> TimingLimits {
     TimingLimits::new(vec![1.0, 2.0], vec![2.0, 3.0]).unwrap()

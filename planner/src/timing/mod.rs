@@ -27,10 +27,10 @@
 //! # Ok::<(), argus_planner::PlannerError>(())
 //! ```
 
+pub mod closed_form;
 mod limits;
 mod path;
 mod profile;
-pub mod reference;
 mod sample;
 mod socp;
 
