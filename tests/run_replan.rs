@@ -367,6 +367,21 @@ fn a_recorded_frame_in_a_format_argus_does_not_read_is_an_error_naming_it() {
 }
 
 #[test]
+fn two_recorded_frames_of_one_capture_time_are_an_error() {
+    let err = play_edited(2, |rec| {
+        let png = rec.join("cam1/000033.png");
+        let img = image::open(&png).unwrap().to_rgb8();
+        img.save(rec.join("cam1/33.jpg")).unwrap();
+    })
+    .unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("same capture time") && msg.contains("000033.png") && msg.contains("33.jpg"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn a_recorded_sequence_gets_a_report_without_ground_truth() {
     let tmp = tempfile::tempdir().unwrap();
     write_recording(&tmp.path().join("rec"), 12, 6);

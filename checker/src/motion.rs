@@ -96,7 +96,7 @@ impl Checker {
         }
         let (px, metres) = self.motion_travel(a, b);
         let step = self.config.motion_step_px;
-        let box_step = self.workspace.tolerance.max(0.002);
+        let box_step = self.workspace().tolerance.max(0.002);
         let leaves = (px / step).max(metres / box_step).ceil().max(1.0);
         // A motion needing more finest steps than this is not certified (reported not free)
         // rather than sampled for minutes: split it.

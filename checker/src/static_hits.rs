@@ -53,7 +53,7 @@ impl Checker {
                             .is_none_or(|h| (p - eye).norm() < f64::from(h.get(u, v)))
                 };
                 let fraction = c
-                    .workspace_view_where(&self.workspace, &accept)
+                    .workspace_view_where(self.workspace(), &accept)
                     .fraction_seen;
                 (fraction < STATIC_VIEW_WARNING).then(|| crate::Warning::HiddenByStatics {
                     camera: c.name().into(),

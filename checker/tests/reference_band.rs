@@ -72,6 +72,16 @@ fn a_background_is_refreshed_whole_and_clones_share_the_rig() {
         .set_background(argus_checker::Background::new(3))
         .unwrap_err();
     assert!(matches!(e, CheckerError::CameraCountMismatch { .. }), "{e}");
+    // A background missing a camera's band.
+    let mut partial = planar_checker(checker.cameras().to_vec(), CheckerConfig::default());
+    partial.set_reference(0, &[grey(160, 120, 90)]).unwrap();
+    let e = checker
+        .set_background(partial.background().clone())
+        .unwrap_err();
+    assert!(
+        matches!(&e, CheckerError::MissingReference { camera } if camera == "b"),
+        "{e}"
+    );
     // Bands of another size: a cell whose first camera is 320 x 240.
     let bigger = vec![
         camera("a", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 320, 240, 300.0),

@@ -318,3 +318,34 @@ fn a_validity_error_is_an_error_and_the_robot_stops() {
         assert!(m.t_end() <= t + LATENCY + stop + 1e-9, "{kind}");
     }
 }
+
+#[test]
+fn a_frame_time_that_is_not_finite_or_runs_back_is_an_error_and_the_robot_stops() {
+    for bad in [f64::NAN, f64::INFINITY, 0.1] {
+        let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+        let config = ReplanConfig {
+            latency: LATENCY,
+            planner: PlannerKind::RrtConnect,
+            ..ReplanConfig::default()
+        };
+        let (start, goal) = ([0.1, 0.5], [0.9, 0.5]);
+        let mut rp = Replanner::new(space, limits(), &start, &goal, 0.0, config).unwrap();
+        let free = || FnValidity(|_: &[f64]| true);
+        let world = || {
+            DiscreteMotion::new(JointSpace::uniform(2, 0.0, 1.0).unwrap(), free(), 0.01).unwrap()
+        };
+        assert_eq!(rp.step(0.0, world()).unwrap().action, Action::Resumed);
+        let t = 0.3;
+        assert_eq!(rp.step(t, world()).unwrap().action, Action::Kept);
+        let before = rp.motion().state(t + LATENCY).0;
+        let err = rp.step(bad, world()).unwrap_err();
+        assert!(err.to_string().contains("frame times"), "{bad}: {err}");
+        // Stopped from the latest good frame time: where the robot is then, not back at the
+        // start and not put off.
+        let m = rp.motion();
+        assert!(!rp.heads_for_goal(), "{bad}");
+        assert_eq!(m.state(t + LATENCY).0, before, "{bad}");
+        let stop = 0.5_f64.hypot(0.5) / 2.0;
+        assert!(m.t_end() <= t + LATENCY + stop + 1e-9, "{bad}");
+    }
+}

@@ -219,7 +219,7 @@ pub fn checker_config(scenario: &Scenario) -> CheckerConfig {
     }
 }
 
-fn read_png(path: &Path, field: &str, file: &Path) -> Result<RgbImage> {
+fn read_image(path: &Path, field: &str, file: &Path) -> Result<RgbImage> {
     image::open(file)
         .map(|i| i.to_rgb8())
         .map_err(|e| ScenarioError::Image {
@@ -580,14 +580,14 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
                         .iter()
                         .enumerate()
                         .map(|(i, f)| {
-                            read_png(
+                            read_image(
                                 path,
                                 &format!("{field}.reference[{i}]"),
                                 &scenario.resolve(&dir, f),
                             )
                         })
                         .collect::<Result<Vec<_>>>()?;
-                    let cur = read_png(
+                    let cur = read_image(
                         path,
                         &format!("{field}.current"),
                         &scenario.resolve(&dir, current),

@@ -44,8 +44,10 @@ impl Checker {
     }
 
     /// Replaces the whole background, e.g. by one captured while the cell was verified free
-    /// of the robot and of people; a background of another camera count or band size is
-    /// refused and the old one kept.
+    /// of the robot and of people; a background of another camera count or band size, or
+    /// one missing a camera's band, is refused and the old one kept. The bands carry no
+    /// camera identity beyond their size: the caller vouches that they come from these
+    /// cameras.
     pub fn set_background(&mut self, background: Background) -> Result<()> {
         if background.bands.len() != self.cameras().len() {
             return Err(CheckerError::CameraCountMismatch {
@@ -55,8 +57,13 @@ impl Checker {
             });
         }
         for (k, band) in background.bands.iter().enumerate() {
-            if let Some(band) = band {
-                self.check_band(k, band)?;
+            match band {
+                Some(band) => self.check_band(k, band)?,
+                None => {
+                    return Err(CheckerError::MissingReference {
+                        camera: self.cameras()[k].name().into(),
+                    });
+                }
             }
         }
         self.background = background;

@@ -22,7 +22,7 @@ impl Checker {
         self.robot.link_poses(q, &mut scratch.poses);
         let inside = self
             .geometry
-            .inside_box(&scratch.poses, &self.workspace, 0.0);
+            .inside_box(&scratch.poses, self.workspace(), 0.0);
         if let Some(hull) = self.scene_hull(scene)? {
             let witness = crate::hull::query::cover_hit(
                 &self.cover,
@@ -101,7 +101,7 @@ impl Checker {
     ) -> bool {
         if !self
             .geometry
-            .inside_box(&scratch.poses, &self.workspace, box_extra)
+            .inside_box(&scratch.poses, self.workspace(), box_extra)
         {
             return false;
         }

@@ -41,7 +41,6 @@ pub struct Checker {
     reconstructor: OnceLock<Reconstructor>,
     /// Every camera's reference band.
     background: Background,
-    pub(crate) workspace: WorkspaceBox,
     pub(crate) config: CheckerConfig,
     pub(crate) motion_bounds: Vec<f64>,
     pub(crate) statics: StaticGeometry,
@@ -137,7 +136,6 @@ impl Checker {
             rig: Arc::new(rig),
             reconstructor: OnceLock::new(),
             background,
-            workspace,
             config,
             motion_bounds,
             statics: StaticGeometry::default(),
@@ -169,7 +167,7 @@ impl Checker {
 
     /// The workspace box.
     pub fn workspace(&self) -> &WorkspaceBox {
-        &self.workspace
+        self.rig.workspace()
     }
 
     /// The parameters.

@@ -71,6 +71,11 @@ impl CameraRig {
         &self.unseen[k]
     }
 
+    /// The workspace box the views and depth ranges are of.
+    pub fn workspace(&self) -> &WorkspaceBox {
+        &self.workspace
+    }
+
     /// What each camera sees of the workspace box.
     pub fn views(&self) -> &[WorkspaceView] {
         &self.views

@@ -59,7 +59,7 @@ impl Checker {
     ) -> bool {
         if !self
             .geometry
-            .inside_box(&scratch.poses, &self.workspace, box_extra)
+            .inside_box(&scratch.poses, self.workspace(), box_extra)
         {
             return false;
         }

@@ -78,7 +78,7 @@ impl Checker {
     /// inside the grown workspace box, no camera vouches it empty, and at least C − θ cameras
     /// see an obstacle pixel there. The reference the voxel hull is tested against.
     pub fn in_theta_hull(&self, scene: &Scene, x: &Point3<f64>) -> bool {
-        if !self.workspace.contains_grown(x, 0.0) {
+        if !self.workspace().contains_grown(x, 0.0) {
             return false;
         }
         let sets = self.pixel_sets(scene, x);
@@ -94,7 +94,7 @@ impl Checker {
     /// touches O, R or U, or static geometry hides the point there, and at least C − θ touch O.
     /// What the voxels, refined or not, must keep (the reference of the refined queries).
     pub fn in_tolerance_hull(&self, scene: &Scene, x: &Point3<f64>) -> bool {
-        if !self.workspace.contains_grown(x, 0.0) {
+        if !self.workspace().contains_grown(x, 0.0) {
             return false;
         }
         let exact = self.pixel_sets(scene, x);

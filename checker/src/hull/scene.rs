@@ -96,8 +96,8 @@ impl Checker {
     ) -> Result<(nalgebra::Point3<f64>, nalgebra::Point3<f64>)> {
         let g = nalgebra::Vector3::repeat(reach);
         let (lo, hi) = (
-            self.workspace.grown_min() - g,
-            self.workspace.grown_max() + g,
+            self.workspace().grown_min() - g,
+            self.workspace().grown_max() + g,
         );
         let size = self.config.hull_voxel_m;
         let leaves: f64 = (0..3)

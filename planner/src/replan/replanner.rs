@@ -30,7 +30,7 @@
 use rand::SeedableRng;
 
 use super::motion::TimedMotion;
-use crate::error::Result;
+use crate::error::{PlannerError, Result};
 use crate::planner::{AnyPlanner, Planner, PlannerKind};
 use crate::prm::RoadmapConfig;
 use crate::space::JointSpace;
@@ -140,6 +140,8 @@ pub struct Replanner<V> {
     roadmap: Option<LazyPrm<V>>,
     attempts: u64,
     moving: bool,
+    /// The latest frame time seen: decisions are made in frame time, which never runs back.
+    last_t: f64,
 }
 
 impl<V: Validity + Sync> Replanner<V> {
@@ -159,6 +161,13 @@ impl<V: Validity + Sync> Replanner<V> {
     ) -> Result<Self> {
         space.validate(start)?;
         space.validate(goal)?;
+        if !t0.is_finite() {
+            return Err(PlannerError::InvalidParameter {
+                name: "t0",
+                value: t0,
+                reason: "must be finite",
+            });
+        }
         limits.validate(space.dof())?;
         crate::error::require_positive("latency", config.latency)?;
         Ok(Replanner {
@@ -170,6 +179,7 @@ impl<V: Validity + Sync> Replanner<V> {
             roadmap: None,
             attempts: 0,
             moving: false,
+            last_t: t0,
         })
     }
 
@@ -207,18 +217,44 @@ impl<V: Validity + Sync> Replanner<V> {
 
     /// Replaces the commanded motion by standing still at `q` from `t` (e.g. when the measured
     /// joint state shows the robot did something else).
+    ///
+    /// # Errors
+    ///
+    /// `q` outside the space, `t` not finite or before the latest frame time.
     pub fn reanchor(&mut self, q: &[f64], t: f64) -> Result<()> {
         self.space.validate(q)?;
+        self.advance_to(t)?;
         self.motion = TimedMotion::stationary(q, t);
         self.moving = false;
         Ok(())
     }
 
     /// Commands a safe stop: the robot follows the commanded motion until the reaction latency
-    /// after `t` has passed, then brakes along its path and stays at rest.
+    /// after `t` has passed, then brakes along its path and stays at rest. A `t` that is not
+    /// finite or lies before the latest frame time stops from that time instead (a stop is
+    /// never put off, nor placed where the robot has already been).
     pub fn stop(&mut self, t: f64) {
+        let t = if t.is_finite() {
+            t.max(self.last_t)
+        } else {
+            self.last_t
+        };
         self.motion = self.motion.brake_at(t + self.config.latency);
         self.moving = false;
+    }
+
+    /// Moves the latest frame time to `t`.
+    fn advance_to(&mut self, t: f64) -> Result<()> {
+        if t.is_finite() && t >= self.last_t {
+            self.last_t = t;
+            Ok(())
+        } else {
+            Err(PlannerError::InvalidParameter {
+                name: "t",
+                value: t,
+                reason: "frame times must be finite and must not run back",
+            })
+        }
     }
 
     /// Index of the first invalid segment of `path` (a lone point: its state).
@@ -234,10 +270,15 @@ impl<V: Validity + Sync> Replanner<V> {
     ///
     /// # Errors
     ///
-    /// Planner errors (invalid parameters) and [`PlannerError::Validity`](crate::PlannerError::Validity)
+    /// A frame time `t` that is not finite or runs back, planner errors (invalid parameters)
+    /// and [`PlannerError::Validity`]
     /// when a check met an error; the robot is then commanded to stop (see the module docs). A
     /// failed search is a decision, not an error.
     pub fn step(&mut self, t: f64, validity: V) -> Result<Decision> {
+        if let Err(e) = self.advance_to(t) {
+            self.stop(t);
+            return Err(e);
+        }
         let decided = if self.config.planner == PlannerKind::LazyPrm {
             self.step_on_roadmap(t, validity)
         } else {

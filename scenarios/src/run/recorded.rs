@@ -131,7 +131,19 @@ pub fn read_recording(loaded: &LoadedScenario, dir: &Path) -> Result<Recording> 
             };
             list.push((ms as f64 / 1000.0, p));
         }
-        list.sort_by(|a, b| a.0.total_cmp(&b.0));
+        list.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+        // Two frames of one capture time (`1033.png` and `001033.jpg`): which one a frame set
+        // took would depend on the file system's order.
+        if let Some(w) = list.windows(2).find(|w| w[0].0 == w[1].0) {
+            return Err(bad(
+                loaded,
+                &w[1].1,
+                format!(
+                    "has the same capture time as {} (one frame per camera and millisecond)",
+                    w[0].1.display()
+                ),
+            ));
+        }
         frames.push(list);
     }
     let mut sets = Vec::new();
