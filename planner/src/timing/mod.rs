@@ -12,7 +12,8 @@
 //!
 //! The output never exceeds the limits: the solver's answer is made conservative (relative
 //! margin `1e-9`) and checked interval by interval before sampling; see the `profile` module.
-//! The [`reference`](mod@reference) module gives solver-free time-optimal durations to compare against.
+//! The [`closed_form`](mod@closed_form) module gives solver-free time-optimal durations to
+//! compare against.
 //!
 //! ```
 //! use argus_planner::{time_optimal, TimingLimits, TimingOptions};
