@@ -338,21 +338,24 @@ fn a_link_whose_visual_geometry_sticks_out_of_its_collision_geometry_is_warned_a
 fn a_configs_line_of_the_wrong_length_is_named_by_its_line() {
     let (dir, path) = write_scenario(&figure5_paper());
     let csv = dir.path().join("q.csv");
+    let check_csv = || {
+        argus(
+            &[
+                "check",
+                path.to_str().unwrap(),
+                "--configs",
+                csv.to_str().unwrap(),
+            ],
+            dir.path(),
+        )
+    };
     let mut text = String::from("# x, y, yaw\n");
     for _ in 0..1000 {
         text.push_str("-0.7,0.7,0\n");
     }
     text.push_str("0.7,-0.8\n");
     std::fs::write(&csv, text).unwrap();
-    let o = argus(
-        &[
-            "check",
-            path.to_str().unwrap(),
-            "--configs",
-            csv.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
+    let o = check_csv();
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert_eq!(err.lines().count(), 1, "{err}");
@@ -365,15 +368,7 @@ fn a_configs_line_of_the_wrong_length_is_named_by_its_line() {
     let mut text = String::from("-0.7,0.7,0\n").repeat(500);
     text.push_str("0.7,-0.8,99\n");
     std::fs::write(&csv, text).unwrap();
-    let o = argus(
-        &[
-            "check",
-            path.to_str().unwrap(),
-            "--configs",
-            csv.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
+    let o = check_csv();
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(

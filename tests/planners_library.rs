@@ -2,16 +2,11 @@
 //! one exists, certified free against the 3-D ground truth segment by segment (the suite's
 //! certificate); no path where none exists.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::library;
 
 use argus_scenarios::PlannerKind;
-
-fn library(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library")
-        .join(name)
-        .join("scenario.toml")
-}
 
 fn plan_with(
     name: &str,

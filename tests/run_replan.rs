@@ -4,19 +4,14 @@
 
 mod common;
 
+use common::library;
+
 use std::path::{Path, PathBuf};
 
 use argus_planner::replan::Action;
 use argus_scenarios::load::{BACKGROUND, robot_object, static_objects};
 use argus_scenarios::render::render_view;
 use argus_scenarios::run::{RunLog, RunOptions, obstacles_at};
-
-fn library(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library")
-        .join(name)
-        .join("scenario.toml")
-}
 
 fn run(name: &str) -> RunLog {
     let loaded = argus_scenarios::load(&library(name)).unwrap();

@@ -7,18 +7,13 @@
 
 mod common;
 
+use common::library;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use argus_scenarios::run::{KeepFrames, RunOptions};
-
-fn library(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library")
-        .join(name)
-        .join("scenario.toml")
-}
 
 /// The short run every test here uses: cam1 goes dark at 0.3 s.
 const DURATION: &str = "1.5";

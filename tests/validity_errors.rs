@@ -2,7 +2,9 @@
 //! validity whose checks fail reports the checker's error, and a live frame set the checker
 //! refuses leaves the robot commanded to stop.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::library;
 
 use argus_cell::ImageValidity;
 use argus_checker::{CheckerError, LiveFrame};
@@ -12,13 +14,6 @@ use argus_planner::{
 use argus_scenarios::load::{BACKGROUND, robot_object, static_objects};
 use argus_scenarios::render::render_view;
 use argus_scenarios::run::RunOptions;
-
-fn library(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library")
-        .join(name)
-        .join("scenario.toml")
-}
 
 #[test]
 fn planning_over_checks_the_checker_refuses_is_the_checkers_error() {

@@ -13,7 +13,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use argus_checker::{CameraHealth, Checker, HealthConfig, HealthMonitor, LiveFrame};
+use argus_checker::{CameraHealth, Checker, HealthConfig, HealthMonitor, LiveFrame, LiveScene};
 
 use argus_planner::replan::{Decision, ReplanConfig, Replanner};
 use argus_planner::{And, TimingLimits, require_positive as positive};
@@ -174,21 +174,43 @@ impl ImageReplanner {
         frames: &[LiveFrame<'_>],
         measured: Option<&[f64]>,
     ) -> Result<FrameReport> {
-        let report = self.decide(t, frames, measured);
-        if report.is_err() {
-            // Nothing certified the rest of the motion in this frame set's world: stop.
-            self.core.stop(t);
-        }
-        report
+        let t_scene = Instant::now();
+        let (live, q_capture, reach_m) = match self.live_world(t, frames, measured) {
+            Ok(world) => world,
+            Err(e) => {
+                // Nothing certified the rest of the motion in this frame set's world: stop.
+                self.core.stop(t);
+                return Err(e);
+            }
+        };
+        let scene_s = t_scene.elapsed().as_secs_f64();
+        let t_decide = Instant::now();
+        let validity = And(
+            SharedImageValidity::new(self.checker.clone(), Arc::new(live.scene)),
+            self.known.clone(),
+        );
+        self.last = Some(validity.clone());
+        // The replanner stops the robot itself when its step fails.
+        let decision = self.core.step(t, validity)?;
+        Ok(FrameReport {
+            decision,
+            health: live.health,
+            reach_m,
+            growth_px: live.growth_px,
+            q_capture,
+            scene_s,
+            decide_s: t_decide.elapsed().as_secs_f64(),
+        })
     }
 
-    fn decide(
+    /// The live scene of the frame set at `t` (the joint state at capture re-anchoring the
+    /// commanded motion when the measured one is off), with the joint state and the reach.
+    fn live_world(
         &mut self,
         t: f64,
         frames: &[LiveFrame<'_>],
         measured: Option<&[f64]>,
-    ) -> Result<FrameReport> {
-        let t_scene = Instant::now();
+    ) -> Result<(LiveScene, Vec<f64>, f64)> {
         let commanded = self.core.motion().state(t).0;
         let q_capture = match measured {
             Some(q) => {
@@ -216,22 +238,6 @@ impl ImageReplanner {
             &self.safety.health,
             &mut self.monitor,
         )?;
-        let scene_s = t_scene.elapsed().as_secs_f64();
-        let t_decide = Instant::now();
-        let validity = And(
-            SharedImageValidity::new(self.checker.clone(), Arc::new(live.scene)),
-            self.known.clone(),
-        );
-        self.last = Some(validity.clone());
-        let decision = self.core.step(t, validity)?;
-        Ok(FrameReport {
-            decision,
-            health: live.health,
-            reach_m,
-            growth_px: live.growth_px,
-            q_capture,
-            scene_s,
-            decide_s: t_decide.elapsed().as_secs_f64(),
-        })
+        Ok((live, q_capture, reach_m))
     }
 }

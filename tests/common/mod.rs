@@ -129,3 +129,11 @@ pub fn overlay_hits(
     hits.and_assign(&avoid);
     hits
 }
+
+/// The `scenario.toml` of library scenario `name`.
+pub fn library(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/library")
+        .join(name)
+        .join("scenario.toml")
+}
