@@ -10,7 +10,9 @@
 //! * [`image_validity`] — the image checker's predicate as a planner validity
 //!   ([`ImageValidity`], [`SharedImageValidity`]);
 //! * [`live_replan`] — the live re-planning loop with its one safety configuration (growth by
-//!   the distance a person covers, reach, frame health): [`ImageReplanner`].
+//!   the distance a person covers, reach, frame health): [`ImageReplanner`];
+//! * [`obstacle_replan`] — the same loop fed the obstacles' true geometry instead of frames,
+//!   the baseline that prices seeing only through cameras: [`ObstacleReplanner`].
 //!
 //! Dependence runs one way: `argus-checker` and `argus-planner` → `argus-cell` → the scenario
 //! suite, the pictures and the command-line tool.
@@ -21,10 +23,14 @@ mod error;
 pub mod image_validity;
 pub mod known_geometry;
 pub mod live_replan;
+pub mod obstacle_replan;
 mod space;
 
 pub use error::{CellError, Result, SharedCheckerError};
 pub use image_validity::{ImageValidity, SharedImageValidity};
 pub use known_geometry::{KnownGeometry, SelfCollision, StaticGeometry};
-pub use live_replan::{FrameReport, FrameValidity, ImageReplanner, ReplanTask, SafetyConfig};
+pub use live_replan::{
+    FrameReport, FrameValidity, ImageReplanner, ReplanTask, SafetyConfig, stopping_time,
+};
+pub use obstacle_replan::{ObstacleReplanner, ObstacleValidity, PlacedObstacle};
 pub use space::joint_space;

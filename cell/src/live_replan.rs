@@ -40,6 +40,25 @@ pub struct SafetyConfig {
     pub tracking_tolerance: f64,
 }
 
+impl SafetyConfig {
+    /// The distance a person covers until the robot can have reacted to the next frame set
+    /// and stopped: `v_max · (frame_period + latency + stop_time)`, metres.
+    pub fn reach_m(&self, latency: f64, stop_time: f64) -> f64 {
+        self.v_max * (self.frame_period + latency + stop_time)
+    }
+}
+
+/// The longest safe stop of any motion within `limits`, seconds: `max_j vmax_j / amax_j` (see
+/// the module docs).
+pub fn stopping_time(limits: &TimingLimits) -> f64 {
+    limits
+        .velocity
+        .iter()
+        .zip(&limits.acceleration)
+        .map(|(v, a)| v / a)
+        .fold(0.0, f64::max)
+}
+
 impl Default for SafetyConfig {
     fn default() -> Self {
         SafetyConfig {
@@ -119,13 +138,7 @@ impl ImageReplanner {
         safety.health.validate()?;
         let space = crate::joint_space(checker.robot())?;
         let cameras = checker.cameras().len();
-        let stop_time = task
-            .limits
-            .velocity
-            .iter()
-            .zip(&task.limits.acceleration)
-            .map(|(v, a)| v / a)
-            .fold(0.0, f64::max);
+        let stop_time = stopping_time(&task.limits);
         let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
         Ok(ImageReplanner {
             checker,
@@ -227,9 +240,9 @@ impl ImageReplanner {
             }
             None => commanded,
         };
-        let latency = self.core.config().latency;
-        let period = self.safety.frame_period;
-        let reach_m = self.safety.v_max * (period + latency + self.stop_time);
+        let reach_m = self
+            .safety
+            .reach_m(self.core.config().latency, self.stop_time);
         let live = self.checker.live_scene(
             frames,
             t,

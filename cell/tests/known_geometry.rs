@@ -658,3 +658,75 @@ fn a_link_without_collision_geometry_is_refused() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A sphere obstacle named `ball` at `c` of radius `r`.
+fn ball(c: [f64; 3], r: f64) -> Vec<(String, Shape, Isometry3<f64>)> {
+    vec![(
+        "ball".into(),
+        Shape::Sphere { radius: r },
+        Isometry3::translation(c[0], c[1], c[2]),
+    )]
+}
+
+/// Oracle of the clearance of moving obstacles: a sphere of radius r kept `c` away is the
+/// sphere of radius r + c touched (exactly: the Minkowski sum of a sphere and a ball). On
+/// random spheres and configurations the verdicts agree (away from the boundary), and every
+/// motion reported free keeps the inflated sphere free when sampled densely.
+#[test]
+fn moving_obstacles_keep_their_clearance() {
+    use rand::{RngExt, SeedableRng};
+    let robot = Arc::new(load(""));
+    let bare = KnownGeometry::new(robot).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let (mut valid, mut invalid, mut free_motions) = (0, 0, 0);
+    for _ in 0..400 {
+        let c = [
+            rng.random_range(-0.8..0.8),
+            rng.random_range(-0.8..0.8),
+            rng.random_range(0.0..1.2),
+        ];
+        let r = rng.random_range(0.02..0.2);
+        let clearance = rng.random_range(0.0..0.3);
+        let kept = bare
+            .clone()
+            .with_moving_obstacles(ball(c, r), clearance)
+            .unwrap();
+        assert_eq!(kept.clearance_m(), clearance);
+        let inflated = |dr: f64| {
+            bare.clone()
+                .with_moving_obstacles(ball(c, r + clearance + dr), 0.0)
+                .unwrap()
+        };
+        let (exact, smaller, larger) = (inflated(0.0), inflated(-1e-6), inflated(1e-6));
+        let a: Vec<f64> = (0..3).map(|_| rng.random_range(-1.5..1.5)).collect();
+        let verdict = kept.is_valid(&a);
+        if smaller.is_valid(&a) == larger.is_valid(&a) {
+            assert_eq!(verdict, exact.is_valid(&a), "{a:?} ball {c:?} r {r} c {clearance}");
+        }
+        if verdict {
+            valid += 1;
+        } else {
+            invalid += 1;
+        }
+        let b: Vec<f64> = a
+            .iter()
+            .map(|x| (x + rng.random_range(-0.8..0.8f64)).clamp(-2.7, 2.7))
+            .collect();
+        if kept.is_motion_valid(&a, &b) {
+            free_motions += 1;
+            for i in 0..=300 {
+                let t = i as f64 / 300.0;
+                let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+                assert!(
+                    exact.is_valid(&q),
+                    "free motion {a:?} -> {b:?} comes within {clearance} of the ball at t = {t}"
+                );
+            }
+        }
+    }
+    assert!(valid > 50 && invalid > 50 && free_motions > 30, "{valid} {invalid} {free_motions}");
+    // A clearance that is negative or not finite is refused.
+    for bad in [-0.1, f64::NAN, f64::INFINITY] {
+        assert!(bare.clone().with_moving_obstacles(ball([0.0; 3], 0.1), bad).is_err());
+    }
+}

@@ -293,12 +293,12 @@ pub fn render_scene_frames(
     if let Some(r) = &scenario.render {
         add_noise(
             &mut reference,
-            r.noise_sigma,
+            r.still_noise(),
             r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64),
         );
         add_noise(
             &mut current,
-            r.noise_sigma,
+            r.still_noise(),
             r.seed.wrapping_mul(1000).wrapping_add(2 * cam as u64 + 1),
         );
     }

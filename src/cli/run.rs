@@ -36,6 +36,10 @@ pub struct RunArgs {
     /// selected frame sets, latency histogram and ground-truth distance, pictures beside it.
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
+    /// Skip the baseline of a synthetic run: the same replanner fed the obstacles' true
+    /// geometry instead of the frames, whose time to goal prices seeing only through cameras.
+    #[arg(long)]
+    pub no_baseline: bool,
     /// No progress bars (they are drawn on stderr only when that is a terminal).
     #[arg(long, short)]
     pub quiet: bool,
@@ -86,6 +90,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         } else {
             KeepFrames::None
         },
+        no_baseline: args.no_baseline,
     };
     super::warn_loaded(&loaded);
     let log = {
@@ -177,8 +182,26 @@ fn to_json(log: &RunLog, cameras: &[String]) -> serde_json::Value {
         })
         .collect();
     let mut latencies: Vec<f64> = log.events.iter().map(|e| e.report.latency_s()).collect();
+    let baseline = log.baseline.as_ref().map(|b| {
+        let actions: Vec<serde_json::Value> = b
+            .actions
+            .iter()
+            .map(|(t, a)| json!({"t": t, "action": a.as_str()}))
+            .collect();
+        json!({
+            "arrived_at_s": b.arrived_at,
+            "rest_s": b.rest_s,
+            "truth_min_distance_m": b.truth_min_distance,
+            "truth_collision_at_s": b.truth_collision_at,
+            "reach_m": b.reach_m,
+            "actions": actions,
+        })
+    });
     json!({
         "arrived_at_s": log.arrived_at,
+        "rest_s": log.rest_s,
+        "baseline": baseline,
+        "price_of_seeing": log.price_of_seeing(),
         "truth_min_distance_m": log.truth_min_distance,
         "truth_collision_at_s": log.truth_collision_at,
         "latency_median_s": percentile(&mut latencies, 0.5),
@@ -247,4 +270,39 @@ fn print_log(log: &RunLog, cameras: &[String]) {
             None => println!("ground truth: never touched an obstacle (closest {d:.3} m)"),
         }
     }
+    if let Some(rest) = log.rest_s {
+        let until = if log.arrived_at.is_some() {
+            "before arriving"
+        } else {
+            "of the run"
+        };
+        println!("at rest (stopped or waiting) {rest:.3} s {until}");
+    }
+    if let Some(b) = &log.baseline {
+        println!("{}", baseline_line(log, b));
+    }
+}
+
+/// The summary line of the truth-knowing baseline.
+fn baseline_line(log: &RunLog, b: &argus_scenarios::run::Baseline) -> String {
+    let mut line = format!(
+        "baseline knowing the obstacles (same planner, limits and {:.3} m reach): {}, at rest {:.3} s",
+        b.reach_m,
+        match b.arrived_at {
+            Some(t) => format!("arrived at {t:.3} s"),
+            None => "did not reach the goal".into(),
+        },
+        b.rest_s
+    );
+    match (b.truth_collision_at, b.truth_min_distance) {
+        (Some(t), _) => line.push_str(&format!(", COLLISION at {t:.3} s")),
+        (None, Some(d)) => line.push_str(&format!(", closest {d:.3} m")),
+        (None, None) => {}
+    }
+    match log.price_of_seeing() {
+        Some(r) => line.push_str(&format!("; time to goal {r:.2}x the baseline's")),
+        None if b.arrived_at.is_some() => line.push_str("; the image run did not arrive"),
+        None => {}
+    }
+    line
 }

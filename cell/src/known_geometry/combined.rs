@@ -125,6 +125,9 @@ pub struct KnownGeometry {
     /// ([`RobotModel::pair_motion_bounds`]).
     travel_bounds: Vec<Vec<f64>>,
     max_step_m: f64,
+    /// Every link keeps at least this distance from the static objects (0: touching is a hit
+    /// only when they intersect).
+    clearance_m: f64,
     memo: MotionMemo,
 }
 
@@ -154,6 +157,7 @@ impl KnownGeometry {
             statics: None,
             travel_bounds: link_bounds,
             max_step_m: DEFAULT_MAX_STEP_M,
+            clearance_m: 0.0,
             memo: MotionMemo::default(),
         })
     }
@@ -190,6 +194,39 @@ impl KnownGeometry {
         self.statics = Some(statics);
         self.memo = self.memo.emptied();
         Ok(self)
+    }
+
+    /// Adds (or replaces) the static objects with `objects` that may move, every link to keep
+    /// `clearance_m` from each (the distance they can cover before the robot can be at rest):
+    /// no contact is ignored, not even one present in every configuration.
+    ///
+    /// # Errors
+    /// [`CellError::InvalidGeometry`](crate::CellError::InvalidGeometry) for an object that
+    /// cannot be converted or a name used twice; [`CellError::Planner`](crate::CellError::Planner)
+    /// for a clearance that is negative or not finite.
+    pub fn with_moving_obstacles(
+        mut self,
+        objects: Vec<(String, Shape, Isometry3<f64>)>,
+        clearance_m: f64,
+    ) -> Result<Self> {
+        if !(clearance_m.is_finite() && clearance_m >= 0.0) {
+            return Err(argus_planner::PlannerError::InvalidParameter {
+                name: "clearance_m",
+                value: clearance_m,
+                reason: "must be a finite distance >= 0",
+            }
+            .into());
+        }
+        self.statics = Some(StaticGeometry::new(objects)?);
+        self.clearance_m = clearance_m;
+        self.memo = self.memo.emptied();
+        Ok(self)
+    }
+
+    /// The distance every link keeps from the static objects, metres (0 unless set by
+    /// [`KnownGeometry::with_moving_obstacles`]).
+    pub fn clearance_m(&self) -> f64 {
+        self.clearance_m
     }
 
     /// Sets the largest displacement of any robot point between motion samples, in metres
@@ -271,7 +308,8 @@ impl KnownGeometry {
         }
         let mut poses = Vec::new();
         self.robot.link_poses(q, &mut poses);
-        let kind = match self.first_hit(&poses, Margins::Uniform(0.0), Margins::Uniform(0.0))? {
+        let static_margin = Margins::Uniform(self.clearance_m);
+        let kind = match self.first_hit(&poses, Margins::Uniform(0.0), static_margin)? {
             Hit::SelfPair(a, b) => CollisionKind::SelfCollision {
                 a: self.bodies.link_name(a).to_string(),
                 b: self.bodies.link_name(b).to_string(),
@@ -297,8 +335,15 @@ impl KnownGeometry {
         s.q.extend(a.iter().zip(b).map(|(x, y)| x + t * (y - x)));
         self.robot.link_poses(&s.q, &mut s.poses);
         s.margins.clear();
-        s.margins.extend(s.travel.iter().map(|t| grow * t));
-        let (links, pairs) = s.margins.split_at(self.robot.links().len());
+        let n_links = self.robot.links().len();
+        let clearance = self.clearance_m;
+        s.margins.extend(
+            s.travel
+                .iter()
+                .enumerate()
+                .map(|(k, t)| grow * t + if k < n_links { clearance } else { 0.0 }),
+        );
+        let (links, pairs) = s.margins.split_at(n_links);
         let m = Margins::Motion { links, pairs };
         self.first_hit(&s.poses, m, m).is_none()
     }
@@ -314,8 +359,9 @@ impl StateValidity for KnownGeometry {
         }
         with_scratch(|s| {
             self.robot.link_poses(q, &mut s.poses);
-            let none = Margins::Uniform(0.0);
-            self.first_hit(&s.poses, none, none).is_none()
+            let clear = Margins::Uniform(self.clearance_m);
+            self.first_hit(&s.poses, Margins::Uniform(0.0), clear)
+                .is_none()
         })
     }
 }

@@ -343,6 +343,18 @@ impl TimedMotion {
             .fold(0.0, f64::max)
     }
 
+    /// How long the robot is at rest within `[t0, t1]`, seconds: the time no piece runs
+    /// (before the start, between pieces, after the end). Instants of rest at a waypoint take
+    /// no time.
+    pub fn time_at_rest(&self, t0: f64, t1: f64) -> f64 {
+        let moving: f64 = self
+            .pieces
+            .iter()
+            .map(|p| (p.t1().min(t1) - p.t0.max(t0)).max(0.0))
+            .sum();
+        ((t1 - t0).max(0.0) - moving).max(0.0)
+    }
+
     /// Samples `[t0, t1]` at `rate_hz` (times relative to `t0`; the last sample at `t1`).
     pub fn sample(&self, t0: f64, t1: f64, rate_hz: f64) -> Trajectory {
         let period = 1.0 / rate_hz;

@@ -168,3 +168,30 @@ fn bad_paths_are_errors() {
     let single = TimedMotion::rest_to_rest(&[vec![0.3, 0.3]], &l, 4.0).unwrap();
     assert_eq!((single.t_end(), single.end()), (4.0, vec![0.3, 0.3]));
 }
+
+#[test]
+fn time_at_rest_counts_the_gaps_and_equals_a_fine_sampling() {
+    let l = limits();
+    // Moves from 1.0, stops at 1.4, waits, then a second plan starts at 5.0.
+    let first = TimedMotion::rest_to_rest(&path()[..2], &l, 1.0).unwrap();
+    let stopped = first.brake_at(1.4);
+    let end = stopped.end();
+    let second =
+        TimedMotion::rest_to_rest(&[end, vec![0.0, 0.0]], &l, 5.0).unwrap();
+    let m = stopped.clone().then(second).unwrap();
+    let moving = (stopped.t_end() - 1.0) + (m.t_end() - 5.0);
+    let total = m.t_end() + 2.0;
+    assert!((m.time_at_rest(0.0, total) - (total - moving)).abs() < 1e-9);
+    // A fine sampling of zero velocity agrees.
+    let dt = 1e-4;
+    let sampled = (0..(total / dt) as usize)
+        .filter(|&i| m.state((i as f64 + 0.5) * dt).1.iter().all(|v| *v == 0.0))
+        .count() as f64
+        * dt;
+    assert!((sampled - m.time_at_rest(0.0, total)).abs() < 1e-3, "{sampled}");
+    // Windows: inside a piece nothing, inside the wait all of it, reversed nothing.
+    assert_eq!(m.time_at_rest(1.1, 1.2), 0.0);
+    assert!((m.time_at_rest(3.0, 4.0) - 1.0).abs() < 1e-12);
+    assert_eq!(m.time_at_rest(4.0, 3.0), 0.0);
+    assert_eq!(TimedMotion::stationary(&[0.0, 0.0], 0.0).time_at_rest(0.0, 2.5), 2.5);
+}

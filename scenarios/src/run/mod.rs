@@ -3,6 +3,7 @@
 //! frame set and the executed trajectory, graded against the 3-D ground truth when there is
 //! one.
 
+mod baseline;
 mod keep;
 mod recorded;
 mod synthetic;
@@ -10,7 +11,7 @@ mod synthetic;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use argus_cell::{FrameReport, ImageReplanner, ReplanTask, SafetyConfig};
+use argus_cell::{FrameReport, ImageReplanner, ObstacleReplanner, ReplanTask, SafetyConfig};
 use argus_planner::replan::ReplanConfig;
 use argus_planner::timing::{TimingLimits, Trajectory};
 use argus_planner::{PlannerKind, RoadmapConfig};
@@ -19,6 +20,7 @@ use crate::error::{Result, ScenarioError};
 use crate::load::LoadedScenario;
 use crate::schema::RunSection;
 
+pub use baseline::Baseline;
 pub use keep::{KeepFrames, KeptFrame};
 pub use recorded::{RecordedFrameSet, Recording, read_recording};
 pub use synthetic::obstacles_at;
@@ -45,6 +47,11 @@ pub struct RunLog {
     pub executed: Trajectory,
     /// When the robot reached the goal, if it did.
     pub arrived_at: Option<f64>,
+    /// Time the commanded robot spent at rest (stopped or waiting) before arriving, or until
+    /// the last frame set (synthetic runs).
+    pub rest_s: Option<f64>,
+    /// The truth-knowing baseline (synthetic runs, unless [`RunOptions::no_baseline`]).
+    pub baseline: Option<Baseline>,
     /// Ground-truth smallest robot–obstacle distance over the run (synthetic runs).
     pub truth_min_distance: Option<f64>,
     /// Ground truth: first time the robot touched an obstacle (synthetic runs).
@@ -69,6 +76,17 @@ pub struct RunOptions {
     pub linger: Option<f64>,
     /// Which frame sets to keep with their frames and scene (default: none).
     pub keep_frames: KeepFrames,
+    /// Skip the truth-knowing baseline of a synthetic run (default: run it).
+    pub no_baseline: bool,
+}
+
+impl RunLog {
+    /// Time to goal over the baseline's: the price of seeing (`None` unless both arrived;
+    /// infinite when the baseline arrived at once).
+    pub fn price_of_seeing(&self) -> Option<f64> {
+        let b = self.baseline.as_ref()?.arrived_at?;
+        Some(self.arrived_at? / b)
+    }
 }
 
 /// The joint limits for trajectories: `[limits]`, else the URDF velocity limits and twice
@@ -119,9 +137,13 @@ pub fn run_section(loaded: &LoadedScenario) -> RunSection {
     loaded.scenario.run.clone().unwrap_or_default()
 }
 
-/// The replanner for a loaded scenario: start and goal from `[plan]`, parameters from `[run]`
-/// and `[safety]`.
-pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageReplanner> {
+/// What both re-planning loops of a run share: the task (start and goal from `[plan]`,
+/// limits), the replanner's parameters (`[run]`, `[safety]`, the options) and the safety
+/// parameters.
+fn replan_setup(
+    loaded: &LoadedScenario,
+    opts: &RunOptions,
+) -> Result<(ReplanTask, ReplanConfig, SafetyConfig)> {
     let plan = loaded
         .scenario
         .plan
@@ -155,7 +177,6 @@ pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageRepl
     };
     let health = argus_checker::HealthConfig {
         max_frame_age: safety.max_frame_age,
-        frozen_tolerance: safety.frozen_check.then_some(0),
         blinded_fraction: safety.blinded_fraction,
         ..argus_checker::HealthConfig::default()
     };
@@ -165,20 +186,34 @@ pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageRepl
         health,
         ..SafetyConfig::default()
     };
+    let task = ReplanTask {
+        limits: joint_limits(loaded)?,
+        start: plan.start.to_vec(),
+        goal: plan.goal.to_vec(),
+        t0: 0.0,
+    };
+    Ok((task, config, safety))
+}
+
+/// The replanner for a loaded scenario: start and goal from `[plan]`, parameters from `[run]`
+/// and `[safety]`.
+pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageReplanner> {
+    let (task, config, safety) = replan_setup(loaded, opts)?;
     let known = Arc::new(loaded.known_geometry()?);
-    ImageReplanner::new(
-        Arc::new(loaded.checker.clone()),
-        known,
-        ReplanTask {
-            limits: joint_limits(loaded)?,
-            start: plan.start.to_vec(),
-            goal: plan.goal.to_vec(),
-            t0: 0.0,
-        },
-        config,
-        safety,
-    )
-    .map_err(|e| planner_err(loaded, "plan", e))
+    ImageReplanner::new(Arc::new(loaded.checker.clone()), known, task, config, safety)
+        .map_err(|e| planner_err(loaded, "plan", e))
+}
+
+/// The truth-knowing baseline of a synthetic run: the same replanner, planner, seed, limits,
+/// latency and growth rule as [`replanner`], fed the obstacles' true geometry.
+pub fn baseline_replanner(
+    loaded: &LoadedScenario,
+    opts: &RunOptions,
+) -> Result<ObstacleReplanner> {
+    let (task, config, safety) = replan_setup(loaded, opts)?;
+    let known = Arc::new(loaded.known_geometry()?);
+    ObstacleReplanner::new(known, task, config, safety)
+        .map_err(|e| planner_err(loaded, "plan", e))
 }
 
 /// Runs a loaded scenario: its recording when `[run] recording` is set, else the synthetic

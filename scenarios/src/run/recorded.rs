@@ -351,6 +351,8 @@ pub(super) fn play(
         events,
         executed,
         arrived_at,
+        rest_s: None,
+        baseline: None,
         truth_min_distance: None,
         truth_collision_at: None,
         kept: keeper.finish(),

@@ -2,10 +2,11 @@
 //! with the robot where its commanded motion has it, camera `[[fault]]`s are applied, and the
 //! executed motion is graded against the moving obstacles with parry3d.
 
-use argus_cell::ImageReplanner;
 use argus_checker::LiveFrame;
+use argus_planner::replan::{Action, TimedMotion};
 use image::{Rgb, RgbImage};
 
+use super::baseline::BaselineRun;
 use super::keep::Keeper;
 use super::{RunEvent, RunLog, RunOptions, run_section};
 use crate::error::{Result, ScenarioError};
@@ -113,8 +114,8 @@ fn keyframe_speed(loaded: &LoadedScenario) -> f64 {
 }
 
 /// Robot–obstacle clearance at time `tau` (0 when touching; infinite without obstacles).
-fn clearance(loaded: &LoadedScenario, rp: &ImageReplanner, tau: f64) -> f64 {
-    let q = rp.replanner().motion().state(tau).0;
+fn clearance(loaded: &LoadedScenario, motion: &TimedMotion, tau: f64) -> f64 {
+    let q = motion.state(tau).0;
     let robot_now = loaded.world_solids(&q);
     let obstacles = obstacle_solids(&obstacles_at(loaded, tau));
     if obstacles.is_empty() {
@@ -132,15 +133,14 @@ fn clearance(loaded: &LoadedScenario, rp: &ImageReplanner, tau: f64) -> f64 {
 /// motion, summed over the straight pieces between waypoints — plus the obstacles' top speed
 /// times its length); otherwise it is halved, [`TRUTH_DEPTH`] times at most, and an interval
 /// still uncertified then counts as a contact.
-fn truth_between(
+pub(super) fn truth_between(
     loaded: &LoadedScenario,
-    rp: &ImageReplanner,
+    motion: &TimedMotion,
     bounds: &[f64],
     v_obstacles: f64,
     t0: f64,
     t1: f64,
 ) -> (f64, Option<f64>) {
-    let motion = rp.replanner().motion();
     let travel = |a: f64, b: f64| {
         // Waypoints inside (a, b) are visited: sum the joint travel over the pieces.
         let mut pts = vec![a];
@@ -171,7 +171,7 @@ fn truth_between(
     let steps: Vec<f64> = (0..=TRUTH_STEPS)
         .map(|i| t0 + (t1 - t0) * i as f64 / TRUTH_STEPS as f64)
         .collect();
-    let ds: Vec<f64> = steps.iter().map(|&t| clearance(loaded, rp, t)).collect();
+    let ds: Vec<f64> = steps.iter().map(|&t| clearance(loaded, motion, t)).collect();
     for (i, w) in steps.windows(2).enumerate() {
         stack.push((w[0], ds[i], w[1], ds[i + 1], 0));
     }
@@ -190,11 +190,85 @@ fn truth_between(
             continue;
         }
         let m = 0.5 * (a + b);
-        let dm = clearance(loaded, rp, m);
+        let dm = clearance(loaded, motion, m);
         stack.push((m, dm, b, db, depth + 1));
         stack.push((a, da, m, dm, depth + 1));
     }
     (min, hit)
+}
+
+/// Renders a run's frame sets: the scene with the robot where it is commanded to be, camera
+/// faults applied, sensor noise added; remembers each camera's last frame for `freeze`.
+struct FrameRenderer<'a> {
+    names: Vec<&'a str>,
+    statics: Vec<crate::render::RenderObject>,
+    render: crate::schema::RenderSection,
+    previous: Vec<Option<RgbImage>>,
+}
+
+impl<'a> FrameRenderer<'a> {
+    fn new(loaded: &'a LoadedScenario) -> Self {
+        let names: Vec<&str> = loaded
+            .scenario
+            .camera
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
+        FrameRenderer {
+            previous: vec![None; names.len()],
+            names,
+            statics: static_objects(&loaded.scenario),
+            render: loaded.scenario.render.unwrap_or_default(),
+        }
+    }
+
+    /// Frame set number `frame`, captured at `t` with the robot at `q`: one image per camera
+    /// (`None`: dropped) and its capture time.
+    fn frame_set(
+        &mut self,
+        loaded: &LoadedScenario,
+        frame: usize,
+        t: f64,
+        q: &[f64],
+    ) -> (Vec<Option<RgbImage>>, Vec<f64>) {
+        let mut objects = self.statics.clone();
+        objects.push(robot_object(&loaded.world, q));
+        objects.extend(obstacle_objects(&obstacles_at(loaded, t)));
+        let mut images: Vec<Option<RgbImage>> = Vec::with_capacity(self.names.len());
+        let mut stamps = vec![t; self.names.len()];
+        for (k, cam) in loaded.checker.cameras().iter().enumerate() {
+            let fault = loaded
+                .scenario
+                .fault
+                .iter()
+                .find(|f| f.camera == self.names[k] && f.active(t));
+            let (w, h) = (cam.width(), cam.height());
+            let image = match fault.map(|f| f.kind) {
+                Some(FaultKind::Drop) => None,
+                Some(FaultKind::Freeze) if self.previous[k].is_some() => self.previous[k].clone(),
+                Some(FaultKind::Dark) => Some(RgbImage::new(w, h)),
+                Some(FaultKind::Blind) => Some(RgbImage::from_pixel(w, h, Rgb([255; 3]))),
+                other => {
+                    if let (Some(FaultKind::Delay), Some(f)) = (other, fault) {
+                        stamps[k] = t - f.delay_s();
+                    }
+                    let mut img = render_view(cam, &objects, BACKGROUND);
+                    let seed = self
+                        .render
+                        .seed
+                        .wrapping_mul(1_000_003)
+                        .wrapping_add((frame as u64) * 64 + k as u64 + 7);
+                    add_noise(&mut img, self.render.run_noise(), seed);
+                    Some(img)
+                }
+            };
+            if let Some(img) = &image {
+                self.previous[k] = Some(img.clone());
+            }
+            images.push(image);
+        }
+        (images, stamps)
+    }
 }
 
 /// Simulates the scenario's run (see the module docs).
@@ -224,17 +298,13 @@ pub(super) fn simulate(
     };
     check_obstacle_solids(loaded)?;
     let mut rp = super::replanner(loaded, opts)?;
-    let checker = &loaded.checker;
-    let statics = static_objects(&loaded.scenario);
-    let render = loaded.scenario.render.unwrap_or_default();
+    let mut baseline = if opts.no_baseline {
+        None
+    } else {
+        Some(BaselineRun::new(loaded, opts)?)
+    };
+    let mut renderer = FrameRenderer::new(loaded);
     let linger = opts.linger.unwrap_or(0.5);
-    let names: Vec<&str> = loaded
-        .scenario
-        .camera
-        .iter()
-        .map(|c| c.name.as_str())
-        .collect();
-    let mut previous: Vec<Option<RgbImage>> = vec![None; names.len()];
     let mut events = Vec::with_capacity(frames.min(4096));
     let mut arrived_at = None;
     let mut min_distance = f64::INFINITY;
@@ -243,83 +313,57 @@ pub(super) fn simulate(
     let bounds = loaded.world.motion_bounds(world_source(&loaded.world));
     let v_obstacles = keyframe_speed(loaded);
     let mut keeper = Keeper::new(opts.keep_frames);
+    let mut image_active = true;
     for frame in 0..frames {
         let t = frame as f64 * period;
-        last_t = t;
-        let q = rp.replanner().motion().state(t).0;
-        let mut objects = statics.clone();
-        objects.push(robot_object(&loaded.world, &q));
-        objects.extend(obstacle_objects(&obstacles_at(loaded, t)));
-        let mut images: Vec<Option<RgbImage>> = Vec::with_capacity(names.len());
-        let mut stamps = vec![t; names.len()];
-        for (k, cam) in checker.cameras().iter().enumerate() {
-            let fault = loaded
-                .scenario
-                .fault
+        if let Some(b) = baseline.as_mut().filter(|b| !b.done(t, linger)) {
+            b.step(loaded, t, period, &bounds, v_obstacles)?;
+        }
+        if image_active {
+            last_t = t;
+            let q = rp.replanner().motion().state(t).0;
+            let (images, stamps) = renderer.frame_set(loaded, frame, t, &q);
+            let live: Vec<LiveFrame<'_>> = images
                 .iter()
-                .find(|f| f.camera == names[k] && f.active(t));
-            let (w, h) = (cam.width(), cam.height());
-            let image = match fault.map(|f| f.kind) {
-                Some(FaultKind::Drop) => None,
-                Some(FaultKind::Freeze) if previous[k].is_some() => previous[k].clone(),
-                Some(FaultKind::Dark) => Some(RgbImage::new(w, h)),
-                Some(FaultKind::Blind) => Some(RgbImage::from_pixel(w, h, Rgb([255; 3]))),
-                other => {
-                    if let (Some(FaultKind::Delay), Some(f)) = (other, fault) {
-                        stamps[k] = t - f.delay_s();
-                    }
-                    let mut img = render_view(cam, &objects, BACKGROUND);
-                    let seed = render
-                        .seed
-                        .wrapping_mul(1_000_003)
-                        .wrapping_add((frame as u64) * 64 + k as u64 + 7);
-                    add_noise(&mut img, render.noise_sigma, seed);
-                    Some(img)
-                }
-            };
-            if let Some(img) = &image {
-                previous[k] = Some(img.clone());
+                .zip(&stamps)
+                .map(|(image, &stamp)| LiveFrame {
+                    image: image.as_ref(),
+                    stamp,
+                })
+                .collect();
+            let report = rp
+                .on_frames(t, &live, None)
+                .map_err(|e| super::planner_err(loaded, "run", e))?;
+            if keeper.active() {
+                keeper.offer(
+                    frame,
+                    &report,
+                    || images.clone(),
+                    rp.last_validity().map(|v| v.0.scene().clone()),
+                    || rp.replanner().motion().path_from(t),
+                );
             }
-            images.push(image);
-        }
-        let live: Vec<LiveFrame<'_>> = images
-            .iter()
-            .zip(&stamps)
-            .map(|(image, &stamp)| LiveFrame {
-                image: image.as_ref(),
-                stamp,
-            })
-            .collect();
-        let report = rp
-            .on_frames(t, &live, None)
-            .map_err(|e| super::planner_err(loaded, "run", e))?;
-        if keeper.active() {
-            keeper.offer(
+            // Ground truth until the next frame set: the commanded motion against the moving
+            // obstacles, certified between samples.
+            let motion = rp.replanner().motion();
+            let (frame_min, hit) = truth_between(loaded, motion, &bounds, v_obstacles, t, t + period);
+            if collision_at.is_none() {
+                collision_at = hit;
+            }
+            min_distance = min_distance.min(frame_min);
+            let arrived = report.decision.action == Action::Arrived;
+            events.push(RunEvent {
                 frame,
-                &report,
-                || images.clone(),
-                rp.last_validity().map(|v| v.0.scene().clone()),
-                || rp.replanner().motion().path_from(t),
-            );
+                report,
+                truth_distance: frame_min.is_finite().then_some(frame_min),
+            });
+            if arrived && arrived_at.is_none() {
+                arrived_at = Some(t);
+            }
+            image_active = !arrived_at.is_some_and(|a| t >= a + linger);
         }
-        // Ground truth until the next frame set: the commanded motion against the moving
-        // obstacles, certified between samples.
-        let (frame_min, hit) = truth_between(loaded, &rp, &bounds, v_obstacles, t, t + period);
-        if collision_at.is_none() {
-            collision_at = hit;
-        }
-        min_distance = min_distance.min(frame_min);
-        let arrived = report.decision.action == argus_planner::replan::Action::Arrived;
-        events.push(RunEvent {
-            frame,
-            report,
-            truth_distance: frame_min.is_finite().then_some(frame_min),
-        });
         progress(frame + 1, frames);
-        if arrived && arrived_at.is_none() {
-            arrived_at = Some(t);
-        }
-        if arrived_at.is_some_and(|a| t >= a + linger) {
+        if !image_active && baseline.as_ref().is_none_or(|b| b.done(t, linger)) {
             break;
         }
     }
@@ -330,10 +374,13 @@ pub(super) fn simulate(
             reason: "gives no frame set".into(),
         });
     }
-    let executed = rp.replanner().motion().sample(0.0, last_t, 125.0);
+    let motion = rp.replanner().motion();
+    let executed = motion.sample(0.0, last_t, 125.0);
     Ok(RunLog {
         events,
         executed,
+        rest_s: Some(motion.time_at_rest(0.0, arrived_at.unwrap_or(last_t))),
+        baseline: baseline.map(BaselineRun::finish),
         arrived_at,
         truth_min_distance: min_distance.is_finite().then_some(min_distance),
         truth_collision_at: collision_at,

@@ -37,7 +37,7 @@ pub use camera::{
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use config::{Config, ConfigError, ConfigSpec};
 pub use dynamic::{FaultKind, FaultSection, KeyframeSection, LimitsSection, RunSection};
-pub use params::{CheckerSection, MethodKind, RenderSection, SafetySection};
+pub use params::{CheckerSection, MethodKind, RUN_NOISE_SIGMA, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
 pub use tasks::{CheckCase, CheckSection, MaskedSection, PlanExpect, PlanSection, PlannerKind};
 

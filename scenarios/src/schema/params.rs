@@ -130,9 +130,9 @@ impl CheckerSection {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RenderSection {
-    /// Standard deviation of Gaussian pixel noise in grey levels (`noise_sigma`, default 0,
-    /// >= 0).
-    pub noise_sigma: f64,
+    /// Standard deviation of Gaussian pixel noise in grey levels (`noise_sigma`, >= 0; when
+    /// not given 0 for still frames and [`RUN_NOISE_SIGMA`] for the frames of a run).
+    pub noise_sigma: Option<f64>,
     /// Seed of the noise generator (`seed`, default 1).
     pub seed: u64,
 }
@@ -140,16 +140,34 @@ pub struct RenderSection {
 impl Default for RenderSection {
     fn default() -> Self {
         Self {
-            noise_sigma: 0.0,
+            noise_sigma: None,
             seed: 1,
         }
     }
 }
 
+/// Sensor noise of a run's frames when `[render] noise_sigma` is not given, grey levels: a
+/// real camera's frames are never identical, and the frozen-frame check (a camera whose frame
+/// equals its previous one cannot vouch for anything) is one rule for every source.
+pub const RUN_NOISE_SIGMA: f64 = 1.5;
+
 impl RenderSection {
     /// Checks ranges.
     pub(crate) fn validate(&self, r: &Rules<'_>) -> Result<()> {
-        r.non_negative("render.noise_sigma", self.noise_sigma)
+        match self.noise_sigma {
+            Some(sigma) => r.non_negative("render.noise_sigma", sigma),
+            None => Ok(()),
+        }
+    }
+
+    /// The noise of still frames (the suite, `argus check`, `plan`): 0 unless given.
+    pub fn still_noise(&self) -> f64 {
+        self.noise_sigma.unwrap_or(0.0)
+    }
+
+    /// The noise of a run's frames: [`RUN_NOISE_SIGMA`] unless given.
+    pub fn run_noise(&self) -> f64 {
+        self.noise_sigma.unwrap_or(RUN_NOISE_SIGMA)
     }
 }
 
@@ -163,9 +181,6 @@ pub struct SafetySection {
     pub latency: f64,
     /// Oldest acceptable frame, seconds (`max_frame_age`, default 0.1, > 0).
     pub max_frame_age: f64,
-    /// Flag a camera whose frame is byte-identical to its previous one as frozen
-    /// (`frozen_check`, default true; turn off only for noise-free synthetic frames).
-    pub frozen_check: bool,
     /// A frame with more than this fraction foreground is blinded (`blinded_fraction`,
     /// default 0.9, in (0, 1]).
     pub blinded_fraction: f64,
@@ -177,7 +192,6 @@ impl Default for SafetySection {
             v_max: 2.0,
             latency: 0.05,
             max_frame_age: 0.1,
-            frozen_check: true,
             blinded_fraction: 0.9,
         }
     }
@@ -228,10 +242,13 @@ mod tests {
         assert_eq!(
             r,
             RenderSection {
-                noise_sigma: 0.0,
+                noise_sigma: None,
                 seed: 1
             }
         );
+        assert_eq!((r.still_noise(), r.run_noise()), (0.0, RUN_NOISE_SIGMA));
+        let r: RenderSection = toml::from_str("noise_sigma = 0").unwrap();
+        assert_eq!((r.still_noise(), r.run_noise()), (0.0, 0.0));
     }
 
     #[test]
@@ -280,7 +297,7 @@ mod tests {
                 .contains("safety.latency")
         );
         let n = RenderSection {
-            noise_sigma: -1.0,
+            noise_sigma: Some(-1.0),
             seed: 1,
         };
         assert!(

@@ -208,7 +208,7 @@ fn full_example_parses_every_value() {
     assert_eq!(
         s.render,
         Some(RenderSection {
-            noise_sigma: 1.5,
+            noise_sigma: Some(1.5),
             seed: 7
         })
     );
@@ -283,7 +283,7 @@ fn defaults_apply_when_sections_and_keys_are_missing() {
     assert_eq!(
         s.render,
         Some(RenderSection {
-            noise_sigma: 0.0,
+            noise_sigma: None,
             seed: 1
         })
     );

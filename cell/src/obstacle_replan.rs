@@ -1,0 +1,103 @@
+//! [`ObstacleReplanner`]: the re-planning loop fed the obstacles' true geometry instead of
+//! camera frames — the baseline that measures what seeing only through cameras costs.
+//!
+//! It runs the same [`Replanner`] as [`ImageReplanner`](crate::ImageReplanner) with the same
+//! planner, seed, limits, latency and growth rule: per frame set the obstacles, placed where
+//! they are at the frame's instant, must stay `reach` away from every link, the distance a
+//! person moving at `v_max` covers until the robot can have reacted to the next frame set and
+//! stopped ([`SafetyConfig::reach_m`]). What it does not have is everything the cameras add:
+//! no occlusion, no ghosts where viewing cones cross, no silhouette margins, no unhealthy
+//! frames. The known geometry (limits, self-collision, static objects) is checked as in the
+//! image loop.
+
+use std::sync::Arc;
+
+use argus_checker::geometry::Shape;
+use argus_planner::replan::{Decision, ReplanConfig, Replanner};
+use argus_planner::{And, require_positive as positive};
+use nalgebra::Isometry3;
+
+use crate::error::Result;
+use crate::known_geometry::KnownGeometry;
+use crate::live_replan::{ReplanTask, SafetyConfig, stopping_time};
+
+/// The validity of one frame set of the baseline: the obstacles grown by the reach ∧ the known
+/// geometry (the frame's world first, as in the image loop).
+pub type ObstacleValidity = And<Arc<KnownGeometry>, Arc<KnownGeometry>>;
+
+/// One obstacle as placed at a frame's instant: name, shape, world-from-shape pose.
+pub type PlacedObstacle = (String, Shape, Isometry3<f64>);
+
+/// The re-planning loop over the obstacles' true geometry (see the module docs).
+pub struct ObstacleReplanner {
+    known: Arc<KnownGeometry>,
+    /// The robot alone (no self-collision, no statics): each frame set's obstacles are added
+    /// to a copy of it.
+    bare: KnownGeometry,
+    core: Replanner<ObstacleValidity>,
+    safety: SafetyConfig,
+    stop_time: f64,
+}
+
+impl ObstacleReplanner {
+    /// A baseline replanner for the robot of `known` doing `task`, with the image loop's
+    /// `config` and `safety` (of which only `v_max` and `frame_period` matter: frames have no
+    /// health here).
+    ///
+    /// # Errors
+    ///
+    /// Invalid start, goal, limits or parameters; robot geometry that cannot be converted.
+    pub fn new(
+        known: Arc<KnownGeometry>,
+        task: ReplanTask,
+        config: ReplanConfig,
+        safety: SafetyConfig,
+    ) -> Result<Self> {
+        positive("v_max", safety.v_max)?;
+        positive("frame_period", safety.frame_period)?;
+        let bare = KnownGeometry::new(known.robot().clone())?;
+        let space = crate::joint_space(known.robot())?;
+        let stop_time = stopping_time(&task.limits);
+        let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
+        Ok(ObstacleReplanner {
+            known,
+            bare,
+            core,
+            safety,
+            stop_time,
+        })
+    }
+
+    /// The underlying replanner (its commanded motion, goal, roadmap).
+    pub fn replanner(&self) -> &Replanner<ObstacleValidity> {
+        &self.core
+    }
+
+    /// The distance every link keeps from the obstacles, metres (the image loop's reach).
+    pub fn reach_m(&self) -> f64 {
+        self.safety
+            .reach_m(self.core.config().latency, self.stop_time)
+    }
+
+    /// Handles the frame set at `t`, the obstacles placed where they are then.
+    ///
+    /// # Errors
+    ///
+    /// An obstacle that cannot be converted (the robot is then commanded to stop), frame
+    /// times that are not finite or run back, planner parameter errors.
+    pub fn on_obstacles(&mut self, t: f64, obstacles: Vec<PlacedObstacle>) -> Result<Decision> {
+        let world = match self
+            .bare
+            .clone()
+            .with_moving_obstacles(obstacles, self.reach_m())
+        {
+            Ok(world) => world,
+            Err(e) => {
+                self.core.stop(t);
+                return Err(e);
+            }
+        };
+        let validity = And(Arc::new(world), self.known.clone());
+        Ok(self.core.step(t, validity)?)
+    }
+}
