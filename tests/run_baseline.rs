@@ -31,7 +31,10 @@ fn actions(log: &RunLog) -> Vec<(f64, Action)> {
 #[test]
 fn the_baseline_of_the_person_walking_in_arrives_and_prices_seeing() {
     let log = run_edited("person_walks_in", |t| t, &RunOptions::default());
-    let b = log.baseline.as_ref().expect("a synthetic run has a baseline");
+    let b = log
+        .baseline
+        .as_ref()
+        .expect("a synthetic run has a baseline");
     assert!(b.truth_collision_at.is_none() && log.truth_collision_at.is_none());
     let (seeing, knowing) = (log.arrived_at.unwrap(), b.arrived_at.unwrap());
     let ratio = log.price_of_seeing().unwrap();
@@ -81,4 +84,54 @@ fn the_baseline_keeps_the_reach_from_a_still_obstacle() {
     assert!((b.reach_m - 0.2613).abs() < 1e-3, "{}", b.reach_m);
     assert!(d >= b.reach_m - 1e-6, "closest {d} < reach {}", b.reach_m);
     assert!(b.truth_collision_at.is_none());
+}
+
+#[test]
+fn argus_run_reports_the_baseline_unless_told_not_to() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = library("person_walks_in");
+    let s = scenario.to_str().unwrap();
+    let o = common::argus(&["run", s, "--quiet", "--duration", "2"], tmp.path());
+    let text = common::stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{text}{}", common::stderr(&o));
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("baseline knowing the obstacles"))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(
+        line.contains("0.261 m reach") && line.contains("x the baseline's"),
+        "{line}"
+    );
+    assert!(text.contains("at rest (stopped or waiting)"), "{text}");
+    let o = common::argus(&["run", s, "--json", "--duration", "2"], tmp.path());
+    let v: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
+    let b = &v["baseline"];
+    for key in [
+        "arrived_at_s",
+        "rest_s",
+        "truth_min_distance_m",
+        "reach_m",
+        "actions",
+    ] {
+        assert!(b.get(key).is_some(), "{key}: {b}");
+    }
+    assert_eq!(b["actions"][0]["action"], "resumed");
+    let ratio = v["price_of_seeing"].as_f64().unwrap();
+    let expect = v["arrived_at_s"].as_f64().unwrap() / b["arrived_at_s"].as_f64().unwrap();
+    assert!((ratio - expect).abs() < 1e-12);
+    let o = common::argus(
+        &["run", s, "--json", "--duration", "2", "--no-baseline"],
+        tmp.path(),
+    );
+    let v: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
+    assert!(
+        v["baseline"].is_null() && v["price_of_seeing"].is_null(),
+        "{}",
+        v["baseline"]
+    );
+    let o = common::argus(
+        &["run", s, "--quiet", "--duration", "2", "--no-baseline"],
+        tmp.path(),
+    );
+    assert!(!common::stdout(&o).contains("baseline"));
 }

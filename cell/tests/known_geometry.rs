@@ -701,7 +701,11 @@ fn moving_obstacles_keep_their_clearance() {
         let a: Vec<f64> = (0..3).map(|_| rng.random_range(-1.5..1.5)).collect();
         let verdict = kept.is_valid(&a);
         if smaller.is_valid(&a) == larger.is_valid(&a) {
-            assert_eq!(verdict, exact.is_valid(&a), "{a:?} ball {c:?} r {r} c {clearance}");
+            assert_eq!(
+                verdict,
+                exact.is_valid(&a),
+                "{a:?} ball {c:?} r {r} c {clearance}"
+            );
         }
         if verdict {
             valid += 1;
@@ -724,9 +728,16 @@ fn moving_obstacles_keep_their_clearance() {
             }
         }
     }
-    assert!(valid > 50 && invalid > 50 && free_motions > 30, "{valid} {invalid} {free_motions}");
+    assert!(
+        valid > 50 && invalid > 50 && free_motions > 30,
+        "{valid} {invalid} {free_motions}"
+    );
     // A clearance that is negative or not finite is refused.
     for bad in [-0.1, f64::NAN, f64::INFINITY] {
-        assert!(bare.clone().with_moving_obstacles(ball([0.0; 3], 0.1), bad).is_err());
+        assert!(
+            bare.clone()
+                .with_moving_obstacles(ball([0.0; 3], 0.1), bad)
+                .is_err()
+        );
     }
 }

@@ -140,7 +140,14 @@ pub fn write_report(
             truth_distance: e.truth_distance,
         })
         .collect();
-    out.write_text("timeline.svg", &run_plot::timeline_svg(&samples, &names)?)?;
+    let baseline: Option<Vec<(f64, &str)>> = log
+        .baseline
+        .as_ref()
+        .map(|b| b.actions.iter().map(|(t, a)| (*t, a.as_str())).collect());
+    out.write_text(
+        "timeline.svg",
+        &run_plot::timeline_svg(&samples, &names, baseline.as_deref())?,
+    )?;
     let mut latencies: Vec<f64> = samples.iter().map(|s| s.latency_s).collect();
     out.write_text("latency.svg", &run_plot::latency_histogram_svg(&latencies)?)?;
     let mut charts = vec![Figure {
@@ -203,6 +210,18 @@ pub fn write_report(
             ),
         ),
     ];
+    if let Some(rest) = log.rest_s {
+        summary.push((
+            "at rest (stopped or waiting)".into(),
+            format!("{rest:.3} s"),
+        ));
+    }
+    if let Some(b) = &log.baseline {
+        summary.push((
+            "knowing the obstacles (baseline)".into(),
+            super::run::baseline_summary(log, b),
+        ));
+    }
     if let Some(d) = log.truth_min_distance {
         summary.push((
             "ground truth".into(),
@@ -235,7 +254,12 @@ pub fn write_report(
         summary,
         timeline: Some(Figure {
             file: "timeline.svg".into(),
-            caption: "Latency per frame set, coloured by the replanner's action; below, one strip per camera, red where its frame failed the health check.".into(),
+            caption: if log.baseline.is_some() {
+                "Latency per frame set, coloured by the replanner's action; below, the actions of the same replanner knowing the obstacles' true geometry (the baseline), and one strip per camera, red where its frame failed the health check."
+            } else {
+                "Latency per frame set, coloured by the replanner's action; below, one strip per camera, red where its frame failed the health check."
+            }
+            .into(),
             frame: None,
         }),
         snapshots,

@@ -285,9 +285,17 @@ fn print_log(log: &RunLog, cameras: &[String]) {
 
 /// The summary line of the truth-knowing baseline.
 fn baseline_line(log: &RunLog, b: &argus_scenarios::run::Baseline) -> String {
-    let mut line = format!(
-        "baseline knowing the obstacles (same planner, limits and {:.3} m reach): {}, at rest {:.3} s",
+    format!(
+        "baseline knowing the obstacles (same planner, limits and {:.3} m reach): {}",
         b.reach_m,
+        baseline_summary(log, b)
+    )
+}
+
+/// What the baseline did, and the price of seeing, in one phrase.
+pub fn baseline_summary(log: &RunLog, b: &argus_scenarios::run::Baseline) -> String {
+    let mut line = format!(
+        "{}, at rest {:.3} s",
         match b.arrived_at {
             Some(t) => format!("arrived at {t:.3} s"),
             None => "did not reach the goal".into(),

@@ -78,18 +78,28 @@ fn time_range(frames: &[FrameSample]) -> std::ops::Range<f64> {
 const KEY_WIDTH: u32 = 120;
 
 /// The timeline: latency per frame set as bars coloured by action (with a key of the actions
-/// that occur in a column of its own, never over a bar) above one strip per camera, red where its frame was unhealthy.
-pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> {
+/// that occur in a column of its own, never over a bar) above, when given, a strip of the
+/// truth-knowing baseline's actions (`(t, action)` per decision, coloured alike) and one strip
+/// per camera, red where its frame was unhealthy.
+pub fn timeline_svg(
+    frames: &[FrameSample],
+    cameras: &[&str],
+    baseline: Option<&[(f64, &str)]>,
+) -> Result<String> {
     let e = err("timeline");
     let strip = 22u32;
-    let height = 360 + strip * cameras.len() as u32;
+    let rows = cameras.len() + usize::from(baseline.is_some());
+    let height = 360 + strip * rows as u32;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (RUN_PLOT_WIDTH, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (top, bottom) = root.split_vertically(340);
         let p = period(frames);
-        let tr = time_range(frames);
+        let mut tr = time_range(frames);
+        if let Some(&(t_last, _)) = baseline.and_then(|b| b.last()) {
+            tr.end = tr.end.max(t_last + p);
+        }
         let max_ms = frames.iter().map(|f| f.latency_s * 1e3).fold(1.0, f64::max);
         // The key has its own column to the right: it never covers a bar.
         let (plot, key) = top.split_horizontally(RUN_PLOT_WIDTH - KEY_WIDTH);
@@ -111,7 +121,8 @@ pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> 
             .map_err(|x| e(x.to_string()))?;
         let mut row = 0;
         for action in ACTIONS {
-            if !frames.iter().any(|f| f.action == action) {
+            let in_baseline = baseline.is_some_and(|b| b.iter().any(|(_, a)| *a == action));
+            if !frames.iter().any(|f| f.action == action) && !in_baseline {
                 continue;
             }
             let c = rgb(action_color(action));
@@ -127,16 +138,35 @@ pub fn timeline_svg(frames: &[FrameSample], cameras: &[&str]) -> Result<String> 
                 .map_err(|x| e(x.to_string()))?;
             row += 1;
         }
-        // Camera health strips, aligned with the chart's plotting area.
-        let n = cameras.len().max(1) as f64;
+        // The baseline's strip, then the camera health strips, aligned with the chart's
+        // plotting area.
+        let n = rows.max(1) as f64;
         let mut strips = ChartBuilder::on(&bottom)
             .margin_left(12)
             .margin_right(12 + KEY_WIDTH)
             .y_label_area_size(56)
-            .build_cartesian_2d(tr, 0.0..n)
+            .build_cartesian_2d(tr.clone(), 0.0..n)
             .map_err(|x| e(x.to_string()))?;
+        if let Some(b) = baseline {
+            let y = n;
+            strips
+                .draw_series(b.iter().enumerate().map(|(i, (t, action))| {
+                    let t1 = b.get(i + 1).map_or(t + p, |next| next.0);
+                    let c = rgb(action_color(action));
+                    Rectangle::new([(*t, y - 0.85), (t1.min(tr.end), y - 0.15)], c.filled())
+                }))
+                .map_err(|x| e(x.to_string()))?;
+            strips
+                .draw_series(std::iter::once(Text::new(
+                    "knowing the obstacles".to_string(),
+                    (strips.x_range().start, y - 0.3),
+                    ("sans-serif", 13).into_font().color(&BLACK),
+                )))
+                .map_err(|x| e(x.to_string()))?;
+        }
+        let first_camera_row = usize::from(baseline.is_some());
         for (k, name) in cameras.iter().enumerate() {
-            let y = n - k as f64;
+            let y = n - (k + first_camera_row) as f64;
             strips
                 .draw_series(frames.iter().map(|f| {
                     let ok = f.healthy.get(k).copied().unwrap_or(true);
@@ -291,7 +321,7 @@ mod tests {
     #[test]
     fn charts_draw_what_they_are_given() {
         let f = frames();
-        let svg = timeline_svg(&f, &["cam0", "cam1"]).unwrap();
+        let svg = timeline_svg(&f, &["cam0", "cam1"], None).unwrap();
         assert!(svg.starts_with("<svg"));
         let red = "fill=\"#FF0000\"";
         // cam1's six unhealthy frame sets are red strips; cam0 has none.
@@ -318,6 +348,25 @@ mod tests {
             assert!(svg.contains(s), "{s}");
         }
         assert!(!svg.contains(">replanned<"), "only actions that occur");
+        // The baseline's strip: one rectangle per decision in its action's colour, its
+        // actions in the key, the time axis long enough for its decisions.
+        let waits: Vec<(f64, &str)> = (0..40)
+            .map(|k| (k as f64 / 30.0, if k < 4 { "waiting" } else { "kept" }))
+            .collect();
+        let with = timeline_svg(&f, &["cam0", "cam1"], Some(&waits)).unwrap();
+        let [r, g, b] = action_color("waiting");
+        let waiting = format!("fill=\"#{r:02X}{g:02X}{b:02X}\"");
+        assert_eq!(
+            with.matches(&waiting).count(),
+            4 + 1,
+            "four strips and the key mark"
+        );
+        assert!(with.contains("knowing the obstacles") && with.contains("waiting"));
+        assert!(
+            !svg.contains("waiting"),
+            "the key lists the baseline's actions only with it"
+        );
+        assert_eq!(with.matches(red).count(), 6, "camera strips unchanged");
         let hist = latency_histogram_svg(&f.iter().map(|f| f.latency_s).collect::<Vec<_>>());
         assert!(hist.unwrap().contains("frame sets"));
         let d = distance_svg(&f, Some(0.5)).unwrap();

@@ -176,8 +176,7 @@ fn time_at_rest_counts_the_gaps_and_equals_a_fine_sampling() {
     let first = TimedMotion::rest_to_rest(&path()[..2], &l, 1.0).unwrap();
     let stopped = first.brake_at(1.4);
     let end = stopped.end();
-    let second =
-        TimedMotion::rest_to_rest(&[end, vec![0.0, 0.0]], &l, 5.0).unwrap();
+    let second = TimedMotion::rest_to_rest(&[end, vec![0.0, 0.0]], &l, 5.0).unwrap();
     let m = stopped.clone().then(second).unwrap();
     let moving = (stopped.t_end() - 1.0) + (m.t_end() - 5.0);
     let total = m.t_end() + 2.0;
@@ -188,10 +187,16 @@ fn time_at_rest_counts_the_gaps_and_equals_a_fine_sampling() {
         .filter(|&i| m.state((i as f64 + 0.5) * dt).1.iter().all(|v| *v == 0.0))
         .count() as f64
         * dt;
-    assert!((sampled - m.time_at_rest(0.0, total)).abs() < 1e-3, "{sampled}");
+    assert!(
+        (sampled - m.time_at_rest(0.0, total)).abs() < 1e-3,
+        "{sampled}"
+    );
     // Windows: inside a piece nothing, inside the wait all of it, reversed nothing.
     assert_eq!(m.time_at_rest(1.1, 1.2), 0.0);
     assert!((m.time_at_rest(3.0, 4.0) - 1.0).abs() < 1e-12);
     assert_eq!(m.time_at_rest(4.0, 3.0), 0.0);
-    assert_eq!(TimedMotion::stationary(&[0.0, 0.0], 0.0).time_at_rest(0.0, 2.5), 2.5);
+    assert_eq!(
+        TimedMotion::stationary(&[0.0, 0.0], 0.0).time_at_rest(0.0, 2.5),
+        2.5
+    );
 }

@@ -200,20 +200,22 @@ fn replan_setup(
 pub fn replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ImageReplanner> {
     let (task, config, safety) = replan_setup(loaded, opts)?;
     let known = Arc::new(loaded.known_geometry()?);
-    ImageReplanner::new(Arc::new(loaded.checker.clone()), known, task, config, safety)
-        .map_err(|e| planner_err(loaded, "plan", e))
+    ImageReplanner::new(
+        Arc::new(loaded.checker.clone()),
+        known,
+        task,
+        config,
+        safety,
+    )
+    .map_err(|e| planner_err(loaded, "plan", e))
 }
 
 /// The truth-knowing baseline of a synthetic run: the same replanner, planner, seed, limits,
 /// latency and growth rule as [`replanner`], fed the obstacles' true geometry.
-pub fn baseline_replanner(
-    loaded: &LoadedScenario,
-    opts: &RunOptions,
-) -> Result<ObstacleReplanner> {
+pub fn baseline_replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<ObstacleReplanner> {
     let (task, config, safety) = replan_setup(loaded, opts)?;
     let known = Arc::new(loaded.known_geometry()?);
-    ObstacleReplanner::new(known, task, config, safety)
-        .map_err(|e| planner_err(loaded, "plan", e))
+    ObstacleReplanner::new(known, task, config, safety).map_err(|e| planner_err(loaded, "plan", e))
 }
 
 /// Runs a loaded scenario: its recording when `[run] recording` is set, else the synthetic

@@ -171,7 +171,10 @@ pub(super) fn truth_between(
     let steps: Vec<f64> = (0..=TRUTH_STEPS)
         .map(|i| t0 + (t1 - t0) * i as f64 / TRUTH_STEPS as f64)
         .collect();
-    let ds: Vec<f64> = steps.iter().map(|&t| clearance(loaded, motion, t)).collect();
+    let ds: Vec<f64> = steps
+        .iter()
+        .map(|&t| clearance(loaded, motion, t))
+        .collect();
     for (i, w) in steps.windows(2).enumerate() {
         stack.push((w[0], ds[i], w[1], ds[i + 1], 0));
     }
@@ -346,7 +349,8 @@ pub(super) fn simulate(
             // Ground truth until the next frame set: the commanded motion against the moving
             // obstacles, certified between samples.
             let motion = rp.replanner().motion();
-            let (frame_min, hit) = truth_between(loaded, motion, &bounds, v_obstacles, t, t + period);
+            let (frame_min, hit) =
+                truth_between(loaded, motion, &bounds, v_obstacles, t, t + period);
             if collision_at.is_none() {
                 collision_at = hit;
             }
