@@ -11,12 +11,8 @@ use argus_scenarios::run::{RunLog, RunOptions};
 /// A library scenario's text with its URDF path made absolute and `edit` applied, loaded and
 /// run with `opts`.
 fn run_edited(name: &str, edit: impl Fn(String) -> String, opts: &RunOptions) -> RunLog {
-    let text = std::fs::read_to_string(library(name)).unwrap();
-    let urdf = library("robots").parent().unwrap().join("ur5.urdf");
-    let text = edit(text.replace("urdf = \"../robots/ur5.urdf\"", &format!("urdf = {urdf:?}")));
     let tmp = tempfile::tempdir().unwrap();
-    let path = tmp.path().join("scenario.toml");
-    std::fs::write(&path, text).unwrap();
+    let path = common::library_edited(name, tmp.path(), edit);
     let loaded = argus_scenarios::load(&path).unwrap();
     argus_scenarios::run::run(&loaded, opts, &mut |_, _| {}).unwrap()
 }

@@ -20,19 +20,14 @@ fn run(name: &str) -> RunLog {
 
 /// A library scenario run with `[checker] method` set to `method`.
 fn run_with_method(name: &str, method: &str) -> RunLog {
-    let text = std::fs::read_to_string(library(name)).unwrap();
-    let urdf = library("robots").parent().unwrap().join("ur5.urdf");
-    let text = text
-        .replace("urdf = \"../robots/ur5.urdf\"", &format!("urdf = {urdf:?}"))
-        .replace("method = \"paper\"\n", "")
-        .replacen(
+    let tmp = tempfile::tempdir().unwrap();
+    let path = common::library_edited(name, tmp.path(), |text| {
+        text.replace("method = \"paper\"\n", "").replacen(
             "[checker]\n",
             &format!("[checker]\nmethod = \"{method}\"\n"),
             1,
-        );
-    let tmp = tempfile::tempdir().unwrap();
-    let path = tmp.path().join("scenario.toml");
-    std::fs::write(&path, text).unwrap();
+        )
+    });
     let loaded = argus_scenarios::load(&path).unwrap();
     assert_eq!(loaded.checker.config().method.as_str(), method);
     argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap()

@@ -151,6 +151,21 @@ impl ImageReplanner {
         })
     }
 
+    /// Sets a new goal, taken from the next frame set on (see [`Replanner::set_goal`]).
+    ///
+    /// # Errors
+    ///
+    /// A goal outside the robot's joint limits (the old goal then stays).
+    pub fn set_goal(&mut self, goal: &[f64]) -> Result<()> {
+        Ok(self.core.set_goal(goal)?)
+    }
+
+    /// The flag that cancels the running planning attempt from another thread (see
+    /// [`Replanner::cancel_flag`]).
+    pub fn cancel_flag(&self) -> argus_planner::CancelFlag {
+        self.core.cancel_flag()
+    }
+
     /// The underlying replanner (its commanded motion, goal, roadmap).
     pub fn replanner(&self) -> &Replanner<FrameValidity> {
         &self.core

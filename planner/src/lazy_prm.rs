@@ -306,9 +306,9 @@ impl<V: Validity> LazyPrm<V> {
                     }
                     Candidate::Rejected => {
                         self.stats.rejected_paths += 1;
-                        if term.deadline_passed() {
+                        if term.interrupted() {
                             return Ok(Solution::failed(
-                                PlannerStatus::Timeout,
+                                term.interrupted_status(),
                                 iterations,
                                 self.roadmap.len(),
                             ));

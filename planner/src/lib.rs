@@ -64,7 +64,7 @@ pub use rrt_connect::RrtConnect;
 pub use setup::{PlanReport, PlanSettings, PlanSetup, StageTimes};
 pub use space::JointSpace;
 pub use status::{PlannerStatus, Solution};
-pub use termination::Termination;
+pub use termination::{CancelFlag, Termination};
 pub use timing::{
     TimingLimits, TimingOptions, TimingStats, Trajectory, time_optimal, time_optimal_with_stats,
 };

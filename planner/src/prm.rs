@@ -63,11 +63,11 @@ impl RoadmapConfig {
 
     /// How a query ends that found no path when [`next_batch`](Self::next_batch) allows no
     /// more samples: [`PlannerStatus::Timeout`] when the deadline has passed (more time might
-    /// have found one), else [`PlannerStatus::NoPath`] (the iteration budget or the node cap
+    /// have found one), [`PlannerStatus::Cancelled`] when cancelled, else [`PlannerStatus::NoPath`] (the iteration budget or the node cap
     /// is spent).
     pub(crate) fn exhausted(&self, term: &Termination) -> PlannerStatus {
-        if term.deadline_passed() {
-            PlannerStatus::Timeout
+        if term.interrupted() {
+            term.interrupted_status()
         } else {
             PlannerStatus::NoPath
         }

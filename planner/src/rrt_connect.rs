@@ -212,7 +212,7 @@ impl<V: Validity> RrtConnect<V> {
                             });
                         }
                     }
-                    if term.deadline_passed() {
+                    if term.interrupted() {
                         break;
                     }
                 }
@@ -220,6 +220,11 @@ impl<V: Validity> RrtConnect<V> {
             a = 1 - a;
         }
         let nodes = trees[0].nn.len() + trees[1].nn.len();
-        Ok(Solution::failed(PlannerStatus::Timeout, iterations, nodes))
+        let status = if term.cancelled() {
+            PlannerStatus::Cancelled
+        } else {
+            PlannerStatus::Timeout
+        };
+        Ok(Solution::failed(status, iterations, nodes))
     }
 }

@@ -61,7 +61,7 @@ pub fn shortcut_until<M: MotionValidity, R: Rng + ?Sized>(
     let mut refused: HashSet<(usize, usize)> = HashSet::new();
     for _ in 0..attempts {
         let n = out.len();
-        if n < 3 || term.deadline_passed() {
+        if n < 3 || term.interrupted() {
             break;
         }
         let draw = |rng: &mut R| {
@@ -127,7 +127,7 @@ pub fn smooth_until<M: MotionValidity>(
     for _ in 0..passes {
         let mut changed = false;
         for i in 1..out.len() - 1 {
-            if term.deadline_passed() {
+            if term.interrupted() {
                 return out;
             }
             space.interpolate(&out[i - 1], &out[i + 1], 0.5, &mut mid);

@@ -14,6 +14,9 @@ pub enum PlannerStatus {
     /// it when its iteration budget is spent, as it cannot tell "no path" from "not found
     /// yet").
     Timeout,
+    /// The attempt was cancelled from outside (a
+    /// [`CancelFlag`](crate::termination::CancelFlag)) before a path was found.
+    Cancelled,
     /// The start configuration is itself invalid.
     StartInCollision,
     /// The goal configuration is itself invalid.
@@ -21,13 +24,14 @@ pub enum PlannerStatus {
 }
 
 impl PlannerStatus {
-    /// A stable snake-case name: `found`, `no_path`, `timeout`, `start_in_collision`,
-    /// `goal_in_collision`.
+    /// A stable snake-case name: `found`, `no_path`, `timeout`, `cancelled`,
+    /// `start_in_collision`, `goal_in_collision`.
     pub fn as_str(&self) -> &'static str {
         match self {
             Self::Found => "found",
             Self::NoPath => "no_path",
             Self::Timeout => "timeout",
+            Self::Cancelled => "cancelled",
             Self::StartInCollision => "start_in_collision",
             Self::GoalInCollision => "goal_in_collision",
         }

@@ -349,3 +349,107 @@ fn a_frame_time_that_is_not_finite_or_runs_back_is_an_error_and_the_robot_stops(
         assert!(m.t_end() <= t + LATENCY + stop + 1e-9, "{bad}");
     }
 }
+
+/// The unit square, free, or with a wall across it (`walled`: start and goal are free, no path
+/// joins them).
+fn square(walled: bool) -> DiscreteMotion<FnValidity<impl Fn(&[f64]) -> bool + Sync + use<>>> {
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    DiscreteMotion::new(
+        space,
+        FnValidity(move |q: &[f64]| !walled || (q[0] - 0.5).abs() > 0.05),
+        0.002,
+    )
+    .unwrap()
+}
+
+fn free_world() -> DiscreteMotion<FnValidity<impl Fn(&[f64]) -> bool + Sync + use<>>> {
+    square(false)
+}
+
+#[test]
+fn a_new_goal_is_taken_at_the_next_frame_without_a_stop() {
+    let config = ReplanConfig {
+        planner: PlannerKind::RrtConnect,
+        latency: LATENCY,
+        ..ReplanConfig::default()
+    };
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    let mut rp = Replanner::new(space, limits(), &[0.1, 0.5], &[0.9, 0.5], 0.0, config).unwrap();
+    assert_eq!(rp.step(0.0, free_world()).unwrap().action, Action::Resumed);
+    let t_switch = 10.0 * PERIOD;
+    assert_eq!(
+        rp.step(t_switch, free_world()).unwrap().action,
+        Action::Kept
+    );
+    let before = rp.motion().clone();
+    // A goal outside the space is refused and the old one stays.
+    assert!(rp.set_goal(&[1.5, 0.5]).is_err());
+    assert_eq!(rp.goal(), &[0.9, 0.5]);
+    rp.set_goal(&[0.5, 0.9]).unwrap();
+    assert!(!rp.heads_for_goal());
+    let t = t_switch + PERIOD;
+    let d = rp.step(t, free_world()).unwrap();
+    assert_eq!(d.action, Action::Replanned, "{d:?}");
+    // The old motion is followed for the latency, then braked along: the new plan starts
+    // where that stop ends, short of the old goal.
+    let (t_start, q_start) = d.plan_start.clone().unwrap();
+    let braked = before.brake_at(t + LATENCY);
+    assert_eq!((t_start, q_start.clone()), (braked.t_end(), braked.end()));
+    assert!(q_start[0] < 0.9 - 1e-3, "{q_start:?}");
+    for i in 0..=50 {
+        let tau = t + (t_start - t) * i as f64 / 50.0;
+        assert_eq!(rp.motion().state(tau), braked.state(tau), "at {tau}");
+    }
+    let mut arrived = None;
+    for k in 12..300 {
+        let t = k as f64 * PERIOD;
+        if rp.step(t, free_world()).unwrap().action == Action::Arrived {
+            arrived = Some(t);
+            break;
+        }
+    }
+    assert!(arrived.is_some());
+    assert!(
+        rp.motion()
+            .end()
+            .iter()
+            .zip([0.5, 0.9])
+            .all(|(a, b)| (a - b).abs() < 1e-9)
+    );
+}
+
+#[test]
+fn a_cancelled_attempt_stops_after_its_minimum_budget() {
+    use std::time::{Duration, Instant};
+    // RRT-Connect cannot tell "no path": with an endless budget only the flag stops it.
+    let config = ReplanConfig {
+        planner: PlannerKind::RrtConnect,
+        iterations: u64::MAX,
+        min_plan_budget: Duration::from_millis(150),
+        ..ReplanConfig::default()
+    };
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    let mut rp = Replanner::new(space, limits(), &[0.1, 0.5], &[0.9, 0.5], 0.0, config).unwrap();
+    let flag = rp.cancel_flag();
+    let canceller = std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(10));
+        flag.cancel();
+    });
+    let started = Instant::now();
+    let d = rp.step(0.0, square(true)).unwrap();
+    let took = started.elapsed();
+    canceller.join().unwrap();
+    assert_eq!(d.plan_status, Some(argus_planner::PlannerStatus::Cancelled));
+    assert_eq!(d.action, Action::Waiting);
+    assert!(
+        took >= Duration::from_millis(150),
+        "{took:?}: the minimum budget was kept"
+    );
+    assert!(took < Duration::from_secs(20), "{took:?}");
+    // The flag is cleared when the next step begins: a free world plans as usual.
+    let d = rp.step(PERIOD, square(false)).unwrap();
+    assert_eq!(
+        (d.action, d.plan_status),
+        (Action::Resumed, Some(argus_planner::PlannerStatus::Found))
+    );
+}

@@ -486,6 +486,9 @@ fn resolve_configs(
     for (k, c) in scenario.check.iter_mut().enumerate() {
         fields.push((format!("check[{k}].q"), &mut c.q));
     }
+    for (k, g) in scenario.goal.iter_mut().enumerate() {
+        fields.push((format!("goal[{k}].q"), &mut g.q));
+    }
     let mut ignored = Vec::new();
     for (field, config) in fields {
         match config.resolve(robot, srdf) {
@@ -530,6 +533,9 @@ pub fn load(path: &Path) -> Result<LoadedScenario> {
     }
     for (k, c) in scenario.check.iter().enumerate() {
         check_len(path, &format!("check[{k}].q"), &c.q, &robot)?;
+    }
+    for (k, g) in scenario.goal.iter().enumerate() {
+        check_len(path, &format!("goal[{k}].q"), &g.q, &robot)?;
     }
     let world = world_robot(&scenario, path, &dir, &robot)?;
     // An obstacle touching the robot where the frames were taken cannot be told apart.

@@ -137,3 +137,14 @@ pub fn library(name: &str) -> PathBuf {
         .join(name)
         .join("scenario.toml")
 }
+
+/// A library scenario's text with its URDF path made absolute and `edit` applied, written
+/// into `dir` (as `scenario.toml`); returns the file.
+pub fn library_edited(name: &str, dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(library(name)).unwrap();
+    let urdf = library("robots").parent().unwrap().join("ur5.urdf");
+    let text = edit(text.replace("urdf = \"../robots/ur5.urdf\"", &format!("urdf = {urdf:?}")));
+    let path = dir.join("scenario.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}

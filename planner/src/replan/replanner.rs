@@ -35,7 +35,7 @@ use crate::planner::{AnyPlanner, Planner, PlannerKind};
 use crate::prm::RoadmapConfig;
 use crate::space::JointSpace;
 use crate::status::PlannerStatus;
-use crate::termination::Termination;
+use crate::termination::{CancelFlag, Termination};
 use crate::timing::TimingLimits;
 use crate::validity::{Validity, check_failure};
 use crate::{LazyPrm, RrtConnect, simplify};
@@ -61,6 +61,10 @@ pub struct ReplanConfig {
     pub goal_tolerance: f64,
     /// Lazy PRM roadmap parameters.
     pub roadmap: RoadmapConfig,
+    /// Wall time every planning attempt keeps before a [`CancelFlag`] set from outside stops
+    /// it ([`Replanner::cancel_flag`]): frame sets arriving faster than plans are made must
+    /// not starve planning.
+    pub min_plan_budget: std::time::Duration,
 }
 
 impl Default for ReplanConfig {
@@ -76,6 +80,7 @@ impl Default for ReplanConfig {
             shortcut_attempts: 10,
             goal_tolerance: 1e-6,
             roadmap: RoadmapConfig::default(),
+            min_plan_budget: std::time::Duration::from_millis(20),
         }
     }
 }
@@ -142,6 +147,8 @@ pub struct Replanner<V> {
     moving: bool,
     /// The latest frame time seen: decisions are made in frame time, which never runs back.
     last_t: f64,
+    /// Stops the running planning attempt from outside (after its minimum budget).
+    cancel: CancelFlag,
 }
 
 impl<V: Validity + Sync> Replanner<V> {
@@ -180,7 +187,29 @@ impl<V: Validity + Sync> Replanner<V> {
             attempts: 0,
             moving: false,
             last_t: t0,
+            cancel: CancelFlag::new(),
         })
+    }
+
+    /// A handle on the flag that cancels the running planning attempt: set it (from any
+    /// thread) when a newer frame set has arrived and the attempt planning on the older one is
+    /// stale. The attempt stops once it has had [`ReplanConfig::min_plan_budget`]; the flag
+    /// is cleared when the next [`step`](Self::step) begins.
+    pub fn cancel_flag(&self) -> CancelFlag {
+        self.cancel.clone()
+    }
+
+    /// Sets a new goal, taken from the next frame set on: the robot follows its commanded
+    /// motion for the reaction latency, brakes along it (the soonest it can be at rest), and
+    /// a plan to the new goal starts there.
+    ///
+    /// # Errors
+    ///
+    /// A goal outside the space (the old goal then stays).
+    pub fn set_goal(&mut self, goal: &[f64]) -> Result<()> {
+        self.space.validate(goal)?;
+        self.goal = goal.to_vec();
+        Ok(())
     }
 
     /// The commanded motion (absolute time).
@@ -275,6 +304,7 @@ impl<V: Validity + Sync> Replanner<V> {
     /// when a check met an error; the robot is then commanded to stop (see the module docs). A
     /// failed search is a decision, not an error.
     pub fn step(&mut self, t: f64, validity: V) -> Result<Decision> {
+        self.cancel.reset();
         if let Err(e) = self.advance_to(t) {
             self.stop(t);
             return Err(e);
@@ -337,7 +367,8 @@ impl<V: Validity + Sync> Replanner<V> {
         }
         let t_react = t + self.config.latency;
         // Where the new plan can start: a waypoint ahead of the trouble reached after t_react,
-        // else the end of a safe stop from t_react.
+        // else (also for a new goal) the end of a safe stop from t_react, the soonest the
+        // robot can be at rest.
         let hold =
             bad.and_then(|k| (k >= 1 && remaining[k].0 >= t_react).then(|| remaining[k].clone()));
         let prefix = match &hold {
@@ -386,7 +417,8 @@ impl<V: Validity + Sync> Replanner<V> {
     ) -> Result<(PlannerStatus, Option<Vec<Vec<f64>>>)> {
         let seed = self.config.seed.wrapping_add(self.attempts);
         self.attempts += 1;
-        let mut term = Termination::iterations(self.config.iterations);
+        let mut term = Termination::iterations(self.config.iterations)
+            .with_cancel(self.cancel.clone(), self.config.min_plan_budget);
         if let Some(limit) = self.config.time_limit {
             term = term.with_time(limit);
         }

@@ -61,8 +61,16 @@ impl BaselineRun {
         self.replanner.replanner().motion()
     }
 
+    /// A new goal from the next frame set on.
+    pub(super) fn set_goal(&mut self, loaded: &LoadedScenario, goal: &[f64]) -> Result<()> {
+        self.replanner
+            .set_goal(goal)
+            .map_err(|e| planner_err(loaded, "goal (baseline)", e))
+    }
+
     /// The frame set at `t`: decide on the obstacles placed where they are then, then grade
     /// the motion until `t + period` (`bounds` and `v_obstacles` as in the image run's grade).
+    /// An arrival counts once `last_goal` (every goal has been given).
     pub(super) fn step(
         &mut self,
         loaded: &LoadedScenario,
@@ -70,6 +78,7 @@ impl BaselineRun {
         period: f64,
         bounds: &[f64],
         v_obstacles: f64,
+        last_goal: bool,
     ) -> Result<()> {
         let obstacles: Vec<PlacedObstacle> = obstacles_at(loaded, t)
             .iter()
@@ -86,7 +95,7 @@ impl BaselineRun {
             .map_err(|e| planner_err(loaded, "run (baseline)", e))?;
         self.last_t = t;
         self.actions.push((t, decision.action));
-        if decision.action == Action::Arrived && self.arrived_at.is_none() {
+        if decision.action == Action::Arrived && self.arrived_at.is_none() && last_goal {
             self.arrived_at = Some(t);
         }
         let (min, hit) = truth_between(loaded, self.motion(), bounds, v_obstacles, t, t + period);

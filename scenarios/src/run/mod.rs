@@ -218,6 +218,41 @@ pub fn baseline_replanner(loaded: &LoadedScenario, opts: &RunOptions) -> Result<
     ObstacleReplanner::new(known, task, config, safety).map_err(|e| planner_err(loaded, "plan", e))
 }
 
+/// A run's goal schedule (`[[goal]]`): the goals still to be given, in time order.
+#[derive(Debug, Clone)]
+pub(super) struct GoalSchedule {
+    goals: Vec<(f64, Vec<f64>)>,
+    next: usize,
+}
+
+impl GoalSchedule {
+    pub(super) fn new(loaded: &LoadedScenario) -> Self {
+        GoalSchedule {
+            goals: loaded
+                .scenario
+                .goal
+                .iter()
+                .map(|g| (g.t, g.q.to_vec()))
+                .collect(),
+            next: 0,
+        }
+    }
+
+    /// The latest goal due at `t` that was not given yet (`None`: no new goal).
+    pub(super) fn due(&mut self, t: f64) -> Option<&[f64]> {
+        let start = self.next;
+        while self.next < self.goals.len() && self.goals[self.next].0 <= t {
+            self.next += 1;
+        }
+        (self.next > start).then(|| self.goals[self.next - 1].1.as_slice())
+    }
+
+    /// Whether every goal has been given (an arrival before then is not the run's end).
+    pub(super) fn all_given(&self) -> bool {
+        self.next == self.goals.len()
+    }
+}
+
 /// Runs a loaded scenario: its recording when `[run] recording` is set, else the synthetic
 /// sequence. `progress(done, total)` is called after every frame set.
 pub fn run(

@@ -247,7 +247,12 @@ pub(super) fn play(
     let mut events = Vec::with_capacity(rec.sets.len());
     let mut arrived_at = None;
     let mut keeper = Keeper::new(opts.keep_frames);
+    let mut goals = super::GoalSchedule::new(loaded);
     for (frame, set) in rec.sets.iter().enumerate() {
+        if let Some(goal) = goals.due(set.t) {
+            rp.set_goal(goal)
+                .map_err(|e| super::planner_err(loaded, "goal", e))?;
+        }
         let images: Vec<Option<(f64, RgbImage)>> = set
             .frames
             .iter()
@@ -307,7 +312,9 @@ pub(super) fn play(
                 || rp.replanner().motion().path_from(set.t),
             );
         }
-        if report.decision.action == argus_planner::replan::Action::Arrived && arrived_at.is_none()
+        if report.decision.action == argus_planner::replan::Action::Arrived
+            && arrived_at.is_none()
+            && goals.all_given()
         {
             arrived_at = Some(set.t);
         }

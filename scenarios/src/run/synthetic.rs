@@ -317,10 +317,19 @@ pub(super) fn simulate(
     let v_obstacles = keyframe_speed(loaded);
     let mut keeper = Keeper::new(opts.keep_frames);
     let mut image_active = true;
+    let mut goals = super::GoalSchedule::new(loaded);
     for frame in 0..frames {
         let t = frame as f64 * period;
+        if let Some(goal) = goals.due(t) {
+            let goal = goal.to_vec();
+            if let Some(b) = baseline.as_mut() {
+                b.set_goal(loaded, &goal)?;
+            }
+            rp.set_goal(&goal)
+                .map_err(|e| super::planner_err(loaded, "goal", e))?;
+        }
         if let Some(b) = baseline.as_mut().filter(|b| !b.done(t, linger)) {
-            b.step(loaded, t, period, &bounds, v_obstacles)?;
+            b.step(loaded, t, period, &bounds, v_obstacles, goals.all_given())?;
         }
         if image_active {
             last_t = t;
@@ -361,7 +370,7 @@ pub(super) fn simulate(
                 report,
                 truth_distance: frame_min.is_finite().then_some(frame_min),
             });
-            if arrived && arrived_at.is_none() {
+            if arrived && arrived_at.is_none() && goals.all_given() {
                 arrived_at = Some(t);
             }
             image_active = !arrived_at.is_some_and(|a| t >= a + linger);

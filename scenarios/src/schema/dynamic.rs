@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::config::Config;
 use super::rules::Rules;
 use super::tasks::PlannerKind;
 use crate::error::Result;
@@ -113,6 +114,17 @@ impl KeyframeSection {
         }
         Ok(())
     }
+}
+
+/// A `[[goal]]` of a run's goal schedule: from time `t` on the robot heads for `q` (the first
+/// goal, from t = 0, is `[plan] goal`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalSection {
+    /// Time the goal is given, seconds (`t`, ≥ 0, not before the previous goal's).
+    pub t: f64,
+    /// The goal configuration (`q`; see [`Config`]).
+    pub q: Config,
 }
 
 /// What goes wrong with a camera in a `[[fault]]`.

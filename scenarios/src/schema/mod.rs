@@ -36,7 +36,9 @@ pub use camera::{
 };
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use config::{Config, ConfigError, ConfigSpec};
-pub use dynamic::{FaultKind, FaultSection, KeyframeSection, LimitsSection, RunSection};
+pub use dynamic::{
+    FaultKind, FaultSection, GoalSection, KeyframeSection, LimitsSection, RunSection,
+};
 pub use params::{CheckerSection, MethodKind, RUN_NOISE_SIGMA, RenderSection, SafetySection};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
 pub use tasks::{CheckCase, CheckSection, MaskedSection, PlanExpect, PlanSection, PlannerKind};
@@ -93,6 +95,9 @@ pub struct Scenario {
     /// `[[keyframe]]`: timed obstacle poses of a synthetic run.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub keyframe: Vec<KeyframeSection>,
+    /// `[[goal]]`: the run's later goals, each from its time on.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub goal: Vec<GoalSection>,
     /// `[[fault]]`: camera failures injected into a synthetic run.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fault: Vec<FaultSection>,
@@ -202,6 +207,20 @@ impl Scenario {
                 )
             })?;
         }
+        if !self.goal.is_empty() && self.plan.is_none() {
+            return Err(r.fail(
+                "goal",
+                "a goal schedule needs [plan] (its start and first goal)",
+            ));
+        }
+        for (i, g) in self.goal.iter().enumerate() {
+            let field = format!("goal[{i}].t");
+            r.non_negative(&field, g.t)?;
+            let prev = i.checked_sub(1).map_or(0.0, |p| self.goal[p].t);
+            r.ensure(g.t >= prev, &field, || {
+                format!("must not be before the previous goal's ({prev} s)")
+            })?;
+        }
         for (i, f) in self.fault.iter().enumerate() {
             let field = format!("fault[{i}]");
             f.validate(&field, r)?;
@@ -228,6 +247,9 @@ impl Scenario {
         }
         for (i, c) in self.check.iter().enumerate() {
             vectors.push((format!("check[{i}].q"), list(&c.q)));
+        }
+        for (i, g) in self.goal.iter().enumerate() {
+            vectors.push((format!("goal[{i}].q"), list(&g.q)));
         }
         for (field, len) in vectors.into_iter().filter_map(|(f, l)| Some((f, l?))) {
             r.ensure(len == dof, &field, || {
