@@ -453,3 +453,67 @@ fn a_cancelled_attempt_stops_after_its_minimum_budget() {
         (Action::Resumed, Some(argus_planner::PlannerStatus::Found))
     );
 }
+
+/// A disc on the straight line from start to goal until `t_gone`, then far away.
+fn blocker_until(t_gone: f64) -> impl Fn(f64) -> [f64; 2] {
+    move |t| if t < t_gone { [0.5, 0.5] } else { [5.0, 5.0] }
+}
+
+/// Arrival time and the decisions of a run past a 0.2 m blocker that leaves at 0.2 s, with or
+/// without shortening kept motions; every motion checked against the world that decided it.
+fn past_a_leaving_blocker(shorten: bool) -> (f64, Vec<Action>) {
+    let track = blocker_until(0.2);
+    let config = ReplanConfig {
+        planner: PlannerKind::RrtConnect,
+        latency: LATENCY,
+        seed: 7,
+        shorten_kept: shorten,
+        ..ReplanConfig::default()
+    };
+    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+    let mut rp = Replanner::new(space, limits(), &[0.1, 0.5], &[0.9, 0.5], 0.0, config).unwrap();
+    let mut actions = Vec::new();
+    for k in 0..400 {
+        let t = k as f64 * PERIOD;
+        let c = track(t);
+        let r = if c[0] < 1.0 { 0.2 + BODY } else { BODY };
+        let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+        let w = DiscreteMotion::new(
+            space,
+            FnValidity(move |q: &[f64]| (q[0] - c[0]).hypot(q[1] - c[1]) > r),
+            0.002,
+        )
+        .unwrap();
+        let d = rp.step(t, w).unwrap();
+        actions.push(d.action);
+        // What is commanded from t on is free in the world that decided it.
+        let path = rp.motion().path_from(t);
+        for seg in path.windows(2) {
+            for i in 0..=200 {
+                let s = i as f64 / 200.0;
+                let q = [
+                    seg[0][0] + s * (seg[1][0] - seg[0][0]),
+                    seg[0][1] + s * (seg[1][1] - seg[0][1]),
+                ];
+                assert!((q[0] - c[0]).hypot(q[1] - c[1]) > r - 1e-9, "at {t}: {q:?}");
+            }
+        }
+        if d.action == Action::Arrived {
+            return (t, actions);
+        }
+    }
+    panic!("never arrived: {actions:?}");
+}
+
+#[test]
+fn a_detour_is_shortened_once_the_way_clears() {
+    let (long, without) = past_a_leaving_blocker(false);
+    let (short, with) = past_a_leaving_blocker(true);
+    assert!(!without.contains(&Action::Replanned), "{without:?}");
+    // Once the blocker has left, a kept motion is replaced by the straight way to the goal.
+    assert!(with.contains(&Action::Replanned), "{with:?}");
+    assert!(
+        short + argus_planner::replan::SHORTEN_GAIN <= long,
+        "{short} vs {long}"
+    );
+}

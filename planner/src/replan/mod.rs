@@ -5,4 +5,4 @@ mod motion;
 mod replanner;
 
 pub use motion::TimedMotion;
-pub use replanner::{Action, Decision, ReplanConfig, Replanner};
+pub use replanner::{Action, Decision, ReplanConfig, Replanner, SHORTEN_GAIN};

@@ -40,6 +40,9 @@ use crate::timing::TimingLimits;
 use crate::validity::{Validity, check_failure};
 use crate::{LazyPrm, RrtConnect, simplify};
 
+/// Least time a shortened motion must save before it replaces a kept one, seconds.
+pub const SHORTEN_GAIN: f64 = 0.05;
+
 /// Parameters of the [`Replanner`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplanConfig {
@@ -65,6 +68,10 @@ pub struct ReplanConfig {
     /// it ([`Replanner::cancel_flag`]): frame sets arriving faster than plans are made must
     /// not starve planning.
     pub min_plan_budget: std::time::Duration,
+    /// Shorten a kept motion that takes the long way round once the straight way from its
+    /// next waypoint to the goal is free (one motion check per frame set; decision
+    /// `replanned`).
+    pub shorten_kept: bool,
 }
 
 impl Default for ReplanConfig {
@@ -81,6 +88,7 @@ impl Default for ReplanConfig {
             goal_tolerance: 1e-6,
             roadmap: RoadmapConfig::default(),
             min_plan_budget: std::time::Duration::from_millis(20),
+            shorten_kept: true,
         }
     }
 }
@@ -359,6 +367,9 @@ impl<V: Validity + Sync> Replanner<V> {
         if self.heads_for_goal() && bad.is_none() {
             decision.action = if self.arrived(t) {
                 Action::Arrived
+            } else if self.shorten(t, v, &remaining)? {
+                decision.plan_status = Some(PlannerStatus::Found);
+                Action::Replanned
             } else {
                 Action::Kept
             };
@@ -407,6 +418,52 @@ impl<V: Validity + Sync> Replanner<V> {
             }
         }
         Ok(decision)
+    }
+
+    /// A valid motion that takes the long way round (planned while the way was blocked) is
+    /// shortened once the way clears: from where the robot can next be at rest — the end of a
+    /// safe stop from the reaction latency on, or the first waypoint reached after it — a
+    /// straight motion to the goal that is valid in this frame set's world and arrives at
+    /// least [`SHORTEN_GAIN`] seconds sooner replaces the rest of the motion (the sooner of the
+    /// two). At most two motion checks per frame set; `true` when it shortened.
+    fn shorten(&mut self, t: f64, v: &V, remaining: &[(f64, Vec<f64>)]) -> Result<bool> {
+        if !self.config.shorten_kept || remaining.len() < 3 {
+            return Ok(false);
+        }
+        let t_react = t + self.config.latency;
+        let mut prefixes = vec![self.motion.brake_at(t_react)];
+        if let Some((t_hold, _)) = remaining[1..].iter().find(|(tr, _)| *tr >= t_react) {
+            prefixes.push(self.motion.hold_at(*t_hold));
+        }
+        let mut best: Option<TimedMotion> = None;
+        let mut arrival = self.motion.t_end() - SHORTEN_GAIN;
+        for prefix in prefixes {
+            let from = prefix.end();
+            if self.space.distance(&from, &self.goal) <= self.config.goal_tolerance {
+                continue;
+            }
+            let next = TimedMotion::rest_to_rest(
+                &[from.clone(), self.goal.clone()],
+                &self.limits,
+                prefix.t_end().max(t_react),
+            )?;
+            if next.t_end() >= arrival {
+                continue;
+            }
+            let free = v.is_motion_valid(&from, &self.goal);
+            check_failure(v)?;
+            if free {
+                arrival = next.t_end();
+                best = Some(prefix.then(next)?);
+            }
+        }
+        match best {
+            Some(m) => {
+                self.motion = m;
+                Ok(true)
+            }
+            None => Ok(false),
+        }
     }
 
     /// One planning attempt from `start` to the goal under the current validity.

@@ -1,0 +1,79 @@
+//! Every dynamic scenario of the library (keyframes or camera faults) run once with its
+//! truth-knowing baseline: neither loop ever touches an obstacle, and the price of seeing is
+//! printed (`cargo test --release --test run_dynamic_library -- --nocapture`).
+
+mod common;
+
+use argus_scenarios::run::RunOptions;
+
+/// The library's dynamic scenarios: a synthetic `[run]` with obstacles that move or cameras
+/// that fail.
+fn dynamic_scenarios() -> Vec<String> {
+    let dir = common::library("robots")
+        .parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .to_path_buf();
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            let file = dir.join(&name).join("scenario.toml");
+            let (s, _) = argus_scenarios::schema::load_scenario_file(&file).ok()?;
+            let synthetic = s.run.as_ref().is_some_and(|r| r.recording.is_none());
+            (synthetic && (!s.keyframe.is_empty() || !s.fault.is_empty())).then_some(name)
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn no_dynamic_scenario_touches_an_obstacle_with_or_without_seeing() {
+    let names = dynamic_scenarios();
+    for required in [
+        "person_walks_in",
+        "two_people_crossing",
+        "arm_reaches_in",
+        "walker_at_v_max",
+        "box_put_down",
+        "camera_blinded",
+        "camera_fails",
+    ] {
+        assert!(
+            names.iter().any(|n| n == required),
+            "{required} in {names:?}"
+        );
+    }
+    for name in &names {
+        let loaded = argus_scenarios::load(&common::library(name)).unwrap();
+        let log =
+            argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
+        let b = log
+            .baseline
+            .as_ref()
+            .expect("a synthetic run has a baseline");
+        println!(
+            "{name}: seeing {:?} s, knowing {:?} s, ratio {:?}, at rest {:.3} / {:.3} s, closest {:?} / {:?} m",
+            log.arrived_at,
+            b.arrived_at,
+            log.price_of_seeing(),
+            log.rest_s.unwrap_or(f64::NAN),
+            b.rest_s,
+            log.truth_min_distance,
+            b.truth_min_distance
+        );
+        assert!(
+            log.truth_collision_at.is_none(),
+            "{name}: {:?}",
+            log.truth_collision_at
+        );
+        assert!(
+            b.truth_collision_at.is_none(),
+            "{name} baseline: {:?}",
+            b.truth_collision_at
+        );
+        assert!(log.truth_min_distance.is_some_and(|d| d > 0.0), "{name}");
+    }
+}
