@@ -131,6 +131,9 @@ fn variant(edit: impl Fn(String) -> String) -> (tempfile::TempDir, PathBuf) {
     let text = std::fs::read_to_string(library().join("ur5e_visual/scenario.toml")).unwrap();
     let robots = library().join("robots");
     let text = text.replace("\"../robots/", &format!("\"{}/", robots.display()));
+    // Plans here are timed generously: these tests check loading, not planning speed, and
+    // a 1 s limit fails on a loaded machine.
+    let text = text.replace("time_limit = 1.0", "time_limit = 30.0");
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("scenario.toml");
     std::fs::write(&file, edit(text)).unwrap();

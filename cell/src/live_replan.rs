@@ -161,7 +161,8 @@ impl ImageReplanner {
     }
 
     /// The flag that cancels the running planning attempt from another thread (see
-    /// [`Replanner::cancel_flag`]).
+    /// [`Replanner::cancel_flag`]). It is cleared when the decision step begins, after the
+    /// live scene is built: set it while [`on_frames`](Self::on_frames) is planning.
     pub fn cancel_flag(&self) -> argus_planner::CancelFlag {
         self.core.cancel_flag()
     }

@@ -367,7 +367,7 @@ fn free_world() -> DiscreteMotion<FnValidity<impl Fn(&[f64]) -> bool + Sync + us
 }
 
 #[test]
-fn a_new_goal_is_taken_at_the_next_frame_without_a_stop() {
+fn a_new_goal_is_taken_at_the_next_frame_set() {
     let config = ReplanConfig {
         planner: PlannerKind::RrtConnect,
         latency: LATENCY,

@@ -192,6 +192,8 @@ impl KnownGeometry {
         let mut statics = StaticGeometry::new(objects)?;
         statics.ignore_contacts(&self.robot, &self.bodies, ignored, sampling)?;
         self.statics = Some(statics);
+        // Static objects do not move: no clearance beyond contact.
+        self.clearance_m = 0.0;
         self.memo = self.memo.emptied();
         Ok(self)
     }

@@ -68,9 +68,9 @@ pub struct ReplanConfig {
     /// it ([`Replanner::cancel_flag`]): frame sets arriving faster than plans are made must
     /// not starve planning.
     pub min_plan_budget: std::time::Duration,
-    /// Shorten a kept motion that takes the long way round once the straight way from its
-    /// next waypoint to the goal is free (one motion check per frame set; decision
-    /// `replanned`).
+    /// Shorten a kept motion that takes the long way round once the straight way to the goal
+    /// is free from where the robot can next be at rest (at most two motion checks per frame
+    /// set; decision `replanned`).
     pub shorten_kept: bool,
 }
 

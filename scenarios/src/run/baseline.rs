@@ -36,6 +36,9 @@ pub(super) struct BaselineRun {
     min_distance: f64,
     collision_at: Option<f64>,
     last_t: f64,
+    /// False from the frame set at its arrival plus the linger on (like the image loop, it
+    /// still decides at that frame set).
+    active: bool,
 }
 
 impl BaselineRun {
@@ -48,12 +51,13 @@ impl BaselineRun {
             min_distance: f64::INFINITY,
             collision_at: None,
             last_t: 0.0,
+            active: true,
         })
     }
 
-    /// Whether it is done at `t`: arrived at least `linger` seconds ago.
-    pub(super) fn done(&self, t: f64, linger: f64) -> bool {
-        self.arrived_at.is_some_and(|a| t >= a + linger)
+    /// Whether it is done: its last frame set was at least `linger` seconds after its arrival.
+    pub(super) fn done(&self) -> bool {
+        !self.active
     }
 
     /// Its commanded motion.
@@ -71,6 +75,7 @@ impl BaselineRun {
     /// The frame set at `t`: decide on the obstacles placed where they are then, then grade
     /// the motion until `t + period` (`bounds` and `v_obstacles` as in the image run's grade).
     /// An arrival counts once `last_goal` (every goal has been given).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn step(
         &mut self,
         loaded: &LoadedScenario,
@@ -79,13 +84,15 @@ impl BaselineRun {
         bounds: &[f64],
         v_obstacles: f64,
         last_goal: bool,
+        linger: f64,
     ) -> Result<()> {
         let obstacles: Vec<PlacedObstacle> = obstacles_at(loaded, t)
             .iter()
             .enumerate()
             .map(|(k, o)| {
                 let p = placed(o);
-                let name = o.name.clone().unwrap_or_else(|| format!("obstacle[{k}]"));
+                // Unique whatever the file names its obstacles.
+                let name = format!("{k}: {}", o.name.as_deref().unwrap_or("unnamed"));
                 (name, p.shape, p.origin)
             })
             .collect();
@@ -103,6 +110,7 @@ impl BaselineRun {
         if self.collision_at.is_none() {
             self.collision_at = hit;
         }
+        self.active = !self.arrived_at.is_some_and(|a| t >= a + linger);
         Ok(())
     }
 

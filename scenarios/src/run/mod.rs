@@ -81,11 +81,18 @@ pub struct RunOptions {
 }
 
 impl RunLog {
-    /// Time to goal over the baseline's: the price of seeing (`None` unless both arrived;
-    /// infinite when the baseline arrived at once).
+    /// Time to goal over the baseline's: the price of seeing (`None` unless both arrived; 1
+    /// when both arrived at once, infinite when only the baseline did).
     pub fn price_of_seeing(&self) -> Option<f64> {
         let b = self.baseline.as_ref()?.arrived_at?;
-        Some(self.arrived_at? / b)
+        let a = self.arrived_at?;
+        Some(if b > 0.0 {
+            a / b
+        } else if a > 0.0 {
+            f64::INFINITY
+        } else {
+            1.0
+        })
     }
 }
 

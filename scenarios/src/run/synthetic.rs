@@ -328,8 +328,16 @@ pub(super) fn simulate(
             rp.set_goal(&goal)
                 .map_err(|e| super::planner_err(loaded, "goal", e))?;
         }
-        if let Some(b) = baseline.as_mut().filter(|b| !b.done(t, linger)) {
-            b.step(loaded, t, period, &bounds, v_obstacles, goals.all_given())?;
+        if let Some(b) = baseline.as_mut().filter(|b| !b.done()) {
+            b.step(
+                loaded,
+                t,
+                period,
+                &bounds,
+                v_obstacles,
+                goals.all_given(),
+                linger,
+            )?;
         }
         if image_active {
             last_t = t;
@@ -376,7 +384,7 @@ pub(super) fn simulate(
             image_active = !arrived_at.is_some_and(|a| t >= a + linger);
         }
         progress(frame + 1, frames);
-        if !image_active && baseline.as_ref().is_none_or(|b| b.done(t, linger)) {
+        if !image_active && baseline.as_ref().is_none_or(|b| b.done()) {
             break;
         }
     }
