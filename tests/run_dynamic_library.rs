@@ -1,6 +1,7 @@
-//! Every dynamic scenario of the library (keyframes or camera faults) run once with its
+//! Every dynamic scenario of the library (keyframes or camera faults) run with its
 //! truth-knowing baseline: neither loop ever touches an obstacle, and the price of seeing is
-//! printed (`cargo test --release --test run_dynamic_library -- --nocapture`).
+//! printed (`cargo test --release --test run_dynamic_library -- --nocapture`; seeds 1–5 with
+//! medians: `-- --ignored --nocapture`).
 
 mod common;
 
@@ -76,4 +77,56 @@ fn no_dynamic_scenario_touches_an_obstacle_with_or_without_seeing() {
         );
         assert!(log.truth_min_distance.is_some_and(|d| d > 0.0), "{name}");
     }
+}
+
+/// The median of `v` (the mean of the middle two for an even count); `None` when empty.
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+#[test]
+#[ignore = "seeds 1-5 of every dynamic scenario (minutes): cargo test --release --test run_dynamic_library -- --ignored --nocapture"]
+fn seeds_one_to_five_touch_nothing_and_price_seeing() {
+    for name in dynamic_scenarios() {
+        let loaded = argus_scenarios::load(&common::library(&name)).unwrap();
+        let (mut seeing, mut knowing) = (Vec::new(), Vec::new());
+        for seed in 1..=5 {
+            let opts = RunOptions {
+                seed: Some(seed),
+                ..RunOptions::default()
+            };
+            let log = argus_scenarios::run::run(&loaded, &opts, &mut |_, _| {}).unwrap();
+            let b = log.baseline.as_ref().unwrap();
+            assert!(log.truth_collision_at.is_none(), "{name} seed {seed}");
+            assert!(
+                b.truth_collision_at.is_none(),
+                "{name} seed {seed} baseline"
+            );
+            seeing.extend(log.arrived_at);
+            knowing.extend(b.arrived_at);
+        }
+        let (s, k) = (median(seeing.clone()), median(knowing.clone()));
+        println!(
+            "{name}: seeing arrived {}/5 (median {s:?} s), knowing {}/5 (median {k:?} s), ratio {:?}",
+            seeing.len(),
+            knowing.len(),
+            s.zip(k).map(|(s, k)| s / k)
+        );
+    }
+}
+
+#[test]
+fn medians_of_odd_and_even_counts() {
+    assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
+    assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), Some(2.5));
+    assert_eq!(median(Vec::new()), None);
 }
