@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::library;
+use common::{actions, library};
 
 use argus_planner::replan::Action;
 use argus_scenarios::run::{RunLog, RunOptions};
@@ -15,13 +15,6 @@ fn run_edited(name: &str, edit: impl Fn(String) -> String, opts: &RunOptions) ->
     let path = common::library_edited(name, tmp.path(), edit);
     let loaded = argus_scenarios::load(&path).unwrap();
     argus_scenarios::run::run(&loaded, opts, &mut |_, _| {}).unwrap()
-}
-
-fn actions(log: &RunLog) -> Vec<(f64, Action)> {
-    log.events
-        .iter()
-        .map(|e| (e.report.decision.t, e.report.decision.action))
-        .collect()
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::library;
+use common::{actions, library};
 
 use std::path::{Path, PathBuf};
 
@@ -31,13 +31,6 @@ fn run_with_method(name: &str, method: &str) -> RunLog {
     let loaded = argus_scenarios::load(&path).unwrap();
     assert_eq!(loaded.checker.config().method.as_str(), method);
     argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap()
-}
-
-fn actions(log: &RunLog) -> Vec<(f64, Action)> {
-    log.events
-        .iter()
-        .map(|e| (e.report.decision.t, e.report.decision.action))
-        .collect()
 }
 
 #[test]

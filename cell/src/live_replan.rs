@@ -59,6 +59,22 @@ pub fn stopping_time(limits: &TimingLimits) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// What both re-planning loops set up alike: the safety parameters checked, the replanner over
+/// `robot`'s joints doing `task`, and the longest safe stop within its limits.
+pub(crate) fn replanner_core<V: argus_planner::Validity + Sync>(
+    robot: &argus_checker::RobotModel,
+    task: ReplanTask,
+    config: ReplanConfig,
+    safety: &SafetyConfig,
+) -> Result<(Replanner<V>, f64)> {
+    positive("v_max", safety.v_max)?;
+    positive("frame_period", safety.frame_period)?;
+    let space = crate::joint_space(robot)?;
+    let stop_time = stopping_time(&task.limits);
+    let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
+    Ok((core, stop_time))
+}
+
 impl Default for SafetyConfig {
     fn default() -> Self {
         SafetyConfig {
@@ -133,13 +149,9 @@ impl ImageReplanner {
         config: ReplanConfig,
         safety: SafetyConfig,
     ) -> Result<Self> {
-        positive("v_max", safety.v_max)?;
-        positive("frame_period", safety.frame_period)?;
+        let (core, stop_time) = replanner_core(checker.robot(), task, config, &safety)?;
         safety.health.validate()?;
-        let space = crate::joint_space(checker.robot())?;
         let cameras = checker.cameras().len();
-        let stop_time = stopping_time(&task.limits);
-        let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
         Ok(ImageReplanner {
             checker,
             known,

@@ -13,13 +13,13 @@
 use std::sync::Arc;
 
 use argus_checker::geometry::Shape;
+use argus_planner::And;
 use argus_planner::replan::{Decision, ReplanConfig, Replanner};
-use argus_planner::{And, require_positive as positive};
 use nalgebra::Isometry3;
 
 use crate::error::Result;
 use crate::known_geometry::KnownGeometry;
-use crate::live_replan::{ReplanTask, SafetyConfig, stopping_time};
+use crate::live_replan::{ReplanTask, SafetyConfig, replanner_core};
 
 /// The validity of one frame set of the baseline: the obstacles grown by the reach ∧ the known
 /// geometry (the frame's world first, as in the image loop).
@@ -53,12 +53,8 @@ impl ObstacleReplanner {
         config: ReplanConfig,
         safety: SafetyConfig,
     ) -> Result<Self> {
-        positive("v_max", safety.v_max)?;
-        positive("frame_period", safety.frame_period)?;
+        let (core, stop_time) = replanner_core(known.robot(), task, config, &safety)?;
         let bare = KnownGeometry::new(known.robot().clone())?;
-        let space = crate::joint_space(known.robot())?;
-        let stop_time = stopping_time(&task.limits);
-        let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
         Ok(ObstacleReplanner {
             known,
             bare,

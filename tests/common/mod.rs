@@ -138,6 +138,14 @@ pub fn library(name: &str) -> PathBuf {
         .join("scenario.toml")
 }
 
+/// Time and action of every decision of a run's image loop.
+pub fn actions(log: &argus_scenarios::run::RunLog) -> Vec<(f64, argus_planner::replan::Action)> {
+    log.events
+        .iter()
+        .map(|e| (e.report.decision.t, e.report.decision.action))
+        .collect()
+}
+
 /// A library scenario's text with its URDF path made absolute and `edit` applied, written
 /// into `dir` (as `scenario.toml`); returns the file.
 pub fn library_edited(name: &str, dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
