@@ -38,6 +38,7 @@
 #![warn(unreachable_pub, clippy::unwrap_used)]
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod curve;
 mod error;
 pub mod lazy_prm;
 pub mod nn;
@@ -54,6 +55,7 @@ pub mod termination;
 pub mod timing;
 pub mod validity;
 
+pub use curve::Blend;
 pub use error::{PlannerError, Result, ValidityError, require_positive};
 pub use lazy_prm::{LazyPrm, LazyPrmStats};
 pub use nn::KdTree;

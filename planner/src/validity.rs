@@ -8,6 +8,7 @@
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::curve::Blend;
 use crate::error::{PlannerError, Result, ValidityError, require_positive as positive};
 use crate::space::JointSpace;
 
@@ -30,6 +31,18 @@ pub trait MotionValidity {
     /// `true` if every configuration on the segment from `a` to `b`, end points included, is
     /// valid (up to the implementation's resolution).
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool;
+
+    /// `true` if every configuration of `blend` for `u ∈ [u0, u1]` (`0 ≤ u0 ≤ u1 ≤ 1`) is
+    /// valid (up to the implementation's resolution). A conservative check bounds each piece
+    /// of the curve by every joint's total variation along it ([`Blend::variation`]), never by
+    /// the chord between its ends.
+    ///
+    /// The default refuses every curve, so a validity that does not implement it keeps
+    /// trajectories that rest at every waypoint.
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        let _ = (blend, u0, u1);
+        false
+    }
 }
 
 /// Everything a planner needs: state and motion validity together (blanket-implemented).
@@ -51,6 +64,10 @@ impl<T: MotionValidity + ?Sized> MotionValidity for &T {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
         (**self).is_motion_valid(a, b)
     }
+
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        (**self).is_curve_valid(blend, u0, u1)
+    }
 }
 
 impl<T: StateValidity + ?Sized> StateValidity for std::sync::Arc<T> {
@@ -66,6 +83,10 @@ impl<T: StateValidity + ?Sized> StateValidity for std::sync::Arc<T> {
 impl<T: MotionValidity + ?Sized> MotionValidity for std::sync::Arc<T> {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
         (**self).is_motion_valid(a, b)
+    }
+
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        (**self).is_curve_valid(blend, u0, u1)
     }
 }
 
@@ -165,6 +186,48 @@ impl<S: StateValidity> MotionValidity for DiscreteMotion<S> {
         }
         true
     }
+
+    /// Samples `u` so that consecutive checked states are at most `resolution` apart along
+    /// the curve (`|dq/du| ≤ 2·max(|w − p0|, |p2 − w|)` in the space's metric, and a chord is
+    /// never longer than its arc): the ends first, then bisection order. Like the segments,
+    /// not conservative between samples.
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        if !(0.0 <= u0 && u0 <= u1 && u1 <= 1.0) || blend.dof() != self.space.dof() {
+            return false;
+        }
+        let mut q = vec![0.0; blend.dof()];
+        for u in [u1, u0] {
+            blend.point(u, &mut q);
+            if !self.state.is_valid(&q) {
+                return false;
+            }
+        }
+        let speed = 2.0
+            * self
+                .space
+                .distance(blend.start(), blend.corner_point())
+                .max(self.space.distance(blend.corner_point(), blend.end()));
+        let pieces = (speed * (u1 - u0) / self.resolution).ceil();
+        if !(pieces.is_finite() && pieces > 1.0) {
+            return pieces.is_finite();
+        }
+        let n = pieces.min(u32::MAX as f64) as u64;
+        let mut queue = VecDeque::new();
+        queue.push_back((0u64, n));
+        while let Some((lo, hi)) = queue.pop_front() {
+            if hi - lo < 2 {
+                continue;
+            }
+            let mid = lo + (hi - lo) / 2;
+            blend.point(u0 + (u1 - u0) * mid as f64 / n as f64, &mut q);
+            if !self.state.is_valid(&q) {
+                return false;
+            }
+            queue.push_back((lo, mid));
+            queue.push_back((mid, hi));
+        }
+        true
+    }
 }
 
 /// Wraps a checker and counts the state and motion checks made through it (thread-safe).
@@ -236,6 +299,12 @@ impl<V: MotionValidity> MotionValidity for Counted<V> {
         self.motions.fetch_add(1, Ordering::Relaxed);
         self.inner.is_motion_valid(a, b)
     }
+
+    /// Counted as a motion check.
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        self.motions.fetch_add(1, Ordering::Relaxed);
+        self.inner.is_curve_valid(blend, u0, u1)
+    }
 }
 
 #[cfg(test)]
@@ -267,6 +336,38 @@ mod tests {
         assert_eq!(counted.state_checks(), 1);
         assert_eq!(m.motion_checks(), 1);
         assert!(DiscreteMotion::new(space(), &counted, 0.0).is_err());
+    }
+
+    #[test]
+    fn curves_are_sampled_along_the_curve_and_refused_by_default() {
+        // Joint 1 goes 0 → 0.5 → 0 over the blend: an obstacle near its peak is on the
+        // curve, though not on the chord between its ends.
+        let space = JointSpace::uniform(2, -10.0, 10.0).unwrap();
+        let blend = Blend::corner(&[0.0, 0.0], &[1.0, 1.0], &[2.0, 0.0], 2f64.sqrt()).unwrap();
+        let blocked = FnValidity(|q: &[f64]| q[1] < 0.45);
+        let m = DiscreteMotion::new(space.clone(), blocked, 0.01).unwrap();
+        assert!(
+            m.is_motion_valid(blend.start(), blend.end()),
+            "the chord is free"
+        );
+        assert!(!m.is_curve_valid(&blend, 0.0, 1.0));
+        assert!(m.is_curve_valid(&blend, 0.0, 0.2), "the part below 0.45");
+        let counted = Counted::new(FnValidity(|q: &[f64]| q[1] < 0.55));
+        let m = DiscreteMotion::new(space.clone(), &counted, 0.01).unwrap();
+        assert!(m.is_curve_valid(&blend, 0.0, 1.0));
+        // The arc is about 2.3 long: at least 230 states, at most 2·√2·2/0.01 + 1.
+        let states = counted.state_checks();
+        assert!((230..=567).contains(&states), "{states}");
+        // A motion validity without a curve check refuses every curve.
+        struct LinesOnly;
+        impl MotionValidity for LinesOnly {
+            fn is_motion_valid(&self, _: &[f64], _: &[f64]) -> bool {
+                true
+            }
+        }
+        assert!(!LinesOnly.is_curve_valid(&blend, 0.0, 1.0));
+        assert!(!And(LinesOnly, &m).is_curve_valid(&blend, 0.0, 1.0));
+        assert!(!m.is_curve_valid(&blend, 0.6, 0.4), "a reversed range");
     }
 }
 
@@ -306,5 +407,9 @@ pub fn check_failure<V: StateValidity + ?Sized>(validity: &V) -> Result<()> {
 impl<A: MotionValidity, B: MotionValidity> MotionValidity for And<A, B> {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
         self.0.is_motion_valid(a, b) && self.1.is_motion_valid(a, b)
+    }
+
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        self.0.is_curve_valid(blend, u0, u1) && self.1.is_curve_valid(blend, u0, u1)
     }
 }
