@@ -25,6 +25,7 @@ mod memo;
 mod sampling;
 mod self_collision;
 mod static_geometry;
+mod sweep;
 
 pub use bodies::RobotBodies;
 pub use combined::{Collision, CollisionKind, DEFAULT_MAX_STEP_M, KnownGeometry};

@@ -148,10 +148,15 @@ impl Blend {
     /// Per joint, the total variation of `q_k(u)` over `[u0, u1]` (`0 ≤ u0 ≤ u1 ≤ 1`), into
     /// `out`: the net change where the joint is monotone there, the way out plus the way back
     /// where it turns inside the interval, plus a relative rounding slack. Never below the
-    /// exact variation.
+    /// exact variation; exactly 0 for a joint whose three control values are equal.
     pub fn variation(&self, u0: f64, u1: f64, out: &mut [f64]) {
         for (k, o) in out.iter_mut().enumerate() {
             let (p0, w, p2) = (self.p0[k], self.w[k], self.p2[k]);
+            // A joint that does not move travels nothing, exactly.
+            if p0 == w && w == p2 {
+                *o = 0.0;
+                continue;
+            }
             let q = |u: f64| (1.0 - u) * (1.0 - u) * p0 + 2.0 * u * (1.0 - u) * w + u * u * p2;
             let (alpha, beta) = (w - p0, p2 - w);
             let (q0, q1) = (q(u0), q(u1));

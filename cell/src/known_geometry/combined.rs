@@ -12,7 +12,8 @@ use super::memo::MotionMemo;
 use super::sampling::{ContactSampling, Scratch, with_scratch};
 use super::self_collision::SelfCollision;
 use super::static_geometry::StaticGeometry;
-use argus_planner::{MotionValidity, StateValidity, require_positive as positive};
+use super::sweep::{Curve, Line, Sweep};
+use argus_planner::{Blend, MotionValidity, StateValidity, require_positive as positive};
 
 use crate::error::Result;
 
@@ -329,22 +330,35 @@ impl KnownGeometry {
         Some(Collision { kind })
     }
 
-    /// Whether the configuration at parameter `t` of `a → b` keeps every link `grow` times its
-    /// travel bound (`s.travel`) from the static objects and every checked pair `grow` times
-    /// its own from each other (`grow = 0`: the configuration itself is free).
-    fn clear_at(&self, s: &mut Scratch, a: &[f64], b: &[f64], t: f64, grow: f64) -> bool {
-        s.q.clear();
-        s.q.extend(a.iter().zip(b).map(|(x, y)| x + t * (y - x)));
+    /// Whether the configuration at parameter `t` of `sweep` is free: with `interval`, every
+    /// link keeps its half margin over that parameter interval ([`Sweep::half_margins`]) from
+    /// the static objects and every checked pair its own from each other; without, the
+    /// configuration itself is free. Links keep the clearance on top.
+    fn clear_at<S: Sweep>(
+        &self,
+        s: &mut Scratch,
+        sweep: &S,
+        t: f64,
+        interval: Option<(f64, f64)>,
+    ) -> bool {
+        sweep.pose(t, &mut s.q);
         self.robot.link_poses(&s.q, &mut s.poses);
-        s.margins.clear();
         let n_links = self.robot.links().len();
         let clearance = self.clearance_m;
-        s.margins.extend(
-            s.travel
-                .iter()
-                .enumerate()
-                .map(|(k, t)| grow * t + if k < n_links { clearance } else { 0.0 }),
-        );
+        match interval {
+            Some((t0, t1)) => {
+                sweep.half_margins(&self.travel_bounds, &s.travel, t0, t1, &mut s.margins);
+                s.margins
+                    .iter_mut()
+                    .take(n_links)
+                    .for_each(|m| *m += clearance);
+            }
+            None => {
+                s.margins.clear();
+                s.margins
+                    .extend((0..s.travel.len()).map(|k| if k < n_links { clearance } else { 0.0 }));
+            }
+        }
         let (links, pairs) = s.margins.split_at(n_links);
         let m = Margins::Motion { links, pairs };
         self.first_hit(&s.poses, m, m).is_none()
@@ -377,20 +391,41 @@ impl KnownGeometry {
         if !self.has_geometry_checks() {
             return true;
         }
+        self.certify(&Line { a, b })
+    }
+
+    /// The check of `blend` over `u ∈ [u0, u1]` ([`MotionValidity::is_curve_valid`]): the
+    /// same certificate as a segment's, each parameter interval bounded by every joint's
+    /// total variation along the curve there. Joint limits are checked at the three control
+    /// points (the curve lies in their triangle, and the limits are a box).
+    pub fn is_curve_valid_unmemoised(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        if !(0.0 <= u0 && u0 <= u1 && u1 <= 1.0) {
+            return false;
+        }
+        if [blend.start(), blend.corner_point(), blend.end()]
+            .iter()
+            .any(|q| self.robot.validate_config(q).is_err())
+        {
+            return false;
+        }
+        if !self.has_geometry_checks() {
+            return true;
+        }
+        self.certify(&Curve {
+            blend,
+            u0,
+            u1,
+            tv: Default::default(),
+        })
+    }
+
+    /// The conservative sweep of `sweep`; its end points validated by the caller.
+    fn certify<S: Sweep>(&self, sweep: &S) -> bool {
         let n_bounds = self.travel_bounds.len();
         with_scratch(|s| {
-            // Per link and per pair, how far the motion may move them.
-            s.travel.clear();
-            // A joint that does not move adds nothing, even where its bound is infinite (a
-            // prismatic mimic of a continuous joint); any other infinite or NaN travel
-            // refuses the motion below.
-            s.travel.extend(self.travel_bounds.iter().map(|r| {
-                r.iter()
-                    .zip(a.iter().zip(b))
-                    .filter(|(_, (x, y))| x != y)
-                    .map(|(r, (x, y))| r * (y - x).abs())
-                    .sum::<f64>()
-            }));
+            // Per link and per pair, how far the motion may move them; any infinite or NaN
+            // travel refuses the motion below.
+            sweep.total(&self.travel_bounds, &mut s.travel);
             let travel = s.travel.iter().copied().fold(0.0, f64::max);
             let pieces = (travel / self.max_step_m).ceil().max(1.0);
             if !(pieces.is_finite() && pieces <= MAX_PIECES)
@@ -402,15 +437,15 @@ impl KnownGeometry {
             let n = pieces as u64;
             let step = self.max_step_m;
             // End points as states (no margin needed for a configuration itself).
-            if !self.clear_at(s, a, b, 1.0, 0.0) || !self.clear_at(s, a, b, 0.0, 0.0) {
+            if !self.clear_at(s, sweep, 1.0, None) || !self.clear_at(s, sweep, 0.0, None) {
                 return false;
             }
-            // An interval of width w is certified by its midpoint when every link keeps half
-            // its travel over the interval, w/2 · travel_L, from the static objects, and every
-            // pair half of its own from each other (no configuration of the interval is
-            // farther from the midpoint's); intervals that are not are halved, down to a
-            // largest travel <= max_step (the flat sampling's spacing and margins). Start at
-            // COARSE_PIECES steps; a midpoint that is itself in collision ends the check.
+            // An interval is certified by its midpoint when every link keeps its travel over
+            // either half from the static objects, and every pair its own from each other (no
+            // configuration of the interval is farther from the midpoint's); intervals that
+            // are not are halved, down to a largest travel <= max_step (the flat sampling's
+            // spacing and margins). Start at COARSE_PIECES steps; a midpoint that is itself in
+            // collision ends the check.
             let mut level = std::mem::take(&mut s.level);
             let mut next = std::mem::take(&mut s.next);
             level.clear();
@@ -424,10 +459,10 @@ impl KnownGeometry {
                 for &(t0, t1) in &level {
                     let w = t1 - t0;
                     let mid = 0.5 * (t0 + t1);
-                    if self.clear_at(s, a, b, mid, 0.5 * w) {
+                    if self.clear_at(s, sweep, mid, Some((t0, t1))) {
                         continue;
                     }
-                    if travel * w <= step || !self.clear_at(s, a, b, mid, 0.0) {
+                    if travel * w <= step || !self.clear_at(s, sweep, mid, None) {
                         free = false;
                         break 'levels;
                     }
@@ -452,4 +487,13 @@ impl MotionValidity for KnownGeometry {
         self.memo.put(a, b, verdict);
         verdict
     }
+
+    /// Not memoised (the replanner asks about few curves per frame set).
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        self.is_curve_valid_unmemoised(blend, u0, u1)
+    }
 }
+
+#[cfg(test)]
+#[path = "combined_curve_tests.rs"]
+mod curve_tests;

@@ -1,0 +1,128 @@
+//! The motions the known-geometry check certifies: a straight segment or a piece of a corner
+//! blend, each posed at a parameter `t ∈ [0, 1]` and bounded per link and per pair over any
+//! parameter interval.
+//!
+//! The bound is the one of docs/motion-bounds.md integrated along the motion: wherever the
+//! robot is, `|∂p/∂q_k| ≤ r_{L,k}` for every point p of link L (and likewise for a pair's
+//! distance), so over a parameter interval p moves at most `Σ_k r_{L,k}·TV_k`, `TV_k` the total
+//! variation of joint k there. On a segment `TV_k = |Δq_k|·w`; on a blend it is
+//! [`Blend::variation`] — a joint that moves out and back counts both ways, which the chord
+//! between the interval's ends would miss.
+
+use argus_planner::Blend;
+
+/// A motion parameterised over `[0, 1]` (see the module docs).
+pub(super) trait Sweep {
+    /// The configuration at `t`, into `q` (cleared first).
+    fn pose(&self, t: f64, q: &mut Vec<f64>);
+
+    /// Per travel bound `bounds[i]` (per joint, metres per radian or metre), how far the
+    /// motion moves it over the whole parameter range, into `out` (cleared first). A joint
+    /// that does not move adds nothing, even where its bound is infinite.
+    fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>);
+
+    /// Per travel bound, the margin that certifies `[t0, t1]` by its midpoint: the larger of
+    /// the travels over its two halves, into `out` (cleared first). `total` holds
+    /// [`Sweep::total`]'s answer.
+    fn half_margins(
+        &self,
+        bounds: &[Vec<f64>],
+        total: &[f64],
+        t0: f64,
+        t1: f64,
+        out: &mut Vec<f64>,
+    );
+}
+
+/// The straight segment `a → b`.
+pub(super) struct Line<'a> {
+    pub a: &'a [f64],
+    pub b: &'a [f64],
+}
+
+impl Sweep for Line<'_> {
+    fn pose(&self, t: f64, q: &mut Vec<f64>) {
+        q.clear();
+        q.extend(self.a.iter().zip(self.b).map(|(x, y)| x + t * (y - x)));
+    }
+
+    fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(bounds.iter().map(|r| {
+            r.iter()
+                .zip(self.a.iter().zip(self.b))
+                .filter(|(_, (x, y))| x != y)
+                .map(|(r, (x, y))| r * (y - x).abs())
+                .sum::<f64>()
+        }));
+    }
+
+    /// Half the interval's width times the whole travel (both halves are equal).
+    fn half_margins(&self, _: &[Vec<f64>], total: &[f64], t0: f64, t1: f64, out: &mut Vec<f64>) {
+        let grow = 0.5 * (t1 - t0);
+        out.clear();
+        out.extend(total.iter().map(|t| grow * t));
+    }
+}
+
+/// The part `u ∈ [u0, u1]` of a blend, `t` mapped linearly onto it.
+pub(super) struct Curve<'a> {
+    pub blend: &'a Blend,
+    pub u0: f64,
+    pub u1: f64,
+    /// Scratch for one half's per-joint variation.
+    pub tv: std::cell::RefCell<(Vec<f64>, Vec<f64>)>,
+}
+
+impl Curve<'_> {
+    fn u(&self, t: f64) -> f64 {
+        self.u0 + t * (self.u1 - self.u0)
+    }
+}
+
+/// `Σ_k r_k·tv_k` over the joints that move (a zero variation adds nothing, even times an
+/// infinite bound).
+fn weighted(r: &[f64], tv: &[f64]) -> f64 {
+    r.iter()
+        .zip(tv)
+        .filter(|(_, v)| **v != 0.0)
+        .map(|(r, v)| r * v)
+        .sum()
+}
+
+impl Sweep for Curve<'_> {
+    fn pose(&self, t: f64, q: &mut Vec<f64>) {
+        q.clear();
+        q.resize(self.blend.dof(), 0.0);
+        self.blend.point(self.u(t), q);
+    }
+
+    fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>) {
+        let mut tv = self.tv.borrow_mut();
+        let (whole, _) = &mut *tv;
+        whole.clear();
+        whole.resize(self.blend.dof(), 0.0);
+        self.blend.variation(self.u0, self.u1, whole);
+        out.clear();
+        out.extend(bounds.iter().map(|r| weighted(r, whole)));
+    }
+
+    fn half_margins(&self, bounds: &[Vec<f64>], _: &[f64], t0: f64, t1: f64, out: &mut Vec<f64>) {
+        let mut tv = self.tv.borrow_mut();
+        let (first, second) = &mut *tv;
+        let dof = self.blend.dof();
+        first.clear();
+        first.resize(dof, 0.0);
+        second.clear();
+        second.resize(dof, 0.0);
+        let (ua, um, ub) = (self.u(t0), self.u(0.5 * (t0 + t1)), self.u(t1));
+        self.blend.variation(ua, um, first);
+        self.blend.variation(um, ub, second);
+        out.clear();
+        out.extend(
+            bounds
+                .iter()
+                .map(|r| weighted(r, first).max(weighted(r, second))),
+        );
+    }
+}
