@@ -44,7 +44,8 @@ impl Blend {
         if prev.len() != w.len() || next.len() != w.len() || w.is_empty() {
             return None;
         }
-        if !(d.is_finite() && d > 0.0) || !prev.iter().chain(w).chain(next).all(|x| x.is_finite()) {
+        let finite = prev.iter().chain(w).chain(next).all(|x| x.is_finite());
+        if !(d.is_finite() && d > 0.0 && finite) {
             return None;
         }
         let l_in = norm_diff(w, prev);
