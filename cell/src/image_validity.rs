@@ -1,6 +1,6 @@
 //! The image checker as the planners' validity: a configuration is valid when the multi-camera
 //! predicate says free (joint limits and the outside-the-workspace rule included), a motion
-//! when the checker's conservative image-space motion check does. [`ImageValidity`] borrows
+//! or a corner blend when the checker's conservative image-space motion check does. [`ImageValidity`] borrows
 //! checker and scene; [`SharedImageValidity`] shares them, for holders that outlive one frame
 //! (the replanner's roadmap).
 //!
@@ -14,7 +14,9 @@ use std::time::Instant;
 
 use argus_checker::{Checker, QueryScratch, Scene};
 
-use argus_planner::{MotionValidity, StateValidity, ValidityError};
+use argus_planner::{Blend, MotionValidity, StateValidity, ValidityError};
+
+use crate::blend_piece::BlendPiece;
 
 thread_local! {
     /// One query scratch per thread, reused across checks (no allocation per query).
@@ -92,6 +94,29 @@ fn state_free(checker: &Checker, scene: &Scene, q: &[f64], failure: &FirstError)
     })
 }
 
+/// Whether the piece `[u0, u1]` of `blend` is certified free ([`Checker::check_path`]); a
+/// range outside `[0, 1]` or reversed is not.
+fn curve_free(
+    checker: &Checker,
+    scene: &Scene,
+    (blend, u0, u1): (&Blend, f64, f64),
+    deadline: Option<Instant>,
+    failure: &FirstError,
+) -> bool {
+    let Some(piece) = BlendPiece::new(blend, u0, u1) else {
+        return false;
+    };
+    with_scratch(checker, |s| {
+        s.set_deadline(deadline);
+        let free = free_or_record(
+            checker.check_path(scene, &piece, s).map(|m| m.free),
+            failure,
+        );
+        s.set_deadline(None);
+        free
+    })
+}
+
 fn motion_free(
     checker: &Checker,
     scene: &Scene,
@@ -126,6 +151,16 @@ impl MotionValidity for ImageValidity<'_> {
             self.checker,
             self.scene,
             (a, b),
+            self.deadline,
+            &self.failure,
+        )
+    }
+
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        curve_free(
+            self.checker,
+            self.scene,
+            (blend, u0, u1),
             self.deadline,
             &self.failure,
         )
@@ -174,5 +209,15 @@ impl StateValidity for SharedImageValidity {
 impl MotionValidity for SharedImageValidity {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
         motion_free(&self.checker, &self.scene, (a, b), None, &self.failure)
+    }
+
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        curve_free(
+            &self.checker,
+            &self.scene,
+            (blend, u0, u1),
+            None,
+            &self.failure,
+        )
     }
 }

@@ -19,6 +19,7 @@
 #![warn(unreachable_pub, clippy::unwrap_used)]
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod blend_piece;
 mod error;
 pub mod image_validity;
 pub mod known_geometry;

@@ -27,6 +27,7 @@
 //! [`RobotModel::motion_bounds`]: crate::robot::RobotModel::motion_bounds
 
 use crate::checker::{Checker, QueryScratch};
+use crate::motion_path::{MotionPath, Segment};
 use crate::scene::Scene;
 use crate::{CheckerError, Result};
 
@@ -61,14 +62,28 @@ impl Checker {
             .zip(&self.motion_bounds)
             .map(|((x, y), r)| (x - y).abs() * r)
             .sum();
-        let factor = self
-            .cameras()
+        (d * self.image_factor(), d)
+    }
+
+    /// Pixels of image travel per metre of 3-D travel, the largest over the cameras that
+    /// have a bound (see the module docs).
+    fn image_factor(&self) -> f64 {
+        self.cameras()
             .iter()
             .zip(self.views())
             .filter(|(_, v)| v.all_in_front)
             .map(|(c, v)| c.image_speed(v.max_abs_x, v.max_abs_y) / v.z_min)
-            .fold(0.0, f64::max);
-        (d * factor, d)
+            .fold(0.0, f64::max)
+    }
+
+    /// 3-D travel bound (metres) of the robot over joint variations `tv`: `Σ_k r_k·tv_k`,
+    /// a joint that does not move adding nothing.
+    pub(crate) fn travel_of(&self, tv: &[f64]) -> f64 {
+        tv.iter()
+            .zip(&self.motion_bounds)
+            .filter(|(v, _)| **v != 0.0)
+            .map(|(v, r)| v * r)
+            .sum()
     }
 
     /// Checks the straight joint-space motion from `a` to `b` against `scene` (see the module
@@ -94,19 +109,82 @@ impl Checker {
         if let Some(hull) = self.scene_hull(scene)? {
             return Ok(self.hull_motion(hull, a, b, scratch));
         }
+        let path = Segment { a, b };
         let (px, metres) = self.motion_travel(a, b);
+        Ok(
+            self.image_sweep(scene, &path, (px, metres), scratch, |_, t0, t1| {
+                let w = t1 - t0;
+                let (lp, lm) = (px * w, metres * w);
+                (0.5 * lp, 0.5 * lm, lp, lm)
+            }),
+        )
+    }
+
+    /// Checks `path` against `scene` like [`Checker::check_motion`] a segment: each parameter
+    /// interval is bounded by every joint's total variation over either half
+    /// ([`MotionPath::variation`]), so a joint that turns inside an interval is counted out and
+    /// back. Joint limits are checked at the path's control points.
+    ///
+    /// # Errors
+    /// As [`Checker::check_motion`]: a scene of another checker, a control point of the wrong
+    /// length, outside the joint limits or not finite.
+    pub fn check_path(
+        &self,
+        scene: &Scene,
+        path: &impl MotionPath,
+        scratch: &mut QueryScratch,
+    ) -> Result<MotionCheck> {
+        self.prepare(scene, scratch)?;
+        for q in path.control_points() {
+            self.robot.validate_config(q)?;
+        }
+        if let Some(hull) = self.scene_hull(scene)? {
+            return Ok(self.hull_path(hull, path, scratch));
+        }
+        let factor = self.image_factor();
+        path.variation(0.0, 1.0, &mut scratch.tv);
+        let metres = self.travel_of(&scratch.tv);
+        Ok(self.image_sweep(
+            scene,
+            path,
+            (metres * factor, metres),
+            scratch,
+            |s, t0, t1| {
+                let mid = 0.5 * (t0 + t1);
+                path.variation(t0, mid, &mut s.tv);
+                let first = self.travel_of(&s.tv);
+                path.variation(mid, t1, &mut s.tv);
+                let second = self.travel_of(&s.tv);
+                let half = first.max(second);
+                let whole = first + second;
+                (half * factor, half, whole * factor, whole)
+            },
+        ))
+    }
+
+    /// The image-space sweep of `path` (module docs): `(px, metres)` bound the whole motion's
+    /// travel, and `travel(scratch, t0, t1)` gives an interval's half travel in pixels and
+    /// metres (what certifies it by its midpoint) and its whole travel.
+    fn image_sweep<P: MotionPath>(
+        &self,
+        scene: &Scene,
+        path: &P,
+        (px, metres): (f64, f64),
+        scratch: &mut QueryScratch,
+        mut travel: impl FnMut(&mut QueryScratch, f64, f64) -> (f64, f64, f64, f64),
+    ) -> MotionCheck {
         let step = self.config.motion_step_px;
         let box_step = self.workspace().tolerance.max(0.002);
         let leaves = (px / step).max(metres / box_step).ceil().max(1.0);
         // A motion needing more finest steps than this is not certified (reported not free)
         // rather than sampled for minutes: split it.
         if !(leaves.is_finite() && leaves <= MAX_LEAVES) {
-            return Ok(MotionCheck {
+            return MotionCheck {
                 free: false,
                 invalid_at: None,
                 samples_checked: 0,
                 samples: usize::MAX,
-            });
+            };
         }
         let leaves = leaves as usize;
         let margin = self.config.robot_half_px();
@@ -119,11 +197,11 @@ impl Checker {
         };
         // End points: the plain predicate.
         scratch.forced.iter_mut().for_each(|f| *f = false);
-        for (t, q) in [(0.0, a), (1.0, b)] {
+        for t in [0.0, 1.0] {
             checked += 1;
-            self.robot.link_poses(q, &mut scratch.poses);
+            self.pose_robot(path, t, scratch);
             if !self.free_at_poses(scene, margin, 0.0, scratch) {
-                return Ok(result(false, Some(t), checked));
+                return result(false, Some(t), checked);
             }
         }
         for (f, v) in scratch.forced.iter_mut().zip(self.views()) {
@@ -132,10 +210,10 @@ impl Checker {
         // Start at intervals of at most COARSE_STEPS finest steps: coarser samples, grown by
         // hundreds of pixels, would touch something anyway and only cost time.
         let first = (leaves as f64 / COARSE_STEPS).ceil().max(1.0) as usize;
-        let outcome = self.halve(a, b, first, scratch, |s, w| {
-            let (lp, lm) = (px * w, metres * w);
+        let outcome = self.halve(path, first, scratch, |s, t0, t1| {
+            let (hp, hm, lp, lm) = travel(s, t0, t1);
             checked += 1;
-            if self.free_at_poses(scene, margin + 0.5 * lp, -0.5 * lm, s) {
+            if self.free_at_poses(scene, margin + hp, -hm, s) {
                 return Interval::Certified;
             }
             // Not certified: is the midpoint itself in collision? Then so is the motion,
@@ -147,7 +225,15 @@ impl Checker {
                 Interval::Split
             }
         });
-        Ok(result(outcome.is_none(), outcome, checked))
+        result(outcome.is_none(), outcome, checked)
+    }
+
+    /// Poses the robot at parameter `t` of `path` into `scratch.poses`.
+    pub(crate) fn pose_robot<P: MotionPath>(&self, path: &P, t: f64, scratch: &mut QueryScratch) {
+        let mut q = std::mem::take(&mut scratch.q);
+        path.pose(t, &mut q);
+        self.robot.link_poses(&q, &mut scratch.poses);
+        scratch.q = q;
     }
 }
 
@@ -162,17 +248,16 @@ pub(crate) enum Interval {
 }
 
 impl Checker {
-    /// Breadth-first halving of the straight motion `a → b` (OMPL's discrete motion validator
-    /// order), from `first` equal intervals: the robot is posed at each interval's midpoint in
-    /// `scratch.poses` and `test(scratch, width)` decides the interval. Returns the parameter
+    /// Breadth-first halving of `path` (OMPL's discrete motion validator order), from `first`
+    /// equal parameter intervals: the robot is posed at each interval's midpoint in
+    /// `scratch.poses` and `test(scratch, t0, t1)` decides the interval. Returns the parameter
     /// of the midpoint of a blocked interval, `None` when every interval was certified.
-    pub(crate) fn halve(
+    pub(crate) fn halve<P: MotionPath>(
         &self,
-        a: &[f64],
-        b: &[f64],
+        path: &P,
         first: usize,
         scratch: &mut QueryScratch,
-        mut test: impl FnMut(&mut QueryScratch, f64) -> Interval,
+        mut test: impl FnMut(&mut QueryScratch, f64, f64) -> Interval,
     ) -> Option<f64> {
         let mut level = std::mem::take(&mut scratch.intervals);
         let mut next = std::mem::take(&mut scratch.next_intervals);
@@ -191,13 +276,8 @@ impl Checker {
                     outcome = Some(mid);
                     break 'levels;
                 }
-                for ((q, x), y) in scratch.q.iter_mut().zip(a).zip(b) {
-                    *q = x + mid * (y - x);
-                }
-                let q = std::mem::take(&mut scratch.q);
-                self.robot.link_poses(&q, &mut scratch.poses);
-                scratch.q = q;
-                match test(scratch, t1 - t0) {
+                self.pose_robot(path, mid, scratch);
+                match test(scratch, t0, t1) {
                     Interval::Certified => {}
                     Interval::Blocked => {
                         outcome = Some(mid);

@@ -13,6 +13,7 @@ use super::sampling::{ContactSampling, Scratch, with_scratch};
 use super::self_collision::SelfCollision;
 use super::static_geometry::StaticGeometry;
 use super::sweep::{Curve, Line, Sweep};
+use crate::blend_piece::BlendPiece;
 use argus_planner::{Blend, MotionValidity, StateValidity, require_positive as positive};
 
 use crate::error::Result;
@@ -399,9 +400,9 @@ impl KnownGeometry {
     /// total variation along the curve there. Joint limits are checked at the three control
     /// points (the curve lies in their triangle, and the limits are a box).
     pub fn is_curve_valid_unmemoised(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
-        if !(0.0 <= u0 && u0 <= u1 && u1 <= 1.0) {
+        let Some(piece) = BlendPiece::new(blend, u0, u1) else {
             return false;
-        }
+        };
         if [blend.start(), blend.corner_point(), blend.end()]
             .iter()
             .any(|q| self.robot.validate_config(q).is_err())
@@ -411,12 +412,7 @@ impl KnownGeometry {
         if !self.has_geometry_checks() {
             return true;
         }
-        self.certify(&Curve {
-            blend,
-            u0,
-            u1,
-            tv: Default::default(),
-        })
+        self.certify(&Curve::new(piece))
     }
 
     /// The conservative sweep of `sweep`; its end points validated by the caller.

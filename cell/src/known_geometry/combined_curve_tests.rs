@@ -61,12 +61,7 @@ impl Sweep for Scaled<'_> {
 }
 
 fn curve(blend: &Blend) -> Curve<'_> {
-    Curve {
-        blend,
-        u0: 0.0,
-        u1: 1.0,
-        tv: Default::default(),
-    }
+    Curve::new(crate::blend_piece::BlendPiece::new(blend, 0.0, 1.0).unwrap())
 }
 
 /// Whether `blend` keeps clear of everything at 4001 points (robot travel between two is

@@ -6,10 +6,12 @@
 //! robot is, `|∂p/∂q_k| ≤ r_{L,k}` for every point p of link L (and likewise for a pair's
 //! distance), so over a parameter interval p moves at most `Σ_k r_{L,k}·TV_k`, `TV_k` the total
 //! variation of joint k there. On a segment `TV_k = |Δq_k|·w`; on a blend it is
-//! [`Blend::variation`] — a joint that moves out and back counts both ways, which the chord
+//! `Blend::variation` — a joint that moves out and back counts both ways, which the chord
 //! between the interval's ends would miss.
 
-use argus_planner::Blend;
+use argus_checker::MotionPath;
+
+use crate::blend_piece::BlendPiece;
 
 /// A motion parameterised over `[0, 1]` (see the module docs).
 pub(super) trait Sweep {
@@ -65,18 +67,19 @@ impl Sweep for Line<'_> {
     }
 }
 
-/// The part `u ∈ [u0, u1]` of a blend, `t` mapped linearly onto it.
+/// A piece of a blend ([`BlendPiece`]).
 pub(super) struct Curve<'a> {
-    pub blend: &'a Blend,
-    pub u0: f64,
-    pub u1: f64,
-    /// Scratch for one half's per-joint variation.
+    pub piece: BlendPiece<'a>,
+    /// Scratch for the halves' per-joint variations.
     pub tv: std::cell::RefCell<(Vec<f64>, Vec<f64>)>,
 }
 
-impl Curve<'_> {
-    fn u(&self, t: f64) -> f64 {
-        self.u0 + t * (self.u1 - self.u0)
+impl<'a> Curve<'a> {
+    pub(super) fn new(piece: BlendPiece<'a>) -> Self {
+        Self {
+            piece,
+            tv: Default::default(),
+        }
     }
 }
 
@@ -93,16 +96,16 @@ fn weighted(r: &[f64], tv: &[f64]) -> f64 {
 impl Sweep for Curve<'_> {
     fn pose(&self, t: f64, q: &mut Vec<f64>) {
         q.clear();
-        q.resize(self.blend.dof(), 0.0);
-        self.blend.point(self.u(t), q);
+        q.resize(self.piece.blend().dof(), 0.0);
+        self.piece.pose(t, q);
     }
 
     fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>) {
         let mut tv = self.tv.borrow_mut();
         let (whole, _) = &mut *tv;
         whole.clear();
-        whole.resize(self.blend.dof(), 0.0);
-        self.blend.variation(self.u0, self.u1, whole);
+        whole.resize(self.piece.blend().dof(), 0.0);
+        self.piece.variation(0.0, 1.0, whole);
         out.clear();
         out.extend(bounds.iter().map(|r| weighted(r, whole)));
     }
@@ -110,14 +113,14 @@ impl Sweep for Curve<'_> {
     fn half_margins(&self, bounds: &[Vec<f64>], _: &[f64], t0: f64, t1: f64, out: &mut Vec<f64>) {
         let mut tv = self.tv.borrow_mut();
         let (first, second) = &mut *tv;
-        let dof = self.blend.dof();
+        let dof = self.piece.blend().dof();
         first.clear();
         first.resize(dof, 0.0);
         second.clear();
         second.resize(dof, 0.0);
-        let (ua, um, ub) = (self.u(t0), self.u(0.5 * (t0 + t1)), self.u(t1));
-        self.blend.variation(ua, um, first);
-        self.blend.variation(um, ub, second);
+        let mid = 0.5 * (t0 + t1);
+        self.piece.variation(t0, mid, first);
+        self.piece.variation(mid, t1, second);
         out.clear();
         out.extend(
             bounds

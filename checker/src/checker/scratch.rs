@@ -12,6 +12,8 @@ pub struct QueryScratch {
     pub(crate) poses: Vec<Isometry3<f64>>,
     pub(crate) silhouette: SilhouetteScratch,
     pub(crate) q: Vec<f64>,
+    /// Per joint: a motion's total variation over an interval.
+    pub(crate) tv: Vec<f64>,
     pub(crate) forced: Vec<bool>,
     pub(crate) intervals: Vec<(f64, f64)>,
     pub(crate) next_intervals: Vec<(f64, f64)>,
@@ -52,6 +54,7 @@ impl Checker {
             poses: Vec::with_capacity(self.robot.links().len()),
             silhouette: self.geometry.scratch(),
             q: vec![0.0; self.robot.dof()],
+            tv: vec![0.0; self.robot.dof()],
             forced: vec![false; self.cameras().len()],
             intervals: Vec::with_capacity(64),
             next_intervals: Vec::with_capacity(64),
@@ -75,6 +78,7 @@ impl Checker {
     pub fn scratch_fits(&self, scratch: &QueryScratch) -> bool {
         scratch.silhouette.fits(&self.geometry)
             && scratch.q.len() == self.robot.dof()
+            && scratch.tv.len() == self.robot.dof()
             && scratch.forced.len() == self.cameras().len()
             && scratch.order.len() == self.cameras().len()
             && scratch.far.len() == self.geometry.pieces().len()

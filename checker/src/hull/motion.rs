@@ -21,6 +21,7 @@ use super::ThetaHull;
 use super::query::cover_hit;
 use crate::checker::{Checker, QueryScratch};
 use crate::motion::{Interval, MotionCheck};
+use crate::motion_path::{MotionPath, Segment};
 
 /// Growth (metres) below which an interval is no longer halved.
 pub(super) const MIN_GROWTH: f64 = 1e-4;
@@ -96,6 +97,100 @@ impl Checker {
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
         let (_, metres) = self.motion_travel(a, b);
+        self.link_speeds(a, b, scale, scratch);
+        let max_speed = scratch.speed.iter().copied().fold(0.0, f64::max);
+        let finite = scratch.speed.iter().all(|s| s.is_finite()) && metres.is_finite();
+        let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e4) as usize;
+        self.hull_sweep(
+            hull,
+            &Segment { a, b },
+            finite,
+            first,
+            scratch,
+            |s, t0, t1| {
+                let w = t1 - t0;
+                for (g, v) in s.grow.iter_mut().zip(&s.speed) {
+                    *g = 0.5 * w * v;
+                }
+                (-0.5 * metres * w, 0.5 * w * max_speed)
+            },
+        )
+    }
+
+    /// Per link, how far its cover spheres can move while the joints vary by `tv` (the sum
+    /// of `S_L`'s terms with `tv_k` for `|b_k − a_k|`), times `scale`.
+    fn link_travel(&self, tv: &[f64], scale: f64, out: &mut [f64]) {
+        let reach = self.cover.reach();
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = scale
+                * self.levers[l]
+                    .iter()
+                    .zip(tv)
+                    .filter(|(_, v)| **v != 0.0)
+                    .map(|((fixed, per), v)| v * (fixed + per * reach[l]))
+                    .sum::<f64>();
+        }
+    }
+
+    /// The check of any [`MotionPath`] against the θ-hull: each interval is bounded by the
+    /// joints' total variation over either half, per link; control points validated by the
+    /// caller.
+    pub(crate) fn hull_path<P: MotionPath>(
+        &self,
+        hull: &ThetaHull,
+        path: &P,
+        scratch: &mut QueryScratch,
+    ) -> MotionCheck {
+        self.hull_path_scaled(hull, path, 1.0, scratch)
+    }
+
+    /// [`Checker::hull_path`] with the link travel bounds multiplied by `scale`.
+    pub(crate) fn hull_path_scaled<P: MotionPath>(
+        &self,
+        hull: &ThetaHull,
+        path: &P,
+        scale: f64,
+        scratch: &mut QueryScratch,
+    ) -> MotionCheck {
+        path.variation(0.0, 1.0, &mut scratch.tv);
+        let mut speed = std::mem::take(&mut scratch.speed);
+        self.link_travel(&scratch.tv, scale, &mut speed);
+        let max_speed = speed.iter().copied().fold(0.0, f64::max);
+        let finite = speed.iter().all(|s| s.is_finite());
+        scratch.speed = speed;
+        let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e4) as usize;
+        self.hull_sweep(hull, path, finite, first, scratch, |s, t0, t1| {
+            let mid = 0.5 * (t0 + t1);
+            let (mut grow, mut speed) = (std::mem::take(&mut s.grow), std::mem::take(&mut s.speed));
+            path.variation(t0, mid, &mut s.tv);
+            self.link_travel(&s.tv, scale, &mut grow);
+            let first_metres = self.travel_of(&s.tv);
+            path.variation(mid, t1, &mut s.tv);
+            self.link_travel(&s.tv, scale, &mut speed);
+            let second_metres = self.travel_of(&s.tv);
+            for (g, v) in grow.iter_mut().zip(&speed) {
+                *g = g.max(*v);
+            }
+            let largest = grow.iter().copied().fold(0.0, f64::max);
+            s.grow = grow;
+            s.speed = speed;
+            (-first_metres.max(second_metres), largest)
+        })
+    }
+
+    /// The sweep of `path` against the θ-hull (module docs), from `first` intervals; `grow(
+    /// scratch, t0, t1)` writes each link's growth over the interval into `scratch.grow` and
+    /// returns the workspace box's change (minus the 3-D half travel) and the largest growth.
+    /// `finite`: the bounds exist (else the motion is not certified).
+    fn hull_sweep<P: MotionPath>(
+        &self,
+        hull: &ThetaHull,
+        path: &P,
+        finite: bool,
+        first: usize,
+        scratch: &mut QueryScratch,
+        mut grow: impl FnMut(&mut QueryScratch, f64, f64) -> (f64, f64),
+    ) -> MotionCheck {
         let mut checked = 0;
         let result = |free: bool, at: Option<f64>, checked: usize| MotionCheck {
             free,
@@ -103,29 +198,24 @@ impl Checker {
             samples_checked: checked,
             samples: checked,
         };
-        for (t, q) in [(0.0, a), (1.0, b)] {
+        for t in [0.0, 1.0] {
             checked += 1;
-            self.robot.link_poses(q, &mut scratch.poses);
+            self.pose_robot(path, t, scratch);
             if !self.hull_free_at_poses(hull, false, 0.0, scratch) {
                 return result(false, Some(t), checked);
             }
         }
-        self.link_speeds(a, b, scale, scratch);
-        let max_speed = scratch.speed.iter().copied().fold(0.0, f64::max);
-        if !(scratch.speed.iter().all(|s| s.is_finite()) && metres.is_finite()) {
+        if !finite {
             return result(false, None, checked);
         }
-        let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e4) as usize;
-        let outcome = self.halve(a, b, first, scratch, |s, w| {
-            for (g, v) in s.grow.iter_mut().zip(&s.speed) {
-                *g = 0.5 * w * v;
-            }
+        let outcome = self.halve(path, first, scratch, |s, t0, t1| {
+            let (box_extra, largest) = grow(s, t0, t1);
             checked += 1;
-            if self.hull_free_at_poses(hull, true, -0.5 * metres * w, s) {
+            if self.hull_free_at_poses(hull, true, box_extra, s) {
                 return Interval::Certified;
             }
             checked += 1;
-            if 0.5 * w * max_speed <= MIN_GROWTH
+            if largest <= MIN_GROWTH
                 || checked >= MAX_SAMPLES
                 || !self.hull_free_at_poses(hull, false, 0.0, s)
             {
