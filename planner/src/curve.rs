@@ -29,7 +29,7 @@ pub struct Blend {
 }
 
 /// Turns smaller than this (radians) are straight: nothing to round.
-const MIN_TURN: f64 = 1e-9;
+pub const MIN_TURN: f64 = 1e-9;
 
 /// Relative rounding slack added to each joint's variation (the curve's values are computed
 /// with a few roundings of numbers up to the control points' size).
@@ -39,12 +39,12 @@ impl Blend {
     /// The blend of the corner at `w` between `prev → w` and `w → next`, leaving each segment
     /// `d` from the corner. `None` when the lengths differ, a value is not finite, `d` is not
     /// positive or exceeds either segment's length, or the corner turns by less than 1e-9 rad
-    /// (the segments are collinear: there is no corner to round).
+    /// (the segments are collinear: there is no corner to round; see [`MIN_TURN`]).
     pub fn corner(prev: &[f64], w: &[f64], next: &[f64], d: f64) -> Option<Self> {
         if prev.len() != w.len() || next.len() != w.len() || w.is_empty() {
             return None;
         }
-        if !(d.is_finite() && d > 0.0) || !prev.iter().chain(w).chain(next).all(|x| x.is_finite()) {
+        if !(d.is_finite() && d > 0.0 && prev.iter().chain(w).chain(next).all(|x| x.is_finite())) {
             return None;
         }
         let l_in = norm_diff(w, prev);
@@ -52,14 +52,7 @@ impl Blend {
         if !(d <= l_in && d <= l_out) {
             return None;
         }
-        let cos: f64 = prev
-            .iter()
-            .zip(w)
-            .zip(next)
-            .map(|((p, w), n)| (w - p) * (n - w))
-            .sum::<f64>()
-            / (l_in * l_out);
-        if cos.clamp(-1.0, 1.0).acos() < MIN_TURN {
+        if turn(prev, w, next, l_in, l_out) < MIN_TURN {
             return None;
         }
         let p0 = prev
@@ -78,6 +71,15 @@ impl Blend {
             p2,
             d,
         })
+    }
+
+    /// `self` with its start moved to `p0`, which must be the end of the previous piece and
+    /// equal the current start up to rounding (two blends that meet half way along a
+    /// segment compute that point twice): so consecutive pieces join exactly.
+    pub(crate) fn starting_at(mut self, p0: &[f64]) -> Self {
+        debug_assert!(norm_diff(p0, &self.p0) <= 1e-9 * (1.0 + self.d));
+        self.p0.copy_from_slice(p0);
+        self
     }
 
     /// Number of joints.
@@ -167,6 +169,20 @@ impl Blend {
             *o = tv + SLACK * (1.0 + p0.abs() + w.abs() + p2.abs());
         }
     }
+}
+
+/// The turn angle at `w` between `prev → w` and `w → next` (segment lengths `l_in`, `l_out`),
+/// as `2·asin(|u_out − u_in| / 2)`: accurate for small turns, unlike `acos(u_in·u_out)`, which
+/// cannot resolve turns below about 1e-8 rad.
+pub(crate) fn turn(prev: &[f64], w: &[f64], next: &[f64], l_in: f64, l_out: f64) -> f64 {
+    let chord = prev
+        .iter()
+        .zip(w)
+        .zip(next)
+        .map(|((p, w), n)| ((n - w) / l_out - (w - p) / l_in).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    2.0 * (0.5 * chord).min(1.0).asin()
 }
 
 /// Euclidean distance between `a` and `b`.
