@@ -16,7 +16,8 @@
 //!
 //! Paths can be post-processed with [`simplify`](mod@simplify) (shortcutting, smoothing) and
 //! turned into time-optimal trajectories under joint velocity and acceleration limits with
-//! [`time_optimal`] (see [`timing`]).
+//! [`time_optimal`] (see [`timing`]), resting at every waypoint, or, with their corners rounded
+//! by [`blend_path`] where the validity accepts the curve, with [`time_optimal_blended`].
 //! Nearest neighbours come from an incremental k-d tree ([`KdTree`]).
 //!
 //! ```
@@ -38,6 +39,7 @@
 #![warn(unreachable_pub, clippy::unwrap_used)]
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod blend;
 pub mod curve;
 mod error;
 pub mod lazy_prm;
@@ -55,6 +57,7 @@ pub mod termination;
 pub mod timing;
 pub mod validity;
 
+pub use blend::{BlendedPath, PathPiece, blend_path};
 pub use curve::Blend;
 pub use error::{PlannerError, Result, ValidityError, require_positive};
 pub use lazy_prm::{LazyPrm, LazyPrmStats};
@@ -68,7 +71,8 @@ pub use space::JointSpace;
 pub use status::{PlannerStatus, Solution};
 pub use termination::{CancelFlag, Termination};
 pub use timing::{
-    TimingLimits, TimingOptions, TimingStats, Trajectory, time_optimal, time_optimal_with_stats,
+    TimingLimits, TimingOptions, TimingStats, Trajectory, time_optimal, time_optimal_blended,
+    time_optimal_blended_with_stats, time_optimal_with_stats,
 };
 pub use validity::{
     And, Counted, DiscreteMotion, FnValidity, MotionValidity, StateValidity, Validity,

@@ -8,10 +8,21 @@
 //! the second-order-cone program of Verscheure et al. (2009), solved by Clarabel. The direction
 //! of a polyline changes abruptly at interior waypoints, so tracking it exactly requires
 //! **ṡ = 0 at every interior waypoint: the robot comes to rest at each waypoint** (and at both
-//! ends). Smooth blends through waypoints are future work.
+//! ends).
 //!
-//! The output never exceeds the limits: the solver's answer is made conservative (relative
-//! margin `1e-9`) and checked interval by interval before sampling; see the `profile` module.
+//! To pass waypoints without stopping, round the corners first with
+//! [`blend_path`](crate::blend::blend_path) (quadratic Bézier blends within a tolerance of the
+//! polyline, each accepted by the validity) and time the resulting
+//! [`BlendedPath`] with [`time_optimal_blended`]: the robot then rests only at the path ends and
+//! at the corners left unblended, and moves through the blends with a continuous joint velocity.
+//! With tolerance 0 the blended path is the polyline and the result is [`time_optimal`]'s. The
+//! joint acceleration may jump where a blend meets a line (its `q''` goes from 0 to a constant):
+//! it stays within the limits, but the jerk is unbounded, as at the switches of a bang–bang
+//! profile.
+//!
+//! The output never exceeds the limits, on straight segments and blends alike: the solver's
+//! answer is made conservative (relative margin `1e-9`) and checked interval by interval before
+//! sampling, and those checks cover the continuous trajectory; see the `profile` module.
 //! The [`closed_form`](mod@closed_form) module gives solver-free time-optimal durations to
 //! compare against.
 //!
@@ -30,7 +41,7 @@
 
 pub mod closed_form;
 mod limits;
-mod path;
+pub(crate) mod path;
 mod profile;
 mod sample;
 mod socp;
@@ -38,7 +49,8 @@ mod socp;
 pub use limits::{TimingLimits, TimingOptions};
 pub use sample::Trajectory;
 
-use crate::error::Result;
+use crate::blend::BlendedPath;
+use crate::error::{PlannerError, Result};
 
 /// The fastest trajectory tracking the polyline `path` within `limits`, sampled at
 /// `opts.rate_hz`.
@@ -102,4 +114,58 @@ pub fn time_optimal_with_stats(
         reduced_accuracy: solution.reduced_accuracy,
     };
     Ok((sample::sample(&poly, &grid, &profile, opts.rate_hz), stats))
+}
+
+/// The fastest trajectory along the blended path `path` within `limits`, sampled at
+/// `opts.rate_hz`: [`time_optimal`] for a path whose corners may be rounded (see the module
+/// docs and [`blend_path`](crate::blend::blend_path)).
+///
+/// The trajectory starts at `path.start()`, ends at `path.end()`, samples positions on the
+/// pieces ([`Blend::point`](crate::Blend::point) on blends) and velocities `q'(s) ṡ`, and rests
+/// only at the path's rests ([`BlendedPath::rests_at`]). `opts.grid_per_segment` intervals are
+/// laid on every line and a quarter as many (at least 2) on every blend. A path without pieces
+/// gives a zero-duration trajectory with one sample.
+///
+/// # Errors
+///
+/// [`DofMismatch`](crate::PlannerError::DofMismatch) if the path and the limits have different
+/// numbers of joints, limit and option errors as [`time_optimal`], and
+/// [`TimingSolverFailed`](crate::PlannerError::TimingSolverFailed) if the cone program is not
+/// solved.
+pub fn time_optimal_blended(
+    path: &BlendedPath,
+    limits: &TimingLimits,
+    opts: &TimingOptions,
+) -> Result<Trajectory> {
+    time_optimal_blended_with_stats(path, limits, opts).map(|(trajectory, _)| trajectory)
+}
+
+/// [`time_optimal_blended`], also returning the solver's statistics.
+pub fn time_optimal_blended_with_stats(
+    path: &BlendedPath,
+    limits: &TimingLimits,
+    opts: &TimingOptions,
+) -> Result<(Trajectory, TimingStats)> {
+    opts.validate()?;
+    limits.validate(limits.dof())?;
+    if path.dof() != limits.dof() {
+        return Err(PlannerError::DofMismatch {
+            input: path.dof(),
+            required: limits.dof(),
+        });
+    }
+    if path.pieces().is_empty() {
+        let trajectory = sample::stationary(path.start(), opts.rate_hz);
+        return Ok((trajectory, TimingStats::default()));
+    }
+    let grid = path::Grid::blended(path, opts.grid_per_segment);
+    let solution = socp::solve(&grid, limits)?;
+    let profile = profile::repair(&grid, limits, &solution.b)?;
+    let stats = TimingStats {
+        grid_points: grid.points(),
+        solve_time_s: solution.solve_time_s,
+        iterations: solution.iterations,
+        reduced_accuracy: solution.reduced_accuracy,
+    };
+    Ok((sample::sample(path, &grid, &profile, opts.rate_hz), stats))
 }

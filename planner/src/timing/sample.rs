@@ -2,12 +2,13 @@
 //!
 //! Between grid points the path acceleration is constant, so with `τ = t − t_k` on interval `k`
 //! the path speed and position are exact: `ṡ(t) = ṡ_k + a_k τ` and
-//! `s(t) = s_k + (ṡ_k + ṡ(t)) τ / 2`. Joint values follow the straight segment through
-//! `q = w_i + (s − S_i)/L_i · (w_{i+1} − w_i)` and joint velocities are `q̇ = u_i ṡ`.
+//! `s(t) = s_k + (ṡ_k + ṡ(t)) τ / 2`. Joint values follow the path's piece at `s`: on a
+//! straight segment `q = w_i + (s − S_i)/L_i · (w_{i+1} − w_i)`, on a blend its point
+//! [`Blend::point`](crate::Blend::point) at `u = s / 2d`; joint velocities are `q̇ = q'(s) ṡ`.
 
 use std::fmt::Write as _;
 
-use super::path::{Grid, Polyline};
+use super::path::{Geometry, Grid};
 use super::profile::Profile;
 use crate::error::{PlannerError, Result};
 
@@ -99,8 +100,13 @@ pub(crate) fn stationary(q: &[f64], rate_hz: f64) -> Trajectory {
     }
 }
 
-/// Samples `profile` on `grid` over `poly` at `rate_hz`.
-pub(crate) fn sample(poly: &Polyline, grid: &Grid, profile: &Profile, rate_hz: f64) -> Trajectory {
+/// Samples `profile` on `grid` over `path` at `rate_hz`.
+pub(crate) fn sample(
+    path: &impl Geometry,
+    grid: &Grid,
+    profile: &Profile,
+    rate_hz: f64,
+) -> Trajectory {
     let duration = profile.duration();
     let period = 1.0 / rate_hz;
     let mut times = Vec::new();
@@ -128,14 +134,12 @@ pub(crate) fn sample(poly: &Polyline, grid: &Grid, profile: &Profile, rate_hz: f
         let tau = (t - profile.t[k]).clamp(0.0, profile.t[k + 1] - profile.t[k]);
         let sd = (sd0 + profile.a[k] * tau).clamp(sd0.min(sd1), sd0.max(sd1));
         let s = (iv.s_start + 0.5 * (sd0 + sd) * tau).clamp(iv.s_start, iv.s_start + iv.ds);
-        let seg = iv.segment;
-        q.push(poly.point(seg, s / poly.lengths[seg]));
-        qd.push(poly.directions[seg].iter().map(|u| u * sd).collect());
+        q.push(path.point(iv.piece, s));
+        qd.push(path.velocity(iv.piece, s, sd));
     }
-    if let Some(end) = poly.waypoints.last() {
-        q.push(end.clone());
-        qd.push(vec![0.0; end.len()]);
-    }
+    let end = path.end();
+    qd.push(vec![0.0; end.len()]);
+    q.push(end);
     Trajectory {
         duration_s: duration,
         rate_hz,

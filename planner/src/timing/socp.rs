@@ -5,24 +5,34 @@
 //! With `b(s) = ṡ²` and `a(s) = s̈` (so `b' = 2a`), joint velocity and acceleration along the
 //! path are `q̇ = q'(s) ṡ` and `q̈ = q'(s) a + q''(s) b`. On the grid `s_0 < … < s_K` the
 //! variables are `b_k ≥ 0` at grid points and `a_k` on intervals (constant `s̈` per interval,
-//! hence `b` linear in `s` there):
+//! hence `b` affine in `s` there). On every piece `q'` is affine in `s` and `q''` constant
+//! (zero on straight segments, see the `path` module), so the rows below hold on the whole
+//! interval, not only at grid points:
 //!
 //! * dynamics: `b_{k+1} − b_k = 2 a_k Δs_k`;
-//! * velocity: `q'_j(s)² b ≤ vmax_j²` at both ends of every interval;
-//! * acceleration: `|q'_j(m_k) a_k + q''_j(m_k) (b_k + b_{k+1})/2| ≤ amax_j` at the midpoint;
-//! * rest: `b = 0` at the path ends and at every corner;
+//! * velocity: `G_j² b ≤ vmax_j²` at both ends of every interval, with
+//!   `G_j = max(|q'_j(s_k)|, |q'_j(s_{k+1})|) ≥ |q'_j|` on the interval; `ṡ` is monotone there,
+//!   so its largest value is at an end;
+//! * acceleration: `|q'_j(s_k) a_k + q''_j b_k| ≤ amax_j` and
+//!   `|q'_j(s_{k+1}) a_k + q''_j b_{k+1}| ≤ amax_j`: `q̈_j` is affine in `s` on the interval
+//!   (`q'` and `b` are, `a_k` and `q''` constant), so its extremes are at the ends. On a
+//!   straight segment both rows are `|u_j a_k| ≤ amax_j`, written once;
+//! * centripetal cap on blends: `|q''_j| b ≤ amax_j` at both ends (what the joints would need at
+//!   `s̈ = 0`; the `profile` module's repair relies on it);
+//! * rest: `b = 0` at the path ends and at every corner that is not blended;
 //! * time: `T = Σ 2Δs_k / (√b_k + √b_{k+1})`, made convex with `c_k ≤ √b_k`
 //!   (`‖(2c_k, b_k − 1)‖ ≤ b_k + 1`) and `d_k ≥ 1/(c_k + c_{k+1})`
 //!   (`‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k`), minimising `Σ 2Δs_k d_k`.
 //!
 //! Clarabel's form is `min ½xᵀPx + qᵀx` subject to `Ax + s = b`, `s ∈ K`.
 //!
-//! Segments of very different length and limits would make the cones badly scaled (the cone
-//! `c² ≤ b` has a unit offset), so the program is posed in per-segment units: with `V`, `A`
-//! the segment's path-speed and path-acceleration limits and `L` its length,
-//! `β = min(V², A L)` (the largest reachable `ṡ²`), the solver's variables are `b̃ = b / β`,
-//! `ã = a / A`, `c̃ = c / √β` and `d̃ = √β d`, every row is divided by its bound, and the
-//! objective is normalised to order one.
+//! Pieces of very different length and limits would make the cones badly scaled (the cone
+//! `c² ≤ b` has a unit offset), so the program is posed in per-piece units: with `V`, `A` the
+//! piece's path-speed and path-acceleration limits, `L` the length of its stage (the stretch
+//! between two rests it lies on: on a polyline, its segment) and `C = min_j amax_j / |q''_j|`
+//! its centripetal cap (infinite on lines), `β = min(V², A L, C)` (the largest reachable
+//! `ṡ²`), the solver's variables are `b̃ = b / β`, `ã = a / A`, `c̃ = c / √β` and `d̃ = √β d`,
+//! every row is divided by its bound, and the objective is normalised to order one.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -72,27 +82,46 @@ impl Rows {
     }
 }
 
-/// Per-segment scales `(β, A)` of `grid` under `limits` (see the module docs).
-fn segment_scales(grid: &Grid, limits: &TimingLimits) -> Vec<(f64, f64)> {
-    let segments = grid.intervals.last().map_or(0, |iv| iv.segment + 1);
-    // (V, A, L) per segment, accumulated over its intervals.
-    let mut acc = vec![(f64::INFINITY, f64::INFINITY, 0.0); segments];
-    for iv in &grid.intervals {
+/// Per-piece scales `(β, A)` of `grid` under `limits` (see the module docs).
+fn piece_scales(grid: &Grid, limits: &TimingLimits) -> Vec<(f64, f64)> {
+    let pieces = grid.intervals.last().map_or(0, |iv| iv.piece + 1);
+    let mut at_rest = vec![false; grid.points()];
+    for &k in &grid.rest {
+        at_rest[k] = true;
+    }
+    // Stage lengths, and the stage of each piece.
+    let mut stages: Vec<f64> = Vec::new();
+    // (V, A, C, stage) per piece, accumulated over its intervals.
+    let mut acc = vec![(f64::INFINITY, f64::INFINITY, f64::INFINITY, 0); pieces];
+    for (k, iv) in grid.intervals.iter().enumerate() {
+        if k == 0 || at_rest[k] {
+            stages.push(0.0);
+        }
         let bound = |max: &[f64]| {
-            iv.dq_mid
-                .iter()
-                .zip(max)
-                .filter(|(g, _)| **g != 0.0)
-                .map(|(g, m)| m / g.abs())
+            (0..max.len())
+                .map(|j| (iv.dq_bound(j), max[j]))
+                .filter(|(g, _)| *g != 0.0)
+                .map(|(g, m)| m / g)
                 .fold(f64::INFINITY, f64::min)
         };
-        let e = &mut acc[iv.segment];
+        let cap = iv
+            .ddq
+            .iter()
+            .zip(&limits.acceleration)
+            .filter(|(h, _)| **h != 0.0)
+            .map(|(h, m)| m / h.abs())
+            .fold(f64::INFINITY, f64::min);
+        let e = &mut acc[iv.piece];
         e.0 = e.0.min(bound(&limits.velocity));
         e.1 = e.1.min(bound(&limits.acceleration));
-        e.2 += iv.ds;
+        e.2 = e.2.min(cap);
+        e.3 = stages.len() - 1;
+        if let Some(length) = stages.last_mut() {
+            *length += iv.ds;
+        }
     }
     acc.into_iter()
-        .map(|(v, a, l)| ((v * v).min(a * l), a))
+        .map(|(v, a, c, stage)| ((v * v).min(a * stages[stage]).min(c), a))
         .collect()
 }
 
@@ -100,17 +129,17 @@ fn segment_scales(grid: &Grid, limits: &TimingLimits) -> Vec<(f64, f64)> {
 pub(crate) fn solve(grid: &Grid, limits: &TimingLimits) -> Result<SocpSolution> {
     let kk = grid.intervals.len();
     let points = grid.points();
-    let scales = segment_scales(grid, limits);
+    let scales = piece_scales(grid, limits);
     // Scale of b at each grid point: that of the interval it starts (the last point: ends).
     let beta: Vec<f64> = (0..points)
-        .map(|k| scales[grid.intervals[k.min(kk - 1)].segment].0)
+        .map(|k| scales[grid.intervals[k.min(kk - 1)].piece].0)
         .collect();
     if let Some(bad) = scales
         .iter()
         .find(|(b, a)| !(b.is_finite() && *b > 0.0 && a.is_finite()))
     {
         return Err(PlannerError::TimingSolverFailed {
-            status: format!("degenerate segment scale {bad:?}"),
+            status: format!("degenerate piece scale {bad:?}"),
             iterations: 0,
         });
     }
@@ -126,7 +155,7 @@ pub(crate) fn solve(grid: &Grid, limits: &TimingLimits) -> Result<SocpSolution> 
 
     // Zero cone: dynamics b_{k+1} − b_k − 2Δs a_k = 0 (divided by β), and rest conditions.
     for (k, iv) in grid.intervals.iter().enumerate() {
-        let (beta_iv, acc) = scales[iv.segment];
+        let (beta_iv, acc) = scales[iv.piece];
         rows.push(
             &[
                 (b(k + 1), beta[k + 1] / beta_iv),
@@ -152,29 +181,40 @@ pub(crate) fn solve(grid: &Grid, limits: &TimingLimits) -> Result<SocpSolution> 
         rows.push(&[(b(k), -1.0)], 0.0);
     }
     for (k, iv) in grid.intervals.iter().enumerate() {
-        let acc = scales[iv.segment].1;
+        let acc = scales[iv.piece].1;
         for (joint, &vmax) in limits.velocity.iter().enumerate() {
-            for (point, dq) in [(k, &iv.dq_start), (k + 1, &iv.dq_end)] {
-                let g = dq[joint] / vmax;
-                if g != 0.0 {
+            let g = iv.dq_bound(joint) / vmax;
+            if g != 0.0 {
+                for point in [k, k + 1] {
                     rows.push(&[(b(point), g * g * beta[point])], 1.0);
                 }
             }
         }
         for (joint, &amax) in limits.acceleration.iter().enumerate() {
-            let (dq, ddq) = (iv.dq_mid[joint] / amax, 0.5 * iv.ddq_mid[joint] / amax);
-            if dq == 0.0 && ddq == 0.0 {
+            let (dq0, dq1) = (iv.dq_start[joint] / amax, iv.dq_end[joint] / amax);
+            if !iv.curved {
+                if dq0 == 0.0 {
+                    continue;
+                }
+                for sign in [1.0, -1.0] {
+                    rows.push(&[(a(k), sign * dq0 * acc)], 1.0);
+                }
                 continue;
             }
-            for sign in [1.0, -1.0] {
-                rows.push(
-                    &[
-                        (a(k), sign * dq * acc),
-                        (b(k), sign * ddq * beta[k]),
-                        (b(k + 1), sign * ddq * beta[k + 1]),
-                    ],
-                    1.0,
-                );
+            let h = iv.ddq[joint] / amax;
+            for (point, dq) in [(k, dq0), (k + 1, dq1)] {
+                if dq == 0.0 && h == 0.0 {
+                    continue;
+                }
+                for sign in [1.0, -1.0] {
+                    rows.push(
+                        &[(a(k), sign * dq * acc), (b(point), sign * h * beta[point])],
+                        1.0,
+                    );
+                }
+                if h != 0.0 {
+                    rows.push(&[(b(point), h.abs() * beta[point])], 1.0);
+                }
             }
         }
     }
@@ -190,7 +230,7 @@ pub(crate) fn solve(grid: &Grid, limits: &TimingLimits) -> Result<SocpSolution> 
     }
     let mut q = vec![0.0; n];
     for (k, iv) in grid.intervals.iter().enumerate() {
-        let beta_iv = scales[iv.segment].0;
+        let beta_iv = scales[iv.piece].0;
         let r = |k: usize| {
             if at_rest[k] {
                 0.0
