@@ -51,12 +51,7 @@ impl SafetyConfig {
 /// The longest safe stop of any motion within `limits`, seconds: `max_j vmax_j / amax_j` (see
 /// the module docs).
 pub fn stopping_time(limits: &TimingLimits) -> f64 {
-    limits
-        .velocity
-        .iter()
-        .zip(&limits.acceleration)
-        .map(|(v, a)| v / a)
-        .fold(0.0, f64::max)
+    limits.stopping_time()
 }
 
 /// What both re-planning loops set up alike: the safety parameters checked, the replanner over

@@ -1,8 +1,10 @@
 //! Re-planning as frames arrive: the commanded [`TimedMotion`], and the [`Replanner`] that
 //! keeps, re-plans or safely stops it on every new frame set.
 
+mod along;
 mod motion;
+mod piece;
 mod replanner;
 
-pub use motion::TimedMotion;
+pub use motion::{Ahead, Stretch, TimedMotion};
 pub use replanner::{Action, Decision, ReplanConfig, Replanner, SHORTEN_GAIN};

@@ -11,93 +11,106 @@
 //! A safe stop ([`TimedMotion::brake_at`]) follows the same piece at deceleration `A`; the
 //! segment's own profile brakes at `A` into the next waypoint, so the stop always ends on the
 //! segment: the robot never leaves the path it was validated on.
+//!
+//! A motion can also run through corner blends without resting
+//! ([`TimedMotion::along`], see the `along` module): then a safe stop may cross several pieces
+//! (always ending before the next rest, see [`TimedMotion::brake_at`]), and the validity is
+//! asked about what lies ahead piece by piece ([`TimedMotion::ahead`]), curves as curves.
 
+use std::sync::Arc;
+
+use super::piece::{Geometry, Piece};
+use crate::curve::Blend;
 use crate::error::{PlannerError, Result};
 use crate::timing::closed_form::segment_limits;
 use crate::timing::{TimingLimits, Trajectory};
+use crate::validity::MotionValidity;
 
 /// Relative margin applied to the path limits, so rounding never exceeds a joint limit.
-const MARGIN: f64 = 1e-9;
+pub(super) const MARGIN: f64 = 1e-9;
 
 /// Waypoints closer than this (joint-space norm) are merged.
 const MIN_SEGMENT: f64 = 1e-12;
-
-/// One straight piece followed with piecewise-constant path acceleration.
-#[derive(Clone, Debug, PartialEq)]
-struct Piece {
-    /// Start time, seconds.
-    t0: f64,
-    /// Start configuration.
-    from: Vec<f64>,
-    /// Unit direction in joint space.
-    dir: Vec<f64>,
-    /// Path length (joint-space norm).
-    length: f64,
-    /// Path speed at `t0`.
-    v0: f64,
-    /// Path deceleration limit of this direction (for safe stops).
-    brake: f64,
-    /// Phases `(duration, path acceleration)`.
-    phases: Vec<(f64, f64)>,
-}
-
-impl Piece {
-    fn duration(&self) -> f64 {
-        self.phases.iter().map(|p| p.0).sum()
-    }
-
-    fn t1(&self) -> f64 {
-        self.t0 + self.duration()
-    }
-
-    /// Path position and speed `tau` seconds into the piece (clamped to the piece).
-    fn path_state(&self, tau: f64) -> (f64, f64) {
-        let mut s = 0.0;
-        let mut v = self.v0;
-        let mut left = tau.max(0.0);
-        for &(d, a) in &self.phases {
-            let dt = left.min(d);
-            s += v * dt + 0.5 * a * dt * dt;
-            v = (v + a * dt).max(0.0);
-            left -= dt;
-            if left <= 0.0 {
-                break;
-            }
-        }
-        (s.clamp(0.0, self.length), v)
-    }
-
-    fn point(&self, s: f64) -> Vec<f64> {
-        self.from
-            .iter()
-            .zip(&self.dir)
-            .map(|(f, u)| f + u * s)
-            .collect()
-    }
-
-    fn end(&self) -> Vec<f64> {
-        self.point(self.length)
-    }
-
-    /// Largest path speed within the piece.
-    fn peak_speed(&self) -> f64 {
-        let mut v = self.v0;
-        let mut peak = v;
-        for &(d, a) in &self.phases {
-            v = (v + a * d).max(0.0);
-            peak = peak.max(v);
-        }
-        peak
-    }
-}
 
 /// A commanded motion in absolute time; at rest at its first configuration before it starts
 /// and at its last one after it ends.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TimedMotion {
-    start: Vec<f64>,
-    t_start: f64,
-    pieces: Vec<Piece>,
+    pub(super) start: Vec<f64>,
+    pub(super) t_start: f64,
+    pub(super) pieces: Vec<Piece>,
+}
+
+/// A stretch of the path a motion has ahead, as a validity checks it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stretch {
+    /// The straight motion from `a` to `b`.
+    Line {
+        /// Start.
+        a: Vec<f64>,
+        /// End.
+        b: Vec<f64>,
+    },
+    /// The part `u ∈ [u0, u1]` of a corner blend.
+    Curve {
+        /// The blend.
+        blend: Arc<Blend>,
+        /// Start parameter.
+        u0: f64,
+        /// End parameter.
+        u1: f64,
+    },
+}
+
+impl Stretch {
+    /// Whether `validity` certifies the stretch ([`MotionValidity::is_motion_valid`] for a
+    /// line, [`MotionValidity::is_curve_valid`] for a curve).
+    pub fn is_valid<V: MotionValidity + ?Sized>(&self, validity: &V) -> bool {
+        match self {
+            Stretch::Line { a, b } => validity.is_motion_valid(a, b),
+            Stretch::Curve { blend, u0, u1 } => validity.is_curve_valid(blend, *u0, *u1),
+        }
+    }
+
+    /// Where the stretch ends.
+    pub fn end(&self) -> Vec<f64> {
+        match self {
+            Stretch::Line { b, .. } => b.clone(),
+            Stretch::Curve { blend, u1, .. } => {
+                let mut q = vec![0.0; blend.dof()];
+                blend.point(*u1, &mut q);
+                q
+            }
+        }
+    }
+}
+
+/// One stretch of the path ahead ([`TimedMotion::ahead`]) with its timing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ahead {
+    /// When the robot enters it (the first: the time asked about).
+    pub t_enter: f64,
+    /// When it leaves it.
+    pub t_exit: f64,
+    /// Where it runs.
+    pub stretch: Stretch,
+    /// Whether the robot is at rest where it ends (a waypoint of a rest-to-rest plan, a corner
+    /// left unblended, the end).
+    pub rest_at_exit: bool,
+}
+
+impl Ahead {
+    /// Where the stretch starts.
+    pub fn stretch_start(&self) -> Vec<f64> {
+        match &self.stretch {
+            Stretch::Line { a, .. } => a.clone(),
+            Stretch::Curve { blend, u0, .. } => {
+                let mut q = vec![0.0; blend.dof()];
+                blend.point(*u0, &mut q);
+                q
+            }
+        }
+    }
 }
 
 impl TimedMotion {
@@ -163,8 +176,7 @@ impl TimedMotion {
         let t0 = self.t_end();
         self.pieces.push(Piece {
             t0,
-            from,
-            dir,
+            geometry: Geometry::Line { from, dir },
             length,
             v0: 0.0,
             brake: a,
@@ -207,16 +219,18 @@ impl TimedMotion {
         };
         let p = &self.pieces[k];
         let (s, v) = p.path_state(t - p.t0);
-        (p.point(s), p.dir.iter().map(|u| u * v).collect())
+        (p.point(s), p.tangent(s).iter().map(|u| u * v).collect())
     }
 
     /// The piece being executed at `t` (`None` before the start and after the end).
-    fn piece_at(&self, t: f64) -> Option<usize> {
+    pub(super) fn piece_at(&self, t: f64) -> Option<usize> {
         self.pieces.iter().position(|p| t >= p.t0 && t < p.t1())
     }
 
-    /// The geometric path still ahead at time `t`: the position at `t`, then every waypoint
-    /// not yet reached. A single point when the motion is over.
+    /// The points still ahead at time `t`: the position at `t`, then the end of every piece not
+    /// yet finished (every waypoint of a rest-to-rest plan). A single point when the motion is
+    /// over. Through blends these are not joined by straight motions: check what lies ahead
+    /// with [`ahead`](Self::ahead).
     pub fn path_from(&self, t: f64) -> Vec<Vec<f64>> {
         self.rests_from(t).into_iter().map(|(_, q)| q).collect()
     }
@@ -228,6 +242,61 @@ impl TimedMotion {
             if p.t1() > t {
                 out.push((p.t1(), p.end()));
             }
+        }
+        out
+    }
+
+    /// The path ahead at time `t`, piece by piece: the piece running at `t` from the robot's
+    /// position then, and every later piece. Empty when the motion is over (or has not
+    /// started and has no pieces).
+    pub fn ahead(&self, t: f64) -> Vec<Ahead> {
+        let mut out = Vec::new();
+        for (k, p) in self.pieces.iter().enumerate() {
+            let t1 = p.t1();
+            if t1 <= t {
+                continue;
+            }
+            let s = if t > p.t0 {
+                p.path_state(t - p.t0).0
+            } else {
+                0.0
+            };
+            let stretch = match &p.geometry {
+                Geometry::Line { .. } => Stretch::Line {
+                    a: p.point(s),
+                    b: p.end(),
+                },
+                Geometry::Curve { blend, s0 } => {
+                    let u = |x: f64| ((s0 + x) / blend.length()).clamp(0.0, 1.0);
+                    Stretch::Curve {
+                        blend: Arc::clone(blend),
+                        u0: u(s),
+                        u1: u(p.length),
+                    }
+                }
+            };
+            let rest_at_exit = self.pieces.get(k + 1).is_none_or(|n| n.v0 <= 0.0);
+            out.push(Ahead {
+                t_enter: p.t0.max(t),
+                t_exit: t1,
+                stretch,
+                rest_at_exit,
+            });
+        }
+        out
+    }
+
+    /// Per joint, the total variation of the commanded configuration over `[t0, t1]`, exact up
+    /// to rounding (a joint that turns on a blend counts both ways).
+    pub fn joint_variation(&self, t0: f64, t1: f64) -> Vec<f64> {
+        let mut out = vec![0.0; self.start.len()];
+        for p in &self.pieces {
+            let (a, b) = (t0.max(p.t0), t1.min(p.t1()));
+            if b <= a {
+                continue;
+            }
+            let (sa, sb) = (p.path_state(a - p.t0).0, p.path_state(b - p.t0).0);
+            p.add_variation(sa, sb, &mut out);
         }
         out
     }
@@ -263,9 +332,13 @@ impl TimedMotion {
         out
     }
 
-    /// The motion as commanded until `t`, then a safe stop: the piece running at `t` is
-    /// followed at its full deceleration until rest. Unchanged if the robot is at rest at `t`
-    /// or reaches a waypoint exactly then.
+    /// The motion as commanded until `t`, then a safe stop: the path is followed at each
+    /// piece's full deceleration until rest. On a rest-to-rest plan the stop ends on the piece
+    /// running at `t` (its own profile brakes at the same rate into the next waypoint); through
+    /// blends it may cross several pieces, and ends no later than the next rest: the stop's
+    /// speed is at most the profile's wherever both are (it brakes at least as hard on every
+    /// piece), so it never passes a place where the profile is at rest. Unchanged if the robot
+    /// is at rest at `t` or reaches a rest exactly then.
     pub fn brake_at(&self, t: f64) -> TimedMotion {
         let Some(k) = self.piece_at(t) else {
             // At rest (before the start, between pieces, or after the end).
@@ -277,21 +350,44 @@ impl TimedMotion {
         if v <= 0.0 {
             return out;
         }
-        let stop = v / p.brake;
-        // Braking at A from the profile stops no later than the segment's own profile does.
-        let length = (v * stop - 0.5 * p.brake * stop * stop)
-            .min(p.length - s)
-            .max(0.0);
-        out.pieces.push(Piece {
-            t0: t,
-            from: p.point(s),
-            dir: p.dir.clone(),
-            length,
-            v0: v,
-            brake: p.brake,
-            phases: vec![(stop, -p.brake)],
-        });
-        out
+        let (mut v, mut t_now, mut idx) = (v, t, k);
+        let mut geometry = p.continued_from(s);
+        let mut room = p.length - s;
+        loop {
+            let piece = &self.pieces[idx];
+            let brake = piece.brake;
+            let stop = v / brake;
+            let last = self.pieces.get(idx + 1).is_none_or(|n| n.v0 <= 0.0);
+            let stop_length = v * stop - 0.5 * brake * stop * stop;
+            if last || stop_length <= room {
+                // Braking at this rate stops no later than the profile does.
+                out.pieces.push(Piece {
+                    t0: t_now,
+                    geometry,
+                    length: stop_length.min(room).max(0.0),
+                    v0: v,
+                    brake,
+                    phases: vec![(stop, -brake)],
+                });
+                return out;
+            }
+            // Through the rest of this piece, then on along the next one.
+            let v_exit = (v * v - 2.0 * brake * room).max(0.0).sqrt();
+            let dt = (v - v_exit) / brake;
+            out.pieces.push(Piece {
+                t0: t_now,
+                geometry,
+                length: room,
+                v0: v,
+                brake,
+                phases: vec![(dt, -brake)],
+            });
+            t_now += dt;
+            v = v_exit;
+            idx += 1;
+            geometry = self.pieces[idx].continued_from(0.0);
+            room = self.pieces[idx].length;
+        }
     }
 
     /// The motion as commanded until it comes to rest at the waypoint reached at time `t_rest`
@@ -333,14 +429,39 @@ impl TimedMotion {
         Ok(self)
     }
 
-    /// Longest time a safe stop can take when it is commanded anywhere in `[t0, t1]`: the
-    /// peak path speed over the pieces running then divided by their deceleration.
+    /// Longest time a safe stop can take when it is commanded anywhere in `[t0, t1]`. A stop
+    /// commanded on piece p brakes at each piece's deceleration `A_q` and enters the later
+    /// pieces at speeds `e_q`; its duration is `Σ_q (e_q − e_{q+1})/A_q = e_p/A_p + Σ_{q>p}
+    /// e_q·(1/A_q − 1/A_{q−1})`. With `e_p` at most p's peak speed, and each later `e_q` at most
+    /// the profile's speed there (the stop is never faster than the profile) and at most what
+    /// is left after braking through the piece before (`√(e_{q−1}² − 2·A_{q−1}·L_{q−1})`), every
+    /// term is bounded; on a rest-to-rest plan the bound is the peak speed over the deceleration.
     pub fn stopping_time_within(&self, t0: f64, t1: f64) -> f64 {
-        self.pieces
-            .iter()
-            .filter(|p| p.t1() > t0 && p.t0 < t1)
-            .map(|p| p.peak_speed() / p.brake)
+        (0..self.pieces.len())
+            .filter(|&k| self.pieces[k].t1() > t0 && self.pieces[k].t0 < t1)
+            .map(|k| self.stop_bound(k))
             .fold(0.0, f64::max)
+    }
+
+    /// The bound of [`stopping_time_within`](Self::stopping_time_within) for a stop commanded
+    /// on piece `k`.
+    pub(super) fn stop_bound(&self, k: usize) -> f64 {
+        let p = &self.pieces[k];
+        let peak = p.peak_speed();
+        let mut bound = peak / p.brake;
+        let (mut prev, mut entry) = (p.brake, peak);
+        for q in &self.pieces[k + 1..] {
+            // The speed the stop can still have entering q (braking from anywhere on p, so
+            // possibly from its very end).
+            entry = entry.min(q.v0);
+            if entry <= 0.0 {
+                break;
+            }
+            bound += entry * (1.0 / q.brake - 1.0 / prev).max(0.0);
+            prev = q.brake;
+            entry = (entry * entry - 2.0 * q.brake * q.length).max(0.0).sqrt();
+        }
+        bound
     }
 
     /// How long the robot is at rest within `[t0, t1]`, seconds: the time no piece runs
@@ -379,4 +500,4 @@ impl TimedMotion {
 
 #[cfg(test)]
 #[path = "motion_tests.rs"]
-mod tests;
+pub(super) mod tests;

@@ -18,7 +18,7 @@ fn path() -> Vec<Vec<f64>> {
 }
 
 /// Largest |q̇_j| / vmax_j and |q̈_j| / amax_j over a fine sampling (finite differences for q̈).
-fn usage(m: &TimedMotion, l: &TimingLimits, t0: f64, t1: f64) -> (f64, f64) {
+pub(crate) fn usage(m: &TimedMotion, l: &TimingLimits, t0: f64, t1: f64) -> (f64, f64) {
     let dt = 1e-4;
     let (mut v, mut a) = (0.0_f64, 0.0_f64);
     let mut t = t0;

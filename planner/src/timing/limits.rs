@@ -31,6 +31,18 @@ impl TimingLimits {
         Self::new(vec![velocity; dof], vec![acceleration; dof])
     }
 
+    /// The longest a safe stop along a straight segment takes from any speed within these
+    /// limits, seconds: `max_j velocity[j] / acceleration[j]` (a segment's path limits
+    /// `V = min_j vmax_j/|u_j|` and `A = min_j amax_j/|u_j|` give `V/A ≤ vmax_i/amax_i` for the
+    /// joint `i` that sets `A`). Motions through blends are timed to keep every stop within it.
+    pub fn stopping_time(&self) -> f64 {
+        self.velocity
+            .iter()
+            .zip(&self.acceleration)
+            .map(|(v, a)| v / a)
+            .fold(0.0, f64::max)
+    }
+
     /// Number of joints the limits are given for.
     pub fn dof(&self) -> usize {
         self.velocity.len()

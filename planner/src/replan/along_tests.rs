@@ -1,0 +1,213 @@
+//! Tests of [`TimedMotion::along`]: limits by finite differences, continuity through blends,
+//! safe stops along several pieces within the stopping time, the path ahead piece by piece.
+
+use super::super::motion::tests::usage;
+use super::*;
+use crate::blend::blend_path;
+use crate::replan::Stretch;
+use crate::{DiscreteMotion, FnValidity, JointSpace};
+
+/// Non-uniform ratios `vmax/amax` (0.5 and 0.67 s): lines mostly have room below the
+/// stopping time.
+fn limits() -> TimingLimits {
+    TimingLimits::new(vec![1.0, 2.0], vec![2.0, 3.0]).unwrap()
+}
+
+fn zigzag() -> Vec<Vec<f64>> {
+    vec![
+        vec![0.0, 0.0],
+        vec![1.0, 0.5],
+        vec![1.6, -0.4],
+        vec![2.6, 0.3],
+        vec![1.5, 1.2],
+    ]
+}
+
+/// Gentle turns (16–55°), as shortcut paths mostly have.
+fn gentle() -> Vec<Vec<f64>> {
+    vec![
+        vec![0.0, 0.0],
+        vec![1.0, 0.3],
+        vec![2.0, 0.2],
+        vec![2.8, 0.9],
+        vec![3.5, 1.0],
+    ]
+}
+
+fn blended(path: &[Vec<f64>], tolerance: f64) -> BlendedPath {
+    let space = JointSpace::uniform(2, -10.0, 10.0).unwrap();
+    let free = DiscreteMotion::new(space, FnValidity(|_: &[f64]| true), 0.01).unwrap();
+    blend_path(path, tolerance, &free).unwrap()
+}
+
+fn along(path: &BlendedPath, l: &TimingLimits) -> TimedMotion {
+    TimedMotion::along(path, l, 1.0, l.stopping_time())
+        .unwrap()
+        .expect("the budget can be kept")
+}
+
+#[test]
+fn without_blends_it_is_the_rest_to_rest_motion() {
+    let l = limits();
+    let m = along(&blended(&zigzag(), 0.0), &l);
+    let r = TimedMotion::rest_to_rest(&zigzag(), &l, 1.0).unwrap();
+    assert!(
+        (m.t_end() - r.t_end()).abs() < 1e-9,
+        "{} {}",
+        m.t_end(),
+        r.t_end()
+    );
+    let mut t = 1.0;
+    while t < r.t_end() {
+        let (a, b) = (m.state(t), r.state(t));
+        assert!(
+            a.0.iter().zip(&b.0).all(|(x, y)| (x - y).abs() < 1e-9),
+            "{t}"
+        );
+        t += 0.0137;
+    }
+}
+
+#[test]
+fn through_blends_it_is_faster_within_the_limits_and_never_rests_at_a_corner() {
+    let l = limits();
+    let path = blended(&gentle(), 0.2);
+    assert_eq!(path.blends(), 3);
+    let m = along(&path, &l);
+    let r = TimedMotion::rest_to_rest(&gentle(), &l, 1.0).unwrap();
+    let ratio = (m.t_end() - 1.0) / (r.t_end() - 1.0);
+    // 0.773 here; the zig-zag's right-angled turns gain 7 % at most (0.93 at 0.2 rad).
+    assert!(ratio < 0.8, "blended / rest-to-rest = {ratio}");
+    let (v, a) = usage(&m, &l, 0.9, m.t_end() + 0.1);
+    assert!(v <= 1.0 + 1e-9, "velocity use {v}");
+    assert!(a <= 1.0 + 1e-6, "acceleration use {a}");
+    // Moving at every instant between start and end, velocity continuous.
+    let dt = 1e-4;
+    let mut prev = m.state(1.0 + dt).1;
+    let mut t = 1.0 + 2.0 * dt;
+    while t < m.t_end() - dt {
+        let qd = m.state(t).1;
+        let speed: f64 = qd.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!(speed > 0.0, "at rest at {t}");
+        let jump: f64 = qd
+            .iter()
+            .zip(&prev)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            jump <= 3.0 * dt * (1.0 + 1e-6),
+            "velocity jumps by {jump} at {t}"
+        );
+        prev = qd;
+        t += dt;
+    }
+    assert_eq!(m.state(0.5).0, gentle()[0]);
+    let end = m.end();
+    assert!(
+        end.iter()
+            .zip(&gentle()[4])
+            .all(|(a, b)| (a - b).abs() < 1e-12)
+    );
+}
+
+#[test]
+fn a_stop_follows_the_path_over_pieces_and_ends_within_the_stopping_time() {
+    let uniform = TimingLimits::new(vec![1.0, 1.0], vec![2.0, 2.0]).unwrap();
+    for (l, p) in [
+        (limits(), zigzag()),
+        (uniform.clone(), zigzag()),
+        (uniform, gentle()),
+    ] {
+        let path = blended(&p, 0.2);
+        let m = along(&path, &l);
+        let budget = l.stopping_time();
+        let mut crossed = 0;
+        let mut t = 1.01;
+        while t < m.t_end() {
+            let stop = m.brake_at(t);
+            assert_eq!(stop.state(t).0, m.state(t).0);
+            assert_eq!(stop.state(0.5 * (1.0 + t)), m.state(0.5 * (1.0 + t)));
+            let (v, a) = usage(&stop, &l, t - 0.01, stop.t_end() + 0.01);
+            assert!(v <= 1.0 + 1e-9 && a <= 1.0 + 1e-6, "t={t}: {v} {a}");
+            let took = stop.t_end() - t;
+            assert!(
+                took <= budget + 1e-9,
+                "t={t}: a stop of {took} s > {budget}"
+            );
+            assert!(m.stopping_time_within(t, t) >= took - 1e-9);
+            // Every state of the stop is a state of the path: its joint travel from t is
+            // the path's up to the same place.
+            let ahead = m.ahead(t);
+            let stops_on = stop.ahead(t).len();
+            crossed += usize::from(stops_on > 1);
+            let rest = ahead.iter().position(|a| a.rest_at_exit).unwrap();
+            assert!(
+                stop.t_end() <= ahead[rest].t_exit + 1e-9,
+                "t={t}: past the next rest"
+            );
+            for s in stop.ahead(t) {
+                let on_path = ahead.iter().any(|a| match (&a.stretch, &s.stretch) {
+                    (Stretch::Curve { blend: b1, .. }, Stretch::Curve { blend: b2, .. }) => {
+                        b1 == b2
+                    }
+                    (Stretch::Line { a: a1, b: b1 }, Stretch::Line { a: a2, b: b2 }) => {
+                        let d = |x: &[f64], y: &[f64]| {
+                            x.iter()
+                                .zip(y)
+                                .map(|(p, q)| (p - q).powi(2))
+                                .sum::<f64>()
+                                .sqrt()
+                        };
+                        let (l1, l2) = (d(a1, b1), d(a1, a2) + d(a2, b2) + d(b2, b1));
+                        (l2 - l1).abs() < 1e-9
+                    }
+                    _ => false,
+                });
+                assert!(on_path, "t={t}: the stop leaves the path: {s:?}");
+            }
+            t += 0.0137;
+        }
+        assert!(crossed > 0, "no stop crossed a junction");
+    }
+}
+
+#[test]
+fn the_path_ahead_joins_up_and_its_variation_is_the_travel() {
+    let l = limits();
+    let m = along(&blended(&zigzag(), 0.15), &l);
+    let ahead = m.ahead(1.3);
+    assert_eq!(ahead[0].t_enter, 1.3);
+    assert_eq!(ahead[0].stretch.end(), ahead[1].stretch_start());
+    for w in ahead.windows(2) {
+        let (a, b) = (w[0].stretch.end(), w[1].stretch_start());
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-12),
+            "{a:?} {b:?}"
+        );
+        assert_eq!(w[0].t_exit, w[1].t_enter);
+        assert!(!w[0].rest_at_exit);
+    }
+    assert!(ahead.last().unwrap().rest_at_exit);
+    assert!(m.ahead(m.t_end() + 1.0).is_empty());
+    // Joint variation against a fine sampling.
+    let (t0, t1) = (1.2, m.t_end() - 0.3);
+    let tv = m.joint_variation(t0, t1);
+    let n = 200_000;
+    let mut sampled = [0.0; 2];
+    let mut prev = m.state(t0).0;
+    for i in 1..=n {
+        let q = m.state(t0 + (t1 - t0) * i as f64 / n as f64).0;
+        for j in 0..2 {
+            sampled[j] += (q[j] - prev[j]).abs();
+        }
+        prev = q;
+    }
+    for j in 0..2 {
+        assert!(
+            (tv[j] - sampled[j]).abs() < 1e-6,
+            "{} vs {}",
+            tv[j],
+            sampled[j]
+        );
+    }
+}
