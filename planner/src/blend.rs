@@ -28,10 +28,9 @@
 //!
 //! **What is certified.** Every blend was accepted by `is_curve_valid` exactly as it is stored
 //! (and executed). The lines are sub-segments of the polyline's segments, which the planner
-//! already certified with `is_motion_valid`, so they need no new check. The one exception is a
-//! merged line: it replaces two segments that meet at an angle below [`MIN_TURN`], so it
-//! differs from them by less than `min(tolerance, 1e-9·L)` for a segment length `L`, far below
-//! any checker's resolution or margin.
+//! already certified with `is_motion_valid`, so they need no new check — except a merged line,
+//! which replaces segments that meet at an angle below [`MIN_TURN`] and is not one of them: it
+//! is checked with `is_motion_valid` itself, and where refused its waypoints are kept (rests).
 //!
 //! Consecutive pieces join exactly (bit for bit): a line starts and ends where its neighbours
 //! do, and a blend that meets the previous blend half way along a segment starts exactly where
@@ -178,7 +177,7 @@ pub enum RestReason {
     /// The validity refused the blend and both smaller ones.
     Refused,
     /// No blend can be built: the corner is too straight to round yet could not be merged
-    /// within the tolerance.
+    /// (beyond the tolerance, or the validity refused the merged line).
     Degenerate,
 }
 
@@ -220,7 +219,7 @@ impl BlendedPath {
     ///
     /// As [`blend_path`].
     pub fn polyline(path: &[Vec<f64>]) -> Result<Self> {
-        build(path, 0.0, |_| false)
+        build(path, 0.0, |_| false, |_, _| false)
     }
 
     /// The pieces, in path order.
@@ -290,16 +289,20 @@ pub fn blend_path<V: MotionValidity + ?Sized>(
     tolerance: f64,
     validity: &V,
 ) -> Result<BlendedPath> {
-    build(path, tolerance, |blend| {
-        validity.is_curve_valid(blend, 0.0, 1.0)
-    })
+    build(
+        path,
+        tolerance,
+        |blend| validity.is_curve_valid(blend, 0.0, 1.0),
+        |a, b| validity.is_motion_valid(a, b),
+    )
 }
 
-/// [`blend_path`] with the validity as a predicate on whole blends.
+/// [`blend_path`] with the validity as predicates on whole blends and on merged lines.
 fn build(
     path: &[Vec<f64>],
     tolerance: f64,
     accept: impl Fn(&Blend) -> bool,
+    accept_line: impl Fn(&[f64], &[f64]) -> bool,
 ) -> Result<BlendedPath> {
     if !(tolerance.is_finite() && tolerance >= 0.0) {
         return Err(PlannerError::InvalidParameter {
@@ -315,11 +318,25 @@ fn build(
     let poly = Polyline::new(path, first.len())?;
     let points = poly.waypoints.len();
     let mut corners = vec![Corner::Rest(RestReason::NoTolerance); points.saturating_sub(2)];
-    let kept = if tolerance > 0.0 {
+    let merged = if tolerance > 0.0 {
         merge_collinear(&poly, tolerance, &mut corners)
     } else {
         (0..points).collect()
     };
+    // A merged line replaces segments the planner certified, not itself: it is certified
+    // here, and where it is refused its waypoints stay (as rests: too straight to round).
+    let mut kept = Vec::with_capacity(merged.len());
+    for pair in merged.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        kept.push(a);
+        if b > a + 1 && !accept_line(&poly.waypoints[a], &poly.waypoints[b]) {
+            for m in a + 1..b {
+                kept.push(m);
+                corners[m - 1] = Corner::Rest(RestReason::Degenerate);
+            }
+        }
+    }
+    kept.extend(merged.last());
     // Segments between kept waypoints: the polyline's own where nothing was merged.
     let segment = |i: usize| -> (Vec<f64>, f64) {
         let (a, b) = (kept[i], kept[i + 1]);

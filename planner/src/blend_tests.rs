@@ -24,22 +24,33 @@ fn merging_stops_where_dropped_waypoints_leave_the_tolerance() {
         vec![3.0, 0.0],
     ];
     let always = |_: &Blend| true;
-    let loose = build(&path, 1e-3, always).unwrap();
+    let loose = build(&path, 1e-3, always, |_, _| true).unwrap();
     assert_eq!(loose.corners(), &[Corner::Merged, Corner::Merged]);
     assert_eq!(loose.pieces().len(), 1);
     assert_eq!(loose.pieces()[0].start(), &path[0][..]);
     assert_eq!(loose.pieces()[0].end(), &path[3][..]);
     // Within 2e-10 waypoint 1 cannot be dropped, and no blend can round a turn that small;
     // waypoint 2 is then 1.5e-10 off the line from waypoint 1 to 3, and merged.
-    let tight = build(&path, 2e-10, always).unwrap();
+    let tight = build(&path, 2e-10, always, |_, _| true).unwrap();
     assert_eq!(
         tight.corners(),
         &[Corner::Rest(RestReason::Degenerate), Corner::Merged]
     );
     assert_eq!(tight.pieces().len(), 2);
     assert!(tight.rests_at(1));
+    // A merged line the validity refuses is not taken: its waypoints stay, as rests.
+    let refused = build(&path, 1e-3, always, |_, _| false).unwrap();
+    assert_eq!(
+        refused.corners(),
+        &[
+            Corner::Rest(RestReason::Degenerate),
+            Corner::Rest(RestReason::Degenerate)
+        ]
+    );
+    assert_eq!(refused.pieces().len(), 3);
+    assert!(refused.rests_at(1) && refused.rests_at(2));
     // Tolerance 0 merges nothing: today's polyline.
-    let zero = build(&path, 0.0, always).unwrap();
+    let zero = build(&path, 0.0, always, |_, _| true).unwrap();
     assert_eq!(zero.pieces().len(), 3);
 }
 
@@ -50,7 +61,7 @@ fn blends_meeting_half_way_join_exactly_and_refusals_halve_the_cut() {
     let path: Vec<Vec<f64>> = (0..6)
         .map(|i| vec![((i + 1) / 2) as f64, (i / 2) as f64])
         .collect();
-    let p = build(&path, 10.0, |_| true).unwrap();
+    let p = build(&path, 10.0, |_| true, |_, _| true).unwrap();
     assert_eq!(p.blends(), 4);
     assert_eq!(p.pieces().len(), 6, "line, 4 blends, line");
     for pair in p.pieces().windows(2) {
@@ -58,10 +69,15 @@ fn blends_meeting_half_way_join_exactly_and_refusals_halve_the_cut() {
     }
     // Refuse the two largest tries at each corner: the third, a quarter of the first, is kept.
     let calls = Cell::new(0);
-    let p = build(&path, 10.0, |_| {
-        calls.set(calls.get() + 1);
-        calls.get() % 3 == 0
-    })
+    let p = build(
+        &path,
+        10.0,
+        |_| {
+            calls.set(calls.get() + 1);
+            calls.get() % 3 == 0
+        },
+        |_, _| true,
+    )
     .unwrap();
     for c in p.corners() {
         assert_eq!(
@@ -74,7 +90,7 @@ fn blends_meeting_half_way_join_exactly_and_refusals_halve_the_cut() {
     }
     assert_eq!(calls.get(), 12);
     // Refuse every try: rest everywhere, exactly the polyline.
-    let p = build(&path, 10.0, |_| false).unwrap();
+    let p = build(&path, 10.0, |_| false, |_, _| true).unwrap();
     assert!(
         p.corners()
             .iter()
