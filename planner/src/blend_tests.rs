@@ -47,8 +47,8 @@ fn merging_stops_where_dropped_waypoints_leave_the_tolerance() {
 fn blends_meeting_half_way_join_exactly_and_refusals_halve_the_cut() {
     // A staircase of unit steps with a tolerance large enough for every blend to take half of
     // each segment: neighbouring blends meet with no line between them.
-    let path: Vec<Vec<f64>> = (0..6)
-        .map(|i| vec![((i + 1) / 2) as f64, (i / 2) as f64])
+    let path: Vec<Vec<f64>> = (0..6_usize)
+        .map(|i| vec![i.div_ceil(2) as f64, (i / 2) as f64])
         .collect();
     let p = build(&path, 10.0, |_| true).unwrap();
     assert_eq!(p.blends(), 4);
