@@ -24,7 +24,8 @@
 //!
 //! Corners that turn by less than [`MIN_TURN`] are **merged** (when `tolerance > 0`): the
 //! waypoint is dropped and its two segments become one line, provided every dropped waypoint
-//! stays within `tolerance` of that line.
+//! stays within `tolerance` of that line. (A blend at the end of a merged line is then within
+//! `tolerance` of that line, which is itself within `min(tolerance, 1e-9·L)` of the polyline.)
 //!
 //! **What is certified.** Every blend was accepted by `is_curve_valid` exactly as it is stored
 //! (and executed). The lines are sub-segments of the polyline's segments, which the planner

@@ -392,15 +392,32 @@ fn blending_is_faster_than_resting_at_every_waypoint() {
 
 #[test]
 fn refused_blends_fall_back_to_rest() {
-    // Corner (1, 1) between (0, 0) and (2, 0). The wedge below it, |q0 − 1| < (1 − q1)/2 for
-    // q1 < 0.999, holds every blend's midpoint but no point of the polyline.
-    let space = JointSpace::uniform(2, -10.0, 10.0).unwrap();
-    let wedge = |q: &[f64]| !(q[1] < 0.999 && (q[0] - 1.0).abs() < 0.5 * (1.0 - q[1]));
-    let validity = DiscreteMotion::new(space.clone(), FnValidity(wedge), 0.001).unwrap();
-    let path = vec![vec![0.0, 0.0], vec![1.0, 1.0], vec![2.0, 0.0]];
     use argus_planner::MotionValidity;
+    // Corner (1, 1) between (0, 0) and (2, 0), tolerance 0.1: blend_path tries the cuts d,
+    // d/2 and d/4. A small disc on each of those curves (at u = 0.3) blocks the curve's
+    // interior, but none of the chords between the curves' ends, nor the polyline.
+    let path = vec![vec![0.0, 0.0], vec![1.0, 1.0], vec![2.0, 0.0]];
+    let d = 2.0 * 0.1 / 45f64.to_radians().sin();
+    let tries: Vec<Blend> = (0..3)
+        .map(|i| Blend::corner(&path[0], &path[1], &path[2], d / f64::from(1 << i)).unwrap())
+        .collect();
+    let discs: Vec<(Vec<f64>, f64)> = tries
+        .iter()
+        .map(|b| (blend_at(b, 0.3), 0.03 * b.cut() / 2f64.sqrt()))
+        .collect();
+    let blocked = move |q: &[f64]| discs.iter().any(|(c, r)| dist(q, c) < *r);
+    let space = JointSpace::uniform(2, -10.0, 10.0).unwrap();
+    let validity =
+        DiscreteMotion::new(space.clone(), FnValidity(|q: &[f64]| !blocked(q)), 5e-4).unwrap();
     assert!(validity.is_motion_valid(&path[0], &path[1]));
     assert!(validity.is_motion_valid(&path[1], &path[2]));
+    for blend in &tries {
+        assert!(
+            validity.is_motion_valid(blend.start(), blend.end()),
+            "chord"
+        );
+        assert!(!validity.is_curve_valid(blend, 0.0, 1.0), "curve");
+    }
     let blended = blend_path(&path, 0.1, &validity).unwrap();
     assert_eq!(blended.corners(), &[Corner::Rest(RestReason::Refused)]);
     assert_eq!(blended.blends(), 0);

@@ -69,9 +69,12 @@ pub struct TimingOptions {
     /// Output sample rate in Hz (finite, positive). Default 125 Hz.
     pub rate_hz: f64,
     /// Number of path-parameter grid intervals per straight segment (at least 2). Default 100.
+    /// On a blended path ([`time_optimal_blended`](super::time_optimal_blended)) every line gets
+    /// this many and every blend a quarter as many (at least 2).
     ///
     /// Grid points are spaced as Chebyshev–Lobatto points `s_m = L sin²(π m / 2N)`, finer near
-    /// the segment ends where the path speed leaves and returns to rest. The discretised problem
+    /// the segment ends where the path speed leaves and returns to rest (uniformly on blends
+    /// and on lines between two blends). The discretised problem
     /// is exact for the piecewise-constant path acceleration it represents, so a finer grid only
     /// recovers the time lost where the optimal profile switches between accelerating, coasting
     /// and braking inside a grid interval (a fraction of that interval's time per switch).
