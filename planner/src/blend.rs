@@ -24,15 +24,17 @@
 //!
 //! Corners that turn by less than [`MIN_TURN`] are **merged** (when `tolerance > 0`): the
 //! waypoint is dropped and its two segments become one line, provided every dropped waypoint
-//! stays within `tolerance` of that line. (A blend at the end of a merged line is then within
-//! `tolerance` of that line, which is itself within `min(tolerance, 1e-9·L)` of the polyline.)
+//! stays within `tolerance` of that line. (A blend at the end of a merged line is within
+//! `tolerance` of that line, so near merged waypoints the blended path may be up to twice the
+//! tolerance from the polyline in principle; in practice a merged line is about `1e-9·L` from
+//! it, for a segment length `L`.)
 //!
 //! **What is certified.** Every blend was accepted by `is_curve_valid` exactly as it is stored
 //! (and executed). The lines are sub-segments of the polyline's segments, which the planner
 //! already certified with `is_motion_valid`, so they need no new check. The one exception is a
-//! merged line: it replaces two segments that meet at an angle below [`MIN_TURN`], so it
-//! differs from them by less than `min(tolerance, 1e-9·L)` for a segment length `L`, far below
-//! any checker's resolution or margin.
+//! merged line: it replaces segments that meet at angles below [`MIN_TURN`], and it is checked
+//! to pass within `tolerance` of the dropped waypoints; one merged corner puts it about
+//! `1e-9·L` from the certified segments, far below any checker's resolution or margin.
 //!
 //! Consecutive pieces join exactly (bit for bit): a line starts and ends where its neighbours
 //! do, and a blend that meets the previous blend half way along a segment starts exactly where
