@@ -24,7 +24,10 @@
 //!
 //! Corners that turn by less than [`MIN_TURN`] are **merged** (when `tolerance > 0`): the
 //! waypoint is dropped and its two segments become one line, provided every dropped waypoint
-//! stays within `tolerance` of that line.
+//! stays within `tolerance` of that line. (A blend at the end of a merged line is within
+//! `tolerance` of that line, so near merged waypoints the blended path may be up to twice the
+//! tolerance from the polyline in principle; in practice a merged line is about `1e-9·L` from
+//! it, for a segment length `L`.)
 //!
 //! **What is certified.** Every blend was accepted by `is_curve_valid` exactly as it is stored
 //! (and executed). The lines are sub-segments of the polyline's segments, which the planner
