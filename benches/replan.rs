@@ -16,7 +16,7 @@ use std::time::Duration;
 use argus_cell::{ImageReplanner, ReplanTask, SafetyConfig};
 use argus_checker::{HealthConfig, LiveFrame};
 use argus_planner::replan::{Action, ReplanConfig};
-use argus_planner::{MotionValidity, PlannerKind, TimingLimits};
+use argus_planner::{PlannerKind, TimingLimits};
 use argus_scenarios::LoadedScenario;
 use argus_scenarios::load::{BACKGROUND, obstacle_objects, robot_object, static_objects};
 use argus_scenarios::render::{add_noise, render_view};
@@ -138,12 +138,8 @@ fn replanning(c: &mut Criterion) {
         b.iter(|| {
             instant += 1;
             let t = (instant as f64 * 0.001_37) % motion.t_end().max(1e-3);
-            let remaining = motion.path_from(t);
-            black_box(
-                remaining
-                    .windows(2)
-                    .all(|w| validity.is_motion_valid(&w[0], &w[1])),
-            )
+            let ahead = motion.ahead(t);
+            black_box(ahead.iter().all(|a| a.stretch.is_valid(&validity)))
         })
     });
     g.bench_function(

@@ -38,7 +38,8 @@ const SLACK: f64 = 1e-12;
 impl Blend {
     /// The blend of the corner at `w` between `prev → w` and `w → next`, leaving each segment
     /// `d` from the corner. `None` when the lengths differ, a value is not finite, `d` is not
-    /// positive or exceeds either segment's length, or the corner turns by less than 1e-9 rad
+    /// positive or exceeds either segment's length, `d` is so small that the curvature is not
+    /// representable, or the corner turns by less than 1e-9 rad
     /// (the segments are collinear: there is no corner to round; see [`MIN_TURN`]).
     pub fn corner(prev: &[f64], w: &[f64], next: &[f64], d: f64) -> Option<Self> {
         if prev.len() != w.len() || next.len() != w.len() || w.is_empty() {
@@ -66,12 +67,16 @@ impl Blend {
             .zip(w)
             .map(|(n, w)| w + d * (n - w) / l_out)
             .collect();
-        Some(Self {
+        let blend = Self {
             p0,
             w: w.to_vec(),
             p2,
             d,
-        })
+        };
+        // So small a cut that the curvature is not representable: nothing to round with.
+        let mut h = vec![0.0; blend.dof()];
+        blend.curvature(&mut h);
+        h.iter().all(|x| x.is_finite()).then_some(blend)
     }
 
     /// `self` with its start moved to `p0`, which must be the end of the previous piece and

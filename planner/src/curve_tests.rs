@@ -133,6 +133,11 @@ fn straight_or_degenerate_corners_are_refused() {
     );
     assert!(Blend::corner(&a, &w, &[1.0, 1.0], 0.0).is_none(), "no cut");
     assert!(
+        Blend::corner(&a, &w, &[1.0, 1.0], 1e-300).is_none(),
+        "a cut whose curvature overflows"
+    );
+    assert!(Blend::corner(&a, &w, &[1.0, 1.0], 1e-100).is_some());
+    assert!(
         Blend::corner(&a, &w, &[1.0, 1.0], 1.5).is_none(),
         "longer than a segment"
     );

@@ -1,7 +1,7 @@
 //! The replanner in a 2-D world with a moving disc: kept, re-planned, stopped, resumed,
 //! arrived; the executed motion never touches the disc; same seed, same decisions.
 
-use argus_planner::replan::{Action, ReplanConfig, Replanner, TimedMotion};
+use argus_planner::replan::{Action, ReplanConfig, Replanner, Stretch, TimedMotion};
 use argus_planner::{
     DiscreteMotion, FnValidity, JointSpace, MotionValidity, PlannerKind, StateValidity,
     TimingLimits,
@@ -12,6 +12,7 @@ const LATENCY: f64 = 0.05;
 const BODY: f64 = 0.05;
 
 /// A disc obstacle moving along `track` (time → centre), radius `r`.
+#[derive(Clone)]
 struct Disc {
     r: f64,
     track: fn(f64) -> [f64; 2],
@@ -39,6 +40,13 @@ fn limits() -> TimingLimits {
     TimingLimits::new(vec![0.5, 0.5], vec![2.0, 2.0]).unwrap()
 }
 
+/// Joint 1 faster for its acceleration (`vmax/amax` 0.25 s and 0.4 s): a stop along joint 0
+/// leaves room within the stopping time for a corner's gentler braking. With equal ratios a
+/// line's stop takes the whole stopping time, and blending never arrives sooner.
+fn mixed_limits() -> TimingLimits {
+    TimingLimits::new(vec![0.5, 0.8], vec![2.0, 2.0]).unwrap()
+}
+
 struct Run {
     decisions: Vec<Action>,
     motion: TimedMotion,
@@ -47,18 +55,35 @@ struct Run {
 }
 
 fn run(disc: &Disc, speed: f64, kind: PlannerKind, seed: u64, frames: usize) -> Run {
+    run_blended(disc, speed, kind, seed, frames, 0.0)
+}
+
+fn run_blended(
+    disc: &Disc,
+    speed: f64,
+    kind: PlannerKind,
+    seed: u64,
+    frames: usize,
+    blend_tolerance: f64,
+) -> Run {
+    let limits = if blend_tolerance > 0.0 {
+        mixed_limits()
+    } else {
+        limits()
+    };
     let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
     let config = ReplanConfig {
         latency: LATENCY,
         planner: kind,
         seed,
         iterations: 3_000,
+        blend_tolerance,
         ..ReplanConfig::default()
     };
     let (start, goal) = ([0.1, 0.5], [0.9, 0.5]);
-    let mut rp = Replanner::new(space, limits(), &start, &goal, 0.0, config).unwrap();
-    // Path speed up to 0.5·√2 ≈ 0.71; braking at 2 takes at most 0.36 s.
-    let stop = 0.5_f64.hypot(0.5) / 2.0;
+    // Stops take at most the limits' stopping time (0.25 s, or 0.4 s with mixed limits).
+    let stop = limits.stopping_time();
+    let mut rp = Replanner::new(space, limits, &start, &goal, 0.0, config).unwrap();
     let reach = speed * (PERIOD + LATENCY + stop);
     let mut decisions = Vec::new();
     let mut min_clearance = f64::INFINITY;
@@ -129,15 +154,17 @@ fn crossing() -> Disc {
 
 #[test]
 fn a_disc_walking_into_the_path_is_avoided_and_the_goal_reached() {
-    for kind in [
-        PlannerKind::RrtConnect,
-        PlannerKind::LazyPrm,
-        PlannerKind::Prm,
+    for (kind, blend) in [
+        (PlannerKind::RrtConnect, 0.0),
+        (PlannerKind::LazyPrm, 0.0),
+        (PlannerKind::Prm, 0.0),
+        (PlannerKind::RrtConnect, 0.05),
+        (PlannerKind::LazyPrm, 0.05),
     ] {
-        let r = run(&crossing(), 1.0, kind, 11, 240);
+        let r = run_blended(&crossing(), 1.0, kind, 11, 240, blend);
         assert!(
             r.min_clearance > 0.0,
-            "{kind}: touched the disc ({})",
+            "{kind} blending {blend}: touched the disc ({})",
             r.min_clearance
         );
         assert!(
@@ -212,34 +239,90 @@ fn lazy_prm_keeps_its_roadmap_across_frames() {
 #[test]
 fn every_kept_motion_is_valid_in_the_world_that_kept_it() {
     // Differential check of the decision rule: whenever a frame keeps the motion, the whole
-    // remaining path passes the validity of that frame, segment by segment.
-    let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
-    let disc = crossing();
-    let mut rp = Replanner::new(
-        space,
-        limits(),
-        &[0.1, 0.5],
-        &[0.9, 0.5],
-        0.0,
-        ReplanConfig::default(),
-    )
-    .unwrap();
-    for k in 0..120 {
-        let t = k as f64 * PERIOD;
-        let d = rp.step(t, world(&disc, t, 0.2)).unwrap();
-        let v = world(&disc, t, 0.2);
-        if matches!(d.action, Action::Kept | Action::Replanned | Action::Resumed) {
-            let path = rp.motion().path_from(t + LATENCY);
-            for w in path.windows(2) {
-                assert!(
-                    v.is_motion_valid(&w[0], &w[1]),
-                    "frame {k}: {:?} kept invalid",
-                    d.action
-                );
+    // remaining path passes the validity of that frame, stretch by stretch (curves as curves),
+    // with corners rested at or blended, round a walking and a standing disc.
+    let standing = Disc {
+        r: 0.12,
+        track: |_| [0.5, 0.5],
+    };
+    for blend_tolerance in [0.0, 0.1] {
+        let mut curves = 0;
+        for disc in [crossing(), standing.clone()] {
+            let space = JointSpace::uniform(2, 0.0, 1.0).unwrap();
+            let config = ReplanConfig {
+                blend_tolerance,
+                seed: 2,
+                ..ReplanConfig::default()
+            };
+            let limits = if blend_tolerance > 0.0 {
+                mixed_limits()
+            } else {
+                limits()
+            };
+            let mut rp =
+                Replanner::new(space, limits, &[0.1, 0.5], &[0.9, 0.5], 0.0, config).unwrap();
+            for k in 0..120 {
+                let t = k as f64 * PERIOD;
+                let d = rp.step(t, world(&disc, t, 0.2)).unwrap();
+                let v = world(&disc, t, 0.2);
+                if matches!(d.action, Action::Kept | Action::Replanned | Action::Resumed) {
+                    let ahead = rp.motion().ahead(t + LATENCY);
+                    for a in &ahead {
+                        curves += usize::from(matches!(a.stretch, Stretch::Curve { .. }));
+                        assert!(
+                            a.stretch.is_valid(&v),
+                            "frame {k}: {:?} kept invalid {:?}",
+                            d.action,
+                            a.stretch
+                        );
+                    }
+                    assert!(v.is_valid(&rp.motion().state(t + LATENCY).0));
+                }
             }
-            assert!(v.is_valid(&path[0]));
+        }
+        assert_eq!(
+            curves > 0,
+            blend_tolerance > 0.0,
+            "{blend_tolerance}: {curves}"
+        );
+    }
+}
+
+/// Detours round a disc that stands still (seeds 1–6): with blends the robot never touches
+/// the disc and never arrives later than resting at every corner, and sooner in most runs,
+/// without resting on the way.
+#[test]
+fn blended_detours_round_their_corners_and_arrive_sooner() {
+    let standing = Disc {
+        r: 0.12,
+        track: |_| [0.5, 0.5],
+    };
+    let mut sooner = 0;
+    for seed in 1..=6 {
+        let rest = run_blended(&standing, 0.0, PlannerKind::RrtConnect, seed, 150, 1e-300);
+        let blended = run_blended(&standing, 0.0, PlannerKind::RrtConnect, seed, 150, 0.1);
+        for r in [&rest, &blended] {
+            assert!(r.min_clearance > 0.0, "seed {seed}: {}", r.min_clearance);
+            assert!(r.arrived_at.is_some(), "seed {seed}: {:?}", r.decisions);
+        }
+        let (tr, tb) = (rest.motion.t_end(), blended.motion.t_end());
+        assert!(
+            tb <= tr + 1e-9,
+            "seed {seed}: blended {tb} s, resting {tr} s"
+        );
+        if tb < tr - 0.05 {
+            sooner += 1;
+            let curve = blended
+                .motion
+                .ahead(0.0)
+                .iter()
+                .any(|a| matches!(a.stretch, Stretch::Curve { .. }));
+            assert!(curve, "seed {seed}: sooner without a blend");
+            let at_rest = blended.motion.time_at_rest(LATENCY, tb);
+            assert!(at_rest < 1e-9, "seed {seed}: at rest for {at_rest} s");
         }
     }
+    assert!(sooner >= 4, "blends arrived sooner in {sooner} of 6 runs");
 }
 
 /// A world that is free until `broken_from`, then every check fails with an error.
@@ -487,16 +570,14 @@ fn past_a_leaving_blocker(shorten: bool) -> (f64, Vec<Action>) {
         let d = rp.step(t, w).unwrap();
         actions.push(d.action);
         // What is commanded from t on is free in the world that decided it.
-        let path = rp.motion().path_from(t);
-        for seg in path.windows(2) {
-            for i in 0..=200 {
-                let s = i as f64 / 200.0;
-                let q = [
-                    seg[0][0] + s * (seg[1][0] - seg[0][0]),
-                    seg[0][1] + s * (seg[1][1] - seg[0][1]),
-                ];
-                assert!((q[0] - c[0]).hypot(q[1] - c[1]) > r - 1e-9, "at {t}: {q:?}");
-            }
+        let m = rp.motion();
+        for i in 0..=2000 {
+            let tau = t + (m.t_end() - t).max(0.0) * i as f64 / 2000.0;
+            let q = m.state(tau).0;
+            assert!(
+                (q[0] - c[0]).hypot(q[1] - c[1]) > r - 1e-9,
+                "at {tau}: {q:?}"
+            );
         }
         if d.action == Action::Arrived {
             return (t, actions);

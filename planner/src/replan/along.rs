@@ -151,6 +151,13 @@ impl TimedMotion {
                 },
             })
             .collect();
+        let untraversable = plans.iter().any(|p| match p {
+            Plan::Blend { limits: bl, .. } => !(bl.cap > 0.0 && bl.cap.is_finite()),
+            Plan::Line { .. } => false,
+        });
+        if untraversable {
+            return Ok(None);
+        }
         let n = plans.len();
         // Extra caps on each piece's cruise speed and on each junction's speed, lowered until
         // every stop keeps the budget.

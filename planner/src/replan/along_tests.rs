@@ -211,3 +211,20 @@ fn the_path_ahead_joins_up_and_its_variation_is_the_travel() {
         );
     }
 }
+
+/// A corner rounded by a cut so small its curvature is barely representable: it is passed at
+/// a crawl, not faster than resting there.
+#[test]
+fn a_tiny_blend_is_no_faster_than_a_rest() {
+    let l = TimingLimits::new(vec![0.5, 0.8], vec![2.0, 2.0]).unwrap();
+    let p = vec![vec![0.1, 0.5], vec![0.392, 0.094], vec![0.9, 0.5]];
+    let rest = TimedMotion::rest_to_rest(&p, &l, 0.0).unwrap().t_end();
+    for tol in [1e-300, 1e-120, 1e-6] {
+        let path = blended(&p, tol);
+        if let Some(m) = TimedMotion::along(&path, &l, 0.0, l.stopping_time()).unwrap() {
+            assert!(m.t_end() >= rest - 1e-9, "{tol:e}: {} < {rest}", m.t_end());
+            let (v, a) = usage(&m, &l, 0.0, m.t_end());
+            assert!(v <= 1.0 + 1e-9 && a <= 1.0 + 1e-6, "{tol:e}: {v} {a}");
+        }
+    }
+}

@@ -6,5 +6,7 @@ mod motion;
 mod piece;
 mod replanner;
 
-pub use motion::{Ahead, Stretch, TimedMotion};
-pub use replanner::{Action, Decision, ReplanConfig, Replanner, SHORTEN_GAIN};
+pub use motion::{Ahead, CURVE_SAMPLES, Stretch, TimedMotion};
+pub use replanner::{
+    Action, DEFAULT_BLEND_TOLERANCE, Decision, ReplanConfig, Replanner, SHORTEN_GAIN,
+};

@@ -29,6 +29,9 @@ use crate::validity::MotionValidity;
 /// Relative margin applied to the path limits, so rounding never exceeds a joint limit.
 pub(super) const MARGIN: f64 = 1e-9;
 
+/// Points [`TimedMotion::path_from`] draws inside each piece of a blend.
+pub const CURVE_SAMPLES: usize = 8;
+
 /// Waypoints closer than this (joint-space norm) are merged.
 const MIN_SEGMENT: f64 = 1e-12;
 
@@ -227,12 +230,30 @@ impl TimedMotion {
         self.pieces.iter().position(|p| t >= p.t0 && t < p.t1())
     }
 
-    /// The points still ahead at time `t`: the position at `t`, then the end of every piece not
-    /// yet finished (every waypoint of a rest-to-rest plan). A single point when the motion is
-    /// over. Through blends these are not joined by straight motions: check what lies ahead
-    /// with [`ahead`](Self::ahead).
+    /// Points along the path still ahead at time `t`, for pictures: the position at `t`, then
+    /// the end of every piece not yet finished (every waypoint of a rest-to-rest plan), with
+    /// [`CURVE_SAMPLES`] points inside each piece of a blend. A single point when the motion is
+    /// over. Not for validation: check what lies ahead with [`ahead`](Self::ahead).
     pub fn path_from(&self, t: f64) -> Vec<Vec<f64>> {
-        self.rests_from(t).into_iter().map(|(_, q)| q).collect()
+        let mut out = vec![self.state(t).0];
+        for p in &self.pieces {
+            if p.t1() <= t {
+                continue;
+            }
+            if let Geometry::Curve { .. } = p.geometry {
+                let s0 = if t > p.t0 {
+                    p.path_state(t - p.t0).0
+                } else {
+                    0.0
+                };
+                for i in 1..=CURVE_SAMPLES {
+                    let f = i as f64 / (CURVE_SAMPLES + 1) as f64;
+                    out.push(p.point(s0 + f * (p.length - s0)));
+                }
+            }
+            out.push(p.end());
+        }
+        out
     }
 
     /// [`path_from`](Self::path_from) with the time each point is reached (the first: `t`).

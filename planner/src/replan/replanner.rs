@@ -8,11 +8,21 @@
 //! reaction latency `latency` after the capture time `t`, so a new motion starts from the state
 //! at `t + latency` at the earliest:
 //!
-//! * if the first invalid segment of the remaining path begins at a waypoint the robot reaches
-//!   (and rests at) no earlier than `t + latency`, the old motion is kept up to that waypoint
-//!   and the new plan starts there;
-//! * otherwise the robot brakes along its current segment from `t + latency` and the new plan
-//!   starts where it comes to rest ([`TimedMotion::brake_at`]).
+//! * the path ahead is checked stretch by stretch ([`TimedMotion::ahead`]: straight pieces as
+//!   motions, pieces of corner blends as curves) up to the first one the frame set does not
+//!   certify;
+//! * if that stretch begins where the robot rests (a waypoint of a rest-to-rest plan, a corner
+//!   left unblended) no earlier than `t + latency`, the old motion is kept up to there and the
+//!   new plan starts there;
+//! * otherwise the robot brakes along its path from `t + latency` and the new plan starts where
+//!   it comes to rest ([`TimedMotion::brake_at`]). Through blends a stop may cross several
+//!   pieces, always ending before the next rest, and every stretch before that rest was
+//!   certified by the frame set that kept the motion: the braking path is validated from every
+//!   decision point, not only up to the next waypoint.
+//!
+//! New paths are rounded at their corners where the frame set certifies the curves
+//! ([`ReplanConfig::blend_tolerance`]) and timed through them ([`TimedMotion::along`]), every
+//! stop kept within the limits' stopping time so the growth between frames stays what it is.
 //!
 //! If the stretch the robot cannot avoid (from `t` to the start of the new plan) is not free in
 //! this frame's world, the decision says so (`unavoidable`). That is not by itself a collision:
@@ -29,7 +39,8 @@
 
 use rand::SeedableRng;
 
-use super::motion::TimedMotion;
+use super::motion::{Ahead, TimedMotion};
+use crate::blend::blend_path;
 use crate::error::{PlannerError, Result};
 use crate::planner::{AnyPlanner, Planner, PlannerKind};
 use crate::prm::RoadmapConfig;
@@ -42,6 +53,9 @@ use crate::{LazyPrm, RrtConnect, simplify};
 
 /// Least time a shortened motion must save before it replaces a kept one, seconds.
 pub const SHORTEN_GAIN: f64 = 0.05;
+
+/// Default [`ReplanConfig::blend_tolerance`], radians (joint-space distance).
+pub const DEFAULT_BLEND_TOLERANCE: f64 = 0.0;
 
 /// Parameters of the [`Replanner`].
 #[derive(Debug, Clone, PartialEq)]
@@ -72,6 +86,11 @@ pub struct ReplanConfig {
     /// is free from where the robot can next be at rest (at most two motion checks per frame
     /// set; decision `replanned`).
     pub shorten_kept: bool,
+    /// Corners of each new path are rounded within this joint-space distance where the frame
+    /// set's validity certifies the curve ([`blend_path`]), and the motion runs through them
+    /// without stopping ([`TimedMotion::along`]), unless resting at every waypoint arrives
+    /// sooner. 0: rest at every waypoint.
+    pub blend_tolerance: f64,
 }
 
 impl Default for ReplanConfig {
@@ -89,6 +108,7 @@ impl Default for ReplanConfig {
             roadmap: RoadmapConfig::default(),
             min_plan_budget: std::time::Duration::from_millis(20),
             shorten_kept: true,
+            blend_tolerance: DEFAULT_BLEND_TOLERANCE,
         }
     }
 }
@@ -185,6 +205,13 @@ impl<V: Validity + Sync> Replanner<V> {
         }
         limits.validate(space.dof())?;
         crate::error::require_positive("latency", config.latency)?;
+        if !(config.blend_tolerance.is_finite() && config.blend_tolerance >= 0.0) {
+            return Err(PlannerError::InvalidParameter {
+                name: "blend_tolerance",
+                value: config.blend_tolerance,
+                reason: "must be finite and non-negative",
+            });
+        }
         Ok(Replanner {
             space,
             limits,
@@ -294,13 +321,13 @@ impl<V: Validity + Sync> Replanner<V> {
         }
     }
 
-    /// Index of the first invalid segment of `path` (a lone point: its state).
-    fn first_invalid(v: &V, path: &[Vec<f64>]) -> Option<usize> {
-        if path.len() == 1 {
-            return (!v.is_valid(&path[0])).then_some(0);
+    /// Index of the first stretch of `ahead` that `v` does not certify (nothing ahead: the
+    /// robot's configuration `here`, as index 0).
+    fn first_invalid(v: &V, ahead: &[Ahead], here: &[f64]) -> Option<usize> {
+        if ahead.is_empty() {
+            return (!v.is_valid(here)).then_some(0);
         }
-        path.windows(2)
-            .position(|w| !v.is_motion_valid(&w[0], &w[1]))
+        ahead.iter().position(|a| !a.stretch.is_valid(v))
     }
 
     /// Decides what to do with the frame set captured at `t`, whose world `validity` describes.
@@ -351,11 +378,10 @@ impl<V: Validity + Sync> Replanner<V> {
     /// The decision for the frame set at `t`, searching with `search`.
     fn decide(&mut self, t: f64, search: &mut Search<'_, V>) -> Result<Decision> {
         let v = search.validity();
-        let remaining = self.motion.rests_from(t);
-        let path: Vec<Vec<f64>> = remaining.iter().map(|(_, q)| q.clone()).collect();
-        let bad = Self::first_invalid(v, &path);
+        let ahead = self.motion.ahead(t);
+        let bad = Self::first_invalid(v, &ahead, &self.motion.state(t).0);
         check_failure(v)?;
-        let segments_checked = bad.map_or(path.len().saturating_sub(1), |k| k + 1);
+        let segments_checked = bad.map_or(ahead.len(), |k| k + 1);
         let mut decision = Decision {
             t,
             action: Action::Kept,
@@ -367,7 +393,7 @@ impl<V: Validity + Sync> Replanner<V> {
         if self.heads_for_goal() && bad.is_none() {
             decision.action = if self.arrived(t) {
                 Action::Arrived
-            } else if self.shorten(t, v, &remaining)? {
+            } else if self.shorten(t, v, &ahead)? {
                 decision.plan_status = Some(PlannerStatus::Found);
                 Action::Replanned
             } else {
@@ -377,20 +403,22 @@ impl<V: Validity + Sync> Replanner<V> {
             return Ok(decision);
         }
         let t_react = t + self.config.latency;
-        // Where the new plan can start: a waypoint ahead of the trouble reached after t_react,
-        // else (also for a new goal) the end of a safe stop from t_react, the soonest the
-        // robot can be at rest.
-        let hold =
-            bad.and_then(|k| (k >= 1 && remaining[k].0 >= t_react).then(|| remaining[k].clone()));
-        let prefix = match &hold {
-            Some((t_rest, _)) => self.motion.hold_at(*t_rest),
+        // Where the new plan can start: a rest ahead of the trouble (where the invalid stretch
+        // begins) reached after t_react, else (also for a new goal) the end of a safe stop from
+        // t_react, the soonest the robot can be at rest.
+        let hold = bad.and_then(|k| {
+            (k >= 1 && ahead[k - 1].rest_at_exit && ahead[k].t_enter >= t_react)
+                .then(|| ahead[k].t_enter)
+        });
+        let prefix = match hold {
+            Some(t_rest) => self.motion.hold_at(t_rest),
             None => self.motion.brake_at(t_react),
         };
         let q_start = prefix.end();
         let t_start = prefix.t_end().max(t_react);
         // The stretch from t to q_start is executed whatever we decide now.
-        let forced: Vec<Vec<f64>> = prefix.path_from(t);
-        decision.unavoidable = Self::first_invalid(v, &forced).is_some();
+        let forced = prefix.ahead(t);
+        decision.unavoidable = Self::first_invalid(v, &forced, &prefix.state(t).0).is_some();
         decision.plan_start = Some((t_start, q_start.clone()));
         let was_moving = self.moving;
         check_failure(search.validity())?;
@@ -398,7 +426,7 @@ impl<V: Validity + Sync> Replanner<V> {
         decision.plan_status = Some(status);
         match path {
             Some(path) => {
-                let next = TimedMotion::rest_to_rest(&path, &self.limits, t_start)?;
+                let next = self.time_path(&path, t_start, search.validity())?;
                 self.motion = prefix.then(next)?;
                 self.moving = true;
                 decision.action = if was_moving {
@@ -426,14 +454,14 @@ impl<V: Validity + Sync> Replanner<V> {
     /// straight motion to the goal that is valid in this frame set's world and arrives at
     /// least [`SHORTEN_GAIN`] seconds sooner replaces the rest of the motion (the sooner of the
     /// two). At most two motion checks per frame set; `true` when it shortened.
-    fn shorten(&mut self, t: f64, v: &V, remaining: &[(f64, Vec<f64>)]) -> Result<bool> {
-        if !self.config.shorten_kept || remaining.len() < 3 {
+    fn shorten(&mut self, t: f64, v: &V, ahead: &[Ahead]) -> Result<bool> {
+        if !self.config.shorten_kept || ahead.len() < 2 {
             return Ok(false);
         }
         let t_react = t + self.config.latency;
         let mut prefixes = vec![self.motion.brake_at(t_react)];
-        if let Some((t_hold, _)) = remaining[1..].iter().find(|(tr, _)| *tr >= t_react) {
-            prefixes.push(self.motion.hold_at(*t_hold));
+        if let Some(rest) = ahead.iter().find(|a| a.rest_at_exit && a.t_exit >= t_react) {
+            prefixes.push(self.motion.hold_at(rest.t_exit));
         }
         let mut best: Option<TimedMotion> = None;
         let mut arrival = self.motion.t_end() - SHORTEN_GAIN;
@@ -464,6 +492,29 @@ impl<V: Validity + Sync> Replanner<V> {
             }
             None => Ok(false),
         }
+    }
+
+    /// The motion along a new `path` from rest at `t0`: through its corners rounded within
+    /// [`ReplanConfig::blend_tolerance`] where `v` certifies the curves, every stop within the
+    /// limits' stopping time, or resting at every waypoint when that arrives sooner (or
+    /// blending is off).
+    fn time_path(&self, path: &[Vec<f64>], t0: f64, v: &V) -> Result<TimedMotion> {
+        let rest = TimedMotion::rest_to_rest(path, &self.limits, t0)?;
+        if self.config.blend_tolerance <= 0.0 || path.len() < 3 {
+            return Ok(rest);
+        }
+        let blended = blend_path(path, self.config.blend_tolerance, v)?;
+        check_failure(v)?;
+        if blended.blends() == 0 {
+            return Ok(rest);
+        }
+        let budget = self.limits.stopping_time();
+        Ok(
+            match TimedMotion::along(&blended, &self.limits, t0, budget)? {
+                Some(m) if m.t_end() < rest.t_end() => m,
+                _ => rest,
+            },
+        )
     }
 
     /// One planning attempt from `start` to the goal under the current validity.

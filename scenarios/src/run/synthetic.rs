@@ -129,9 +129,9 @@ fn clearance(loaded: &LoadedScenario, motion: &TimedMotion, tau: f64) -> f64 {
 
 /// The smallest sampled clearance over `[t0, t1]` and the first time a contact cannot be ruled
 /// out: an interval is clear when the clearances at its ends add up to at least how far robot
-/// and obstacles can move in it (the robot's link-travel bound `Σ_k |Δq_k| r_k` of its joint
-/// motion, summed over the straight pieces between waypoints — plus the obstacles' top speed
-/// times its length); otherwise it is halved, [`TRUTH_DEPTH`] times at most, and an interval
+/// and obstacles can move in it (the robot's link-travel bound `Σ_k TV_k r_k`, `TV_k` joint
+/// k's total variation along the commanded pieces through waypoints and blends — plus the
+/// obstacles' top speed times its length); otherwise it is halved, [`TRUTH_DEPTH`] times at most, and an interval
 /// still uncertified then counts as a contact.
 pub(super) fn truth_between(
     loaded: &LoadedScenario,
@@ -142,26 +142,13 @@ pub(super) fn truth_between(
     t1: f64,
 ) -> (f64, Option<f64>) {
     let travel = |a: f64, b: f64| {
-        // Waypoints inside (a, b) are visited: sum the joint travel over the pieces.
-        let mut pts = vec![a];
-        pts.extend(
-            motion
-                .rests_from(a)
-                .into_iter()
-                .map(|(t, _)| t)
-                .filter(|&t| t > a && t < b),
-        );
-        pts.push(b);
-        let robot: f64 = pts
-            .windows(2)
-            .map(|w| {
-                let (qa, qb) = (motion.state(w[0]).0, motion.state(w[1]).0);
-                qa.iter()
-                    .zip(&qb)
-                    .zip(bounds)
-                    .map(|((x, y), r)| (x - y).abs() * r)
-                    .sum::<f64>()
-            })
+        // Every joint's total variation over (a, b), through waypoints and along blends.
+        let robot: f64 = motion
+            .joint_variation(a, b)
+            .iter()
+            .zip(bounds)
+            .filter(|(v, _)| **v != 0.0)
+            .map(|(v, r)| v * r)
             .sum();
         robot + v_obstacles * (b - a)
     };
