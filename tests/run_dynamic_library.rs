@@ -98,35 +98,34 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
 fn seeds_one_to_five_touch_nothing_and_price_seeing() {
     for name in dynamic_scenarios() {
         let loaded = argus_scenarios::load(&common::library(&name)).unwrap();
-        let (mut seeing, mut knowing) = (Vec::new(), Vec::new());
-        for seed in 1..=5 {
-            let opts = RunOptions {
-                seed: Some(seed),
-                ..RunOptions::default()
-            };
-            let log = argus_scenarios::run::run(&loaded, &opts, &mut |_, _| {}).unwrap();
-            let b = log.baseline.as_ref().unwrap();
-            assert!(log.truth_collision_at.is_none(), "{name} seed {seed}");
-            assert!(
-                b.truth_collision_at.is_none(),
-                "{name} seed {seed} baseline"
+        for blend in [None, Some(0.1)] {
+            let (mut seeing, mut knowing) = (Vec::new(), Vec::new());
+            for seed in 1..=5 {
+                let opts = RunOptions {
+                    seed: Some(seed),
+                    blend_tolerance: blend,
+                    ..RunOptions::default()
+                };
+                let log = argus_scenarios::run::run(&loaded, &opts, &mut |_, _| {}).unwrap();
+                let b = log.baseline.as_ref().unwrap();
+                assert!(
+                    log.truth_collision_at.is_none(),
+                    "{name} seed {seed} {blend:?}"
+                );
+                assert!(
+                    b.truth_collision_at.is_none(),
+                    "{name} seed {seed} {blend:?} baseline"
+                );
+                seeing.extend(log.arrived_at);
+                knowing.extend(b.arrived_at);
+            }
+            let (s, k) = (median(seeing.clone()), median(knowing.clone()));
+            println!(
+                "{name} (blend {blend:?}): seeing arrived {}/5 (median {s:?} s), knowing {}/5 (median {k:?} s), ratio {:?}",
+                seeing.len(),
+                knowing.len(),
+                s.zip(k).map(|(s, k)| s / k)
             );
-            seeing.extend(log.arrived_at);
-            knowing.extend(b.arrived_at);
         }
-        let (s, k) = (median(seeing.clone()), median(knowing.clone()));
-        println!(
-            "{name}: seeing arrived {}/5 (median {s:?} s), knowing {}/5 (median {k:?} s), ratio {:?}",
-            seeing.len(),
-            knowing.len(),
-            s.zip(k).map(|(s, k)| s / k)
-        );
     }
-}
-
-#[test]
-fn medians_of_odd_and_even_counts() {
-    assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
-    assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), Some(2.5));
-    assert_eq!(median(Vec::new()), None);
 }

@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use argus_checker::{CameraHealth, Checker, HealthConfig, HealthMonitor, LiveFrame, LiveScene};
 
-use argus_planner::replan::{Decision, ReplanConfig, Replanner};
+use argus_planner::replan::{BLEND_STOP_ALLOWANCE, Decision, ReplanConfig, Replanner};
 use argus_planner::{And, TimingLimits, require_positive as positive};
 
 use crate::error::Result;
@@ -65,8 +65,13 @@ pub(crate) fn replanner_core<V: argus_planner::Validity + Sync>(
     positive("v_max", safety.v_max)?;
     positive("frame_period", safety.frame_period)?;
     let space = crate::joint_space(robot)?;
-    let stop_time = stopping_time(&task.limits);
+    // A blended motion's stops may take longer than a line's: the reach covers them.
+    let mut config = config;
+    if config.blend_tolerance > 0.0 && config.stop_budget.is_none() {
+        config.stop_budget = Some(stopping_time(&task.limits) * (1.0 + BLEND_STOP_ALLOWANCE));
+    }
     let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
+    let stop_time = core.stop_budget();
     Ok((core, stop_time))
 }
 

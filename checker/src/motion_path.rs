@@ -33,6 +33,10 @@ pub struct Segment<'a> {
 
 impl MotionPath for Segment<'_> {
     fn pose(&self, t: f64, q: &mut [f64]) {
+        if t == 0.0 {
+            q.copy_from_slice(self.a);
+            return;
+        }
         if t == 1.0 {
             q.copy_from_slice(self.b);
             return;

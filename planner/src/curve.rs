@@ -118,11 +118,14 @@ impl Blend {
         2.0 * self.d
     }
 
-    /// The configuration at `u ∈ [0, 1]`, into `out` (the blend's length).
+    /// The configuration at `u ∈ [0, 1]`, into `out` (the blend's length). Each joint stays
+    /// within its three control values (exactly the corner's where they are equal), as the
+    /// curve itself does, whatever the rounding.
     pub fn point(&self, u: f64, out: &mut [f64]) {
         let (a, b, c) = ((1.0 - u) * (1.0 - u), 2.0 * u * (1.0 - u), u * u);
         for (((o, p0), w), p2) in out.iter_mut().zip(&self.p0).zip(&self.w).zip(&self.p2) {
-            *o = a * p0 + b * w + c * p2;
+            let (lo, hi) = (p0.min(*w).min(*p2), p0.max(*w).max(*p2));
+            *o = (a * p0 + b * w + c * p2).clamp(lo, hi);
         }
     }
 
@@ -158,8 +161,8 @@ impl Blend {
     /// where it turns inside the interval, plus a relative rounding slack. Never below the
     /// exact variation; exactly 0 for a joint whose three control values are equal.
     pub fn variation(&self, u0: f64, u1: f64, out: &mut [f64]) {
-        for (k, o) in out.iter_mut().enumerate() {
-            let (p0, w, p2) = (self.p0[k], self.w[k], self.p2[k]);
+        let controls = self.p0.iter().zip(&self.w).zip(&self.p2);
+        for (o, ((&p0, &w), &p2)) in out.iter_mut().zip(controls) {
             // A joint that does not move travels nothing, exactly.
             if p0 == w && w == p2 {
                 *o = 0.0;

@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::error::Result;
 use crate::planner::{AnyPlanner, Planner, PlannerKind};
-use crate::replan::TimedMotion;
+use crate::replan::{BLEND_STOP_ALLOWANCE, DEFAULT_BLEND_TOLERANCE, TimedMotion};
 use crate::rrt_connect::RrtConnect;
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
@@ -37,10 +37,15 @@ pub struct PlanSettings {
     pub shortcut_attempts: usize,
     /// Smoothing passes after shortcutting.
     pub smooth_passes: usize,
+    /// Corners of the simplified path are rounded within this joint-space distance where the
+    /// validity certifies the curve, and the motion passes them without stopping
+    /// ([`TimedMotion::through_corners`]); 0 rests at every waypoint.
+    pub blend_tolerance: f64,
 }
 
 impl Default for PlanSettings {
-    /// RRT-Connect, seed 1, range 0.5 rad, 30 shortcut attempts and 2 smoothing passes.
+    /// RRT-Connect, seed 1, range 0.5 rad, 30 shortcut attempts, 2 smoothing passes, and the
+    /// replanner's blend tolerance ([`DEFAULT_BLEND_TOLERANCE`]).
     fn default() -> Self {
         PlanSettings {
             planner: PlannerKind::RrtConnect,
@@ -48,6 +53,7 @@ impl Default for PlanSettings {
             rrt_range: 0.5,
             shortcut_attempts: 30,
             smooth_passes: 2,
+            blend_tolerance: DEFAULT_BLEND_TOLERANCE,
         }
     }
 }
@@ -72,8 +78,8 @@ pub struct PlanReport {
     pub solution: Solution,
     /// The simplified path (empty without a solution).
     pub path: Vec<Vec<f64>>,
-    /// The timed motion along `path`, rest to rest at every waypoint, when the set-up has
-    /// joint limits and a path was found.
+    /// The timed motion along `path` ([`PlanSetup::time`]), when the set-up has joint limits
+    /// and a path was found.
     pub motion: Option<TimedMotion>,
     /// State checks made.
     pub state_checks: u64,
@@ -162,12 +168,37 @@ impl<V: Validity + Sync> PlanSetup<V> {
         Ok(path)
     }
 
-    /// The timing stage: `path` rest to rest at every waypoint under the set-up's limits
-    /// (`None` without limits).
+    /// The timing stage: `path` under the set-up's limits, through its corners where they are
+    /// rounded ([`PlanSettings::blend_tolerance`]), else at rest at every waypoint (`None`
+    /// without limits).
+    ///
+    /// # Errors
+    ///
+    /// Invalid waypoints or limits, and
+    /// [`PlannerError::Validity`](crate::PlannerError::Validity) when a check met an error.
     pub fn time(&self, path: &[Vec<f64>]) -> Result<Option<TimedMotion>> {
+        self.time_with(path, &self.validity)
+    }
+
+    /// [`PlanSetup::time`] with the corners' curves checked by `validity` (e.g. the set-up's
+    /// own without the planning deadline, which may have passed by then).
+    ///
+    /// # Errors
+    ///
+    /// As [`PlanSetup::time`].
+    pub fn time_with<W: Validity + ?Sized>(
+        &self,
+        path: &[Vec<f64>],
+        validity: &W,
+    ) -> Result<Option<TimedMotion>> {
+        let tolerance = self.settings.blend_tolerance;
         self.limits
             .as_ref()
-            .map(|l| TimedMotion::rest_to_rest(path, l, 0.0))
+            .map(|l| {
+                // The stops a re-planning loop allows a blended motion.
+                let budget = l.stopping_time() * (1.0 + BLEND_STOP_ALLOWANCE);
+                TimedMotion::through_corners(path, tolerance, l, 0.0, budget, validity)
+            })
             .transpose()
     }
 

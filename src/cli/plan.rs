@@ -46,6 +46,11 @@ pub struct PlanArgs {
     /// montage.png, and trajectory.svg (joint positions and velocities over time).
     #[arg(long, value_name = "DIR")]
     pub viz: Option<PathBuf>,
+    /// Round the path's corners within RAD (joint-space distance) where the validity
+    /// certifies the curve, and pass them without stopping, when that arrives sooner (default:
+    /// the scenario's `[run] blend_tolerance`, else 0: rest at every waypoint).
+    #[arg(long, value_name = "RAD", allow_hyphen_values = true)]
+    pub blend: Option<f64>,
     /// No progress on stderr (it is shown only on a terminal anyway).
     #[arg(long, short)]
     pub quiet: bool,
@@ -53,6 +58,11 @@ pub struct PlanArgs {
 
 /// Runs the command.
 pub fn run(args: PlanArgs) -> Result<ExitCode> {
+    if let Some(b) = args.blend
+        && !(b.is_finite() && b >= 0.0)
+    {
+        bail!("--blend {b:?}: must be a joint-space distance >= 0");
+    }
     let (path, _default_cell) = super::scenario_or_default(args.scenario.as_deref())?;
     // A path that cannot be written fails before any work.
     let mut out_file = args.out.as_deref().map(OutFile::create).transpose()?;
@@ -122,9 +132,14 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         None => image,
     };
     let space = argus_cell::joint_space(robot)?;
+    let blend_tolerance = args
+        .blend
+        .or(loaded.scenario.run.as_ref().and_then(|r| r.blend_tolerance))
+        .unwrap_or(defaults.blend_tolerance);
     let settings = PlanSettings {
         planner: kind,
         seed,
+        blend_tolerance,
         ..defaults
     };
     let setup = PlanSetup::new(space, And(image, &known), settings);
@@ -211,11 +226,18 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let limits = argus_scenarios::run::joint_limits(&loaded)?;
     let setup = setup.with_limits(limits);
     let t_time = Instant::now();
-    // At rest at every waypoint, each segment's optimum is bang-coast-bang in closed form
-    // (the same motion `argus run` commands).
+    // The motion `argus run` commands: bang-coast-bang in closed form on every piece, at rest
+    // at every waypoint unless corners are rounded (`--blend`).
+    // The corners' curves are checked without the planning deadline, which may have passed.
+    let untimed = And(ImageValidity::new(checker, &scene), &known);
     let motion: TimedMotion = setup
-        .time(&path)?
+        .time_with(&path, &untimed)?
         .context("a set-up with limits times every path")?;
+    let blended = motion
+        .ahead(0.0)
+        .iter()
+        .filter(|a| matches!(a.stretch, argus_planner::replan::Stretch::Curve { .. }))
+        .count();
     let traj = motion.sample(0.0, motion.t_end(), TimingOptions::default().rate_hz);
     let time_ms = ms(t_time);
     let out = json!({
@@ -227,6 +249,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
             "duration_s": traj.duration_s, "rate_hz": traj.rate_hz,
             "t": traj.t, "q": traj.q, "qd": traj.qd,
         },
+        "blend_tolerance": blend_tolerance,
+        "corners_blended": blended,
         "time_s": planning_s,
         "checks": checks,
         "timing_ms": timing(time_ms),
@@ -311,6 +335,9 @@ fn print_summary(out: &serde_json::Value) {
             "trajectory: {d:.3} s, {n} samples at {} Hz",
             out["trajectory"]["rate_hz"]
         );
+        if let Some(b) = out["corners_blended"].as_u64().filter(|b| *b > 0) {
+            println!("corners passed without stopping: {b}");
+        }
     }
     if let Some(m) = out["message"].as_str() {
         println!("in collision: {m}");

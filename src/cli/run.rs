@@ -40,6 +40,11 @@ pub struct RunArgs {
     /// geometry instead of the frames, whose time to goal prices seeing only through cameras.
     #[arg(long)]
     pub no_baseline: bool,
+    /// Round every new path's corners within RAD (joint-space distance) where the frames
+    /// certify the curve, and pass them without stopping (default: the scenario's `[run]
+    /// blend_tolerance`; 0 rests at every waypoint).
+    #[arg(long, value_name = "RAD", allow_hyphen_values = true)]
+    pub blend: Option<f64>,
     /// No progress bars (they are drawn on stderr only when that is a terminal).
     #[arg(long, short)]
     pub quiet: bool,
@@ -52,6 +57,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         && !(d.is_finite() && d > 0.0)
     {
         bail!("--duration {d:?}: must be a positive number of seconds");
+    }
+    if let Some(b) = args.blend
+        && !(b.is_finite() && b >= 0.0)
+    {
+        bail!("--blend {b:?}: must be a joint-space distance >= 0");
     }
     let planner = args
         .planner
@@ -91,6 +101,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             KeepFrames::None
         },
         no_baseline: args.no_baseline,
+        blend_tolerance: args.blend,
     };
     super::warn_loaded(&loaded);
     let log = {

@@ -453,12 +453,12 @@ impl KnownGeometry {
             'levels: while !level.is_empty() {
                 next.clear();
                 for &(t0, t1) in &level {
-                    let w = t1 - t0;
                     let mid = 0.5 * (t0 + t1);
                     if self.clear_at(s, sweep, mid, Some((t0, t1))) {
                         continue;
                     }
-                    if travel * w <= step || !self.clear_at(s, sweep, mid, None) {
+                    let finest = sweep.interval_travel(&self.travel_bounds, travel, t0, t1) <= step;
+                    if finest || !self.clear_at(s, sweep, mid, None) {
                         free = false;
                         break 'levels;
                     }

@@ -58,6 +58,10 @@ impl Sweep for Scaled<'_> {
         self.0.half_margins(bounds, t, t0, t1, out);
         out.iter_mut().for_each(|m| *m *= self.1);
     }
+
+    fn interval_travel(&self, bounds: &[Vec<f64>], largest: f64, t0: f64, t1: f64) -> f64 {
+        self.0.interval_travel(bounds, largest, t0, t1)
+    }
 }
 
 fn curve(blend: &Blend) -> Curve<'_> {

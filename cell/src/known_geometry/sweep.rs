@@ -34,6 +34,10 @@ pub(super) trait Sweep {
         t1: f64,
         out: &mut Vec<f64>,
     );
+
+    /// The largest travel of any bound over `[t0, t1]` (below the step the check gives up);
+    /// `largest` is the largest of [`Sweep::total`]'s answer.
+    fn interval_travel(&self, bounds: &[Vec<f64>], largest: f64, t0: f64, t1: f64) -> f64;
 }
 
 /// The straight segment `a → b`.
@@ -64,6 +68,10 @@ impl Sweep for Line<'_> {
         let grow = 0.5 * (t1 - t0);
         out.clear();
         out.extend(total.iter().map(|t| grow * t));
+    }
+
+    fn interval_travel(&self, _: &[Vec<f64>], largest: f64, t0: f64, t1: f64) -> f64 {
+        largest * (t1 - t0)
     }
 }
 
@@ -127,5 +135,17 @@ impl Sweep for Curve<'_> {
                 .iter()
                 .map(|r| weighted(r, first).max(weighted(r, second))),
         );
+    }
+
+    fn interval_travel(&self, bounds: &[Vec<f64>], _: f64, t0: f64, t1: f64) -> f64 {
+        let mut tv = self.tv.borrow_mut();
+        let (whole, _) = &mut *tv;
+        whole.clear();
+        whole.resize(self.piece.blend().dof(), 0.0);
+        self.piece.variation(t0, t1, whole);
+        bounds
+            .iter()
+            .map(|r| weighted(r, whole))
+            .fold(0.0, f64::max)
     }
 }

@@ -156,7 +156,7 @@ impl Checker {
         let mut speed = std::mem::take(&mut scratch.speed);
         self.link_travel(&scratch.tv, scale, &mut speed);
         let max_speed = speed.iter().copied().fold(0.0, f64::max);
-        let finite = speed.iter().all(|s| s.is_finite());
+        let finite = speed.iter().all(|s| s.is_finite()) && self.travel_of(&scratch.tv).is_finite();
         scratch.speed = speed;
         let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e4) as usize;
         self.hull_sweep(hull, path, finite, first, scratch, |s, t0, t1| {

@@ -34,11 +34,12 @@ use std::sync::Arc;
 
 use super::motion::{MARGIN, TimedMotion};
 use super::piece::{Geometry, Piece};
-use crate::blend::{BlendedPath, PathPiece};
+use crate::blend::{BlendedPath, PathPiece, blend_path};
 use crate::curve::Blend;
 use crate::error::{Result, require_positive};
 use crate::timing::TimingLimits;
 use crate::timing::closed_form::segment_limits;
+use crate::validity::{Validity, check_failure};
 
 /// Share γ of each joint's acceleration the turn of a blend may use at cruise speed; the rest
 /// is left for a safe stop on it.
@@ -115,6 +116,43 @@ enum Plan<'a> {
 }
 
 impl TimedMotion {
+    /// The motion along the polyline `path` from rest at `t0` through its corners rounded
+    /// within `tolerance` where `validity` certifies the curves ([`blend_path`]), every stop
+    /// within `stop_budget` seconds (at least the limits'
+    /// [`stopping_time`](TimingLimits::stopping_time) to gain anything) — or resting at every
+    /// waypoint ([`TimedMotion::rest_to_rest`]) when that arrives sooner, no corner could be
+    /// rounded, or `tolerance` is 0. The replanner and [`PlanSetup`](crate::PlanSetup) time
+    /// their paths with it, so `argus plan` shows the motion `argus run` commands.
+    ///
+    /// # Errors
+    ///
+    /// As [`TimedMotion::rest_to_rest`] and [`blend_path`];
+    /// [`PlannerError::Validity`](crate::PlannerError::Validity) when a check met an error.
+    pub fn through_corners<V: Validity + ?Sized>(
+        path: &[Vec<f64>],
+        tolerance: f64,
+        limits: &TimingLimits,
+        t0: f64,
+        stop_budget: f64,
+        validity: &V,
+    ) -> Result<Self> {
+        let rest = TimedMotion::rest_to_rest(path, limits, t0)?;
+        if tolerance <= 0.0 || path.len() < 3 {
+            return Ok(rest);
+        }
+        let blended = blend_path(path, tolerance, validity)?;
+        check_failure(validity)?;
+        if blended.blends() == 0 {
+            return Ok(rest);
+        }
+        Ok(
+            match TimedMotion::along(&blended, limits, t0, stop_budget)? {
+                Some(m) if m.t_end() < rest.t_end() => m,
+                _ => rest,
+            },
+        )
+    }
+
     /// The motion along `path` starting at rest at `t0` (see the module docs): through blended
     /// corners without stopping, at rest at the ends and at corners left unblended, within
     /// `limits`, every safe stop ending within `stop_budget` seconds. `None` when the budget

@@ -8,5 +8,6 @@ mod replanner;
 
 pub use motion::{Ahead, CURVE_SAMPLES, Stretch, TimedMotion};
 pub use replanner::{
-    Action, DEFAULT_BLEND_TOLERANCE, Decision, ReplanConfig, Replanner, SHORTEN_GAIN,
+    Action, BLEND_STOP_ALLOWANCE, DEFAULT_BLEND_TOLERANCE, Decision, ReplanConfig, Replanner,
+    SHORTEN_GAIN,
 };

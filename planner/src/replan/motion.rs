@@ -381,11 +381,19 @@ impl TimedMotion {
             let last = self.pieces.get(idx + 1).is_none_or(|n| n.v0 <= 0.0);
             let stop_length = v * stop - 0.5 * brake * stop * stop;
             if last || stop_length <= room {
-                // Braking at this rate stops no later than the profile does.
+                // Braking at this rate stops no later than the profile does; where rounding
+                // puts the stop a hair past the rest, it brakes that hair harder to end there.
+                let (brake, stop, length) = if stop_length <= room {
+                    (brake, stop, stop_length.max(0.0))
+                } else {
+                    let harder = v * v / (2.0 * room.max(f64::MIN_POSITIVE));
+                    debug_assert!(harder <= brake * (1.0 + 1e-6), "{harder} vs {brake}");
+                    (harder, v / harder, room)
+                };
                 out.pieces.push(Piece {
                     t0: t_now,
                     geometry,
-                    length: stop_length.min(room).max(0.0),
+                    length,
                     v0: v,
                     brake,
                     phases: vec![(stop, -brake)],

@@ -40,7 +40,6 @@
 use rand::SeedableRng;
 
 use super::motion::{Ahead, TimedMotion};
-use crate::blend::blend_path;
 use crate::error::{PlannerError, Result};
 use crate::planner::{AnyPlanner, Planner, PlannerKind};
 use crate::prm::RoadmapConfig;
@@ -56,6 +55,12 @@ pub const SHORTEN_GAIN: f64 = 0.05;
 
 /// Default [`ReplanConfig::blend_tolerance`], radians (joint-space distance).
 pub const DEFAULT_BLEND_TOLERANCE: f64 = 0.0;
+
+/// How much longer than the limits' [`stopping_time`](TimingLimits::stopping_time) a stop of a
+/// blended motion may take by default ([`ReplanConfig::stop_budget`]), as a fraction. A stop
+/// through a corner brakes more gently than along a line; with no allowance, limits whose
+/// ratios `vmax_j/amax_j` are all equal leave a blended motion no room at all.
+pub const BLEND_STOP_ALLOWANCE: f64 = 0.25;
 
 /// Parameters of the [`Replanner`].
 #[derive(Debug, Clone, PartialEq)]
@@ -91,6 +96,10 @@ pub struct ReplanConfig {
     /// without stopping ([`TimedMotion::along`]), unless resting at every waypoint arrives
     /// sooner. 0: rest at every waypoint.
     pub blend_tolerance: f64,
+    /// Every safe stop of a blended motion ends within this many seconds (`None`: the limits'
+    /// [`stopping_time`](TimingLimits::stopping_time)); whoever grows the world for motion
+    /// between frames must grow it for this long a stop.
+    pub stop_budget: Option<f64>,
 }
 
 impl Default for ReplanConfig {
@@ -109,6 +118,7 @@ impl Default for ReplanConfig {
             min_plan_budget: std::time::Duration::from_millis(20),
             shorten_kept: true,
             blend_tolerance: DEFAULT_BLEND_TOLERANCE,
+            stop_budget: None,
         }
     }
 }
@@ -205,6 +215,9 @@ impl<V: Validity + Sync> Replanner<V> {
         }
         limits.validate(space.dof())?;
         crate::error::require_positive("latency", config.latency)?;
+        if let Some(b) = config.stop_budget {
+            crate::error::require_positive("stop_budget", b)?;
+        }
         if !(config.blend_tolerance.is_finite() && config.blend_tolerance >= 0.0) {
             return Err(PlannerError::InvalidParameter {
                 name: "blend_tolerance",
@@ -494,27 +507,18 @@ impl<V: Validity + Sync> Replanner<V> {
         }
     }
 
-    /// The motion along a new `path` from rest at `t0`: through its corners rounded within
-    /// [`ReplanConfig::blend_tolerance`] where `v` certifies the curves, every stop within the
-    /// limits' stopping time, or resting at every waypoint when that arrives sooner (or
-    /// blending is off).
+    /// The motion along a new `path` from rest at `t0` ([`TimedMotion::through_corners`]).
     fn time_path(&self, path: &[Vec<f64>], t0: f64, v: &V) -> Result<TimedMotion> {
-        let rest = TimedMotion::rest_to_rest(path, &self.limits, t0)?;
-        if self.config.blend_tolerance <= 0.0 || path.len() < 3 {
-            return Ok(rest);
-        }
-        let blended = blend_path(path, self.config.blend_tolerance, v)?;
-        check_failure(v)?;
-        if blended.blends() == 0 {
-            return Ok(rest);
-        }
-        let budget = self.limits.stopping_time();
-        Ok(
-            match TimedMotion::along(&blended, &self.limits, t0, budget)? {
-                Some(m) if m.t_end() < rest.t_end() => m,
-                _ => rest,
-            },
-        )
+        let budget = self.stop_budget();
+        let tolerance = self.config.blend_tolerance;
+        TimedMotion::through_corners(path, tolerance, &self.limits, t0, budget, v)
+    }
+
+    /// The longest any commanded stop takes, seconds: the limits' stopping time (what a stop
+    /// along a line may take), or [`ReplanConfig::stop_budget`] when that is longer.
+    pub fn stop_budget(&self) -> f64 {
+        let line = self.limits.stopping_time();
+        self.config.stop_budget.map_or(line, |b| b.max(line))
     }
 
     /// One planning attempt from `start` to the goal under the current validity.

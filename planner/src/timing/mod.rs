@@ -126,6 +126,11 @@ pub fn time_optimal_with_stats(
 /// laid on every line and a quarter as many (at least 2) on every blend. A path without pieces
 /// gives a zero-duration trajectory with one sample.
 ///
+/// The time-optimal profile does not bound how long a safe stop from it would take; a live
+/// loop that grows the world by a stopping time executes
+/// [`TimedMotion::along`](crate::replan::TimedMotion::along) motions, which keep every stop
+/// within a budget.
+///
 /// # Errors
 ///
 /// [`DofMismatch`](crate::PlannerError::DofMismatch) if the path and the limits have different

@@ -78,6 +78,8 @@ pub struct RunOptions {
     pub keep_frames: KeepFrames,
     /// Skip the truth-knowing baseline of a synthetic run (default: run it).
     pub no_baseline: bool,
+    /// Override of the scenario's `[run] blend_tolerance`.
+    pub blend_tolerance: Option<f64>,
 }
 
 impl RunLog {
@@ -180,6 +182,10 @@ fn replan_setup(
             .map(|t| std::time::Duration::try_from_secs_f64(t).unwrap_or(std::time::Duration::MAX)),
         shortcut_attempts: run.shortcut,
         roadmap: RoadmapConfig::default(),
+        blend_tolerance: opts
+            .blend_tolerance
+            .or(run.blend_tolerance)
+            .unwrap_or(argus_planner::replan::DEFAULT_BLEND_TOLERANCE),
         ..ReplanConfig::default()
     };
     let health = argus_checker::HealthConfig {

@@ -131,7 +131,8 @@ fn clearance(loaded: &LoadedScenario, motion: &TimedMotion, tau: f64) -> f64 {
 /// out: an interval is clear when the clearances at its ends add up to at least how far robot
 /// and obstacles can move in it (the robot's link-travel bound `Σ_k TV_k r_k`, `TV_k` joint
 /// k's total variation along the commanded pieces through waypoints and blends — plus the
-/// obstacles' top speed times its length); otherwise it is halved, [`TRUTH_DEPTH`] times at most, and an interval
+/// obstacles' top speed times its length; the pieces join exactly up to rounding, far below
+/// the certificate's resolution); otherwise it is halved, [`TRUTH_DEPTH`] times at most, and an interval
 /// still uncertified then counts as a contact.
 pub(super) fn truth_between(
     loaded: &LoadedScenario,

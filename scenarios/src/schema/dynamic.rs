@@ -33,6 +33,11 @@ pub struct RunSection {
     /// Shortcut attempts on every new path (`shortcut`, default 10).
     #[serde(default = "default_shortcut")]
     pub shortcut: usize,
+    /// Corners of every new path are rounded within this joint-space distance where the frame
+    /// set certifies the curve, and passed without stopping (`blend_tolerance`, radians,
+    /// optional, ≥ 0; default the replanner's, 0: rest at every waypoint).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blend_tolerance: Option<f64>,
     /// A recorded sequence instead of a synthetic one (`recording`, optional): a folder with
     /// one sub-folder per camera (named like the camera) of PNG frames whose file stems are
     /// their capture times in milliseconds, and `joints.csv` with header `t,<joint names>`
@@ -64,6 +69,7 @@ impl Default for RunSection {
             iterations: default_iterations(),
             time_limit: None,
             shortcut: default_shortcut(),
+            blend_tolerance: None,
             recording: None,
         }
     }
@@ -79,6 +85,9 @@ impl RunSection {
         })?;
         if let Some(t) = self.time_limit {
             r.positive("run.time_limit", t)?;
+        }
+        if let Some(b) = self.blend_tolerance {
+            r.non_negative("run.blend_tolerance", b)?;
         }
         if let Some(rec) = &self.recording {
             r.non_empty("run.recording", rec)?;
