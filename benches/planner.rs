@@ -1,11 +1,13 @@
 //! Planning speed on the default cell: RRT-Connect from the scenario's start to its goal over
 //! the full validity (joint limits, self-collision, static objects, image predicate), seeds
-//! varied per iteration; shortcutting and time parametrization of the found path.
+//! varied per iteration; shortcutting and time parametrization of the found path, and rounding
+//! its corners.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use argus_cell::ImageValidity;
+use argus_planner::replan::TimedMotion;
 use argus_planner::timing::{TimingLimits, TimingOptions, time_optimal};
 use argus_planner::{And, JointSpace, Planner, RrtConnect, Termination};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -75,6 +77,18 @@ fn planning(c: &mut Criterion) {
     };
     g.bench_function("time-optimal trajectory of the found path", |b| {
         b.iter(|| black_box(time_optimal(&found.path, &limits, &TimingOptions::default()).unwrap()))
+    });
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let short = argus_planner::simplify::simplify(&space, &validity, &found.path, 30, 2, &mut rng);
+    let budget = limits.stopping_time() * (1.0 + argus_planner::replan::BLEND_STOP_ALLOWANCE);
+    // Rounding the corners (one curve check each) and timing through them, as `argus plan
+    // --blend 0.1` and a blending replanner do.
+    g.bench_function("blend corners (0.1 rad) + time through them", |b| {
+        b.iter(|| {
+            black_box(
+                TimedMotion::through_corners(&short, 0.1, &limits, 0.0, budget, &validity).unwrap(),
+            )
+        })
     });
     g.finish();
 }

@@ -219,3 +219,89 @@ fn disabled_collision_pairs_are_read_and_checked() {
         "{pairs:?}"
     );
 }
+
+/// `--blend`: the default cell's corner is passed without stopping, the trajectory is
+/// sooner, free against the exact geometry at every sample, and within the velocity and
+/// acceleration limits (finite differences of the sampled velocities: no jump at the corner);
+/// a negative or non-finite tolerance is one line and exit 1.
+#[test]
+fn a_blended_plan_is_sooner_free_and_within_the_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = |blend: &str| -> serde_json::Value {
+        let args = [
+            "plan",
+            "--json",
+            "--seed",
+            "3",
+            "--time-limit",
+            "60",
+            "--blend",
+            blend,
+        ];
+        let o = argus(&args, dir.path());
+        assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let (rest, blended) = (plan("0"), plan("0.05"));
+    assert_eq!(rest["corners_blended"], 0);
+    assert!(
+        blended["corners_blended"].as_u64().unwrap() >= 1,
+        "{}",
+        blended["corners_blended"]
+    );
+    let duration = |v: &serde_json::Value| v["trajectory"]["duration_s"].as_f64().unwrap();
+    assert!(
+        duration(&blended) < 0.9 * duration(&rest),
+        "{} vs {}",
+        duration(&blended),
+        duration(&rest)
+    );
+    let (_d, scenario) = default_cell();
+    let loaded = argus_scenarios::load(&scenario).unwrap();
+    let robot = loaded.checker.robot();
+    let obstacles: Vec<_> = loaded
+        .scenario
+        .obstacle
+        .iter()
+        .map(|o| {
+            let p = argus_scenarios::load::placed(o);
+            truth::solid(&p.shape, &p.origin).unwrap()
+        })
+        .collect();
+    let traj = &blended["trajectory"];
+    let q: Vec<Vec<f64>> = serde_json::from_value(traj["q"].clone()).unwrap();
+    let qd: Vec<Vec<f64>> = serde_json::from_value(traj["qd"].clone()).unwrap();
+    let t: Vec<f64> = serde_json::from_value(traj["t"].clone()).unwrap();
+    for q in &q {
+        let solids = truth::robot_solids(robot, argus_checker::GeometrySource::Visual, q);
+        assert!(
+            !truth::intersects(&solids, &obstacles),
+            "hits an obstacle at {q:?}"
+        );
+    }
+    for k in 1..qd.len() {
+        let dt = t[k] - t[k - 1];
+        for j in 0..robot.dof() {
+            let l = robot.active_joint(j).limits.velocity;
+            assert!(
+                qd[k][j].abs() <= l * (1.0 + 1e-9),
+                "joint {j} speed {}",
+                qd[k][j]
+            );
+            // `[limits]` absent: accelerations twice the velocity limit per second.
+            let a = (qd[k][j] - qd[k - 1][j]).abs() / dt;
+            assert!(
+                a <= 2.0 * l * (1.0 + 1e-6),
+                "joint {j} acceleration {a} at {}",
+                t[k]
+            );
+        }
+    }
+    for bad in ["-0.1", "nan", "inf"] {
+        let o = argus(&["plan", "--blend", bad], dir.path());
+        assert_eq!(o.status.code(), Some(1), "{bad}");
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+        let o = argus(&["run", "--blend", bad], dir.path());
+        assert_eq!(o.status.code(), Some(1), "run {bad}");
+    }
+}
