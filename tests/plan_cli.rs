@@ -281,15 +281,11 @@ fn a_blended_plan_is_sooner_free_and_within_the_limits() {
     }
     for k in 1..qd.len() {
         let dt = t[k] - t[k - 1];
-        for j in 0..robot.dof() {
+        for (j, (v, v0)) in qd[k].iter().zip(&qd[k - 1]).enumerate() {
             let l = robot.active_joint(j).limits.velocity;
-            assert!(
-                qd[k][j].abs() <= l * (1.0 + 1e-9),
-                "joint {j} speed {}",
-                qd[k][j]
-            );
+            assert!(v.abs() <= l * (1.0 + 1e-9), "joint {j} speed {v}");
             // `[limits]` absent: accelerations twice the velocity limit per second.
-            let a = (qd[k][j] - qd[k - 1][j]).abs() / dt;
+            let a = (v - v0).abs() / dt;
             assert!(
                 a <= 2.0 * l * (1.0 + 1e-6),
                 "joint {j} acceleration {a} at {}",
