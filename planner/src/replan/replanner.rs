@@ -92,7 +92,7 @@ pub struct ReplanConfig {
     /// set; decision `replanned`).
     pub shorten_kept: bool,
     /// Corners of each new path are rounded within this joint-space distance where the frame
-    /// set's validity certifies the curve ([`blend_path`]), and the motion runs through them
+    /// set's validity certifies the curve ([`blend_path`](crate::blend::blend_path)), and the motion runs through them
     /// without stopping ([`TimedMotion::along`]), unless resting at every waypoint arrives
     /// sooner. 0: rest at every waypoint.
     pub blend_tolerance: f64,
