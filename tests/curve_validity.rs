@@ -2,6 +2,8 @@
 //! what planning uses): every blend certified free is free at dense configurations along
 //! it, some blends are refused, and a piece of a blend is checked as that piece.
 
+mod common;
+
 use std::path::Path;
 
 use argus_cell::ImageValidity;
@@ -17,12 +19,7 @@ fn blends_certified_on_the_default_cell_are_free_when_sampled_densely() {
     let known = l.known_geometry().unwrap();
     let validity = And(ImageValidity::new(&l.checker, &scene), &known);
     let robot = l.checker.robot();
-    let (lo, hi): (Vec<f64>, Vec<f64>) = (0..robot.dof())
-        .map(|k| {
-            let j = robot.active_joint(k).limits;
-            (j.lower, j.upper)
-        })
-        .unzip();
+    let (lo, hi) = common::joint_box(robot);
     let plan = l.scenario.plan.clone().unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
     let jitter = |rng: &mut rand_chacha::ChaCha8Rng, q: &[f64], r: f64| -> Vec<f64> {

@@ -25,6 +25,19 @@ fn default_cell() -> (tempfile::TempDir, std::path::PathBuf) {
     (dir, p)
 }
 
+/// The scenario's obstacles as exact solids.
+fn obstacle_solids(loaded: &argus_scenarios::LoadedScenario) -> Vec<truth::Solid> {
+    loaded
+        .scenario
+        .obstacle
+        .iter()
+        .map(|o| {
+            let p = argus_scenarios::load::placed(o);
+            truth::solid(&p.shape, &p.origin).unwrap()
+        })
+        .collect()
+}
+
 #[test]
 fn the_default_cell_plan_is_free_against_the_truth_and_keeps_the_limits() {
     let dir = tempfile::tempdir().unwrap();
@@ -56,15 +69,7 @@ fn the_default_cell_plan_is_free_against_the_truth_and_keeps_the_limits() {
     // Dense re-validation against the exact geometry: obstacles and static objects (the base
     // stands on its pedestal, which is the one contact allowed).
     let robot = loaded.checker.robot();
-    let obstacles: Vec<_> = loaded
-        .scenario
-        .obstacle
-        .iter()
-        .map(|o| {
-            let p = argus_scenarios::load::placed(o);
-            truth::solid(&p.shape, &p.origin).unwrap()
-        })
-        .collect();
+    let obstacles = obstacle_solids(&loaded);
     let table = {
         let t = loaded
             .scenario
@@ -259,15 +264,7 @@ fn a_blended_plan_is_sooner_free_and_within_the_limits() {
     let (_d, scenario) = default_cell();
     let loaded = argus_scenarios::load(&scenario).unwrap();
     let robot = loaded.checker.robot();
-    let obstacles: Vec<_> = loaded
-        .scenario
-        .obstacle
-        .iter()
-        .map(|o| {
-            let p = argus_scenarios::load::placed(o);
-            truth::solid(&p.shape, &p.origin).unwrap()
-        })
-        .collect();
+    let obstacles = obstacle_solids(&loaded);
     let traj = &blended["trajectory"];
     let q: Vec<Vec<f64>> = serde_json::from_value(traj["q"].clone()).unwrap();
     let qd: Vec<Vec<f64>> = serde_json::from_value(traj["qd"].clone()).unwrap();

@@ -5,6 +5,8 @@
 //! each side rejects some; and RRT-Connect under an iteration limit returns the same path in
 //! both orders.
 
+mod common;
+
 use std::path::Path;
 
 use argus_cell::ImageValidity;
@@ -24,12 +26,7 @@ fn image_first_gives_the_verdicts_and_plans_of_known_geometry_first() {
     let image_first = And(image.clone(), &known);
     let known_first = And(&known, image);
     let robot = l.checker.robot();
-    let (lo, hi): (Vec<f64>, Vec<f64>) = (0..robot.dof())
-        .map(|k| {
-            let j = robot.active_joint(k).limits;
-            (j.lower, j.upper)
-        })
-        .unzip();
+    let (lo, hi) = common::joint_box(robot);
     let plan = l.scenario.plan.clone().unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     let (mut free, mut image_rejects, mut known_rejects) = (0, 0, 0);

@@ -168,23 +168,11 @@ impl<S: StateValidity> MotionValidity for DiscreteMotion<S> {
         if !(pieces.is_finite() && pieces > 1.0) {
             return pieces.is_finite();
         }
-        let n = pieces.min(u32::MAX as f64) as u64;
         let mut q = vec![0.0; a.len()];
-        let mut queue = VecDeque::new();
-        queue.push_back((0u64, n));
-        while let Some((lo, hi)) = queue.pop_front() {
-            if hi - lo < 2 {
-                continue;
-            }
-            let mid = lo + (hi - lo) / 2;
-            self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
-            if !self.state.is_valid(&q) {
-                return false;
-            }
-            queue.push_back((lo, mid));
-            queue.push_back((mid, hi));
-        }
-        true
+        bisection(pieces, |f| {
+            self.space.interpolate(a, b, f, &mut q);
+            self.state.is_valid(&q)
+        })
     }
 
     /// Samples `u` so that consecutive checked states are at most `resolution` apart along
@@ -211,23 +199,32 @@ impl<S: StateValidity> MotionValidity for DiscreteMotion<S> {
         if !(pieces.is_finite() && pieces > 1.0) {
             return pieces.is_finite();
         }
-        let n = pieces.min(u32::MAX as f64) as u64;
-        let mut queue = VecDeque::new();
-        queue.push_back((0u64, n));
-        while let Some((lo, hi)) = queue.pop_front() {
-            if hi - lo < 2 {
-                continue;
-            }
-            let mid = lo + (hi - lo) / 2;
-            blend.point(u0 + (u1 - u0) * mid as f64 / n as f64, &mut q);
-            if !self.state.is_valid(&q) {
-                return false;
-            }
-            queue.push_back((lo, mid));
-            queue.push_back((mid, hi));
-        }
-        true
+        bisection(pieces, |f| {
+            blend.point(u0 + (u1 - u0) * f, &mut q);
+            self.state.is_valid(&q)
+        })
     }
+}
+
+/// The interior points `k / n` of `n = pieces` equal pieces (`pieces > 1`, at most `u32::MAX`
+/// taken) in bisection order (midpoint first, then the quarter points, ...), each given to
+/// `valid` as its fraction: `false` at the first refused one.
+fn bisection(pieces: f64, mut valid: impl FnMut(f64) -> bool) -> bool {
+    let n = pieces.min(u32::MAX as f64) as u64;
+    let mut queue = VecDeque::new();
+    queue.push_back((0u64, n));
+    while let Some((lo, hi)) = queue.pop_front() {
+        if hi - lo < 2 {
+            continue;
+        }
+        let mid = lo + (hi - lo) / 2;
+        if !valid(mid as f64 / n as f64) {
+            return false;
+        }
+        queue.push_back((lo, mid));
+        queue.push_back((mid, hi));
+    }
+    true
 }
 
 /// Wraps a checker and counts the state and motion checks made through it (thread-safe).

@@ -156,3 +156,14 @@ pub fn library_edited(name: &str, dir: &Path, edit: impl Fn(String) -> String) -
     std::fs::write(&path, text).unwrap();
     path
 }
+
+/// The robot's joint limits as a box: lower and upper bounds per configuration index.
+#[allow(dead_code)]
+pub fn joint_box(robot: &argus_checker::RobotModel) -> (Vec<f64>, Vec<f64>) {
+    (0..robot.dof())
+        .map(|k| {
+            let j = robot.active_joint(k).limits;
+            (j.lower, j.upper)
+        })
+        .unzip()
+}

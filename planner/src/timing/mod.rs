@@ -105,15 +105,21 @@ pub fn time_optimal_with_stats(
         return Ok((trajectory, TimingStats::default()));
     }
     let grid = path::Grid::new(&poly, opts.grid_per_segment);
-    let solution = socp::solve(&grid, limits)?;
-    let profile = profile::repair(&grid, limits, &solution.b)?;
+    let (profile, stats) = solve_on(&grid, limits)?;
+    Ok((sample::sample(&poly, &grid, &profile, opts.rate_hz), stats))
+}
+
+/// The cone program on `grid`, its answer made provably feasible, and its statistics.
+fn solve_on(grid: &path::Grid, limits: &TimingLimits) -> Result<(profile::Profile, TimingStats)> {
+    let solution = socp::solve(grid, limits)?;
+    let profile = profile::repair(grid, limits, &solution.b)?;
     let stats = TimingStats {
         grid_points: grid.points(),
         solve_time_s: solution.solve_time_s,
         iterations: solution.iterations,
         reduced_accuracy: solution.reduced_accuracy,
     };
-    Ok((sample::sample(&poly, &grid, &profile, opts.rate_hz), stats))
+    Ok((profile, stats))
 }
 
 /// The fastest trajectory along the blended path `path` within `limits`, sampled at
@@ -164,13 +170,6 @@ pub fn time_optimal_blended_with_stats(
         return Ok((trajectory, TimingStats::default()));
     }
     let grid = path::Grid::blended(path, opts.grid_per_segment);
-    let solution = socp::solve(&grid, limits)?;
-    let profile = profile::repair(&grid, limits, &solution.b)?;
-    let stats = TimingStats {
-        grid_points: grid.points(),
-        solve_time_s: solution.solve_time_s,
-        iterations: solution.iterations,
-        reduced_accuracy: solution.reduced_accuracy,
-    };
+    let (profile, stats) = solve_on(&grid, limits)?;
     Ok((sample::sample(path, &grid, &profile, opts.rate_hz), stats))
 }
