@@ -228,11 +228,12 @@ fn disabled_collision_pairs_are_read_and_checked() {
 /// `--blend`: the default cell's corner is passed without stopping, the trajectory is
 /// sooner, free against the exact geometry at every sample, and within the velocity and
 /// acceleration limits (finite differences of the sampled velocities: no jump at the corner);
-/// a negative or non-finite tolerance is one line and exit 1.
+/// `--timing optimal` is no slower; a negative or non-finite tolerance, or an unknown timing,
+/// is one line and exit 1.
 #[test]
 fn a_blended_plan_is_sooner_free_and_within_the_limits() {
     let dir = tempfile::tempdir().unwrap();
-    let plan = |blend: &str| -> serde_json::Value {
+    let plan_timed = |blend: &str, timing: &str| -> serde_json::Value {
         let args = [
             "plan",
             "--json",
@@ -242,11 +243,14 @@ fn a_blended_plan_is_sooner_free_and_within_the_limits() {
             "60",
             "--blend",
             blend,
+            "--timing",
+            timing,
         ];
         let o = argus(&args, dir.path());
         assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
         serde_json::from_str(&stdout(&o)).unwrap()
     };
+    let plan = |blend: &str| plan_timed(blend, "closed-form");
     let (rest, blended) = (plan("0"), plan("0.05"));
     assert_eq!(rest["corners_blended"], 0);
     assert!(
@@ -290,6 +294,26 @@ fn a_blended_plan_is_sooner_free_and_within_the_limits() {
             );
         }
     }
+    // The cone program along the same blended path: no slower than the closed form (up to its
+    // grid), the same corner rounded, within the velocity limits.
+    let optimal = plan_timed("0.05", "optimal");
+    assert_eq!(optimal["timing"], "optimal");
+    assert_eq!(optimal["corners_blended"], blended["corners_blended"]);
+    assert!(
+        duration(&optimal) <= 1.02 * duration(&blended),
+        "{}",
+        duration(&optimal)
+    );
+    let qd: Vec<Vec<f64>> = serde_json::from_value(optimal["trajectory"]["qd"].clone()).unwrap();
+    for v in &qd {
+        for (j, x) in v.iter().enumerate() {
+            let l = robot.active_joint(j).limits.velocity;
+            assert!(x.abs() <= l * (1.0 + 1e-9), "optimal: joint {j} speed {x}");
+        }
+    }
+    let o = argus(&["plan", "--timing", "fast"], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
     for bad in ["-0.1", "nan", "inf"] {
         let o = argus(&["plan", "--blend", bad], dir.path());
         assert_eq!(o.status.code(), Some(1), "{bad}");

@@ -51,6 +51,12 @@ pub struct PlanArgs {
     /// the scenario's `[run] blend_tolerance`, else 0: rest at every waypoint).
     #[arg(long, value_name = "RAD", allow_hyphen_values = true)]
     pub blend: Option<f64>,
+    /// `closed-form` (default: bang-coast-bang on every piece, every safe stop within the
+    /// stop budget, the motion `argus run` commands) or `optimal` (the time-optimal cone
+    /// program along the whole, possibly blended, path: tens to hundreds of milliseconds, and
+    /// no bound on how long a stop from it takes).
+    #[arg(long, value_name = "KIND", default_value = "closed-form")]
+    pub timing: String,
     /// No progress on stderr (it is shown only on a terminal anyway).
     #[arg(long, short)]
     pub quiet: bool,
@@ -63,6 +69,11 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     {
         bail!("--blend {b:?}: must be a joint-space distance >= 0");
     }
+    let optimal = match args.timing.as_str() {
+        "closed-form" => false,
+        "optimal" => true,
+        other => bail!("--timing {other:?}: must be closed-form or optimal"),
+    };
     let (path, _default_cell) = super::scenario_or_default(args.scenario.as_deref())?;
     // A path that cannot be written fails before any work.
     let mut out_file = args.out.as_deref().map(OutFile::create).transpose()?;
@@ -233,12 +244,20 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     let motion: TimedMotion = setup
         .time_with(&path, &untimed)?
         .context("a set-up with limits times every path")?;
-    let blended = motion
+    let mut blended = motion
         .ahead(0.0)
         .iter()
         .filter(|a| matches!(a.stretch, argus_planner::replan::Stretch::Curve { .. }))
         .count();
-    let traj = motion.sample(0.0, motion.t_end(), TimingOptions::default().rate_hz);
+    let traj = if optimal {
+        // The same corners rounded, the whole path timed by the cone program.
+        let path = argus_planner::blend_path(&path, blend_tolerance, &untimed)?;
+        blended = path.blends();
+        let limits = argus_scenarios::run::joint_limits(&loaded)?;
+        argus_planner::time_optimal_blended(&path, &limits, &TimingOptions::default())?
+    } else {
+        motion.sample(0.0, motion.t_end(), TimingOptions::default().rate_hz)
+    };
     let time_ms = ms(t_time);
     let out = json!({
         "status": "found",
@@ -251,6 +270,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         },
         "blend_tolerance": blend_tolerance,
         "corners_blended": blended,
+        "timing": args.timing,
         "time_s": planning_s,
         "checks": checks,
         "timing_ms": timing(time_ms),
