@@ -397,6 +397,30 @@ fn explain_reports_limits_and_malformed_configurations() {
     assert!(!k.is_motion_valid(&STRAIGHT, &[0.0, 2.0, 0.0]));
 }
 
+/// A configuration outside the limits is invalid, no error; one of the wrong length or not
+/// finite is malformed input: the first is kept as the failure (shared by clones), which the
+/// planners report as an error instead of a collision.
+#[test]
+fn malformed_configurations_are_failures_not_collisions() {
+    let k = known(load(""));
+    assert!(!k.is_valid(&[0.0, 2.0, 0.0]));
+    assert!(!k.is_motion_valid(&STRAIGHT, &[0.0, 2.0, 0.0]));
+    assert_eq!(k.failure(), None, "out of limits is a verdict");
+    let copy = k.clone();
+    assert!(!k.is_motion_valid(&STRAIGHT, &[0.0, f64::NAN, 0.0]));
+    let first = copy.failure().expect("a NaN joint is malformed");
+    assert!(first.to_string().contains("j1"), "{first}");
+    assert!(!k.is_valid(&[0.0]));
+    assert_eq!(k.failure(), Some(first), "the first error is kept");
+    let fresh = known(load(""));
+    assert!(!fresh.is_valid(&[0.0]));
+    assert!(fresh.failure().is_some());
+    assert!(
+        argus_planner::check_failure(&fresh).is_err(),
+        "planners see an error"
+    );
+}
+
 #[test]
 fn degenerate_mesh_hull_is_an_error_naming_the_link() {
     let mut robot = load("");

@@ -1,7 +1,7 @@
 //! [`KnownGeometry`] — joint limits ∧ no self-collision ∧ no static obstacle hit — as a
 //! planner validity, its conservative motion check, and the [`And`] combinator.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use argus_checker::geometry::Shape;
 use argus_checker::{CheckerError, RobotModel};
@@ -14,7 +14,9 @@ use super::self_collision::SelfCollision;
 use super::static_geometry::StaticGeometry;
 use super::sweep::{Curve, Line, Sweep};
 use crate::blend_piece::BlendPiece;
-use argus_planner::{Blend, MotionValidity, StateValidity, require_positive as positive};
+use argus_planner::{
+    Blend, MotionValidity, StateValidity, ValidityError, require_positive as positive,
+};
 
 use crate::error::Result;
 
@@ -131,6 +133,9 @@ pub struct KnownGeometry {
     /// only when they intersect).
     clearance_m: f64,
     memo: MotionMemo,
+    /// The first malformed input a check met (shared by clones; see
+    /// [`StateValidity::failure`]).
+    failure: Arc<OnceLock<ValidityError>>,
 }
 
 impl KnownGeometry {
@@ -161,6 +166,7 @@ impl KnownGeometry {
             max_step_m: DEFAULT_MAX_STEP_M,
             clearance_m: 0.0,
             memo: MotionMemo::default(),
+            failure: Arc::default(),
         })
     }
 
@@ -290,6 +296,20 @@ impl KnownGeometry {
             .map(|(l, o)| Hit::Static(l, o))
     }
 
+    /// Whether `q` is within the joint limits. A configuration of the wrong length or not
+    /// finite is malformed input, not a collision: the first one is kept as the failure.
+    fn within_limits(&self, q: &[f64]) -> bool {
+        match self.robot.validate_config(q) {
+            Ok(()) => true,
+            Err(e @ (CheckerError::DofMismatch { .. } | CheckerError::NotFinite { .. })) => {
+                // Only the first is kept: a later one is the same fault seen again.
+                let _ = self.failure.set(ValidityError::new(e));
+                false
+            }
+            Err(_) => false,
+        }
+    }
+
     /// Whether there is any geometric check at all.
     fn has_geometry_checks(&self) -> bool {
         self.self_collision.is_some() || self.statics.as_ref().is_some_and(|s| !s.is_empty())
@@ -368,7 +388,7 @@ impl KnownGeometry {
 
 impl StateValidity for KnownGeometry {
     fn is_valid(&self, q: &[f64]) -> bool {
-        if self.robot.validate_config(q).is_err() {
+        if !self.within_limits(q) {
             return false;
         }
         if !self.has_geometry_checks() {
@@ -381,12 +401,17 @@ impl StateValidity for KnownGeometry {
                 .is_none()
         })
     }
+
+    /// The first configuration of the wrong length or not finite that a check met.
+    fn failure(&self) -> Option<ValidityError> {
+        self.failure.get().cloned()
+    }
 }
 
 impl KnownGeometry {
     /// The motion check without the memo (the reference the memoised answers equal).
     pub fn is_motion_valid_unmemoised(&self, a: &[f64], b: &[f64]) -> bool {
-        if self.robot.validate_config(a).is_err() || self.robot.validate_config(b).is_err() {
+        if !(self.within_limits(a) && self.within_limits(b)) {
             return false;
         }
         if !self.has_geometry_checks() {
@@ -403,9 +428,9 @@ impl KnownGeometry {
         let Some(piece) = BlendPiece::new(blend, u0, u1) else {
             return false;
         };
-        if [blend.start(), blend.corner_point(), blend.end()]
+        if ![blend.start(), blend.corner_point(), blend.end()]
             .iter()
-            .any(|q| self.robot.validate_config(q).is_err())
+            .all(|q| self.within_limits(q))
         {
             return false;
         }
