@@ -271,10 +271,7 @@ fn many_pieces_robot() -> argus_checker::RobotModel {
     ]
     .concat();
     let urdf = common::PLANAR_URDF.replacen(
-        r#"<visual>
-      <origin xyz="0 0 0.5" rpy="0 0 0"/>
-      <geometry><box size="0.3 0.3 1.0"/></geometry>
-    </visual>"#,
+        r#"<visual><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></visual>"#,
         &body,
         1,
     );

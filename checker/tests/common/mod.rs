@@ -13,37 +13,9 @@ use argus_checker::silhouette::{LinkPiece, RobotGeometry};
 use argus_checker::{Checker, CheckerConfig, RobotModel};
 use nalgebra::{Isometry3, Point3, Vector3};
 
-/// A mobile robot moving in the ground plane: x, y and yaw, with a tall box body.
-pub const PLANAR_URDF: &str = r#"<?xml version="1.0"?>
-<robot name="planar">
-  <link name="world"/>
-  <link name="carriage_x"/>
-  <link name="carriage_y"/>
-  <link name="body">
-    <visual>
-      <origin xyz="0 0 0.5" rpy="0 0 0"/>
-      <geometry><box size="0.3 0.3 1.0"/></geometry>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0.5" rpy="0 0 0"/>
-      <geometry><box size="0.3 0.3 1.0"/></geometry>
-    </collision>
-  </link>
-  <joint name="x" type="prismatic">
-    <parent link="world"/><child link="carriage_x"/>
-    <axis xyz="1 0 0"/><limit lower="-1.45" upper="1.45" velocity="1" effort="1"/>
-  </joint>
-  <joint name="y" type="prismatic">
-    <parent link="carriage_x"/><child link="carriage_y"/>
-    <axis xyz="0 1 0"/><limit lower="-1.45" upper="1.45" velocity="1" effort="1"/>
-  </joint>
-  <joint name="yaw" type="revolute">
-    <parent link="carriage_y"/><child link="body"/>
-    <origin xyz="0 0 0.001"/>
-    <axis xyz="0 0 1"/><limit lower="-3.2" upper="3.2" velocity="1" effort="1"/>
-  </joint>
-</robot>
-"#;
+/// A mobile robot moving in the ground plane: x, y and yaw, with a tall box body (the scenario
+/// library's `planar.urdf`, so the checker's tests and the scenarios share one description).
+pub const PLANAR_URDF: &str = include_str!("../../../scenarios/library/robots/planar.urdf");
 
 pub fn planar_robot() -> RobotModel {
     RobotModel::from_urdf_str(PLANAR_URDF, Path::new("."), &LoadOptions::default())
