@@ -21,7 +21,7 @@ use crate::roadmap::{CheckState, Roadmap};
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::validity::{Validity, check_failure};
+use crate::validity::Validity;
 
 /// Counts of checks a [`LazyPrm`] has made since construction (or [`LazyPrm::reset_stats`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -254,9 +254,7 @@ impl<V: Validity> LazyPrm<V> {
 
 impl<V: Validity> Planner for LazyPrm<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
-        let solution = self.query(start, goal, term)?;
-        check_failure(&self.validity)?;
-        Ok(solution)
+        crate::planner::checked(self.query(start, goal, term), &self.validity)
     }
 
     fn name(&self) -> &'static str {

@@ -10,7 +10,7 @@ use crate::rrt_connect::RrtConnect;
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::validity::{StateValidity, Validity};
+use crate::validity::{StateValidity, Validity, check_failure};
 
 /// A single-query or multi-query motion planner in a joint space.
 pub trait Planner {
@@ -24,6 +24,18 @@ pub trait Planner {
 
     /// The planner's name as accepted by [`PlannerKind::parse`].
     fn name(&self) -> &'static str;
+}
+
+/// `solution`, or the first error `validity` met while it was found ([`check_failure`]):
+/// what every planner's [`Planner::solve`] returns around its own query, so a broken check is
+/// never taken for a collision.
+pub(crate) fn checked<V: StateValidity + ?Sized>(
+    solution: Result<Solution>,
+    validity: &V,
+) -> Result<Solution> {
+    let solution = solution?;
+    check_failure(validity)?;
+    Ok(solution)
 }
 
 /// The planners this crate provides.

@@ -16,7 +16,7 @@ use crate::roadmap::{CheckState, Connection, Roadmap};
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::validity::{Validity, check_failure};
+use crate::validity::Validity;
 
 /// Parameters shared by [`Prm`] and [`crate::LazyPrm`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,9 +219,7 @@ impl<V: Validity + Sync> Prm<V> {
 
 impl<V: Validity + Sync> Planner for Prm<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
-        let solution = self.query(start, goal, term)?;
-        check_failure(&self.validity)?;
-        Ok(solution)
+        crate::planner::checked(self.query(start, goal, term), &self.validity)
     }
 
     fn name(&self) -> &'static str {

@@ -10,7 +10,7 @@ use crate::planner::{Planner, check_query};
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
-use crate::validity::{Validity, check_failure};
+use crate::validity::Validity;
 
 /// One search tree: points in a k-d tree plus a parent index per node (root's parent is itself).
 struct Tree {
@@ -137,9 +137,7 @@ impl<V: Validity> RrtConnect<V> {
 
 impl<V: Validity> Planner for RrtConnect<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
-        let solution = self.query(start, goal, term)?;
-        check_failure(&self.validity)?;
-        Ok(solution)
+        crate::planner::checked(self.query(start, goal, term), &self.validity)
     }
 
     fn name(&self) -> &'static str {
