@@ -80,7 +80,7 @@ fn planning(c: &mut Criterion) {
     });
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let short = argus_planner::simplify::simplify(&space, &validity, &found.path, 30, 2, &mut rng);
-    let budget = limits.stopping_time() * (1.0 + argus_planner::replan::BLEND_STOP_ALLOWANCE);
+    let budget = argus_planner::replan::blend_stop_budget(&limits);
     // Rounding the corners (one curve check each) and timing through them, as `argus plan
     // --blend 0.1` and a blending replanner do.
     g.bench_function("blend corners (0.1 rad) + time through them", |b| {

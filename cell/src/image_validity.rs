@@ -12,7 +12,7 @@ use std::cell::RefCell;
 use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
-use argus_checker::{Checker, QueryScratch, Scene};
+use argus_checker::{Checker, MotionCheck, QueryScratch, Scene};
 
 use argus_planner::{Blend, MotionValidity, StateValidity, ValidityError};
 
@@ -94,6 +94,22 @@ fn state_free(checker: &Checker, scene: &Scene, q: &[f64], failure: &FirstError)
     })
 }
 
+/// `check`'s motion verdict with this thread's scratch, stopping at `deadline`; an error is
+/// "not free", kept in `failure`.
+fn swept_free(
+    checker: &Checker,
+    deadline: Option<Instant>,
+    failure: &FirstError,
+    check: impl FnOnce(&mut QueryScratch) -> argus_checker::Result<MotionCheck>,
+) -> bool {
+    with_scratch(checker, |s| {
+        s.set_deadline(deadline);
+        let free = free_or_record(check(s).map(|m| m.free), failure);
+        s.set_deadline(None);
+        free
+    })
+}
+
 /// Whether the piece `[u0, u1]` of `blend` is certified free ([`Checker::check_path`]); a
 /// range outside `[0, 1]` or reversed is not.
 fn curve_free(
@@ -106,14 +122,8 @@ fn curve_free(
     let Some(piece) = BlendPiece::new(blend, u0, u1) else {
         return false;
     };
-    with_scratch(checker, |s| {
-        s.set_deadline(deadline);
-        let free = free_or_record(
-            checker.check_path(scene, &piece, s).map(|m| m.free),
-            failure,
-        );
-        s.set_deadline(None);
-        free
+    swept_free(checker, deadline, failure, |s| {
+        checker.check_path(scene, &piece, s)
     })
 }
 
@@ -124,14 +134,8 @@ fn motion_free(
     deadline: Option<Instant>,
     failure: &FirstError,
 ) -> bool {
-    with_scratch(checker, |s| {
-        s.set_deadline(deadline);
-        let free = free_or_record(
-            checker.check_motion(scene, a, b, s).map(|m| m.free),
-            failure,
-        );
-        s.set_deadline(None);
-        free
+    swept_free(checker, deadline, failure, |s| {
+        checker.check_motion(scene, a, b, s)
     })
 }
 

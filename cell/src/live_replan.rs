@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use argus_checker::{CameraHealth, Checker, HealthConfig, HealthMonitor, LiveFrame, LiveScene};
 
-use argus_planner::replan::{BLEND_STOP_ALLOWANCE, Decision, ReplanConfig, Replanner};
+use argus_planner::replan::{Decision, ReplanConfig, Replanner, blend_stop_budget};
 use argus_planner::{And, TimingLimits, require_positive as positive};
 
 use crate::error::Result;
@@ -68,7 +68,7 @@ pub(crate) fn replanner_core<V: argus_planner::Validity + Sync>(
     // A blended motion's stops may take longer than a line's: the reach covers them.
     let mut config = config;
     if config.blend_tolerance > 0.0 && config.stop_budget.is_none() {
-        config.stop_budget = Some(stopping_time(&task.limits) * (1.0 + BLEND_STOP_ALLOWANCE));
+        config.stop_budget = Some(blend_stop_budget(&task.limits));
     }
     let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
     let stop_time = core.stop_budget();

@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::error::Result;
 use crate::planner::{AnyPlanner, Planner, PlannerKind};
-use crate::replan::{BLEND_STOP_ALLOWANCE, DEFAULT_BLEND_TOLERANCE, TimedMotion};
+use crate::replan::{DEFAULT_BLEND_TOLERANCE, TimedMotion, blend_stop_budget};
 use crate::rrt_connect::RrtConnect;
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
@@ -196,7 +196,7 @@ impl<V: Validity + Sync> PlanSetup<V> {
             .as_ref()
             .map(|l| {
                 // The stops a re-planning loop allows a blended motion.
-                let budget = l.stopping_time() * (1.0 + BLEND_STOP_ALLOWANCE);
+                let budget = blend_stop_budget(l);
                 TimedMotion::through_corners(path, tolerance, l, 0.0, budget, validity)
             })
             .transpose()

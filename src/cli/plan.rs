@@ -235,28 +235,28 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
     }
     // `[limits]`, else URDF velocities and twice those per second as accelerations.
     let limits = argus_scenarios::run::joint_limits(&loaded)?;
-    let setup = setup.with_limits(limits);
+    let setup = setup.with_limits(limits.clone());
     let t_time = Instant::now();
-    // The motion `argus run` commands: bang-coast-bang in closed form on every piece, at rest
-    // at every waypoint unless corners are rounded (`--blend`).
     // The corners' curves are checked without the planning deadline, which may have passed.
     let untimed = And(ImageValidity::new(checker, &scene), &known);
-    let motion: TimedMotion = setup
-        .time_with(&path, &untimed)?
-        .context("a set-up with limits times every path")?;
-    let mut blended = motion
-        .ahead(0.0)
-        .iter()
-        .filter(|a| matches!(a.stretch, argus_planner::replan::Stretch::Curve { .. }))
-        .count();
-    let traj = if optimal {
-        // The same corners rounded, the whole path timed by the cone program.
+    let (traj, blended) = if optimal {
+        // The corners rounded, the whole path timed by the cone program.
         let path = argus_planner::blend_path(&path, blend_tolerance, &untimed)?;
-        blended = path.blends();
-        let limits = argus_scenarios::run::joint_limits(&loaded)?;
-        argus_planner::time_optimal_blended(&path, &limits, &TimingOptions::default())?
+        let traj = argus_planner::time_optimal_blended(&path, &limits, &TimingOptions::default())?;
+        (traj, path.blends())
     } else {
-        motion.sample(0.0, motion.t_end(), TimingOptions::default().rate_hz)
+        // The motion `argus run` commands: bang-coast-bang in closed form on every piece, at
+        // rest at every waypoint unless corners are rounded (`--blend`).
+        let motion: TimedMotion = setup
+            .time_with(&path, &untimed)?
+            .context("a set-up with limits times every path")?;
+        let blended = motion
+            .ahead(0.0)
+            .iter()
+            .filter(|a| matches!(a.stretch, argus_planner::replan::Stretch::Curve { .. }))
+            .count();
+        let rate = TimingOptions::default().rate_hz;
+        (motion.sample(0.0, motion.t_end(), rate), blended)
     };
     let time_ms = ms(t_time);
     let out = json!({

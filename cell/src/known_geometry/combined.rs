@@ -12,7 +12,7 @@ use super::memo::MotionMemo;
 use super::sampling::{ContactSampling, Scratch, with_scratch};
 use super::self_collision::SelfCollision;
 use super::static_geometry::StaticGeometry;
-use super::sweep::{Curve, Line, Sweep};
+use super::sweep::{Line, Sweep};
 use crate::blend_piece::BlendPiece;
 use argus_planner::{
     Blend, MotionValidity, StateValidity, ValidityError, require_positive as positive,
@@ -368,7 +368,8 @@ impl KnownGeometry {
         let clearance = self.clearance_m;
         match interval {
             Some((t0, t1)) => {
-                sweep.half_margins(&self.travel_bounds, &s.travel, t0, t1, &mut s.margins);
+                let (bounds, travel) = (&self.travel_bounds, &s.travel);
+                sweep.half_margins(bounds, travel, (t0, t1), &mut s.tv, &mut s.margins);
                 s.margins
                     .iter_mut()
                     .take(n_links)
@@ -437,7 +438,7 @@ impl KnownGeometry {
         if !self.has_geometry_checks() {
             return true;
         }
-        self.certify(&Curve::new(piece))
+        self.certify(&piece)
     }
 
     /// The conservative sweep of `sweep`; its end points validated by the caller.
@@ -446,7 +447,7 @@ impl KnownGeometry {
         with_scratch(|s| {
             // Per link and per pair, how far the motion may move them; any infinite or NaN
             // travel refuses the motion below.
-            sweep.total(&self.travel_bounds, &mut s.travel);
+            sweep.total(&self.travel_bounds, &mut s.tv, &mut s.travel);
             let travel = s.travel.iter().copied().fold(0.0, f64::max);
             let pieces = (travel / self.max_step_m).ceil().max(1.0);
             if !(pieces.is_finite() && pieces <= MAX_PIECES)
@@ -482,7 +483,8 @@ impl KnownGeometry {
                     if self.clear_at(s, sweep, mid, Some((t0, t1))) {
                         continue;
                     }
-                    let finest = sweep.interval_travel(&self.travel_bounds, travel, t0, t1) <= step;
+                    let bounds = &self.travel_bounds;
+                    let finest = sweep.interval_travel(bounds, travel, (t0, t1), &mut s.tv) <= step;
                     if finest || !self.clear_at(s, sweep, mid, None) {
                         free = false;
                         break 'levels;

@@ -12,8 +12,9 @@ use nalgebra::Isometry3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::super::sweep::{Curve, Line, Sweep};
+use super::super::sweep::{Line, Sweep, Variations};
 use super::KnownGeometry;
+use crate::blend_piece::BlendPiece;
 
 /// A yawing column with two pitching capsules of 0.4 m.
 const ARM: &str = r#"
@@ -43,29 +44,42 @@ fn arm() -> Arc<RobotModel> {
 }
 
 /// A blend whose margins are the true ones times a factor.
-struct Scaled<'a>(Curve<'a>, f64);
+struct Scaled<'a>(BlendPiece<'a>, f64);
 
 impl Sweep for Scaled<'_> {
     fn pose(&self, t: f64, q: &mut Vec<f64>) {
-        self.0.pose(t, q);
+        Sweep::pose(&self.0, t, q);
     }
 
-    fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>) {
-        self.0.total(bounds, out);
+    fn total(&self, bounds: &[Vec<f64>], tv: &mut Variations, out: &mut Vec<f64>) {
+        self.0.total(bounds, tv, out);
     }
 
-    fn half_margins(&self, bounds: &[Vec<f64>], t: &[f64], t0: f64, t1: f64, out: &mut Vec<f64>) {
-        self.0.half_margins(bounds, t, t0, t1, out);
+    fn half_margins(
+        &self,
+        bounds: &[Vec<f64>],
+        t: &[f64],
+        interval: (f64, f64),
+        tv: &mut Variations,
+        out: &mut Vec<f64>,
+    ) {
+        self.0.half_margins(bounds, t, interval, tv, out);
         out.iter_mut().for_each(|m| *m *= self.1);
     }
 
-    fn interval_travel(&self, bounds: &[Vec<f64>], largest: f64, t0: f64, t1: f64) -> f64 {
-        self.0.interval_travel(bounds, largest, t0, t1)
+    fn interval_travel(
+        &self,
+        bounds: &[Vec<f64>],
+        largest: f64,
+        interval: (f64, f64),
+        tv: &mut Variations,
+    ) -> f64 {
+        self.0.interval_travel(bounds, largest, interval, tv)
     }
 }
 
-fn curve(blend: &Blend) -> Curve<'_> {
-    Curve::new(crate::blend_piece::BlendPiece::new(blend, 0.0, 1.0).unwrap())
+fn curve(blend: &Blend) -> BlendPiece<'_> {
+    BlendPiece::new(blend, 0.0, 1.0).unwrap()
 }
 
 /// Whether `blend` keeps clear of everything at 4001 points (robot travel between two is

@@ -105,6 +105,8 @@ pub(crate) struct Scratch {
     pub travel: Vec<f64>,
     /// The margins of the interval being certified, in the same layout.
     pub margins: Vec<f64>,
+    /// Per joint, a curve's variations over the halves of the interval being certified.
+    pub tv: super::sweep::Variations,
 }
 
 thread_local! {

@@ -21,24 +21,34 @@ pub(super) trait Sweep {
     /// Per travel bound `bounds[i]` (per joint, metres per radian or metre), how far the
     /// motion moves it over the whole parameter range, into `out` (cleared first). A joint
     /// that does not move adds nothing, even where its bound is infinite.
-    fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>);
+    /// `tv`: scratch for per-joint variations (every method below takes it).
+    fn total(&self, bounds: &[Vec<f64>], tv: &mut Variations, out: &mut Vec<f64>);
 
-    /// Per travel bound, the margin that certifies `[t0, t1]` by its midpoint: the larger of
+    /// Per travel bound, the margin that certifies `interval` by its midpoint: the larger of
     /// the travels over its two halves, into `out` (cleared first). `total` holds
     /// [`Sweep::total`]'s answer.
     fn half_margins(
         &self,
         bounds: &[Vec<f64>],
         total: &[f64],
-        t0: f64,
-        t1: f64,
+        interval: (f64, f64),
+        tv: &mut Variations,
         out: &mut Vec<f64>,
     );
 
-    /// The largest travel of any bound over `[t0, t1]` (below the step the check gives up);
+    /// The largest travel of any bound over `interval` (below the step the check gives up);
     /// `largest` is the largest of [`Sweep::total`]'s answer.
-    fn interval_travel(&self, bounds: &[Vec<f64>], largest: f64, t0: f64, t1: f64) -> f64;
+    fn interval_travel(
+        &self,
+        bounds: &[Vec<f64>],
+        largest: f64,
+        interval: (f64, f64),
+        tv: &mut Variations,
+    ) -> f64;
 }
+
+/// Per-joint variations of two parameter intervals (the halves of one), reused across checks.
+pub(crate) type Variations = [Vec<f64>; 2];
 
 /// The straight segment `a → b`.
 pub(super) struct Line<'a> {
@@ -52,7 +62,7 @@ impl Sweep for Line<'_> {
         q.extend(self.a.iter().zip(self.b).map(|(x, y)| x + t * (y - x)));
     }
 
-    fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>) {
+    fn total(&self, bounds: &[Vec<f64>], _: &mut Variations, out: &mut Vec<f64>) {
         out.clear();
         out.extend(bounds.iter().map(|r| {
             r.iter()
@@ -64,30 +74,27 @@ impl Sweep for Line<'_> {
     }
 
     /// Half the interval's width times the whole travel (both halves are equal).
-    fn half_margins(&self, _: &[Vec<f64>], total: &[f64], t0: f64, t1: f64, out: &mut Vec<f64>) {
+    fn half_margins(
+        &self,
+        _: &[Vec<f64>],
+        total: &[f64],
+        (t0, t1): (f64, f64),
+        _: &mut Variations,
+        out: &mut Vec<f64>,
+    ) {
         let grow = 0.5 * (t1 - t0);
         out.clear();
         out.extend(total.iter().map(|t| grow * t));
     }
 
-    fn interval_travel(&self, _: &[Vec<f64>], largest: f64, t0: f64, t1: f64) -> f64 {
+    fn interval_travel(
+        &self,
+        _: &[Vec<f64>],
+        largest: f64,
+        (t0, t1): (f64, f64),
+        _: &mut Variations,
+    ) -> f64 {
         largest * (t1 - t0)
-    }
-}
-
-/// A piece of a blend ([`BlendPiece`]).
-pub(super) struct Curve<'a> {
-    pub piece: BlendPiece<'a>,
-    /// Scratch for the halves' per-joint variations.
-    pub tv: std::cell::RefCell<(Vec<f64>, Vec<f64>)>,
-}
-
-impl<'a> Curve<'a> {
-    pub(super) fn new(piece: BlendPiece<'a>) -> Self {
-        Self {
-            piece,
-            tv: Default::default(),
-        }
     }
 }
 
@@ -101,34 +108,40 @@ fn weighted(r: &[f64], tv: &[f64]) -> f64 {
         .sum()
 }
 
-impl Sweep for Curve<'_> {
+/// Sizes `v` for `dof` joints (no allocation once it has them).
+fn fit(v: &mut Vec<f64>, dof: usize) -> &mut [f64] {
+    v.resize(dof, 0.0);
+    &mut v[..]
+}
+
+/// A piece of a blend.
+impl Sweep for BlendPiece<'_> {
     fn pose(&self, t: f64, q: &mut Vec<f64>) {
-        q.clear();
-        q.resize(self.piece.blend().dof(), 0.0);
-        self.piece.pose(t, q);
+        let dof = self.blend().dof();
+        MotionPath::pose(self, t, fit(q, dof));
     }
 
-    fn total(&self, bounds: &[Vec<f64>], out: &mut Vec<f64>) {
-        let mut tv = self.tv.borrow_mut();
-        let (whole, _) = &mut *tv;
-        whole.clear();
-        whole.resize(self.piece.blend().dof(), 0.0);
-        self.piece.variation(0.0, 1.0, whole);
+    fn total(&self, bounds: &[Vec<f64>], tv: &mut Variations, out: &mut Vec<f64>) {
+        let whole = fit(&mut tv[0], self.blend().dof());
+        self.variation(0.0, 1.0, whole);
         out.clear();
         out.extend(bounds.iter().map(|r| weighted(r, whole)));
     }
 
-    fn half_margins(&self, bounds: &[Vec<f64>], _: &[f64], t0: f64, t1: f64, out: &mut Vec<f64>) {
-        let mut tv = self.tv.borrow_mut();
-        let (first, second) = &mut *tv;
-        let dof = self.piece.blend().dof();
-        first.clear();
-        first.resize(dof, 0.0);
-        second.clear();
-        second.resize(dof, 0.0);
+    fn half_margins(
+        &self,
+        bounds: &[Vec<f64>],
+        _: &[f64],
+        (t0, t1): (f64, f64),
+        tv: &mut Variations,
+        out: &mut Vec<f64>,
+    ) {
+        let dof = self.blend().dof();
+        let [first, second] = tv;
+        let (first, second) = (fit(first, dof), fit(second, dof));
         let mid = 0.5 * (t0 + t1);
-        self.piece.variation(t0, mid, first);
-        self.piece.variation(mid, t1, second);
+        self.variation(t0, mid, first);
+        self.variation(mid, t1, second);
         out.clear();
         out.extend(
             bounds
@@ -137,12 +150,15 @@ impl Sweep for Curve<'_> {
         );
     }
 
-    fn interval_travel(&self, bounds: &[Vec<f64>], _: f64, t0: f64, t1: f64) -> f64 {
-        let mut tv = self.tv.borrow_mut();
-        let (whole, _) = &mut *tv;
-        whole.clear();
-        whole.resize(self.piece.blend().dof(), 0.0);
-        self.piece.variation(t0, t1, whole);
+    fn interval_travel(
+        &self,
+        bounds: &[Vec<f64>],
+        _: f64,
+        (t0, t1): (f64, f64),
+        tv: &mut Variations,
+    ) -> f64 {
+        let whole = fit(&mut tv[0], self.blend().dof());
+        self.variation(t0, t1, whole);
         bounds
             .iter()
             .map(|r| weighted(r, whole))

@@ -177,9 +177,9 @@ fn the_path_ahead_joins_up_and_its_variation_is_the_travel() {
     let m = along(&blended(&zigzag(), 0.15), &l);
     let ahead = m.ahead(1.3);
     assert_eq!(ahead[0].t_enter, 1.3);
-    assert_eq!(ahead[0].stretch.end(), ahead[1].stretch_start());
+    assert_eq!(ahead[0].stretch.end(), ahead[1].stretch.start());
     for w in ahead.windows(2) {
-        let (a, b) = (w[0].stretch.end(), w[1].stretch_start());
+        let (a, b) = (w[0].stretch.end(), w[1].stretch.start());
         assert!(
             a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-12),
             "{a:?} {b:?}"

@@ -9,5 +9,5 @@ mod replanner;
 pub use motion::{Ahead, CURVE_SAMPLES, Stretch, TimedMotion};
 pub use replanner::{
     Action, BLEND_STOP_ALLOWANCE, DEFAULT_BLEND_TOLERANCE, Decision, ReplanConfig, Replanner,
-    SHORTEN_GAIN,
+    SHORTEN_GAIN, blend_stop_budget,
 };

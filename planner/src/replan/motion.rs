@@ -19,7 +19,7 @@
 
 use std::sync::Arc;
 
-use super::piece::{Geometry, Piece};
+use super::piece::{Geometry, Piece, bang_coast_bang};
 use crate::curve::Blend;
 use crate::error::{PlannerError, Result};
 use crate::timing::closed_form::segment_limits;
@@ -75,16 +75,26 @@ impl Stretch {
         }
     }
 
+    /// Where the stretch starts.
+    pub fn start(&self) -> Vec<f64> {
+        match self {
+            Stretch::Line { a, .. } => a.clone(),
+            Stretch::Curve { blend, u0, .. } => Self::on_curve(blend, *u0),
+        }
+    }
+
     /// Where the stretch ends.
     pub fn end(&self) -> Vec<f64> {
         match self {
             Stretch::Line { b, .. } => b.clone(),
-            Stretch::Curve { blend, u1, .. } => {
-                let mut q = vec![0.0; blend.dof()];
-                blend.point(*u1, &mut q);
-                q
-            }
+            Stretch::Curve { blend, u1, .. } => Self::on_curve(blend, *u1),
         }
+    }
+
+    fn on_curve(blend: &Blend, u: f64) -> Vec<f64> {
+        let mut q = vec![0.0; blend.dof()];
+        blend.point(u, &mut q);
+        q
     }
 }
 
@@ -100,20 +110,6 @@ pub struct Ahead {
     /// Whether the robot is at rest where it ends (a waypoint of a rest-to-rest plan, a corner
     /// left unblended, the end).
     pub rest_at_exit: bool,
-}
-
-impl Ahead {
-    /// Where the stretch starts.
-    pub fn stretch_start(&self) -> Vec<f64> {
-        match &self.stretch {
-            Stretch::Line { a, .. } => a.clone(),
-            Stretch::Curve { blend, u0, .. } => {
-                let mut q = vec![0.0; blend.dof()];
-                blend.point(*u0, &mut q);
-                q
-            }
-        }
-    }
 }
 
 impl TimedMotion {
@@ -169,13 +165,7 @@ impl TimedMotion {
         let dir: Vec<f64> = delta.iter().map(|d| d / length).collect();
         let (v, a) = segment_limits(&dir, limits);
         let (v, a) = (v * (1.0 - MARGIN), a * (1.0 - MARGIN));
-        let phases = if length >= v * v / a {
-            let ramp = v / a;
-            vec![(ramp, a), (length / v - ramp, 0.0), (ramp, -a)]
-        } else {
-            let half = (length / a).sqrt();
-            vec![(half, a), (half, -a)]
-        };
+        let phases = bang_coast_bang(0.0, 0.0, v, a, length);
         let t0 = self.t_end();
         self.pieces.push(Piece {
             t0,
@@ -256,7 +246,8 @@ impl TimedMotion {
         out
     }
 
-    /// [`path_from`](Self::path_from) with the time each point is reached (the first: `t`).
+    /// The position at `t`, then the end of every piece not yet finished, each with the time it
+    /// is reached (the first: `t`): every waypoint of a rest-to-rest plan.
     pub fn rests_from(&self, t: f64) -> Vec<(f64, Vec<f64>)> {
         let mut out = vec![(t, self.state(t).0)];
         for p in &self.pieces {
@@ -287,14 +278,11 @@ impl TimedMotion {
                     a: p.point(s),
                     b: p.end(),
                 },
-                Geometry::Curve { blend, s0 } => {
-                    let u = |x: f64| ((s0 + x) / blend.length()).clamp(0.0, 1.0);
-                    Stretch::Curve {
-                        blend: Arc::clone(blend),
-                        u0: u(s),
-                        u1: u(p.length),
-                    }
-                }
+                Geometry::Curve { blend, s0 } => Stretch::Curve {
+                    blend: Arc::clone(blend),
+                    u0: Piece::u(blend, *s0, s),
+                    u1: Piece::u(blend, *s0, p.length),
+                },
             };
             let rest_at_exit = self.pieces.get(k + 1).is_none_or(|n| n.v0 <= 0.0);
             out.push(Ahead {

@@ -68,8 +68,8 @@ impl Piece {
         (s.clamp(0.0, self.length), v)
     }
 
-    /// The blend parameter `u` at `s` into a curve piece.
-    fn u(blend: &Blend, s0: f64, s: f64) -> f64 {
+    /// The blend parameter `u` at `s` into a curve piece starting at `s0` on `blend`.
+    pub(super) fn u(blend: &Blend, s0: f64, s: f64) -> f64 {
         ((s0 + s) / blend.length()).clamp(0.0, 1.0)
     }
 
@@ -146,4 +146,41 @@ impl Piece {
             }
         }
     }
+}
+
+/// Phases of a piece of `length` entered at `v_in` and left at `v_out` (`|v_in² − v_out²| ≤
+/// 2·a·length`, both at most `cap`): up at `a` to at most `cap`, coast, down at `a`.
+pub(super) fn bang_coast_bang(
+    v_in: f64,
+    v_out: f64,
+    cap: f64,
+    a: f64,
+    length: f64,
+) -> Vec<(f64, f64)> {
+    if v_in == 0.0 && v_out == 0.0 {
+        // The rest-to-rest profile of `TimedMotion::rest_to_rest`.
+        return if length >= cap * cap / a {
+            let ramp = cap / a;
+            vec![(ramp, a), (length / cap - ramp, 0.0), (ramp, -a)]
+        } else {
+            let half = (length / a).sqrt();
+            vec![(half, a), (half, -a)]
+        };
+    }
+    let reachable = ((2.0 * a * length + v_in * v_in + v_out * v_out) / 2.0).sqrt();
+    let peak = cap.min(reachable).max(v_in).max(v_out);
+    let up = (peak * peak - v_in * v_in) / (2.0 * a);
+    let down = (peak * peak - v_out * v_out) / (2.0 * a);
+    let coast = (length - up - down).max(0.0);
+    let mut phases = Vec::with_capacity(3);
+    for (d, acc) in [
+        ((peak - v_in) / a, a),
+        (if peak > 0.0 { coast / peak } else { 0.0 }, 0.0),
+        ((peak - v_out) / a, -a),
+    ] {
+        if d > 0.0 {
+            phases.push((d, acc));
+        }
+    }
+    phases
 }

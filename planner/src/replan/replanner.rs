@@ -62,6 +62,13 @@ pub const DEFAULT_BLEND_TOLERANCE: f64 = 0.0;
 /// ratios `vmax_j/amax_j` are all equal leave a blended motion no room at all.
 pub const BLEND_STOP_ALLOWANCE: f64 = 0.25;
 
+/// The stop budget a blending loop over `limits` allows: their stopping time plus
+/// [`BLEND_STOP_ALLOWANCE`] (what the cell's loops grow the world for, and what `argus plan`
+/// times blended paths with).
+pub fn blend_stop_budget(limits: &TimingLimits) -> f64 {
+    limits.stopping_time() * (1.0 + BLEND_STOP_ALLOWANCE)
+}
+
 /// Parameters of the [`Replanner`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplanConfig {

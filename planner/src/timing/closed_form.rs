@@ -20,14 +20,21 @@ use crate::error::{PlannerError, Result};
 /// Path-speed and path-acceleration limits `(V, A)` of a straight segment with unit direction
 /// `dir` (as described in the module docs). Joints that do not move impose no limit.
 pub fn segment_limits(dir: &[f64], limits: &TimingLimits) -> (f64, f64) {
-    let bound = |max: &[f64]| {
-        dir.iter()
-            .zip(max)
-            .filter(|(u, _)| **u != 0.0)
-            .map(|(u, m)| m / u.abs())
-            .fold(f64::INFINITY, f64::min)
-    };
-    (bound(&limits.velocity), bound(&limits.acceleration))
+    (
+        joint_cap(dir, &limits.velocity),
+        joint_cap(dir, &limits.acceleration),
+    )
+}
+
+/// `min_j max_j / |coeff_j|` over the joints with a non-zero coefficient (infinite if none):
+/// the largest path rate whose joint rates `coeff_j · rate` stay within `max`.
+pub(crate) fn joint_cap(coeff: &[f64], max: &[f64]) -> f64 {
+    coeff
+        .iter()
+        .zip(max)
+        .filter(|(c, _)| **c != 0.0)
+        .map(|(c, m)| m / c.abs())
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Validates `path` against `limits` and returns its segments.

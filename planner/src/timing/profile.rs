@@ -36,6 +36,7 @@
 //! the interval's ends. `interval_ok` checks exactly these, so the trajectory is within the
 //! limits at every instant, not only at grid points or samples.
 
+use super::closed_form::joint_cap;
 use super::limits::TimingLimits;
 use super::path::Grid;
 use crate::error::{PlannerError, Result};
@@ -85,14 +86,7 @@ fn velocity_bounds(grid: &Grid, limits: &TimingLimits) -> Vec<f64> {
 fn acceleration_bounds(grid: &Grid, limits: &TimingLimits) -> Vec<f64> {
     grid.intervals
         .iter()
-        .map(|iv| {
-            iv.dq_start
-                .iter()
-                .zip(&limits.acceleration)
-                .filter(|(g, _)| **g != 0.0)
-                .map(|(g, amax)| amax / g.abs())
-                .fold(f64::INFINITY, f64::min)
-        })
+        .map(|iv| joint_cap(&iv.dq_start, &limits.acceleration))
         .collect()
 }
 
@@ -100,14 +94,7 @@ fn acceleration_bounds(grid: &Grid, limits: &TimingLimits) -> Vec<f64> {
 fn curvature_caps(grid: &Grid, limits: &TimingLimits) -> Vec<f64> {
     grid.intervals
         .iter()
-        .map(|iv| {
-            iv.ddq
-                .iter()
-                .zip(&limits.acceleration)
-                .filter(|(h, _)| **h != 0.0)
-                .map(|(h, amax)| amax / h.abs())
-                .fold(f64::INFINITY, f64::min)
-        })
+        .map(|iv| joint_cap(&iv.ddq, &limits.acceleration))
         .collect()
 }
 

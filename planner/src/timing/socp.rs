@@ -34,6 +34,7 @@
 //! `ṡ²`), the solver's variables are `b̃ = b / β`, `ã = a / A`, `c̃ = c / √β` and `d̃ = √β d`,
 //! every row is divided by its bound, and the objective is normalised to order one.
 
+use super::closed_form::joint_cap;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
@@ -104,13 +105,7 @@ fn piece_scales(grid: &Grid, limits: &TimingLimits) -> Vec<(f64, f64)> {
                 .map(|(g, m)| m / g)
                 .fold(f64::INFINITY, f64::min)
         };
-        let cap = iv
-            .ddq
-            .iter()
-            .zip(&limits.acceleration)
-            .filter(|(h, _)| **h != 0.0)
-            .map(|(h, m)| m / h.abs())
-            .fold(f64::INFINITY, f64::min);
+        let cap = joint_cap(&iv.ddq, &limits.acceleration);
         let e = &mut acc[iv.piece];
         e.0 = e.0.min(bound(&limits.velocity));
         e.1 = e.1.min(bound(&limits.acceleration));
