@@ -41,6 +41,7 @@ fn no_dynamic_scenario_touches_an_obstacle_with_or_without_seeing() {
         "box_put_down",
         "camera_blinded",
         "camera_fails",
+        "hidden_walker",
     ] {
         assert!(
             names.iter().any(|n| n == required),
