@@ -130,3 +130,33 @@ fn seeds_one_to_five_touch_nothing_and_price_seeing() {
         }
     }
 }
+
+/// `box_put_down`'s image loop waits because the way past the box keeps less than the reach
+/// plus the hull's tolerance shell from it (docs/replanning.md): the truth-knowing baseline
+/// with the shell added to its reach (0.291 m instead of 0.261 m, `v_max` scaled) does not
+/// arrive in seeds 1–5, while with 0.286 m it does. If a layout change or a planner change
+/// widens that way, this test says the stall needs a new explanation.
+#[test]
+#[ignore = "ten runs of box_put_down (minutes): cargo test --release --test run_dynamic_library -- --ignored --nocapture"]
+fn box_put_down_leaves_no_way_wider_than_the_reach_plus_the_tolerance_shell() {
+    let window = 1.0 / 30.0 + 0.03 + 0.1; // frame period + latency + stopping time
+    let dir = tempfile::tempdir().unwrap();
+    for (reach, arrives) in [(0.286, true), (0.291, false)] {
+        let v_max = reach / window;
+        let path = common::library_edited("box_put_down", dir.path(), |t| {
+            t.replace("v_max = 1.6", &format!("v_max = {v_max}"))
+        });
+        let loaded = argus_scenarios::load(&path).unwrap();
+        for seed in 1..=5 {
+            let opts = RunOptions {
+                seed: Some(seed),
+                ..RunOptions::default()
+            };
+            let log = argus_scenarios::run::run(&loaded, &opts, &mut |_, _| {}).unwrap();
+            let b = log.baseline.as_ref().unwrap();
+            assert!((log.events[0].report.reach_m - reach).abs() < 1e-9);
+            assert_eq!(b.arrived_at.is_some(), arrives, "reach {reach} seed {seed}");
+            assert!(b.truth_collision_at.is_none() && log.truth_collision_at.is_none());
+        }
+    }
+}
