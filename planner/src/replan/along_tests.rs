@@ -228,3 +228,124 @@ fn a_tiny_blend_is_no_faster_than_a_rest() {
         }
     }
 }
+
+#[test]
+fn the_acceleration_is_the_derivative_of_the_velocity_on_lines_and_blends() {
+    let l = limits();
+    for m in [
+        TimedMotion::rest_to_rest(&zigzag(), &l, 0.5).unwrap(),
+        along(&blended(&zigzag(), 0.2), &l),
+    ] {
+        let (mut checked, mut curved) = (0, 0);
+        let h = 1e-6;
+        let mut t = m.t_start() - 0.05;
+        while t < m.t_end() + 0.05 {
+            let a = m.acceleration(t);
+            // Central differences of the exact velocity, away from the switches (where the
+            // two one-sided accelerations differ).
+            let (ahead, behind) = (m.acceleration(t + h), m.acceleration(t - h));
+            if ahead.iter().zip(&behind).all(|(x, y)| (x - y).abs() < 1e-3) {
+                let (vp, vm) = (m.state(t + h).1, m.state(t - h).1);
+                for j in 0..a.len() {
+                    let fd = (vp[j] - vm[j]) / (2.0 * h);
+                    assert!(
+                        (fd - a[j]).abs() < 1e-4,
+                        "t {t} joint {j}: {} vs {fd}",
+                        a[j]
+                    );
+                    assert!(
+                        a[j].abs() <= l.acceleration[j] * (1.0 + 1e-9),
+                        "t {t} {a:?}"
+                    );
+                }
+                checked += 1;
+                let k = m.piece_at(t);
+                curved += usize::from(k.is_some_and(|k| {
+                    matches!(
+                        m.pieces[k].geometry,
+                        super::super::piece::Geometry::Curve { .. }
+                    )
+                }));
+            }
+            t += 1e-3;
+        }
+        assert!(checked > 500, "{checked}");
+        if m.pieces
+            .iter()
+            .any(|p| matches!(p.geometry, super::super::piece::Geometry::Curve { .. }))
+        {
+            assert!(curved > 20, "{curved} samples on blends");
+        }
+        assert!(m.acceleration(m.t_end() + 1.0).iter().all(|&a| a == 0.0));
+    }
+}
+
+/// The cubic Hermite interpolant through the knots' exact positions and velocities at `t`
+/// (what a controller's spline does between two trajectory points).
+fn hermite(m: &TimedMotion, knots: &[f64], t: f64) -> Vec<f64> {
+    let i = knots.partition_point(|&k| k <= t).clamp(1, knots.len() - 1);
+    let (a, b) = (knots[i - 1], knots[i]);
+    let h = b - a;
+    let s = ((t - a) / h).clamp(0.0, 1.0);
+    let ((qa, va), (qb, vb)) = (m.state(a), m.state(b));
+    let (h00, h10) = (
+        2.0 * s.powi(3) - 3.0 * s * s + 1.0,
+        s.powi(3) - 2.0 * s * s + s,
+    );
+    let (h01, h11) = (-2.0 * s.powi(3) + 3.0 * s * s, s.powi(3) - s * s);
+    (0..qa.len())
+        .map(|j| h00 * qa[j] + h10 * h * va[j] + h01 * qb[j] + h11 * h * vb[j])
+        .collect()
+}
+
+#[test]
+fn a_spline_through_the_knots_stays_within_the_stated_deviation() {
+    let l = limits();
+    let mut tight = false;
+    for (m, curved) in [
+        (
+            TimedMotion::rest_to_rest(&zigzag(), &l, 0.5).unwrap(),
+            false,
+        ),
+        (along(&blended(&zigzag(), 0.2), &l), true),
+        (along(&blended(&gentle(), 0.3), &l), true),
+    ] {
+        for period in [0.01, 0.05, 0.2] {
+            let knots = m.knots(m.t_start() + 0.013, period);
+            assert!(knots.windows(2).all(|w| w[1] > w[0]), "{knots:?}");
+            assert_eq!(*knots.last().unwrap(), m.t_end());
+            assert!(knots.windows(2).all(|w| w[1] - w[0] <= period + 1e-12));
+            let bound = m.knot_deviation(&knots);
+            let mut worst = vec![0.0_f64; bound.len()];
+            let mut t = knots[0];
+            while t <= m.t_end() {
+                let (exact, spline) = (m.state(t).0, hermite(&m, &knots, t));
+                for j in 0..worst.len() {
+                    worst[j] = worst[j].max((exact[j] - spline[j]).abs());
+                }
+                t += 1e-4;
+            }
+            for j in 0..worst.len() {
+                assert!(
+                    worst[j] <= bound[j] + 1e-12,
+                    "{period}: joint {j} {} > {}",
+                    worst[j],
+                    bound[j]
+                );
+            }
+            let (b, w) = (
+                bound.iter().copied().fold(0.0, f64::max),
+                worst.iter().copied().fold(0.0, f64::max),
+            );
+            if !curved {
+                assert_eq!(b, 0.0, "lines are reproduced exactly");
+            }
+            // On blends that accelerate along the curve the bound is nearly attained.
+            tight |= b > 0.0 && w > 0.5 * b;
+        }
+    }
+    assert!(tight, "no case where the bound is nearly attained");
+    // A motion that is over has one knot.
+    let m = TimedMotion::rest_to_rest(&zigzag(), &l, 0.0).unwrap();
+    assert_eq!(m.knots(m.t_end() + 1.0, 0.01), vec![m.t_end() + 1.0]);
+}

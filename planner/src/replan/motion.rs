@@ -215,6 +215,22 @@ impl TimedMotion {
         (p.point(s), p.tangent(s).iter().map(|u| u * v).collect())
     }
 
+    /// Acceleration at time `t` (exact): `dq/ds · s̈ + d²q/ds² · ṡ²`, zero at rest. Where the
+    /// path acceleration switches, the value after the switch.
+    pub fn acceleration(&self, t: f64) -> Vec<f64> {
+        let Some(k) = self.piece_at(t) else {
+            return vec![0.0; self.start.len()];
+        };
+        let p = &self.pieces[k];
+        let (s, v) = p.path_state(t - p.t0);
+        let a = p.path_acceleration(t - p.t0);
+        p.tangent(s)
+            .iter()
+            .zip(p.second_derivative())
+            .map(|(u, h)| u * a + h * v * v)
+            .collect()
+    }
+
     /// The piece being executed at `t` (`None` before the start and after the end).
     pub(super) fn piece_at(&self, t: f64) -> Option<usize> {
         self.pieces.iter().position(|p| t >= p.t0 && t < p.t1())
@@ -512,6 +528,76 @@ impl TimedMotion {
             q,
             qd,
         }
+    }
+
+    /// Knot times for handing the motion from `t0` on to a controller that interpolates
+    /// between timed points: every `period` seconds, every instant where a piece or its path
+    /// acceleration changes, and the final rest, in increasing order (`t0` first; `t0` alone
+    /// when the motion is over by then).
+    ///
+    /// Between two knots a straight piece runs with one path acceleration, so its joint
+    /// positions are quadratic in time there: spline interpolation through the knots' exact
+    /// positions and velocities (cubic) or also accelerations (quintic) reproduces it
+    /// exactly. On a blend the positions are quartic in time between knots; a cubic through
+    /// them deviates by at most [`knot_deviation`](Self::knot_deviation).
+    pub fn knots(&self, t0: f64, period: f64) -> Vec<f64> {
+        let end = self.t_end();
+        let mut out = vec![t0];
+        if end <= t0 {
+            return out;
+        }
+        let mut times: Vec<f64> = Vec::new();
+        for p in &self.pieces {
+            let mut t = p.t0;
+            times.push(t);
+            for &(d, _) in &p.phases {
+                t += d;
+                times.push(t);
+            }
+        }
+        if period > 0.0 && period.is_finite() {
+            let mut i = 1u64;
+            while t0 + i as f64 * period < end {
+                times.push(t0 + i as f64 * period);
+                i += 1;
+            }
+        }
+        times.retain(|&t| t > t0 && t < end);
+        times.sort_by(f64::total_cmp);
+        // Knots closer than a microsecond are one (below any controller's resolution).
+        for t in times {
+            if t - out[out.len() - 1] > 1e-6 {
+                out.push(t);
+            }
+        }
+        if end - out[out.len() - 1] <= 1e-6 && out.len() > 1 {
+            out.pop();
+        }
+        out.push(end);
+        out
+    }
+
+    /// Largest deviation, per joint, of a cubic spline through `knots` (exact positions and
+    /// velocities there) from the motion. Zero on straight pieces. On a blend `q(t) = P(σ(t))`
+    /// with `P'' = c` constant and `σ'' = a` constant between knots, so the fourth time
+    /// derivative of `q` is `3·c·a²` (`q''' = 3·c·σ'·a`) and a cubic Hermite interpolant over an
+    /// interval of length `h` deviates by at most `3·|c|·a²·h⁴/384`. The knots must split the motion where
+    /// [`knots`](Self::knots) does (every piece and phase boundary is a knot).
+    pub fn knot_deviation(&self, knots: &[f64]) -> Vec<f64> {
+        let mut dev = vec![0.0; self.start.len()];
+        for w in knots.windows(2) {
+            let mid = 0.5 * (w[0] + w[1]);
+            let Some(k) = self.piece_at(mid) else {
+                continue;
+            };
+            let p = &self.pieces[k];
+            let acc = p.path_acceleration(mid - p.t0);
+            let h = w[1] - w[0];
+            for (d, c) in dev.iter_mut().zip(p.second_derivative()) {
+                *d = f64::max(*d, 3.0 * c.abs() * acc * acc * h.powi(4) / 384.0);
+            }
+        }
+        dev
     }
 }
 

@@ -68,6 +68,31 @@ impl Piece {
         (s.clamp(0.0, self.length), v)
     }
 
+    /// Path acceleration `tau` seconds into the piece: that of the phase then running (0
+    /// past the last phase). At a phase boundary, the later phase's.
+    pub(super) fn path_acceleration(&self, tau: f64) -> f64 {
+        let mut left = tau.max(0.0);
+        for &(d, a) in &self.phases {
+            if left < d {
+                return a;
+            }
+            left -= d;
+        }
+        0.0
+    }
+
+    /// `d²q/ds²` (zero on lines; constant along a blend).
+    pub(super) fn second_derivative(&self) -> Vec<f64> {
+        match &self.geometry {
+            Geometry::Line { dir, .. } => vec![0.0; dir.len()],
+            Geometry::Curve { blend, .. } => {
+                let mut h = vec![0.0; blend.dof()];
+                blend.curvature(&mut h);
+                h
+            }
+        }
+    }
+
     /// The blend parameter `u` at `s` into a curve piece starting at `s0` on `blend`.
     pub(super) fn u(blend: &Blend, s0: f64, s: f64) -> f64 {
         ((s0 + s) / blend.length()).clamp(0.0, 1.0)

@@ -1,0 +1,15 @@
+//! argus in a ROS 2 cell, over the pure-Rust `ros2-client` (no ROS installation).
+//!
+//! This crate holds what is ROS about the node and nothing else: the message types
+//! ([`msgs`], laid out as ROS 2 Jazzy defines them) and their conversions to and from the
+//! library's values — camera frames ([`image_msg`]), joint states ([`joint_state`]) and
+//! trajectories ([`trajectory`]). Everything the node decides with stays in the library
+//! (`argus_cell`'s re-planning loop), usable without ROS.
+
+pub mod error;
+pub mod image_msg;
+pub mod joint_state;
+pub mod msgs;
+pub mod trajectory;
+
+pub use error::MessageError;
