@@ -197,12 +197,11 @@ impl Checker {
         };
         // End points: the plain predicate.
         scratch.forced.iter_mut().for_each(|f| *f = false);
-        for t in [0.0, 1.0] {
-            checked += 1;
-            self.pose_robot(path, t, scratch);
-            if !self.free_at_poses(scene, margin, 0.0, scratch) {
-                return result(false, Some(t), checked);
-            }
+        let ends = self.blocked_end(path, scratch, &mut checked, |s| {
+            self.free_at_poses(scene, margin, 0.0, s)
+        });
+        if ends.is_some() {
+            return result(false, ends, checked);
         }
         for (f, v) in scratch.forced.iter_mut().zip(self.views()) {
             *f = !v.all_in_front;
@@ -226,6 +225,26 @@ impl Checker {
             }
         });
         result(outcome.is_none(), outcome, checked)
+    }
+
+    /// The first end of `path` (t = 0, then t = 1) at which `free(scratch)`, with the robot
+    /// posed there, is false; `None` when both are free. Counts each end tested in `checked`.
+    #[inline]
+    pub(crate) fn blocked_end<P: MotionPath>(
+        &self,
+        path: &P,
+        scratch: &mut QueryScratch,
+        checked: &mut usize,
+        mut free: impl FnMut(&mut QueryScratch) -> bool,
+    ) -> Option<f64> {
+        for t in [0.0, 1.0] {
+            *checked += 1;
+            self.pose_robot(path, t, scratch);
+            if !free(scratch) {
+                return Some(t);
+            }
+        }
+        None
     }
 
     /// Poses the robot at parameter `t` of `path` into `scratch.poses`.

@@ -175,7 +175,7 @@ impl RobotGeometry {
             half,
             roi,
             None,
-            None,
+            Pass::Pixels,
             keep,
             scratch,
             |_, _, _, _| true,
@@ -202,10 +202,6 @@ impl RobotGeometry {
     where
         F: FnMut(u32, u32, u32) -> bool,
     {
-        let blocks = (
-            camera.width().div_ceil(ROI_BLOCK),
-            camera.height().div_ceil(ROI_BLOCK),
-        );
         let mut emit = emit;
         self.spans_impl(
             camera,
@@ -213,7 +209,7 @@ impl RobotGeometry {
             half,
             roi,
             None,
-            Some((blocks, false)),
+            Pass::Blocks,
             &|_| true,
             scratch,
             |_, _, _, _| true,
@@ -287,17 +283,13 @@ impl RobotGeometry {
         G: FnMut(usize, u32, u32, u32) -> bool,
         F: FnMut(usize, u32, u32, u32) -> bool,
     {
-        let blocks = (
-            camera.width().div_ceil(ROI_BLOCK),
-            camera.height().div_ceil(ROI_BLOCK),
-        );
         self.spans_impl(
             camera,
             poses,
             half,
             roi,
             narrow,
-            Some((blocks, true)),
+            Pass::TwoLevel,
             keep,
             scratch,
             block_hit,
@@ -305,8 +297,8 @@ impl RobotGeometry {
         )
     }
 
-    /// `coarse`: block image size and whether to go on to pixels (two levels); `block_hit`
-    /// is used by the two-level mode only. Returns whether a block mattered (two levels).
+    /// `pass`: pixels, blocks, or blocks then pixels; `block_hit` is used by the two-level
+    /// pass only. Returns whether a block mattered (two levels).
     #[allow(clippy::too_many_arguments)]
     fn spans_impl<G, F>(
         &self,
@@ -315,7 +307,7 @@ impl RobotGeometry {
         half: f64,
         roi: Option<Roi<'_>>,
         narrow: Option<(&Cell<bool>, Roi<'_>)>,
-        coarse: Option<((u32, u32), bool)>,
+        pass: Pass,
         keep: &dyn Fn(usize) -> bool,
         scratch: &mut SilhouetteScratch,
         mut block_hit: G,
@@ -325,8 +317,8 @@ impl RobotGeometry {
         G: FnMut(usize, u32, u32, u32) -> bool,
         F: FnMut(usize, u32, u32, u32) -> bool,
     {
-        let two_level = matches!(coarse, Some((_, true)));
-        let coarse = coarse.and_then(|(size, two)| (!two).then_some(size));
+        let two_level = pass == Pass::TwoLevel;
+        let coarse = pass == Pass::Blocks;
         let mut any_block = false;
         let fine_rows = match roi {
             Some(r) => (r.rect.y0, r.rect.y1),
@@ -340,17 +332,14 @@ impl RobotGeometry {
         let mut report = SilhouetteReport::default();
         let k = camera.intrinsics();
         let (w, h) = (camera.width() as f64, camera.height() as f64);
-        let rows = match roi {
-            Some(r) => (r.rect.y0, r.rect.y1),
-            None => (0, camera.height().saturating_sub(1)),
-        };
-        let (rows, size, raster_half) = match coarse {
-            None => (rows, (camera.width(), camera.height()), half),
-            Some(size) => (
-                (rows.0 / ROI_BLOCK, rows.1 / ROI_BLOCK),
-                size,
-                0.5 + (half - 0.5) / ROI_BLOCK as f64,
-            ),
+        let (rows, size, raster_half) = if coarse {
+            (
+                (fine_rows.0 / ROI_BLOCK, fine_rows.1 / ROI_BLOCK),
+                block_size,
+                block_half,
+            )
+        } else {
+            (fine_rows, (camera.width(), camera.height()), half)
         };
         // Sort orders of the last hull of each piece in this camera (see `ORDER_WAYS`).
         let way =
@@ -442,7 +431,7 @@ impl RobotGeometry {
                         .min(last.saturating_mul(ROI_BLOCK).saturating_add(ROI_BLOCK - 1)),
                 );
             }
-            let hull = if coarse.is_some() {
+            let hull = if coarse {
                 scratch
                     .hull
                     .scaled_into(to_blocks.0, to_blocks.1, &mut scratch.block_hull);
@@ -455,11 +444,7 @@ impl RobotGeometry {
                 Ok(r) => (r, false),
                 Err(r) => (r, true),
             };
-            report.outside |= if coarse.is_some() {
-                fine_outside
-            } else {
-                r.outside
-            };
+            report.outside |= if coarse { fine_outside } else { r.outside };
             report.inside |= r.inside;
             if stopped {
                 report.stopped = true;
@@ -531,6 +516,15 @@ const ORDER_WAYS: usize = 8;
 
 /// Side of the blocks of [`Roi::blocks`], pixels.
 pub const ROI_BLOCK: u32 = 16;
+
+/// What a span stream rasterizes: pixels, [`ROI_BLOCK`]² blocks, or blocks first and then
+/// the pixels under the blocks that matter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pass {
+    Pixels,
+    Blocks,
+    TwoLevel,
+}
 
 /// Where a consumer of [`RobotGeometry::spans`] can be hit: a bounding rectangle and,
 /// optionally, a coarse mask with one pixel per [`ROI_BLOCK`]² block (set when any pixel of

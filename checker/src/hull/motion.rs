@@ -198,12 +198,11 @@ impl Checker {
             samples_checked: checked,
             samples: checked,
         };
-        for t in [0.0, 1.0] {
-            checked += 1;
-            self.pose_robot(path, t, scratch);
-            if !self.hull_free_at_poses(hull, false, 0.0, scratch) {
-                return result(false, Some(t), checked);
-            }
+        let ends = self.blocked_end(path, scratch, &mut checked, |s| {
+            self.hull_free_at_poses(hull, false, 0.0, s)
+        });
+        if ends.is_some() {
+            return result(false, ends, checked);
         }
         if !finite {
             return result(false, None, checked);

@@ -4,6 +4,7 @@ use nalgebra::Point3;
 
 use crate::Checker;
 use crate::camera::Camera;
+use crate::mask::Mask;
 use crate::scene::{Scene, SceneCamera};
 
 /// Where a 3-D point's image lies in one camera.
@@ -38,11 +39,16 @@ pub(crate) fn everywhere(sc: &SceneCamera) -> bool {
 }
 
 impl Checker {
-    /// Where `x`'s image lies in each camera of `scene` (exact: the pixel `x` projects to, and
-    /// the exact static-occlusion test). A point inside static geometry is not hidden by it:
-    /// no obstacle can be there (scenarios refuse obstacles reaching into static objects), and
-    /// the static-occlusion bound is proven only for points outside them.
-    pub fn pixel_sets(&self, scene: &Scene, x: &Point3<f64>) -> Vec<PixelSet> {
+    /// Per camera of `scene`: [`PixelSet::Obstacle`] where it sees an obstacle everywhere,
+    /// else the first of O, R, U that the footprint touches (`touches(mask)`; `unseen()` adds
+    /// points the camera cannot vouch for beyond the pseudo-obstacle/unseen pixels), or
+    /// [`PixelSet::Free`]. `None` from `footprint` (not in front, say) is unseen.
+    fn sets_by_priority<F, T, U>(&self, scene: &Scene, mut footprint: F) -> Vec<PixelSet>
+    where
+        F: FnMut(&Camera) -> Option<(T, U)>,
+        T: Fn(&Mask) -> bool,
+        U: FnOnce() -> bool,
+    {
         self.cameras()
             .iter()
             .zip(scene.cameras())
@@ -50,28 +56,41 @@ impl Checker {
                 if everywhere(sc) {
                     return PixelSet::Obstacle;
                 }
-                let Some(p) = cam.project(x) else {
+                let Some((touches, unseen)) = footprint(cam) else {
                     return PixelSet::Unseen;
                 };
-                let (u, v) = ((p.x + 0.5).floor(), (p.y + 0.5).floor());
-                let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
-                if !(u >= 0.0 && v >= 0.0 && u < w && v < h) {
-                    return PixelSet::Unseen;
-                }
-                let (u, v) = (u as u32, v as u32);
-                if sc.obstacle().get(u, v) {
+                if touches(sc.obstacle()) {
                     PixelSet::Obstacle
-                } else if sc.robot().get(u, v) {
+                } else if touches(sc.robot()) {
                     PixelSet::Robot
-                } else if sc.pseudo_or_unseen().get(u, v)
-                    || self.statics.hides(&cam.center(), x) && !self.statics.is_solid(x)
-                {
+                } else if touches(sc.pseudo_or_unseen()) || unseen() {
                     PixelSet::Unseen
                 } else {
                     PixelSet::Free
                 }
             })
             .collect()
+    }
+}
+
+impl Checker {
+    /// Where `x`'s image lies in each camera of `scene` (exact: the pixel `x` projects to, and
+    /// the exact static-occlusion test). A point inside static geometry is not hidden by it:
+    /// no obstacle can be there (scenarios refuse obstacles reaching into static objects), and
+    /// the static-occlusion bound is proven only for points outside them.
+    pub fn pixel_sets(&self, scene: &Scene, x: &Point3<f64>) -> Vec<PixelSet> {
+        self.sets_by_priority(scene, |cam| {
+            let p = cam.project(x)?;
+            let (u, v) = ((p.x + 0.5).floor(), (p.y + 0.5).floor());
+            let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
+            if !(u >= 0.0 && v >= 0.0 && u < w && v < h) {
+                return None;
+            }
+            let (u, v) = (u as u32, v as u32);
+            let centre = cam.center();
+            let hidden = move || self.statics.hides(&centre, x) && !self.statics.is_solid(x);
+            Some((move |m: &Mask| m.get(u, v), hidden))
+        })
     }
 
     /// Whether `x` lies in the θ-hull of `scene` by its definition (no voxels, no tolerance):
@@ -151,32 +170,15 @@ impl Checker {
         hi: &Point3<f64>,
     ) -> Vec<PixelSet> {
         let tol = self.config.hull_tolerance() + 1e-6;
-        self.cameras()
-            .iter()
-            .zip(scene.cameras())
-            .map(|(cam, sc)| {
-                if everywhere(sc) {
-                    return PixelSet::Obstacle;
-                }
-                let Some([x0, y0, x1, y1]) = pixel_rect(cam, lo, hi, tol) else {
-                    return PixelSet::Unseen;
-                };
-                let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
-                let outside = !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w - 1.0 && y1 <= h - 1.0);
-                let (x0, x1) = (x0.max(0.0) as u32, x1.min(w - 1.0).max(0.0) as u32);
-                let (y0, y1) = (y0.max(0.0) as u32, y1.min(h - 1.0).max(0.0) as u32);
-                let any = |m: &crate::mask::Mask| (y0..=y1).any(|y| m.any_in_span(y, x0, x1));
-                if any(sc.obstacle()) {
-                    PixelSet::Obstacle
-                } else if any(sc.robot()) {
-                    PixelSet::Robot
-                } else if outside || any(sc.pseudo_or_unseen()) {
-                    PixelSet::Unseen
-                } else {
-                    PixelSet::Free
-                }
-            })
-            .collect()
+        self.sets_by_priority(scene, |cam| {
+            let [x0, y0, x1, y1] = pixel_rect(cam, lo, hi, tol)?;
+            let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
+            let outside = !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w - 1.0 && y1 <= h - 1.0);
+            let (x0, x1) = (x0.max(0.0) as u32, x1.min(w - 1.0).max(0.0) as u32);
+            let (y0, y1) = (y0.max(0.0) as u32, y1.min(h - 1.0).max(0.0) as u32);
+            let any = move |m: &Mask| (y0..=y1).any(|y| m.any_in_span(y, x0, x1));
+            Some((any, move || outside))
+        })
     }
 }
 
