@@ -156,19 +156,7 @@ fn every_ros_distortion_model_loads_and_others_are_rejected_by_name() {
     )
     .unwrap()
     .unwrap();
-    assert_eq!(
-        rational,
-        Distortion::RationalPolynomial {
-            k1: 0.52,
-            k2: -2.6,
-            p1: 3e-4,
-            p2: -1e-4,
-            k3: 1.5,
-            k4: 0.4,
-            k5: -2.4,
-            k6: 1.45
-        }
-    );
+    assert_eq!(rational, crate::camera::test_lenses::rational());
     let fisheye = with("equidistant", "[-0.013, 0.021, -0.012, 0.002]")
         .unwrap()
         .unwrap();

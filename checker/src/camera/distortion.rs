@@ -80,41 +80,28 @@ impl Distortion {
 
     /// The coefficients with their names, in ROS order.
     pub fn coefficients(&self) -> Vec<(&'static str, f64)> {
-        match *self {
-            Distortion::PlumbBob { k1, k2, p1, p2, k3 } => {
-                vec![("k1", k1), ("k2", k2), ("p1", p1), ("p2", p2), ("k3", k3)]
-            }
-            Distortion::RationalPolynomial {
-                k1,
-                k2,
-                p1,
-                p2,
-                k3,
-                k4,
-                k5,
-                k6,
-            } => vec![
-                ("k1", k1),
-                ("k2", k2),
-                ("p1", p1),
-                ("p2", p2),
-                ("k3", k3),
-                ("k4", k4),
-                ("k5", k5),
-                ("k6", k6),
-            ],
-            Distortion::Equidistant { k1, k2, k3, k4 } => {
-                vec![("k1", k1), ("k2", k2), ("k3", k3), ("k4", k4)]
-            }
-        }
+        const RADIAL_TANGENTIAL: [&str; 8] = ["k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"];
+        const FISHEYE: [&str; 4] = ["k1", "k2", "k3", "k4"];
+        let (values, n) = self.ros_values();
+        let names = match self {
+            Distortion::Equidistant { .. } => &FISHEYE[..],
+            _ => &RADIAL_TANGENTIAL[..n],
+        };
+        names.iter().copied().zip(values).collect()
     }
 
     /// Whether every coefficient is exactly zero (the model is the identity).
     pub fn is_zero(&self) -> bool {
+        // θd = θ = atan r is not the identity: a fisheye lens with zero coefficients
+        // still bends every ray.
+        let (values, n) = self.ros_values();
+        !matches!(self, Distortion::Equidistant { .. }) && values[..n].iter().all(|&c| c == 0.0)
+    }
+
+    /// The coefficients in ROS order: the first `n` of the eight slots (no allocation).
+    fn ros_values(&self) -> ([f64; 8], usize) {
         match *self {
-            Distortion::PlumbBob { k1, k2, p1, p2, k3 } => {
-                [k1, k2, p1, p2, k3].iter().all(|&c| c == 0.0)
-            }
+            Distortion::PlumbBob { k1, k2, p1, p2, k3 } => ([k1, k2, p1, p2, k3, 0.0, 0.0, 0.0], 5),
             Distortion::RationalPolynomial {
                 k1,
                 k2,
@@ -124,10 +111,8 @@ impl Distortion {
                 k4,
                 k5,
                 k6,
-            } => [k1, k2, p1, p2, k3, k4, k5, k6].iter().all(|&c| c == 0.0),
-            // θd = θ = atan r is not the identity: a fisheye lens with zero coefficients
-            // still bends every ray.
-            Distortion::Equidistant { .. } => false,
+            } => ([k1, k2, p1, p2, k3, k4, k5, k6], 8),
+            Distortion::Equidistant { k1, k2, k3, k4 } => ([k1, k2, k3, k4, 0.0, 0.0, 0.0, 0.0], 4),
         }
     }
 
@@ -143,8 +128,7 @@ impl Distortion {
         let r2 = x * x + y * y;
         let (p1, p2, radial, d_radial) = match *self {
             Distortion::PlumbBob { k1, k2, p1, p2, k3 } => {
-                let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-                let d_radial = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
+                let (radial, d_radial) = cubic_in_r2(r2, [k1, k2, k3]);
                 (p1, p2, radial, d_radial)
             }
             Distortion::RationalPolynomial {
@@ -157,11 +141,8 @@ impl Distortion {
                 k5,
                 k6,
             } => {
-                let n = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-                let dn = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
-                let d = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
-                let dd = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
-                (p1, p2, n / d, (dn * d - n * dd) / (d * d))
+                let (radial, d_radial, _) = rational_radial(r2, [k1, k2, k3, k4, k5, k6]);
+                (p1, p2, radial, d_radial)
             }
             Distortion::Equidistant { k1, k2, k3, k4 } => {
                 return equidistant(x, y, [k1, k2, k3, k4]);
@@ -198,11 +179,8 @@ impl Distortion {
             match *self {
                 Distortion::Equidistant { k1, k2, k3, k4 } => {
                     let t = r.atan();
-                    let t2 = t * t;
-                    let td = t * (1.0 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4))));
-                    let dtd =
-                        1.0 + t2 * (3.0 * k1 + t2 * (5.0 * k2 + t2 * (7.0 * k3 + t2 * 9.0 * k4)));
-                    (r == 0.0 || td > 0.0) && dtd > 0.0
+                    let (poly, dtd) = angle_poly(t * t, [k1, k2, k3, k4]);
+                    (r == 0.0 || t * poly > 0.0) && dtd > 0.0
                 }
                 Distortion::PlumbBob { k1, k2, k3, .. } => {
                     radial_faithful(r2, [k1, k2, k3, 0.0, 0.0, 0.0])
@@ -271,14 +249,36 @@ impl Distortion {
 /// Whether the radial part `R = (1 + k1 s + k2 s² + k3 s³) / (1 + k4 s + k5 s² + k6 s³)` at
 /// `s = r²` is a faithful lens there: denominator and scale positive, and the distorted radius
 /// `q = r R` growing (`q' = R + 2 r² dR/ds > 0`).
-fn radial_faithful(r2: f64, [k1, k2, k3, k4, k5, k6]: [f64; 6]) -> bool {
-    let n = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    let dn = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
-    let d = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
-    let dd = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
-    let radial = n / d;
-    let d_radial = (dn * d - n * dd) / (d * d);
+fn radial_faithful(r2: f64, k: [f64; 6]) -> bool {
+    let (radial, d_radial, d) = rational_radial(r2, k);
     d > 0.0 && radial > 0.0 && radial + 2.0 * r2 * d_radial > 0.0
+}
+
+/// `1 + a s + b s² + c s³` at `s = r²` and its derivative in `s`.
+#[inline]
+fn cubic_in_r2(r2: f64, [a, b, c]: [f64; 3]) -> (f64, f64) {
+    (
+        1.0 + r2 * (a + r2 * (b + r2 * c)),
+        a + r2 * (2.0 * b + 3.0 * r2 * c),
+    )
+}
+
+/// The rational radial scale `R = n / d` of `[k1, …, k6]` at `s = r²`, its derivative in
+/// `s`, and the denominator `d`.
+#[inline]
+fn rational_radial(r2: f64, [k1, k2, k3, k4, k5, k6]: [f64; 6]) -> (f64, f64, f64) {
+    let (n, dn) = cubic_in_r2(r2, [k1, k2, k3]);
+    let (d, dd) = cubic_in_r2(r2, [k4, k5, k6]);
+    (n / d, (dn * d - n * dd) / (d * d), d)
+}
+
+/// The fisheye's `θd / θ = 1 + k1 θ² + k2 θ⁴ + k3 θ⁶ + k4 θ⁸` at `t2 = θ²`, and `dθd/dθ`.
+#[inline]
+fn angle_poly(t2: f64, k: [f64; 4]) -> (f64, f64) {
+    (
+        1.0 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))),
+        1.0 + t2 * (3.0 * k[0] + t2 * (5.0 * k[1] + t2 * (7.0 * k[2] + t2 * 9.0 * k[3]))),
+    )
 }
 
 /// The fisheye model: `(xd, yd) = F(r) (x, y)` with `F = θd / r`, and its Jacobian
@@ -293,10 +293,7 @@ fn equidistant(x: f64, y: f64, k: [f64; 4]) -> ((f64, f64), [[f64; 2]; 2]) {
         (1.0 + r2 * (a + b * r2), 2.0 * a + 4.0 * b * r2)
     } else {
         let t = r.atan();
-        let t2 = t * t;
-        let poly = 1.0 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3])));
-        let d_poly =
-            1.0 + t2 * (3.0 * k[0] + t2 * (5.0 * k[1] + t2 * (7.0 * k[2] + t2 * 9.0 * k[3])));
+        let (poly, d_poly) = angle_poly(t * t, k);
         let td = t * poly;
         // dθd/dr = dθd/dθ · 1/(1 + r²).
         let dtd = d_poly / (1.0 + r2);
@@ -310,40 +307,7 @@ fn equidistant(x: f64, y: f64, k: [f64; 4]) -> ((f64, f64), [[f64; 2]; 2]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn realistic() -> Distortion {
-        Distortion::PlumbBob {
-            k1: -0.28,
-            k2: 0.07,
-            p1: 1e-4,
-            p2: -2e-4,
-            k3: 0.0,
-        }
-    }
-
-    /// A depth sensor's rational model (the magnitudes an Azure Kinect publishes).
-    fn rational() -> Distortion {
-        Distortion::RationalPolynomial {
-            k1: 0.52,
-            k2: -2.6,
-            p1: 3e-4,
-            p2: -1e-4,
-            k3: 1.5,
-            k4: 0.4,
-            k5: -2.4,
-            k6: 1.45,
-        }
-    }
-
-    /// A fisheye lens (a 190° lens's coefficients are of this size).
-    fn fisheye() -> Distortion {
-        Distortion::Equidistant {
-            k1: -0.013,
-            k2: 0.021,
-            k3: -0.012,
-            k4: 0.002,
-        }
-    }
+    use crate::camera::test_lenses::{barrel, fisheye, rational};
 
     #[test]
     fn zero_is_identity() {
@@ -355,7 +319,7 @@ mod tests {
             k3: 0.0,
         };
         assert!(d.is_zero());
-        assert!(!realistic().is_zero());
+        assert!(!barrel().is_zero());
         assert_eq!(d.distort(0.3, -0.2), (0.3, -0.2));
         assert_eq!(d.undistort(0.3, -0.2), (0.3, -0.2));
         let r = Distortion::RationalPolynomial {
@@ -384,7 +348,7 @@ mod tests {
 
     #[test]
     fn a_rational_model_without_denominator_is_plumb_bob() {
-        let Distortion::PlumbBob { k1, k2, p1, p2, k3 } = realistic() else {
+        let Distortion::PlumbBob { k1, k2, p1, p2, k3 } = barrel() else {
             unreachable!()
         };
         let r = Distortion::RationalPolynomial {
@@ -398,7 +362,7 @@ mod tests {
             k6: 0.0,
         };
         for (x, y) in [(0.1, 0.2), (-0.5, 0.3), (0.6, -0.45)] {
-            let (a, b) = (r.distort(x, y), realistic().distort(x, y));
+            let (a, b) = (r.distort(x, y), barrel().distort(x, y));
             assert!((a.0 - b.0).abs() < 1e-15 && (a.1 - b.1).abs() < 1e-15);
         }
         assert_eq!(r.model(), "rational_polynomial");
@@ -409,11 +373,7 @@ mod tests {
     fn round_trip_over_the_image_for_every_model() {
         // A 640x480 image with fx = fy = 500: normalized coordinates up to (0.64, 0.48); the
         // fisheye with fx = 250 reaches r = 1.28 (52°) at the edges.
-        for (d, fx) in [
-            (realistic(), 500.0),
-            (rational(), 500.0),
-            (fisheye(), 250.0),
-        ] {
+        for (d, fx) in [(barrel(), 500.0), (rational(), 500.0), (fisheye(), 250.0)] {
             let (cx, cy) = (319.5, 239.5);
             for v in (0..480).step_by(7) {
                 for u in (0..640).step_by(7) {
@@ -490,7 +450,7 @@ mod tests {
 
     #[test]
     fn undistort_of_non_finite_input_does_not_panic() {
-        for d in [realistic(), rational(), fisheye()] {
+        for d in [barrel(), rational(), fisheye()] {
             let (x, _) = d.undistort(f64::NAN, 0.0);
             assert!(x.is_nan());
         }

@@ -12,6 +12,8 @@ mod distortion;
 mod epipolar;
 mod pinhole;
 mod rectify;
+#[cfg(test)]
+mod test_lenses;
 mod view;
 
 pub use camera_info::{CameraInfo, ImageStream, Roi};
