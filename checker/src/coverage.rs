@@ -19,7 +19,7 @@
 use nalgebra::{Point3, Vector3};
 
 use crate::camera::{Camera, NEAR_PLANE, Rectifier};
-use crate::geometry::{PlacedShape, WorkspaceBox};
+use crate::geometry::{PlacedShape, WorkspaceBox, box_corners};
 use crate::occlusion::StaticGeometry;
 use crate::{CheckerError, Result};
 
@@ -211,7 +211,7 @@ impl Coverage {
                     far = far.max(z);
                 }
             }
-            for c in box_corners(workspace) {
+            for c in box_corners(workspace.min, workspace.max) {
                 let z = (cam.optical_from_world() * c).z;
                 if z >= NEAR_PLANE && cam.project(&c).is_some_and(|px| k.contains(px.x, px.y)) {
                     far = far.max(z);
@@ -398,44 +398,16 @@ impl Coverage {
     }
 }
 
-fn box_corners(ws: &WorkspaceBox) -> [Point3<f64>; 8] {
-    let (a, b) = (ws.min, ws.max);
-    std::array::from_fn(|k| {
-        Point3::new(
-            if k & 1 == 0 { a.x } else { b.x },
-            if k & 2 == 0 { a.y } else { b.y },
-            if k & 4 == 0 { a.z } else { b.z },
-        )
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::camera::Intrinsics;
-    use crate::geometry::Shape;
+    use crate::geometry::{Shape, unit_box};
     use nalgebra::Isometry3;
 
     fn camera(name: &str, position: [f64; 3], target: [f64; 3]) -> Camera {
-        let k = Intrinsics {
-            fx: 300.0,
-            fy: 300.0,
-            cx: 159.5,
-            cy: 119.5,
-            width: 320,
-            height: 240,
-        };
         let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
-        Camera::new(name, k, None, pose).unwrap()
-    }
-
-    fn unit_box() -> WorkspaceBox {
-        WorkspaceBox::new(
-            Point3::new(-0.5, -0.5, 0.0),
-            Point3::new(0.5, 0.5, 1.0),
-            0.02,
-        )
-        .unwrap()
+        Camera::new(name, Intrinsics::centred(300.0, 320, 240), None, pose).unwrap()
     }
 
     #[test]

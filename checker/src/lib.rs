@@ -88,6 +88,8 @@ mod error;
 pub mod geometry;
 pub mod hull;
 pub mod hull_raster;
+#[cfg(test)]
+mod lcg;
 pub mod live;
 pub mod mask;
 pub mod memory;

@@ -303,25 +303,13 @@ mod tests {
                 pts.clone()
             };
             // All pairs include every hull edge.
-            let segs: Vec<[usize; 2]> = (0..pts.len())
-                .flat_map(|a| (a..pts.len()).map(move |b| [a, b]))
-                .collect();
+            let (rep, spans) = all_pairs_spans(&mut r, (w, h), &pts, half);
             let mut got = vec![false; (w * h) as usize];
-            let rep = r
-                .raster(
-                    (w, h),
-                    &pts,
-                    segs.iter().copied(),
-                    half,
-                    (0, h - 1),
-                    |y, x0, x1| {
-                        for x in x0..=x1 {
-                            got[(y * w + x) as usize] = true;
-                        }
-                        false
-                    },
-                )
-                .unwrap();
+            for (y, x0, x1) in spans {
+                for x in x0..=x1 {
+                    got[(y * w + x) as usize] = true;
+                }
+            }
             let mut any_outside = false;
             for y in -3..h as i32 + 3 {
                 for x in -3..w as i32 + 3 {
@@ -357,6 +345,34 @@ mod tests {
                 assert!(rep.outside, "trial {trial}: outside not reported");
             }
         }
+    }
+
+    /// Every index pair `[a, b]`, `a <= b < n` (so every hull edge and every point).
+    fn all_pairs(n: usize) -> Vec<[usize; 2]> {
+        (0..n).flat_map(|a| (a..n).map(move |b| [a, b])).collect()
+    }
+
+    /// The report of the raster of `pts` over all their pairs and every row of the image, and
+    /// its spans.
+    fn all_pairs_spans(
+        r: &mut Rasterizer,
+        size: (u32, u32),
+        pts: &[[f64; 2]],
+        half: f64,
+    ) -> (RasterReport, Vec<(u32, u32, u32)>) {
+        let mut spans = Vec::new();
+        let rep = r.raster(
+            size,
+            pts,
+            all_pairs(pts.len()).into_iter(),
+            half,
+            (0, size.1 - 1),
+            |y, x0, x1| {
+                spans.push((y, x0, x1));
+                false
+            },
+        );
+        (rep.expect("the spans never stop the raster"), spans)
     }
 
     /// The per-row formula of the segment pass as it was written first (clamp, f64::min/max).
@@ -414,21 +430,9 @@ mod tests {
                     ]
                 })
                 .collect();
-            let segs: Vec<[usize; 2]> = (0..n).flat_map(|a| (a..n).map(move |b| [a, b])).collect();
             let half = rng.random_range(0.5..12.5);
-            let want = plain_rows(&pts, &segs, half, h as usize);
-            let mut got = Vec::new();
-            let _ = r.raster(
-                (w, h),
-                &pts,
-                segs.iter().copied(),
-                half,
-                (0, h - 1),
-                |y, x0, x1| {
-                    got.push((y, x0, x1));
-                    false
-                },
-            );
+            let want = plain_rows(&pts, &all_pairs(n), half, h as usize);
+            let (_, got) = all_pairs_spans(&mut r, (w, h), &pts, half);
             let wmax = (w - 1) as f64;
             let expect: Vec<(u32, u32, u32)> = want
                 .iter()

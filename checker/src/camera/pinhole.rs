@@ -37,6 +37,19 @@ pub struct Intrinsics {
 }
 
 impl Intrinsics {
+    /// Square pixels of focal length `f` (pixels) with the principal point at the image
+    /// centre, `((width − 1) / 2, (height − 1) / 2)`.
+    pub fn centred(f: f64, width: u32, height: u32) -> Self {
+        Intrinsics {
+            fx: f,
+            fy: f,
+            cx: (f64::from(width) - 1.0) / 2.0,
+            cy: (f64::from(height) - 1.0) / 2.0,
+            width,
+            height,
+        }
+    }
+
     /// The camera matrix `K`.
     pub fn k(&self) -> Matrix3<f64> {
         Matrix3::new(self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0)
@@ -426,6 +439,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     use super::*;
+    use crate::camera::test_lenses::barrel;
 
     fn intrinsics() -> Intrinsics {
         Intrinsics {
@@ -594,14 +608,7 @@ mod tests {
 
     #[test]
     fn distorted_and_undistorted_pixels_are_inverse() {
-        let d = Distortion::PlumbBob {
-            k1: -0.28,
-            k2: 0.07,
-            p1: 1e-4,
-            p2: -2e-4,
-            k3: 0.0,
-        };
-        let cam = camera_at(Isometry3::identity(), Some(d));
+        let cam = camera_at(Isometry3::identity(), Some(barrel()));
         for (u, v) in [(0.0, 0.0), (639.0, 479.0), (100.5, 400.25), (321.3, 238.7)] {
             let raw = cam.distorted_pixel(u, v);
             let back = cam.undistorted_pixel(raw.x, raw.y);

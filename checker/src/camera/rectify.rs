@@ -204,17 +204,11 @@ mod tests {
     use nalgebra::Isometry3;
 
     use super::*;
+    use crate::camera::test_lenses::{barrel, second_order_rational};
     use crate::camera::{Distortion, Intrinsics};
 
     fn camera(distortion: Option<Distortion>, fx: f64) -> Camera {
-        let k = Intrinsics {
-            fx,
-            fy: fx,
-            cx: 159.5,
-            cy: 119.5,
-            width: 320,
-            height: 240,
-        };
+        let k = Intrinsics::centred(fx, 320, 240);
         Camera::new("cam", k, distortion, Isometry3::identity()).unwrap()
     }
 
@@ -242,26 +236,8 @@ mod tests {
         // through the centre), one past its denominator's zero, a folding fisheye; then random
         // coefficients on a wide field of view.
         let mut models = vec![
-            Distortion::RationalPolynomial {
-                k1: -4.0,
-                k2: 0.0,
-                p1: 0.0,
-                p2: 0.0,
-                k3: 0.0,
-                k4: -2.0,
-                k5: 0.0,
-                k6: 0.0,
-            },
-            Distortion::RationalPolynomial {
-                k1: -2.2,
-                k2: 0.0,
-                p1: 0.0,
-                p2: 0.0,
-                k3: 0.0,
-                k4: -2.0,
-                k5: 0.0,
-                k6: 0.0,
-            },
+            second_order_rational(-4.0, -2.0),
+            second_order_rational(-2.2, -2.0),
             Distortion::Equidistant {
                 k1: -1.0,
                 k2: 0.0,
@@ -289,14 +265,7 @@ mod tests {
                 k4: c(),
             });
         }
-        let k = Intrinsics {
-            fx: 100.0,
-            fy: 100.0,
-            cx: 159.5,
-            cy: 119.5,
-            width: 320,
-            height: 240,
-        };
+        let k = Intrinsics::centred(100.0, 320, 240);
         for (m, d) in models.iter().enumerate() {
             let cam = Camera::new("cam", k, Some(*d), Isometry3::identity()).unwrap();
             let r = Rectifier::new(&cam);
@@ -351,14 +320,7 @@ mod tests {
 
     #[test]
     fn distorted_pattern_rectifies_back() {
-        let d = Distortion::PlumbBob {
-            k1: -0.28,
-            k2: 0.07,
-            p1: 1e-4,
-            p2: -2e-4,
-            k3: 0.0,
-        };
-        let cam = camera(Some(d), 250.0);
+        let cam = camera(Some(barrel()), 250.0);
         let r = Rectifier::new(&cam);
         assert!(!r.is_identity());
         let out = r.rectify(&raw_image(&cam));

@@ -124,31 +124,13 @@ impl Camera {
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::Point3;
-
     use super::*;
     use crate::camera::Intrinsics;
+    use crate::geometry::unit_box;
 
     fn camera(position: [f64; 3], target: [f64; 3]) -> Camera {
-        let k = Intrinsics {
-            fx: 500.0,
-            fy: 500.0,
-            cx: 319.5,
-            cy: 239.5,
-            width: 640,
-            height: 480,
-        };
         let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
-        Camera::new("cam", k, None, pose).unwrap()
-    }
-
-    fn unit_box() -> WorkspaceBox {
-        WorkspaceBox::new(
-            Point3::new(-0.5, -0.5, 0.0),
-            Point3::new(0.5, 0.5, 1.0),
-            0.02,
-        )
-        .unwrap()
+        Camera::new("cam", Intrinsics::centred(500.0, 640, 480), None, pose).unwrap()
     }
 
     #[test]

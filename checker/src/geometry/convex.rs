@@ -349,15 +349,7 @@ impl Clusters {
 
 fn box_piece(size: Vector3<f64>) -> ConvexPiece {
     let h = size * 0.5;
-    let vertices: Vec<_> = (0..8)
-        .map(|k| {
-            Point3::new(
-                if k & 1 == 0 { -h.x } else { h.x },
-                if k & 2 == 0 { -h.y } else { h.y },
-                if k & 4 == 0 { -h.z } else { h.z },
-            )
-        })
-        .collect();
+    let vertices = super::box_corners(Point3::from(-h), Point3::from(h)).to_vec();
     // Faces: -x, +x, -y, +y, -z, +z.
     let faces: Vec<_> = (0..6)
         .map(|f| {
@@ -646,12 +638,8 @@ mod tests {
         }
     }
 
-    #[test]
-    fn box_contains_itself_and_has_adjacency() {
-        let p = box_piece(Vector3::new(1.0, 2.0, 3.0));
-        assert_eq!((p.vertices.len(), p.faces.len(), p.edges.len()), (8, 6, 12));
-        check_closed(&p);
-        // Each edge's two faces both contain the edge's vertices on their planes.
+    /// Each edge's two faces both contain the edge's vertices on their planes.
+    fn check_edges_on_faces(p: &ConvexPiece) {
         for e in &p.edges {
             for f in e.f {
                 let f = p.faces[f as usize];
@@ -665,19 +653,18 @@ mod tests {
     }
 
     #[test]
+    fn box_contains_itself_and_has_adjacency() {
+        let p = box_piece(Vector3::new(1.0, 2.0, 3.0));
+        assert_eq!((p.vertices.len(), p.faces.len(), p.edges.len()), (8, 6, 12));
+        check_closed(&p);
+        check_edges_on_faces(&p);
+    }
+
+    #[test]
     fn cylinder_prism_contains_the_cylinder() {
         let p = cylinder_piece(0.3, 1.0);
         check_closed(&p);
-        for e in &p.edges {
-            for f in e.f {
-                let f = p.faces[f as usize];
-                for v in e.v {
-                    assert!(
-                        (f.normal.dot(&p.vertices[v as usize].coords) - f.offset).abs() < 1e-12
-                    );
-                }
-            }
-        }
+        check_edges_on_faces(&p);
         for d in unit_dirs(500, 1) {
             let radial = Vector3::new(d.x, d.y, 0.0).normalize() * 0.3;
             for z in [-0.5, 0.0, 0.5] {

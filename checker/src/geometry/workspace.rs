@@ -58,14 +58,7 @@ impl WorkspaceBox {
 
     /// The 8 corners of the grown box.
     pub fn grown_corners(&self) -> [Point3<f64>; 8] {
-        let (a, b) = (self.grown_min(), self.grown_max());
-        std::array::from_fn(|k| {
-            Point3::new(
-                if k & 1 == 0 { a.x } else { b.x },
-                if k & 2 == 0 { a.y } else { b.y },
-                if k & 4 == 0 { a.z } else { b.z },
-            )
-        })
+        super::box_corners(self.grown_min(), self.grown_max())
     }
 
     /// Whether `p` lies in the box grown by `tolerance + extra` (`extra` may be negative).
@@ -99,5 +92,15 @@ impl WorkspaceBox {
             }
         }
         Some((t0, t1))
+    }
+}
+
+/// The box `[-0.5, 0.5]² × [0, 1]` with the default tolerance, for unit tests.
+#[cfg(test)]
+pub(crate) fn unit_box() -> WorkspaceBox {
+    WorkspaceBox {
+        min: Point3::new(-0.5, -0.5, 0.0),
+        max: Point3::new(0.5, 0.5, 1.0),
+        tolerance: WorkspaceBox::DEFAULT_TOLERANCE,
     }
 }

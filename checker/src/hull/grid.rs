@@ -435,13 +435,8 @@ mod tests {
     #[test]
     fn sphere_queries_match_a_leaf_loop() {
         let mut g = grid();
-        let mut s = 99u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::lcg::Lcg(99);
+        let mut rnd = || rng.next();
         for _ in 0..60 {
             let i = (rnd() * 40.0) as u32;
             let j = (rnd() * 21.0) as u32;
@@ -476,13 +471,8 @@ mod tests {
     #[test]
     fn partial_leaves_are_numbered_in_linear_order() {
         let mut g = grid();
-        let mut s = 7u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::lcg::Lcg(7);
+        let mut rnd = || rng.next();
         for _ in 0..400 {
             let index = [
                 (rnd() * 40.0) as u32,

@@ -7,23 +7,17 @@ use nalgebra::Point3;
 use super::ThetaHull;
 use super::build::BuildStats;
 use super::grid::Node;
-use super::tests::{Lcg, samples};
+use super::tests::samples;
 use crate::camera::{Camera, Intrinsics};
 use crate::geometry::WorkspaceBox;
+use crate::lcg::Lcg;
 use crate::robot::LoadOptions;
 use crate::robot::fixtures::{TWO_LINK_ARM, load_str};
 use crate::{Checker, CheckerConfig, Method};
 
 fn checker() -> Checker {
     let robot = load_str(TWO_LINK_ARM, &LoadOptions::default());
-    let k = Intrinsics {
-        fx: 200.0,
-        fy: 200.0,
-        cx: 159.5,
-        cy: 119.5,
-        width: 320,
-        height: 240,
-    };
+    let k = Intrinsics::centred(200.0, 320, 240);
     let cam = |name: &str, p: [f64; 3]| {
         Camera::new(
             name,

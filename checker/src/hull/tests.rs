@@ -7,22 +7,8 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::cover::RobotCover;
 use crate::geometry::{ConvexPiece, PlacedShape, Shape, TriMesh};
+use crate::lcg::Lcg;
 use crate::silhouette::{LinkPiece, RobotGeometry};
-
-pub(super) struct Lcg(pub(super) u64);
-
-impl Lcg {
-    pub(super) fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub(super) fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
 
 fn shapes(rng: &mut Lcg) -> Vec<PlacedShape> {
     let mesh = {

@@ -89,14 +89,7 @@ mod tests {
 
     #[test]
     fn every_point_moving_in_the_box_stays_inside_its_grown_pixel() {
-        let k = Intrinsics {
-            fx: 200.0,
-            fy: 200.0,
-            cx: 159.5,
-            cy: 119.5,
-            width: 320,
-            height: 240,
-        };
+        let k = Intrinsics::centred(200.0, 320, 240);
         let pose =
             Camera::pose_look_at([1.75, 1.75, 2.6], [0.0, 0.0, 0.75], [0.0, 0.0, 1.0]).unwrap();
         let cam = Camera::new("cam", k, None, pose).unwrap();

@@ -159,24 +159,21 @@ pub(crate) mod test_files {
     //! Writers for the unit-cube mesh fixtures.
     use std::path::Path;
 
-    /// The 12 triangles of the unit cube `[-0.5, 0.5]^3`.
+    use nalgebra::Point3;
+
+    use crate::geometry::{BOX_FACES, box_corners, box_triangles};
+
+    /// The unit cube `[-0.5, 0.5]^3`'s corners.
+    fn cube() -> (Point3<f64>, Point3<f64>) {
+        (Point3::new(-0.5, -0.5, -0.5), Point3::new(0.5, 0.5, 0.5))
+    }
+
+    /// The 12 triangles of the unit cube.
     pub(crate) fn cube_triangles() -> Vec<[[f32; 3]; 3]> {
-        let c = |k: usize| {
-            let b = |bit: usize| if k & bit == 0 { -0.5 } else { 0.5 };
-            [b(1), b(2), b(4)]
-        };
-        // Two triangles per face, vertex ids by bits (x = 1, y = 2, z = 4).
-        let quads = [
-            [0, 2, 6, 4],
-            [1, 5, 7, 3],
-            [0, 4, 5, 1],
-            [2, 3, 7, 6],
-            [0, 1, 3, 2],
-            [4, 6, 7, 5],
-        ];
-        quads
+        let (lo, hi) = cube();
+        box_triangles(lo, hi)
             .iter()
-            .flat_map(|q| [[c(q[0]), c(q[1]), c(q[2])], [c(q[0]), c(q[2]), c(q[3])]])
+            .map(|t| t.map(|p| [p.x as f32, p.y as f32, p.z as f32]))
             .collect()
     }
 
@@ -214,19 +211,11 @@ pub(crate) mod test_files {
     /// Writes the cube as OBJ with quad faces, split into two objects.
     pub(crate) fn write_obj(path: &Path) {
         let mut s = String::new();
-        for k in 0..8 {
-            let b = |bit: usize| if k & bit == 0 { -0.5 } else { 0.5 };
-            s.push_str(&format!("v {} {} {}\n", b(1), b(2), b(4)));
+        let (lo, hi) = cube();
+        for v in box_corners(lo, hi) {
+            s.push_str(&format!("v {} {} {}\n", v.x, v.y, v.z));
         }
-        let quads = [
-            [0, 2, 6, 4],
-            [1, 5, 7, 3],
-            [0, 4, 5, 1],
-            [2, 3, 7, 6],
-            [0, 1, 3, 2],
-            [4, 6, 7, 5],
-        ];
-        for (i, q) in quads.iter().enumerate() {
+        for (i, q) in BOX_FACES.iter().enumerate() {
             if i % 3 == 0 {
                 s.push_str(&format!("o part{i}\n"));
             }

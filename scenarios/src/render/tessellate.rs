@@ -1,9 +1,9 @@
 //! Triangle meshes of shapes for rendering: fine tessellations *inscribed* in the true surface
 //! (vertices on it), so the rendered object never exceeds the solid the checker bounds.
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3};
 
-use argus_checker::geometry::Shape;
+use argus_checker::geometry::{Shape, box_triangles};
 
 /// Segments around cylinders, capsules and spheres.
 const SEGMENTS: usize = 48;
@@ -12,7 +12,10 @@ const SEGMENTS: usize = 48;
 pub fn tessellate(shape: &Shape, pose: &Isometry3<f64>, out: &mut Vec<[Point3<f64>; 3]>) {
     let mut local = Vec::new();
     match shape {
-        Shape::Box { size } => box_tris(*size / 2.0, &mut local),
+        Shape::Box { size } => {
+            let h = *size / 2.0;
+            local.extend(box_triangles(Point3::from(-h), Point3::from(h)));
+        }
         Shape::Sphere { radius } => capsule_tris(*radius, 0.0, &mut local),
         Shape::Capsule { radius, length } => capsule_tris(*radius, *length / 2.0, &mut local),
         Shape::Cylinder { radius, length } => cylinder_tris(*radius, *length / 2.0, &mut local),
@@ -27,28 +30,6 @@ pub fn tessellate(shape: &Shape, pose: &Isometry3<f64>, out: &mut Vec<[Point3<f6
         }
     }
     out.extend(local.into_iter().map(|t| t.map(|p| pose * p)));
-}
-
-fn box_tris(h: Vector3<f64>, out: &mut Vec<[Point3<f64>; 3]>) {
-    let c = |i: usize| {
-        Point3::new(
-            if i & 1 == 0 { -h.x } else { h.x },
-            if i & 2 == 0 { -h.y } else { h.y },
-            if i & 4 == 0 { -h.z } else { h.z },
-        )
-    };
-    let quads = [
-        [0, 1, 3, 2],
-        [4, 6, 7, 5],
-        [0, 4, 5, 1],
-        [2, 3, 7, 6],
-        [0, 2, 6, 4],
-        [1, 5, 7, 3],
-    ];
-    for q in quads {
-        out.push([c(q[0]), c(q[1]), c(q[2])]);
-        out.push([c(q[0]), c(q[2]), c(q[3])]);
-    }
 }
 
 fn cylinder_tris(r: f64, hz: f64, out: &mut Vec<[Point3<f64>; 3]>) {

@@ -10,15 +10,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 fn cam(distortion: Option<Distortion>) -> Camera {
     let pose = Camera::pose_look_at([3.0, 0.5, 1.5], [0.0, 0.0, 0.5], [0.0, 0.0, 1.0]).unwrap();
-    let k = Intrinsics {
-        fx: 300.0,
-        fy: 300.0,
-        cx: 159.5,
-        cy: 119.5,
-        width: 320,
-        height: 240,
-    };
-    Camera::new("c", k, distortion, pose).unwrap()
+    Camera::new("c", Intrinsics::centred(300.0, 320, 240), distortion, pose).unwrap()
 }
 
 fn object(shape: Shape, pose: Isometry3<f64>, color: [u8; 3]) -> RenderObject {

@@ -165,13 +165,8 @@ mod tests {
     /// A cylinder's rim points (`segments` per circle), an ellipsoid's random surface points and
     /// a capsule's: link-like meshes with many hull vertices.
     fn shapes() -> Vec<(&'static str, Vec<Point3<f64>>)> {
-        let mut s = 11u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::lcg::Lcg(11);
+        let mut rnd = || rng.next();
         let cyl: Vec<_> = (0..96)
             .flat_map(|k| {
                 let a = k as f64 * std::f64::consts::TAU / 96.0;
