@@ -15,15 +15,7 @@ fn no_false_free_on_random_scenes() {
     for seed in 0..30 {
         let sc = random_scene(3000 + seed);
         let ch = &sc.checker;
-        let theta = ch.config().theta;
-        let masked = masked_counts(ch, &sc.current, &sc.obstacles);
-        let assumed: Vec<_> = sc
-            .obstacles
-            .iter()
-            .zip(&masked)
-            .filter(|(_, m)| **m <= theta)
-            .map(|(o, _)| o.clone())
-            .collect();
+        let assumed = assumed_obstacles(ch, &sc.current, &sc.obstacles);
         let fg = foreground(ch, &sc.current, &sc.obstacles);
         let scene = ch.scene_from_foreground(fg, &sc.current).unwrap();
         let mut s = ch.scratch();

@@ -5,7 +5,7 @@ mod common;
 
 use argus_checker::mask::Mask;
 use argus_checker::{
-    CameraHealth, Case, Checker, CheckerConfig, HealthConfig, HealthMonitor, LiveFrame,
+    CameraHealth, Case, Checker, CheckerConfig, HealthConfig, HealthMonitor, LiveFrame, LiveScene,
 };
 use common::*;
 use image::{Rgb, RgbImage};
@@ -59,6 +59,19 @@ fn setup() -> (Checker, Vec<f64>, Vec<RgbImage>) {
     (checker, current, frames(&fg))
 }
 
+/// The live scene of `frames` at 1 s with the robot at rest at `current`, default health
+/// limits.
+fn at_rest(
+    checker: &Checker,
+    frames: &[LiveFrame<'_>],
+    current: &[f64],
+    monitor: &mut HealthMonitor,
+) -> LiveScene {
+    checker
+        .live_scene(frames, 1.0, current, 0.0, &HealthConfig::default(), monitor)
+        .unwrap()
+}
+
 fn live<'a>(images: &'a [RgbImage], stamp: f64) -> Vec<LiveFrame<'a>> {
     images
         .iter()
@@ -73,16 +86,7 @@ fn live<'a>(images: &'a [RgbImage], stamp: f64) -> Vec<LiveFrame<'a>> {
 fn healthy_frames_give_the_plain_scene() {
     let (checker, current, images) = setup();
     let mut monitor = HealthMonitor::new(3);
-    let live_scene = checker
-        .live_scene(
-            &live(&images, 1.0),
-            1.0,
-            &current,
-            0.0,
-            &HealthConfig::default(),
-            &mut monitor,
-        )
-        .unwrap();
+    let live_scene = at_rest(&checker, &live(&images, 1.0), &current, &mut monitor);
     assert!(
         live_scene.health.iter().all(CameraHealth::is_ok),
         "{:?}",
@@ -96,9 +100,7 @@ fn a_failed_camera_vouches_for_nothing() {
     let (checker, current, images) = setup();
     let cfg = HealthConfig::default();
     let mut monitor = HealthMonitor::new(3);
-    checker
-        .live_scene(&live(&images, 1.0), 1.0, &current, 0.0, &cfg, &mut monitor)
-        .unwrap();
+    at_rest(&checker, &live(&images, 1.0), &current, &mut monitor);
     // cam2 re-sends the same buffer; cam0 and cam1 have sensor noise (a changed pixel).
     let mut next = images.clone();
     for img in &mut next[..2] {
@@ -196,16 +198,7 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
         image: None,
         stamp: 1.0,
     };
-    let got = checker
-        .live_scene(
-            &set,
-            1.0,
-            &current,
-            0.0,
-            &HealthConfig::default(),
-            &mut monitor,
-        )
-        .unwrap();
+    let got = at_rest(&checker, &set, &current, &mut monitor);
     let mut lost = plain.cameras()[0].pseudo().clone();
     lost.and_not_assign(got.scene.cameras()[0].pseudo());
     assert!(
@@ -288,9 +281,7 @@ fn grown_obstacles_stop_configurations_a_person_could_reach() {
     let beside = [0.5 - 0.38, 0.5, 0.0];
     let mut s = checker.scratch();
     let mut monitor = HealthMonitor::new(3);
-    let still = checker
-        .live_scene(&live(&images, 1.0), 1.0, &current, 0.0, &cfg, &mut monitor)
-        .unwrap();
+    let still = at_rest(&checker, &live(&images, 1.0), &current, &mut monitor);
     assert!(checker.is_free(&still.scene, &beside, &mut s).unwrap());
     let mut monitor = HealthMonitor::new(3);
     let moving = checker

@@ -304,15 +304,7 @@ fn no_false_free_and_every_exact_hull_collision_is_a_paper_collision() {
         let paper = ch.with_method(Method::Paper);
         let fg = foreground(ch, &sc.current, &sc.obstacles);
         let paper_scene = paper.scene_from_foreground(fg, &sc.current).unwrap();
-        let theta = ch.config().theta;
-        let masked = masked_counts(ch, &sc.current, &sc.obstacles);
-        let assumed: Vec<_> = sc
-            .obstacles
-            .iter()
-            .zip(&masked)
-            .filter(|(_, m)| **m <= theta)
-            .map(|(o, _)| o.clone())
-            .collect();
+        let assumed = assumed_obstacles(ch, &sc.current, &sc.obstacles);
         let hull = scene.hull().unwrap();
         let (mut s, mut ps) = (ch.scratch(), paper.scratch());
         for k in 0..120 {

@@ -34,15 +34,7 @@ pub fn workspace() -> WorkspaceBox {
 /// A camera at `position` looking at `target`, `w` x `h`, focal length `f`.
 pub fn camera(name: &str, position: [f64; 3], target: [f64; 3], w: u32, h: u32, f: f64) -> Camera {
     let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
-    let k = Intrinsics {
-        fx: f,
-        fy: f,
-        cx: (w as f64 - 1.0) / 2.0,
-        cy: (h as f64 - 1.0) / 2.0,
-        width: w,
-        height: h,
-    };
-    Camera::new(name, k, None, pose).unwrap()
+    Camera::new(name, Intrinsics::centred(f, w, h), None, pose).unwrap()
 }
 
 /// Two cameras 90° apart, as in the paper's top views: Camera 0 on −x, Camera 1 on −y.
@@ -301,6 +293,22 @@ pub fn masked_counts(checker: &Checker, current: &[f64], obstacles: &[Obstacle])
                 })
                 .count()
         })
+        .collect()
+}
+
+/// The obstacles masked in at most θ cameras at `current` ([`masked_counts`]): those no
+/// configuration meeting may be reported free.
+pub fn assumed_obstacles(
+    checker: &Checker,
+    current: &[f64],
+    obstacles: &[Obstacle],
+) -> Vec<Obstacle> {
+    let theta = checker.config().theta;
+    obstacles
+        .iter()
+        .zip(masked_counts(checker, current, obstacles))
+        .filter(|(_, m)| *m <= theta)
+        .map(|(o, _)| o.clone())
         .collect()
 }
 
