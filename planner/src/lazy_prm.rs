@@ -11,13 +11,10 @@
 //! Search cost: an edge's length, except that edges found invalid in an *older* generation
 //! cost `length * stale_invalid_penalty`, so routes that were free before are tried first.
 
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-
 use crate::error::{PlannerError, Result};
 use crate::planner::Planner;
-use crate::prm::RoadmapConfig;
-use crate::roadmap::{CheckState, Roadmap};
+use crate::prm::{RoadmapConfig, RoadmapCore, grow_until};
+use crate::roadmap::CheckState;
 use crate::space::JointSpace;
 use crate::status::{PlannerStatus, Solution};
 use crate::termination::Termination;
@@ -43,14 +40,10 @@ pub struct LazyPrmStats {
 /// One iteration is one sample.
 #[derive(Debug, Clone)]
 pub struct LazyPrm<V> {
-    space: JointSpace,
-    validity: V,
-    config: RoadmapConfig,
+    core: RoadmapCore<V>,
     stale_invalid_penalty: f64,
-    roadmap: Roadmap,
     generation: u64,
     stats: LazyPrmStats,
-    rng: ChaCha8Rng,
 }
 
 /// Outcome of validating one candidate path.
@@ -62,16 +55,11 @@ enum Candidate {
 impl<V: Validity> LazyPrm<V> {
     /// A planner with an empty roadmap, generation 0, stale-invalid penalty 10.
     pub fn new(space: JointSpace, validity: V, config: RoadmapConfig, seed: u64) -> Result<Self> {
-        config.validate()?;
         Ok(Self {
-            roadmap: Roadmap::new(&space),
-            space,
-            validity,
-            config,
+            core: RoadmapCore::new(space, validity, config, seed)?,
             stale_invalid_penalty: 10.0,
             generation: 0,
             stats: LazyPrmStats::default(),
-            rng: ChaCha8Rng::seed_from_u64(seed),
         })
     }
 
@@ -109,44 +97,44 @@ impl<V: Validity> LazyPrm<V> {
     /// Replaces the validity checker (e.g. one built from new camera frames) and bumps the
     /// generation.
     pub fn set_validity(&mut self, validity: V) {
-        self.validity = validity;
+        self.core.validity = validity;
         self.bump_generation();
     }
 
     /// The validity checker.
     pub fn validity(&self) -> &V {
-        &self.validity
+        &self.core.validity
     }
 
     /// Mutable access to the checker. If you change what it answers, call
     /// [`bump_generation`](Self::bump_generation) as well.
     pub fn validity_mut(&mut self) -> &mut V {
-        &mut self.validity
+        &mut self.core.validity
     }
 
     /// Drops the roadmap entirely (keeps the generation and the random stream).
     pub fn clear(&mut self) {
-        self.roadmap.clear();
+        self.core.roadmap.clear();
     }
 
     /// Number of roadmap nodes.
     pub fn roadmap_nodes(&self) -> usize {
-        self.roadmap.len()
+        self.core.roadmap.len()
     }
 
     /// Number of roadmap edges.
     pub fn roadmap_edges(&self) -> usize {
-        self.roadmap.edges.len()
+        self.core.roadmap.edges.len()
     }
 
     /// The stored verdict of edge `i` (`None` if there is no such edge).
     pub fn edge_state(&self, i: usize) -> Option<CheckState> {
-        self.roadmap.edges.get(i).map(|e| e.state)
+        self.core.roadmap.edges.get(i).map(|e| e.state)
     }
 
     /// The stored verdict of node `i` (`None` if there is no such node).
     pub fn node_state(&self, i: usize) -> Option<CheckState> {
-        self.roadmap.node_state.get(i).copied()
+        self.core.roadmap.node_state.get(i).copied()
     }
 
     /// Checks made so far.
@@ -161,18 +149,18 @@ impl<V: Validity> LazyPrm<V> {
 
     /// Adds `n` unchecked samples (each connected by unchecked edges). Deterministic.
     pub fn grow(&mut self, n: usize) {
-        let mut q = vec![0.0; self.space.dof()];
+        let mut q = vec![0.0; self.core.space.dof()];
         for _ in 0..n {
-            self.space.sample(&mut self.rng, &mut q);
+            self.core.space.sample(&mut self.core.rng, &mut q);
             self.add_unchecked(&q, CheckState::Unknown);
         }
     }
 
     fn add_unchecked(&mut self, q: &[f64], state: CheckState) -> usize {
-        let near = self.roadmap.candidates(q, self.config.connection);
-        let id = self.roadmap.add_node(q, state);
+        let near = self.core.roadmap.candidates(q, self.core.config.connection);
+        let id = self.core.roadmap.add_node(q, state);
         for (j, d) in near {
-            self.roadmap.add_edge(j, id, d, CheckState::Unknown);
+            self.core.roadmap.add_edge(j, id, d, CheckState::Unknown);
         }
         id
     }
@@ -180,9 +168,9 @@ impl<V: Validity> LazyPrm<V> {
     /// A query endpoint: reuses an existing node at exactly `q`, else adds one.
     fn endpoint(&mut self, q: &[f64]) -> usize {
         let state = CheckState::Valid(self.generation);
-        match self.roadmap.nn.nearest(q) {
+        match self.core.roadmap.nn.nearest(q) {
             Some((i, 0.0)) => {
-                self.roadmap.node_state[i] = state;
+                self.core.roadmap.node_state[i] = state;
                 i
             }
             _ => self.add_unchecked(q, state),
@@ -192,10 +180,10 @@ impl<V: Validity> LazyPrm<V> {
     fn search(&self, s: usize, g: usize) -> Option<crate::roadmap::GraphPath> {
         let gen_ = self.generation;
         let penalty = self.stale_invalid_penalty;
-        let nn = &self.roadmap.nn;
-        let states = &self.roadmap.node_state;
+        let nn = &self.core.roadmap.nn;
+        let states = &self.core.roadmap.node_state;
         let goal_q = nn.point(g);
-        self.roadmap.astar(
+        self.core.roadmap.astar(
             s,
             g,
             |e| {
@@ -208,7 +196,7 @@ impl<V: Validity> LazyPrm<V> {
                 }
             },
             |i| !states[i].is_invalid_in(gen_),
-            |i| self.space.distance(nn.point(i), goal_q),
+            |i| self.core.space.distance(nn.point(i), goal_q),
         )
     }
 
@@ -217,12 +205,12 @@ impl<V: Validity> LazyPrm<V> {
     fn validate_candidate(&mut self, path: &crate::roadmap::GraphPath) -> Candidate {
         let gen_ = self.generation;
         for &i in &path.nodes {
-            if self.roadmap.node_state[i].is_valid_in(gen_) {
+            if self.core.roadmap.node_state[i].is_valid_in(gen_) {
                 continue;
             }
             self.stats.node_checks += 1;
-            let ok = self.validity.is_valid(self.roadmap.nn.point(i));
-            self.roadmap.node_state[i] = if ok {
+            let ok = self.core.validity.is_valid(self.core.roadmap.nn.point(i));
+            self.core.roadmap.node_state[i] = if ok {
                 CheckState::Valid(gen_)
             } else {
                 CheckState::Invalid(gen_)
@@ -232,14 +220,17 @@ impl<V: Validity> LazyPrm<V> {
             }
         }
         for (k, &e) in path.edges.iter().enumerate() {
-            if self.roadmap.edges[e].state.is_valid_in(gen_) {
+            if self.core.roadmap.edges[e].state.is_valid_in(gen_) {
                 continue;
             }
             self.stats.edge_checks += 1;
             let (from, to) = (path.nodes[k], path.nodes[k + 1]);
-            let nn = &self.roadmap.nn;
-            let ok = self.validity.is_motion_valid(nn.point(from), nn.point(to));
-            self.roadmap.edges[e].state = if ok {
+            let nn = &self.core.roadmap.nn;
+            let ok = self
+                .core
+                .validity
+                .is_motion_valid(nn.point(from), nn.point(to));
+            self.core.roadmap.edges[e].state = if ok {
                 CheckState::Valid(gen_)
             } else {
                 CheckState::Invalid(gen_)
@@ -254,7 +245,7 @@ impl<V: Validity> LazyPrm<V> {
 
 impl<V: Validity> Planner for LazyPrm<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
-        crate::planner::checked(self.query(start, goal, term), &self.validity)
+        crate::planner::checked(self.query(start, goal, term), &self.core.validity)
     }
 
     fn name(&self) -> &'static str {
@@ -265,61 +256,66 @@ impl<V: Validity> Planner for LazyPrm<V> {
 impl<V: Validity> LazyPrm<V> {
     /// The query itself; [`Planner::solve`] adds the validity's failure check.
     fn query(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
-        self.space.validate(start)?;
-        self.space.validate(goal)?;
+        self.core.space.validate(start)?;
+        self.core.space.validate(goal)?;
         self.stats.node_checks += 1;
-        if !self.validity.is_valid(start) {
+        if !self.core.validity.is_valid(start) {
             return Ok(Solution::failed(
                 PlannerStatus::StartInCollision,
                 0,
-                self.roadmap.len(),
+                self.core.roadmap.len(),
             ));
         }
         self.stats.node_checks += 1;
-        if !self.validity.is_valid(goal) {
+        if !self.core.validity.is_valid(goal) {
             return Ok(Solution::failed(
                 PlannerStatus::GoalInCollision,
                 0,
-                self.roadmap.len(),
+                self.core.roadmap.len(),
             ));
         }
         let s = self.endpoint(start);
         let g = self.endpoint(goal);
-        let mut iterations = 0u64;
-        loop {
-            // Try candidate paths until one is valid or none is left in the current roadmap.
-            while let Some(path) = self.search(s, g) {
-                match self.validate_candidate(&path) {
-                    Candidate::Valid => {
-                        let mut waypoints = self.roadmap.waypoints(&path);
-                        if waypoints.len() == 1 {
-                            waypoints.push(goal.to_vec());
-                        }
-                        return Ok(Solution {
-                            status: PlannerStatus::Found,
-                            path: waypoints,
-                            iterations,
-                            nodes: self.roadmap.len(),
-                        });
+        let attempt = |p: &mut Self, iterations| p.first_valid_path(s, g, goal, iterations, term);
+        Ok(grow_until(self, |p| &p.core, term, attempt, Self::grow))
+    }
+
+    /// Tries candidate paths from node `s` to node `g` (at `goal`) until one is valid, the
+    /// query is interrupted, or none is left in the current roadmap (`None`).
+    fn first_valid_path(
+        &mut self,
+        s: usize,
+        g: usize,
+        goal: &[f64],
+        iterations: u64,
+        term: &Termination,
+    ) -> Option<Solution> {
+        while let Some(path) = self.search(s, g) {
+            match self.validate_candidate(&path) {
+                Candidate::Valid => {
+                    let mut waypoints = self.core.roadmap.waypoints(&path);
+                    if waypoints.len() == 1 {
+                        waypoints.push(goal.to_vec());
                     }
-                    Candidate::Rejected => {
-                        self.stats.rejected_paths += 1;
-                        if term.interrupted() {
-                            return Ok(Solution::failed(
-                                term.interrupted_status(),
-                                iterations,
-                                self.roadmap.len(),
-                            ));
-                        }
+                    return Some(Solution {
+                        status: PlannerStatus::Found,
+                        path: waypoints,
+                        iterations,
+                        nodes: self.core.roadmap.len(),
+                    });
+                }
+                Candidate::Rejected => {
+                    self.stats.rejected_paths += 1;
+                    if term.interrupted() {
+                        return Some(Solution::failed(
+                            term.interrupted_status(),
+                            iterations,
+                            self.core.roadmap.len(),
+                        ));
                     }
                 }
             }
-            let Some(n) = self.config.next_batch(term, iterations, self.roadmap.len()) else {
-                let status = self.config.exhausted(term);
-                return Ok(Solution::failed(status, iterations, self.roadmap.len()));
-            };
-            self.grow(n);
-            iterations += n as u64;
         }
+        None
     }
 }

@@ -86,6 +86,63 @@ impl RoadmapConfig {
     }
 }
 
+/// What [`Prm`] and [`crate::LazyPrm`] both hold: the space, the validity, the configuration,
+/// the roadmap and the sampling stream.
+#[derive(Debug, Clone)]
+pub(crate) struct RoadmapCore<V> {
+    pub space: JointSpace,
+    pub validity: V,
+    pub config: RoadmapConfig,
+    pub roadmap: Roadmap,
+    pub rng: ChaCha8Rng,
+}
+
+impl<V> RoadmapCore<V> {
+    /// An empty roadmap over `space` and a sampling stream seeded with `seed`, after checking
+    /// `config`.
+    pub(crate) fn new(
+        space: JointSpace,
+        validity: V,
+        config: RoadmapConfig,
+        seed: u64,
+    ) -> Result<Self> {
+        config.validate()?;
+        Ok(Self {
+            roadmap: Roadmap::new(&space),
+            space,
+            validity,
+            config,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        })
+    }
+}
+
+/// The growth loop of a roadmap query: `attempt` answers from the roadmap as it stands
+/// (`Some`: a path, or an early end), else `grow` adds the next batch of samples that
+/// [`RoadmapConfig::next_batch`] allows and `attempt` runs again; when no batch may be drawn
+/// the query ends as [`RoadmapConfig::exhausted`] says. `attempt` is told the samples drawn
+/// so far (the query's iterations).
+pub(crate) fn grow_until<P, V>(
+    planner: &mut P,
+    core: fn(&P) -> &RoadmapCore<V>,
+    term: &Termination,
+    mut attempt: impl FnMut(&mut P, u64) -> Option<Solution>,
+    grow: fn(&mut P, usize),
+) -> Solution {
+    let mut iterations = 0u64;
+    loop {
+        if let Some(done) = attempt(planner, iterations) {
+            return done;
+        }
+        let c = core(planner);
+        let Some(n) = c.config.next_batch(term, iterations, c.roadmap.len()) else {
+            return Solution::failed(c.config.exhausted(term), iterations, c.roadmap.len());
+        };
+        grow(planner, n);
+        iterations += n as u64;
+    }
+}
+
 /// Union-find over roadmap nodes, to know when start and goal are connected.
 #[derive(Debug, Clone, Default)]
 struct Components {
@@ -123,64 +180,55 @@ impl Components {
 /// deadline passed, else [`PlannerStatus::NoPath`]). One iteration is one sample.
 #[derive(Debug, Clone)]
 pub struct Prm<V> {
-    space: JointSpace,
-    validity: V,
-    config: RoadmapConfig,
-    roadmap: Roadmap,
+    core: RoadmapCore<V>,
     components: Components,
-    rng: ChaCha8Rng,
 }
 
 impl<V: Validity + Sync> Prm<V> {
     /// A planner with an empty roadmap.
     pub fn new(space: JointSpace, validity: V, config: RoadmapConfig, seed: u64) -> Result<Self> {
-        config.validate()?;
         Ok(Self {
-            roadmap: Roadmap::new(&space),
-            space,
-            validity,
-            config,
+            core: RoadmapCore::new(space, validity, config, seed)?,
             components: Components::default(),
-            rng: ChaCha8Rng::seed_from_u64(seed),
         })
     }
 
     /// Number of roadmap nodes.
     pub fn roadmap_nodes(&self) -> usize {
-        self.roadmap.len()
+        self.core.roadmap.len()
     }
 
     /// Number of roadmap edges.
     pub fn roadmap_edges(&self) -> usize {
-        self.roadmap.edges.len()
+        self.core.roadmap.edges.len()
     }
 
     /// Drops the roadmap (required after the world changes; see [`crate::LazyPrm`] for a
     /// planner that re-checks lazily instead).
     pub fn clear(&mut self) {
-        self.roadmap.clear();
+        self.core.roadmap.clear();
         self.components = Components::default();
     }
 
     /// Replaces the validity checker and drops the now-stale roadmap.
     pub fn set_validity(&mut self, validity: V) {
-        self.validity = validity;
+        self.core.validity = validity;
         self.clear();
     }
 
     /// The validity checker.
     pub fn validity(&self) -> &V {
-        &self.validity
+        &self.core.validity
     }
 
     /// Grows the roadmap by `n` samples (each one iteration). Returns nothing; deterministic.
     pub fn grow(&mut self, n: usize) {
-        let dof = self.space.dof();
+        let dof = self.core.space.dof();
         let mut samples = vec![vec![0.0; dof]; n];
         for s in samples.iter_mut() {
-            self.space.sample(&mut self.rng, s);
+            self.core.space.sample(&mut self.core.rng, s);
         }
-        let validity = &self.validity;
+        let validity = &self.core.validity;
         let ok: Vec<bool> = samples.par_iter().map(|q| validity.is_valid(q)).collect();
         let valid: Vec<Vec<f64>> = samples
             .into_iter()
@@ -195,21 +243,21 @@ impl<V: Validity + Sync> Prm<V> {
         let mut ids = Vec::with_capacity(qs.len());
         let mut candidates: Vec<(usize, usize, f64)> = Vec::new();
         for q in qs {
-            let near = self.roadmap.candidates(q, self.config.connection);
-            let id = self.roadmap.add_node(q, CheckState::Valid(0));
+            let near = self.core.roadmap.candidates(q, self.core.config.connection);
+            let id = self.core.roadmap.add_node(q, CheckState::Valid(0));
             self.components.push();
             candidates.extend(near.into_iter().map(|(j, d)| (id, j, d)));
             ids.push(id);
         }
-        let validity = &self.validity;
-        let nn = &self.roadmap.nn;
+        let validity = &self.core.validity;
+        let nn = &self.core.roadmap.nn;
         let ok: Vec<bool> = candidates
             .par_iter()
             .map(|&(a, b, _)| validity.is_motion_valid(nn.point(b), nn.point(a)))
             .collect();
         for (&(a, b, d), ok) in candidates.iter().zip(ok) {
             if ok {
-                self.roadmap.add_edge(a, b, d, CheckState::Valid(0));
+                self.core.roadmap.add_edge(a, b, d, CheckState::Valid(0));
                 self.components.union(a, b);
             }
         }
@@ -219,7 +267,7 @@ impl<V: Validity + Sync> Prm<V> {
 
 impl<V: Validity + Sync> Planner for Prm<V> {
     fn solve(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
-        crate::planner::checked(self.query(start, goal, term), &self.validity)
+        crate::planner::checked(self.query(start, goal, term), &self.core.validity)
     }
 
     fn name(&self) -> &'static str {
@@ -230,39 +278,35 @@ impl<V: Validity + Sync> Planner for Prm<V> {
 impl<V: Validity + Sync> Prm<V> {
     /// The query itself; [`Planner::solve`] adds the validity's failure check.
     fn query(&mut self, start: &[f64], goal: &[f64], term: &Termination) -> Result<Solution> {
-        if let Some(status) = check_query(&self.space, &self.validity, start, goal)? {
-            return Ok(Solution::failed(status, 0, self.roadmap.len()));
+        if let Some(status) = check_query(&self.core.space, &self.core.validity, start, goal)? {
+            return Ok(Solution::failed(status, 0, self.core.roadmap.len()));
         }
         let ids = self.insert_checked(&[start.to_vec(), goal.to_vec()]);
         let (s, g) = (ids[0], ids[1]);
-        let mut iterations = 0u64;
-        loop {
-            if self.components.find(s) == self.components.find(g) {
-                let space = &self.space;
-                let nn = &self.roadmap.nn;
-                let goal_q = nn.point(g);
-                let found = self.roadmap.astar(
-                    s,
-                    g,
-                    |e| Some(e.length),
-                    |_| true,
-                    |i| space.distance(nn.point(i), goal_q),
-                );
-                if let Some(p) = found {
-                    return Ok(Solution {
-                        status: PlannerStatus::Found,
-                        path: self.roadmap.waypoints(&p),
-                        iterations,
-                        nodes: self.roadmap.len(),
-                    });
-                }
-            }
-            let Some(n) = self.config.next_batch(term, iterations, self.roadmap.len()) else {
-                let status = self.config.exhausted(term);
-                return Ok(Solution::failed(status, iterations, self.roadmap.len()));
-            };
-            self.grow(n);
-            iterations += n as u64;
+        let attempt = |p: &mut Self, iterations| p.connected_path(s, g, iterations);
+        Ok(grow_until(self, |p| &p.core, term, attempt, Self::grow))
+    }
+
+    /// The shortest roadmap path from node `s` to node `g` once they are connected.
+    fn connected_path(&mut self, s: usize, g: usize, iterations: u64) -> Option<Solution> {
+        if self.components.find(s) != self.components.find(g) {
+            return None;
         }
+        let space = &self.core.space;
+        let nn = &self.core.roadmap.nn;
+        let goal_q = nn.point(g);
+        let found = self.core.roadmap.astar(
+            s,
+            g,
+            |e| Some(e.length),
+            |_| true,
+            |i| space.distance(nn.point(i), goal_q),
+        )?;
+        Some(Solution {
+            status: PlannerStatus::Found,
+            path: self.core.roadmap.waypoints(&found),
+            iterations,
+            nodes: self.core.roadmap.len(),
+        })
     }
 }
