@@ -18,6 +18,8 @@
 //! lies in the triangle `(p0, w, p2)`; within a joint box that holds the three points, it holds
 //! the whole curve.
 
+use crate::space::euclidean;
+
 /// A quadratic Bézier corner blend (see the module docs). Built by [`Blend::corner`], which
 /// keeps `p0` and `p2` on the two segments at the same distance `d` from the corner.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,8 +51,8 @@ impl Blend {
         if !(d.is_finite() && d > 0.0 && finite) {
             return None;
         }
-        let l_in = norm_diff(w, prev);
-        let l_out = norm_diff(next, w);
+        let l_in = euclidean(w, prev);
+        let l_out = euclidean(next, w);
         if !(d <= l_in && d <= l_out) {
             return None;
         }
@@ -83,7 +85,7 @@ impl Blend {
     /// equal the current start up to rounding (two blends that meet half way along a
     /// segment compute that point twice): so consecutive pieces join exactly.
     pub(crate) fn starting_at(mut self, p0: &[f64]) -> Self {
-        debug_assert!(norm_diff(p0, &self.p0) <= 1e-9 * (1.0 + self.d));
+        debug_assert!(euclidean(p0, &self.p0) <= 1e-9 * (1.0 + self.d));
         self.p0.copy_from_slice(p0);
         self
     }
@@ -197,15 +199,6 @@ pub(crate) fn turn(prev: &[f64], w: &[f64], next: &[f64], l_in: f64, l_out: f64)
         .sum::<f64>()
         .sqrt();
     2.0 * (0.5 * chord).min(1.0).asin()
-}
-
-/// Euclidean distance between `a` and `b`.
-fn norm_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
 }
 
 #[cfg(test)]

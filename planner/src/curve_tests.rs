@@ -13,7 +13,7 @@ fn random_blend(rng: &mut ChaCha8Rng, dof: usize) -> Blend {
                 .collect::<Vec<f64>>()
         };
         let (a, w, b) = (p(), p(), p());
-        let max = norm_diff(&w, &a).min(norm_diff(&b, &w));
+        let max = euclidean(&w, &a).min(euclidean(&b, &w));
         let d = max * rng.random_range(0.05..1.0);
         if let Some(blend) = Blend::corner(&a, &w, &b, d) {
             return blend;
@@ -45,7 +45,7 @@ fn ends_lie_on_the_segments_and_tangents_match_them() {
     let expected = 0.25 * std::f64::consts::FRAC_PI_4.sin();
     assert!((blend.deviation() - expected).abs() < 1e-15);
     let mid = at(&blend, 0.5);
-    assert!((norm_diff(&mid, &w) - expected).abs() < 1e-15);
+    assert!((euclidean(&mid, &w) - expected).abs() < 1e-15);
 }
 
 #[test]

@@ -175,6 +175,15 @@ impl JointSpace {
     }
 }
 
+/// Unweighted Euclidean distance between two joint vectors of equal length.
+pub fn euclidean(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,13 +22,7 @@ fn free(dof: usize) -> DiscreteMotion<impl StateValidity> {
     DiscreteMotion::new(space, FnValidity(|_: &[f64]| true), 0.01).unwrap()
 }
 
-fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
-}
+use argus_planner::space::euclidean as dist;
 
 fn segment_distance(q: &[f64], a: &[f64], b: &[f64]) -> f64 {
     let d: Vec<f64> = a.iter().zip(b).map(|(a, b)| b - a).collect();

@@ -75,13 +75,7 @@ fn cases() -> Vec<Case> {
 
 /// Distance from `q` to the closest point of the polyline `path`.
 fn distance_to_polyline(q: &[f64], path: &[Vec<f64>]) -> f64 {
-    let dist = |a: &[f64], b: &[f64]| {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (x - y) * (x - y))
-            .sum::<f64>()
-            .sqrt()
-    };
+    let dist = argus_planner::space::euclidean;
     if path.len() == 1 {
         return dist(q, &path[0]);
     }

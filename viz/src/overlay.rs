@@ -200,13 +200,7 @@ pub fn path_overlay(
 /// `n` configurations evenly spaced by joint-space arc length along the polyline `path`
 /// (its first and last waypoints included; fewer when the path has fewer distinct points).
 pub fn samples_along(path: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
-    let dist = |a: &[f64], b: &[f64]| {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (x - y) * (x - y))
-            .sum::<f64>()
-            .sqrt()
-    };
+    let dist = argus_planner::space::euclidean;
     if path.len() < 2 || n < 2 {
         return path.first().cloned().into_iter().collect();
     }

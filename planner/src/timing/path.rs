@@ -92,14 +92,9 @@ impl Polyline {
     }
 }
 
-/// Euclidean distance between two joint vectors of equal length.
-pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(a, b)| (b - a) * (b - a))
-        .sum::<f64>()
-        .sqrt()
-}
+/// Euclidean distance between two joint vectors of equal length (`(b - a)²` is `(a - b)²`
+/// to the bit, so the shared function gives the same lengths).
+pub(crate) use crate::space::euclidean as distance;
 
 /// Path geometry of one grid interval `[s_k, s_{k+1}]`.
 #[derive(Debug, Clone)]
