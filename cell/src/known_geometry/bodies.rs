@@ -70,7 +70,7 @@ impl Part {
 /// Whether parts `a` (at owner pose `pa`) and `b` (at `pb`) come closer than `margin`
 /// (intersect, for `margin = 0`). A query parry does not support counts as a hit. Bounding
 /// spheres, then the tighter [`Bound`]s, rule out pairs proven farther apart before parry
-/// runs ([`parts_hit_exact`] is the same without the latter).
+/// runs (without the latter it is the tests' reference).
 #[inline]
 pub(crate) fn parts_hit(
     a: &Part,
@@ -79,41 +79,33 @@ pub(crate) fn parts_hit(
     pb: &Isometry3<f64>,
     margin: f64,
 ) -> bool {
-    let (ca, cb) = (pa * a.center, pb * b.center);
-    let reach = a.radius + b.radius + margin;
-    if (ca - cb).norm_squared() > reach * reach {
-        return false;
-    }
-    if far_apart(&a.bound, pa, &b.bound, pb, margin) {
-        return false;
-    }
-    parts_hit_exact(a, pa, b, pb, margin)
+    !spheres_apart(a, pa, b, pb, margin)
+        && !far_apart(&a.bound, pa, &b.bound, pb, margin)
+        && parry_hit(a, pa, b, pb, margin)
 }
 
-/// [`parts_hit`] with only the bounding-sphere test before parry: the reference the bounded
-/// test must agree with.
-pub(crate) fn parts_hit_exact(
-    a: &Part,
-    pa: &Isometry3<f64>,
-    b: &Part,
-    pb: &Isometry3<f64>,
-    margin: f64,
-) -> bool {
+/// Whether the bounding spheres of parts `a` (at `pa`) and `b` (at `pb`) are more than `m`
+/// apart.
+#[inline]
+fn spheres_apart(a: &Part, pa: &Isometry3<f64>, b: &Part, pb: &Isometry3<f64>, m: f64) -> bool {
     let (ca, cb) = (pa * a.center, pb * b.center);
-    let reach = a.radius + b.radius + margin;
-    if (ca - cb).norm_squared() > reach * reach {
-        return false;
-    }
+    let reach = a.radius + b.radius + m;
+    (ca - cb).norm_squared() > reach * reach
+}
+
+/// Parry's answer for parts `a` (at `pa`) and `b` (at `pb`): closer than the margin `m`
+/// (intersecting, for `m = 0`); a query parry does not support counts as a hit.
+fn parry_hit(a: &Part, pa: &Isometry3<f64>, b: &Part, pb: &Isometry3<f64>, m: f64) -> bool {
     let (wa, wb) = (pa * a.local, pb * b.local);
-    if margin > 0.0 {
+    if m > 0.0 {
         // parry 0.25's cuboid–cuboid `distance` can overestimate a gap (dimforge/parry#431: a
         // box 1 cm from another reported 0.93 m away); `closest_points` gets it right. Either
         // query reporting a hit is a hit.
         use query::ClosestPoints;
         let (sa, sb) = (a.shape.as_ref(), b.shape.as_ref());
-        match query::closest_points(&wa, sa, &wb, sb, margin) {
+        match query::closest_points(&wa, sa, &wb, sb, m) {
             Ok(ClosestPoints::Disjoint) => {
-                query::distance(&wa, sa, &wb, sb).map_or(true, |d| d <= margin)
+                query::distance(&wa, sa, &wb, sb).map_or(true, |d| d <= m)
             }
             Ok(_) | Err(_) => true,
         }
@@ -362,7 +354,9 @@ mod bound_tests {
             let b = Part::new(&sb, &pose(&mut rng, 0.2), "b").unwrap();
             let (pa, pb) = (pose(&mut rng, 0.4), pose(&mut rng, 0.4));
             let margin = [0.0, 0.005, 0.02, 0.1][n % 4];
-            let exact = parts_hit_exact(&a, &pa, &b, &pb, margin);
+            // The reference: bounding spheres, then parry.
+            let exact =
+                !spheres_apart(&a, &pa, &b, &pb, margin) && parry_hit(&a, &pa, &b, &pb, margin);
             let bounded = parts_hit(&a, &pa, &b, &pb, margin);
             assert_eq!(
                 bounded, exact,
