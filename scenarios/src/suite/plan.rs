@@ -292,47 +292,46 @@ mod tests {
         vec![truth::solid(&o.shape, &o.origin).unwrap()]
     }
 
+    /// Every obstacle of `covered` within the θ assumption, none outside it.
+    fn covering(covered: &[Solid]) -> PathTruth<'_> {
+        PathTruth {
+            covered,
+            excluded: &[],
+        }
+    }
+
+    /// The outcome of validating the straight motion `from → to` against `truth`.
+    fn validated(
+        loaded: &LoadedScenario,
+        truth: &PathTruth<'_>,
+        from: [f64; 3],
+        to: [f64; 3],
+    ) -> PlanOutcome {
+        let mut out = outcome();
+        validate_path(loaded, &[from.to_vec(), to.to_vec()], truth, &mut out);
+        out
+    }
+
     #[test]
     fn a_path_through_an_obstacle_is_caught_between_samples() {
         let loaded = figure3();
         let covered = obstacles(&loaded);
-        let t = PathTruth {
-            covered: &covered,
-            excluded: &[],
-        };
+        let t = covering(&covered);
         // Straight through the 8 cm box at x = 0.4: both ends are clear, the middle is not.
-        let mut out = outcome();
-        validate_path(
-            &loaded,
-            &[vec![-0.8, 0.0, 0.0], vec![1.2, 0.0, 0.0]],
-            &t,
-            &mut out,
-        );
+        let out = validated(&loaded, &t, [-0.8, 0.0, 0.0], [1.2, 0.0, 0.0]);
         assert!(out.collisions > 0, "{out:?}");
         assert_eq!(out.min_clearance, Some(0.0));
         // The same motion 0.5 m to the side is certified free.
-        let mut out = outcome();
-        validate_path(
-            &loaded,
-            &[vec![-0.8, 0.6, 0.0], vec![1.2, 0.6, 0.0]],
-            &t,
-            &mut out,
-        );
+        let out = validated(&loaded, &t, [-0.8, 0.6, 0.0], [1.2, 0.6, 0.0]);
         assert_eq!(out.collisions, 0, "{out:?}");
         let c = out.min_clearance.unwrap();
         assert!((c - (0.6 - 0.15 - 0.04)).abs() < 1e-6, "{c}");
         // Hitting an obstacle outside the θ assumption is counted apart.
-        let mut out = outcome();
         let t = PathTruth {
             covered: &[],
             excluded: &covered,
         };
-        validate_path(
-            &loaded,
-            &[vec![-0.8, 0.0, 0.0], vec![1.2, 0.0, 0.0]],
-            &t,
-            &mut out,
-        );
+        let out = validated(&loaded, &t, [-0.8, 0.0, 0.0], [1.2, 0.0, 0.0]);
         assert_eq!(out.collisions, 0);
         assert!(out.excluded_hits > 0);
     }
@@ -343,26 +342,11 @@ mod tests {
         // can certify it, and it must not skip the box in between.
         let loaded = figure3();
         let covered = obstacles(&loaded);
-        let t = PathTruth {
-            covered: &covered,
-            excluded: &[],
-        };
-        let mut out = outcome();
+        let t = covering(&covered);
         // y = 0.191: the body's side (0.15) is 1 mm past the box's far face (0.04): no contact.
-        validate_path(
-            &loaded,
-            &[vec![-0.8, 0.191, 0.0], vec![1.2, 0.191, 0.0]],
-            &t,
-            &mut out,
-        );
+        let out = validated(&loaded, &t, [-0.8, 0.191, 0.0], [1.2, 0.191, 0.0]);
         assert_eq!(out.collisions, 0, "{out:?}");
-        let mut out = outcome();
-        validate_path(
-            &loaded,
-            &[vec![-0.8, 0.189, 0.0], vec![1.2, 0.189, 0.0]],
-            &t,
-            &mut out,
-        );
+        let out = validated(&loaded, &t, [-0.8, 0.189, 0.0], [1.2, 0.189, 0.0]);
         assert!(out.collisions > 0, "{out:?}");
     }
 }
