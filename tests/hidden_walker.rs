@@ -41,12 +41,7 @@ fn interior_points(solid: &truth::Solid, step: f64, inset: f64) -> Vec<Point3<f6
 fn the_person_hidden_by_the_arm_from_one_camera_stays_in_the_theta_hull() {
     let loaded = argus_scenarios::load(&common::library("hidden_walker")).unwrap();
     assert_eq!(loaded.checker.config().theta, 1);
-    let names: Vec<&str> = loaded
-        .scenario
-        .camera
-        .iter()
-        .map(|c| c.name.as_str())
-        .collect();
+    let names = loaded.scenario.camera_names();
     let back = names.iter().position(|n| *n == "back").unwrap();
     // The run up to 1.3 s keeps its last frame set (t = 1.3 s, the arm in front of the
     // person as the back camera sees it).

@@ -199,12 +199,7 @@ struct FrameRenderer<'a> {
 
 impl<'a> FrameRenderer<'a> {
     fn new(loaded: &'a LoadedScenario) -> Self {
-        let names: Vec<&str> = loaded
-            .scenario
-            .camera
-            .iter()
-            .map(|c| c.name.as_str())
-            .collect();
+        let names = loaded.scenario.camera_names();
         FrameRenderer {
             previous: vec![None; names.len()],
             names,

@@ -108,6 +108,11 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// The cameras' names, in file order.
+    pub fn camera_names(&self) -> Vec<&str> {
+        self.camera.iter().map(|c| c.name.as_str()).collect()
+    }
+
     /// Checks every value that can be checked without the URDF, camera files or frames;
     /// errors name `path` and the field. [`parse_scenario`] calls this.
     pub fn validate(&self, path: &Path) -> Result<()> {
@@ -153,7 +158,7 @@ impl Scenario {
         self.validate_dynamic(&r)?;
         let obstacles: Vec<Option<&str>> =
             self.obstacle.iter().map(|o| o.name.as_deref()).collect();
-        let cameras: Vec<&str> = self.camera.iter().map(|c| c.name.as_str()).collect();
+        let cameras = self.camera_names();
         for (i, m) in self.masked.iter().enumerate() {
             m.validate(&format!("masked[{i}]"), &obstacles, &cameras, &r)?;
         }
