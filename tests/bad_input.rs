@@ -19,6 +19,19 @@ fn one_error_line(o: &std::process::Output) -> String {
     lines[0].to_string()
 }
 
+/// `argus render` of the scenario `path` into the folder `out`, run in `dir`.
+fn render(path: &Path, out: &Path, dir: &Path) -> std::process::Output {
+    argus(
+        &[
+            "render",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir,
+    )
+}
+
 /// Entries of `dir` whose names start with `.` (temporary leftovers).
 fn hidden_entries(dir: &Path) -> Vec<String> {
     std::fs::read_dir(dir)
@@ -34,24 +47,18 @@ fn render_into_a_folder_under_a_regular_file_says_so() {
     let file = dir.path().join("not_a_folder");
     std::fs::write(&file, "x").unwrap();
     let out = file.join("frames");
-    let o = argus(
-        &[
-            "render",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
+    let o = render(&path, &out, dir.path());
     let line = one_error_line(&o);
     assert!(
         line.contains(&format!("output folder {}", out.display())),
         "{line}"
     );
-    assert!(
-        line.contains("cannot be created")
-            && line.contains(&format!("{} is a file", file.display())),
-        "{line}"
+    assert_mentions(
+        &line,
+        &[
+            "cannot be created",
+            &format!("{} is a file", file.display()),
+        ],
     );
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
     assert!(hidden_entries(dir.path()).is_empty());
@@ -62,20 +69,11 @@ fn render_onto_a_regular_file_says_so() {
     let (dir, path) = write_scenario(FIGURE5);
     let file = dir.path().join("frames");
     std::fs::write(&file, "x").unwrap();
-    let o = argus(
-        &[
-            "render",
-            path.to_str().unwrap(),
-            "--out",
-            file.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
+    let o = render(&path, &file, dir.path());
     let line = one_error_line(&o);
-    assert!(
-        line.contains(&format!("output folder {}", file.display()))
-            && line.contains("not a folder"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &[&format!("output folder {}", file.display()), "not a folder"],
     );
     assert!(hidden_entries(dir.path()).is_empty());
 }
@@ -84,23 +82,10 @@ fn render_onto_a_regular_file_says_so() {
 fn render_leaves_only_the_finished_frames() {
     let (dir, path) = write_scenario(FIGURE5);
     let out = dir.path().join("a/b/frames");
-    let o = argus(
-        &[
-            "render",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
+    let o = render(&path, &out, dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let mut names: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
     assert_eq!(
-        names,
+        entries(&out),
         [
             "cam0_current.png",
             "cam0_reference.png",
@@ -110,15 +95,7 @@ fn render_leaves_only_the_finished_frames() {
     );
     assert!(hidden_entries(&dir.path().join("a/b")).is_empty());
     // Rendering again into the existing folder replaces the frames.
-    let o = argus(
-        &[
-            "render",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
+    let o = render(&path, &out, dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 4);
     assert!(hidden_entries(&dir.path().join("a/b")).is_empty());
@@ -144,12 +121,14 @@ fn an_obstacle_inside_the_robot_is_a_scenario_error() {
             "position = [0.1, 0.0, 0.076]",
         )
     });
-    assert!(
-        line.contains("bad/scenario.toml")
-            && line.contains("obstacle[0]")
-            && line.contains("hidden_from_cam0")
-            && line.contains("intersects the robot at its current configuration"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &[
+            "bad/scenario.toml",
+            "obstacle[0]",
+            "hidden_from_cam0",
+            "intersects the robot at its current configuration",
+        ],
     );
 }
 
@@ -157,10 +136,7 @@ fn an_obstacle_inside_the_robot_is_a_scenario_error() {
 fn a_negative_size_is_named() {
     let line =
         suite_error(|s| s.replacen("size = [0.15, 0.15, 0.15]", "size = [0.15, -0.15, 0.15]", 1));
-    assert!(
-        line.contains("bad/scenario.toml") && line.contains("obstacle[0].size"),
-        "{line}"
-    );
+    assert_mentions(&line, &["bad/scenario.toml", "obstacle[0].size"]);
     assert!(line.contains("-0.15"), "{line}");
 }
 
@@ -169,20 +145,11 @@ fn unknown_keys_of_the_new_sections_are_named_with_the_file() {
     let line = suite_error(|s| {
         format!("{s}[plan]\nstart = [0, 0, 0]\ngoal = [0.5, 0.5, 0]\nexpected = \"no_path\"\n")
     });
-    assert!(
-        line.contains("bad/scenario.toml") && line.contains("expected"),
-        "{line}"
-    );
+    assert_mentions(&line, &["bad/scenario.toml", "expected"]);
     let line = suite_error(|s| format!("{s}[[masked]]\nobstacle = \"visible\"\ncamera = []\n"));
-    assert!(
-        line.contains("bad/scenario.toml") && line.contains("camera"),
-        "{line}"
-    );
+    assert_mentions(&line, &["bad/scenario.toml", "camera"]);
     let line = suite_error(|s| format!("{s}[[masked]]\nobstacle = \"ghost\"\ncameras = []\n"));
-    assert!(
-        line.contains("masked[0].obstacle") && line.contains("ghost"),
-        "{line}"
-    );
+    assert_mentions(&line, &["masked[0].obstacle", "ghost"]);
     let line = suite_error(|s| {
         format!("{s}[plan]\nstart = [0, 0, 0]\ngoal = [0.5, 0.5, 0]\nmax_iterations = 0\n")
     });
@@ -194,11 +161,25 @@ fn unknown_keys_of_the_new_sections_are_named_with_the_file() {
 fn check_error(edit: impl Fn(&str) -> String, scenario: impl Fn(&str) -> String) -> String {
     let (dir, path) = write_scenario(&scenario(FIGURE5));
     std::fs::write(dir.path().join("planar.urdf"), edit(PLANAR_URDF)).unwrap();
-    let o = argus(
+    one_error_line(&check_figure5_case_d(&path, dir.path()))
+}
+
+/// [`check_error`] of the planar URDF without `removed`.
+fn error_without(removed: &str) -> String {
+    check_error(|u| u.replace(removed, ""), |s| s.to_string())
+}
+
+/// [`check_error`] of FIGURE5 as `scenario` edits it, beside the library's planar URDF.
+fn scenario_error(scenario: impl Fn(&str) -> String) -> String {
+    check_error(|u| u.to_string(), scenario)
+}
+
+/// `argus check` of the scenario `path` at Figure 5's case d (`--config -0.7,0.7,0`).
+fn check_figure5_case_d(path: &Path, dir: &Path) -> std::process::Output {
+    argus(
         &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
-        dir.path(),
-    );
-    one_error_line(&o)
+        dir,
+    )
 }
 
 #[test]
@@ -219,25 +200,20 @@ fn a_link_without_geometry_of_the_selected_kind_is_named() {
         )
     };
     let line = check_error(visual_only, collision);
-    assert!(
-        line.contains("scenario.toml")
-            && line.contains("planar.urdf")
-            && line.contains("link 'body'")
-            && line.contains("no <collision> geometry"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &[
+            "scenario.toml",
+            "planar.urdf",
+            "link 'body'",
+            "no <collision> geometry",
+        ],
     );
     // And the other way round.
-    let collision_only = |u: &str| {
-        u.replace(
-            r#"<visual><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></visual>"#,
-            "",
-        )
-    };
-    let line = check_error(collision_only, |s| s.to_string());
-    assert!(
-        line.contains("link 'body'") && line.contains("no <visual> geometry"),
-        "{line}"
+    let line = error_without(
+        r#"<visual><origin xyz="0 0 0.5"/><geometry><box size="0.3 0.3 1.0"/></geometry></visual>"#,
     );
+    assert_mentions(&line, &["link 'body'", "no <visual> geometry"]);
 }
 
 #[test]
@@ -248,24 +224,18 @@ fn a_robot_without_any_geometry_is_an_error() {
         format!("{}  <link name=\"body\"/>\n{}", &u[..start], &u[end..])
     };
     let line = check_error(bare, |s| s.to_string());
-    assert!(
-        line.contains("planar.urdf") && line.contains("robot 'planar' has no <visual> geometry"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &["planar.urdf", "robot 'planar' has no <visual> geometry"],
     );
 }
 
 #[test]
 fn a_joint_without_limit_is_named() {
-    let unlimited = |u: &str| {
-        u.replace(
-            r#"<limit lower="-3.2" upper="3.2" velocity="1" effort="1"/>"#,
-            "",
-        )
-    };
-    let line = check_error(unlimited, |s| s.to_string());
-    assert!(
-        line.contains("planar.urdf") && line.contains("joint 'yaw' (revolute) has no <limit>"),
-        "{line}"
+    let line = error_without(r#"<limit lower="-3.2" upper="3.2" velocity="1" effort="1"/>"#);
+    assert_mentions(
+        &line,
+        &["planar.urdf", "joint 'yaw' (revolute) has no <limit>"],
     );
 }
 
@@ -276,12 +246,14 @@ fn an_obstacle_inside_a_static_object_is_named() {
             "{s}[[static]]\nname = \"table\"\nshape = \"box\"\nsize = [0.4, 0.4, 0.3]\nposition = [0.6, 0.0, 0.15]\n"
         )
     };
-    let line = check_error(|u| u.to_string(), with_table);
-    assert!(
-        line.contains("scenario.toml")
-            && line.contains("obstacle 'hidden_from_cam0'")
-            && line.contains("into static object 'table'"),
-        "{line}"
+    let line = scenario_error(with_table);
+    assert_mentions(
+        &line,
+        &[
+            "scenario.toml",
+            "obstacle 'hidden_from_cam0'",
+            "into static object 'table'",
+        ],
     );
 }
 
@@ -295,11 +267,13 @@ fn a_camera_inside_a_static_object_is_named() {
             "{s}[[static]]\nname = \"housing\"\nshape = \"sphere\"\nradius = 0.3\nposition = [0.0, -4.1, 2.0]\n"
         )
     };
-    let line = check_error(|u| u.to_string(), around_cam1);
-    assert!(
-        line.contains("scenario.toml")
-            && line.contains("camera 'cam1' is inside static object 'housing'"),
-        "{line}"
+    let line = scenario_error(around_cam1);
+    assert_mentions(
+        &line,
+        &[
+            "scenario.toml",
+            "camera 'cam1' is inside static object 'housing'",
+        ],
     );
     let (dir, path) = write_scenario(&around_cam1(FIGURE5));
     let o = argus(&["coverage", path.to_str().unwrap()], dir.path());
@@ -340,17 +314,16 @@ fn a_camera_whose_rectified_image_is_empty_is_refused() {
             )
         }
     };
-    let line = check_error(|u| u.to_string(), with("[1e12, 0.0, 0.0, 0.0, 0.0]"));
-    assert!(
-        line.contains("scenario.toml")
-            && line.contains("camera 'cam0' sees none of the workspace box"),
-        "{line}"
+    let line = scenario_error(with("[1e12, 0.0, 0.0, 0.0, 0.0]"));
+    assert_mentions(
+        &line,
+        &[
+            "scenario.toml",
+            "camera 'cam0' sees none of the workspace box",
+        ],
     );
     let (dir, path) = write_scenario(&with("[0.8, 0.0, 0.0, 0.0, 0.0]")(FIGURE5));
-    let o = argus(
-        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
-        dir.path(),
-    );
+    let o = check_figure5_case_d(&path, dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("warning") && stderr(&o).contains("camera 'cam0' sees only"),
@@ -359,10 +332,7 @@ fn a_camera_whose_rectified_image_is_empty_is_refused() {
     );
     // Without the lens the camera sees the whole box: no warning.
     let (dir, path) = write_scenario(FIGURE5);
-    let o = argus(
-        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
-        dir.path(),
-    );
+    let o = check_figure5_case_d(&path, dir.path());
     assert!(!stderr(&o).contains("sees only"), "{}", stderr(&o));
 }
 
@@ -377,10 +347,7 @@ fn static_objects_hiding_a_cameras_view_are_warned_about() {
         )
     };
     let (dir, path) = write_scenario(&lid(FIGURE5));
-    let o = argus(
-        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
-        dir.path(),
-    );
+    let o = check_figure5_case_d(&path, dir.path());
     let err = stderr(&o);
     for cam in ["cam0", "cam1"] {
         assert!(
@@ -392,10 +359,7 @@ fn static_objects_hiding_a_cameras_view_are_warned_about() {
     }
     // Without the lid: no such warning.
     let (dir, path) = write_scenario(FIGURE5);
-    let o = argus(
-        &["check", path.to_str().unwrap(), "--config", "-0.7,0.7,0"],
-        dir.path(),
-    );
+    let o = check_figure5_case_d(&path, dir.path());
     assert!(
         !stderr(&o).contains("past the static objects"),
         "{}",
@@ -421,11 +385,13 @@ fn cameras_needing_too_much_memory_are_one_error() {
     let started = std::time::Instant::now();
     let o = argus(&["check", path.to_str().unwrap()], dir.path());
     let line = one_error_line(&o);
-    assert!(
-        line.contains("8 cameras of 512.0 MP in all need about")
-            && line.contains("GiB under the paper method, more than the")
-            && line.contains("or the theta-hull"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &[
+            "8 cameras of 512.0 MP in all need about",
+            "GiB under the paper method, more than the",
+            "or the theta-hull",
+        ],
     );
     assert!(started.elapsed().as_secs() < 10, "refused only after work");
 }
@@ -455,30 +421,29 @@ fn camera_info_error(file: &str, edit: impl Fn(&str) -> String) -> String {
 #[test]
 fn camera_info_combinations_argus_cannot_use_are_one_error_naming_file_and_field() {
     let line = camera_info_error("cam1.yaml", |t| t.replace("equidistant", "kannala_brandt"));
-    assert!(
-        line.contains("scenario.toml")
-            && line.contains("camera[1].camera_info")
-            && line.contains("cam1.yaml")
-            && line.contains("'kannala_brandt' is not supported"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &[
+            "scenario.toml",
+            "camera[1].camera_info",
+            "cam1.yaml",
+            "'kannala_brandt' is not supported",
+        ],
     );
     let line = camera_info_error("cam0.yaml", |t| t.replace("d: [0.42, -0.9,", "d: [0.42,"));
-    assert!(
-        line.contains("camera[0].camera_info") && line.contains("rational_polynomial needs 8"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &["camera[0].camera_info", "rational_polynomial needs 8"],
     );
     // The second camera of a stereo pair as a rectified stream.
     let line = camera_info_error("cam2.yaml", |t| {
         t.replace("[185.0, 0.0, 157.0, 0.0,", "[185.0, 0.0, 157.0, -22.2,")
     });
-    assert!(
-        line.contains("camera[2].camera_info") && line.contains("Tx = -22.2"),
-        "{line}"
-    );
+    assert_mentions(&line, &["camera[2].camera_info", "Tx = -22.2"]);
     let line = camera_info_error("cam3.yaml", |t| t.replace("x_offset: 80", "x_offset: 400"));
-    assert!(
-        line.contains("camera[3].camera_info") && line.contains("leaves the calibrated 800x600"),
-        "{line}"
+    assert_mentions(
+        &line,
+        &["camera[3].camera_info", "leaves the calibrated 800x600"],
     );
 }
 

@@ -371,10 +371,7 @@ fn a_configs_line_of_the_wrong_length_is_named_by_its_line() {
     let o = check_csv();
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("q.csv:501: joint ") && err.contains("outside its limits"),
-        "{err}"
-    );
+    assert_mentions(&err, &["q.csv:501: joint ", "outside its limits"]);
     let o = argus(
         &["check", path.to_str().unwrap(), "--config", "0.7,-0.8,99"],
         dir.path(),
@@ -391,8 +388,7 @@ fn a_configs_line_of_the_wrong_length_is_named_by_its_line() {
 #[test]
 fn a_configs_file_with_a_header_of_joint_names() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library/default_cell/scenario.toml");
+    let scenario = library("default_cell");
     let plain = dir.path().join("plain.csv");
     std::fs::write(
         &plain,
@@ -437,10 +433,7 @@ fn a_configs_file_with_a_header_of_joint_names() {
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(
-        err.contains("named.csv:2") && err.contains("'shoulder_lift_joint'"),
-        "{err}"
-    );
+    assert_mentions(&err, &["named.csv:2", "'shoulder_lift_joint'"]);
 }
 
 /// A camera far larger than any real one is one error line (it was an aborted allocation),
@@ -486,8 +479,7 @@ fn oversized_cameras_and_voxel_counts_are_one_error_line() {
 #[test]
 fn a_configuration_outside_the_box_has_its_own_case() {
     let dir = tempfile::tempdir().unwrap();
-    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/library/outside_workspace/scenario.toml");
+    let file = library("outside_workspace");
     let paper = dir.path().join("paper.toml");
     let text = std::fs::read_to_string(&file)
         .unwrap()

@@ -174,31 +174,7 @@ fn views_paint_what_the_coverage_says() {
 
 #[test]
 fn an_unwritable_coverage_folder_is_one_error_and_leaves_nothing() {
-    let (dir, path) = write_scenario(FIGURE5);
-    let file = dir.path().join("taken");
-    std::fs::write(&file, "").unwrap();
-    for target in [file.join("cov"), file.clone()] {
-        let o = argus(
-            &[
-                "coverage",
-                path.to_str().unwrap(),
-                "--viz",
-                target.to_str().unwrap(),
-            ],
-            dir.path(),
-        );
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(1), "{err}");
-        let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
-        assert_eq!(lines.len(), 1, "{err}");
-        assert!(lines[0].contains(target.to_str().unwrap()), "{err}");
-        let mut left: Vec<String> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        left.sort();
-        assert_eq!(left, ["planar.urdf", "scenario.toml", "taken"]);
-    }
+    let (dir, path) = unwritable_viz_folder("coverage", "cov", |_| {});
     // A bad voxel size is one line too.
     let o = argus(
         &["coverage", path.to_str().unwrap(), "--voxel", "0"],

@@ -42,23 +42,8 @@ fn obstacle_solids(loaded: &argus_scenarios::LoadedScenario) -> Vec<truth::Solid
 fn the_default_cell_plan_is_free_against_the_truth_and_keeps_the_limits() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("traj.csv");
-    // No arguments: the embedded default cell.
-    let o = argus(
-        &[
-            "plan",
-            "--json",
-            "--seed",
-            "3",
-            // Generous: the result must depend on the seed only, not on machine speed.
-            "--time-limit",
-            "60",
-            "--out",
-            csv.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
-    assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
-    let out: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    // No scenario argument: the embedded default cell.
+    let out = plan_seed3(dir.path(), &["--out", csv.to_str().unwrap()]);
     assert_eq!(out["status"], "found");
     let path: Vec<Vec<f64>> = serde_json::from_value(out["path"].clone()).unwrap();
     let (_d, scenario) = default_cell();
@@ -233,23 +218,8 @@ fn disabled_collision_pairs_are_read_and_checked() {
 #[test]
 fn a_blended_plan_is_sooner_free_and_within_the_limits() {
     let dir = tempfile::tempdir().unwrap();
-    let plan_timed = |blend: &str, timing: &str| -> serde_json::Value {
-        let args = [
-            "plan",
-            "--json",
-            "--seed",
-            "3",
-            "--time-limit",
-            "60",
-            "--blend",
-            blend,
-            "--timing",
-            timing,
-        ];
-        let o = argus(&args, dir.path());
-        assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
-        serde_json::from_str(&stdout(&o)).unwrap()
-    };
+    let plan_timed =
+        |blend: &str, timing: &str| plan_seed3(dir.path(), &["--blend", blend, "--timing", timing]);
     let plan = |blend: &str| plan_timed(blend, "closed-form");
     let (rest, blended) = (plan("0"), plan("0.05"));
     assert_eq!(rest["corners_blended"], 0);

@@ -13,6 +13,28 @@ fn empty_cell() -> String {
     FIGURE5[..cut].replace("name = \"figure5\"", "name = \"empty\"")
 }
 
+/// `argus reference <path> --camera C --frames F --out O` for `[C, F, O]`, then `extra`, run
+/// in `dir`.
+fn reference(
+    dir: &std::path::Path,
+    path: &std::path::Path,
+    [camera, frames, out]: [&str; 3],
+    extra: &[&str],
+) -> std::process::Output {
+    let mut args = vec![
+        "reference",
+        path.to_str().unwrap(),
+        "--camera",
+        camera,
+        "--frames",
+        frames,
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    argus(&args, dir)
+}
+
 #[test]
 fn reference_from_frames_with_the_robot_in_them() {
     let (dir, path) = write_scenario(&empty_cell());
@@ -29,20 +51,11 @@ fn reference_from_frames_with_the_robot_in_them() {
     std::fs::write(dir.path().join("frames.csv"), csv).unwrap();
     let out = dir.path().join("ref.png");
     let mask = dir.path().join("never.png");
-    let o = argus(
-        &[
-            "reference",
-            path.to_str().unwrap(),
-            "--camera",
-            "cam0",
-            "--frames",
-            "frames.csv",
-            "--out",
-            "ref.png",
-            "--never-free",
-            "never.png",
-        ],
+    let o = reference(
         dir.path(),
+        &path,
+        ["cam0", "frames.csv", "ref.png"],
+        &["--never-free", "never.png"],
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let built = image::open(&out).unwrap().to_rgb8();
@@ -65,19 +78,7 @@ fn reference_from_frames_with_the_robot_in_them() {
     // Two frames at the same place leave the robot's pixels unseen, and say so.
     let csv = "f0.png,-0.8,0,0\nf0.png,-0.8,0,0\n";
     std::fs::write(dir.path().join("same.csv"), csv).unwrap();
-    let o = argus(
-        &[
-            "reference",
-            path.to_str().unwrap(),
-            "--camera",
-            "cam0",
-            "--frames",
-            "same.csv",
-            "--out",
-            "ref2.png",
-        ],
-        dir.path(),
-    );
+    let o = reference(dir.path(), &path, ["cam0", "same.csv", "ref2.png"], &[]);
     assert_eq!(o.status.code(), Some(0));
     assert!(
         stderr(&o).contains("hidden by the robot in every frame"),
@@ -85,19 +86,7 @@ fn reference_from_frames_with_the_robot_in_them() {
         stderr(&o)
     );
     // An unknown camera is named.
-    let o = argus(
-        &[
-            "reference",
-            path.to_str().unwrap(),
-            "--camera",
-            "camX",
-            "--frames",
-            "same.csv",
-            "--out",
-            "r.png",
-        ],
-        dir.path(),
-    );
+    let o = reference(dir.path(), &path, ["camX", "same.csv", "r.png"], &[]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("camX") && stderr(&o).contains("cam0"));
 }

@@ -403,13 +403,10 @@ fn a_recorded_sequence_gets_a_report_without_ground_truth() {
 
 #[test]
 fn a_malformed_recording_is_an_error_naming_the_file() {
-    let tmp = tempfile::tempdir().unwrap();
-    write_recording(&tmp.path().join("rec"), 2, 2);
-    std::fs::write(tmp.path().join("rec/joints.csv"), "time,a,b\n0,1,2\n").unwrap();
-    let path = recorded_scenario(tmp.path());
-    let loaded = argus_scenarios::load(&path).unwrap();
-    let err =
-        argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap_err();
+    let err = play_edited(2, |rec| {
+        std::fs::write(rec.join("joints.csv"), "time,a,b\n0,1,2\n").unwrap();
+    })
+    .unwrap_err();
     let msg = err.to_string();
     assert!(
         msg.contains("joints.csv") && msg.contains("header: the first column must be t"),
@@ -419,16 +416,12 @@ fn a_malformed_recording_is_an_error_naming_the_file() {
 
 #[test]
 fn a_wrong_size_recorded_frame_is_an_error_naming_the_file() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rec = tmp.path().join("rec");
-    write_recording(&rec, 2, 2);
-    let second = rec.join("cam1/000033.png");
-    assert!(second.is_file());
-    image::RgbImage::new(32, 24).save(&second).unwrap();
-    let path = recorded_scenario(tmp.path());
-    let loaded = argus_scenarios::load(&path).unwrap();
-    let err =
-        argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap_err();
+    let err = play_edited(2, |rec| {
+        let second = rec.join("cam1/000033.png");
+        assert!(second.is_file());
+        image::RgbImage::new(32, 24).save(&second).unwrap();
+    })
+    .unwrap_err();
     let msg = err.to_string();
     assert!(
         msg.contains("cam1/000033.png") && msg.contains("image is 32x24, camera 'cam1' is 320x240"),

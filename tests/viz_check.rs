@@ -9,21 +9,6 @@ use argus_viz::draw::{self, outline};
 use argus_viz::overlay;
 use common::*;
 
-fn png(path: &std::path::Path) -> image::RgbImage {
-    image::open(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-        .to_rgb8()
-}
-
-fn entries(dir: &std::path::Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
 /// Pixels of `m` as a list.
 fn ones(m: &Mask) -> Vec<(u32, u32)> {
     m.iter_ones().collect()
@@ -250,31 +235,11 @@ fn viz_into_an_existing_folder_keeps_its_files() {
 
 #[test]
 fn an_unwritable_viz_folder_is_one_error_and_leaves_nothing() {
-    let (dir, path) = write_scenario(FIGURE5);
-    let file = dir.path().join("taken");
-    std::fs::write(&file, "").unwrap();
-    for target in [file.join("viz"), file.clone()] {
-        let o = argus(
-            &[
-                "check",
-                path.to_str().unwrap(),
-                "--viz",
-                target.to_str().unwrap(),
-            ],
-            dir.path(),
-        );
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(1), "{err}");
-        let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
-        assert_eq!(lines.len(), 1, "{err}");
-        assert!(lines[0].contains(target.to_str().unwrap()), "{err}");
+    unwritable_viz_folder("check", "viz", |o| {
+        let err = stderr(o);
         assert!(!err.contains("panicked"), "{err}");
-        assert!(stdout(&o).is_empty(), "nothing checked before the error");
-        assert_eq!(
-            entries(dir.path()),
-            ["planar.urdf", "scenario.toml", "taken"]
-        );
-    }
+        assert!(stdout(o).is_empty(), "nothing checked before the error");
+    });
 }
 
 #[test]

@@ -9,39 +9,14 @@ use argus_viz::draw::{self, outline};
 use argus_viz::overlay::{PATH_SAMPLES, path_color, samples_along};
 use common::*;
 
-fn png(path: &std::path::Path) -> image::RgbImage {
-    image::open(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-        .to_rgb8()
-}
-
 #[test]
 fn the_path_is_drawn_into_every_camera_and_the_trajectory_plotted() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("plan-viz");
-    let o = argus(
-        &[
-            "plan",
-            "--json",
-            "--seed",
-            "3",
-            "--time-limit",
-            "60",
-            "--viz",
-            out.to_str().unwrap(),
-        ],
-        dir.path(),
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let result: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let result = plan_seed3(dir.path(), &["--viz", out.to_str().unwrap()]);
     let path: Vec<Vec<f64>> = serde_json::from_value(result["path"].clone()).unwrap();
-    let mut files: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    files.sort();
     assert_eq!(
-        files,
+        entries(&out),
         [
             "cam0.png",
             "cam1.png",

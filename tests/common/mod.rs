@@ -102,6 +102,77 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Asserts that `text` contains every one of `parts` (the whole text shown when one is missing).
+pub fn assert_mentions(text: &str, parts: &[&str]) {
+    for part in parts {
+        assert!(text.contains(part), "'{part}' not in: {text}");
+    }
+}
+
+/// The names in `dir`, sorted.
+pub fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// A PNG file as an RGB image (the path named when it cannot be read).
+pub fn png(path: &Path) -> image::RgbImage {
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8()
+}
+
+/// `argus <command> <FIGURE5> --viz <target>` for a folder under the regular file `taken`
+/// and for that file itself: each is exit 1 with exactly one `error:` line, naming the target,
+/// and leaves the scenario's folder as it was; `also` makes a test's further checks of each
+/// run. Returns the scenario's folder and file.
+pub fn unwritable_viz_folder(
+    command: &str,
+    folder: &str,
+    also: impl Fn(&Output),
+) -> (tempfile::TempDir, PathBuf) {
+    let (dir, path) = write_scenario(FIGURE5);
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "").unwrap();
+    for target in [file.join(folder), file.clone()] {
+        let o = argus(
+            &[
+                command,
+                path.to_str().unwrap(),
+                "--viz",
+                target.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+        assert_eq!(lines.len(), 1, "{err}");
+        assert!(lines[0].contains(target.to_str().unwrap()), "{err}");
+        also(&o);
+        assert_eq!(
+            entries(dir.path()),
+            ["planar.urdf", "scenario.toml", "taken"]
+        );
+    }
+    (dir, path)
+}
+
+/// `argus plan --json --seed 3 --time-limit 60` on the embedded default cell with `extra`
+/// arguments, run in `dir`: asserts exit 0 and returns the printed result. The time limit is
+/// generous: the result must depend on the seed only, not on machine speed.
+pub fn plan_seed3(dir: &Path, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["plan", "--json", "--seed", "3", "--time-limit", "60"];
+    args.extend_from_slice(extra);
+    let o = argus(&args, dir);
+    assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap()
+}
+
 /// Figure 5 under the paper's predicate (its cases and pseudo-obstacles).
 pub fn figure5_paper() -> String {
     let s = FIGURE5.replacen("[checker]\n", "[checker]\nmethod = \"paper\"\n", 1);
