@@ -66,6 +66,9 @@ pub enum MessageError {
         /// The name.
         name: String,
     },
+    /// A calibration the checker refuses (uncalibrated, malformed, or not for this stream).
+    #[error("camera_info: {0}")]
+    Calibration(#[source] argus_checker::CheckerError),
     /// A joint state the robot model refuses (a joint missing, a value not finite or out of
     /// limits, a mimic joint that disagrees with its driver).
     #[error("joint state: {0}")]

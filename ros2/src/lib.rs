@@ -2,10 +2,11 @@
 //!
 //! This crate holds what is ROS about the node and nothing else: the message types
 //! ([`msgs`], laid out as ROS 2 Jazzy defines them) and their conversions to and from the
-//! library's values — camera frames ([`image_msg`]), joint states ([`joint_state`]) and
+//! library's values — camera frames ([`image_msg`]), calibrations ([`camera_info`]), joint states ([`joint_state`]) and
 //! trajectories ([`trajectory`]). Everything the node decides with stays in the library
 //! (`argus_cell`'s re-planning loop), usable without ROS.
 
+pub mod camera_info;
 pub mod error;
 pub mod image_msg;
 pub mod joint_state;

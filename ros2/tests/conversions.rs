@@ -119,3 +119,138 @@ fn a_trajectory_message_carries_the_motion_exactly_at_every_point_and_ends_at_re
     assert_eq!(done.message.points.len(), 1);
     assert_eq!(done.message.points[0].positions, motion.end());
 }
+
+mod calibration {
+    use argus_checker::Camera;
+    use argus_checker::camera::{ImageStream, Intrinsics};
+    use argus_ros2::MessageError;
+    use argus_ros2::camera_info::{camera, disagreement};
+    use argus_ros2::msgs::{CameraInfo, Header, RegionOfInterest, Time};
+    use nalgebra::Isometry3;
+
+    fn msg() -> CameraInfo {
+        CameraInfo {
+            header: Header::new(Time::from_nanos(0), "cam0_optical"),
+            height: 240,
+            width: 320,
+            distortion_model: "plumb_bob".into(),
+            d: vec![-0.2, 0.05, 0.001, -0.001, 0.0],
+            k: [200.0, 0.0, 159.5, 0.0, 201.0, 119.5, 0.0, 0.0, 1.0],
+            r: [0.0; 9],
+            p: [0.0; 12],
+            binning_x: 0,
+            binning_y: 0,
+            roi: RegionOfInterest::default(),
+        }
+    }
+
+    fn cell_camera(m: &CameraInfo) -> Camera {
+        camera(
+            m,
+            "/cam0/camera_info",
+            ImageStream::Raw,
+            "cam0",
+            Isometry3::identity(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_published_calibration_is_used_in_full_and_compared_with_the_cell() {
+        let cell = cell_camera(&msg());
+        let i = cell.intrinsics();
+        assert_eq!(
+            (i.fx, i.fy, i.cx, i.cy, i.width, i.height),
+            (200.0, 201.0, 159.5, 119.5, 320, 240)
+        );
+        assert_eq!(cell.distortion().unwrap().model(), "plumb_bob");
+        assert_eq!(disagreement(&cell, &cell_camera(&msg())), None);
+        // Binning halves the image and the intrinsics.
+        let mut binned = msg();
+        binned.binning_x = 2;
+        binned.binning_y = 2;
+        let b = cell_camera(&binned);
+        assert_eq!(
+            (b.width(), b.height(), b.intrinsics().fx),
+            (160, 120, 100.0)
+        );
+        let line = disagreement(&cell, &b).unwrap();
+        assert!(
+            line.contains("160x120") && line.contains("320x240"),
+            "{line}"
+        );
+        let mut fx = msg();
+        fx.k[0] = 200.1;
+        assert!(
+            disagreement(&cell, &cell_camera(&fx))
+                .unwrap()
+                .starts_with("fx 200.1")
+        );
+        let mut d = msg();
+        d.d[1] = 0.06;
+        assert!(
+            disagreement(&cell, &cell_camera(&d))
+                .unwrap()
+                .starts_with("k2 0.06")
+        );
+        let mut none = msg();
+        none.d = vec![0.0; 5];
+        assert!(
+            disagreement(&cell, &cell_camera(&none))
+                .unwrap()
+                .contains("no distortion published")
+        );
+        // A pinhole cell camera and a rectified stream of the same P agree.
+        let pinhole = Camera::new(
+            "cam0",
+            Intrinsics::centred(200.0, 320, 240),
+            None,
+            Isometry3::identity(),
+        )
+        .unwrap();
+        let mut rect = msg();
+        rect.p = [
+            200.0, 0.0, 159.5, 0.0, 0.0, 200.0, 119.5, 0.0, 0.0, 0.0, 1.0, 0.0,
+        ];
+        let rectified = camera(
+            &rect,
+            "t",
+            ImageStream::Rectified,
+            "cam0",
+            Isometry3::identity(),
+        )
+        .unwrap();
+        assert_eq!(disagreement(&pinhole, &rectified), None);
+    }
+
+    #[test]
+    fn an_uncalibrated_or_broken_calibration_is_refused() {
+        let mut zero = msg();
+        zero.k = [0.0; 9];
+        let e = camera(
+            &zero,
+            "/cam0/camera_info",
+            ImageStream::Raw,
+            "cam0",
+            Isometry3::identity(),
+        )
+        .unwrap_err();
+        assert!(matches!(e, MessageError::Calibration(_)), "{e}");
+        assert!(
+            e.to_string().contains("/cam0/camera_info") && !e.to_string().contains('\n'),
+            "{e}"
+        );
+        let mut model = msg();
+        model.distortion_model = "mystery".into();
+        assert!(camera(&model, "t", ImageStream::Raw, "cam0", Isometry3::identity()).is_err());
+        let mut roi = msg();
+        roi.roi = RegionOfInterest {
+            x_offset: 300,
+            y_offset: 0,
+            height: 10,
+            width: 100,
+            do_rectify: false,
+        };
+        assert!(camera(&roi, "t", ImageStream::Raw, "cam0", Isometry3::identity()).is_err());
+    }
+}

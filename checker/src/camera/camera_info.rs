@@ -130,6 +130,37 @@ impl CameraInfo {
         info.map_err(fail)
     }
 
+    /// A calibration whose fields were filled from a `sensor_msgs/CameraInfo` message, checked
+    /// as a parsed file is: a positive size, a calibrated camera matrix, finite distortion,
+    /// a ROI inside the image and binning that leaves a pixel. An all-zero `R` becomes the
+    /// identity and an all-zero `P` becomes `K` with a zero fourth column (what uncalibrated
+    /// drivers publish). `source` (a topic, say) names errors.
+    pub fn checked(mut self, source: &Path) -> Result<Self> {
+        let fail = |message: String| CheckerError::CameraInfo {
+            path: source.to_path_buf(),
+            message,
+        };
+        if self.width == 0 || self.height == 0 {
+            return Err(fail(format!(
+                "size {}x{} must be positive",
+                self.width, self.height
+            )));
+        }
+        check_camera_matrix(&self.k, "k").map_err(fail)?;
+        if let Some(i) = self.d.iter().position(|c| !c.is_finite()) {
+            return Err(fail(format!("d[{i}] = {} is not finite", self.d[i])));
+        }
+        self.normalize_r();
+        if self.p.iter().all(|&c| c == 0.0) {
+            let k = &self.k;
+            self.p = [
+                k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0,
+            ];
+        }
+        self.check_window().map_err(fail)?;
+        Ok(self)
+    }
+
     /// Reads and parses a file; a read failure is [`CheckerError::Io`].
     pub fn load(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|source| CheckerError::Io {

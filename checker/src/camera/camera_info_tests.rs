@@ -377,3 +377,41 @@ fn a_rectified_stream_counts_its_black_fill_as_unseen() {
     assert_eq!(disagree, 0);
     assert!(!valid.get(0, 0) && valid.get(320, 240));
 }
+
+#[test]
+fn a_calibration_filled_from_message_fields_is_checked_like_a_file() {
+    let parsed = CameraInfo::parse(MESSAGE_YAML, path()).unwrap();
+    // The same fields as a message delivers them, R and P all zero (an uncalibrated driver).
+    let mut fields = parsed.clone();
+    fields.r = [0.0; 9];
+    fields.p = [0.0; 12];
+    let checked = fields.checked(path()).unwrap();
+    assert_eq!(checked.r, IDENTITY);
+    let k = &parsed.k;
+    assert_eq!(
+        checked.p,
+        [
+            k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0
+        ]
+    );
+    assert_eq!(parsed.clone().checked(path()).unwrap(), parsed);
+    let bad = |edit: fn(&mut CameraInfo)| {
+        let mut c = parsed.clone();
+        edit(&mut c);
+        message(c.checked(path()))
+    };
+    assert!(bad(|c| c.width = 0).contains("size"));
+    assert!(bad(|c| c.k[0] = 0.0).contains("fx"));
+    assert!(bad(|c| c.k[2] = f64::NAN).contains("not finite"));
+    assert!(bad(|c| c.d.push(f64::INFINITY)).contains("d["));
+    assert!(
+        bad(|c| c.roi = Roi {
+            x_offset: 600,
+            y_offset: 0,
+            width: 100,
+            height: 10
+        })
+        .contains("roi")
+    );
+    assert!(bad(|c| c.binning_x = 100_000).contains("binning"));
+}
