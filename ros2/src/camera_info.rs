@@ -86,7 +86,7 @@ pub fn disagreement(cell: &Camera, published: &Camera) -> Option<String> {
         ("cx", a.cx, b.cx),
         ("cy", a.cy, b.cy),
     ] {
-        if !((x - y).abs() <= INTRINSICS_TOLERANCE_PX) {
+        if !within(x, y, INTRINSICS_TOLERANCE_PX) {
             return Some(format!("{what} {y} published, {x} in the cell"));
         }
     }
@@ -105,8 +105,13 @@ pub fn disagreement(cell: &Camera, published: &Camera) -> Option<String> {
             }
             ca.iter()
                 .zip(&cb)
-                .find(|((_, x), (_, y))| !((x - y).abs() <= DISTORTION_TOLERANCE))
+                .find(|((_, x), (_, y))| !within(*x, *y, DISTORTION_TOLERANCE))
                 .map(|((name, x), (_, y))| format!("{name} {y} published, {x} in the cell"))
         }
     }
+}
+
+/// `|x − y| ≤ tolerance`; false when either is NaN (a NaN never agrees).
+fn within(x: f64, y: f64, tolerance: f64) -> bool {
+    (x - y).abs() <= tolerance
 }
