@@ -9,6 +9,8 @@
 //!   and static objects ([`KnownGeometry`]);
 //! * [`image_validity`] — the image checker's predicate as a planner validity
 //!   ([`ImageValidity`], [`SharedImageValidity`]);
+//! * [`joint_history`] — measured joint states, interpolated (never extrapolated) at each
+//!   camera's capture instant ([`JointHistory`]);
 //! * [`live_replan`] — the live re-planning loop with its one safety configuration (growth by
 //!   the distance a person covers, reach, frame health): [`ImageReplanner`];
 //! * [`obstacle_replan`] — the same loop fed the obstacles' true geometry instead of frames,
@@ -22,6 +24,7 @@
 mod blend_piece;
 mod error;
 pub mod image_validity;
+pub mod joint_history;
 pub mod known_geometry;
 pub mod live_replan;
 pub mod obstacle_replan;
@@ -29,6 +32,7 @@ mod space;
 
 pub use error::{CellError, Result, SharedCheckerError};
 pub use image_validity::{ImageValidity, SharedImageValidity};
+pub use joint_history::{JointHistory, JointHistoryError};
 pub use known_geometry::{KnownGeometry, SelfCollision, StaticGeometry};
 pub use live_replan::{
     FrameReport, FrameValidity, ImageReplanner, ReplanTask, SafetyConfig, stopping_time,
