@@ -8,6 +8,8 @@ use crate::{CheckerError, Result};
 /// The per-pixel, per-channel [min, max] band of one or more reference frames of a camera.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ReferenceBand {
+    /// The camera it was built for (checked when it is installed).
+    camera: String,
     width: u32,
     height: u32,
     lo: Vec<[u8; 3]>,
@@ -16,7 +18,8 @@ pub struct ReferenceBand {
 }
 
 impl ReferenceBand {
-    /// The band of `images` (all the same size; at least one). `camera` names errors.
+    /// The band of `images` (all the same size; at least one) of camera `camera`: the band
+    /// installs only on a camera of that name and size.
     pub fn new(camera: &str, images: &[RgbImage]) -> Result<Self> {
         let first = images
             .first()
@@ -27,6 +30,7 @@ impl ReferenceBand {
         let mut lo: Vec<[u8; 3]> = first.pixels().map(|p| p.0).collect();
         if images.len() == 1 {
             return Ok(ReferenceBand {
+                camera: camera.into(),
                 width,
                 height,
                 lo,
@@ -51,11 +55,17 @@ impl ReferenceBand {
             }
         }
         Ok(ReferenceBand {
+            camera: camera.into(),
             width,
             height,
             lo,
             hi: Some(hi),
         })
+    }
+
+    /// The camera it was built for.
+    pub fn camera(&self) -> &str {
+        &self.camera
     }
 
     /// Image size.

@@ -260,6 +260,14 @@ pub enum CheckerError {
         /// How many cameras there are.
         cameras: usize,
     },
+    /// A reference band built for another camera.
+    #[error("reference band of camera '{band}' given for camera '{camera}'")]
+    ReferenceCamera {
+        /// The camera the band was built for.
+        band: String,
+        /// The camera it was given for.
+        camera: String,
+    },
     /// A camera has no reference frame yet.
     #[error("camera '{camera}' has no reference frame")]
     MissingReference {

@@ -1,5 +1,6 @@
-//! Reference bands built apart from the checker (in parallel, say) install only on a camera
-//! of their size, and give the same foregrounds as `set_reference`.
+//! Reference bands built apart from the checker (in parallel, say) install only on the camera
+//! they were built for (its name and size), and give the same foregrounds as
+//! `set_reference`.
 
 mod common;
 
@@ -20,7 +21,7 @@ fn a_band_installs_only_on_a_camera_of_its_size() {
         .unwrap();
     let e = checker.set_reference_band(1, band.clone()).unwrap_err();
     assert!(
-        matches!(&e, CheckerError::ImageSize { camera, .. } if camera == "b"),
+        matches!(&e, CheckerError::ReferenceCamera { band, camera } if band == "a" && camera == "b"),
         "{e}"
     );
     // Frames of the wrong size are refused when the band is built, naming the frame.
@@ -94,6 +95,23 @@ fn a_background_is_refreshed_whole_and_clones_share_the_rig() {
         .unwrap_err();
     assert!(
         matches!(&e, CheckerError::ImageSize { camera, .. } if camera == "a"),
+        "{e}"
+    );
+    // Bands of the right sizes from a rig whose cameras are named the other way round: the
+    // bands of cameras of one size would otherwise install on each other's camera.
+    let swapped = vec![
+        camera("b", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 160, 120, 150.0),
+        camera("a", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 320, 240, 260.0),
+    ];
+    let mut renamed = planar_checker(swapped, CheckerConfig::default());
+    for (k, (w, h)) in [(160, 120), (320, 240)].into_iter().enumerate() {
+        renamed.set_reference(k, &[grey(w, h, 90)]).unwrap();
+    }
+    let e = checker
+        .set_background(renamed.background().clone())
+        .unwrap_err();
+    assert!(
+        matches!(&e, CheckerError::ReferenceCamera { band, camera } if band == "b" && camera == "a"),
         "{e}"
     );
     assert_eq!(checker.foreground(0, &frame).unwrap().count(), 0);

@@ -44,10 +44,9 @@ impl Checker {
     }
 
     /// Replaces the whole background, e.g. by one captured while the cell was verified free
-    /// of the robot and of people; a background of another camera count or band size, or
-    /// one missing a camera's band, is refused and the old one kept. The bands carry no
-    /// camera identity beyond their size: the caller vouches that they come from these
-    /// cameras.
+    /// of the robot and of people; a background of another camera count, one missing a
+    /// camera's band, or one whose bands were built for cameras of other names or sizes, is
+    /// refused and the old one kept.
     pub fn set_background(&mut self, background: Background) -> Result<()> {
         if background.bands.len() != self.cameras().len() {
             return Err(CheckerError::CameraCountMismatch {
@@ -71,7 +70,14 @@ impl Checker {
     }
 
     fn check_band(&self, cam: usize, band: &ReferenceBand) -> Result<()> {
-        self.cameras()[cam].check_size("reference band", band.dimensions())
+        let camera = &self.cameras()[cam];
+        if band.camera() != camera.name() {
+            return Err(CheckerError::ReferenceCamera {
+                band: band.camera().into(),
+                camera: camera.name().into(),
+            });
+        }
+        camera.check_size("reference band", band.dimensions())
     }
 
     pub(crate) fn check_image(&self, cam: usize, what: &str, img: &RgbImage) -> Result<()> {
@@ -107,8 +113,8 @@ impl Checker {
         ReferenceBand::new(name, &rect)
     }
 
-    /// Installs `band` ([`Checker::reference_band`]) as camera `cam`'s reference; a band of
-    /// another size is refused.
+    /// Installs `band` ([`Checker::reference_band`]) as camera `cam`'s reference; a band
+    /// built for a camera of another name or size is refused.
     pub fn set_reference_band(&mut self, cam: usize, band: ReferenceBand) -> Result<()> {
         self.check_band(cam, &band)?;
         self.background.bands[cam] = Some(band);
