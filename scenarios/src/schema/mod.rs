@@ -21,6 +21,7 @@ mod cell;
 mod config;
 mod dynamic;
 mod params;
+mod ros2;
 mod rules;
 mod shape;
 mod tasks;
@@ -40,6 +41,7 @@ pub use dynamic::{
     FaultKind, FaultSection, GoalSection, KeyframeSection, LimitsSection, RunSection,
 };
 pub use params::{CheckerSection, MethodKind, RUN_NOISE_SIGMA, RenderSection, SafetySection};
+pub use ros2::{Ros2Camera, Ros2Section};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
 pub use tasks::{CheckCase, CheckSection, MaskedSection, PlanExpect, PlanSection, PlannerKind};
 
@@ -105,6 +107,9 @@ pub struct Scenario {
     /// current configuration (regression suite).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub masked: Vec<MaskedSection>,
+    /// How the cell's node sits in a ROS 2 graph (`[ros2]`; `argus ros2`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ros2: Option<Ros2Section>,
 }
 
 impl Scenario {
@@ -161,6 +166,9 @@ impl Scenario {
         let cameras = self.camera_names();
         for (i, m) in self.masked.iter().enumerate() {
             m.validate(&format!("masked[{i}]"), &obstacles, &cameras, &r)?;
+        }
+        if let Some(ros2) = &self.ros2 {
+            ros2.validate(&self.camera, &r)?;
         }
         self.validate_joint_vectors(&r)
     }

@@ -428,3 +428,98 @@ fn load_returns_the_folder_and_resolve_joins_it() {
     assert_eq!(folder_of(Path::new("s.toml")), PathBuf::from("."));
     assert_eq!(folder_of(Path::new("a/s.toml")), PathBuf::from("a"));
 }
+
+/// `FULL` with a `[ros2]` section feeding both cameras (`extra` goes into the table).
+fn with_ros2(extra: &str, cameras: &str) -> String {
+    format!("{FULL}\n[ros2]\n{extra}\n{cameras}")
+}
+
+const ROS2_CAMERAS: &str = r#"
+[[ros2.camera]]
+name = "cam0"
+image = "/cam0/image_raw"
+camera_info = "/cam0/camera_info"
+[[ros2.camera]]
+name = "cam1"
+image = "/cam1/image_rect/compressed"
+compressed = true
+stream = "raw"
+"#;
+
+#[test]
+fn a_ros2_section_parses_with_its_defaults_and_round_trips() {
+    let s = parse_scenario(&with_ros2("", ROS2_CAMERAS), path()).unwrap();
+    let r = s.ros2.as_ref().unwrap();
+    assert_eq!(r.domain, None);
+    assert_eq!((r.node.as_str(), r.namespace.as_str()), ("argus", "/"));
+    assert_eq!(r.joint_states, "/joint_states");
+    assert_eq!(
+        r.trajectory,
+        "/joint_trajectory_controller/joint_trajectory"
+    );
+    assert_eq!(
+        (r.window, r.max_joint_gap, r.trajectory_period),
+        (0.05, 0.02, 0.02)
+    );
+    assert!(!r.overlays && !r.use_sim_time);
+    assert_eq!(r.camera.len(), 2);
+    assert_eq!(
+        r.camera[0].camera_info.as_deref(),
+        Some("/cam0/camera_info")
+    );
+    assert!(!r.camera[0].compressed && r.camera[1].compressed);
+    assert_eq!(r.camera[0].stream_of(&s.camera[0]), Stream::Raw);
+    assert_eq!(r.camera[1].stream_of(&s.camera[1]), Stream::Raw);
+    let text = toml::to_string(&s).unwrap();
+    assert_eq!(parse_scenario(&text, path()).unwrap(), s);
+    let set = with_ros2(
+        "domain = 42\nnode = \"watch\"\nnamespace = \"/cell_a\"\nwindow = 0.03\noverlays = true",
+        ROS2_CAMERAS,
+    );
+    let r = parse_scenario(&set, path()).unwrap().ros2.unwrap();
+    assert_eq!(
+        (r.domain, r.node.as_str(), r.window, r.overlays),
+        (Some(42), "watch", 0.03, true)
+    );
+    // Without a [ros2] table there is none.
+    assert!(parse_scenario(FULL, path()).unwrap().ros2.is_none());
+}
+
+#[test]
+fn ros2_errors_name_the_field() {
+    let e = err(&with_ros2("domain = 300", ROS2_CAMERAS));
+    assert!(e.contains("ros2.domain"), "{e}");
+    let e = err(&with_ros2("node = \"a/b\"", ROS2_CAMERAS));
+    assert!(e.contains("ros2.node"), "{e}");
+    let e = err(&with_ros2("trajectory = \"/has space\"", ROS2_CAMERAS));
+    assert!(e.contains("ros2.trajectory"), "{e}");
+    let e = err(&with_ros2("window = 0", ROS2_CAMERAS));
+    assert!(e.contains("ros2.window"), "{e}");
+    let e = err(&with_ros2("frame_window = 1", ROS2_CAMERAS));
+    assert!(e.contains("frame_window"), "{e}");
+    // A camera without topics, a topic entry for no camera, a camera fed twice.
+    let one = &ROS2_CAMERAS[..ROS2_CAMERAS
+        .find("[[ros2.camera]]\nname = \"cam1\"")
+        .unwrap()];
+    let e = err(&with_ros2("", one));
+    assert!(e.contains("ros2.camera") && e.contains("cam1"), "{e}");
+    let e = err(&with_ros2(
+        "",
+        &ROS2_CAMERAS.replace("name = \"cam1\"", "name = \"cam9\""),
+    ));
+    assert!(
+        e.contains("ros2.camera[1].name") && e.contains("cam9"),
+        "{e}"
+    );
+    let e = err(&with_ros2(
+        "",
+        &ROS2_CAMERAS.replace("name = \"cam1\"", "name = \"cam0\""),
+    ));
+    assert!(e.contains("ros2.camera[1].name"), "{e}");
+    // cam1 reads a camera_info file of raw images: a rectified stream would be rectified twice.
+    let e = err(&with_ros2(
+        "",
+        &ROS2_CAMERAS.replace("stream = \"raw\"", "stream = \"rect\""),
+    ));
+    assert!(e.contains("ros2.camera[1].stream"), "{e}");
+}

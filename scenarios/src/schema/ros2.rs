@@ -1,0 +1,160 @@
+//! `[ros2]`: how a cell file's node sits in a ROS 2 graph — its domain and name, the topics
+//! of the joint states and of the arm's trajectory controller, the frame-set window, and per
+//! camera (`[[ros2.camera]]`) the image and calibration topics and whether the stream is raw
+//! or rectified. Every key but the cameras has a documented default.
+
+use serde::{Deserialize, Serialize};
+
+use super::camera::{CameraSection, Intrinsics, Stream};
+use super::rules::Rules;
+use crate::error::Result;
+
+/// `[ros2]` (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Ros2Section {
+    /// DDS domain (`domain`, 0–232; default: `ROS_DOMAIN_ID` when the node starts, else 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub domain: Option<u16>,
+    /// Node name (`node`, default `"argus"`).
+    pub node: String,
+    /// Node namespace (`namespace`, default `"/"`).
+    pub namespace: String,
+    /// `sensor_msgs/JointState` topic (`joint_states`, default `"/joint_states"`).
+    pub joint_states: String,
+    /// The controller's `trajectory_msgs/JointTrajectory` topic (`trajectory`, default
+    /// `"/joint_trajectory_controller/joint_trajectory"`).
+    pub trajectory: String,
+    /// A frame set is each camera's latest frame captured within this many seconds of the
+    /// newest (`window`, default 0.05, > 0).
+    pub window: f64,
+    /// Largest time between the joint states around a frame's stamp, seconds
+    /// (`max_joint_gap`, default 0.02, > 0); a frame with a wider gap is not used.
+    pub max_joint_gap: f64,
+    /// Largest time between published trajectory points, seconds (`trajectory_period`,
+    /// default 0.02, > 0).
+    pub trajectory_period: f64,
+    /// Publish each camera's overlay as `sensor_msgs/Image` (`overlays`, default false).
+    pub overlays: bool,
+    /// Take time from `/clock` (`use_sim_time`, default false).
+    pub use_sim_time: bool,
+    /// One entry per `[[camera]]` (`[[ros2.camera]]`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub camera: Vec<Ros2Camera>,
+}
+
+impl Default for Ros2Section {
+    fn default() -> Self {
+        Ros2Section {
+            domain: None,
+            node: "argus".into(),
+            namespace: "/".into(),
+            joint_states: "/joint_states".into(),
+            trajectory: "/joint_trajectory_controller/joint_trajectory".into(),
+            window: 0.05,
+            max_joint_gap: 0.02,
+            trajectory_period: 0.02,
+            overlays: false,
+            use_sim_time: false,
+            camera: Vec::new(),
+        }
+    }
+}
+
+/// `[[ros2.camera]]`: one camera's topics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ros2Camera {
+    /// The `[[camera]]` it feeds (`name`).
+    pub name: String,
+    /// Its image topic (`image`): `sensor_msgs/Image`, or `CompressedImage` with
+    /// `compressed = true`.
+    pub image: String,
+    /// Whether `image` carries `sensor_msgs/CompressedImage` (`compressed`, default false).
+    #[serde(default)]
+    pub compressed: bool,
+    /// Its `sensor_msgs/CameraInfo` topic (`camera_info`; default none: the cell's
+    /// calibration alone). A published calibration that disagrees with the cell's makes the
+    /// camera untrusted until they agree.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera_info: Option<String>,
+    /// Whether the images are the camera's raw ones (`"raw"`, `image_raw`) or the ROS
+    /// pipeline's rectified ones (`"rect"`, `image_rect`) (`stream`; default: the
+    /// `[[camera]]`'s own `stream` for a `camera_info` file, else `"raw"`). It must agree
+    /// with the `[[camera]]`'s, so that nothing is rectified twice or not at all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stream: Option<Stream>,
+}
+
+impl Ros2Camera {
+    /// The stream of this camera's images, given its `[[camera]]`.
+    pub fn stream_of(&self, camera: &CameraSection) -> Stream {
+        match (&self.stream, &camera.intrinsics) {
+            (Some(s), _) => *s,
+            (None, Intrinsics::CameraInfo { stream, .. }) => *stream,
+            (None, Intrinsics::Inline(_)) => Stream::Raw,
+        }
+    }
+}
+
+/// A ROS topic or node name as argus accepts it: not empty, no whitespace, and made of
+/// `/`, `~`, letters, digits and `_`.
+fn ros_name(r: &Rules<'_>, field: &str, name: &str) -> Result<()> {
+    r.non_empty(field, name)?;
+    let ok = name
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '/' | '~' | '_'));
+    r.ensure(ok, field, || {
+        format!("'{name}' is not a ROS name (letters, digits, '_', '/', '~')")
+    })
+}
+
+impl Ros2Section {
+    /// Checks names, topics and times; every `[[camera]]` has exactly one
+    /// `[[ros2.camera]]`, and every stream agrees with its camera's.
+    pub(crate) fn validate(&self, cameras: &[CameraSection], r: &Rules<'_>) -> Result<()> {
+        if let Some(d) = self.domain {
+            r.ensure(d <= 232, "ros2.domain", || format!("{d} is over 232"))?;
+        }
+        ros_name(r, "ros2.node", &self.node)?;
+        r.ensure(!self.node.contains('/'), "ros2.node", || {
+            "a node name has no '/' (put it in ros2.namespace)".into()
+        })?;
+        ros_name(r, "ros2.namespace", &self.namespace)?;
+        ros_name(r, "ros2.joint_states", &self.joint_states)?;
+        ros_name(r, "ros2.trajectory", &self.trajectory)?;
+        r.positive("ros2.window", self.window)?;
+        r.positive("ros2.max_joint_gap", self.max_joint_gap)?;
+        r.positive("ros2.trajectory_period", self.trajectory_period)?;
+        r.unique(
+            self.camera.iter().map(|c| c.name.as_str()).enumerate(),
+            |i| format!("ros2.camera[{i}].name"),
+        )?;
+        for (i, c) in self.camera.iter().enumerate() {
+            let field = |k: &str| format!("ros2.camera[{i}].{k}");
+            let Some(cam) = cameras.iter().find(|cam| cam.name == c.name) else {
+                return Err(r.fail(
+                    field("name"),
+                    format!("no [[camera]] is named '{}'", c.name),
+                ));
+            };
+            ros_name(r, &field("image"), &c.image)?;
+            if let Some(info) = &c.camera_info {
+                ros_name(r, &field("camera_info"), info)?;
+            }
+            if let (Some(s), Intrinsics::CameraInfo { stream, .. }) = (&c.stream, &cam.intrinsics) {
+                r.ensure(s == stream, &field("stream"), || {
+                    format!("{s:?} here, {stream:?} in camera '{}'", cam.name)
+                })?;
+            }
+        }
+        for cam in cameras {
+            r.ensure(
+                self.camera.iter().any(|c| c.name == cam.name),
+                "ros2.camera",
+                || format!("camera '{}' has no [[ros2.camera]] entry", cam.name),
+            )?;
+        }
+        Ok(())
+    }
+}
