@@ -9,6 +9,8 @@
 //!   and static objects ([`KnownGeometry`]);
 //! * [`image_validity`] — the image checker's predicate as a planner validity
 //!   ([`ImageValidity`], [`SharedImageValidity`]);
+//! * [`frame_set`] — frame sets from cameras streaming on their own: each camera's newest
+//!   frame within a window ([`FrameCollector`]);
 //! * [`joint_history`] — measured joint states, interpolated (never extrapolated) at each
 //!   camera's capture instant ([`JointHistory`]);
 //! * [`live_replan`] — the live re-planning loop with its one safety configuration (growth by
@@ -23,6 +25,7 @@
 
 mod blend_piece;
 mod error;
+pub mod frame_set;
 pub mod image_validity;
 pub mod joint_history;
 pub mod known_geometry;
@@ -31,6 +34,7 @@ pub mod obstacle_replan;
 mod space;
 
 pub use error::{CellError, Result, SharedCheckerError};
+pub use frame_set::{FrameCollector, FrameSet, FrameSetError};
 pub use image_validity::{ImageValidity, SharedImageValidity};
 pub use joint_history::{JointHistory, JointHistoryError};
 pub use known_geometry::{KnownGeometry, SelfCollision, StaticGeometry};
