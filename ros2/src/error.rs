@@ -52,6 +52,14 @@ pub enum MessageError {
         /// The decoder's message.
         reason: String,
     },
+    /// A frame the encoder refused (for images argus publishes).
+    #[error("frame does not encode as {format}: {reason}")]
+    Encode {
+        /// The format.
+        format: String,
+        /// The encoder's message.
+        reason: String,
+    },
     /// A joint state whose lists do not match its names.
     #[error("joint state has {names} names but {positions} positions")]
     JointLists {

@@ -168,7 +168,7 @@ pub fn compressed_png(frame: &RgbImage, header: Header) -> Result<CompressedImag
     let mut data = Vec::new();
     frame
         .write_to(&mut std::io::Cursor::new(&mut data), ImageFormat::Png)
-        .map_err(|e| MessageError::Decode {
+        .map_err(|e| MessageError::Encode {
             format: "png".to_owned(),
             reason: e.to_string(),
         })?;

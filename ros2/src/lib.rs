@@ -6,6 +6,9 @@
 //! trajectories ([`trajectory`]). Everything the node decides with stays in the library
 //! (`argus_cell`'s re-planning loop), usable without ROS.
 
+#![warn(unreachable_pub, clippy::unwrap_used)]
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
 pub mod camera_info;
 pub mod error;
 pub mod image_msg;

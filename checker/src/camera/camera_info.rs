@@ -147,15 +147,10 @@ impl CameraInfo {
             )));
         }
         check_camera_matrix(&self.k, "k").map_err(fail)?;
-        if let Some(i) = self.d.iter().position(|c| !c.is_finite()) {
-            return Err(fail(format!("d[{i}] = {} is not finite", self.d[i])));
-        }
+        check_finite(&self.d, "d").map_err(fail)?;
         self.normalize_r();
         if self.p.iter().all(|&c| c == 0.0) {
-            let k = &self.k;
-            self.p = [
-                k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0,
-            ];
+            self.p = projection_of(&self.k);
         }
         self.check_window().map_err(fail)?;
         Ok(self)
@@ -329,9 +324,7 @@ impl CameraInfo {
             .try_into()
             .map_err(|k: Vec<f64>| format!("{} has {} values, expected 9", n.k, k.len()))?;
         check_camera_matrix(&k, n.k)?;
-        if let Some(i) = d.iter().position(|c| !c.is_finite()) {
-            return Err(format!("{}[{i}] = {} is not finite", n.d, d[i]));
-        }
+        check_finite(&d, n.d)?;
         Ok(CameraInfo {
             width,
             height,
@@ -339,9 +332,7 @@ impl CameraInfo {
             d,
             distortion_model,
             r: IDENTITY,
-            p: [
-                k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0,
-            ],
+            p: projection_of(&k),
             binning_x: 0,
             binning_y: 0,
             roi: Roi::default(),
@@ -618,6 +609,21 @@ fn matrix(
         ));
     }
     Ok(data)
+}
+
+/// `P` of a monocular camera without rectification: `K` with a zero fourth column.
+fn projection_of(k: &[f64; 9]) -> [f64; 12] {
+    [
+        k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0,
+    ]
+}
+
+/// Every value of the list `name` is finite.
+fn check_finite(values: &[f64], name: &str) -> std::result::Result<(), String> {
+    match values.iter().position(|c| !c.is_finite()) {
+        Some(i) => Err(format!("{name}[{i}] = {} is not finite", values[i])),
+        None => Ok(()),
+    }
 }
 
 fn check_camera_matrix(k: &[f64; 9], name: &str) -> std::result::Result<(), String> {
