@@ -24,14 +24,24 @@ fn make<'a>(
     checker: &'a Checker,
     seed: u64,
 ) -> AnyPlanner<&'a Checker> {
+    make_with(kind, space, checker, seed, config())
+}
+
+fn make_with<'a>(
+    kind: PlannerKind,
+    space: &argus_planner::JointSpace,
+    checker: &'a Checker,
+    seed: u64,
+    config: RoadmapConfig,
+) -> AnyPlanner<&'a Checker> {
     let space = space.clone();
     match kind {
         PlannerKind::RrtConnect => {
             AnyPlanner::RrtConnect(RrtConnect::new(space, checker, 0.2, seed).unwrap())
         }
-        PlannerKind::Prm => AnyPlanner::Prm(Prm::new(space, checker, config(), seed).unwrap()),
+        PlannerKind::Prm => AnyPlanner::Prm(Prm::new(space, checker, config, seed).unwrap()),
         PlannerKind::LazyPrm => {
-            AnyPlanner::LazyPrm(LazyPrm::new(space, checker, config(), seed).unwrap())
+            AnyPlanner::LazyPrm(LazyPrm::new(space, checker, config, seed).unwrap())
         }
     }
 }
@@ -91,9 +101,15 @@ fn separated_start_and_goal_terminate() {
 #[test]
 fn time_limit_terminates() {
     let (space, world, start, goal) = wall_2d();
+    // A node cap no machine reaches in the budget: a fast machine filled the usual 20 000
+    // nodes before the deadline, and PRM then rightly said "no path" (the cap is spent).
+    let uncapped = RoadmapConfig {
+        max_nodes: usize::MAX,
+        ..config()
+    };
     for kind in PlannerKind::ALL {
         let checker = checker(&space, &world);
-        let mut p = make(kind, &space, &checker, 5);
+        let mut p = make_with(kind, &space, &checker, 5, uncapped);
         let t0 = Instant::now();
         let sol = p
             .solve(
