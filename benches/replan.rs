@@ -77,6 +77,7 @@ fn live(images: &[RgbImage], t: f64) -> Vec<LiveFrame<'_>> {
         .map(|i| LiveFrame {
             image: Some(i),
             stamp: t,
+            joints: None,
         })
         .collect()
 }

@@ -62,6 +62,7 @@ fn a_frame_set_the_checker_refuses_stops_the_robot() {
             .map(|img| LiveFrame {
                 image: Some(img),
                 stamp: t,
+                joints: None,
             })
             .collect()
     };

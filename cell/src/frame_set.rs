@@ -127,14 +127,42 @@ impl<'a> FrameSet<'a> {
         self.frames
             .iter()
             .map(|f| match f {
-                Some((stamp, image)) => LiveFrame {
-                    image: Some(*image),
-                    stamp: *stamp,
-                },
-                None => LiveFrame {
-                    image: None,
-                    stamp: self.t,
-                },
+                Some((stamp, image)) => LiveFrame::new(image, *stamp),
+                None => LiveFrame::missing(self.t),
+            })
+            .collect()
+    }
+
+    /// Per camera, the robot's joint state at its frame's capture from `history` (`None`
+    /// without a frame), or why there is none (the camera then vouches for nothing).
+    pub fn joints_at(
+        &self,
+        history: &crate::JointHistory,
+    ) -> Vec<Option<Result<Vec<f64>, crate::JointHistoryError>>> {
+        self.frames
+            .iter()
+            .map(|f| f.as_ref().map(|(stamp, _)| history.at(*stamp)))
+            .collect()
+    }
+
+    /// [`live_frames`](Self::live_frames) with each frame's joint state at its capture from
+    /// [`joints_at`](Self::joints_at): a frame whose joint state is unknown is left out (the
+    /// camera then has no frame in the set, so it vouches for nothing).
+    pub fn live_frames_at<'b>(
+        &self,
+        joints: &'b [Option<Result<Vec<f64>, crate::JointHistoryError>>],
+    ) -> Vec<LiveFrame<'b>>
+    where
+        'a: 'b,
+    {
+        self.frames
+            .iter()
+            .zip(joints)
+            .map(|(f, q)| match (f, q) {
+                (Some((stamp, image)), Some(Ok(q))) => {
+                    LiveFrame::new(*image, *stamp).with_joints(q)
+                }
+                _ => LiveFrame::missing(self.t),
             })
             .collect()
     }
@@ -203,5 +231,30 @@ mod tests {
         );
         // A camera that never sent a frame has none in the set.
         assert!(c.frame_set().unwrap().frames[1].is_none());
+    }
+
+    #[test]
+    fn each_frame_carries_the_joint_state_at_its_capture_or_is_left_out() {
+        let mut c = FrameCollector::new(3, 0.1).unwrap();
+        c.offer(0, 10.00, frame(1)).unwrap();
+        c.offer(1, 10.05, frame(2)).unwrap();
+        c.offer(2, 10.08, frame(3)).unwrap();
+        let mut h = crate::JointHistory::new(1, 0.05, 1.0).unwrap();
+        h.push(9.99, &[0.0]).unwrap();
+        h.push(10.03, &[0.4]).unwrap();
+        h.push(10.06, &[1.0]).unwrap();
+        let set = c.frame_set().unwrap();
+        let joints = set.joints_at(&h);
+        let live = set.live_frames_at(&joints);
+        // Interpolated at each camera's own stamp.
+        assert!((live[0].joints.unwrap()[0] - 0.1).abs() < 1e-12);
+        assert!((live[1].joints.unwrap()[0] - 0.8).abs() < 1e-12);
+        assert_eq!(live[1].stamp, 10.05);
+        // Camera 2 captured after the newest joint sample: never extrapolated, left out.
+        assert!(matches!(
+            joints[2],
+            Some(Err(crate::JointHistoryError::After { .. }))
+        ));
+        assert!(live[2].image.is_none() && live[2].joints.is_none() && live[2].stamp == 10.08);
     }
 }

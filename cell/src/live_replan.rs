@@ -184,6 +184,26 @@ impl ImageReplanner {
         &self.core
     }
 
+    /// Commands a safe stop from `t` plus the latency (see [`Replanner::stop`]).
+    pub fn stop(&mut self, t: f64) {
+        self.core.stop(t);
+    }
+
+    /// The robot executes `motion` instead of the commanded one (see [`Replanner::command`]).
+    pub fn command(&mut self, motion: argus_planner::replan::TimedMotion) {
+        self.core.command(motion);
+    }
+
+    /// Replaces the commanded motion by standing still at `q` from `t` (see
+    /// [`Replanner::reanchor`]).
+    ///
+    /// # Errors
+    ///
+    /// `q` outside the joint limits, `t` not finite or before the latest frame time.
+    pub fn reanchor(&mut self, q: &[f64], t: f64) -> Result<()> {
+        Ok(self.core.reanchor(q, t)?)
+    }
+
     /// The validity of the last frame set, if any.
     pub fn last_validity(&self) -> Option<&FrameValidity> {
         self.last.as_ref()
@@ -275,7 +295,10 @@ impl ImageReplanner {
             frames,
             t,
             &q_capture,
-            reach_m,
+            argus_checker::PeopleMotion {
+                reach: reach_m,
+                speed: self.safety.v_max,
+            },
             &self.safety.health,
             &mut self.monitor,
         )?;

@@ -268,6 +268,17 @@ pub enum CheckerError {
         /// The camera it was given for.
         camera: String,
     },
+    /// Under the paper's predicate, a healthy camera of a live frame set captured at another
+    /// instant than the frame-set time (its reconstruction combines cameras at one instant).
+    #[error(
+        "camera '{camera}' captured {offset_s} s from the frame-set time; the paper's predicate needs every camera at one instant (use method = \"hull\")"
+    )]
+    CaptureOffset {
+        /// The camera.
+        camera: String,
+        /// Frame-set time minus capture time, seconds.
+        offset_s: f64,
+    },
     /// A camera has no reference frame yet.
     #[error("camera '{camera}' has no reference frame")]
     MissingReference {

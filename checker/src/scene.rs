@@ -63,17 +63,20 @@ pub struct Scene {
     current: Vec<f64>,
     hull: Option<std::sync::Arc<crate::hull::ThetaHull>>,
     reach: f64,
+    lags: Vec<f64>,
 }
 
 impl Scene {
     /// A scene of `cameras` (in camera order) taken at joint state `current`, without a hull
     /// (the paper's method; under the θ-hull, [`crate::Checker::rebuild_hull`] adds it).
     pub fn new(cameras: Vec<SceneCamera>, current: Vec<f64>) -> Scene {
+        let lags = vec![0.0; cameras.len()];
         Scene {
             cameras,
             current,
             hull: None,
             reach: 0.0,
+            lags,
         }
     }
 
@@ -107,6 +110,34 @@ impl Scene {
     /// The 3-D dilation the hull is (or is to be) built with, metres (0 outside live scenes).
     pub fn reach(&self) -> f64 {
         self.reach
+    }
+
+    /// Per camera, how far (metres) an obstacle may have moved between that camera's capture
+    /// and the scene's instant (0 when it captured then): the hull grows the camera's
+    /// footprints by that distance's image motion.
+    pub fn lags(&self) -> &[f64] {
+        &self.lags
+    }
+
+    /// Sets the per-camera lags (see [`Scene::lags`]) and drops the hull built without them.
+    pub(crate) fn set_lags(&mut self, lags: Vec<f64>) -> crate::Result<()> {
+        if lags.len() != self.cameras.len() {
+            return Err(crate::CheckerError::CameraCountMismatch {
+                what: "capture lags".into(),
+                given: lags.len(),
+                cameras: self.cameras.len(),
+            });
+        }
+        if let Some(bad) = lags.iter().find(|l| !(l.is_finite() && **l >= 0.0)) {
+            return Err(crate::CheckerError::InvalidParameter {
+                what: "capture lag".into(),
+                value: format!("{bad:?}"),
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+        self.hull = None;
+        self.lags = lags;
+        Ok(())
     }
 
     /// Installs the hull built from these images with dilation `reach`.

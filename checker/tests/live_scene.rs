@@ -6,6 +6,7 @@ mod common;
 use argus_checker::mask::Mask;
 use argus_checker::{
     CameraHealth, Case, Checker, CheckerConfig, HealthConfig, HealthMonitor, LiveFrame, LiveScene,
+    PeopleMotion,
 };
 use common::*;
 use image::{Rgb, RgbImage};
@@ -68,7 +69,14 @@ fn at_rest(
     monitor: &mut HealthMonitor,
 ) -> LiveScene {
     checker
-        .live_scene(frames, 1.0, current, 0.0, &HealthConfig::default(), monitor)
+        .live_scene(
+            frames,
+            1.0,
+            current,
+            PeopleMotion::reach(0.0),
+            &HealthConfig::default(),
+            monitor,
+        )
         .unwrap()
 }
 
@@ -78,6 +86,7 @@ fn live<'a>(images: &'a [RgbImage], stamp: f64) -> Vec<LiveFrame<'a>> {
         .map(|image| LiveFrame {
             image: Some(image),
             stamp,
+            joints: None,
         })
         .collect()
 }
@@ -111,7 +120,7 @@ fn a_failed_camera_vouches_for_nothing() {
             &live(&next, 1.033),
             1.033,
             &current,
-            0.0,
+            PeopleMotion::reach(0.0),
             &cfg,
             &mut monitor,
         )
@@ -158,9 +167,20 @@ fn a_failed_camera_vouches_for_nothing() {
     for (cam, img, stamp, want) in cases {
         let mut monitor = HealthMonitor::new(3);
         let mut set = live(&next, 2.0);
-        set[cam] = LiveFrame { image: img, stamp };
+        set[cam] = LiveFrame {
+            image: img,
+            stamp,
+            joints: None,
+        };
         let got = checker
-            .live_scene(&set, 2.0, &current, 0.0, &cfg, &mut monitor)
+            .live_scene(
+                &set,
+                2.0,
+                &current,
+                PeopleMotion::reach(0.0),
+                &cfg,
+                &mut monitor,
+            )
             .unwrap();
         assert_eq!(got.health[cam].as_str(), want, "{:?}", got.health);
         assert_eq!(got.untrusted().collect::<Vec<_>>(), vec![cam]);
@@ -197,6 +217,7 @@ fn an_untrusted_camera_counts_as_seeing_hidden_objects() {
     set[1] = LiveFrame {
         image: None,
         stamp: 1.0,
+        joints: None,
     };
     let got = at_rest(&checker, &set, &current, &mut monitor);
     let mut lost = plain.cameras()[0].pseudo().clone();
@@ -285,7 +306,14 @@ fn grown_obstacles_stop_configurations_a_person_could_reach() {
     assert!(checker.is_free(&still.scene, &beside, &mut s).unwrap());
     let mut monitor = HealthMonitor::new(3);
     let moving = checker
-        .live_scene(&live(&images, 1.0), 1.0, &current, 0.3, &cfg, &mut monitor)
+        .live_scene(
+            &live(&images, 1.0),
+            1.0,
+            &current,
+            PeopleMotion::reach(0.3),
+            &cfg,
+            &mut monitor,
+        )
         .unwrap();
     assert!(moving.growth_px.iter().all(|g| g.is_some_and(|g| g > 0)));
     assert!(!checker.is_free(&moving.scene, &beside, &mut s).unwrap());

@@ -219,7 +219,7 @@ fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
 
 #[test]
 fn a_live_scene_carries_the_hull_dilated_by_the_reach() {
-    use argus_checker::{HealthConfig, HealthMonitor, LiveFrame};
+    use argus_checker::{HealthConfig, HealthMonitor, LiveFrame, PeopleMotion};
     let (sc, still) = hull_scene(5600);
     // Frames as images whose difference images give the same foreground.
     let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
@@ -246,6 +246,7 @@ fn a_live_scene_carries_the_hull_dilated_by_the_reach() {
         .map(|f| LiveFrame {
             image: Some(f),
             stamp: 0.0,
+            joints: None,
         })
         .collect();
     let health = HealthConfig {
@@ -256,7 +257,14 @@ fn a_live_scene_carries_the_hull_dilated_by_the_reach() {
     let mut monitor = HealthMonitor::new(frames.len());
     let reach = 0.25;
     let live = ch
-        .live_scene(&live_frames, 0.0, &sc.current, reach, &health, &mut monitor)
+        .live_scene(
+            &live_frames,
+            0.0,
+            &sc.current,
+            PeopleMotion::reach(reach),
+            &health,
+            &mut monitor,
+        )
         .unwrap();
     let grown = live.scene.hull().unwrap();
     let hull = still.hull().unwrap();

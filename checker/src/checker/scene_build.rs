@@ -29,28 +29,30 @@ impl Checker {
             .collect::<Result<Vec<_>>>()?
             .into_iter()
             .unzip();
-        let mut scene = self.scene_from_parts(fg, Some(removed), current, &[])?;
+        let mut scene = self.scene_from_parts(fg, Some(removed), current, &[], &[])?;
         self.rebuild_hull(&mut scene)?;
         Ok(scene)
     }
 
     /// Builds the scene images from foreground masks (one per camera) at joint state `current`.
     pub fn scene_from_foreground(&self, foreground: Vec<Mask>, current: &[f64]) -> Result<Scene> {
-        let mut scene = self.scene_from_parts(foreground, None, current, &[])?;
+        let mut scene = self.scene_from_parts(foreground, None, current, &[], &[])?;
         self.rebuild_hull(&mut scene)?;
         Ok(scene)
     }
 
     /// The scene from foreground masks and, optionally, the pixels noise suppression removed,
     /// without its θ-hull (callers edit the images, then [`Checker::rebuild_hull`]).
-    /// Cameras flagged in `untrusted` (missing entries: trusted) vouch for nothing: their
-    /// objects count as everywhere in the reconstruction and every pixel as obstacle and
-    /// pseudo-obstacle in the scene.
+    /// Camera `k`'s robot image is drawn at `joints[k]` (its capture's joint state; missing
+    /// entries: `current`). Cameras flagged in `untrusted` (missing entries: trusted) vouch for
+    /// nothing: their objects count as everywhere in the reconstruction and every pixel as
+    /// obstacle and pseudo-obstacle in the scene.
     pub(crate) fn scene_from_parts(
         &self,
         foreground: Vec<Mask>,
         removed: Option<Vec<Mask>>,
         current: &[f64],
+        joints: &[&[f64]],
         untrusted: &[bool],
     ) -> Result<Scene> {
         let untrusted_at = |k: usize| untrusted.get(k).copied().unwrap_or(false);
@@ -65,9 +67,13 @@ impl Checker {
             c.check_size("foreground mask", (f.width(), f.height()))?;
         }
         self.robot.validate_config(current)?;
+        let at = |k: usize| joints.get(k).copied().unwrap_or(current);
+        for k in 0..self.cameras().len() {
+            self.robot.validate_config(at(k))?;
+        }
         let robot: Vec<Mask> = (0..self.cameras().len())
             .into_par_iter()
-            .map(|k| self.robot_image_unchecked(k, current))
+            .map(|k| self.robot_image_unchecked(k, at(k)))
             .collect();
         // The θ-hull needs no reconstruction: every robot pixel counts as possibly hiding an
         // obstacle (the trivially conservative pseudo-obstacle set, which is also what growth

@@ -39,6 +39,8 @@ pub(crate) struct CameraSets {
     everywhere: bool,
     /// Static occlusion bound, if static geometry can hide points from this camera.
     hidden: Option<Arc<HiddenDepth>>,
+    /// How far what the camera saw may be from where it is at the scene's instant.
+    lag: Lag,
     /// Optical-from-world rotation and translation.
     rot: Matrix3<f64>,
     trans: Vector3<f64>,
@@ -46,6 +48,16 @@ pub(crate) struct CameraSets {
     k: [f64; 4],
     /// Image size.
     size: (f64, f64),
+}
+
+/// How far a point may have moved between a camera's capture and the scene's instant: `m`
+/// metres in 3-D, at most `px` pixels in the camera's image. Footprints grow by `px` and the
+/// static-occlusion test reaches `m` farther, so a node containing a point's position at the
+/// scene's instant touches whatever its position at the capture touched.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Lag {
+    pub(crate) px: f64,
+    pub(crate) m: f64,
 }
 
 impl PartialEq for CameraSets {
@@ -59,6 +71,7 @@ impl PartialEq for CameraSets {
             && self.obstacle == o.obstacle
             && self.masked == o.masked
             && self.everywhere == o.everywhere
+            && self.lag == o.lag
             && self.rot == o.rot
             && self.trans == o.trans
             && self.k == o.k
@@ -73,6 +86,7 @@ impl CameraSets {
         masked: AreaTable,
         everywhere: bool,
         hidden: Option<Arc<HiddenDepth>>,
+        lag: Lag,
     ) -> Self {
         let iso = camera.optical_from_world();
         let i = camera.intrinsics();
@@ -81,6 +95,7 @@ impl CameraSets {
             masked,
             everywhere,
             hidden,
+            lag,
             rot: *iso.rotation.to_rotation_matrix().matrix(),
             trans: iso.translation.vector,
             k: [i.fx, i.fy, i.cx, i.cy],
@@ -209,6 +224,7 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
         };
     }
     let (w, hgt) = cam.size;
+    let tol = tol + cam.lag.px;
     let (x0, x1) = pixels(u0 - tol, u1 + tol);
     let (y0, y1) = pixels(v0 - tol, v1 + tol);
     let outside = x0 < 0.0 || y0 < 0.0 || x1 > w - 1.0 || y1 > hgt - 1.0;
@@ -230,7 +246,7 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
     let mut masked = outside || n_a > 0;
     if let Some(hidden) = cam.hidden.as_deref().filter(|_| !masked) {
         // Points static geometry may hide count as unseen.
-        let far = far2.sqrt();
+        let far = far2.sqrt() + cam.lag.m;
         masked = f64::from(hidden.min_in_rect(u0 - tol, v0 - tol, u1 + tol, v1 + tol)) <= far;
     }
     Touch {

@@ -45,18 +45,19 @@ impl Checker {
     /// [`PixelSet::Free`]. `None` from `footprint` (not in front, say) is unseen.
     fn sets_by_priority<F, T, U>(&self, scene: &Scene, mut footprint: F) -> Vec<PixelSet>
     where
-        F: FnMut(&Camera) -> Option<(T, U)>,
+        F: FnMut(usize, &Camera) -> Option<(T, U)>,
         T: Fn(&Mask) -> bool,
         U: FnOnce() -> bool,
     {
         self.cameras()
             .iter()
             .zip(scene.cameras())
-            .map(|(cam, sc)| {
+            .enumerate()
+            .map(|(k, (cam, sc))| {
                 if everywhere(sc) {
                     return PixelSet::Obstacle;
                 }
-                let Some((touches, unseen)) = footprint(cam) else {
+                let Some((touches, unseen)) = footprint(k, cam) else {
                     return PixelSet::Unseen;
                 };
                 if touches(sc.obstacle()) {
@@ -79,7 +80,7 @@ impl Checker {
     /// no obstacle can be there (scenarios refuse obstacles reaching into static objects), and
     /// the static-occlusion bound is proven only for points outside them.
     pub fn pixel_sets(&self, scene: &Scene, x: &Point3<f64>) -> Vec<PixelSet> {
-        self.sets_by_priority(scene, |cam| {
+        self.sets_by_priority(scene, |_, cam| {
             let p = cam.project(x)?;
             let (u, v) = ((p.x + 0.5).floor(), (p.y + 0.5).floor());
             let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
@@ -160,9 +161,11 @@ fn pixel_rect(cam: &Camera, lo: &Point3<f64>, hi: &Point3<f64>, grow: f64) -> Op
 
 impl Checker {
     /// Per camera, what the footprint of the box `[lo, hi]` (its corners' image rectangle grown
-    /// by the hull tolerance) touches, by priority: an obstacle pixel, a robot pixel, a pixel
-    /// or point the camera cannot vouch for, or nothing. For a hull voxel this says why it is
-    /// kept: every camera touches one of the first three, at least C − θ an obstacle pixel.
+    /// by the hull tolerance and by the camera's lag, [`Scene::lags`]) touches, by priority:
+    /// an obstacle pixel, a robot pixel, a pixel or point the camera cannot vouch for, or
+    /// nothing; an obstacle for a camera whose lag has no finite image bound. For a hull voxel
+    /// this says why it is kept: every camera touches one of the first three, at least C − θ
+    /// an obstacle pixel.
     pub fn footprint_sets(
         &self,
         scene: &Scene,
@@ -170,7 +173,11 @@ impl Checker {
         hi: &Point3<f64>,
     ) -> Vec<PixelSet> {
         let tol = self.config.hull_tolerance() + 1e-6;
-        self.sets_by_priority(scene, |cam| {
+        let lag_px: Vec<Option<f64>> = (0..self.cameras().len())
+            .map(|k| self.lag_px(k, scene.lags()[k], scene.reach()))
+            .collect();
+        let mut sets = self.sets_by_priority(scene, |k, cam| {
+            let tol = tol + lag_px[k]?;
             let [x0, y0, x1, y1] = pixel_rect(cam, lo, hi, tol)?;
             let (w, h) = (f64::from(cam.width()), f64::from(cam.height()));
             let outside = !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w - 1.0 && y1 <= h - 1.0);
@@ -178,7 +185,13 @@ impl Checker {
             let (y0, y1) = (y0.max(0.0) as u32, y1.min(h - 1.0).max(0.0) as u32);
             let any = move |m: &Mask| (y0..=y1).any(|y| m.any_in_span(y, x0, x1));
             Some((any, move || outside))
-        })
+        });
+        for (s, l) in sets.iter_mut().zip(&lag_px) {
+            if l.is_none() {
+                *s = PixelSet::Obstacle;
+            }
+        }
+        sets
     }
 }
 

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::ThetaHull;
 use super::area::AreaTable;
-use super::build::{CameraSets, build};
+use super::build::{CameraSets, Lag, build};
 use super::grid::VoxelGrid;
 use super::point::everywhere;
 use super::refine::Refiner;
@@ -59,12 +59,19 @@ impl Checker {
             .into_iter()
             .enumerate()
             .map(|(k, (obstacle, masked, everywhere))| {
+                let lag = scene.lags()[k];
+                let lag_px = self.lag_px(k, lag, reach);
                 CameraSets::new(
                     &self.cameras()[k],
                     obstacle,
                     masked,
-                    everywhere,
+                    // A lag without a finite image bound: the camera vouches for nothing.
+                    everywhere || lag_px.is_none(),
                     self.hidden[k].clone(),
+                    Lag {
+                        px: lag_px.unwrap_or(0.0),
+                        m: lag,
+                    },
                 )
             })
             .collect();
@@ -79,6 +86,44 @@ impl Checker {
             reach,
             refiner: Some(Refiner::new(cams, needed, tolerance_px, partial)),
         })
+    }
+
+    /// How far (pixels) camera `k`'s image of a point can move while the point moves `lag`
+    /// metres anywhere within the hull's box (reach `reach`) grown by `lag`:
+    /// `lag · image_speed / z_min` (docs/motion-bounds.md), with `z_min` the nearest depth of
+    /// that box (depth is affine, so a corner's) and the image speed bounded over the image
+    /// (a point that leaves the image on the way makes the footprint leave it too). `Some(0)`
+    /// for no lag; `None` when that box reaches the camera's near plane, the bound is not
+    /// finite, or it exceeds the image diagonal.
+    pub(crate) fn lag_px(&self, k: usize, lag: f64, reach: f64) -> Option<f64> {
+        if lag == 0.0 {
+            return Some(0.0);
+        }
+        let cam = &self.cameras()[k];
+        let (lo, hi) = self.hull_grid_box(reach).ok()?;
+        let g = nalgebra::Vector3::repeat(lag);
+        let (lo, hi) = (lo - g, hi + g);
+        let iso = cam.optical_from_world();
+        let z_min = (0..8u32)
+            .map(|s| {
+                let c = nalgebra::Point3::new(
+                    if s & 1 == 1 { hi.x } else { lo.x },
+                    if s & 2 == 2 { hi.y } else { lo.y },
+                    if s & 4 == 4 { hi.z } else { lo.z },
+                );
+                (iso * c).z
+            })
+            .fold(
+                f64::INFINITY,
+                |a, z| if z.is_nan() || z < a { z } else { a },
+            );
+        if z_min.is_nan() || z_min < crate::camera::NEAR_PLANE {
+            return None;
+        }
+        let (x_bar, y_bar) = cam.image_corner_extent();
+        let px = lag * cam.image_speed(x_bar, y_bar) / z_min;
+        let diagonal = f64::from(cam.width()).hypot(f64::from(cam.height()));
+        (px.is_finite() && px <= diagonal).then_some(px)
     }
 
     /// An empty voxel grid over the grown workspace box, grown by `reach` more, at the

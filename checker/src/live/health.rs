@@ -132,6 +132,38 @@ pub struct LiveFrame<'a> {
     pub image: Option<&'a RgbImage>,
     /// Capture time, seconds, on the clock of the frame-set time.
     pub stamp: f64,
+    /// The robot's joint state at `stamp`, when the camera captured at another instant than
+    /// the frame set's joint state was taken (streams that are not synchronised); `None`: the
+    /// frame set's joint state.
+    pub joints: Option<&'a [f64]>,
+}
+
+impl<'a> LiveFrame<'a> {
+    /// A frame captured at `stamp`, with the robot at the frame set's joint state.
+    pub fn new(image: &'a RgbImage, stamp: f64) -> Self {
+        LiveFrame {
+            image: Some(image),
+            stamp,
+            joints: None,
+        }
+    }
+
+    /// No frame arrived for this camera (`stamp`: the frame-set time).
+    pub fn missing(stamp: f64) -> Self {
+        LiveFrame {
+            image: None,
+            stamp,
+            joints: None,
+        }
+    }
+
+    /// The same frame with the robot's joint state at its capture.
+    pub fn with_joints(self, joints: &'a [f64]) -> Self {
+        LiveFrame {
+            joints: Some(joints),
+            ..self
+        }
+    }
 }
 
 /// Remembers each camera's previous frame for the frozen check.
@@ -241,7 +273,11 @@ mod tests {
         let cfg = HealthConfig::default();
         let mut m = HealthMonitor::new(1);
         let img = textured(40, 30);
-        let frame = |image, stamp| LiveFrame { image, stamp };
+        let frame = |image, stamp| LiveFrame {
+            image,
+            stamp,
+            joints: None,
+        };
         assert_eq!(
             m.check_raw(0, &frame(None, 1.0), 1.0, &cfg),
             CameraHealth::Missing
@@ -304,6 +340,7 @@ mod tests {
         let f = LiveFrame {
             image: Some(&img),
             stamp: 2.0,
+            joints: None,
         };
         assert!(
             matches!(m.check_raw(0, &f, 1.0, &cfg), CameraHealth::Stale { age_s } if age_s < 0.0)
@@ -311,6 +348,7 @@ mod tests {
         let nan = LiveFrame {
             image: Some(&img),
             stamp: f64::NAN,
+            joints: None,
         };
         assert!(matches!(
             m.check_raw(0, &nan, 1.0, &cfg),

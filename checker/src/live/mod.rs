@@ -28,6 +28,25 @@ use crate::scene::Scene;
 use crate::{Checker, CheckerError, Result};
 use health::{CameraHealth, HealthConfig, HealthMonitor, LiveFrame};
 
+/// How far people may move, for a live scene: the frames show them at their cameras' capture
+/// instants, the robot must avoid where they may be until it can have stopped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeopleMotion {
+    /// Distance a person may cover from the frame-set time until the robot has reacted and
+    /// stopped, metres (the dilation of the scene).
+    pub reach: f64,
+    /// Fastest speed of a person, m/s: a camera that captured `Δt` away from the frame-set
+    /// time saw a person up to `speed · |Δt|` from where they are at that time.
+    pub speed: f64,
+}
+
+impl PeopleMotion {
+    /// `reach` metres, every camera captured at the frame-set time (no speed needed).
+    pub fn reach(reach: f64) -> Self {
+        PeopleMotion { reach, speed: 0.0 }
+    }
+}
+
 /// A scene built from live frames, with what was found on the way.
 #[derive(Clone, Debug)]
 pub struct LiveScene {
@@ -87,25 +106,40 @@ impl Checker {
     }
 
     /// Builds the scene from one live frame set: `frames` (one per camera, camera order)
-    /// captured around time `now`, the robot at joint state `current`; frames are health-checked
-    /// against `monitor` (which remembers them for the frozen check). Under the paper's
-    /// predicate obstacle and pseudo-obstacle pixels are grown by
-    /// [`growth_px`](Self::growth_px)`(reach)`; under the θ-hull the hull is dilated by
-    /// `reach` in 3-D instead (a `reach` that is negative or not finite is then an error).
+    /// captured around the frame-set time `now`, the robot at joint state `current` (or at
+    /// the frame's own [`LiveFrame::joints`], at its capture); frames are health-checked
+    /// against `monitor` (which remembers them for the frozen check).
+    ///
+    /// Under the θ-hull the hull describes obstacles at `now`, dilated by `people.reach` in
+    /// 3-D (a reach that is negative or not finite is an error): a camera that captured at
+    /// `stamp ≠ now` saw a person up to `people.speed · |now − stamp|` away, and its footprints
+    /// grow by that distance's image motion ([`Scene::lags`]; a camera for which it has no
+    /// finite bound vouches for nothing). Under the paper's predicate obstacle and
+    /// pseudo-obstacle pixels are grown by [`growth_px`](Self::growth_px)`(reach)`, and
+    /// healthy cameras must all have captured at `now`.
     ///
     /// # Errors
     ///
-    /// Wrong number of frames, a frame of the wrong size, a camera without reference, or an
-    /// invalid joint state.
+    /// Wrong number of frames, a frame of the wrong size, a camera without reference, an
+    /// invalid joint state, a speed that is negative or not finite, or (paper's predicate) a
+    /// healthy camera captured at another instant ([`CheckerError::CaptureOffset`]).
     pub fn live_scene(
         &self,
         frames: &[LiveFrame<'_>],
         now: f64,
         current: &[f64],
-        reach: f64,
+        people: PeopleMotion,
         health: &HealthConfig,
         monitor: &mut HealthMonitor,
     ) -> Result<LiveScene> {
+        let reach = people.reach;
+        if !(people.speed.is_finite() && people.speed >= 0.0) {
+            return Err(CheckerError::InvalidParameter {
+                what: "person speed".into(),
+                value: format!("{:?}", people.speed),
+                reason: "must be finite and >= 0".into(),
+            });
+        }
         if frames.len() != self.cameras().len() {
             return Err(CheckerError::CameraCountMismatch {
                 what: "live frames".into(),
@@ -154,8 +188,34 @@ impl Checker {
             }
         }
         let untrusted: Vec<bool> = status.iter().map(|h| !h.is_ok()).collect();
-        let mut scene = self.scene_from_parts(foreground, Some(removed), current, &untrusted)?;
+        let joints: Vec<&[f64]> = frames.iter().map(|f| f.joints.unwrap_or(current)).collect();
+        // How far a person may be from what each healthy camera saw (0 for the others: they
+        // vouch for nothing anyway).
+        let lags: Vec<f64> = frames
+            .iter()
+            .zip(&untrusted)
+            .map(|(f, &u)| {
+                if u {
+                    0.0
+                } else {
+                    people.speed * (now - f.stamp).abs()
+                }
+            })
+            .collect();
+        let mut scene =
+            self.scene_from_parts(foreground, Some(removed), current, &joints, &untrusted)?;
         let mut growth = vec![Some(0); scene.cameras().len()];
+        if self.config.method == crate::Method::Paper
+            && let Some(k) = lags.iter().position(|&l| l > 0.0)
+        {
+            // The pseudo-obstacles combine cameras at one instant; a person seen at different
+            // places by different cameras has no sound reconstruction there.
+            return Err(CheckerError::CaptureOffset {
+                camera: self.cameras()[k].name().to_string(),
+                offset_s: now - frames[k].stamp,
+            });
+        }
+        scene.set_lags(lags)?;
         if self.config.method == crate::Method::Hull {
             // The θ-hull moves in 3-D: the hull of the frames themselves, dilated by the reach
             // (built over the box grown by it), instead of grown pixels.

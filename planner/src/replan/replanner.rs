@@ -313,6 +313,15 @@ impl<V: Validity + Sync> Replanner<V> {
         Ok(())
     }
 
+    /// Replaces the commanded motion by `motion`, what the robot is known to execute instead
+    /// (a controller still running an earlier command, say). It is not checked here: the next
+    /// [`step`](Self::step) checks what is left of it like any kept motion. The robot counts as
+    /// moving only if the motion takes it to the goal.
+    pub fn command(&mut self, motion: TimedMotion) {
+        self.motion = motion;
+        self.moving = self.heads_for_goal();
+    }
+
     /// Commands a safe stop: the robot follows the commanded motion until the reaction latency
     /// after `t` has passed, then brakes along its path and stays at rest. A `t` that is not
     /// finite or lies before the latest frame time stops from that time instead (a stop is

@@ -288,10 +288,12 @@ pub(super) fn play(
                 Some((stamp, img)) => LiveFrame {
                     image: Some(img),
                     stamp: *stamp,
+                    joints: None,
                 },
                 None => LiveFrame {
                     image: None,
                     stamp: set.t,
+                    joints: None,
                 },
             })
             .collect();

@@ -332,6 +332,7 @@ pub(super) fn simulate(
                 .map(|(image, &stamp)| LiveFrame {
                     image: image.as_ref(),
                     stamp,
+                    joints: None,
                 })
                 .collect();
             let report = rp
