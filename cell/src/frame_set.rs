@@ -159,9 +159,7 @@ impl<'a> FrameSet<'a> {
             .iter()
             .zip(joints)
             .map(|(f, q)| match (f, q) {
-                (Some((stamp, image)), Some(Ok(q))) => {
-                    LiveFrame::new(*image, *stamp).with_joints(q)
-                }
+                (Some((stamp, image)), Some(Ok(q))) => LiveFrame::new(image, *stamp).with_joints(q),
                 _ => LiveFrame::missing(self.t),
             })
             .collect()

@@ -14,6 +14,7 @@ pub mod error;
 pub mod image_msg;
 pub mod joint_state;
 pub mod msgs;
+pub mod node;
 pub mod trajectory;
 
 pub use error::MessageError;

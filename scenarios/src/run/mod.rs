@@ -23,7 +23,7 @@ use crate::schema::RunSection;
 pub use baseline::Baseline;
 pub use keep::{KeepFrames, KeptFrame};
 pub use recorded::{RecordedFrameSet, Recording, read_recording};
-pub use synthetic::obstacles_at;
+pub use synthetic::{FrameRenderer, clearance_at, obstacles_at};
 
 /// One frame set of a run, as logged.
 #[derive(Debug, Clone)]
@@ -162,19 +162,40 @@ fn replan_setup(
             field: "plan".into(),
             reason: "argus run needs a [plan] section with start = [..] and goal = [..]".into(),
         })?;
+    let (config, safety) = replan_parameters(loaded, opts)?;
+    let task = ReplanTask {
+        limits: joint_limits(loaded)?,
+        start: plan.start.to_vec(),
+        goal: plan.goal.to_vec(),
+        t0: 0.0,
+    };
+    Ok((task, config, safety))
+}
+
+/// The re-planning and safety parameters of a cell (`[run]`, `[safety]`, `[plan]`'s planner
+/// and seed when there is one, the options): what a run and the ROS 2 node share.
+///
+/// # Errors
+///
+/// None today beyond what loading checked; kept fallible for the parameters to come.
+pub fn replan_parameters(
+    loaded: &LoadedScenario,
+    opts: &RunOptions,
+) -> Result<(ReplanConfig, SafetyConfig)> {
+    let plan = loaded.scenario.plan.as_ref();
     let run = run_section(loaded);
     let safety = loaded.scenario.safety.unwrap_or_default();
     // Runs re-plan with Lazy PRM unless told otherwise: its roadmap is kept between frame
     // sets.
     let planner = opts.planner.unwrap_or_else(|| {
         run.planner
-            .or(plan.planner)
+            .or(plan.and_then(|p| p.planner))
             .map_or(PlannerKind::LazyPrm, Into::into)
     });
     let config = ReplanConfig {
         latency: safety.latency,
         planner,
-        seed: opts.seed.or(plan.seed).unwrap_or(1),
+        seed: opts.seed.or(plan.and_then(|p| p.seed)).unwrap_or(1),
         iterations: run.iterations,
         // A finite limit too large for a Duration is as good as none.
         time_limit: run
@@ -199,13 +220,7 @@ fn replan_setup(
         health,
         ..SafetyConfig::default()
     };
-    let task = ReplanTask {
-        limits: joint_limits(loaded)?,
-        start: plan.start.to_vec(),
-        goal: plan.goal.to_vec(),
-        t0: 0.0,
-    };
-    Ok((task, config, safety))
+    Ok((config, safety))
 }
 
 /// The replanner for a loaded scenario: start and goal from `[plan]`, parameters from `[run]`

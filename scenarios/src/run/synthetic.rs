@@ -115,8 +115,13 @@ fn keyframe_speed(loaded: &LoadedScenario) -> f64 {
 
 /// Robot–obstacle clearance at time `tau` (0 when touching; infinite without obstacles).
 fn clearance(loaded: &LoadedScenario, motion: &TimedMotion, tau: f64) -> f64 {
-    let q = motion.state(tau).0;
-    let robot_now = loaded.world_solids(&q);
+    clearance_at(loaded, &motion.state(tau).0, tau)
+}
+
+/// The ground-truth distance between the robot at `q` and the scenario's obstacles where they
+/// are at `t`, metres (0: in contact; infinite without obstacles).
+pub fn clearance_at(loaded: &LoadedScenario, q: &[f64], tau: f64) -> f64 {
+    let robot_now = loaded.world_solids(q);
     let obstacles = obstacle_solids(&obstacles_at(loaded, tau));
     if obstacles.is_empty() {
         return f64::INFINITY;
@@ -190,7 +195,7 @@ pub(super) fn truth_between(
 
 /// Renders a run's frame sets: the scene with the robot where it is commanded to be, camera
 /// faults applied, sensor noise added; remembers each camera's last frame for `freeze`.
-struct FrameRenderer<'a> {
+pub struct FrameRenderer<'a> {
     names: Vec<&'a str>,
     statics: Vec<crate::render::RenderObject>,
     render: crate::schema::RenderSection,
@@ -198,7 +203,8 @@ struct FrameRenderer<'a> {
 }
 
 impl<'a> FrameRenderer<'a> {
-    fn new(loaded: &'a LoadedScenario) -> Self {
+    /// A renderer for `loaded`'s run that has drawn nothing yet.
+    pub fn new(loaded: &'a LoadedScenario) -> Self {
         let names = loaded.scenario.camera_names();
         FrameRenderer {
             previous: vec![None; names.len()],
@@ -210,7 +216,7 @@ impl<'a> FrameRenderer<'a> {
 
     /// Frame set number `frame`, captured at `t` with the robot at `q`: one image per camera
     /// (`None`: dropped) and its capture time.
-    fn frame_set(
+    pub fn frame_set(
         &mut self,
         loaded: &LoadedScenario,
         frame: usize,

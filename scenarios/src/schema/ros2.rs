@@ -31,6 +31,10 @@ pub struct Ros2Section {
     /// Largest time between the joint states around a frame's stamp, seconds
     /// (`max_joint_gap`, default 0.02, > 0); a frame with a wider gap is not used.
     pub max_joint_gap: f64,
+    /// How much later than the frame period a frame set may come, seconds (`frame_jitter`,
+    /// default 0.01, >= 0): each trajectory runs to `frame period + frame_jitter + latency`
+    /// after its frame set before it stops, and the reach covers that long.
+    pub frame_jitter: f64,
     /// Largest time between published trajectory points, seconds (`trajectory_period`,
     /// default 0.02, > 0).
     pub trajectory_period: f64,
@@ -53,6 +57,7 @@ impl Default for Ros2Section {
             trajectory: "/joint_trajectory_controller/joint_trajectory".into(),
             window: 0.05,
             max_joint_gap: 0.02,
+            frame_jitter: 0.01,
             trajectory_period: 0.02,
             overlays: false,
             use_sim_time: false,
@@ -125,6 +130,7 @@ impl Ros2Section {
         ros_name(r, "ros2.trajectory", &self.trajectory)?;
         r.positive("ros2.window", self.window)?;
         r.positive("ros2.max_joint_gap", self.max_joint_gap)?;
+        r.non_negative("ros2.frame_jitter", self.frame_jitter)?;
         r.positive("ros2.trajectory_period", self.trajectory_period)?;
         r.unique(
             self.camera.iter().map(|c| c.name.as_str()).enumerate(),

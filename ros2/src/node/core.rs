@@ -1,0 +1,522 @@
+//! [`NodeCore`]: frames, joint states, goals and requests in; trajectories, diagnostics and
+//! log lines out (the rules are in the module docs of [`crate::node`]).
+
+use std::sync::Arc;
+
+use argus_cell::{
+    CellError, FrameCollector, FrameReport, FrameSetError, ImageReplanner, JointHistory,
+    JointHistoryError, KnownGeometry, ReplanTask, SafetyConfig,
+};
+use argus_checker::Checker;
+use argus_planner::replan::{ReplanConfig, TimedMotion};
+use argus_planner::timing::TimingLimits;
+use image::RgbImage;
+use thiserror::Error;
+
+use super::outputs::{Output, diagnostics, hold_trajectory, status};
+use crate::MessageError;
+use crate::joint_state::configuration;
+use crate::msgs::{DiagnosticStatus, JointState};
+use crate::trajectory::{Commanded, joint_trajectory};
+
+/// What the node decides with: the cell's checker and known geometry, the arm's limits and
+/// the re-planning and safety parameters.
+#[derive(Clone)]
+pub struct CellParts {
+    /// The image checker (cameras, references, robot).
+    pub checker: Arc<Checker>,
+    /// Static geometry and self-collision.
+    pub known: Arc<KnownGeometry>,
+    /// Joint velocity and acceleration limits.
+    pub limits: TimingLimits,
+    /// Re-planning parameters (planner, latency, blending).
+    pub config: ReplanConfig,
+    /// Person speed, frame period, frame health, tracking tolerance.
+    pub safety: SafetyConfig,
+}
+
+/// The node's own settings (from the cell file's `[ros2]` table).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeSettings {
+    /// Name in diagnostics.
+    pub name: String,
+    /// Frames captured within this many seconds of a set's newest one belong to it.
+    pub window: f64,
+    /// Largest gap between the joint states a camera's joint state is interpolated between.
+    pub joint_gap: f64,
+    /// How much later than the safety's frame period a frame set may come, seconds: the node
+    /// runs with frame period + jitter as the longest time between sets (the certified
+    /// horizon and the reach both cover it).
+    pub frame_jitter: f64,
+    /// Largest time between the points of a published trajectory, seconds.
+    pub trajectory_period: f64,
+    /// `frame_id` of the published trajectories.
+    pub frame_id: String,
+}
+
+/// Why a node cannot be set up.
+#[derive(Debug, Error)]
+pub enum NodeError {
+    /// The frame-set window was refused.
+    #[error("frame sets: {0}")]
+    FrameSet(#[from] FrameSetError),
+    /// The joint gap was refused.
+    #[error("joint history: {0}")]
+    Joints(#[from] JointHistoryError),
+    /// The re-planning loop refused its parameters.
+    #[error(transparent)]
+    Cell(#[from] CellError),
+    /// A trajectory period that is not a positive number of seconds.
+    #[error("trajectory period {0} s must be a positive number of seconds")]
+    TrajectoryPeriod(f64),
+    /// A frame jitter that is negative or not a number.
+    #[error("frame jitter {0} s must be a number of seconds >= 0")]
+    FrameJitter(f64),
+}
+
+/// The last trajectory published: what the arm executes until the next one.
+#[derive(Clone, Debug)]
+struct Published {
+    /// Time of the frame set it was decided on.
+    set_t: f64,
+    /// The motion, ending at rest.
+    motion: TimedMotion,
+    /// How far the controller's interpolation may leave it, per joint.
+    deviation: Vec<f64>,
+}
+
+/// The node without DDS (see [`crate::node`]).
+pub struct NodeCore {
+    parts: CellParts,
+    settings: NodeSettings,
+    names: Vec<String>,
+    frames: FrameCollector,
+    history: JointHistory,
+    replanner: Option<ImageReplanner>,
+    goal: Option<Vec<f64>>,
+    held: bool,
+    last_set: Option<f64>,
+    waiting_since: Option<f64>,
+    published: Option<Published>,
+    notes: Vec<Option<String>>,
+}
+
+impl NodeCore {
+    /// A node for the cell `parts` that has received nothing yet.
+    ///
+    /// # Errors
+    ///
+    /// A window, joint gap or trajectory period that is not a positive number of seconds, a
+    /// negative frame jitter.
+    pub fn new(mut parts: CellParts, settings: NodeSettings) -> Result<Self, NodeError> {
+        let p = settings.trajectory_period;
+        if !(p.is_finite() && p > 0.0) {
+            return Err(NodeError::TrajectoryPeriod(p));
+        }
+        let j = settings.frame_jitter;
+        if !(j.is_finite() && j >= 0.0) {
+            return Err(NodeError::FrameJitter(j));
+        }
+        parts.safety.frame_period += j;
+        let cameras = parts.checker.cameras().len();
+        let dof = parts.checker.robot().dof();
+        let frames = FrameCollector::new(cameras, settings.window)?;
+        // Keep what the oldest frame of a set can need, and more.
+        let keep = 4.0 * (settings.window + parts.safety.health.max_frame_age + settings.joint_gap);
+        let history = JointHistory::new(dof, settings.joint_gap, keep)?;
+        let names = parts
+            .checker
+            .robot()
+            .joint_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        Ok(NodeCore {
+            parts,
+            settings,
+            names,
+            frames,
+            history,
+            replanner: None,
+            goal: None,
+            held: false,
+            last_set: None,
+            waiting_since: None,
+            published: None,
+            notes: vec![None; cameras],
+        })
+    }
+
+    /// The longest time between frame sets the node certifies for: the safety's frame period
+    /// plus the jitter, seconds.
+    pub fn frame_period(&self) -> f64 {
+        self.parts.safety.frame_period
+    }
+
+    /// The robot's joint names, in the order of the published trajectories.
+    pub fn joint_names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The re-planning loop, once the first joint state has arrived.
+    pub fn replanner(&self) -> Option<&ImageReplanner> {
+        self.replanner.as_ref()
+    }
+
+    /// Whether a stop request holds the arm.
+    pub fn held(&self) -> bool {
+        self.held
+    }
+
+    /// Camera `cam`'s frame captured at `stamp`, received at `now`. A frame of the wrong size
+    /// is refused with a log line (the camera keeps its previous frame, which ages).
+    pub fn on_frame(&mut self, cam: usize, stamp: f64, frame: RgbImage, now: f64) -> Vec<Output> {
+        let Some(camera) = self.parts.checker.cameras().get(cam) else {
+            return vec![Output::Log(format!(
+                "frame for camera {cam}: no such camera"
+            ))];
+        };
+        if frame.dimensions() != (camera.width(), camera.height()) {
+            let line = format!(
+                "camera '{}': image is {}x{}, the camera is {}x{}",
+                camera.name(),
+                frame.width(),
+                frame.height(),
+                camera.width(),
+                camera.height()
+            );
+            self.notes[cam] = Some(line.clone());
+            return vec![Output::Log(line)];
+        }
+        match self.frames.offer(cam, stamp, frame) {
+            Ok(true) => {
+                self.notes[cam] = None;
+                if self.last_set.is_none_or(|l| stamp > l) && self.waiting_since.is_none() {
+                    self.waiting_since = Some(now);
+                }
+                Vec::new()
+            }
+            Ok(false) => Vec::new(),
+            Err(e) => {
+                let line = format!("camera '{}': {e}", camera.name());
+                self.notes[cam] = Some(line.clone());
+                vec![Output::Log(line)]
+            }
+        }
+    }
+
+    /// A message for camera `cam` that could not be read (encoding, size, calibration): one
+    /// log line, and the camera's diagnostics say it until a good frame arrives.
+    pub fn on_bad_message(&mut self, cam: usize, error: &MessageError) -> Vec<Output> {
+        let name = self.parts.checker.cameras().get(cam).map_or_else(
+            || format!("camera {cam}"),
+            |c| format!("camera '{}'", c.name()),
+        );
+        let line = format!("{name}: {error}");
+        if let Some(n) = self.notes.get_mut(cam) {
+            *n = Some(line.clone());
+        }
+        vec![Output::Log(line)]
+    }
+
+    /// A joint state of the arm, received at `now`. A state off the published motion by more
+    /// than the tolerance plus the controller's interpolation bound stops the arm where it is.
+    pub fn on_joint_state(&mut self, msg: &JointState, now: f64) -> Vec<Output> {
+        let (t, q) = match configuration(self.parts.checker.robot(), msg) {
+            Ok(v) => v,
+            Err(e) => return vec![Output::Log(format!("joint state: {e}"))],
+        };
+        if let Err(e) = self.history.push(t, &q) {
+            return vec![Output::Log(format!("joint state: {e}"))];
+        }
+        if self.replanner.is_none() {
+            return self.start(t, &q);
+        }
+        self.track(t, &q, now)
+    }
+
+    /// A new goal by joint names (taken from the next frame set on).
+    pub fn on_goal(&mut self, msg: &JointState) -> Vec<Output> {
+        let q = match configuration(self.parts.checker.robot(), msg) {
+            Ok((_, q)) => q,
+            Err(e) => return vec![Output::Log(format!("goal: {e}"))],
+        };
+        if let Some(rp) = self.replanner.as_mut()
+            && let Err(e) = rp.set_goal(&q)
+        {
+            return vec![Output::Log(format!("goal: {e}"))];
+        }
+        self.goal = Some(q);
+        vec![Output::Log("goal accepted".into())]
+    }
+
+    /// A stop request at `now`: the arm brakes along its published motion at once and stays
+    /// at rest until [`on_resume`](Self::on_resume).
+    pub fn on_stop(&mut self, now: f64) -> Vec<Output> {
+        self.held = true;
+        let mut out = vec![Output::Log("stop requested: holding".into())];
+        out.extend(self.brake_now(now));
+        out
+    }
+
+    /// A resume request: the next frame set plans again.
+    pub fn on_resume(&mut self) -> Vec<Output> {
+        self.held = false;
+        vec![Output::Log("resume requested".into())]
+    }
+
+    /// On shutdown at `now`: the arm brakes along its published motion.
+    pub fn shutdown(&mut self, now: f64) -> Vec<Output> {
+        let mut out = vec![Output::Log("shutting down: stopping the arm".into())];
+        out.extend(self.brake_now(now));
+        out
+    }
+
+    /// Decides on a frame set when one is due at `now` (see the module docs).
+    pub fn poll(&mut self, now: f64) -> Vec<Output> {
+        let Some(t) = self.due(now) else {
+            return Vec::new();
+        };
+        self.decide(t, now)
+    }
+
+    /// The first joint state: the replanner starts with the arm at rest there.
+    fn start(&mut self, t: f64, q: &[f64]) -> Vec<Output> {
+        let task = ReplanTask {
+            limits: self.parts.limits.clone(),
+            start: q.to_vec(),
+            goal: self.goal.clone().unwrap_or_else(|| q.to_vec()),
+            t0: t,
+        };
+        match ImageReplanner::new(
+            self.parts.checker.clone(),
+            self.parts.known.clone(),
+            task,
+            self.parts.config.clone(),
+            self.parts.safety,
+        ) {
+            Ok(rp) => {
+                self.replanner = Some(rp);
+                Vec::new()
+            }
+            Err(e) => vec![Output::Log(format!(
+                "cannot start from the joint state: {e}"
+            ))],
+        }
+    }
+
+    /// Compares a measured state with the published motion.
+    fn track(&mut self, t: f64, q: &[f64], now: f64) -> Vec<Output> {
+        let Some(p) = &self.published else {
+            return Vec::new();
+        };
+        if t < p.motion.t_start() {
+            return Vec::new();
+        }
+        let (qc, _) = p.motion.state(t);
+        let off = norm(q.iter().zip(&qc).map(|(a, b)| a - b));
+        let bound = self.parts.safety.tracking_tolerance + norm(p.deviation.iter().copied());
+        if off <= bound {
+            return Vec::new();
+        }
+        let line = format!(
+            "arm is {off:.4} from its published motion at t = {t:.3} s (bound {bound:.4}): holding it where it is"
+        );
+        let settle = self.replanner.as_ref().map_or(0.5, |rp| rp.stopping_time());
+        let hold = hold_trajectory(q, now, settle, &self.names, &self.settings.frame_id);
+        if let Some(rp) = self.replanner.as_mut() {
+            // Before the latest frame time the replanner keeps its own stop.
+            let _ = rp.reanchor(q, t.max(now));
+        }
+        self.published = Some(Published {
+            set_t: t,
+            motion: TimedMotion::stationary(q, now + settle),
+            deviation: vec![0.0; q.len()],
+        });
+        vec![Output::Log(line), Output::Trajectory(hold)]
+    }
+
+    /// The published motion braked from `now` (certified: it stops earlier on the same
+    /// path), published and commanded.
+    fn brake_now(&mut self, now: f64) -> Vec<Output> {
+        let motion = match (&self.published, &self.replanner) {
+            (Some(p), _) => p.motion.brake_at(now),
+            (None, Some(rp)) => rp.replanner().motion().brake_at(now),
+            (None, None) => return Vec::new(),
+        };
+        if let Some(rp) = self.replanner.as_mut() {
+            rp.command(motion.clone());
+        }
+        let set_t = self.published.as_ref().map_or(now, |p| p.set_t);
+        vec![Output::Trajectory(self.publish(set_t, motion, now))]
+    }
+
+    /// Records and returns the trajectory of `motion` from `now`.
+    fn publish(&mut self, set_t: f64, motion: TimedMotion, now: f64) -> Commanded {
+        let c = joint_trajectory(
+            &motion,
+            now,
+            self.settings.trajectory_period,
+            &self.names,
+            &self.settings.frame_id,
+        );
+        self.published = Some(Published {
+            set_t,
+            motion,
+            deviation: c.deviation.clone(),
+        });
+        c
+    }
+
+    /// The time of the frame set due at `now`, if one is.
+    fn due(&self, now: f64) -> Option<f64> {
+        self.replanner.as_ref()?;
+        let set = self.frames.frame_set()?;
+        if self.last_set.is_some_and(|l| set.t <= l) {
+            return None;
+        }
+        let waited = self.waiting_since.map_or(0.0, |w| now - w);
+        let all_new = set
+            .frames
+            .iter()
+            .all(|f| f.is_some_and(|(s, _)| self.last_set.is_none_or(|l| s > l)));
+        if !all_new && waited < self.settings.window {
+            return None;
+        }
+        let covered = self.history.latest().is_some_and(|(tj, _)| tj >= set.t);
+        if !covered && waited < self.settings.window + self.settings.joint_gap {
+            return None;
+        }
+        Some(set.t)
+    }
+
+    /// Decides on the frame set at `t`.
+    fn decide(&mut self, t: f64, now: f64) -> Vec<Output> {
+        let mut out = Vec::new();
+        let period = self.parts.safety.frame_period;
+        let latency = self.parts.config.latency;
+        let Some(set) = self.frames.frame_set() else {
+            return out;
+        };
+        let joints = set.joints_at(&self.history);
+        let live = set.live_frames_at(&joints);
+        let measured = self.history.at(t).ok();
+        let Some(rp) = self.replanner.as_mut() else {
+            return out;
+        };
+        if let Some(p) = &self.published
+            && t > p.set_t + period + 1e-9
+        {
+            // The arm has begun the stop of the last trajectory by t + latency.
+            rp.command(p.motion.clone());
+            out.push(Output::Log(format!(
+                "frame set {:.3} s after the previous one (frame period {period} s): the arm is stopping on its last trajectory",
+                t - p.set_t
+            )));
+        }
+        let result = rp.on_frames(t, &live, measured.as_deref());
+        self.last_set = Some(t);
+        self.waiting_since = None;
+        let report = match result {
+            Ok(r) => Some(r),
+            Err(e) => {
+                // The replanner commanded a safe stop itself.
+                out.push(Output::Log(format!("frame set at {t:.3} s: {e}")));
+                None
+            }
+        };
+        if self.held {
+            rp.stop(t);
+        }
+        let motion = rp.replanner().motion().brake_at(t + latency + period);
+        let statuses = self.statuses(t, now, &joints, report.as_ref());
+        if now > t + latency {
+            // Too late to act as decided: the arm follows its last trajectory (a certified
+            // stop), and the replanner is told so.
+            if let Some(rp) = self.replanner.as_mut() {
+                match &self.published {
+                    Some(p) => rp.command(p.motion.clone()),
+                    None => {
+                        let (q, _) = rp.replanner().motion().state(t);
+                        let _ = rp.reanchor(&q, t);
+                    }
+                }
+            }
+            out.push(Output::Log(format!(
+                "decision on the frame set at {t:.3} s is {:.1} ms late (latency {:.1} ms): not published",
+                1e3 * (now - t - latency),
+                1e3 * latency
+            )));
+        } else {
+            let c = self.publish(t, motion, now);
+            out.push(Output::Trajectory(c));
+        }
+        out.push(Output::Diagnostics(diagnostics(now, statuses)));
+        out
+    }
+
+    /// The diagnostics of the frame set at `t`: one status per camera, one for the decision.
+    fn statuses(
+        &self,
+        t: f64,
+        now: f64,
+        joints: &[Option<Result<Vec<f64>, JointHistoryError>>],
+        report: Option<&FrameReport>,
+    ) -> Vec<DiagnosticStatus> {
+        let node = &self.settings.name;
+        let mut out: Vec<DiagnosticStatus> = self
+            .parts
+            .checker
+            .cameras()
+            .iter()
+            .enumerate()
+            .map(|(k, cam)| {
+                let name = format!("{node}: camera {}", cam.name());
+                let health = report.map(|r| r.health[k]);
+                let (level, mut message) = match (&joints[k], health) {
+                    (Some(Err(e)), _) => (
+                        DiagnosticStatus::ERROR,
+                        format!("no joint state at capture: {e}"),
+                    ),
+                    (_, Some(h)) if h.is_ok() => (DiagnosticStatus::OK, "ok".to_string()),
+                    (None, _) => (DiagnosticStatus::STALE, "no frame in the set".to_string()),
+                    (_, Some(h)) => (DiagnosticStatus::ERROR, h.to_string()),
+                    (_, None) => (DiagnosticStatus::ERROR, "not checked".to_string()),
+                };
+                let mut level = level;
+                if let Some(n) = &self.notes[k] {
+                    level = level.max(DiagnosticStatus::WARN);
+                    message = format!("{message}; {n}");
+                }
+                status(level, name, message, Vec::new())
+            })
+            .collect();
+        let (level, message, mut values) = match report {
+            Some(r) => (
+                DiagnosticStatus::OK,
+                r.decision.action.as_str().to_string(),
+                vec![
+                    ("scene_ms", format!("{:.2}", 1e3 * r.scene_s)),
+                    ("decide_ms", format!("{:.2}", 1e3 * r.decide_s)),
+                    ("reach_m", format!("{:.3}", r.reach_m)),
+                ],
+            ),
+            None => (
+                DiagnosticStatus::ERROR,
+                "error: stopping".to_string(),
+                Vec::new(),
+            ),
+        };
+        values.push((
+            "frame_set_to_decision_ms",
+            format!("{:.2}", 1e3 * (now - t)),
+        ));
+        values.push(("held", self.held.to_string()));
+        out.push(status(level, format!("{node}: decision"), message, values));
+        out
+    }
+}
+
+fn norm(v: impl Iterator<Item = f64>) -> f64 {
+    v.map(|x| x * x).sum::<f64>().sqrt()
+}

@@ -1,0 +1,5 @@
+//! What the node's tests share: a simulated `joint_trajectory_controller` and a cell.
+
+#![allow(dead_code)]
+
+pub mod sim_arm;

@@ -1,0 +1,200 @@
+//! The node's loop without DDS, on the library's `person_walks_in` cell: rendered frames and
+//! joint states of a simulated arm under `joint_trajectory_controller` go in, the arm plays
+//! the trajectories the node publishes (5 ms late). Given its goal as the person walks into
+//! the sweep, the arm reaches it after the person has left, never touches the ground truth, every trajectory comes to rest within the
+//! horizon its frame set certifies, and an arm whose node dies stops on its last trajectory.
+
+mod common;
+
+use std::path::Path;
+use std::sync::Arc;
+
+use argus_ros2::joint_state::joint_state;
+use argus_ros2::node::{CellParts, NodeCore, NodeSettings, Output};
+use argus_scenarios::run::{
+    FrameRenderer, RunOptions, clearance_at, joint_limits, replan_parameters,
+};
+use argus_scenarios::{LoadedScenario, load};
+use common::sim_arm::SimArm;
+
+const LAG: f64 = 0.005;
+const JOINT_RATE: f64 = 100.0;
+const TICK: f64 = 0.001;
+
+fn cell() -> LoadedScenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios/library/person_walks_in/scenario.toml");
+    load(&path).unwrap()
+}
+
+fn node(loaded: &LoadedScenario) -> NodeCore {
+    let (config, safety) = replan_parameters(loaded, &RunOptions::default()).unwrap();
+    let parts = CellParts {
+        checker: Arc::new(loaded.checker.clone()),
+        known: Arc::new(loaded.known_geometry().unwrap()),
+        limits: joint_limits(loaded).unwrap(),
+        config,
+        safety,
+    };
+    let settings = NodeSettings {
+        name: "argus".into(),
+        window: 0.02,
+        joint_gap: 0.05,
+        frame_jitter: 0.01,
+        trajectory_period: 0.05,
+        frame_id: String::new(),
+    };
+    NodeCore::new(parts, settings).unwrap()
+}
+
+/// What one run saw.
+#[derive(Default)]
+struct Seen {
+    trajectories: usize,
+    actions: Vec<String>,
+    min_clearance: f64,
+    logs: Vec<String>,
+    /// Per trajectory: (sent at, comes to rest at, ends at rest).
+    rests: Vec<(f64, f64, bool)>,
+}
+
+/// Runs the loop from 0 to `until` (the node alive until `kill`), returning the arm.
+fn run(loaded: &LoadedScenario, until: f64, kill: f64, goal_at: f64) -> (SimArm, Seen) {
+    let plan = loaded.scenario.plan.as_ref().unwrap();
+    let robot = loaded.checker.robot();
+    let mut node = node(loaded);
+    let mut arm = SimArm::new(&plan.start.to_vec(), LAG);
+    let mut renderer = FrameRenderer::new(loaded);
+    let period = 1.0 / argus_scenarios::run::run_section(loaded).frame_rate;
+    let mut seen = Seen {
+        min_clearance: f64::INFINITY,
+        ..Seen::default()
+    };
+    let goal = joint_state(robot, goal_at, &plan.goal.to_vec());
+    let mut goal_sent = false;
+    let (mut next_joint, mut next_frame, mut frame) = (0.0, 0.0, 0usize);
+    let steps = (until / TICK).round() as usize;
+    for i in 0..=steps {
+        let t = i as f64 * TICK;
+        let (q, _) = arm.state(t);
+        if i % 10 == 0 {
+            seen.min_clearance = seen.min_clearance.min(clearance_at(loaded, &q, t));
+        }
+        let mut out = Vec::new();
+        let alive = t < kill;
+        if !goal_sent && t >= goal_at {
+            goal_sent = true;
+            out.extend(node.on_goal(&goal));
+        }
+        if t + 1e-9 >= next_joint {
+            next_joint += 1.0 / JOINT_RATE;
+            if alive {
+                out.extend(node.on_joint_state(&joint_state(robot, t, &q), t));
+            }
+        }
+        if t + 1e-9 >= next_frame {
+            next_frame += period;
+            let (images, stamps) = renderer.frame_set(loaded, frame, t, &q);
+            frame += 1;
+            if alive {
+                for (k, (img, stamp)) in images.into_iter().zip(stamps).enumerate() {
+                    if let Some(img) = img {
+                        out.extend(node.on_frame(k, stamp, img, t));
+                    }
+                }
+            }
+        }
+        if alive {
+            out.extend(node.poll(t));
+        }
+        for o in out {
+            match o {
+                Output::Trajectory(c) => {
+                    seen.trajectories += 1;
+                    let last = c.message.points.last().unwrap();
+                    let at_rest = last.velocities.iter().all(|v| *v == 0.0);
+                    seen.rests.push((t, c.rest_at, at_rest));
+                    arm.receive(c.message, t);
+                }
+                Output::Diagnostics(d) => {
+                    let decision = d.status.last().unwrap();
+                    seen.actions.push(decision.message.clone());
+                }
+                Output::Log(l) => seen.logs.push(l),
+            }
+        }
+    }
+    (arm, seen)
+}
+
+#[test]
+fn the_arm_reaches_the_goal_around_the_person_and_every_trajectory_ends_at_rest_in_its_horizon() {
+    let loaded = cell();
+    let plan = loaded.scenario.plan.as_ref().unwrap();
+    let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
+    let stop = joint_limits(&loaded).unwrap().stopping_time();
+    let (arm, seen) = run(&loaded, 9.0, f64::INFINITY, 1.2);
+    println!(
+        "{} trajectories, min clearance {:.3} m, actions {:?}",
+        seen.trajectories,
+        seen.min_clearance,
+        seen.actions
+            .iter()
+            .collect::<std::collections::BTreeSet<_>>()
+    );
+    for l in seen.logs.iter().take(10) {
+        println!("log: {l}");
+    }
+    assert!(seen.trajectories > 100, "one per frame set");
+    assert!(seen.min_clearance > 0.0, "the arm touched the truth");
+    // Stopped or re-planned while the person stood in the sweep.
+    assert!(
+        seen.actions
+            .iter()
+            .any(|a| a == "stopped" || a == "replanned" || a == "waiting"),
+        "{:?}",
+        seen.actions
+    );
+    let (q, v) = arm.state(9.0);
+    let goal = plan.goal.to_vec();
+    let off: f64 = q
+        .iter()
+        .zip(&goal)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(
+        off < 1e-3 && v.iter().all(|x| x.abs() < 1e-9),
+        "not at the goal: {off}"
+    );
+    // Dead-man: every trajectory is at rest at its end, within latency + period + stop of
+    // when it was sent (its frame set is older still).
+    let horizon = config.latency + safety.frame_period + 0.01 + stop * 1.25 + 1e-6;
+    for (sent, rest, at_rest) in &seen.rests {
+        assert!(at_rest, "trajectory sent at {sent} does not end at rest");
+        assert!(
+            rest - sent <= horizon,
+            "trajectory sent at {sent} rests at {rest}, past {horizon} s"
+        );
+    }
+}
+
+#[test]
+fn an_arm_whose_node_dies_stops_on_its_last_trajectory() {
+    let loaded = cell();
+    let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
+    let stop = joint_limits(&loaded).unwrap().stopping_time();
+    let kill = 0.6;
+    let (arm, seen) = run(&loaded, 2.0, kill, 0.0);
+    let (_, v_kill) = arm.state(kill);
+    assert!(
+        v_kill.iter().any(|v| v.abs() > 0.05),
+        "the arm must be moving when the node dies"
+    );
+    let rest_by = kill + config.latency + safety.frame_period + 0.01 + 1.25 * stop + LAG;
+    let (q_rest, v_rest) = arm.state(rest_by);
+    assert!(v_rest.iter().all(|v| v.abs() < 1e-9), "{v_rest:?}");
+    let (q_end, _) = arm.state(2.0);
+    assert_eq!(q_rest, q_end, "the arm stays where it stopped");
+    assert!(seen.min_clearance > 0.0);
+}
