@@ -27,6 +27,8 @@ enum Command {
     Render(cli::render::RenderArgs),
     /// Build a robot-free reference frame from frames taken at known joint states.
     Reference(cli::reference::ReferenceArgs),
+    /// The ROS 2 node of a cell: camera streams and joint states in, trajectories out.
+    Ros2(cli::ros2::Ros2Args),
     /// Re-plan over time: a synthetic timed scenario or a recorded sequence.
     Run(cli::run::RunArgs),
     /// Run the scenario regression suite over a library folder.
@@ -46,6 +48,7 @@ fn main() -> ExitCode {
         Command::Plan(a) => cli::plan::run(a),
         Command::Render(a) => cli::render::run(a),
         Command::Reference(a) => cli::reference::run(a),
+        Command::Ros2(a) => cli::ros2::run(a),
         Command::Run(a) => cli::run::run(a),
         Command::Scenarios(a) => cli::scenarios::run(a),
     };

@@ -260,3 +260,11 @@ pub struct DiagnosticArray {
     pub status: Vec<DiagnosticStatus>,
 }
 ros_type!(DiagnosticArray, "diagnostic_msgs", "DiagnosticArray");
+
+/// `rosgraph_msgs/Clock`: simulated time on `/clock` (with `use_sim_time`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Clock {
+    /// The time.
+    pub clock: Time,
+}
+ros_type!(Clock, "rosgraph_msgs", "Clock");

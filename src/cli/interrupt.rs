@@ -3,7 +3,8 @@
 //! registered here and removed before the process exits with status 130.
 
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Paths to remove if the process is interrupted (stale entries, already renamed or removed,
 /// are harmless: removing them fails quietly).
@@ -13,9 +14,27 @@ static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 /// ends the process as usual.
 pub fn install() {
     let _ = ctrlc::set_handler(|| {
+        if let Some(flag) = GRACEFUL.get()
+            && !flag.swap(true, Ordering::AcqRel)
+        {
+            // A long-running command ends itself (a node publishes a stop first); a second
+            // interrupt ends the process at once.
+            return;
+        }
         remove_pending();
         std::process::exit(130);
     });
+}
+
+/// A command that must finish what it does before exiting (the ROS 2 node publishes a stop):
+/// the first interrupt only sets the returned flag.
+static GRACEFUL: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+
+/// The flag the first interrupt sets instead of exiting (see [`GRACEFUL`]).
+pub fn graceful() -> Arc<AtomicBool> {
+    GRACEFUL
+        .get_or_init(|| Arc::new(AtomicBool::new(false)))
+        .clone()
 }
 
 /// Registers `path` (a staging folder or temporary file) for removal on interrupt.

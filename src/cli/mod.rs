@@ -10,6 +10,7 @@ pub mod progress;
 pub mod reference;
 pub mod render;
 pub mod report;
+pub mod ros2;
 pub mod run;
 pub mod scenarios;
 pub mod viz;

@@ -153,6 +153,19 @@ impl NodeCore {
         self.parts.safety.frame_period
     }
 
+    /// The cell's cameras, in order.
+    pub fn cameras(&self) -> Vec<argus_checker::Camera> {
+        self.parts.checker.cameras().to_vec()
+    }
+
+    /// Sets (or, with `None`, clears) the note camera `cam`'s diagnostics carry (a calibration
+    /// that disagrees, a stream refused).
+    pub fn note(&mut self, cam: usize, note: Option<String>) {
+        if let Some(n) = self.notes.get_mut(cam) {
+            *n = note;
+        }
+    }
+
     /// The robot's joint names, in the order of the published trajectories.
     pub fn joint_names(&self) -> &[String] {
         &self.names
@@ -246,8 +259,12 @@ impl NodeCore {
         {
             return vec![Output::Log(format!("goal: {e}"))];
         }
+        if self.goal.as_ref() == Some(&q) {
+            return Vec::new();
+        }
+        let line = format!("goal accepted: {q:?}");
         self.goal = Some(q);
-        vec![Output::Log("goal accepted".into())]
+        vec![Output::Log(line)]
     }
 
     /// A stop request at `now`: the arm brakes along its published motion at once and stays
@@ -404,6 +421,12 @@ impl NodeCore {
         let Some(rp) = self.replanner.as_mut() else {
             return out;
         };
+        if t < rp.replanner().motion().t_start() {
+            // Captured before the arm's first joint state: nothing to decide on.
+            self.last_set = Some(t);
+            self.waiting_since = None;
+            return out;
+        }
         if let Some(p) = &self.published
             && t > p.set_t + period + 1e-9
         {

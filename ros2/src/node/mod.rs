@@ -23,7 +23,9 @@
 //! there.
 
 mod core;
+mod dds;
 mod outputs;
 
-pub use core::{CellParts, NodeCore, NodeSettings};
+pub use core::{CellParts, NodeCore, NodeError, NodeSettings};
+pub use dds::{CameraTopics, DdsConfig, DdsError, RunCounts, run, wall_seconds};
 pub use outputs::{Output, hold_trajectory};

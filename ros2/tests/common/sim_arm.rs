@@ -35,11 +35,6 @@ impl SimArm {
         };
         sample(msg, t)
     }
-
-    /// Number of trajectories received so far.
-    pub fn received(&self) -> usize {
-        self.received.len()
-    }
 }
 
 /// The controller's interpolation of `msg` at `t`.

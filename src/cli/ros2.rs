@@ -1,0 +1,132 @@
+//! `argus ros2 CELL.toml`: the long-running ROS 2 node of a cell (its `[ros2]` table), over
+//! DDS without a ROS installation. Ctrl-C (or `--duration`) ends it after publishing a stop.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+
+use anyhow::{Context, Result, anyhow, bail};
+use argus_checker::camera::ImageStream;
+use argus_ros2::node::{CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings};
+use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
+use argus_scenarios::schema::Stream;
+
+/// Arguments of `argus ros2`.
+#[derive(clap::Args, Debug)]
+pub struct Ros2Args {
+    /// The cell file: a scenario with a `[ros2]` table (no frames needed).
+    pub cell: PathBuf,
+    /// DDS domain (default: `[ros2] domain`, else `ROS_DOMAIN_ID`, else 0).
+    #[arg(long)]
+    pub domain: Option<u16>,
+    /// Stop after this many seconds (default: run until Ctrl-C).
+    #[arg(long, allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+    /// No log lines on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Runs the node until interrupted (exit 0 after publishing a stop).
+pub fn run(args: Ros2Args) -> Result<ExitCode> {
+    if let Some(d) = args.duration
+        && !(d.is_finite() && d > 0.0)
+    {
+        bail!("--duration {d:?}: must be a positive number of seconds");
+    }
+    let loaded = argus_scenarios::load(&args.cell)?;
+    let section = loaded.scenario.ros2.clone().ok_or_else(|| {
+        anyhow!(
+            "{}: no [ros2] table (argus ros2 needs the node's topics)",
+            args.cell.display()
+        )
+    })?;
+    let domain = match (args.domain, section.domain) {
+        (Some(d), _) | (None, Some(d)) => d,
+        (None, None) => match std::env::var("ROS_DOMAIN_ID") {
+            Ok(v) => v
+                .trim()
+                .parse::<u16>()
+                .ok()
+                .filter(|d| *d <= 232)
+                .with_context(|| format!("ROS_DOMAIN_ID '{v}' is not a domain (0-232)"))?,
+            Err(_) => 0,
+        },
+    };
+    if domain > 232 {
+        bail!("--domain {domain}: is over 232");
+    }
+    let (config, safety) = replan_parameters(&loaded, &RunOptions::default())?;
+    let parts = CellParts {
+        checker: Arc::new(loaded.checker.clone()),
+        known: Arc::new(loaded.known_geometry()?),
+        limits: joint_limits(&loaded)?,
+        config,
+        safety,
+    };
+    let mut cameras = Vec::new();
+    for cam in &loaded.scenario.camera {
+        // Validation gave every camera exactly one [[ros2.camera]].
+        let Some(topics) = section.camera.iter().find(|c| c.name == cam.name) else {
+            bail!("camera '{}' has no [[ros2.camera]]", cam.name);
+        };
+        cameras.push(CameraTopics {
+            image: topics.image.clone(),
+            compressed: topics.compressed,
+            camera_info: topics.camera_info.clone(),
+            stream: match topics.stream_of(cam) {
+                Stream::Raw => ImageStream::Raw,
+                Stream::Rect => ImageStream::Rectified,
+            },
+        });
+    }
+    let dds = DdsConfig {
+        domain,
+        node: section.node.clone(),
+        namespace: section.namespace.clone(),
+        joint_states: section.joint_states.clone(),
+        trajectory: section.trajectory.clone(),
+        cameras,
+        use_sim_time: section.use_sim_time,
+    };
+    let settings = NodeSettings {
+        name: section.node.clone(),
+        window: section.window,
+        joint_gap: section.max_joint_gap,
+        frame_jitter: section.frame_jitter,
+        trajectory_period: section.trajectory_period,
+        frame_id: String::new(),
+    };
+    let core = NodeCore::new(parts, settings)?;
+    let shutdown = super::interrupt::graceful();
+    if let Some(d) = args.duration {
+        let flag = shutdown.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_secs_f64(d));
+            flag.store(true, Ordering::Release);
+        });
+    }
+    if !args.quiet {
+        eprintln!(
+            "argus ros2: node '{}' on domain {domain}, {} cameras, trajectories to {}",
+            section.node,
+            dds.cameras.len(),
+            section.trajectory
+        );
+    }
+    let quiet = args.quiet;
+    let mut log = |line: &str| {
+        if !quiet {
+            eprintln!("{line}");
+        }
+    };
+    let counts = argus_ros2::node::run(core, &dds, &shutdown, &mut log)?;
+    if !quiet {
+        eprintln!(
+            "argus ros2: stopped; {} frames, {} joint states, {} trajectories, {} messages refused",
+            counts.frames, counts.joint_states, counts.trajectories, counts.bad_messages
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
