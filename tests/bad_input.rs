@@ -619,3 +619,19 @@ fn huge_and_tiny_numbers_are_printed_short_in_messages() {
     edited("theta = 1", "theta = 1\nhull_voxel_m = 1e-300", "1e-300");
     edited("theta = 1", "theta = 1\nhull_tolerance_px = 1e300", "1e300");
 }
+
+#[test]
+fn argus_ros2_refuses_bad_cells_and_arguments_in_one_line() {
+    let (dir, path) = write_scenario(FIGURE5);
+    let p = path.to_str().unwrap();
+    let line = one_error_line(&argus(&["ros2", p], dir.path()));
+    assert!(line.contains("no [ros2] table"), "{line}");
+    let line = one_error_line(&argus(&["ros2", p, "--duration", "-1"], dir.path()));
+    assert!(line.contains("--duration"), "{line}");
+    let line = one_error_line(&argus(&["ros2", "missing.toml"], dir.path()));
+    assert!(line.contains("missing.toml"), "{line}");
+    let line = one_error_line(&argus(&["ros2", p, "--domain", "300"], dir.path()));
+    assert!(line.contains("300"), "{line}");
+    let line = one_error_line(&argus(&["ros2"], dir.path()));
+    assert!(line.contains("CELL"), "{line}");
+}

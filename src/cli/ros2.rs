@@ -35,6 +35,11 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
     {
         bail!("--duration {d:?}: must be a positive number of seconds");
     }
+    if let Some(d) = args.domain
+        && d > 232
+    {
+        bail!("--domain {d}: is over 232");
+    }
     let loaded = argus_scenarios::load(&args.cell)?;
     let section = loaded.scenario.ros2.clone().ok_or_else(|| {
         anyhow!(
@@ -54,9 +59,6 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
             Err(_) => 0,
         },
     };
-    if domain > 232 {
-        bail!("--domain {domain}: is over 232");
-    }
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default())?;
     let parts = CellParts {
         checker: Arc::new(loaded.checker.clone()),
