@@ -10,7 +10,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use argus_ros2::joint_state::joint_state;
-use argus_ros2::node::{CellParts, NodeCore, NodeSettings, Output};
+use argus_ros2::node::{CellParts, NodeCore, NodeSettings, Output, Recorder};
 use argus_scenarios::run::{
     FrameRenderer, RunOptions, clearance_at, joint_limits, replan_parameters,
 };
@@ -59,10 +59,26 @@ struct Seen {
 }
 
 /// Runs the loop from 0 to `until` (the node alive until `kill`), returning the arm.
-fn run(loaded: &LoadedScenario, until: f64, kill: f64, goal_at: f64) -> (SimArm, Seen) {
+fn run(
+    loaded: &LoadedScenario,
+    until: f64,
+    kill: f64,
+    goal_at: f64,
+    record: Option<&Path>,
+) -> (SimArm, Seen) {
     let plan = loaded.scenario.plan.as_ref().unwrap();
     let robot = loaded.checker.robot();
     let mut node = node(loaded);
+    if let Some(dir) = record {
+        let cameras: Vec<String> = loaded
+            .scenario
+            .camera_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let names = node.joint_names().to_vec();
+        node.record(Recorder::new(dir, &cameras, &names).unwrap());
+    }
     let mut arm = SimArm::new(&plan.start.to_vec(), LAG);
     let mut renderer = FrameRenderer::new(loaded);
     let period = 1.0 / argus_scenarios::run::run_section(loaded).frame_rate;
@@ -84,7 +100,7 @@ fn run(loaded: &LoadedScenario, until: f64, kill: f64, goal_at: f64) -> (SimArm,
         let alive = t < kill;
         if !goal_sent && t >= goal_at {
             goal_sent = true;
-            out.extend(node.on_goal(&goal));
+            out.extend(node.on_goal(&goal, t));
         }
         if t + 1e-9 >= next_joint {
             next_joint += 1.0 / JOINT_RATE;
@@ -106,6 +122,9 @@ fn run(loaded: &LoadedScenario, until: f64, kill: f64, goal_at: f64) -> (SimArm,
         }
         if alive {
             out.extend(node.poll(t));
+        }
+        if i == steps && alive {
+            out.extend(node.shutdown(t));
         }
         for o in out {
             match o {
@@ -133,7 +152,7 @@ fn the_arm_reaches_the_goal_around_the_person_and_every_trajectory_ends_at_rest_
     let plan = loaded.scenario.plan.as_ref().unwrap();
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
     let stop = joint_limits(&loaded).unwrap().stopping_time();
-    let (arm, seen) = run(&loaded, 9.0, f64::INFINITY, 1.2);
+    let (arm, seen) = run(&loaded, 9.0, f64::INFINITY, 1.2, None);
     println!(
         "{} trajectories, min clearance {:.3} m, actions {:?}",
         seen.trajectories,
@@ -185,7 +204,7 @@ fn an_arm_whose_node_dies_stops_on_its_last_trajectory() {
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
     let stop = joint_limits(&loaded).unwrap().stopping_time();
     let kill = 0.6;
-    let (arm, seen) = run(&loaded, 2.0, kill, 0.0);
+    let (arm, seen) = run(&loaded, 2.0, kill, 0.0, None);
     let (_, v_kill) = arm.state(kill);
     assert!(
         v_kill.iter().any(|v| v.abs() > 0.05),
@@ -197,4 +216,31 @@ fn an_arm_whose_node_dies_stops_on_its_last_trajectory() {
     let (q_end, _) = arm.state(2.0);
     assert_eq!(q_rest, q_end, "the arm stays where it stopped");
     assert!(seen.min_clearance > 0.0);
+}
+
+#[test]
+fn what_the_node_decided_on_plays_back_with_argus_run() {
+    let mut loaded = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("shift");
+    let (_, seen) = run(&loaded, 1.5, f64::INFINITY, 0.1, Some(&rec));
+    let decided = seen.actions.len();
+    assert!(decided > 30, "{decided}");
+    let goals = std::fs::read_to_string(rec.join("goals.toml")).unwrap();
+    assert!(goals.starts_with("[[goal]]\nt = "), "{goals}");
+    // The recording as a scenario's [run] recording: one frame set per decision.
+    let mut section = argus_scenarios::run::run_section(&loaded);
+    section.recording = Some(rec.to_str().unwrap().to_string());
+    loaded.scenario.run = Some(section);
+    let recording = argus_scenarios::run::read_recording(&loaded, &rec).unwrap();
+    assert_eq!(recording.sets.len(), decided);
+    assert!(
+        recording
+            .sets
+            .iter()
+            .all(|s| s.frames.iter().all(|f| f.is_some())),
+        "every camera's frame is in every recorded set"
+    );
+    let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
+    assert_eq!(log.events.len(), decided);
 }

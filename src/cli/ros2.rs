@@ -8,7 +8,7 @@ use std::sync::atomic::Ordering;
 
 use anyhow::{Context, Result, anyhow, bail};
 use argus_checker::camera::ImageStream;
-use argus_ros2::node::{CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings};
+use argus_ros2::node::{CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, Recorder};
 use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
 use argus_scenarios::schema::Stream;
 
@@ -23,6 +23,10 @@ pub struct Ros2Args {
     /// Stop after this many seconds (default: run until Ctrl-C).
     #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
+    /// Write every frame set decided on, the joint states and the goals into DIR, in the
+    /// recording format `argus run` plays back (`[run] recording = "DIR"`).
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
     /// No log lines on stderr.
     #[arg(long, short)]
     pub quiet: bool,
@@ -100,7 +104,12 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         trajectory_period: section.trajectory_period,
         frame_id: String::new(),
     };
-    let core = NodeCore::new(parts, settings)?;
+    let mut core = NodeCore::new(parts, settings)?;
+    if let Some(dir) = &args.record {
+        let names = loaded.scenario.camera_names();
+        let cameras: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+        core.record(Recorder::new(dir, &cameras, core.joint_names())?);
+    }
     let shutdown = super::interrupt::graceful();
     if let Some(d) = args.duration {
         let flag = shutdown.clone();

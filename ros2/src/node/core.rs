@@ -99,6 +99,7 @@ pub struct NodeCore {
     waiting_since: Option<f64>,
     published: Option<Published>,
     notes: Vec<Option<String>>,
+    recorder: Option<super::record::Recorder>,
 }
 
 impl NodeCore {
@@ -144,6 +145,7 @@ impl NodeCore {
             waiting_since: None,
             published: None,
             notes: vec![None; cameras],
+            recorder: None,
         })
     }
 
@@ -151,6 +153,11 @@ impl NodeCore {
     /// plus the jitter, seconds.
     pub fn frame_period(&self) -> f64 {
         self.parts.safety.frame_period
+    }
+
+    /// Records every frame set decided on, and the goals, with `recorder` (`--record`).
+    pub fn record(&mut self, recorder: super::record::Recorder) {
+        self.recorder = Some(recorder);
     }
 
     /// The cell's cameras, in order.
@@ -248,8 +255,8 @@ impl NodeCore {
         self.track(t, &q, now)
     }
 
-    /// A new goal by joint names (taken from the next frame set on).
-    pub fn on_goal(&mut self, msg: &JointState) -> Vec<Output> {
+    /// A new goal by joint names, received at `now` (taken from the next frame set on).
+    pub fn on_goal(&mut self, msg: &JointState, now: f64) -> Vec<Output> {
         let q = match configuration(self.parts.checker.robot(), msg) {
             Ok((_, q)) => q,
             Err(e) => return vec![Output::Log(format!("goal: {e}"))],
@@ -263,6 +270,9 @@ impl NodeCore {
             return Vec::new();
         }
         let line = format!("goal accepted: {q:?}");
+        if let Some(r) = self.recorder.as_mut() {
+            r.goal(now, &q);
+        }
         self.goal = Some(q);
         vec![Output::Log(line)]
     }
@@ -286,6 +296,13 @@ impl NodeCore {
     pub fn shutdown(&mut self, now: f64) -> Vec<Output> {
         let mut out = vec![Output::Log("shutting down: stopping the arm".into())];
         out.extend(self.brake_now(now));
+        if let Some(r) = self.recorder.take() {
+            out.extend(
+                r.finish()
+                    .into_iter()
+                    .map(|e| Output::Log(format!("recording: cannot write {e}"))),
+            );
+        }
         out
     }
 
@@ -418,6 +435,9 @@ impl NodeCore {
         let joints = set.joints_at(&self.history);
         let live = set.live_frames_at(&joints);
         let measured = self.history.at(t).ok();
+        if let Some(r) = self.recorder.as_mut() {
+            r.frame_set(t, &set.frames, measured.as_deref());
+        }
         let Some(rp) = self.replanner.as_mut() else {
             return out;
         };

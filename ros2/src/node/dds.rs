@@ -339,7 +339,7 @@ pub fn run(
             out.extend(core.on_joint_state(&msg, now));
         }
         while let Ok(Some((msg, _))) = ep.goal.take() {
-            out.extend(core.on_goal(&msg));
+            out.extend(core.on_goal(&msg, now));
         }
         while let Ok(Some(_)) = ep.stop.take() {
             out.extend(core.on_stop(now));

@@ -18,6 +18,9 @@
 //! controller after `t + latency`, the arm has begun (or will begin) that stop: the replanner
 //! is told so ([`argus_cell::ImageReplanner::command`]) and the late decision is not published.
 //!
+//! **Recording.** With a [`Recorder`], every frame set decided on (its frames, its time and
+//! the joint state then) and every goal is written in the format `argus run` plays back.
+//!
 //! **Tracking.** A measured joint state farther from the published motion than the tolerance
 //! plus the controller's interpolation bound stops the arm where it is and re-anchors the plan
 //! there.
@@ -25,7 +28,9 @@
 mod core;
 mod dds;
 mod outputs;
+mod record;
 
 pub use core::{CellParts, NodeCore, NodeError, NodeSettings};
 pub use dds::{CameraTopics, DdsConfig, DdsError, RunCounts, run, wall_seconds};
 pub use outputs::{Output, hold_trajectory};
+pub use record::{RecordError, Recorder};
