@@ -550,6 +550,7 @@ impl NodeCore {
                 Vec::new(),
             ),
         };
+        values.push(("frame_set_s", format!("{t:.6}")));
         values.push((
             "frame_set_to_decision_ms",
             format!("{:.2}", 1e3 * (now - t)),
