@@ -94,6 +94,13 @@ impl FrameCollector {
         Ok(true)
     }
 
+    /// Drops camera `cam`'s frame (its stream was refused); later frames are taken again.
+    pub fn forget(&mut self, cam: usize) {
+        if let Some(slot) = self.latest.get_mut(cam) {
+            *slot = None;
+        }
+    }
+
     /// The frame set of the newest frames (`None` before any frame): its time is the newest
     /// capture, and a camera whose newest frame was captured more than the window before it
     /// has no frame in the set.

@@ -15,6 +15,9 @@ pub struct ReferenceBand {
     lo: Vec<[u8; 3]>,
     /// The upper bounds; `None` when they equal `lo` (a single reference frame).
     hi: Option<Vec<[u8; 3]>>,
+    /// Pixels without a valid reference (hidden by the robot in every frame it was built
+    /// from): they show no foreground and count as unseen.
+    blind: Option<Mask>,
 }
 
 impl ReferenceBand {
@@ -35,6 +38,7 @@ impl ReferenceBand {
                 height,
                 lo,
                 hi: None,
+                blind: None,
             });
         }
         let mut hi = lo.clone();
@@ -60,7 +64,33 @@ impl ReferenceBand {
             height,
             lo,
             hi: Some(hi),
+            blind: None,
         })
+    }
+
+    /// The same band with `blind` (the band's size) as the pixels it has no valid reference
+    /// for: they show no foreground and the camera cannot vouch for them (they count as
+    /// unseen, like pixels noise suppression removed).
+    ///
+    /// # Errors
+    ///
+    /// A mask of another size than the band.
+    pub fn with_blind(mut self, blind: Mask) -> Result<Self> {
+        if (blind.width(), blind.height()) != (self.width, self.height) {
+            return Err(CheckerError::image_size(
+                "reference blind mask".to_string(),
+                &self.camera,
+                (blind.width(), blind.height()),
+                (self.width, self.height),
+            ));
+        }
+        self.blind = Some(blind).filter(|b| b.bbox().is_some());
+        Ok(self)
+    }
+
+    /// The pixels without a valid reference, if any.
+    pub fn blind(&self) -> Option<&Mask> {
+        self.blind.as_ref()
     }
 
     /// The camera it was built for.

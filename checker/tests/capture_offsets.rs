@@ -5,9 +5,9 @@
 //! captured `Δ_j` before the frame-set time and saw every obstacle point `x` at
 //! `x − v·Δ_j`, with the robot at its own joint state then. A point whose positions are
 //! masked (robot pixel at that camera's joint state, outside the image, hidden by static
-//! geometry) in at most θ cameras must lie in the hull at the frame-set time. The same scenes
-//! built as if every camera had captured at the frame-set time (speed 0) miss such points:
-//! the test can fail.
+//! geometry) in at most θ cameras must lie in the hull at the frame-set time. The same frames
+//! stamped as if every camera had captured at the frame-set time miss such points: the test
+//! can fail.
 
 mod common;
 
@@ -138,11 +138,25 @@ impl Moving {
 
     /// The live scene at frame-set time 10 s, with people moving at `speed`.
     fn live(&self, frames: &[RgbImage], speed: f64) -> argus_checker::Result<Scene> {
+        self.live_stamped(frames, speed, true)
+    }
+
+    /// [`Moving::live`], the frames stamped with their capture times or (the mutant that
+    /// ignores the offsets) all with the frame-set time.
+    fn live_stamped(
+        &self,
+        frames: &[RgbImage],
+        speed: f64,
+        stamped: bool,
+    ) -> argus_checker::Result<Scene> {
         let t = 10.0;
         let set: Vec<LiveFrame<'_>> = frames
             .iter()
             .enumerate()
-            .map(|(k, f)| LiveFrame::new(f, t - self.offsets[k]).with_joints(&self.joints[k]))
+            .map(|(k, f)| {
+                let stamp = if stamped { t - self.offsets[k] } else { t };
+                LiveFrame::new(f, stamp).with_joints(&self.joints[k])
+            })
             .collect();
         let health = HealthConfig {
             max_frame_age: 0.2,
@@ -221,7 +235,7 @@ fn points_masked_in_at_most_theta_cameras_at_their_own_instants_are_in_the_hull(
             );
         }
         // The mutant: every camera taken as captured at the frame-set time.
-        let unlagged = m.live(&frames, 0.0).unwrap();
+        let unlagged = m.live_stamped(&frames, SPEED, false).unwrap();
         let theta = m.checker.config().theta;
         for (x, v) in obstacle_points(&m, &mut rng, 120) {
             let Some(masked) = masked_at_capture(&m, &scene, &x, &v) else {
@@ -292,8 +306,13 @@ fn the_papers_predicate_refuses_cameras_captured_at_other_instants() {
         }
         e => panic!("{e}"),
     }
-    // Without people moving (speed 0) the offsets do not matter.
-    assert!(m.live(&frames, 0.0).is_ok());
+    // Frames all stamped at the frame-set time are taken; a speed of 0 cannot bound how far
+    // a person moved between captures.
+    assert!(m.live_stamped(&frames, SPEED, false).is_ok());
+    assert!(matches!(
+        m.live(&frames, 0.0),
+        Err(CheckerError::InvalidParameter { .. })
+    ));
     assert!(matches!(
         m.live(&frames, f64::NAN),
         Err(CheckerError::InvalidParameter { .. })

@@ -116,3 +116,57 @@ fn a_background_is_refreshed_whole_and_clones_share_the_rig() {
     );
     assert_eq!(checker.foreground(0, &frame).unwrap().count(), 0);
 }
+
+#[test]
+fn pixels_a_built_reference_never_saw_free_are_unseen_not_obstacles() {
+    use argus_checker::BuiltReference;
+    use argus_checker::hull::PixelSet;
+    use argus_checker::mask::Mask;
+    let cameras = vec![
+        camera("a", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 160, 120, 150.0),
+        camera("b", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 160, 120, 150.0),
+    ];
+    let config = CheckerConfig {
+        theta: 0,
+        ..CheckerConfig::default()
+    };
+    let mut checker = planar_checker(cameras, config);
+    let plain_b = RgbImage::from_pixel(160, 120, Rgb([40, 50, 60]));
+    checker
+        .set_reference(1, std::slice::from_ref(&plain_b))
+        .unwrap();
+    // The reference holds the robot's colour in a block no frame saw free.
+    let mut image = RgbImage::from_pixel(160, 120, Rgb([40, 50, 60]));
+    let mut never_free = Mask::new(160, 120);
+    for y in 50..60 {
+        for x in 70..90 {
+            image.put_pixel(x, y, Rgb([220, 220, 220]));
+            never_free.set(x, y, true);
+        }
+    }
+    never_free.update_bbox();
+    let built = BuiltReference { image, never_free };
+    checker.set_built_reference(0, &built).unwrap();
+    assert!(checker.background().band(0).unwrap().blind().is_some());
+    // The robot has left: the block shows the background, which differs from the reference.
+    let current = RgbImage::from_pixel(160, 120, Rgb([40, 50, 60]));
+    assert_eq!(checker.foreground(0, &current).unwrap().count(), 0);
+    // The same installed plainly shows it as foreground (a phantom of the robot).
+    let mut plain = checker.clone();
+    plain
+        .set_reference(0, std::slice::from_ref(&built.image))
+        .unwrap();
+    assert_eq!(plain.foreground(0, &current).unwrap().count(), 200);
+    // In a scene the block is unseen: the camera does not vouch for it.
+    let q = [1.0, 1.0, 0.0];
+    let scene = checker.scene(&[current.clone(), plain_b], &q).unwrap();
+    let cam = &checker.cameras()[0];
+    let ray = cam.center() + (cam.pixel_ray(80.0, 55.0) * 2.0);
+    let sets = checker.pixel_sets(&scene, &ray);
+    assert_eq!(sets[0], PixelSet::Unseen, "{ray:?}");
+    // A blind mask of another size is refused.
+    let band = checker
+        .reference_band(0, std::slice::from_ref(&built.image))
+        .unwrap();
+    assert!(band.with_blind(Mask::new(10, 10)).is_err());
+}

@@ -8,6 +8,7 @@ use image::RgbImage;
 
 use crate::difference::{ReferenceBand, suppress_noise};
 use crate::mask::Mask;
+use crate::robot_free_reference::BuiltReference;
 use crate::{CheckerError, Result};
 
 use super::Checker;
@@ -113,6 +114,42 @@ impl Checker {
         ReferenceBand::new(name, &rect)
     }
 
+    /// Installs a reference built from frames with the robot in view
+    /// ([`Checker::build_reference`]) as camera `cam`'s: the pixels no frame saw free of the
+    /// robot have no valid reference, so they show no foreground and count as unseen (the
+    /// camera cannot vouch for them) instead of showing the robot as an obstacle once it has
+    /// moved away.
+    ///
+    /// # Errors
+    ///
+    /// A reference of the wrong size.
+    pub fn set_built_reference(&mut self, cam: usize, built: &BuiltReference) -> Result<()> {
+        let band = self.reference_band(cam, std::slice::from_ref(&built.image))?;
+        let rectifier = self.rig.rectifier(cam);
+        let blind = if rectifier.is_identity() {
+            built.never_free.clone()
+        } else {
+            // Any rectified pixel that samples a blind raw pixel is blind.
+            let raw = RgbImage::from_fn(built.image.width(), built.image.height(), |x, y| {
+                if built.never_free.get(x, y) {
+                    image::Rgb([255, 255, 255])
+                } else {
+                    image::Rgb([0, 0, 0])
+                }
+            });
+            let rect = rectifier.rectify(&raw);
+            let mut m = Mask::new(rect.width(), rect.height());
+            for (x, y, p) in rect.enumerate_pixels() {
+                if p.0 != [0, 0, 0] {
+                    m.set(x, y, true);
+                }
+            }
+            m.update_bbox();
+            m
+        };
+        self.set_reference_band(cam, band.with_blind(blind)?)
+    }
+
     /// Installs `band` ([`Checker::reference_band`]) as camera `cam`'s reference; a band
     /// built for a camera of another name or size is refused.
     pub fn set_reference_band(&mut self, cam: usize, band: ReferenceBand) -> Result<()> {
@@ -151,13 +188,24 @@ impl Checker {
         if self.rig.unseen(cam).bbox().is_some() {
             fg.and_not_assign(self.rig.unseen(cam));
         }
+        // Pixels without a valid reference: no foreground, and unseen.
+        let blind = reference.blind();
+        if let Some(b) = blind {
+            fg.and_not_assign(b);
+        }
         if self.config.opening_px == 0 && self.config.min_blob_px <= 1 {
-            let none = Mask::new(fg.width(), fg.height());
+            let none = match blind {
+                Some(b) => b.clone(),
+                None => Mask::new(fg.width(), fg.height()),
+            };
             return Ok((fg, none));
         }
         let kept = suppress_noise(fg.clone(), self.config.opening_px, self.config.min_blob_px);
         let mut removed = fg;
         removed.and_not_assign(&kept);
+        if let Some(b) = blind {
+            removed.or_assign(b);
+        }
         Ok((kept, removed))
     }
 }

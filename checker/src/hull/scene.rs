@@ -92,7 +92,7 @@ impl Checker {
     /// metres anywhere within the hull's box (reach `reach`) grown by `lag`:
     /// `lag · image_speed / z_min` (docs/motion-bounds.md), with `z_min` the nearest depth of
     /// that box (depth is affine, so a corner's) and the image speed bounded over the image
-    /// (a point that leaves the image on the way makes the footprint leave it too). `Some(0)`
+    /// and that box's normalised extent (the point may pass outside the image on the way). `Some(0)`
     /// for no lag; `None` when that box reaches the camera's near plane, the bound is not
     /// finite, or it exceeds the image diagonal.
     pub(crate) fn lag_px(&self, k: usize, lag: f64, reach: f64) -> Option<f64> {
@@ -104,23 +104,29 @@ impl Checker {
         let g = nalgebra::Vector3::repeat(lag);
         let (lo, hi) = (lo - g, hi + g);
         let iso = cam.optical_from_world();
-        let z_min = (0..8u32)
+        let corners: Vec<nalgebra::Point3<f64>> = (0..8u32)
             .map(|s| {
-                let c = nalgebra::Point3::new(
+                iso * nalgebra::Point3::new(
                     if s & 1 == 1 { hi.x } else { lo.x },
                     if s & 2 == 2 { hi.y } else { lo.y },
                     if s & 4 == 4 { hi.z } else { lo.z },
-                );
-                (iso * c).z
+                )
             })
-            .fold(
-                f64::INFINITY,
-                |a, z| if z.is_nan() || z < a { z } else { a },
-            );
+            .collect();
+        let z_min = corners.iter().map(|c| c.z).fold(f64::INFINITY, |a, z| {
+            if z.is_nan() || z < a { z } else { a }
+        });
         if z_min.is_nan() || z_min < crate::camera::NEAR_PLANE {
             return None;
         }
-        let (x_bar, y_bar) = cam.image_corner_extent();
+        // The normalised coordinates along the way: within the image's, or the box's (a
+        // point may pass outside the image between its two positions; over a box in front of
+        // the camera |X/Z| and |Y/Z| are largest at a corner).
+        let (ix, iy) = cam.image_corner_extent();
+        let (bx, by) = corners.iter().fold((0.0f64, 0.0f64), |(x, y), c| {
+            (x.max((c.x / c.z).abs()), y.max((c.y / c.z).abs()))
+        });
+        let (x_bar, y_bar) = (ix.max(bx), iy.max(by));
         let px = lag * cam.image_speed(x_bar, y_bar) / z_min;
         let diagonal = f64::from(cam.width()).hypot(f64::from(cam.height()));
         (px.is_finite() && px <= diagonal).then_some(px)

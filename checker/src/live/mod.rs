@@ -41,7 +41,8 @@ pub struct PeopleMotion {
 }
 
 impl PeopleMotion {
-    /// `reach` metres, every camera captured at the frame-set time (no speed needed).
+    /// `reach` metres, every camera captured at the frame-set time (no speed needed; a
+    /// healthy camera captured at another instant is then an error).
     pub fn reach(reach: f64) -> Self {
         PeopleMotion { reach, speed: 0.0 }
     }
@@ -213,6 +214,20 @@ impl Checker {
             return Err(CheckerError::CaptureOffset {
                 camera: self.cameras()[k].name().to_string(),
                 offset_s: now - frames[k].stamp,
+            });
+        }
+        if people.speed == 0.0
+            && let Some(k) = (0..frames.len()).find(|&k| !untrusted[k] && frames[k].stamp != now)
+        {
+            // Without a speed the motion of a person between two captures is unbounded.
+            return Err(CheckerError::InvalidParameter {
+                what: "person speed".into(),
+                value: "0".into(),
+                reason: format!(
+                    "camera '{}' captured {} s from the frame-set time; a speed is needed to bound how far a person moved",
+                    self.cameras()[k].name(),
+                    now - frames[k].stamp
+                ),
             });
         }
         scene.set_lags(lags)?;

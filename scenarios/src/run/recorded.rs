@@ -248,6 +248,10 @@ pub(super) fn play(
     let mut arrived_at = None;
     let mut keeper = Keeper::new(opts.keep_frames);
     let mut goals = super::GoalSchedule::new(loaded);
+    // Each camera's robot image at its own capture: the recorded joint states interpolated
+    // there (never extrapolated, across at most RECORDED_JOINT_GAP); a frame that cannot be
+    // placed is left out, and its camera vouches for nothing.
+    let history = recorded_history(loaded, rec);
     for (frame, set) in rec.sets.iter().enumerate() {
         if let Some(goal) = goals.due(set.t) {
             rp.set_goal(goal)
@@ -282,19 +286,19 @@ pub(super) fn play(
                     .transpose()
             })
             .collect::<Result<_>>()?;
+        let joints: Vec<Option<Vec<f64>>> = images
+            .iter()
+            .map(|f| {
+                f.as_ref()
+                    .and_then(|(stamp, _)| history.as_ref().and_then(|h| h.at(*stamp).ok()))
+            })
+            .collect();
         let live: Vec<LiveFrame<'_>> = images
             .iter()
-            .map(|f| match f {
-                Some((stamp, img)) => LiveFrame {
-                    image: Some(img),
-                    stamp: *stamp,
-                    joints: None,
-                },
-                None => LiveFrame {
-                    image: None,
-                    stamp: set.t,
-                    joints: None,
-                },
+            .zip(&joints)
+            .map(|(f, q)| match (f, q) {
+                (Some((stamp, img)), Some(q)) => LiveFrame::new(img, *stamp).with_joints(q),
+                _ => LiveFrame::missing(set.t),
             })
             .collect();
         let report = rp
@@ -368,4 +372,22 @@ pub(super) fn play(
         ignored_joints: (!rec.ignored_joints.is_empty())
             .then(|| (rec.dir.join("joints.csv"), rec.ignored_joints.clone())),
     })
+}
+
+/// Widest gap between two `joints.csv` rows a camera's joint state is interpolated across,
+/// seconds (at 15 rad/s² the interpolation is then within `a·gap²/8` ≈ 19 mrad).
+pub(super) const RECORDED_JOINT_GAP: f64 = 0.1;
+
+/// The recording's joint states as a history (`None` for a robot or rows it refuses).
+fn recorded_history(loaded: &LoadedScenario, rec: &Recording) -> Option<argus_cell::JointHistory> {
+    let mut h = argus_cell::JointHistory::new(
+        loaded.checker.robot().dof(),
+        RECORDED_JOINT_GAP,
+        f64::MAX / 4.0,
+    )
+    .ok()?;
+    for set in &rec.sets {
+        h.push(set.t, &set.q).ok()?;
+    }
+    Some(h)
 }
