@@ -94,6 +94,8 @@ fn measure(compressed: bool) -> Vec<f64> {
         frame_jitter: 0.01,
         trajectory_period: 0.02,
         frame_id: String::new(),
+        overlays: false,
+        reference_sets: 30,
     };
     let core = NodeCore::new(parts, settings).unwrap();
     let dds = DdsConfig {
@@ -111,6 +113,8 @@ fn measure(compressed: bool) -> Vec<f64> {
             })
             .collect(),
         use_sim_time: false,
+        overlays: false,
+        camera_names: (0..4).map(|k| format!("cam{k}")).collect(),
     };
     let shutdown = Arc::new(AtomicBool::new(false));
     let flag = shutdown.clone();

@@ -184,6 +184,28 @@ impl ImageReplanner {
         &self.core
     }
 
+    /// Replaces the checker by `checker` (the same robot and cameras with new references, a
+    /// captured background): frame sets from now on are judged with it.
+    ///
+    /// # Errors
+    ///
+    /// A checker for another number of cameras or another robot.
+    pub fn set_checker(&mut self, checker: Arc<Checker>) -> Result<()> {
+        if checker.cameras().len() != self.checker.cameras().len()
+            || checker.robot().dof() != self.checker.robot().dof()
+        {
+            return Err(argus_checker::CheckerError::CameraCountMismatch {
+                what: "replacement checker".into(),
+                given: checker.cameras().len(),
+                cameras: self.checker.cameras().len(),
+            }
+            .into());
+        }
+        self.checker = checker;
+        self.last = None;
+        Ok(())
+    }
+
     /// Commands a safe stop from `t` plus the latency (see [`Replanner::stop`]).
     pub fn stop(&mut self, t: f64) {
         self.core.stop(t);

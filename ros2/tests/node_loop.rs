@@ -43,6 +43,8 @@ fn node(loaded: &LoadedScenario) -> NodeCore {
         frame_jitter: 0.01,
         trajectory_period: 0.05,
         frame_id: String::new(),
+        overlays: false,
+        reference_sets: 30,
     };
     NodeCore::new(parts, settings).unwrap()
 }
@@ -65,6 +67,7 @@ fn run(
     kill: f64,
     goal_at: f64,
     record: Option<&Path>,
+    capture_at: Option<f64>,
 ) -> (SimArm, Seen) {
     let plan = loaded.scenario.plan.as_ref().unwrap();
     let robot = loaded.checker.robot();
@@ -102,6 +105,9 @@ fn run(
             goal_sent = true;
             out.extend(node.on_goal(&goal, t));
         }
+        if capture_at.is_some_and(|c| (t - c).abs() < TICK / 2.0) {
+            out.extend(node.on_capture_reference());
+        }
         if t + 1e-9 >= next_joint {
             next_joint += 1.0 / JOINT_RATE;
             if alive {
@@ -121,13 +127,14 @@ fn run(
             }
         }
         if alive {
-            out.extend(node.poll(t));
+            out.extend(node.poll(t, &|| t));
         }
         if i == steps && alive {
             out.extend(node.shutdown(t));
         }
         for o in out {
             match o {
+                Output::Overlay { .. } => {}
                 Output::Trajectory(c) => {
                     seen.trajectories += 1;
                     let last = c.message.points.last().unwrap();
@@ -152,7 +159,7 @@ fn the_arm_reaches_the_goal_around_the_person_and_every_trajectory_ends_at_rest_
     let plan = loaded.scenario.plan.as_ref().unwrap();
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
     let stop = joint_limits(&loaded).unwrap().stopping_time();
-    let (arm, seen) = run(&loaded, 9.0, f64::INFINITY, 1.2, None);
+    let (arm, seen) = run(&loaded, 9.0, f64::INFINITY, 1.2, None, None);
     println!(
         "{} trajectories, min clearance {:.3} m, actions {:?}",
         seen.trajectories,
@@ -204,7 +211,7 @@ fn an_arm_whose_node_dies_stops_on_its_last_trajectory() {
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
     let stop = joint_limits(&loaded).unwrap().stopping_time();
     let kill = 0.6;
-    let (arm, seen) = run(&loaded, 2.0, kill, 0.0, None);
+    let (arm, seen) = run(&loaded, 2.0, kill, 0.0, None, None);
     let (_, v_kill) = arm.state(kill);
     assert!(
         v_kill.iter().any(|v| v.abs() > 0.05),
@@ -223,7 +230,7 @@ fn what_the_node_decided_on_plays_back_with_argus_run() {
     let mut loaded = cell();
     let dir = tempfile::tempdir().unwrap();
     let rec = dir.path().join("shift");
-    let (_, seen) = run(&loaded, 1.5, f64::INFINITY, 0.1, Some(&rec));
+    let (_, seen) = run(&loaded, 1.5, f64::INFINITY, 0.1, Some(&rec), None);
     let decided = seen.actions.len();
     assert!(decided > 30, "{decided}");
     let goals = std::fs::read_to_string(rec.join("goals.toml")).unwrap();
@@ -243,4 +250,83 @@ fn what_the_node_decided_on_plays_back_with_argus_run() {
     );
     let log = argus_scenarios::run::run(&loaded, &RunOptions::default(), &mut |_, _| {}).unwrap();
     assert_eq!(log.events.len(), decided);
+}
+
+#[test]
+fn a_reference_captured_from_the_streams_replaces_a_wrong_one() {
+    let mut loaded = cell();
+    // A capture is asked for only while no person is in the cell.
+    loaded.scenario.obstacle.clear();
+    loaded.scenario.keyframe.clear();
+    // References of another cell: every pixel differs, nothing is vouched free.
+    for k in 0..loaded.checker.cameras().len() {
+        let c = &loaded.checker.cameras()[k];
+        let grey = image::RgbImage::from_pixel(c.width(), c.height(), image::Rgb([7, 7, 7]));
+        loaded.checker.set_reference(k, &[grey]).unwrap();
+    }
+    let plan = loaded.scenario.plan.as_ref().unwrap();
+    let goal = plan.goal.to_vec();
+    let (arm, seen) = run(&loaded, 1.0, f64::INFINITY, 0.0, None, None);
+    assert!(!seen.actions.iter().any(|a| a == "kept" || a == "arrived"));
+    let (q, _) = arm.state(1.0);
+    assert_eq!(
+        q,
+        plan.start.to_vec(),
+        "the arm must not move on wrong references"
+    );
+    // Captured (the arm at rest: its own pixels keep the arm, conservative), then it goes.
+    let (arm, seen) = run(&loaded, 6.0, f64::INFINITY, 0.0, None, Some(0.05));
+    assert!(
+        seen.logs
+            .iter()
+            .any(|l| l.contains("reference captured from")),
+        "{:?}",
+        seen.logs
+    );
+    assert!(seen.min_clearance > 0.0);
+    let (q, _) = arm.state(6.0);
+    let off: f64 = q
+        .iter()
+        .zip(&goal)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(
+        off < 1e-3,
+        "not at the goal after the capture: {off}; {:?} {:?}",
+        seen.logs,
+        seen.actions
+            .iter()
+            .collect::<std::collections::BTreeSet<_>>()
+    );
+}
+
+#[test]
+fn goals_by_name_come_from_the_srdf() {
+    let loaded = cell();
+    let mut node = node(&loaded);
+    let robot = loaded.checker.robot();
+    let names = robot.joint_names();
+    let state = |name: &str, joints: &[&str]| {
+        let mut x = format!("<group_state name=\"{name}\" group=\"arm\">");
+        for j in joints {
+            x += &format!("<joint name=\"{j}\" value=\"0.1\"/>");
+        }
+        x + "</group_state>"
+    };
+    let xml = format!(
+        "<robot name=\"ur5\">{}{}</robot>",
+        state("up", &names),
+        state("half", &names[..3])
+    );
+    let srdf = argus_checker::robot::Srdf::parse(&xml, Path::new("ur5.srdf")).unwrap();
+    node.named_states(srdf);
+    let line = |out: Vec<Output>| match out.as_slice() {
+        [Output::Log(l)] => l.clone(),
+        o => panic!("{o:?}"),
+    };
+    assert!(line(node.on_named_goal("up", 0.0)).starts_with("goal accepted: [0.1, 0.1"));
+    assert!(line(node.on_named_goal("nope", 0.0)).contains("no such group state"));
+    let half = line(node.on_named_goal("half", 0.0));
+    assert!(half.starts_with("goal: "), "{half}");
 }

@@ -12,6 +12,9 @@ use argus_ros2::node::{CameraTopics, CellParts, DdsConfig, NodeCore, NodeSetting
 use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
 use argus_scenarios::schema::Stream;
 
+/// Frame sets a reference capture (`~/capture_reference`) takes: a second at 30 Hz.
+const REFERENCE_SETS: usize = 30;
+
 /// Arguments of `argus ros2`.
 #[derive(clap::Args, Debug)]
 pub struct Ros2Args {
@@ -95,6 +98,13 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         trajectory: section.trajectory.clone(),
         cameras,
         use_sim_time: section.use_sim_time,
+        overlays: section.overlays,
+        camera_names: loaded
+            .scenario
+            .camera_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
     };
     let settings = NodeSettings {
         name: section.node.clone(),
@@ -103,8 +113,13 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         frame_jitter: section.frame_jitter,
         trajectory_period: section.trajectory_period,
         frame_id: String::new(),
+        overlays: section.overlays,
+        reference_sets: REFERENCE_SETS,
     };
     let mut core = NodeCore::new(parts, settings)?;
+    if let Some(srdf) = &loaded.srdf {
+        core.named_states(srdf.clone());
+    }
     if let Some(dir) = &args.record {
         let names = loaded.scenario.camera_names();
         let cameras: Vec<String> = names.iter().map(|s| s.to_string()).collect();

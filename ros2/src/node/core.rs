@@ -52,6 +52,10 @@ pub struct NodeSettings {
     pub trajectory_period: f64,
     /// `frame_id` of the published trajectories.
     pub frame_id: String,
+    /// Publish each camera's overlay after every frame set.
+    pub overlays: bool,
+    /// Frame sets a reference capture takes (`~/capture_reference`), at least 1.
+    pub reference_sets: usize,
 }
 
 /// Why a node cannot be set up.
@@ -100,6 +104,14 @@ pub struct NodeCore {
     published: Option<Published>,
     notes: Vec<Option<String>>,
     recorder: Option<super::record::Recorder>,
+    named: Option<argus_checker::robot::Srdf>,
+    capture: Option<Capture>,
+}
+
+/// A reference capture in progress: per camera, frames with the joint state at their capture.
+struct Capture {
+    frames: Vec<Vec<(RgbImage, Vec<f64>)>>,
+    sets: usize,
 }
 
 impl NodeCore {
@@ -146,6 +158,8 @@ impl NodeCore {
             published: None,
             notes: vec![None; cameras],
             recorder: None,
+            named: None,
+            capture: None,
         })
     }
 
@@ -155,6 +169,110 @@ impl NodeCore {
         self.parts.safety.frame_period
     }
 
+    /// The robot's named states (SRDF `<group_state>`s) for [`on_named_goal`](Self::on_named_goal).
+    pub fn named_states(&mut self, srdf: argus_checker::robot::Srdf) {
+        self.named = Some(srdf);
+    }
+
+    /// A goal by name (an SRDF group state naming every configuration joint), received at `now`.
+    pub fn on_named_goal(&mut self, name: &str, now: f64) -> Vec<Output> {
+        let Some(state) = self.named.as_ref().and_then(|s| s.state(name)) else {
+            return vec![Output::Log(format!(
+                "named goal '{name}': no such group state in the robot's SRDF"
+            ))];
+        };
+        let msg = JointState {
+            header: crate::msgs::Header::new(crate::joint_state::stamp(now), ""),
+            name: state.joints.keys().cloned().collect(),
+            position: state.joints.values().copied().collect(),
+            velocity: Vec::new(),
+            effort: Vec::new(),
+        };
+        self.on_goal(&msg, now)
+    }
+
+    /// Starts a reference capture (`~/capture_reference`): the next
+    /// [`NodeSettings::reference_sets`] frame sets are taken as robot-free references, the
+    /// robot masked out at each frame's joint state, and installed (pixels the robot hid in
+    /// every frame count as unseen: [`Checker::set_built_reference`](argus_checker::Checker::set_built_reference)). The request says the cell
+    /// holds no person and nothing that is not part of it: frames are never taken as
+    /// references otherwise.
+    pub fn on_capture_reference(&mut self) -> Vec<Output> {
+        let cameras = self.parts.checker.cameras().len();
+        self.capture = Some(Capture {
+            frames: vec![Vec::new(); cameras],
+            sets: 0,
+        });
+        vec![Output::Log(format!(
+            "capturing a reference from the next {} frame sets",
+            self.settings.reference_sets.max(1)
+        ))]
+    }
+}
+
+/// The parts of a node a reference capture changes.
+struct CaptureTarget<'a> {
+    capture: &'a mut Option<Capture>,
+    parts: &'a mut CellParts,
+    replanner: &'a mut Option<ImageReplanner>,
+    sets: usize,
+}
+
+impl CaptureTarget<'_> {
+    /// Adds the frame set to a running capture; installs the references once complete.
+    fn step(
+        self,
+        frames: &[Option<(f64, &RgbImage)>],
+        joints: &[Option<Result<Vec<f64>, JointHistoryError>>],
+    ) -> Vec<Output> {
+        let Some(c) = self.capture.as_mut() else {
+            return Vec::new();
+        };
+        for (k, (f, q)) in frames.iter().zip(joints).enumerate() {
+            if let (Some((_, img)), Some(Ok(q))) = (f, q) {
+                c.frames[k].push(((*img).clone(), q.clone()));
+            }
+        }
+        c.sets += 1;
+        if c.sets < self.sets.max(1) {
+            return Vec::new();
+        }
+        let Some(c) = self.capture.take() else {
+            return Vec::new();
+        };
+        let mut checker = (*self.parts.checker).clone();
+        let mut out = Vec::new();
+        for (k, frames) in c.frames.iter().enumerate() {
+            let name = checker.cameras()[k].name().to_string();
+            let built = checker.build_reference(k, frames);
+            match built.and_then(|b| {
+                let hidden = b.never_free.count();
+                checker.set_built_reference(k, &b).map(|_| hidden)
+            }) {
+                Ok(hidden) => out.push(Output::Log(format!(
+                    "camera '{name}': reference captured from {} frames ({hidden} pixels never seen free of the robot: unseen until the next capture)",
+                    frames.len()
+                ))),
+                Err(e) => {
+                    out.push(Output::Log(format!(
+                        "camera '{name}': no reference captured, the old one is kept: {e}"
+                    )));
+                    return out;
+                }
+            }
+        }
+        let checker = Arc::new(checker);
+        self.parts.checker = checker.clone();
+        if let Some(rp) = self.replanner.as_mut()
+            && let Err(e) = rp.set_checker(checker)
+        {
+            out.push(Output::Log(format!("reference not installed: {e}")));
+        }
+        out
+    }
+}
+
+impl NodeCore {
     /// Records every frame set decided on, and the goals, with `recorder` (`--record`).
     pub fn record(&mut self, recorder: super::record::Recorder) {
         self.recorder = Some(recorder);
@@ -306,12 +424,20 @@ impl NodeCore {
         out
     }
 
-    /// Decides on a frame set when one is due at `now` (see the module docs).
-    pub fn poll(&mut self, now: f64) -> Vec<Output> {
+    /// Decides on a frame set when one is due at `now` (see the module docs). `clock` is read
+    /// again once the decision is made: a decision that would reach the controller after
+    /// `t + latency` is not published.
+    pub fn poll(&mut self, now: f64, clock: &dyn Fn() -> f64) -> Vec<Output> {
         let Some(t) = self.due(now) else {
             return Vec::new();
         };
-        self.decide(t, now)
+        self.decide(t, clock)
+    }
+
+    /// Drops camera `cam`'s frames (its stream was refused): until a new frame arrives it has
+    /// none in a set and vouches for nothing.
+    pub fn forget_frames(&mut self, cam: usize) {
+        self.frames.forget(cam);
     }
 
     /// The first joint state: the replanner starts with the arm at rest there.
@@ -358,16 +484,21 @@ impl NodeCore {
         );
         let settle = self.replanner.as_ref().map_or(0.5, |rp| rp.stopping_time());
         let hold = hold_trajectory(q, now, settle, &self.names, &self.settings.frame_id);
-        if let Some(rp) = self.replanner.as_mut() {
-            // Before the latest frame time the replanner keeps its own stop.
-            let _ = rp.reanchor(q, t.max(now));
+        let mut out = vec![Output::Log(line)];
+        if let Some(rp) = self.replanner.as_mut()
+            && let Err(e) = rp.reanchor(q, t.max(now))
+        {
+            out.push(Output::Log(format!(
+                "cannot re-plan from the held state: {e}"
+            )));
         }
         self.published = Some(Published {
             set_t: t,
             motion: TimedMotion::stationary(q, now + settle),
             deviation: vec![0.0; q.len()],
         });
-        vec![Output::Log(line), Output::Trajectory(hold)]
+        out.push(Output::Trajectory(hold));
+        out
     }
 
     /// The published motion braked from `now` (certified: it stops earlier on the same
@@ -425,7 +556,7 @@ impl NodeCore {
     }
 
     /// Decides on the frame set at `t`.
-    fn decide(&mut self, t: f64, now: f64) -> Vec<Output> {
+    fn decide(&mut self, t: f64, clock: &dyn Fn() -> f64) -> Vec<Output> {
         let mut out = Vec::new();
         let period = self.parts.safety.frame_period;
         let latency = self.parts.config.latency;
@@ -438,6 +569,15 @@ impl NodeCore {
         if let Some(r) = self.recorder.as_mut() {
             r.frame_set(t, &set.frames, measured.as_deref());
         }
+        out.extend(
+            CaptureTarget {
+                capture: &mut self.capture,
+                parts: &mut self.parts,
+                replanner: &mut self.replanner,
+                sets: self.settings.reference_sets,
+            }
+            .step(&set.frames, &joints),
+        );
         let Some(rp) = self.replanner.as_mut() else {
             return out;
         };
@@ -457,7 +597,9 @@ impl NodeCore {
                 t - p.set_t
             )));
         }
-        let result = rp.on_frames(t, &live, measured.as_deref());
+        // The node tracks the arm itself (`track`): the measured state is not handed on, so
+        // the replanner never re-anchors a moving arm as if at rest.
+        let result = rp.on_frames(t, &live, None);
         self.last_set = Some(t);
         self.waiting_since = None;
         let report = match result {
@@ -472,6 +614,8 @@ impl NodeCore {
             rp.stop(t);
         }
         let motion = rp.replanner().motion().brake_at(t + latency + period);
+        // The decision took time: judge lateness, and start the trajectory, at its end.
+        let now = clock();
         let statuses = self.statuses(t, now, &joints, report.as_ref());
         if now > t + latency {
             // Too late to act as decided: the arm follows its last trajectory (a certified
@@ -495,6 +639,37 @@ impl NodeCore {
             out.push(Output::Trajectory(c));
         }
         out.push(Output::Diagnostics(diagnostics(now, statuses)));
+        if self.settings.overlays {
+            out.extend(self.overlays(t));
+        }
+        out
+    }
+
+    /// Each camera's overlay of the frame set at `t`: the scene as argus sees it and the
+    /// silhouettes along the path ahead (as `argus plan --viz` draws them).
+    fn overlays(&self, t: f64) -> Vec<Output> {
+        let (Some(set), Some(rp)) = (self.frames.frame_set(), self.replanner.as_ref()) else {
+            return Vec::new();
+        };
+        let Some(validity) = rp.last_validity() else {
+            return Vec::new();
+        };
+        let scene = validity.0.scene();
+        let checker = rp.checker();
+        let path = rp.replanner().motion().path_from(t);
+        let samples = argus_viz::overlay::samples_along(&path, argus_viz::overlay::PATH_SAMPLES);
+        let mut out = Vec::new();
+        for (k, f) in set.frames.iter().enumerate() {
+            let Some((_, raw)) = f else { continue };
+            match argus_viz::overlay::path_overlay(checker, scene, k, raw, &samples) {
+                Ok(image) => out.push(Output::Overlay {
+                    camera: k,
+                    stamp: t,
+                    image,
+                }),
+                Err(e) => out.push(Output::Log(format!("overlay of camera {k}: {e}"))),
+            }
+        }
         out
     }
 

@@ -5,7 +5,9 @@
 //! often publish best-effort, `joint_state_broadcaster` reliable); requests (`~/goal`,
 //! `~/stop`, `~/resume`) and writers are reliable. A camera whose `camera_info` disagrees with
 //! the cell has its frames dropped until it agrees (it then vouches for nothing); a message
-//! that cannot be read is one log line and one diagnostics note.
+//! that cannot be read is one log line and one diagnostics note. Besides `~/goal`, a goal may
+//! come by name on `~/named_goal` (`std_msgs/String`, an SRDF group state), and
+//! `~/capture_reference` (`std_msgs/Empty`) takes the next frame sets as the references.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration as StdDuration, SystemTime, UNIX_EPOCH};
@@ -24,7 +26,7 @@ use crate::image_msg::{rgb_from_compressed, rgb_from_image};
 use crate::joint_state::seconds;
 use crate::msgs::{
     CameraInfo, Clock, CompressedImage, DiagnosticArray, Empty, Image, JointState, JointTrajectory,
-    RosMessage,
+    RosMessage, StringMsg,
 };
 
 /// One camera's topics.
@@ -57,6 +59,10 @@ pub struct DdsConfig {
     pub cameras: Vec<CameraTopics>,
     /// Time from `/clock` instead of the system clock.
     pub use_sim_time: bool,
+    /// Publish each camera's overlay on `~/overlay/<camera>` (`sensor_msgs/Image`).
+    pub overlays: bool,
+    /// The cell's camera names, in order (for the overlay topics).
+    pub camera_names: Vec<String>,
 }
 
 /// Why the node could not join the ROS graph.
@@ -143,11 +149,14 @@ struct Endpoints {
     infos: Vec<Option<Subscription<CameraInfo>>>,
     joints: Subscription<JointState>,
     goal: Subscription<JointState>,
+    named_goal: Subscription<StringMsg>,
+    capture: Subscription<Empty>,
     stop: Subscription<Empty>,
     resume: Subscription<Empty>,
     clock: Option<Subscription<Clock>>,
     trajectory: Publisher<JointTrajectory>,
     diagnostics: Publisher<DiagnosticArray>,
+    overlays: Vec<Publisher<Image>>,
 }
 
 enum CameraReader {
@@ -210,6 +219,8 @@ impl Graph<'_> {
             infos,
             joints: self.reader(&c.joint_states, reader_qos())?,
             goal: self.reader("~/goal", request_qos())?,
+            named_goal: self.reader("~/named_goal", request_qos())?,
+            capture: self.reader("~/capture_reference", request_qos())?,
             stop: self.reader("~/stop", request_qos())?,
             resume: self.reader("~/resume", request_qos())?,
             clock: if c.use_sim_time {
@@ -219,6 +230,14 @@ impl Graph<'_> {
             },
             trajectory: self.writer(&c.trajectory)?,
             diagnostics: self.writer("/diagnostics")?,
+            overlays: if c.overlays {
+                c.camera_names
+                    .iter()
+                    .map(|n| self.writer(&format!("~/overlay/{n}")))
+                    .collect::<Result<_, _>>()?
+            } else {
+                Vec::new()
+            },
         })
     }
 }
@@ -295,6 +314,7 @@ pub fn run(
                         counts.bad_messages += 1;
                         out.push(Output::Log(format!("camera '{}': {line}", cell.name())));
                         core.note(k, Some(line));
+                        core.forget_frames(k);
                     }
                     (None, true) => {
                         refused[k] = false;
@@ -341,13 +361,23 @@ pub fn run(
         while let Ok(Some((msg, _))) = ep.goal.take() {
             out.extend(core.on_goal(&msg, now));
         }
+        while let Ok(Some((msg, _))) = ep.named_goal.take() {
+            out.extend(core.on_named_goal(&msg.data, now));
+        }
+        while let Ok(Some(_)) = ep.capture.take() {
+            out.extend(core.on_capture_reference());
+        }
         while let Ok(Some(_)) = ep.stop.take() {
             out.extend(core.on_stop(now));
         }
         while let Ok(Some(_)) = ep.resume.take() {
             out.extend(core.on_resume());
         }
-        out.extend(core.poll(now));
+        let clock = || match (config.use_sim_time, sim_now) {
+            (true, Some(t)) => t,
+            _ => wall_seconds(),
+        };
+        out.extend(core.poll(now, &clock));
         if out.is_empty() {
             std::thread::sleep(StdDuration::from_micros(500));
         }
@@ -376,6 +406,18 @@ fn publish(ep: &Endpoints, out: Vec<Output>, counts: &mut RunCounts, log: &mut d
                 }
             }
             Output::Log(line) => log(&line),
+            Output::Overlay {
+                camera,
+                stamp,
+                image,
+            } => {
+                if let Some(w) = ep.overlays.get(camera) {
+                    let header = crate::msgs::Header::new(crate::joint_state::stamp(stamp), "");
+                    if let Err(e) = w.publish(crate::image_msg::image_from_rgb(&image, header)) {
+                        log(&format!("cannot publish an overlay: {e:?}"));
+                    }
+                }
+            }
         }
     }
 }

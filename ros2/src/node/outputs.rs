@@ -16,6 +16,16 @@ pub enum Output {
     Diagnostics(DiagnosticArray),
     /// One line for the log (a bad message, a late decision, a stop).
     Log(String),
+    /// Camera `camera`'s overlay of the frame set at `stamp` (`[ros2] overlays`): the scene
+    /// as argus sees it and the path ahead.
+    Overlay {
+        /// The camera, in the cell's order.
+        camera: usize,
+        /// Capture time of the frame set, seconds.
+        stamp: f64,
+        /// The picture (the camera's size).
+        image: image::RgbImage,
+    },
 }
 
 /// A trajectory that holds the arm at `q`: one point at rest, `settle` seconds after `t0`

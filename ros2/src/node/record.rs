@@ -6,7 +6,7 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::thread::JoinHandle;
 
 use image::RgbImage;
@@ -36,9 +36,14 @@ enum Job {
     Finish,
 }
 
+/// Jobs queued for the writer at most; past that, frames are dropped (and counted) rather
+/// than the decisions slowed or memory filled.
+const QUEUE: usize = 256;
+
 /// Writes a recording in the background.
 pub struct Recorder {
-    tx: Sender<Job>,
+    tx: SyncSender<Job>,
+    dropped: usize,
     thread: Option<JoinHandle<Vec<String>>>,
     origin: Option<f64>,
     cameras: Vec<String>,
@@ -78,11 +83,12 @@ impl Recorder {
         }
         header.push('\n');
         std::fs::write(dir.join("joints.csv"), header).map_err(|e| fail(e.to_string()))?;
-        let (tx, rx) = channel();
+        let (tx, rx) = sync_channel(QUEUE);
         let root = dir.to_path_buf();
         let thread = std::thread::spawn(move || write_all(&root, rx));
         Ok(Recorder {
             tx,
+            dropped: 0,
             thread: Some(thread),
             origin: None,
             cameras: cameras.to_vec(),
@@ -100,12 +106,15 @@ impl Recorder {
             if self.written[k].is_some_and(|w| w >= ms) {
                 continue;
             }
-            self.written[k] = Some(ms);
-            let _ = self.tx.send(Job::Frame {
+            let job = Job::Frame {
                 camera: self.cameras[k].clone(),
                 ms,
                 image: (*image).clone(),
-            });
+            };
+            match self.tx.try_send(job) {
+                Ok(()) => self.written[k] = Some(ms),
+                Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => self.dropped += 1,
+            }
         }
         if let Some(q) = q {
             let mut row = format!("{:.3}", millis(t, origin) as f64 / 1000.0);
@@ -113,6 +122,7 @@ impl Recorder {
                 row.push_str(&format!(",{v}"));
             }
             row.push('\n');
+            // Rows are small and must all be there: wait for room.
             let _ = self.tx.send(Job::Row(row));
         }
     }
@@ -128,13 +138,22 @@ impl Recorder {
         let _ = self.tx.send(Job::Goal(entry));
     }
 
-    /// Writes what is queued and stops the writer; the files it could not write.
+    /// Writes what is queued and stops the writer; the files it could not write, and the
+    /// frames dropped because the writer was behind.
     pub fn finish(mut self) -> Vec<String> {
         let _ = self.tx.send(Job::Finish);
-        self.thread
+        let mut failed = self
+            .thread
             .take()
             .and_then(|t| t.join().ok())
-            .unwrap_or_default()
+            .unwrap_or_default();
+        if self.dropped > 0 {
+            failed.push(format!(
+                "{} frames (the writer fell behind; their sets replay with the camera's previous frame)",
+                self.dropped
+            ));
+        }
+        failed
     }
 }
 
