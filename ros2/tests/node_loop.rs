@@ -28,6 +28,10 @@ fn cell() -> LoadedScenario {
 }
 
 fn node(loaded: &LoadedScenario) -> NodeCore {
+    node_with(loaded, false)
+}
+
+fn node_with(loaded: &LoadedScenario, overlays: bool) -> NodeCore {
     let (config, safety) = replan_parameters(loaded, &RunOptions::default()).unwrap();
     let parts = CellParts {
         checker: Arc::new(loaded.checker.clone()),
@@ -43,7 +47,7 @@ fn node(loaded: &LoadedScenario) -> NodeCore {
         frame_jitter: 0.01,
         trajectory_period: 0.05,
         frame_id: String::new(),
-        overlays: false,
+        overlays,
         reference_sets: 30,
     };
     NodeCore::new(parts, settings).unwrap()
@@ -58,6 +62,8 @@ struct Seen {
     logs: Vec<String>,
     /// Per trajectory: (sent at, comes to rest at, ends at rest).
     rests: Vec<(f64, f64, bool)>,
+    /// Per overlay: camera and picture size.
+    overlays: Vec<(usize, (u32, u32))>,
 }
 
 /// Runs the loop from 0 to `until` (the node alive until `kill`), returning the arm.
@@ -69,9 +75,21 @@ fn run(
     record: Option<&Path>,
     capture_at: Option<f64>,
 ) -> (SimArm, Seen) {
+    run_with(loaded, until, kill, goal_at, record, capture_at, false)
+}
+
+fn run_with(
+    loaded: &LoadedScenario,
+    until: f64,
+    kill: f64,
+    goal_at: f64,
+    record: Option<&Path>,
+    capture_at: Option<f64>,
+    overlays: bool,
+) -> (SimArm, Seen) {
     let plan = loaded.scenario.plan.as_ref().unwrap();
     let robot = loaded.checker.robot();
-    let mut node = node(loaded);
+    let mut node = node_with(loaded, overlays);
     if let Some(dir) = record {
         let cameras: Vec<String> = loaded
             .scenario
@@ -134,7 +152,9 @@ fn run(
         }
         for o in out {
             match o {
-                Output::Overlay { .. } => {}
+                Output::Overlay { camera, image, .. } => {
+                    seen.overlays.push((camera, image.dimensions()))
+                }
                 Output::Trajectory(c) => {
                     seen.trajectories += 1;
                     let last = c.message.points.last().unwrap();
@@ -329,4 +349,19 @@ fn goals_by_name_come_from_the_srdf() {
     assert!(line(node.on_named_goal("nope", 0.0)).contains("no such group state"));
     let half = line(node.on_named_goal("half", 0.0));
     assert!(half.starts_with("goal: "), "{half}");
+}
+
+#[test]
+fn each_camera_gets_its_overlay_after_every_frame_set_when_asked() {
+    let loaded = cell();
+    let (_, seen) = run_with(&loaded, 0.5, f64::INFINITY, 0.0, None, None, true);
+    let cams = loaded.checker.cameras();
+    let sets = seen.actions.len();
+    assert!(sets > 5);
+    assert_eq!(seen.overlays.len(), sets * cams.len());
+    for (k, size) in &seen.overlays {
+        assert_eq!(*size, (cams[*k].width(), cams[*k].height()));
+    }
+    let (_, plain) = run(&loaded, 0.2, f64::INFINITY, 0.0, None, None);
+    assert!(plain.overlays.is_empty());
 }
