@@ -96,6 +96,7 @@ fn measure(compressed: bool) -> Vec<f64> {
         frame_id: String::new(),
         overlays: false,
         reference_sets: 30,
+        tracking_tolerance: 0.005,
     };
     let core = NodeCore::new(parts, settings).unwrap();
     let dds = DdsConfig {

@@ -49,6 +49,7 @@ fn node_with(loaded: &LoadedScenario, overlays: bool) -> NodeCore {
         frame_id: String::new(),
         overlays,
         reference_sets: 30,
+        tracking_tolerance: 0.005,
     };
     NodeCore::new(parts, settings).unwrap()
 }
@@ -364,4 +365,137 @@ fn each_camera_gets_its_overlay_after_every_frame_set_when_asked() {
     }
     let (_, plain) = run(&loaded, 0.2, f64::INFINITY, 0.0, None, None);
     assert!(plain.overlays.is_empty());
+}
+
+#[test]
+fn a_stop_request_holds_the_arm_until_resumed_and_wrong_frames_are_one_line() {
+    let loaded = cell();
+    let plan = loaded.scenario.plan.as_ref().unwrap();
+    let robot = loaded.checker.robot();
+    let mut node = node(&loaded);
+    let mut arm = SimArm::new(&plan.start.to_vec(), LAG);
+    let mut renderer = FrameRenderer::new(&loaded);
+    let goal = plan.goal.to_vec();
+    node.on_goal(&joint_state(robot, 0.0, &goal), 0.0);
+    let period = 1.0 / 30.0;
+    let mut frame = 0usize;
+    let mut step = |node: &mut NodeCore, arm: &mut SimArm, t: f64| {
+        let (q, _) = arm.state(t);
+        let mut out = node.on_joint_state(&joint_state(robot, t, &q), t);
+        let (images, stamps) = renderer.frame_set(&loaded, frame, t, &q);
+        frame += 1;
+        for (k, (img, s)) in images.into_iter().zip(stamps).enumerate() {
+            out.extend(node.on_frame(k, s, img.unwrap(), t));
+        }
+        let (q1, _) = arm.state(t + 0.001);
+        out.extend(node.on_joint_state(&joint_state(robot, t + 0.001, &q1), t + 0.001));
+        out.extend(node.poll(t + 0.002, &|| t + 0.002));
+        for o in &out {
+            if let Output::Trajectory(c) = o {
+                arm.receive(c.message.clone(), t + 0.002);
+            }
+        }
+        out
+    };
+    let mut t = 0.0;
+    let mut said = Vec::new();
+    while t < 0.4 {
+        for o in step(&mut node, &mut arm, t) {
+            match o {
+                Output::Log(l) => said.push(l),
+                Output::Diagnostics(d) => said.push(d.status.last().unwrap().message.clone()),
+                _ => {}
+            }
+        }
+        t += period;
+    }
+    let speed = |arm: &SimArm, t: f64| arm.state(t).1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(speed(&arm, t) > 0.05, "moving before the stop: {said:?}");
+    let out = node.on_stop(t);
+    assert!(node.held());
+    for o in out {
+        if let Output::Trajectory(c) = o {
+            assert!(
+                c.message
+                    .points
+                    .last()
+                    .unwrap()
+                    .velocities
+                    .iter()
+                    .all(|v| *v == 0.0)
+            );
+            arm.receive(c.message, t);
+        }
+    }
+    let stop = joint_limits(&loaded).unwrap().stopping_time();
+    let held_from = t + 1.25 * stop + LAG;
+    while t < held_from + 0.5 {
+        step(&mut node, &mut arm, t);
+        t += period;
+    }
+    assert!(speed(&arm, t) < 1e-9, "held at rest");
+    let (q_held, _) = arm.state(t);
+    node.on_resume();
+    assert!(!node.held());
+    while t < held_from + 1.5 {
+        step(&mut node, &mut arm, t);
+        t += period;
+    }
+    assert_ne!(arm.state(t).0, q_held, "moving again after resume");
+    // A frame of the wrong size: one line, and the camera keeps its previous frame.
+    let out = node.on_frame(0, t, image::RgbImage::new(10, 10), t);
+    match out.as_slice() {
+        [Output::Log(l)] => assert!(l.contains("image is 10x10"), "{l}"),
+        o => panic!("{o:?}"),
+    }
+}
+
+#[test]
+fn an_arm_off_its_published_motion_is_held_where_it_is() {
+    let loaded = cell();
+    // The loop with an arm that follows exactly, then a joint state 0.05 rad off one joint.
+    let plan = loaded.scenario.plan.as_ref().unwrap();
+    let robot = loaded.checker.robot();
+    let mut node = node(&loaded);
+    let mut renderer = FrameRenderer::new(&loaded);
+    let start = plan.start.to_vec();
+    node.on_goal(&joint_state(robot, 0.0, &plan.goal.to_vec()), 0.0);
+    let mut published: Option<argus_ros2::trajectory::Commanded> = None;
+    // The arm follows what was published exactly.
+    let at = |p: &Option<argus_ros2::trajectory::Commanded>, t: f64| {
+        p.as_ref()
+            .map_or(start.clone(), |c| common::sim_arm::sample(&c.message, t).0)
+    };
+    for f in 0..6 {
+        let t = f as f64 / 30.0;
+        node.on_joint_state(&joint_state(robot, t, &at(&published, t)), t);
+        let (images, stamps) = renderer.frame_set(&loaded, f, t, &at(&published, t));
+        for (k, (img, s)) in images.into_iter().zip(stamps).enumerate() {
+            node.on_frame(k, s, img.unwrap(), t);
+        }
+        let t1 = t + 0.001;
+        node.on_joint_state(&joint_state(robot, t1, &at(&published, t1)), t1);
+        for o in node.poll(t + 0.002, &|| t + 0.002) {
+            if let Output::Trajectory(c) = o {
+                published = Some(c);
+            }
+        }
+    }
+    let t = 0.2;
+    let mut q = at(&published, t);
+    q[0] += 0.05;
+    let out = node.on_joint_state(&joint_state(robot, t, &q), t);
+    let held = out.iter().find_map(|o| match o {
+        Output::Trajectory(c) => Some(c.clone()),
+        _ => None,
+    });
+    assert!(
+        out.iter()
+            .any(|o| matches!(o, Output::Log(l) if l.contains("holding it where it is"))),
+        "{out:?}"
+    );
+    let held = held.expect("a hold trajectory");
+    assert_eq!(held.message.points.len(), 1);
+    assert_eq!(held.message.points[0].positions, q);
+    assert!(held.message.points[0].velocities.iter().all(|v| *v == 0.0));
 }

@@ -115,6 +115,7 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         frame_id: String::new(),
         overlays: section.overlays,
         reference_sets: REFERENCE_SETS,
+        tracking_tolerance: section.tracking_tolerance,
     };
     let mut core = NodeCore::new(parts, settings)?;
     if let Some(srdf) = &loaded.srdf {

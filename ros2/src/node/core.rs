@@ -56,6 +56,9 @@ pub struct NodeSettings {
     pub overlays: bool,
     /// Frame sets a reference capture takes (`~/capture_reference`), at least 1.
     pub reference_sets: usize,
+    /// How far (joint-space norm) a measured state may be from the published motion, beyond
+    /// the controller's interpolation bound, before the arm is held where it is.
+    pub tracking_tolerance: f64,
 }
 
 /// Why a node cannot be set up.
@@ -475,7 +478,7 @@ impl NodeCore {
         }
         let (qc, _) = p.motion.state(t);
         let off = norm(q.iter().zip(&qc).map(|(a, b)| a - b));
-        let bound = self.parts.safety.tracking_tolerance + norm(p.deviation.iter().copied());
+        let bound = self.settings.tracking_tolerance + norm(p.deviation.iter().copied());
         if off <= bound {
             return Vec::new();
         }

@@ -35,6 +35,11 @@ pub struct Ros2Section {
     /// default 0.01, >= 0): each trajectory runs to `frame period + frame_jitter + latency`
     /// after its frame set before it stops, and the reach covers that long.
     pub frame_jitter: f64,
+    /// How far (joint-space norm, radians or metres) the measured joint state may be from the
+    /// published motion, beyond the controller's interpolation bound, before argus holds the
+    /// arm where it is (`tracking_tolerance`, default 0.005, > 0). The motion is certified for
+    /// the published path: keep this within what the robot margin absorbs.
+    pub tracking_tolerance: f64,
     /// Largest time between published trajectory points, seconds (`trajectory_period`,
     /// default 0.02, > 0).
     pub trajectory_period: f64,
@@ -58,6 +63,7 @@ impl Default for Ros2Section {
             window: 0.05,
             max_joint_gap: 0.02,
             frame_jitter: 0.01,
+            tracking_tolerance: 0.005,
             trajectory_period: 0.02,
             overlays: false,
             use_sim_time: false,
@@ -131,6 +137,7 @@ impl Ros2Section {
         r.positive("ros2.window", self.window)?;
         r.positive("ros2.max_joint_gap", self.max_joint_gap)?;
         r.non_negative("ros2.frame_jitter", self.frame_jitter)?;
+        r.positive("ros2.tracking_tolerance", self.tracking_tolerance)?;
         r.positive("ros2.trajectory_period", self.trajectory_period)?;
         r.unique(
             self.camera.iter().map(|c| c.name.as_str()).enumerate(),
