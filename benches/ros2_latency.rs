@@ -115,6 +115,8 @@ fn measure(compressed: bool) -> Vec<f64> {
             .collect(),
         use_sim_time: false,
         overlays: false,
+        sensor_reliable: false,
+        history_depth: 4,
         camera_names: (0..4).map(|k| format!("cam{k}")).collect(),
     };
     let shutdown = Arc::new(AtomicBool::new(false));

@@ -82,6 +82,10 @@ fn with_use_sim_time_the_node_runs_on_the_clock_topic() {
         ],
         use_sim_time: true,
         overlays: false,
+        // Reliable sensor readers here (the publisher's writers are reliable); the process
+        // test uses the default best-effort ones.
+        sensor_reliable: true,
+        history_depth: 4,
         camera_names: vec!["cam0".into(), "cam1".into()],
     };
     let shutdown = Arc::new(AtomicBool::new(false));

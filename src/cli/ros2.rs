@@ -10,7 +10,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use argus_checker::camera::ImageStream;
 use argus_ros2::node::{CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, Recorder};
 use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
-use argus_scenarios::schema::Stream;
+use argus_scenarios::schema::{Reliability, Stream};
 
 /// Frame sets a reference capture (`~/capture_reference`) takes: a second at 30 Hz.
 const REFERENCE_SETS: usize = 30;
@@ -99,6 +99,8 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         cameras,
         use_sim_time: section.use_sim_time,
         overlays: section.overlays,
+        sensor_reliable: section.sensor_reliability == Reliability::Reliable,
+        history_depth: section.history_depth,
         camera_names: loaded
             .scenario
             .camera_names()

@@ -61,6 +61,10 @@ pub struct DdsConfig {
     pub use_sim_time: bool,
     /// Publish each camera's overlay on `~/overlay/<camera>` (`sensor_msgs/Image`).
     pub overlays: bool,
+    /// Sensor readers (images, calibrations, joint states) reliable instead of best-effort.
+    pub sensor_reliable: bool,
+    /// History depth of every reader and writer, at least 1.
+    pub history_depth: u32,
     /// The cell's camera names, in order (for the overlay topics).
     pub camera_names: Vec<String>,
 }
@@ -110,25 +114,35 @@ pub struct RunCounts {
     pub bad_messages: usize,
 }
 
-fn reader_qos() -> QosProfile {
-    QosProfile::subscription_default()
-        .reliability(Reliability::BestEffort)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 4 })
+fn depth(c: &DdsConfig) -> History {
+    History::KeepLast {
+        depth: c.history_depth.clamp(1, 1000) as usize,
+    }
 }
 
-fn request_qos() -> QosProfile {
+fn reader_qos(c: &DdsConfig) -> QosProfile {
+    let q = QosProfile::subscription_default()
+        .durability(Durability::Volatile)
+        .history(depth(c));
+    if c.sensor_reliable {
+        q.reliability_reliable(WhenFull::DEFAULT)
+    } else {
+        q.reliability(Reliability::BestEffort)
+    }
+}
+
+fn request_qos(c: &DdsConfig) -> QosProfile {
     QosProfile::subscription_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 8 })
+        .history(depth(c))
 }
 
-fn writer_qos() -> QosProfile {
+fn writer_qos(c: &DdsConfig) -> QosProfile {
     QosProfile::publisher_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 8 })
+        .history(depth(c))
 }
 
 /// `topic` as a ROS name: `~/x` is private to the node, `/x` absolute, `x` relative.
@@ -188,7 +202,7 @@ impl Graph<'_> {
 
     fn writer<M: RosMessage>(&mut self, topic: &str) -> Result<Publisher<M>, DdsError> {
         let name = resolve(topic, &self.config.namespace, &self.config.node)?;
-        let qos = writer_qos();
+        let qos = writer_qos(self.config);
         let t = create(
             format!("topic {topic}"),
             self.node.create_topic(&name, M::type_name(), &qos),
@@ -205,26 +219,26 @@ impl Graph<'_> {
         let mut infos = Vec::new();
         for cam in &c.cameras {
             images.push(if cam.compressed {
-                CameraReader::Compressed(self.reader(&cam.image, reader_qos())?)
+                CameraReader::Compressed(self.reader(&cam.image, reader_qos(c))?)
             } else {
-                CameraReader::Raw(self.reader(&cam.image, reader_qos())?)
+                CameraReader::Raw(self.reader(&cam.image, reader_qos(c))?)
             });
             infos.push(match &cam.camera_info {
-                Some(t) => Some(self.reader(t, reader_qos())?),
+                Some(t) => Some(self.reader(t, reader_qos(c))?),
                 None => None,
             });
         }
         Ok(Endpoints {
             images,
             infos,
-            joints: self.reader(&c.joint_states, reader_qos())?,
-            goal: self.reader("~/goal", request_qos())?,
-            named_goal: self.reader("~/named_goal", request_qos())?,
-            capture: self.reader("~/capture_reference", request_qos())?,
-            stop: self.reader("~/stop", request_qos())?,
-            resume: self.reader("~/resume", request_qos())?,
+            joints: self.reader(&c.joint_states, reader_qos(c))?,
+            goal: self.reader("~/goal", request_qos(c))?,
+            named_goal: self.reader("~/named_goal", request_qos(c))?,
+            capture: self.reader("~/capture_reference", request_qos(c))?,
+            stop: self.reader("~/stop", request_qos(c))?,
+            resume: self.reader("~/resume", request_qos(c))?,
             clock: if c.use_sim_time {
-                Some(self.reader("/clock", reader_qos())?)
+                Some(self.reader("/clock", reader_qos(c))?)
             } else {
                 None
             },

@@ -41,7 +41,7 @@ pub use dynamic::{
     FaultKind, FaultSection, GoalSection, KeyframeSection, LimitsSection, RunSection,
 };
 pub use params::{CheckerSection, MethodKind, RUN_NOISE_SIGMA, RenderSection, SafetySection};
-pub use ros2::{Ros2Camera, Ros2Section};
+pub use ros2::{Reliability, Ros2Camera, Ros2Section};
 pub use shape::{Attached, ObjectSection, ShapeSpec};
 pub use tasks::{CheckCase, CheckSection, MaskedSection, PlanExpect, PlanSection, PlannerKind};
 

@@ -43,6 +43,12 @@ pub struct Ros2Section {
     /// Largest time between published trajectory points, seconds (`trajectory_period`,
     /// default 0.02, > 0).
     pub trajectory_period: f64,
+    /// Reliability of the readers of images, calibrations and joint states
+    /// (`sensor_reliability`, `"best_effort"` (default: matches every writer) or
+    /// `"reliable"` (matches reliable writers only)).
+    pub sensor_reliability: Reliability,
+    /// History depth of every reader and writer (`history_depth`, default 4, 1–1000).
+    pub history_depth: u32,
     /// Publish each camera's overlay as `sensor_msgs/Image` (`overlays`, default false).
     pub overlays: bool,
     /// Take time from `/clock` (`use_sim_time`, default false).
@@ -65,11 +71,24 @@ impl Default for Ros2Section {
             frame_jitter: 0.01,
             tracking_tolerance: 0.005,
             trajectory_period: 0.02,
+            sensor_reliability: Reliability::BestEffort,
+            history_depth: 4,
             overlays: false,
             use_sim_time: false,
             camera: Vec::new(),
         }
     }
+}
+
+/// DDS reliability of the node's sensor readers.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reliability {
+    /// `"best_effort"`: matches best-effort and reliable writers.
+    #[default]
+    BestEffort,
+    /// `"reliable"`: matches reliable writers only; lost samples are resent.
+    Reliable,
 }
 
 /// `[[ros2.camera]]`: one camera's topics.
@@ -137,6 +156,11 @@ impl Ros2Section {
         r.positive("ros2.window", self.window)?;
         r.positive("ros2.max_joint_gap", self.max_joint_gap)?;
         r.non_negative("ros2.frame_jitter", self.frame_jitter)?;
+        r.ensure(
+            (1..=1000).contains(&self.history_depth),
+            "ros2.history_depth",
+            || format!("{} is not within 1-1000", self.history_depth),
+        )?;
         r.positive("ros2.tracking_tolerance", self.tracking_tolerance)?;
         r.positive("ros2.trajectory_period", self.trajectory_period)?;
         r.unique(

@@ -462,6 +462,11 @@ fn a_ros2_section_parses_with_its_defaults_and_round_trips() {
         (0.05, 0.02, 0.02)
     );
     assert!(!r.overlays && !r.use_sim_time);
+    assert_eq!(
+        (r.frame_jitter, r.tracking_tolerance, r.history_depth),
+        (0.01, 0.005, 4)
+    );
+    assert_eq!(r.sensor_reliability, super::Reliability::BestEffort);
     assert_eq!(r.camera.len(), 2);
     assert_eq!(
         r.camera[0].camera_info.as_deref(),
@@ -495,6 +500,25 @@ fn ros2_errors_name_the_field() {
     assert!(e.contains("ros2.trajectory"), "{e}");
     let e = err(&with_ros2("window = 0", ROS2_CAMERAS));
     assert!(e.contains("ros2.window"), "{e}");
+    let e = err(&with_ros2("frame_jitter = -0.1", ROS2_CAMERAS));
+    assert!(e.contains("ros2.frame_jitter"), "{e}");
+    let e = err(&with_ros2("tracking_tolerance = 0", ROS2_CAMERAS));
+    assert!(e.contains("ros2.tracking_tolerance"), "{e}");
+    let e = err(&with_ros2("history_depth = 0", ROS2_CAMERAS));
+    assert!(e.contains("ros2.history_depth"), "{e}");
+    let e = err(&with_ros2(
+        "sensor_reliability = \"sometimes\"",
+        ROS2_CAMERAS,
+    ));
+    assert!(e.contains("sensor_reliability"), "{e}");
+    let r = parse_scenario(
+        &with_ros2("sensor_reliability = \"reliable\"", ROS2_CAMERAS),
+        path(),
+    )
+    .unwrap()
+    .ros2
+    .unwrap();
+    assert_eq!(r.sensor_reliability, super::Reliability::Reliable);
     let e = err(&with_ros2("frame_window = 1", ROS2_CAMERAS));
     assert!(e.contains("frame_window"), "{e}");
     // A camera without topics, a topic entry for no camera, a camera fed twice.
