@@ -84,6 +84,8 @@ impl ReferenceBand {
                 (self.width, self.height),
             ));
         }
+        let mut blind = blind;
+        blind.update_bbox();
         self.blind = Some(blind).filter(|b| b.bbox().is_some());
         Ok(self)
     }

@@ -149,21 +149,27 @@ fn pixels_a_built_reference_never_saw_free_are_unseen_not_obstacles() {
     checker.set_built_reference(0, &built).unwrap();
     assert!(checker.background().band(0).unwrap().blind().is_some());
     // The robot has left: the block shows the background, which differs from the reference.
+    // A bare foreground mask counts the block (nothing beside it says "unseen")...
     let current = RgbImage::from_pixel(160, 120, Rgb([40, 50, 60]));
-    assert_eq!(checker.foreground(0, &current).unwrap().count(), 0);
-    // The same installed plainly shows it as foreground (a phantom of the robot).
+    assert_eq!(checker.foreground(0, &current).unwrap().count(), 200);
+    // ...but a scene takes it as unseen, where the same reference installed plainly shows an
+    // obstacle (a phantom of the robot).
     let mut plain = checker.clone();
     plain
         .set_reference(0, std::slice::from_ref(&built.image))
         .unwrap();
-    assert_eq!(plain.foreground(0, &current).unwrap().count(), 200);
-    // In a scene the block is unseen: the camera does not vouch for it.
     let q = [1.0, 1.0, 0.0];
-    let scene = checker.scene(&[current.clone(), plain_b], &q).unwrap();
+    let frames = [current.clone(), plain_b];
     let cam = &checker.cameras()[0];
-    let ray = cam.center() + (cam.pixel_ray(80.0, 55.0) * 2.0);
-    let sets = checker.pixel_sets(&scene, &ray);
-    assert_eq!(sets[0], PixelSet::Unseen, "{ray:?}");
+    let at = cam.center() + (cam.pixel_ray(80.0, 55.0) * 2.0);
+    let scene = checker.scene(&frames, &q).unwrap();
+    assert_eq!(
+        checker.pixel_sets(&scene, &at)[0],
+        PixelSet::Unseen,
+        "{at:?}"
+    );
+    let phantom = plain.scene(&frames, &q).unwrap();
+    assert_eq!(plain.pixel_sets(&phantom, &at)[0], PixelSet::Obstacle);
     // A blind mask of another size is refused.
     let band = checker
         .reference_band(0, std::slice::from_ref(&built.image))

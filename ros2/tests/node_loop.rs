@@ -147,6 +147,7 @@ fn run_with(
         }
         if alive {
             out.extend(node.poll(t, &|| t));
+            out.extend(node.after_publish());
         }
         if i == steps && alive {
             out.extend(node.shutdown(t));
@@ -390,6 +391,7 @@ fn a_stop_request_holds_the_arm_until_resumed_and_wrong_frames_are_one_line() {
         let (q1, _) = arm.state(t + 0.001);
         out.extend(node.on_joint_state(&joint_state(robot, t + 0.001, &q1), t + 0.001));
         out.extend(node.poll(t + 0.002, &|| t + 0.002));
+        out.extend(node.after_publish());
         for o in &out {
             if let Output::Trajectory(c) = o {
                 arm.receive(c.message.clone(), t + 0.002);

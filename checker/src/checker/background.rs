@@ -125,13 +125,25 @@ impl Checker {
     /// A reference of the wrong size.
     pub fn set_built_reference(&mut self, cam: usize, built: &BuiltReference) -> Result<()> {
         let band = self.reference_band(cam, std::slice::from_ref(&built.image))?;
+        let mut never_free = built.never_free.clone();
+        if (never_free.width(), never_free.height()) != built.image.dimensions() {
+            return Err(CheckerError::image_size(
+                "never-free mask".to_string(),
+                self.cameras()[cam].name(),
+                (never_free.width(), never_free.height()),
+                built.image.dimensions(),
+            ));
+        }
+        never_free.update_bbox();
         let rectifier = self.rig.rectifier(cam);
         let blind = if rectifier.is_identity() {
-            built.never_free.clone()
+            never_free
         } else {
-            // Any rectified pixel that samples a blind raw pixel is blind.
+            // A rectified pixel that samples a blind raw pixel is blind: the rectified image of
+            // the mask, any non-zero value, grown by a pixel (interpolation weights too small to
+            // survive rounding still fall inside it).
             let raw = RgbImage::from_fn(built.image.width(), built.image.height(), |x, y| {
-                if built.never_free.get(x, y) {
+                if never_free.get(x, y) {
                     image::Rgb([255, 255, 255])
                 } else {
                     image::Rgb([0, 0, 0])
@@ -145,7 +157,7 @@ impl Checker {
                 }
             }
             m.update_bbox();
-            m
+            m.dilate_square(1)
         };
         self.set_reference_band(cam, band.with_blind(blind)?)
     }
@@ -161,7 +173,13 @@ impl Checker {
     /// The foreground of a raw current frame of camera `cam` against its reference, with
     /// noise suppression.
     pub fn foreground(&self, cam: usize, raw: &RgbImage) -> Result<Mask> {
-        Ok(self.foreground_and_removed(cam, raw)?.0)
+        let mut fg = self.foreground_and_removed(cam, raw)?.0;
+        // Without the unseen mask beside it, a pixel without a valid reference must count as
+        // foreground (a scene built from this mask would otherwise take it as seen free).
+        if let Some(b) = self.background.bands[cam].as_ref().and_then(|r| r.blind()) {
+            fg.or_assign(b);
+        }
+        Ok(fg)
     }
 
     /// The suppressed foreground and the foreground pixels noise suppression removed. Removed

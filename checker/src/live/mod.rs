@@ -172,10 +172,22 @@ impl Checker {
             let c = &self.cameras()[k];
             match part {
                 Some((fg, gone)) => {
+                    // Pixels without a valid reference are neither seen nor foreground.
+                    let blind = self
+                        .background()
+                        .band(k)
+                        .and_then(|r| r.blind())
+                        .map_or(0, |b| {
+                            let mut b = b.clone();
+                            b.and_not_assign(self.rig.unseen(k));
+                            b.count()
+                        });
                     let valid = (c.width() as usize * c.height() as usize)
                         .saturating_sub(self.rig.unseen(k).count())
+                        .saturating_sub(blind)
                         .max(1);
-                    let fraction = (fg.count() + gone.count()) as f64 / valid as f64;
+                    let fraction =
+                        (fg.count() + gone.count()).saturating_sub(blind) as f64 / valid as f64;
                     if fraction > health.blinded_fraction {
                         status[k] = CameraHealth::Blinded { fraction };
                     }

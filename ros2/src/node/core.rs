@@ -109,6 +109,7 @@ pub struct NodeCore {
     recorder: Option<super::record::Recorder>,
     named: Option<argus_checker::robot::Srdf>,
     capture: Option<Capture>,
+    overlay_due: Option<f64>,
 }
 
 /// A reference capture in progress: per camera, frames with the joint state at their capture.
@@ -163,6 +164,7 @@ impl NodeCore {
             recorder: None,
             named: None,
             capture: None,
+            overlay_due: None,
         })
     }
 
@@ -222,21 +224,11 @@ struct CaptureTarget<'a> {
 }
 
 impl CaptureTarget<'_> {
-    /// Adds the frame set to a running capture; installs the references once complete.
-    fn step(
-        self,
-        frames: &[Option<(f64, &RgbImage)>],
-        joints: &[Option<Result<Vec<f64>, JointHistoryError>>],
-    ) -> Vec<Output> {
-        let Some(c) = self.capture.as_mut() else {
+    /// Installs the references of a capture that has all its frame sets.
+    fn finish(self) -> Vec<Output> {
+        let Some(c) = self.capture.as_ref() else {
             return Vec::new();
         };
-        for (k, (f, q)) in frames.iter().zip(joints).enumerate() {
-            if let (Some((_, img)), Some(Ok(q))) = (f, q) {
-                c.frames[k].push(((*img).clone(), q.clone()));
-            }
-        }
-        c.sets += 1;
         if c.sets < self.sets.max(1) {
             return Vec::new();
         }
@@ -488,12 +480,11 @@ impl NodeCore {
         let settle = self.replanner.as_ref().map_or(0.5, |rp| rp.stopping_time());
         let hold = hold_trajectory(q, now, settle, &self.names, &self.settings.frame_id);
         let mut out = vec![Output::Log(line)];
-        if let Some(rp) = self.replanner.as_mut()
-            && let Err(e) = rp.reanchor(q, t.max(now))
-        {
-            out.push(Output::Log(format!(
-                "cannot re-plan from the held state: {e}"
-            )));
+        // The replanner plans from where the hold brings the arm to rest (the way there is
+        // the controller's: the one step nothing certified, taken only when the arm is off
+        // its certified motion anyway).
+        if let Some(rp) = self.replanner.as_mut() {
+            rp.command(TimedMotion::stationary(q, now + settle));
         }
         self.published = Some(Published {
             set_t: t,
@@ -572,15 +563,6 @@ impl NodeCore {
         if let Some(r) = self.recorder.as_mut() {
             r.frame_set(t, &set.frames, measured.as_deref());
         }
-        out.extend(
-            CaptureTarget {
-                capture: &mut self.capture,
-                parts: &mut self.parts,
-                replanner: &mut self.replanner,
-                sets: self.settings.reference_sets,
-            }
-            .step(&set.frames, &joints),
-        );
         let Some(rp) = self.replanner.as_mut() else {
             return out;
         };
@@ -613,6 +595,21 @@ impl NodeCore {
                 None
             }
         };
+        // A reference capture takes the frames that passed the frame checks (built after the
+        // trajectory is out, in `after_publish`). "Blinded" is judged against the reference
+        // being replaced, so it does not count here; missing, stale, frozen and dark do.
+        if let (Some(c), Some(r)) = (self.capture.as_mut(), report.as_ref()) {
+            for (k, (f, q)) in set.frames.iter().zip(&joints).enumerate() {
+                let usable = matches!(
+                    r.health[k],
+                    argus_checker::CameraHealth::Ok | argus_checker::CameraHealth::Blinded { .. }
+                );
+                if let (Some((_, img)), Some(Ok(q)), true) = (f, q, usable) {
+                    c.frames[k].push(((*img).clone(), q.clone()));
+                }
+            }
+            c.sets += 1;
+        }
         if self.held {
             rp.stop(t);
         }
@@ -642,9 +639,28 @@ impl NodeCore {
             out.push(Output::Trajectory(c));
         }
         out.push(Output::Diagnostics(diagnostics(now, statuses)));
-        if self.settings.overlays {
+        self.overlay_due = self.settings.overlays.then_some(t);
+        out
+    }
+
+    /// What waits until the trajectory of a decision is out, so that it never delays it:
+    /// the overlays of the last frame set (`[ros2] overlays`), and a reference capture that
+    /// has all its frame sets (built and installed now). Call it after publishing what
+    /// [`poll`](Self::poll) returned.
+    pub fn after_publish(&mut self) -> Vec<Output> {
+        let mut out = Vec::new();
+        if let Some(t) = self.overlay_due.take() {
             out.extend(self.overlays(t));
         }
+        out.extend(
+            CaptureTarget {
+                capture: &mut self.capture,
+                parts: &mut self.parts,
+                replanner: &mut self.replanner,
+                sets: self.settings.reference_sets,
+            }
+            .finish(),
+        );
         out
     }
 

@@ -387,15 +387,27 @@ pub fn run(
         while let Ok(Some(_)) = ep.resume.take() {
             out.extend(core.on_resume());
         }
-        let clock = || match (config.use_sim_time, sim_now) {
-            (true, Some(t)) => t,
-            _ => wall_seconds(),
+        // Read again once the decision is made (simulated time from the newest /clock).
+        let latest = std::cell::Cell::new(sim_now);
+        let clock = || {
+            if !config.use_sim_time {
+                return wall_seconds();
+            }
+            if let Some(c) = &ep.clock {
+                while let Ok(Some((m, _))) = c.take() {
+                    latest.set(Some(seconds(&m.clock)));
+                }
+            }
+            latest.get().unwrap_or(now)
         };
         out.extend(core.poll(now, &clock));
+        sim_now = latest.get();
         if out.is_empty() {
             std::thread::sleep(StdDuration::from_micros(500));
         }
         publish(&ep, out, &mut counts, log);
+        let later = core.after_publish();
+        publish(&ep, later, &mut counts, log);
     }
     let now = sim_now
         .filter(|_| config.use_sim_time)

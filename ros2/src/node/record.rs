@@ -44,6 +44,7 @@ const QUEUE: usize = 256;
 pub struct Recorder {
     tx: SyncSender<Job>,
     dropped: usize,
+    dropped_rows: usize,
     thread: Option<JoinHandle<Vec<String>>>,
     origin: Option<f64>,
     cameras: Vec<String>,
@@ -89,6 +90,7 @@ impl Recorder {
         Ok(Recorder {
             tx,
             dropped: 0,
+            dropped_rows: 0,
             thread: Some(thread),
             origin: None,
             cameras: cameras.to_vec(),
@@ -122,8 +124,10 @@ impl Recorder {
                 row.push_str(&format!(",{v}"));
             }
             row.push('\n');
-            // Rows are small and must all be there: wait for room.
-            let _ = self.tx.send(Job::Row(row));
+            // Never wait on the writer: a set whose row is dropped is missing from the replay.
+            if self.tx.try_send(Job::Row(row)).is_err() {
+                self.dropped_rows += 1;
+            }
         }
     }
 
@@ -147,6 +151,12 @@ impl Recorder {
             .take()
             .and_then(|t| t.join().ok())
             .unwrap_or_default();
+        if self.dropped_rows > 0 {
+            failed.push(format!(
+                "{} joints.csv rows (the writer fell behind; those frame sets are not in the replay)",
+                self.dropped_rows
+            ));
+        }
         if self.dropped > 0 {
             failed.push(format!(
                 "{} frames (the writer fell behind; their sets replay with the camera's previous frame)",
