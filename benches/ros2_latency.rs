@@ -8,8 +8,8 @@
 //!
 //! `cargo bench --bench ros2_latency` (about a minute); prints median and 95th percentile.
 
-#[path = "../ros2/tests/common/sim_arm.rs"]
-mod sim_arm;
+#[path = "../ros2/tests/common/mod.rs"]
+mod node_common;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -19,31 +19,14 @@ use std::time::Duration as StdDuration;
 use argus_ros2::image_msg::{compressed_png, image_from_rgb};
 use argus_ros2::joint_state::{joint_state, stamp};
 use argus_ros2::msgs::*;
-use argus_ros2::node::{
-    CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, run, wall_seconds,
-};
-use argus_scenarios::run::{FrameRenderer, RunOptions, joint_limits, replan_parameters};
-use ros2_client::qos::{Durability, History, WhenFull};
-use ros2_client::{
-    Context, ContextOptions, Name, Node, NodeName, NodeOptions, Publisher, QosProfile,
-};
+use argus_ros2::node::{CameraTopics, DdsConfig, NodeCore, run, wall_seconds};
+use argus_scenarios::run::FrameRenderer;
+use ros2_client::{Context, ContextOptions, Name, NodeName, NodeOptions, Publisher};
 
 const DOMAIN: u16 = 89;
 const SETS: usize = 240;
 
-fn qos() -> QosProfile {
-    QosProfile::publisher_default()
-        .reliability_reliable(WhenFull::DEFAULT)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 4 })
-}
-
-fn writer<M: RosMessage>(node: &mut Node, topic: &str) -> Publisher<M> {
-    let t = node
-        .create_topic(&Name::parse(topic).unwrap(), M::type_name(), &qos())
-        .unwrap();
-    node.create_publisher::<M>(&t, None).unwrap()
-}
+use node_common::cell::{qos, writer};
 
 /// person_walks_in at 640x480 (4 cameras) as a cell file in `dir`.
 fn cell(dir: &Path, compressed: bool) -> std::path::PathBuf {
@@ -79,26 +62,11 @@ fn measure(compressed: bool) -> Vec<f64> {
     let dir = tempfile::tempdir().unwrap();
     let loaded = argus_scenarios::load(&cell(dir.path(), compressed)).unwrap();
     let plan = loaded.scenario.plan.clone().unwrap();
-    let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
-    let parts = CellParts {
-        checker: Arc::new(loaded.checker.clone()),
-        known: Arc::new(loaded.known_geometry().unwrap()),
-        limits: joint_limits(&loaded).unwrap(),
-        config,
-        safety,
-    };
-    let settings = NodeSettings {
-        name: "argus".into(),
-        window: 0.02,
-        joint_gap: 0.05,
-        frame_jitter: 0.01,
-        trajectory_period: 0.02,
-        frame_id: String::new(),
-        overlays: false,
-        reference_sets: 30,
-        tracking_tolerance: 0.005,
-    };
-    let core = NodeCore::new(parts, settings).unwrap();
+    let core = NodeCore::new(
+        node_common::cell::parts(&loaded),
+        node_common::cell::settings(),
+    )
+    .unwrap();
     let dds = DdsConfig {
         domain: DOMAIN,
         node: "argus".into(),
@@ -184,7 +152,7 @@ fn measure(compressed: bool) -> Vec<f64> {
         })
         .collect();
     let robot = loaded.checker.robot();
-    let mut arm = sim_arm::SimArm::new(&start, 0.005);
+    let mut arm = node_common::sim_arm::SimArm::new(&start, 0.005);
     let period = 1.0 / 30.0;
     let t0 = wall_seconds();
     let (mut next_frame, mut next_joint, mut set) = (t0, t0, 0usize);

@@ -8,8 +8,8 @@
 //! camera that stops publishing stops the arm; killing argus mid-motion leaves the arm at rest
 //! on its last trajectory.
 
-#[path = "../ros2/tests/common/sim_arm.rs"]
-mod sim_arm;
+#[path = "../ros2/tests/common/mod.rs"]
+mod node_common;
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -23,11 +23,8 @@ use argus_ros2::msgs::*;
 use argus_ros2::node::wall_seconds;
 use argus_scenarios::run::{FrameRenderer, clearance_at, joint_limits, run_section};
 use argus_scenarios::{LoadedScenario, load};
-use ros2_client::qos::{Durability, History, WhenFull};
-use ros2_client::{
-    Context, ContextOptions, Name, Node, NodeName, NodeOptions, Publisher, QosProfile, Subscription,
-};
-use sim_arm::SimArm;
+use node_common::sim_arm::SimArm;
+use ros2_client::{Context, ContextOptions, NodeName, NodeOptions, Publisher, Subscription};
 
 const DOMAIN: u16 = 88;
 const LAG: f64 = 0.005;
@@ -36,26 +33,7 @@ fn cell_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("ros2/tests/cells/walk_in.toml")
 }
 
-fn qos() -> QosProfile {
-    QosProfile::publisher_default()
-        .reliability_reliable(WhenFull::DEFAULT)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 8 })
-}
-
-fn writer<M: RosMessage>(node: &mut Node, topic: &str) -> Publisher<M> {
-    let t = node
-        .create_topic(&Name::parse(topic).unwrap(), M::type_name(), &qos())
-        .unwrap();
-    node.create_publisher::<M>(&t, None).unwrap()
-}
-
-fn reader<M: RosMessage>(node: &mut Node, topic: &str) -> Subscription<M> {
-    let t = node
-        .create_topic(&Name::parse(topic).unwrap(), M::type_name(), &qos())
-        .unwrap();
-    node.create_subscription::<M>(&t, None).unwrap()
-}
+use node_common::cell::{reader, writer};
 
 /// The calibration of `cam` as its driver publishes it (no distortion; `fx_scale` = 1 agrees
 /// with the cell).

@@ -7,10 +7,9 @@
 mod common;
 
 use std::path::Path;
-use std::sync::Arc;
 
 use argus_ros2::joint_state::joint_state;
-use argus_ros2::node::{CellParts, NodeCore, NodeSettings, Output, Recorder};
+use argus_ros2::node::{NodeCore, NodeSettings, Output, Recorder};
 use argus_scenarios::run::{
     FrameRenderer, RunOptions, clearance_at, joint_limits, replan_parameters,
 };
@@ -32,26 +31,11 @@ fn node(loaded: &LoadedScenario) -> NodeCore {
 }
 
 fn node_with(loaded: &LoadedScenario, overlays: bool) -> NodeCore {
-    let (config, safety) = replan_parameters(loaded, &RunOptions::default()).unwrap();
-    let parts = CellParts {
-        checker: Arc::new(loaded.checker.clone()),
-        known: Arc::new(loaded.known_geometry().unwrap()),
-        limits: joint_limits(loaded).unwrap(),
-        config,
-        safety,
-    };
     let settings = NodeSettings {
-        name: "argus".into(),
-        window: 0.02,
-        joint_gap: 0.05,
-        frame_jitter: 0.01,
-        trajectory_period: 0.05,
-        frame_id: String::new(),
         overlays,
-        reference_sets: 30,
-        tracking_tolerance: 0.005,
+        ..common::cell::settings()
     };
-    NodeCore::new(parts, settings).unwrap()
+    NodeCore::new(common::cell::parts(loaded), settings).unwrap()
 }
 
 /// What one run saw.

@@ -3,6 +3,8 @@
 //! every trajectory argus publishes is stamped on the simulated clock, and with no `/clock`
 //! yet it publishes nothing.
 
+mod common;
+
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,55 +13,19 @@ use std::time::{Duration as StdDuration, Instant};
 use argus_ros2::image_msg::{compressed_png, image_from_rgb};
 use argus_ros2::joint_state::{joint_state, seconds, stamp};
 use argus_ros2::msgs::*;
-use argus_ros2::node::{CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, run};
-use argus_scenarios::run::{FrameRenderer, RunOptions, joint_limits, replan_parameters};
-use ros2_client::qos::{Durability, History, WhenFull};
-use ros2_client::{
-    Context, ContextOptions, Name, Node, NodeName, NodeOptions, Publisher, QosProfile,
-};
+use argus_ros2::node::{CameraTopics, DdsConfig, NodeCore, run};
+use argus_scenarios::run::FrameRenderer;
+use ros2_client::{Context, ContextOptions, NodeName, NodeOptions};
 
 const DOMAIN: u16 = 85;
 const SIM0: f64 = 1000.0;
-
-fn qos() -> QosProfile {
-    QosProfile::publisher_default()
-        .reliability_reliable(WhenFull::DEFAULT)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 8 })
-}
-
-fn writer<M: RosMessage>(node: &mut Node, topic: &str) -> Publisher<M> {
-    let t = node
-        .create_topic(&Name::parse(topic).unwrap(), M::type_name(), &qos())
-        .unwrap();
-    node.create_publisher::<M>(&t, None).unwrap()
-}
 
 #[test]
 fn with_use_sim_time_the_node_runs_on_the_clock_topic() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cells/walk_in.toml");
     let loaded = argus_scenarios::load(&path).unwrap();
     let plan = loaded.scenario.plan.clone().unwrap();
-    let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
-    let parts = CellParts {
-        checker: Arc::new(loaded.checker.clone()),
-        known: Arc::new(loaded.known_geometry().unwrap()),
-        limits: joint_limits(&loaded).unwrap(),
-        config,
-        safety,
-    };
-    let settings = NodeSettings {
-        name: "argus".into(),
-        window: 0.02,
-        joint_gap: 0.05,
-        frame_jitter: 0.01,
-        trajectory_period: 0.02,
-        frame_id: String::new(),
-        overlays: false,
-        reference_sets: 30,
-        tracking_tolerance: 0.005,
-    };
-    let core = NodeCore::new(parts, settings).unwrap();
+    let core = NodeCore::new(common::cell::parts(&loaded), common::cell::settings()).unwrap();
     let dds = DdsConfig {
         domain: DOMAIN,
         node: "argus".into(),
@@ -97,20 +63,11 @@ fn with_use_sim_time_the_node_runs_on_the_clock_topic() {
         .unwrap();
     let spinner = node.spinner().unwrap();
     std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
-    let image0 = writer::<Image>(&mut node, "/cam0/image_raw");
-    let image1 = writer::<CompressedImage>(&mut node, "/cam1/image_raw/compressed");
-    let joints = writer::<JointState>(&mut node, "/joint_states");
-    let clock = writer::<Clock>(&mut node, "/clock");
-    let t_traj = node
-        .create_topic(
-            &Name::parse("/trajectory").unwrap(),
-            JointTrajectory::type_name(),
-            &qos(),
-        )
-        .unwrap();
-    let trajectories = node
-        .create_subscription::<JointTrajectory>(&t_traj, None)
-        .unwrap();
+    let image0 = common::cell::writer::<Image>(&mut node, "/cam0/image_raw");
+    let image1 = common::cell::writer::<CompressedImage>(&mut node, "/cam1/image_raw/compressed");
+    let joints = common::cell::writer::<JointState>(&mut node, "/joint_states");
+    let clock = common::cell::writer::<Clock>(&mut node, "/clock");
+    let trajectories = common::cell::reader::<JointTrajectory>(&mut node, "/trajectory");
     let robot = loaded.checker.robot();
     let start = plan.start.to_vec();
     let mut renderer = FrameRenderer::new(&loaded);

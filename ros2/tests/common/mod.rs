@@ -2,4 +2,5 @@
 
 #![allow(dead_code)]
 
+pub mod cell;
 pub mod sim_arm;
