@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration as StdDuration, Instant};
 
+mod common;
+
 use argus_ros2::msgs::*;
+use common::messages;
 use ros2_client::qos::{Durability, History, WhenFull};
 use ros2_client::{Context, ContextOptions, Name, Node, NodeName, NodeOptions, QosProfile};
 
@@ -94,35 +97,10 @@ fn every_message_type_crosses_to_cyclone_dds_and_back_unchanged() {
         .unwrap();
     let spinner = node.spinner().unwrap();
     std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
-    let header = Header::new(Time::from_nanos(1_734_000_000_123_456_789), "cam0_optical");
-    let joints = JointState {
-        header: header.clone(),
-        name: vec!["shoulder_pan_joint".into(), "elbow_joint".into()],
-        position: vec![0.5, -1.25],
-        velocity: vec![0.1, 0.0],
-        effort: Vec::new(),
-    };
+    let header = messages::header();
+    let joints = messages::joint_state(header.clone());
     assert_eq!(echo(&mut node, "joint_states", joints.clone()), joints);
-    let trajectory = JointTrajectory {
-        header: header.clone(),
-        joint_names: vec!["a".into(), "b".into()],
-        points: vec![
-            JointTrajectoryPoint {
-                positions: vec![1.0, 2.0],
-                velocities: vec![0.0, 0.5],
-                accelerations: vec![0.25, 0.0],
-                effort: Vec::new(),
-                time_from_start: Duration::from_nanos(1_500_000_001),
-            },
-            JointTrajectoryPoint {
-                positions: vec![1.5, 2.5],
-                velocities: vec![0.0, 0.0],
-                accelerations: vec![0.0, 0.0],
-                effort: Vec::new(),
-                time_from_start: Duration::from_nanos(2_000_000_000),
-            },
-        ],
-    };
+    let trajectory = messages::trajectory(header.clone());
     assert_eq!(
         echo(&mut node, "joint_trajectory", trajectory.clone()),
         trajectory
@@ -138,26 +116,6 @@ fn every_message_type_crosses_to_cyclone_dds_and_back_unchanged() {
         data: (0..480 * 120).map(|i| (i % 251) as u8).collect(),
     };
     assert_eq!(echo(&mut node, "image", image.clone()), image);
-    let info = CameraInfo {
-        header,
-        height: 480,
-        width: 640,
-        distortion_model: "plumb_bob".into(),
-        d: vec![-0.1, 0.01, 0.0, 0.0, 0.0],
-        k: [400.0, 0.0, 319.5, 0.0, 400.0, 239.5, 0.0, 0.0, 1.0],
-        r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-        p: [
-            400.0, 0.0, 319.5, 0.0, 0.0, 400.0, 239.5, 0.0, 0.0, 0.0, 1.0, 0.0,
-        ],
-        binning_x: 0,
-        binning_y: 0,
-        roi: RegionOfInterest {
-            x_offset: 1,
-            y_offset: 2,
-            height: 3,
-            width: 4,
-            do_rectify: true,
-        },
-    };
+    let info = messages::camera_info(header);
     assert_eq!(echo(&mut node, "camera_info", info.clone()), info);
 }

@@ -4,7 +4,10 @@
 
 use std::time::{Duration as StdDuration, Instant};
 
+mod common;
+
 use argus_ros2::msgs::*;
+use common::messages;
 use ros2_client::qos::{Durability, History, WhenFull};
 use ros2_client::{Context, ContextOptions, Name, Node, NodeName, NodeOptions, QosProfile};
 
@@ -59,7 +62,7 @@ fn every_message_type_crosses_dds_unchanged() {
     let ctx_a = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
     let ctx_b = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
     let (mut a, mut b) = (node(&ctx_a, "sender"), node(&ctx_b, "receiver"));
-    let header = Header::new(Time::from_nanos(1_734_000_000_123_456_789), "cam0_optical");
+    let header = messages::header();
     let image = Image {
         header: header.clone(),
         height: 2,
@@ -79,53 +82,17 @@ fn every_message_type_crosses_dds_unchanged() {
         round_trip(&mut a, &mut b, "compressed", compressed.clone()),
         compressed
     );
-    let info = CameraInfo {
-        header: header.clone(),
-        height: 480,
-        width: 640,
-        distortion_model: "plumb_bob".into(),
-        d: vec![-0.1, 0.01, 0.0, 0.0, 0.0],
-        k: [400.0, 0.0, 319.5, 0.0, 400.0, 239.5, 0.0, 0.0, 1.0],
-        r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-        p: [
-            400.0, 0.0, 319.5, 0.0, 0.0, 400.0, 239.5, 0.0, 0.0, 0.0, 1.0, 0.0,
-        ],
-        binning_x: 0,
-        binning_y: 0,
-        roi: RegionOfInterest {
-            x_offset: 1,
-            y_offset: 2,
-            height: 3,
-            width: 4,
-            do_rectify: true,
-        },
-    };
+    let info = messages::camera_info(header.clone());
     assert_eq!(
         round_trip(&mut a, &mut b, "camera_info", info.clone()),
         info
     );
-    let joints = JointState {
-        header: header.clone(),
-        name: vec!["shoulder_pan_joint".into(), "elbow_joint".into()],
-        position: vec![0.5, -1.25],
-        velocity: vec![0.1, 0.0],
-        effort: Vec::new(),
-    };
+    let joints = messages::joint_state(header.clone());
     assert_eq!(
         round_trip(&mut a, &mut b, "joint_states", joints.clone()),
         joints
     );
-    let trajectory = JointTrajectory {
-        header: header.clone(),
-        joint_names: vec!["a".into(), "b".into()],
-        points: vec![JointTrajectoryPoint {
-            positions: vec![1.0, 2.0],
-            velocities: vec![0.0, 0.5],
-            accelerations: vec![0.25, 0.0],
-            effort: Vec::new(),
-            time_from_start: Duration::from_nanos(1_500_000_001),
-        }],
-    };
+    let trajectory = messages::trajectory(header.clone());
     assert_eq!(
         round_trip(&mut a, &mut b, "joint_trajectory", trajectory.clone()),
         trajectory

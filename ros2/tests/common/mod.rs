@@ -3,4 +3,5 @@
 #![allow(dead_code)]
 
 pub mod cell;
+pub mod messages;
 pub mod sim_arm;

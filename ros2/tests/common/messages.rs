@@ -1,0 +1,68 @@
+//! Sample messages the DDS tests send and expect back unchanged.
+
+use argus_ros2::msgs::*;
+
+/// A header with a stamp that uses every field.
+pub fn header() -> Header {
+    Header::new(Time::from_nanos(1_734_000_000_123_456_789), "cam0_optical")
+}
+
+/// A calibration with distortion, binning off and a ROI.
+pub fn camera_info(header: Header) -> CameraInfo {
+    CameraInfo {
+        header,
+        height: 480,
+        width: 640,
+        distortion_model: "plumb_bob".into(),
+        d: vec![-0.1, 0.01, 0.0, 0.0, 0.0],
+        k: [400.0, 0.0, 319.5, 0.0, 400.0, 239.5, 0.0, 0.0, 1.0],
+        r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        p: [
+            400.0, 0.0, 319.5, 0.0, 0.0, 400.0, 239.5, 0.0, 0.0, 0.0, 1.0, 0.0,
+        ],
+        binning_x: 0,
+        binning_y: 0,
+        roi: RegionOfInterest {
+            x_offset: 1,
+            y_offset: 2,
+            height: 3,
+            width: 4,
+            do_rectify: true,
+        },
+    }
+}
+
+/// Two joints with positions and velocities, no efforts.
+pub fn joint_state(header: Header) -> JointState {
+    JointState {
+        header,
+        name: vec!["shoulder_pan_joint".into(), "elbow_joint".into()],
+        position: vec![0.5, -1.25],
+        velocity: vec![0.1, 0.0],
+        effort: Vec::new(),
+    }
+}
+
+/// Two points, the last at rest.
+pub fn trajectory(header: Header) -> JointTrajectory {
+    JointTrajectory {
+        header,
+        joint_names: vec!["a".into(), "b".into()],
+        points: vec![
+            JointTrajectoryPoint {
+                positions: vec![1.0, 2.0],
+                velocities: vec![0.0, 0.5],
+                accelerations: vec![0.25, 0.0],
+                effort: Vec::new(),
+                time_from_start: Duration::from_nanos(1_500_000_001),
+            },
+            JointTrajectoryPoint {
+                positions: vec![1.5, 2.5],
+                velocities: vec![0.0, 0.0],
+                accelerations: vec![0.0, 0.0],
+                effort: Vec::new(),
+                time_from_start: Duration::from_nanos(2_000_000_000),
+            },
+        ],
+    }
+}
