@@ -206,12 +206,7 @@ impl Cell<'_> {
 
     fn at(&self, q: &[f64]) -> bool {
         let (p, v) = self.arm.state(wall_seconds());
-        let off: f64 = p
-            .iter()
-            .zip(q)
-            .map(|(a, b)| (a - b).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let off = argus_planner::space::euclidean(&p, q);
         off < 1e-3 && v.iter().all(|x| x.abs() < 1e-9)
     }
 }

@@ -216,16 +216,6 @@ impl ImageReplanner {
         self.core.command(motion);
     }
 
-    /// Replaces the commanded motion by standing still at `q` from `t` (see
-    /// [`Replanner::reanchor`]).
-    ///
-    /// # Errors
-    ///
-    /// `q` outside the joint limits, `t` not finite or before the latest frame time.
-    pub fn reanchor(&mut self, q: &[f64], t: f64) -> Result<()> {
-        Ok(self.core.reanchor(q, t)?)
-    }
-
     /// The validity of the last frame set, if any.
     pub fn last_validity(&self) -> Option<&FrameValidity> {
         self.last.as_ref()

@@ -163,7 +163,7 @@ fn run_with(
 fn the_arm_reaches_the_goal_around_the_person_and_every_trajectory_ends_at_rest_in_its_horizon() {
     let loaded = cell();
     let plan = loaded.scenario.plan.as_ref().unwrap();
-    let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
+    let (config, safety) = replan_parameters(&loaded, &RunOptions::default());
     let stop = joint_limits(&loaded).unwrap().stopping_time();
     let (arm, seen) = run(&loaded, 9.0, f64::INFINITY, 1.2, None, None);
     println!(
@@ -189,12 +189,7 @@ fn the_arm_reaches_the_goal_around_the_person_and_every_trajectory_ends_at_rest_
     );
     let (q, v) = arm.state(9.0);
     let goal = plan.goal.to_vec();
-    let off: f64 = q
-        .iter()
-        .zip(&goal)
-        .map(|(a, b)| (a - b).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let off = argus_planner::space::euclidean(&q, &goal);
     assert!(
         off < 1e-3 && v.iter().all(|x| x.abs() < 1e-9),
         "not at the goal: {off}"
@@ -214,7 +209,7 @@ fn the_arm_reaches_the_goal_around_the_person_and_every_trajectory_ends_at_rest_
 #[test]
 fn an_arm_whose_node_dies_stops_on_its_last_trajectory() {
     let loaded = cell();
-    let (config, safety) = replan_parameters(&loaded, &RunOptions::default()).unwrap();
+    let (config, safety) = replan_parameters(&loaded, &RunOptions::default());
     let stop = joint_limits(&loaded).unwrap().stopping_time();
     let kill = 0.6;
     let (arm, seen) = run(&loaded, 2.0, kill, 0.0, None, None);
@@ -291,12 +286,7 @@ fn a_reference_captured_from_the_streams_replaces_a_wrong_one() {
     );
     assert!(seen.min_clearance > 0.0);
     let (q, _) = arm.state(6.0);
-    let off: f64 = q
-        .iter()
-        .zip(&goal)
-        .map(|(a, b)| (a - b).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let off = argus_planner::space::euclidean(&q, &goal);
     assert!(
         off < 1e-3,
         "not at the goal after the capture: {off}; {:?} {:?}",

@@ -66,7 +66,7 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
             Err(_) => 0,
         },
     };
-    let (config, safety) = replan_parameters(&loaded, &RunOptions::default())?;
+    let (config, safety) = replan_parameters(&loaded, &RunOptions::default());
     let parts = CellParts {
         checker: Arc::new(loaded.checker.clone()),
         known: Arc::new(loaded.known_geometry()?),

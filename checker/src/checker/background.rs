@@ -159,6 +159,9 @@ impl Checker {
             m.update_bbox();
             m.dilate_square(1)
         };
+        // Pixels the rig cannot vouch for anyway are not the reference's to mark.
+        let mut blind = blind;
+        blind.and_not_assign(self.rig.unseen(cam));
         self.set_reference_band(cam, band.with_blind(blind)?)
     }
 

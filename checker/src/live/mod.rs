@@ -172,16 +172,14 @@ impl Checker {
             let c = &self.cameras()[k];
             match part {
                 Some((fg, gone)) => {
-                    // Pixels without a valid reference are neither seen nor foreground.
+                    // Pixels without a valid reference are neither seen nor foreground (a
+                    // blind mask reaching into the unseen area only makes this count larger:
+                    // `set_built_reference` installs none that does).
                     let blind = self
                         .background()
                         .band(k)
                         .and_then(|r| r.blind())
-                        .map_or(0, |b| {
-                            let mut b = b.clone();
-                            b.and_not_assign(self.rig.unseen(k));
-                            b.count()
-                        });
+                        .map_or(0, Mask::count);
                     let valid = (c.width() as usize * c.height() as usize)
                         .saturating_sub(self.rig.unseen(k).count())
                         .saturating_sub(blind)

@@ -226,10 +226,11 @@ struct CaptureTarget<'a> {
 impl CaptureTarget<'_> {
     /// Installs the references of a capture that has all its frame sets.
     fn finish(self) -> Vec<Output> {
-        let Some(c) = self.capture.as_ref() else {
-            return Vec::new();
-        };
-        if c.sets < self.sets.max(1) {
+        if self
+            .capture
+            .as_ref()
+            .is_none_or(|c| c.sets < self.sets.max(1))
+        {
             return Vec::new();
         }
         let Some(c) = self.capture.take() else {
@@ -483,12 +484,13 @@ impl NodeCore {
         // The replanner plans from where the hold brings the arm to rest (the way there is
         // the controller's: the one step nothing certified, taken only when the arm is off
         // its certified motion anyway).
+        let rest = TimedMotion::stationary(q, now + settle);
         if let Some(rp) = self.replanner.as_mut() {
-            rp.command(TimedMotion::stationary(q, now + settle));
+            rp.command(rest.clone());
         }
         self.published = Some(Published {
             set_t: t,
-            motion: TimedMotion::stationary(q, now + settle),
+            motion: rest,
             deviation: vec![0.0; q.len()],
         });
         out.push(Output::Trajectory(hold));
@@ -559,9 +561,8 @@ impl NodeCore {
         };
         let joints = set.joints_at(&self.history);
         let live = set.live_frames_at(&joints);
-        let measured = self.history.at(t).ok();
         if let Some(r) = self.recorder.as_mut() {
-            r.frame_set(t, &set.frames, measured.as_deref());
+            r.frame_set(t, &set.frames, self.history.at(t).ok().as_deref());
         }
         let Some(rp) = self.replanner.as_mut() else {
             return out;
@@ -621,13 +622,12 @@ impl NodeCore {
             // Too late to act as decided: the arm follows its last trajectory (a certified
             // stop), and the replanner is told so.
             if let Some(rp) = self.replanner.as_mut() {
-                match &self.published {
-                    Some(p) => rp.command(p.motion.clone()),
-                    None => {
-                        let (q, _) = rp.replanner().motion().state(t);
-                        let _ = rp.reanchor(&q, t);
-                    }
-                }
+                // Nothing published yet: the arm stands where it was at `t`.
+                let executed = match &self.published {
+                    Some(p) => p.motion.clone(),
+                    None => TimedMotion::stationary(&rp.replanner().motion().state(t).0, t),
+                };
+                rp.command(executed);
             }
             out.push(Output::Log(format!(
                 "decision on the frame set at {t:.3} s is {:.1} ms late (latency {:.1} ms): not published",

@@ -12,7 +12,7 @@ use ros2_client::{Name, Node, Publisher, QosProfile, Subscription};
 
 /// What the node decides with, from a loaded cell.
 pub fn parts(loaded: &LoadedScenario) -> CellParts {
-    let (config, safety) = replan_parameters(loaded, &RunOptions::default()).unwrap();
+    let (config, safety) = replan_parameters(loaded, &RunOptions::default());
     CellParts {
         checker: Arc::new(loaded.checker.clone()),
         known: Arc::new(loaded.known_geometry().unwrap()),

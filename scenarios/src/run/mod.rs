@@ -162,7 +162,7 @@ fn replan_setup(
             field: "plan".into(),
             reason: "argus run needs a [plan] section with start = [..] and goal = [..]".into(),
         })?;
-    let (config, safety) = replan_parameters(loaded, opts)?;
+    let (config, safety) = replan_parameters(loaded, opts);
     let task = ReplanTask {
         limits: joint_limits(loaded)?,
         start: plan.start.to_vec(),
@@ -174,14 +174,10 @@ fn replan_setup(
 
 /// The re-planning and safety parameters of a cell (`[run]`, `[safety]`, `[plan]`'s planner
 /// and seed when there is one, the options): what a run and the ROS 2 node share.
-///
-/// # Errors
-///
-/// None today beyond what loading checked; kept fallible for the parameters to come.
 pub fn replan_parameters(
     loaded: &LoadedScenario,
     opts: &RunOptions,
-) -> Result<(ReplanConfig, SafetyConfig)> {
+) -> (ReplanConfig, SafetyConfig) {
     let plan = loaded.scenario.plan.as_ref();
     let run = run_section(loaded);
     let safety = loaded.scenario.safety.unwrap_or_default();
@@ -220,7 +216,7 @@ pub fn replan_parameters(
         health,
         ..SafetyConfig::default()
     };
-    Ok((config, safety))
+    (config, safety)
 }
 
 /// The replanner for a loaded scenario: start and goal from `[plan]`, parameters from `[run]`
