@@ -634,4 +634,26 @@ fn argus_ros2_refuses_bad_cells_and_arguments_in_one_line() {
     assert!(line.contains("300"), "{line}");
     let line = one_error_line(&argus(&["ros2"], dir.path()));
     assert!(line.contains("CELL"), "{line}");
+    // Camera 1's pose from /tf_static, which nobody publishes on this domain.
+    let pose = "position = [0.0, -4.0, 2.0]\nlook_at = [0.0, 0.0, 0.4]\n";
+    assert!(FIGURE5.contains(pose));
+    let tf_cell = format!(
+        "{}\n[ros2]\ndomain = 83\ntf_timeout = 0.3\n\
+         [[ros2.camera]]\nname = \"cam0\"\nimage = \"/cam0/image_raw\"\n\
+         [[ros2.camera]]\nname = \"cam1\"\nimage = \"/cam1/image_raw\"\ntf_frame = \"cam1_optical\"\n",
+        FIGURE5.replace(pose, "")
+    );
+    let (dir, path) = write_scenario(&tf_cell);
+    let p = path.to_str().unwrap();
+    let line = one_error_line(&argus(&["ros2", p, "--quiet"], dir.path()));
+    assert!(
+        line.contains("/tf_static") && line.contains("cam1_optical") && line.contains("world"),
+        "{line}"
+    );
+    // Elsewhere the pose-less camera is one line too.
+    let line = one_error_line(&argus(&["check", p], dir.path()));
+    assert!(
+        line.contains("camera[1].position") && line.contains("no pose"),
+        "{line}"
+    );
 }

@@ -6,7 +6,9 @@
 //! checks: argus drives the arm to a goal given as the person walks into the sweep; the
 //! ground truth is never touched; bad messages are one log line each and argus keeps going; a
 //! camera that stops publishing stops the arm; killing argus mid-motion leaves the arm at rest
-//! on its last trajectory.
+//! on its last trajectory. The node's copy of the cell leaves camera 1's pose out: argus reads
+//! it from `/tf_static`, which this test broadcasts (through a mount frame) before argus
+//! starts.
 
 #[path = "../ros2/tests/common/mod.rs"]
 mod node_common;
@@ -33,7 +35,8 @@ fn cell_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("ros2/tests/cells/walk_in.toml")
 }
 
-use node_common::cell::{reader, writer};
+use node_common::cell::{reader, tf_static_writer, writer};
+use node_common::messages::static_transforms;
 
 /// The calibration of `cam` as its driver publishes it (no distortion; `fx_scale` = 1 agrees
 /// with the cell).
@@ -67,10 +70,28 @@ struct Argus {
     lines: Arc<Mutex<Vec<String>>>,
 }
 
+/// The node's cell: the test cell with camera 1's pose left out and taken from `/tf_static`
+/// frame `cam1_optical` instead, written into `dir`.
+fn node_cell(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(cell_path()).unwrap();
+    let pose = "position = [-1.75, 1.75, 2.6]\nlook_at = [0.0, 0.0, 0.75]\n";
+    let ros2 = "image = \"/cam1/image_raw/compressed\"\n";
+    let urdf = "../../../scenarios/library/robots/ur5.urdf";
+    assert!(text.contains(pose) && text.contains(ros2) && text.contains(urdf));
+    let absolute = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library/robots/ur5.urdf");
+    let text = text
+        .replace(pose, "")
+        .replace(ros2, &format!("{ros2}tf_frame = \"cam1_optical\"\n"))
+        .replace(urdf, absolute.to_str().unwrap());
+    let path = dir.join("walk_in_tf.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 impl Argus {
-    fn start() -> Argus {
+    fn start(cell: &Path) -> Argus {
         let mut child = Command::new(env!("CARGO_BIN_EXE_argus"))
-            .args(["ros2", cell_path().to_str().unwrap(), "--domain"])
+            .args(["ros2", cell.to_str().unwrap(), "--domain"])
             .arg(DOMAIN.to_string())
             .args(["--duration", "90"])
             .stderr(Stdio::piped())
@@ -225,7 +246,14 @@ fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
         .unwrap();
     let spinner = node.spinner().unwrap();
     std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
-    let argus = Argus::start();
+    let cam1 = *loaded.checker.cameras()[1].world_from_optical();
+    let tf = tf_static_writer(&mut node);
+    tf.publish(TfMessage {
+        transforms: static_transforms("world", "cam1_optical", cam1),
+    })
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let argus = Argus::start(&node_cell(dir.path()));
     let now = wall_seconds();
     let mut cell = Cell {
         loaded: &loaded,
@@ -353,6 +381,10 @@ fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
     );
     // Bad messages: one line each, and argus went on.
     let has = |s: &str| log.iter().any(|l| l.contains(s));
+    assert!(
+        has("camera 'cam1': pose from /tf_static (cam1_optical → cam1_optical_mount → world)"),
+        "{log:?}"
+    );
     assert!(has("camera_info disagrees with the cell: fx"), "{log:?}");
     assert!(has("agrees with the cell again"), "{log:?}");
     assert!(has("image encoding 'yuv422' is not read"), "{log:?}");

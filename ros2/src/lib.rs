@@ -2,8 +2,8 @@
 //!
 //! This crate holds what is ROS about the node and nothing else: the message types
 //! ([`msgs`], laid out as ROS 2 Jazzy defines them) and their conversions to and from the
-//! library's values — camera frames ([`image_msg`]), calibrations ([`camera_info`]), joint states ([`joint_state`]) and
-//! trajectories ([`trajectory`]). Everything the node decides with stays in the library
+//! library's values — camera frames ([`image_msg`]), calibrations ([`camera_info`]), joint states ([`joint_state`]),
+//! trajectories ([`trajectory`]) and static transforms ([`tf`]). Everything the node decides with stays in the library
 //! (`argus_cell`'s re-planning loop), usable without ROS.
 
 #![warn(unreachable_pub, clippy::unwrap_used)]
@@ -15,6 +15,7 @@ pub mod image_msg;
 pub mod joint_state;
 pub mod msgs;
 pub mod node;
+pub mod tf;
 pub mod trajectory;
 
 pub use error::MessageError;

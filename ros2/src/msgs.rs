@@ -268,3 +268,55 @@ pub struct Clock {
     pub clock: Time,
 }
 ros_type!(Clock, "rosgraph_msgs", "Clock");
+
+/// `geometry_msgs/Vector3`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Vector3 {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+/// `geometry_msgs/Quaternion` (`w` last, as ROS orders it).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Quaternion {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+    /// w.
+    pub w: f64,
+}
+
+/// `geometry_msgs/Transform`: the child frame's origin and orientation in the parent frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Transform {
+    /// The child's origin, parent coordinates (metres).
+    pub translation: Vector3,
+    /// Rotates child-frame vectors into the parent frame.
+    pub rotation: Quaternion,
+}
+
+/// `geometry_msgs/TransformStamped`: `header.frame_id` is the parent frame.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TransformStamped {
+    /// Time and parent frame.
+    pub header: Header,
+    /// The child frame.
+    pub child_frame_id: String,
+    /// Child in parent.
+    pub transform: Transform,
+}
+
+/// `tf2_msgs/TFMessage`: what `/tf` and `/tf_static` carry.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TfMessage {
+    /// The transforms.
+    pub transforms: Vec<TransformStamped>,
+}
+ros_type!(TfMessage, "tf2_msgs", "TFMessage");

@@ -23,9 +23,9 @@ pub mod truth;
 pub mod validity;
 
 pub use error::ScenarioError;
-pub use load::{LoadedScenario, load};
+pub use load::{LoadedScenario, load, load_parsed};
 pub use schema::{
-    Attached, CameraFrames, CameraOrientation, CameraSection, CheckCase, CheckSection,
+    Attached, CameraFrames, CameraOrientation, CameraPose, CameraSection, CheckCase, CheckSection,
     CheckerSection, GeometryKind, Intrinsics, MaskedSection, ObjectSection, PinholeIntrinsics,
     PlanExpect, PlanSection, PlannerKind, RenderSection, RobotSection, SafetySection, Scenario,
     ShapeSpec, WorkspaceSection, load_scenario_file, parse_scenario,

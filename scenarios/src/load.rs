@@ -159,9 +159,19 @@ pub fn load_camera(
     dir: &Path,
 ) -> Result<Camera> {
     let field = format!("camera[{k}]");
-    let pose = match c.orientation {
-        CameraOrientation::Quaternion(q) => Camera::pose_from_position_quaternion(c.position, q),
-        CameraOrientation::LookAt { target, up } => Camera::pose_look_at(c.position, target, up),
+    let Some(p) = c.pose else {
+        return Err(ScenarioError::Invalid {
+            path: path.to_path_buf(),
+            field: format!("{field}.position"),
+            reason: "no pose: it comes from /tf_static (its [[ros2.camera]] tf_frame), which only \
+                     `argus ros2` reads; give `position` and `orientation` or `look_at` to use \
+                     the cell elsewhere"
+                .into(),
+        });
+    };
+    let pose = match p.orientation {
+        CameraOrientation::Quaternion(q) => Camera::pose_from_position_quaternion(p.position, q),
+        CameraOrientation::LookAt { target, up } => Camera::pose_look_at(p.position, target, up),
     }
     .map_err(checker_err(path, &field))?;
     match &c.intrinsics {
@@ -509,7 +519,15 @@ fn resolve_configs(
 
 /// Loads a scenario file into a checker with frames.
 pub fn load(path: &Path) -> Result<LoadedScenario> {
-    let (mut scenario, dir) = crate::schema::load_scenario_file(path)?;
+    let (scenario, dir) = crate::schema::load_scenario_file(path)?;
+    load_parsed(scenario, dir, path)
+}
+
+/// Loads a scenario already read (by [`crate::schema::load_scenario_file`]) and perhaps
+/// changed since — camera poses from `/tf_static`, say — from `path`, whose files are
+/// relative to `dir`. The scenario is validated again.
+pub fn load_parsed(mut scenario: Scenario, dir: PathBuf, path: &Path) -> Result<LoadedScenario> {
+    scenario.validate(path)?;
     let selected = checker_config(&scenario).geometry;
     let robot = load_robot(&scenario, path, &dir, Some(selected))?;
     robot.check_geometry(selected).map_err(checker_err(

@@ -4,13 +4,18 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, anyhow, bail};
+use argus_checker::Camera;
 use argus_checker::camera::ImageStream;
-use argus_ros2::node::{CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, Recorder};
+use argus_ros2::node::{
+    CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, Recorder, TfWait,
+    wait_for_static_transforms,
+};
+use argus_scenarios::Scenario;
 use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
-use argus_scenarios::schema::{Reliability, Stream};
+use argus_scenarios::schema::{CameraOrientation, CameraPose, Reliability, Ros2Section, Stream};
 
 /// Frame sets a reference capture (`~/capture_reference`) takes: a second at 30 Hz.
 const REFERENCE_SETS: usize = 30;
@@ -47,8 +52,8 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
     {
         bail!("--domain {d}: is over 232");
     }
-    let loaded = argus_scenarios::load(&args.cell)?;
-    let section = loaded.scenario.ros2.clone().ok_or_else(|| {
+    let (mut scenario, dir) = argus_scenarios::schema::load_scenario_file(&args.cell)?;
+    let section = scenario.ros2.clone().ok_or_else(|| {
         anyhow!(
             "{}: no [ros2] table (argus ros2 needs the node's topics)",
             args.cell.display()
@@ -66,6 +71,15 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
             Err(_) => 0,
         },
     };
+    let quiet = args.quiet;
+    let mut log = |line: &str| {
+        if !quiet {
+            eprintln!("{line}");
+        }
+    };
+    let shutdown = super::interrupt::graceful();
+    poses_from_tf(&mut scenario, &section, domain, &shutdown, &mut log)?;
+    let loaded = argus_scenarios::load_parsed(scenario, dir, &args.cell)?;
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default());
     let parts = CellParts {
         checker: Arc::new(loaded.checker.clone()),
@@ -128,7 +142,6 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         let cameras: Vec<String> = names.iter().map(|s| s.to_string()).collect();
         core.record(Recorder::new(dir, &cameras, core.joint_names())?);
     }
-    let shutdown = super::interrupt::graceful();
     if let Some(d) = args.duration {
         let flag = shutdown.clone();
         std::thread::spawn(move || {
@@ -144,12 +157,6 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
             section.trajectory
         );
     }
-    let quiet = args.quiet;
-    let mut log = |line: &str| {
-        if !quiet {
-            eprintln!("{line}");
-        }
-    };
     let counts = argus_ros2::node::run(core, &dds, &shutdown, &mut log)?;
     if !quiet {
         eprintln!(
@@ -158,4 +165,82 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Replaces the pose of every camera with a `tf_frame` by its pose on `/tf_static`, waiting
+/// up to `[ros2] tf_timeout`; logs each pose and how far it is from the cell's.
+fn poses_from_tf(
+    scenario: &mut Scenario,
+    section: &Ros2Section,
+    domain: u16,
+    shutdown: &AtomicBool,
+    log: &mut dyn FnMut(&str),
+) -> Result<()> {
+    let wanted: Vec<(usize, String)> = scenario
+        .camera
+        .iter()
+        .enumerate()
+        .filter_map(|(k, c)| {
+            let rc = section.camera.iter().find(|rc| rc.name == c.name)?;
+            rc.tf_frame.clone().map(|f| (k, f))
+        })
+        .collect();
+    if wanted.is_empty() {
+        return Ok(());
+    }
+    let wait = TfWait {
+        domain,
+        world: section.world_frame.clone(),
+        frames: wanted.iter().map(|(_, f)| f.clone()).collect(),
+        timeout: std::time::Duration::from_secs_f64(section.tf_timeout),
+    };
+    log(&format!(
+        "argus ros2: waiting up to {} s for /tf_static ({} in '{}')",
+        section.tf_timeout,
+        wait.frames.join(", "),
+        wait.world
+    ));
+    let poses = wait_for_static_transforms(&wait, shutdown, log)?;
+    for ((k, _), found) in wanted.iter().zip(poses) {
+        let camera = &mut scenario.camera[*k];
+        let t = found.pose.translation.vector;
+        let q = found.pose.rotation.coords;
+        let from_cell = match &camera.pose {
+            None => String::new(),
+            Some(p) => {
+                let cell = match p.orientation {
+                    CameraOrientation::Quaternion(q) => {
+                        Camera::pose_from_position_quaternion(p.position, q)
+                    }
+                    CameraOrientation::LookAt { target, up } => {
+                        Camera::pose_look_at(p.position, target, up)
+                    }
+                };
+                match cell {
+                    Ok(cell) => {
+                        let d = cell.inverse() * found.pose;
+                        format!(
+                            "; {:.1} mm and {:.2}° from the cell file's",
+                            d.translation.vector.norm() * 1e3,
+                            d.rotation.angle().to_degrees()
+                        )
+                    }
+                    Err(_) => String::new(),
+                }
+            }
+        };
+        log(&format!(
+            "camera '{}': pose from /tf_static ({}): position [{:.4}, {:.4}, {:.4}] m{from_cell}",
+            camera.name,
+            found.chain.join(" → "),
+            t.x,
+            t.y,
+            t.z
+        ));
+        camera.pose = Some(CameraPose {
+            position: [t.x, t.y, t.z],
+            orientation: CameraOrientation::Quaternion([q[0], q[1], q[2], q[3]]),
+        });
+    }
+    Ok(())
 }

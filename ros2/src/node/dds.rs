@@ -91,7 +91,7 @@ pub enum DdsError {
     },
 }
 
-fn create<T, E: std::error::Error + Send + Sync + 'static>(
+pub(crate) fn create<T, E: std::error::Error + Send + Sync + 'static>(
     what: impl Into<String>,
     r: Result<T, E>,
 ) -> Result<T, DdsError> {

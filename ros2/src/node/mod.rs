@@ -29,8 +29,10 @@ mod core;
 mod dds;
 mod outputs;
 mod record;
+mod tf_static;
 
 pub use core::{CellParts, NodeCore, NodeError, NodeSettings};
 pub use dds::{CameraTopics, DdsConfig, DdsError, RunCounts, run, wall_seconds};
 pub use outputs::{Output, hold_trajectory};
 pub use record::{RecordError, Recorder};
+pub use tf_static::{TfWait, TfWaitError, wait_for_static_transforms};

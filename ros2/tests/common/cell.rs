@@ -61,3 +61,20 @@ pub fn reader<M: RosMessage>(node: &mut Node, topic: &str) -> Subscription<M> {
         .unwrap();
     node.create_subscription::<M>(&t, None).unwrap()
 }
+
+/// A `/tf_static` writer as static broadcasters make it: reliable, transient-local, the last
+/// one (readers that join later still get it).
+pub fn tf_static_writer(node: &mut Node) -> Publisher<argus_ros2::msgs::TfMessage> {
+    let qos = QosProfile::publisher_default()
+        .reliability_reliable(WhenFull::DEFAULT)
+        .durability(Durability::TransientLocal)
+        .history(History::KeepLast { depth: 1 });
+    let t = node
+        .create_topic(
+            &Name::parse("/tf_static").unwrap(),
+            argus_ros2::msgs::TfMessage::type_name(),
+            &qos,
+        )
+        .unwrap();
+    node.create_publisher(&t, Some(qos)).unwrap()
+}

@@ -26,10 +26,10 @@ pub struct CameraSection {
     pub name: String,
     /// Where the intrinsics come from.
     pub intrinsics: Intrinsics,
-    /// Optical centre in the world frame, metres (`position`).
-    pub position: [f64; 3],
-    /// Which way the camera looks.
-    pub orientation: CameraOrientation,
+    /// Where the camera is and which way it looks; `None` when the section gives no pose
+    /// keys, for a camera whose pose comes from `/tf_static` (its `[[ros2.camera]]`
+    /// `tf_frame`).
+    pub pose: Option<CameraPose>,
     /// Where the reference and current frames come from.
     pub frames: CameraFrames,
 }
@@ -78,6 +78,15 @@ pub struct PinholeIntrinsics {
     pub cy: f64,
     /// Plumb_bob `[k1, k2, p1, p2, k3]`; `None` means no distortion.
     pub distortion: Option<[f64; 5]>,
+}
+
+/// A camera's pose in the world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraPose {
+    /// Optical centre in the world frame, metres (`position`).
+    pub position: [f64; 3],
+    /// Which way the camera looks.
+    pub orientation: CameraOrientation,
 }
 
 /// A camera's orientation.
@@ -129,6 +138,25 @@ impl CameraSection {
                 }
             }
         }
+        if let Some(pose) = &self.pose {
+            pose.validate(&f, r)?;
+        }
+        if let CameraFrames::Files { reference, current } = &self.frames {
+            r.ensure(!reference.is_empty(), &f("reference"), || {
+                "needs at least one file".into()
+            })?;
+            for (i, file) in reference.iter().enumerate() {
+                r.non_empty(&format!("{prefix}.reference[{i}]"), file)?;
+            }
+            r.non_empty(&f("current"), current)?;
+        }
+        Ok(())
+    }
+}
+
+impl CameraPose {
+    /// Checks ranges; `f` names a key of the camera.
+    fn validate(&self, f: &dyn Fn(&str) -> String, r: &Rules<'_>) -> Result<()> {
         r.coordinates(&f("position"), &self.position)?;
         match self.orientation {
             CameraOrientation::Quaternion(q) => {
@@ -154,15 +182,6 @@ impl CameraSection {
                     "must not be parallel to the viewing direction (look_at - position)".into()
                 })?;
             }
-        }
-        if let CameraFrames::Files { reference, current } = &self.frames {
-            r.ensure(!reference.is_empty(), &f("reference"), || {
-                "needs at least one file".into()
-            })?;
-            for (i, file) in reference.iter().enumerate() {
-                r.non_empty(&format!("{prefix}.reference[{i}]"), file)?;
-            }
-            r.non_empty(&f("current"), current)?;
         }
         Ok(())
     }
@@ -248,7 +267,8 @@ struct RawCamera {
     camera_info: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     stream: Option<Stream>,
-    position: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    position: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     orientation: Option<[f64; 4]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -326,6 +346,19 @@ impl RawCamera {
         }
     }
 
+    fn pose(&self) -> std::result::Result<Option<CameraPose>, String> {
+        match self.position {
+            Some(position) => Ok(Some(CameraPose {
+                position,
+                orientation: self.orientation()?,
+            })),
+            None if self.orientation.is_none() && self.look_at.is_none() && self.up.is_none() => {
+                Ok(None)
+            }
+            None => Err("`orientation`, `look_at` or `up` given without `position`".into()),
+        }
+    }
+
     fn orientation(&self) -> std::result::Result<CameraOrientation, String> {
         match (self.orientation, self.look_at, self.up) {
             (Some(_), Some(_), _) => Err("`orientation` and `look_at` cannot both be given".into()),
@@ -364,13 +397,12 @@ impl TryFrom<RawCamera> for CameraSection {
     fn try_from(raw: RawCamera) -> std::result::Result<Self, String> {
         let named = |e: String| format!("camera \"{}\": {e}", raw.name);
         let intrinsics = raw.intrinsics().map_err(named)?;
-        let orientation = raw.orientation().map_err(named)?;
+        let pose = raw.pose().map_err(named)?;
         let frames = raw.frames().map_err(named)?;
         Ok(Self {
             name: raw.name,
             intrinsics,
-            position: raw.position,
-            orientation,
+            pose,
             frames,
         })
     }
@@ -389,7 +421,7 @@ impl From<CameraSection> for RawCamera {
             distortion: None,
             camera_info: None,
             stream: None,
-            position: c.position,
+            position: c.pose.map(|p| p.position),
             orientation: None,
             look_at: None,
             up: None,
@@ -411,9 +443,10 @@ impl From<CameraSection> for RawCamera {
                 raw.distortion = k.distortion;
             }
         }
-        match c.orientation {
-            CameraOrientation::Quaternion(q) => raw.orientation = Some(q),
-            CameraOrientation::LookAt { target, up } => {
+        match c.pose.map(|p| p.orientation) {
+            None => {}
+            Some(CameraOrientation::Quaternion(q)) => raw.orientation = Some(q),
+            Some(CameraOrientation::LookAt { target, up }) => {
                 raw.look_at = Some(target);
                 raw.up = Some(up);
             }
@@ -442,7 +475,7 @@ mod tests {
     fn look_at_defaults_up_and_frames_default_to_rendered() {
         let c = camera(&format!("{INLINE}look_at = [0.0, 0.0, 0.5]")).unwrap();
         assert_eq!(
-            c.orientation,
+            c.pose.unwrap().orientation,
             CameraOrientation::LookAt {
                 target: [0.0, 0.0, 0.5],
                 up: DEFAULT_UP

@@ -33,7 +33,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use camera::{
-    CameraFrames, CameraOrientation, CameraSection, Intrinsics, PinholeIntrinsics, Stream,
+    CameraFrames, CameraOrientation, CameraPose, CameraSection, Intrinsics, PinholeIntrinsics,
+    Stream,
 };
 pub use cell::{GeometryKind, RobotSection, WorkspaceSection};
 pub use config::{Config, ConfigError, ConfigSpec};
@@ -169,6 +170,22 @@ impl Scenario {
         }
         if let Some(ros2) = &self.ros2 {
             ros2.validate(&self.camera, &r)?;
+        }
+        for (i, c) in self.camera.iter().enumerate() {
+            let from_tf = self.ros2.as_ref().is_some_and(|ros2| {
+                ros2.camera
+                    .iter()
+                    .any(|rc| rc.name == c.name && rc.tf_frame.is_some())
+            });
+            r.ensure(
+                c.pose.is_some() || from_tf,
+                &format!("camera[{i}].position"),
+                || {
+                    "needs `position` and `orientation` or `look_at` (or a `tf_frame` in its \
+                 [[ros2.camera]], for a pose from /tf_static)"
+                        .into()
+                },
+            )?;
         }
         self.validate_joint_vectors(&r)
     }

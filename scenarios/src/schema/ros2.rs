@@ -53,6 +53,12 @@ pub struct Ros2Section {
     pub overlays: bool,
     /// Take time from `/clock` (`use_sim_time`, default false).
     pub use_sim_time: bool,
+    /// The tf frame of the cell's world, in which `/tf_static` camera poses are composed
+    /// (`world_frame`, default `"world"`).
+    pub world_frame: String,
+    /// How long the node waits at start for the `/tf_static` transforms of the cameras with a
+    /// `tf_frame`, seconds (`tf_timeout`, default 10, > 0).
+    pub tf_timeout: f64,
     /// One entry per `[[camera]]` (`[[ros2.camera]]`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub camera: Vec<Ros2Camera>,
@@ -75,6 +81,8 @@ impl Default for Ros2Section {
             history_depth: 4,
             overlays: false,
             use_sim_time: false,
+            world_frame: "world".into(),
+            tf_timeout: 10.0,
             camera: Vec::new(),
         }
     }
@@ -114,6 +122,11 @@ pub struct Ros2Camera {
     /// with the `[[camera]]`'s, so that nothing is rectified twice or not at all.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stream: Option<Stream>,
+    /// The camera's optical frame on `/tf_static` (`tf_frame`, e.g. `"cam0_optical_frame"`;
+    /// x right, y down, z forward): its pose in `world_frame` replaces the `[[camera]]`'s,
+    /// which may then be left out. Default none: the cell's pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tf_frame: Option<String>,
 }
 
 impl Ros2Camera {
@@ -136,6 +149,14 @@ fn ros_name(r: &Rules<'_>, field: &str, name: &str) -> Result<()> {
         .all(|c| c.is_ascii_alphanumeric() || matches!(c, '/' | '~' | '_'));
     r.ensure(ok, field, || {
         format!("'{name}' is not a ROS name (letters, digits, '_', '/', '~')")
+    })
+}
+
+/// A tf frame name: not empty, no whitespace.
+fn frame_name(r: &Rules<'_>, field: &str, name: &str) -> Result<()> {
+    r.non_empty(field, name)?;
+    r.ensure(!name.chars().any(char::is_whitespace), field, || {
+        format!("'{name}' is not a tf frame name (it has whitespace)")
     })
 }
 
@@ -163,6 +184,8 @@ impl Ros2Section {
         )?;
         r.positive("ros2.tracking_tolerance", self.tracking_tolerance)?;
         r.positive("ros2.trajectory_period", self.trajectory_period)?;
+        frame_name(r, "ros2.world_frame", &self.world_frame)?;
+        r.positive("ros2.tf_timeout", self.tf_timeout)?;
         r.unique(
             self.camera.iter().map(|c| c.name.as_str()).enumerate(),
             |i| format!("ros2.camera[{i}].name"),
@@ -178,6 +201,9 @@ impl Ros2Section {
             ros_name(r, &field("image"), &c.image)?;
             if let Some(info) = &c.camera_info {
                 ros_name(r, &field("camera_info"), info)?;
+            }
+            if let Some(frame) = &c.tf_frame {
+                frame_name(r, &field("tf_frame"), frame)?;
             }
             if let (Some(s), Intrinsics::CameraInfo { stream, .. }) = (&c.stream, &cam.intrinsics) {
                 r.ensure(s == stream, &field("stream"), || {

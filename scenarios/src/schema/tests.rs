@@ -163,7 +163,7 @@ fn full_example_parses_every_value() {
     };
     assert_eq!(s.camera[0].intrinsics, Intrinsics::Inline(k));
     assert_eq!(
-        s.camera[0].orientation,
+        s.camera[0].pose.unwrap().orientation,
         CameraOrientation::Quaternion([0.0, 0.0, 0.0, 1.0])
     );
     let refs = vec![
@@ -186,7 +186,7 @@ fn full_example_parses_every_value() {
         target: [0.0, 0.0, 0.5],
         up: [0.0, 0.0, 1.0],
     };
-    assert_eq!(s.camera[1].orientation, look);
+    assert_eq!(s.camera[1].pose.unwrap().orientation, look);
     assert_eq!(s.camera[1].frames, CameraFrames::Rendered);
     assert_eq!(
         s.static_objects[0].shape,
@@ -546,4 +546,49 @@ fn ros2_errors_name_the_field() {
         &ROS2_CAMERAS.replace("stream = \"raw\"", "stream = \"rect\""),
     ));
     assert!(e.contains("ros2.camera[1].stream"), "{e}");
+}
+
+#[test]
+fn a_camera_pose_may_come_from_tf_static_only_with_a_tf_frame() {
+    let posed = "position = [2.0, 0.0, 1.5]\norientation = [0.0, 0.0, 0.0, 1.0]\n";
+    assert!(FULL.contains(posed));
+    let bare = FULL.replace(posed, "");
+    // No pose and no tf_frame: the camera is nowhere.
+    let e = err(&bare);
+    assert!(
+        e.contains("camera[0].position") && e.contains("tf_frame"),
+        "{e}"
+    );
+    let e = err(&with_ros2("", ROS2_CAMERAS).replace(posed, ""));
+    assert!(e.contains("camera[0].position"), "{e}");
+    // With a tf_frame the pose may be left out; the frame and the keys round-trip.
+    let tf = ROS2_CAMERAS.replace(
+        "camera_info = \"/cam0/camera_info\"",
+        "camera_info = \"/cam0/camera_info\"\ntf_frame = \"cam0_optical_frame\"",
+    );
+    let text = with_ros2("world_frame = \"cell\"\ntf_timeout = 2.5", &tf).replace(posed, "");
+    let s = parse_scenario(&text, path()).unwrap();
+    assert_eq!(s.camera[0].pose, None);
+    assert!(s.camera[1].pose.is_some());
+    let r = s.ros2.as_ref().unwrap();
+    assert_eq!(r.camera[0].tf_frame.as_deref(), Some("cam0_optical_frame"));
+    assert_eq!((r.world_frame.as_str(), r.tf_timeout), ("cell", 2.5));
+    let again = toml::to_string(&s).unwrap();
+    assert_eq!(parse_scenario(&again, path()).unwrap(), s);
+    // Defaults.
+    let r = parse_scenario(&with_ros2("", ROS2_CAMERAS), path())
+        .unwrap()
+        .ros2
+        .unwrap();
+    assert_eq!((r.world_frame.as_str(), r.tf_timeout), ("world", 10.0));
+    assert_eq!(r.camera[0].tf_frame, None);
+    // Half a pose, bad frame names, a bad timeout.
+    let e = err(&FULL.replace("position = [2.0, 0.0, 1.5]\n", ""));
+    assert!(e.contains("without `position`"), "{e}");
+    let e = err(&with_ros2("world_frame = \"\"", ROS2_CAMERAS));
+    assert!(e.contains("ros2.world_frame"), "{e}");
+    let e = err(&with_ros2("tf_timeout = 0", ROS2_CAMERAS));
+    assert!(e.contains("ros2.tf_timeout"), "{e}");
+    let e = err(&with_ros2("", &tf.replace("cam0_optical_frame", "cam 0")));
+    assert!(e.contains("ros2.camera[0].tf_frame"), "{e}");
 }

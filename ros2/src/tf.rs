@@ -1,0 +1,332 @@
+//! Static transforms (`/tf_static`) as a tree of frames, and the pose of one frame in another
+//! composed along it — how a camera's pose is read from the ROS graph instead of the cell file.
+//!
+//! Each `geometry_msgs/TransformStamped` gives the child frame in its parent
+//! (`header.frame_id`): `p_parent = R · p_child + t`. A frame has at most one parent; a later
+//! transform for the same child replaces the earlier one (static broadcasters publish all
+//! their transforms again). Frame names are compared without a leading `/`, as tf2 does.
+//! [`StaticTransforms::pose`] finds the frames' nearest common ancestor and composes both
+//! chains, so `world` need not be the root.
+//!
+//! A transform with a non-finite entry or a zero quaternion is refused (it would make a
+//! camera look anywhere) and the refusal is named when a lookup needs that frame.
+
+use std::collections::HashMap;
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use thiserror::Error;
+
+use crate::msgs::{TfMessage, TransformStamped};
+
+/// Why one frame's pose could not be composed.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum TfError {
+    /// No chain of transforms joins the two frames (yet).
+    #[error(
+        "no transform chain from '{world}' to '{frame}' (the chain from '{frame}' ends at '{root}'{refused})"
+    )]
+    Unconnected {
+        /// The frame asked for.
+        frame: String,
+        /// The frame it was asked in.
+        world: String,
+        /// Where the frame's chain of parents ends.
+        root: String,
+        /// Why a transform that would have continued the chain was refused, if one was.
+        refused: String,
+    },
+    /// No transform names the frame as its child (none has come yet).
+    #[error("no transform to '{frame}' (none has it as child frame){refused}")]
+    NoParent {
+        /// The frame asked for.
+        frame: String,
+        /// Why its transform was refused, if it was.
+        refused: String,
+    },
+    /// The parents of a frame lead back to it.
+    #[error("the transforms above '{frame}' form a cycle")]
+    Cycle {
+        /// The frame.
+        frame: String,
+    },
+}
+
+/// A frame's pose and the chain it was composed along.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FramePose {
+    /// `world_from_frame`: maps frame coordinates into the world frame.
+    pub pose: Isometry3<f64>,
+    /// The frames passed, from the frame itself up to the common ancestor and down to the
+    /// world frame.
+    pub chain: Vec<String>,
+}
+
+/// The static transforms received so far.
+#[derive(Clone, Debug, Default)]
+pub struct StaticTransforms {
+    /// child → (parent, parent_from_child).
+    parents: HashMap<String, (String, Isometry3<f64>)>,
+    /// child → why its latest transform was refused.
+    refused: HashMap<String, String>,
+}
+
+fn frame_name(s: &str) -> &str {
+    s.strip_prefix('/').unwrap_or(s)
+}
+
+/// `parent_from_child` of one transform, or why it cannot be used.
+fn isometry(t: &TransformStamped) -> Result<Isometry3<f64>, String> {
+    let v = t.transform.translation;
+    let q = t.transform.rotation;
+    let entries = [v.x, v.y, v.z, q.x, q.y, q.z, q.w];
+    if entries.iter().any(|x| !x.is_finite()) {
+        return Err(format!("non-finite entry in {entries:?}"));
+    }
+    // Only the direction matters: scaled to its largest entry, no square overflows.
+    let m = [q.x, q.y, q.z, q.w]
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    if m == 0.0 {
+        return Err("zero rotation quaternion".into());
+    }
+    let rotation = UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z) / m);
+    Ok(Isometry3::from_parts(
+        Translation3::from(Vector3::new(v.x, v.y, v.z)),
+        rotation,
+    ))
+}
+
+impl StaticTransforms {
+    /// No transforms.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds every transform of `msg` (a later one for the same child replaces the earlier).
+    /// Returns one line per transform refused.
+    pub fn add(&mut self, msg: &TfMessage) -> Vec<String> {
+        let mut lines = Vec::new();
+        for t in &msg.transforms {
+            let child = frame_name(&t.child_frame_id).to_string();
+            let parent = frame_name(&t.header.frame_id).to_string();
+            let problem = if child.is_empty() || parent.is_empty() {
+                Err("empty frame name".to_string())
+            } else if child == parent {
+                Err("a frame cannot be its own parent".to_string())
+            } else {
+                isometry(t)
+            };
+            match problem {
+                Ok(iso) => {
+                    self.refused.remove(&child);
+                    self.parents.insert(child, (parent, iso));
+                }
+                Err(why) => {
+                    lines.push(format!(
+                        "/tf_static: transform '{parent}' → '{child}' refused: {why}"
+                    ));
+                    self.parents.remove(&child);
+                    self.refused.insert(child, why);
+                }
+            }
+        }
+        lines
+    }
+
+    /// `frame` and its ancestors, each with `ancestor_from_frame`, nearest first.
+    fn ancestors(&self, frame: &str) -> Result<Vec<(String, Isometry3<f64>)>, TfError> {
+        let mut out = vec![(frame.to_string(), Isometry3::identity())];
+        let mut at = frame.to_string();
+        let mut acc = Isometry3::identity();
+        while let Some((parent, parent_from_at)) = self.parents.get(&at) {
+            if out.len() > self.parents.len() {
+                return Err(TfError::Cycle {
+                    frame: frame.to_string(),
+                });
+            }
+            acc = parent_from_at * acc;
+            at = parent.clone();
+            out.push((at.clone(), acc));
+        }
+        Ok(out)
+    }
+
+    /// The pose of `frame` in `world` (`world_from_frame`), composed through their nearest
+    /// common ancestor.
+    ///
+    /// # Errors
+    ///
+    /// The frames are not joined by the transforms received, or a chain is a cycle.
+    pub fn pose(&self, world: &str, frame: &str) -> Result<FramePose, TfError> {
+        let world = frame_name(world);
+        let frame = frame_name(frame);
+        let up_world = self.ancestors(world)?;
+        let up_frame = self.ancestors(frame)?;
+        for (k, (a, a_from_frame)) in up_frame.iter().enumerate() {
+            if let Some(j) = up_world.iter().position(|(w, _)| w == a) {
+                let a_from_world = up_world[j].1;
+                let mut chain: Vec<String> =
+                    up_frame[..=k].iter().map(|(n, _)| n.clone()).collect();
+                chain.extend(up_world[..j].iter().rev().map(|(n, _)| n.clone()));
+                return Ok(FramePose {
+                    pose: a_from_world.inverse() * a_from_frame,
+                    chain,
+                });
+            }
+        }
+        let root = up_frame
+            .last()
+            .map_or_else(|| frame.to_string(), |(n, _)| n.clone());
+        let refused = [&root, &world.to_string()]
+            .iter()
+            .find_map(|f| {
+                self.refused
+                    .get(*f)
+                    .map(|why| format!("; its transform was refused: {why}"))
+            })
+            .unwrap_or_default();
+        if root == frame {
+            return Err(TfError::NoParent {
+                frame: frame.to_string(),
+                refused,
+            });
+        }
+        Err(TfError::Unconnected {
+            frame: frame.to_string(),
+            world: world.to_string(),
+            root,
+            refused,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::msgs::{Header, Quaternion as Q, Time, Transform, Vector3 as V};
+    use nalgebra::Point3;
+
+    fn t(parent: &str, child: &str, xyz: [f64; 3], q: [f64; 4]) -> TransformStamped {
+        TransformStamped {
+            header: Header::new(Time::ZERO, parent),
+            child_frame_id: child.into(),
+            transform: Transform {
+                translation: V {
+                    x: xyz[0],
+                    y: xyz[1],
+                    z: xyz[2],
+                },
+                rotation: Q {
+                    x: q[0],
+                    y: q[1],
+                    z: q[2],
+                    w: q[3],
+                },
+            },
+        }
+    }
+
+    fn msg(ts: Vec<TransformStamped>) -> TfMessage {
+        TfMessage { transforms: ts }
+    }
+
+    const QZ90: [f64; 4] = [
+        0.0,
+        0.0,
+        std::f64::consts::FRAC_1_SQRT_2,
+        std::f64::consts::FRAC_1_SQRT_2,
+    ];
+    const ID: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
+
+    #[test]
+    fn a_chain_composes_child_in_parent() {
+        let mut tf = StaticTransforms::new();
+        // rig 1 m along world x, turned 90° about z; the camera 0.5 m along the rig's x.
+        assert!(
+            tf.add(&msg(vec![
+                t("world", "rig", [1.0, 0.0, 0.0], QZ90),
+                t("/rig", "cam", [0.5, 0.0, 0.0], ID),
+            ]))
+            .is_empty()
+        );
+        let p = tf.pose("world", "cam").unwrap();
+        let origin = p.pose * Point3::origin();
+        assert!(
+            (origin - Point3::new(1.0, 0.5, 0.0)).norm() < 1e-12,
+            "{origin}"
+        );
+        let x = p.pose * Vector3::x();
+        assert!((x - Vector3::y()).norm() < 1e-12);
+        assert_eq!(p.chain, ["cam", "rig", "world"]);
+    }
+
+    #[test]
+    fn world_need_not_be_the_root() {
+        let mut tf = StaticTransforms::new();
+        tf.add(&msg(vec![
+            t("base", "world", [0.0, 0.0, 1.0], ID),
+            t("base", "cam", [2.0, 0.0, 0.0], QZ90),
+        ]));
+        let p = tf.pose("/world", "cam").unwrap();
+        let origin = p.pose * Point3::origin();
+        assert!(
+            (origin - Point3::new(2.0, 0.0, -1.0)).norm() < 1e-12,
+            "{origin}"
+        );
+        assert_eq!(p.chain, ["cam", "base", "world"]);
+        // The world frame itself.
+        assert_eq!(
+            tf.pose("world", "world").unwrap().pose,
+            Isometry3::identity()
+        );
+    }
+
+    #[test]
+    fn a_later_transform_replaces_and_quaternions_are_normalised() {
+        let mut tf = StaticTransforms::new();
+        tf.add(&msg(vec![t("world", "cam", [1.0, 0.0, 0.0], ID)]));
+        tf.add(&msg(vec![t(
+            "world",
+            "cam",
+            [3.0, 0.0, 0.0],
+            [0.0, 0.0, 5.0, 5.0],
+        )]));
+        let p = tf.pose("world", "cam").unwrap();
+        assert!((p.pose * Point3::origin() - Point3::new(3.0, 0.0, 0.0)).norm() < 1e-12);
+        assert!((p.pose * Vector3::x() - Vector3::y()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn missing_refused_and_cyclic_frames_are_errors() {
+        let mut tf = StaticTransforms::new();
+        assert_eq!(
+            tf.pose("world", "cam").unwrap_err(),
+            TfError::NoParent {
+                frame: "cam".into(),
+                refused: String::new()
+            }
+        );
+        tf.add(&msg(vec![t("rig", "cam", [0.0; 3], ID)]));
+        let e = tf.pose("world", "cam").unwrap_err().to_string();
+        assert!(e.contains("ends at 'rig'"), "{e}");
+        let lines = tf.add(&msg(vec![t("world", "rig", [f64::NAN, 0.0, 0.0], ID)]));
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        let e = tf.pose("world", "cam").unwrap_err().to_string();
+        assert!(e.contains("refused: non-finite"), "{e}");
+        let lines = tf.add(&msg(vec![t("world", "rig", [0.0; 3], [0.0; 4])]));
+        assert!(lines[0].contains("zero rotation"), "{lines:?}");
+        // A good transform afterwards is taken.
+        tf.add(&msg(vec![t("world", "rig", [0.0; 3], ID)]));
+        assert!(tf.pose("world", "cam").is_ok());
+        // a → b → a.
+        tf.add(&msg(vec![
+            t("b", "a", [0.0; 3], ID),
+            t("a", "b", [0.0; 3], ID),
+        ]));
+        assert_eq!(
+            tf.pose("world", "a").unwrap_err(),
+            TfError::Cycle { frame: "a".into() }
+        );
+        assert!(!tf.add(&msg(vec![t("c", "c", [0.0; 3], ID)])).is_empty());
+    }
+}
