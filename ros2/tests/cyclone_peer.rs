@@ -1,40 +1,23 @@
 //! Interoperability with a second DDS implementation: Eclipse Cyclone DDS, through its Python
 //! binding (`ros2/tests/peer/install.sh` installs it, pinned, under `target/cyclone-venv`). The
-//! peer (`ros2/tests/peer/echo_peer.py`) reads each message type argus exchanges with a cell on
+//! peer (`ros2/tests/peer/echo_peer.py`) reads each message type argus exchanges with a cell
+//! (types in `ros2_types.py`) on
 //! `echo_in/<kind>` and writes it back on `echo_out/<kind>`; what comes back over Cyclone is
 //! what argus sent over RustDDS. Without the peer installed the test is skipped, except under
 //! `CI=true`, where it fails.
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
 use std::time::{Duration as StdDuration, Instant};
 
 mod common;
 
 use argus_ros2::msgs::*;
 use common::messages;
+use common::peer::{Peer, python_or_skip};
 use ros2_client::qos::{Durability, History, WhenFull};
 use ros2_client::{Context, ContextOptions, Name, Node, NodeName, NodeOptions, QosProfile};
 
 /// A domain no other test of this workspace uses.
 const DOMAIN: u16 = 86;
-
-fn python() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("ARGUS_CYCLONE_PYTHON") {
-        return Some(PathBuf::from(p));
-    }
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/cyclone-venv/bin/python");
-    p.exists().then_some(p)
-}
-
-struct Peer(Child);
-
-impl Drop for Peer {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
 
 fn qos() -> QosProfile {
     QosProfile::publisher_default()
@@ -71,23 +54,10 @@ fn echo<M: RosMessage + PartialEq + std::fmt::Debug>(node: &mut Node, kind: &str
 
 #[test]
 fn every_message_type_crosses_to_cyclone_dds_and_back_unchanged() {
-    let Some(python) = python() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "the Cyclone DDS peer is not installed: run ros2/tests/peer/install.sh"
-        );
-        eprintln!("skipped: no Cyclone DDS peer (ros2/tests/peer/install.sh installs it)");
+    let Some(python) = python_or_skip() else {
         return;
     };
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/peer/echo_peer.py");
-    let _peer = Peer(
-        Command::new(python)
-            .arg(script)
-            .args([DOMAIN.to_string(), "120".into()])
-            .stdout(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
+    let _peer = Peer::start(&python, "echo_peer.py", &[DOMAIN.to_string(), "120".into()]);
     let ctx = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
     let mut node = ctx
         .new_node(
@@ -116,6 +86,29 @@ fn every_message_type_crosses_to_cyclone_dds_and_back_unchanged() {
         data: (0..480 * 120).map(|i| (i % 251) as u8).collect(),
     };
     assert_eq!(echo(&mut node, "image", image.clone()), image);
-    let info = messages::camera_info(header);
+    let info = messages::camera_info(header.clone());
     assert_eq!(echo(&mut node, "camera_info", info.clone()), info);
+    let png = CompressedImage {
+        header: header.clone(),
+        format: "png".into(),
+        data: (0..3000).map(|i| (i % 253) as u8).collect(),
+    };
+    assert_eq!(echo(&mut node, "compressed_image", png.clone()), png);
+    let diagnostics = messages::diagnostics(header);
+    assert_eq!(
+        echo(&mut node, "diagnostics", diagnostics.clone()),
+        diagnostics
+    );
+    let named = StringMsg {
+        data: "home".into(),
+    };
+    assert_eq!(echo(&mut node, "string", named.clone()), named);
+    let pose = nalgebra::Isometry3::new(
+        nalgebra::Vector3::new(1.75, 1.75, 2.6),
+        nalgebra::Vector3::new(2.2, -0.3, 0.9),
+    );
+    let tf = TfMessage {
+        transforms: messages::static_transforms("world", "cam0_optical", pose),
+    };
+    assert_eq!(echo(&mut node, "tf", tf.clone()), tf);
 }

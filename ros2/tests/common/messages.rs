@@ -105,3 +105,29 @@ pub fn static_transforms(
         stamped(&rig, frame, world_from_rig.inverse() * world_from_frame),
     ]
 }
+
+/// Diagnostics with two statuses, one with figures.
+pub fn diagnostics(header: Header) -> DiagnosticArray {
+    DiagnosticArray {
+        header,
+        status: vec![
+            DiagnosticStatus {
+                level: DiagnosticStatus::WARN,
+                name: "argus: camera cam0".into(),
+                message: "stale".into(),
+                hardware_id: "cam0".into(),
+                values: vec![KeyValue {
+                    key: "age".into(),
+                    value: "0.12".into(),
+                }],
+            },
+            DiagnosticStatus {
+                level: DiagnosticStatus::OK,
+                name: "argus: decision".into(),
+                message: "moving".into(),
+                hardware_id: String::new(),
+                values: Vec::new(),
+            },
+        ],
+    }
+}

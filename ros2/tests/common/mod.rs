@@ -4,4 +4,5 @@
 
 pub mod cell;
 pub mod messages;
+pub mod peer;
 pub mod sim_arm;
