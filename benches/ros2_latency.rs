@@ -21,12 +21,12 @@ use argus_ros2::joint_state::{joint_state, stamp};
 use argus_ros2::msgs::*;
 use argus_ros2::node::{CameraTopics, DdsConfig, NodeCore, run, wall_seconds};
 use argus_scenarios::run::FrameRenderer;
-use ros2_client::{Context, ContextOptions, Name, NodeName, NodeOptions, Publisher};
+use ros2_client::{Name, Publisher};
 
 const DOMAIN: u16 = 89;
 const SETS: usize = 240;
 
-use node_common::cell::{qos, writer};
+use node_common::cell::{qos, spinning_node, writer};
 
 /// person_walks_in at 640x480 (4 cameras) as a cell file in `dir`.
 fn cell(dir: &Path, compressed: bool) -> std::path::PathBuf {
@@ -91,12 +91,7 @@ fn measure(compressed: bool) -> Vec<f64> {
     let flag = shutdown.clone();
     let node_thread = std::thread::spawn(move || run(core, &dds, &flag, &mut |_| {}));
     // The cell: frames rendered once (30 sets cycled, each with its own noise).
-    let ctx = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
-    let mut node = ctx
-        .new_node(NodeName::new("/", "cell").unwrap(), NodeOptions::new())
-        .unwrap();
-    let spinner = node.spinner().unwrap();
-    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    let mut node = spinning_node(DOMAIN, "cell");
     // One type per topic: raw writers or compressed ones.
     let cams: Vec<Publisher<Image>> = (0..4)
         .filter(|_| !compressed)

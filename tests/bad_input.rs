@@ -628,6 +628,11 @@ fn argus_ros2_refuses_bad_cells_and_arguments_in_one_line() {
     assert!(line.contains("no [ros2] table"), "{line}");
     let line = one_error_line(&argus(&["ros2", p, "--duration", "-1"], dir.path()));
     assert!(line.contains("--duration"), "{line}");
+    let line = one_error_line(&argus(&["ros2", p, "--duration", "1e20"], dir.path()));
+    assert!(
+        line.contains("--duration") && line.contains("too long"),
+        "{line}"
+    );
     let line = one_error_line(&argus(&["ros2", "missing.toml"], dir.path()));
     assert!(line.contains("missing.toml"), "{line}");
     let line = one_error_line(&argus(&["ros2", p, "--domain", "300"], dir.path()));

@@ -2,7 +2,8 @@
 //! only to Eclipse Cyclone DDS, whose relay (`ros2/tests/peer/relay_peer.py`) writes every
 //! topic argus reads (two cameras' frames, a camera_info, joint states, the goal) and reads
 //! every topic it writes (trajectories, diagnostics), passing them to and from the simulated
-//! cell under `/cyclone_in` and `/cyclone_out`. argus must drive the arm to the goal as the
+//! cell under `/cyclone_in` and `/cyclone_out`; camera 1's pose comes only from
+//! `/tf_static`, which the relay's transient-local writer holds for argus. argus must drive the arm to the goal as the
 //! person walks into the sweep, stopping or re-planning for them, and never touch them.
 //! Without the peer installed the test is skipped, except under `CI=true`, where it fails.
 
@@ -10,10 +11,12 @@
 mod node_common;
 mod ros2_cell;
 
+use argus_ros2::msgs::TfMessage;
 use argus_scenarios::load;
+use node_common::cell::{spinning_node, tf_static_writer};
+use node_common::messages::static_transforms;
 use node_common::peer::{Peer, python_or_skip};
-use ros2_cell::{Argus, Cell, Topics, cell_path};
-use ros2_client::{Context, ContextOptions, NodeName, NodeOptions};
+use ros2_cell::{Argus, Cell, Topics, cell_path, cell_with_camera1_on_tf};
 
 const DOMAIN: u16 = 82;
 
@@ -30,13 +33,15 @@ fn argus_drives_the_arm_through_cyclone_dds() {
     let loaded = load(&cell_path()).unwrap();
     let plan = loaded.scenario.plan.clone().unwrap();
     let (start, goal) = (plan.start.to_vec(), plan.goal.to_vec());
-    let ctx = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
-    let mut node = ctx
-        .new_node(NodeName::new("/", "cell_sim").unwrap(), NodeOptions::new())
-        .unwrap();
-    let spinner = node.spinner().unwrap();
-    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
-    let argus = Argus::start(&cell_path(), DOMAIN);
+    let mut node = spinning_node(DOMAIN, "cell_sim");
+    let cam1 = *loaded.checker.cameras()[1].world_from_optical();
+    let tf = tf_static_writer(&mut node, "/cyclone_in/tf_static");
+    tf.publish(TfMessage {
+        transforms: static_transforms("world", "cam1_optical", cam1),
+    })
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let argus = Argus::start(&cell_with_camera1_on_tf(dir.path()), DOMAIN);
     let mut cell = Cell::new(&loaded, &mut node, &Topics::prefixed("cyclone"), &start);
     cell.wait_for_argus(&argus, 60.0);
     cell.run_until(1.2);
@@ -54,6 +59,11 @@ fn argus_drives_the_arm_through_cyclone_dds() {
     );
     assert!(cell.min_clearance > 0.0, "the arm touched the person");
     let log = argus.log();
+    assert!(
+        log.iter()
+            .any(|l| l.contains("camera 'cam1': pose from /tf_static (cam1_optical")),
+        "{log:?}"
+    );
     assert!(
         !log.iter()
             .any(|l| l.contains("refused") || l.contains("cannot")),

@@ -19,24 +19,11 @@ use argus_ros2::msgs::*;
 use argus_ros2::node::wall_seconds;
 use argus_scenarios::load;
 use argus_scenarios::run::{joint_limits, run_section};
-use node_common::cell::tf_static_writer;
+use node_common::cell::{spinning_node, tf_static_writer};
 use node_common::messages::static_transforms;
-use ros2_cell::{Argus, Cell, LAG, Topics, cell_path, edited_cell};
-use ros2_client::{Context, ContextOptions, NodeName, NodeOptions};
+use ros2_cell::{Argus, Cell, LAG, Topics, cell_path, cell_with_camera1_on_tf};
 
 const DOMAIN: u16 = 88;
-
-/// The node's cell: the test cell with camera 1's pose left out and taken from `/tf_static`
-/// frame `cam1_optical` instead, written into `dir`.
-fn node_cell(dir: &std::path::Path) -> std::path::PathBuf {
-    edited_cell(dir, |text| {
-        let pose = "position = [-1.75, 1.75, 2.6]\nlook_at = [0.0, 0.0, 0.75]\n";
-        let ros2 = "image = \"/cam1/image_raw/compressed\"\n";
-        assert!(text.contains(pose) && text.contains(ros2));
-        text.replace(pose, "")
-            .replace(ros2, &format!("{ros2}tf_frame = \"cam1_optical\"\n"))
-    })
-}
 
 #[test]
 fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
@@ -46,20 +33,15 @@ fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
     let stop = joint_limits(&loaded).unwrap().stopping_time();
     let safety = loaded.scenario.safety.unwrap();
     let period = 1.0 / run_section(&loaded).frame_rate;
-    let ctx = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
-    let mut node = ctx
-        .new_node(NodeName::new("/", "cell_sim").unwrap(), NodeOptions::new())
-        .unwrap();
-    let spinner = node.spinner().unwrap();
-    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    let mut node = spinning_node(DOMAIN, "cell_sim");
     let cam1 = *loaded.checker.cameras()[1].world_from_optical();
-    let tf = tf_static_writer(&mut node);
+    let tf = tf_static_writer(&mut node, "/tf_static");
     tf.publish(TfMessage {
         transforms: static_transforms("world", "cam1_optical", cam1),
     })
     .unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let argus = Argus::start(&node_cell(dir.path()), DOMAIN);
+    let argus = Argus::start(&cell_with_camera1_on_tf(dir.path()), DOMAIN);
     let mut cell = Cell::new(&loaded, &mut node, &Topics::plain(), &start);
     cell.wait_for_argus(&argus, 60.0);
     // A calibration that disagrees, then agrees again; a frame argus cannot read.

@@ -8,8 +8,9 @@
 //! [`StaticTransforms::pose`] finds the frames' nearest common ancestor and composes both
 //! chains, so `world` need not be the root.
 //!
-//! A transform with a non-finite entry or a zero quaternion is refused (it would make a
-//! camera look anywhere) and the refusal is named when a lookup needs that frame.
+//! A transform with a non-finite entry, or a quaternion whose squared norm is off 1 by more
+//! than tf2's 1e-2, is refused (it would make a camera look anywhere); a refusal removes the
+//! frame's earlier transform and is named when a lookup needs that frame.
 
 use std::collections::HashMap;
 
@@ -36,10 +37,14 @@ pub enum TfError {
         refused: String,
     },
     /// No transform names the frame as its child (none has come yet).
-    #[error("no transform to '{frame}' (none has it as child frame){refused}")]
+    #[error(
+        "no transform to '{frame}' (none has it as child frame), so none from '{world}'{refused}"
+    )]
     NoParent {
         /// The frame asked for.
         frame: String,
+        /// The frame it was asked in.
+        world: String,
         /// Why its transform was refused, if it was.
         refused: String,
     },
@@ -70,6 +75,9 @@ pub struct StaticTransforms {
     refused: HashMap<String, String>,
 }
 
+/// How far from 1 a quaternion's squared norm may be (tf2's own bound).
+pub const QUATERNION_TOLERANCE: f64 = 1e-2;
+
 fn frame_name(s: &str) -> &str {
     s.strip_prefix('/').unwrap_or(s)
 }
@@ -82,14 +90,15 @@ fn isometry(t: &TransformStamped) -> Result<Isometry3<f64>, String> {
     if entries.iter().any(|x| !x.is_finite()) {
         return Err(format!("non-finite entry in {entries:?}"));
     }
-    // Only the direction matters: scaled to its largest entry, no square overflows.
-    let m = [q.x, q.y, q.z, q.w]
-        .iter()
-        .fold(0.0f64, |m, x| m.max(x.abs()));
-    if m == 0.0 {
-        return Err("zero rotation quaternion".into());
+    // As tf2: a quaternion whose squared norm is off 1 by more than 1e-2 is not a rotation
+    // someone meant (angles pasted into it, say); a nearly unit one is normalised.
+    let n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    if (n2 - 1.0).abs() > QUATERNION_TOLERANCE {
+        return Err(format!(
+            "rotation quaternion not normalised (squared norm {n2}, tf2 takes 1 ± {QUATERNION_TOLERANCE})"
+        ));
     }
-    let rotation = UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z) / m);
+    let rotation = UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z));
     Ok(Isometry3::from_parts(
         Translation3::from(Vector3::new(v.x, v.y, v.z)),
         rotation,
@@ -103,7 +112,7 @@ impl StaticTransforms {
     }
 
     /// Adds every transform of `msg` (a later one for the same child replaces the earlier).
-    /// Returns one line per transform refused.
+    /// Returns one line per transform refused or replacing a different one.
     pub fn add(&mut self, msg: &TfMessage) -> Vec<String> {
         let mut lines = Vec::new();
         for t in &msg.transforms {
@@ -119,6 +128,17 @@ impl StaticTransforms {
             match problem {
                 Ok(iso) => {
                     self.refused.remove(&child);
+                    if let Some((was_parent, was)) = self.parents.get(&child)
+                        && (was_parent != &parent || *was != iso)
+                    {
+                        let d = was.inverse() * iso;
+                        lines.push(format!(
+                            "/tf_static: transform '{parent}' → '{child}' replaces the earlier \
+                             '{was_parent}' → '{child}' ({:.1} mm, {:.2}° from it)",
+                            d.translation.vector.norm() * 1e3,
+                            d.rotation.angle().to_degrees()
+                        ));
+                    }
                     self.parents.insert(child, (parent, iso));
                 }
                 Err(why) => {
@@ -188,6 +208,7 @@ impl StaticTransforms {
         if root == frame {
             return Err(TfError::NoParent {
                 frame: frame.to_string(),
+                world: world.to_string(),
                 refused,
             });
         }
@@ -282,18 +303,58 @@ mod tests {
     }
 
     #[test]
-    fn a_later_transform_replaces_and_quaternions_are_normalised() {
+    fn a_later_transform_replaces_and_nearly_unit_quaternions_are_normalised() {
         let mut tf = StaticTransforms::new();
         tf.add(&msg(vec![t("world", "cam", [1.0, 0.0, 0.0], ID)]));
-        tf.add(&msg(vec![t(
-            "world",
-            "cam",
-            [3.0, 0.0, 0.0],
-            [0.0, 0.0, 5.0, 5.0],
-        )]));
+        let s = 1.004 * std::f64::consts::FRAC_1_SQRT_2;
+        let nearly = t("world", "cam", [3.0, 0.0, 0.0], [0.0, 0.0, s, s]);
+        let lines = tf.add(&msg(vec![nearly.clone()]));
+        assert!(
+            lines[0].contains("replaces") && lines[0].contains("2000.0 mm"),
+            "{lines:?}"
+        );
+        // The same again says nothing.
+        assert!(tf.add(&msg(vec![nearly])).is_empty());
         let p = tf.pose("world", "cam").unwrap();
         assert!((p.pose * Point3::origin() - Point3::new(3.0, 0.0, 0.0)).norm() < 1e-12);
         assert!((p.pose * Vector3::x() - Vector3::y()).norm() < 1e-12);
+        // Angles pasted into a quaternion: refused, and the earlier transform goes with it.
+        let pasted = [0.1, 0.2, 0.3, 0.0];
+        let lines = tf.add(&msg(vec![t("world", "cam", [3.0, 0.0, 0.0], pasted)]));
+        assert!(lines[0].contains("not normalised"), "{lines:?}");
+        let e = tf.pose("world", "cam").unwrap_err().to_string();
+        assert!(
+            e.contains("refused: rotation quaternion not normalised"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_rotated_world_under_a_common_root_composes_in_the_right_order() {
+        // base → world turned 90° about x and shifted; base → cam turned about z and shifted.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let mut tf = StaticTransforms::new();
+        tf.add(&msg(vec![
+            t("base", "world", [0.5, 1.0, 2.0], [h, 0.0, 0.0, h]),
+            t("base", "cam", [2.0, -1.0, 0.5], QZ90),
+        ]));
+        let p = tf.pose("world", "cam").unwrap();
+        let base_from_world = Isometry3::from_parts(
+            Translation3::new(0.5, 1.0, 2.0),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        let base_from_cam = Isometry3::from_parts(
+            Translation3::new(2.0, -1.0, 0.5),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        // A point of the camera frame, mapped both ways into the world.
+        let x = Point3::new(0.3, -0.7, 1.9);
+        let want = base_from_world.inverse() * (base_from_cam * x);
+        assert!(
+            (p.pose * x - want).norm() < 1e-12,
+            "{} vs {want}",
+            p.pose * x
+        );
     }
 
     #[test]
@@ -303,6 +364,7 @@ mod tests {
             tf.pose("world", "cam").unwrap_err(),
             TfError::NoParent {
                 frame: "cam".into(),
+                world: "world".into(),
                 refused: String::new()
             }
         );
@@ -314,7 +376,7 @@ mod tests {
         let e = tf.pose("world", "cam").unwrap_err().to_string();
         assert!(e.contains("refused: non-finite"), "{e}");
         let lines = tf.add(&msg(vec![t("world", "rig", [0.0; 3], [0.0; 4])]));
-        assert!(lines[0].contains("zero rotation"), "{lines:?}");
+        assert!(lines[0].contains("not normalised"), "{lines:?}");
         // A good transform afterwards is taken.
         tf.add(&msg(vec![t("world", "rig", [0.0; 3], ID)]));
         assert!(tf.pose("world", "cam").is_ok());

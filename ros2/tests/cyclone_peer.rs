@@ -14,7 +14,7 @@ use argus_ros2::msgs::*;
 use common::messages;
 use common::peer::{Peer, python_or_skip};
 use ros2_client::qos::{Durability, History, WhenFull};
-use ros2_client::{Context, ContextOptions, Name, Node, NodeName, NodeOptions, QosProfile};
+use ros2_client::{Name, Node, QosProfile};
 
 /// A domain no other test of this workspace uses.
 const DOMAIN: u16 = 86;
@@ -58,15 +58,7 @@ fn every_message_type_crosses_to_cyclone_dds_and_back_unchanged() {
         return;
     };
     let _peer = Peer::start(&python, "echo_peer.py", &[DOMAIN.to_string(), "120".into()]);
-    let ctx = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
-    let mut node = ctx
-        .new_node(
-            NodeName::new("/", "argus_interop").unwrap(),
-            NodeOptions::new(),
-        )
-        .unwrap();
-    let spinner = node.spinner().unwrap();
-    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    let mut node = common::cell::spinning_node(DOMAIN, "argus_interop");
     let header = messages::header();
     let joints = messages::joint_state(header.clone());
     assert_eq!(echo(&mut node, "joint_states", joints.clone()), joints);

@@ -15,7 +15,6 @@ use argus_ros2::joint_state::{joint_state, seconds, stamp};
 use argus_ros2::msgs::*;
 use argus_ros2::node::{CameraTopics, DdsConfig, NodeCore, run};
 use argus_scenarios::run::FrameRenderer;
-use ros2_client::{Context, ContextOptions, NodeName, NodeOptions};
 
 const DOMAIN: u16 = 85;
 const SIM0: f64 = 1000.0;
@@ -57,12 +56,7 @@ fn with_use_sim_time_the_node_runs_on_the_clock_topic() {
     let shutdown = Arc::new(AtomicBool::new(false));
     let flag = shutdown.clone();
     let node_thread = std::thread::spawn(move || run(core, &dds, &flag, &mut |_| {}));
-    let ctx = Context::with_options(ContextOptions::new().domain_id(DOMAIN)).unwrap();
-    let mut node = ctx
-        .new_node(NodeName::new("/", "sim_cell").unwrap(), NodeOptions::new())
-        .unwrap();
-    let spinner = node.spinner().unwrap();
-    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    let mut node = common::cell::spinning_node(DOMAIN, "sim_cell");
     let image0 = common::cell::writer::<Image>(&mut node, "/cam0/image_raw");
     let image1 = common::cell::writer::<CompressedImage>(&mut node, "/cam1/image_raw/compressed");
     let joints = common::cell::writer::<JointState>(&mut node, "/joint_states");

@@ -47,6 +47,11 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
     {
         bail!("--duration {d:?}: must be a positive number of seconds");
     }
+    if let Some(d) = args.duration
+        && std::time::Duration::try_from_secs_f64(d).is_err()
+    {
+        bail!("--duration {d}: is too long");
+    }
     if let Some(d) = args.domain
         && d > 232
     {
@@ -80,6 +85,9 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
     let shutdown = super::interrupt::graceful();
     poses_from_tf(&mut scenario, &section, domain, &shutdown, &mut log)?;
     let loaded = argus_scenarios::load_parsed(scenario, dir, &args.cell)?;
+    if !quiet {
+        super::warn_loaded(&loaded);
+    }
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default());
     let parts = CellParts {
         checker: Arc::new(loaded.checker.clone()),
@@ -192,7 +200,8 @@ fn poses_from_tf(
         domain,
         world: section.world_frame.clone(),
         frames: wanted.iter().map(|(_, f)| f.clone()).collect(),
-        timeout: std::time::Duration::from_secs_f64(section.tf_timeout),
+        // Validation keeps tf_timeout within an hour.
+        timeout: std::time::Duration::from_secs_f64(section.tf_timeout.min(3600.0)),
     };
     log(&format!(
         "argus ros2: waiting up to {} s for /tf_static ({} in '{}')",

@@ -47,6 +47,18 @@ pub fn edited_cell(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
     path
 }
 
+/// The test cell with camera 1's pose left out and taken from `/tf_static` frame
+/// `cam1_optical` instead, written into `dir`.
+pub fn cell_with_camera1_on_tf(dir: &Path) -> PathBuf {
+    edited_cell(dir, |text| {
+        let pose = "position = [-1.75, 1.75, 2.6]\nlook_at = [0.0, 0.0, 0.75]\n";
+        let ros2 = "image = \"/cam1/image_raw/compressed\"\n";
+        assert!(text.contains(pose) && text.contains(ros2));
+        text.replace(pose, "")
+            .replace(ros2, &format!("{ros2}tf_frame = \"cam1_optical\"\n"))
+    })
+}
+
 /// The calibration of `cam` as its driver publishes it (no distortion; `fx_scale` = 1 agrees
 /// with the cell).
 pub fn camera_info(cam: &argus_checker::Camera, t: f64, fx_scale: f64) -> CameraInfo {

@@ -2,7 +2,9 @@
 //! the world frame can be composed from the static transforms published.
 //!
 //! The reader is reliable and transient-local with a deep history (as tf2's static listener),
-//! so transforms broadcast before argus started arrive too. Only static transforms are read:
+//! so transforms broadcast before argus started arrive too. Once every frame is placed the
+//! transforms are read for 0.3 s more, and the newest word on each frame is used (a
+//! transform that replaces a different one is logged). Only static transforms are read:
 //! argus's cameras are stationary, and a camera moved while argus runs would need a new
 //! reference anyway.
 
@@ -16,6 +18,9 @@ use thiserror::Error;
 use super::dds::{DdsError, create};
 use crate::msgs::{RosMessage, TfMessage};
 use crate::tf::{FramePose, StaticTransforms, TfError};
+
+/// How long the transforms keep being read once every frame is placed.
+const SETTLE: StdDuration = StdDuration::from_millis(300);
 
 /// Why the frames' poses were not all found.
 #[derive(Debug, Error)]
@@ -90,6 +95,7 @@ pub fn wait_for_static_transforms(
     )?;
     let start = Instant::now();
     let mut tf = StaticTransforms::new();
+    let mut resolved: Option<Instant> = None;
     loop {
         while let Ok(Some((msg, _))) = reader.take() {
             for line in tf.add(&msg) {
@@ -102,12 +108,19 @@ pub fn wait_for_static_transforms(
             .map(|f| tf.pose(&wait.world, f))
             .collect();
         if poses.iter().all(Result::is_ok) {
-            return Ok(poses.into_iter().flatten().collect());
+            // Every frame is placed: take what else comes for a moment (other broadcasters'
+            // samples, a correction), so that the newest word on each frame is the one used.
+            let since = *resolved.get_or_insert_with(Instant::now);
+            if since.elapsed() >= SETTLE {
+                return Ok(poses.into_iter().flatten().collect());
+            }
+        } else {
+            resolved = None;
         }
         if shutdown.load(Ordering::Acquire) {
             return Err(TfWaitError::Interrupted);
         }
-        if start.elapsed() >= wait.timeout {
+        if resolved.is_none() && start.elapsed() >= wait.timeout {
             let missing = wait
                 .frames
                 .iter()

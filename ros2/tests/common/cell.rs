@@ -62,19 +62,35 @@ pub fn reader<M: RosMessage>(node: &mut Node, topic: &str) -> Subscription<M> {
     node.create_subscription::<M>(&t, None).unwrap()
 }
 
-/// A `/tf_static` writer as static broadcasters make it: reliable, transient-local, the last
-/// one (readers that join later still get it).
-pub fn tf_static_writer(node: &mut Node) -> Publisher<argus_ros2::msgs::TfMessage> {
+/// A `/tf_static` writer (on `topic`) as static broadcasters make it: reliable,
+/// transient-local, the last one (readers that join later still get it).
+pub fn tf_static_writer(node: &mut Node, topic: &str) -> Publisher<argus_ros2::msgs::TfMessage> {
     let qos = QosProfile::publisher_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::TransientLocal)
         .history(History::KeepLast { depth: 1 });
     let t = node
         .create_topic(
-            &Name::parse("/tf_static").unwrap(),
+            &Name::parse(topic).unwrap(),
             argus_ros2::msgs::TfMessage::type_name(),
             &qos,
         )
         .unwrap();
     node.create_publisher(&t, Some(qos)).unwrap()
+}
+
+/// A node named `name` on its own participant in `domain`, spinning on its own thread.
+pub fn spinning_node(domain: u16, name: &str) -> Node {
+    let ctx =
+        ros2_client::Context::with_options(ros2_client::ContextOptions::new().domain_id(domain))
+            .unwrap();
+    let mut node = ctx
+        .new_node(
+            ros2_client::NodeName::new("/", name).unwrap(),
+            ros2_client::NodeOptions::new(),
+        )
+        .unwrap();
+    let spinner = node.spinner().unwrap();
+    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    node
 }

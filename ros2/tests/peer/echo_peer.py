@@ -3,9 +3,7 @@ type argus writes on `echo_in/<kind>` and writes it back unchanged on `echo_out/
 (ROS 2 topic and type naming: `rt/...`, `pkg::msg::dds_::Type_`), for `seconds` seconds."""
 
 import sys
-import time
 
-from cyclonedds.core import Qos, Policy
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
@@ -20,6 +18,8 @@ from ros2_types import (
     JointTrajectory,
     String,
     TFMessage,
+    forward,
+    qos,
 )
 
 KINDS = {
@@ -36,26 +36,15 @@ KINDS = {
 
 def main():
     domain, seconds = int(sys.argv[1]), float(sys.argv[2])
-    qos = Qos(
-        Policy.Reliability.Reliable(max_blocking_time=1_000_000_000),
-        Policy.Durability.Volatile,
-        Policy.History.KeepLast(8),
-    )
+    q = qos()
     dp = DomainParticipant(domain)
     pairs = []
     for kind, t in KINDS.items():
-        reader = DataReader(dp, Topic(dp, f"rt/echo_in/{kind}", t, qos=qos), qos=qos)
-        writer = DataWriter(dp, Topic(dp, f"rt/echo_out/{kind}", t, qos=qos), qos=qos)
+        reader = DataReader(dp, Topic(dp, f"rt/echo_in/{kind}", t, qos=q), qos=q)
+        writer = DataWriter(dp, Topic(dp, f"rt/echo_out/{kind}", t, qos=q), qos=q)
         pairs.append((reader, writer, t))
     print("ready", flush=True)
-    end = time.time() + seconds
-    while time.time() < end:
-        for reader, writer, t in pairs:
-            for sample in reader.take(N=16):
-                # A writer that went away leaves an invalid sample (no data): not echoed.
-                if isinstance(sample, t):
-                    writer.write(sample)
-        time.sleep(0.002)
+    forward(pairs, seconds)
 
 
 if __name__ == "__main__":

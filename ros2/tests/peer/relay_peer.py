@@ -5,54 +5,49 @@ every topic argus writes is read by Cyclone (republished on `/<prefix>_out/<topi
 cell). Arguments: domain, seconds, prefix."""
 
 import sys
-import time
 
-from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 
-from ros2_types import CameraInfo, CompressedImage, DiagnosticArray, Image, JointState, JointTrajectory
+from ros2_types import (
+    CameraInfo,
+    CompressedImage,
+    DiagnosticArray,
+    Image,
+    JointState,
+    JointTrajectory,
+    TFMessage,
+    forward,
+    qos,
+)
 
-# (topic, type, towards argus)
+# (topic, type, towards argus, transient-local as static broadcasters are)
 TOPICS = [
-    ("cam0/image_raw", Image, True),
-    ("cam1/image_raw/compressed", CompressedImage, True),
-    ("cam0/camera_info", CameraInfo, True),
-    ("joint_states", JointState, True),
-    ("argus/goal", JointState, True),
-    ("joint_trajectory_controller/joint_trajectory", JointTrajectory, False),
-    ("diagnostics", DiagnosticArray, False),
+    ("cam0/image_raw", Image, True, False),
+    ("cam1/image_raw/compressed", CompressedImage, True, False),
+    ("cam0/camera_info", CameraInfo, True, False),
+    ("joint_states", JointState, True, False),
+    ("argus/goal", JointState, True, False),
+    ("tf_static", TFMessage, True, True),
+    ("joint_trajectory_controller/joint_trajectory", JointTrajectory, False, False),
+    ("diagnostics", DiagnosticArray, False, False),
 ]
 
 
 def main():
     domain, seconds, prefix = int(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
-    qos = Qos(
-        Policy.Reliability.Reliable(max_blocking_time=1_000_000_000),
-        Policy.Durability.Volatile,
-        Policy.History.KeepLast(8),
-    )
     dp = DomainParticipant(domain)
     pairs = []
-    for topic, t, inward in TOPICS:
+    for topic, t, inward, transient in TOPICS:
+        q = qos(transient)
         source, sink = (f"{prefix}_in/{topic}", topic) if inward else (topic, f"{prefix}_out/{topic}")
-        reader = DataReader(dp, Topic(dp, f"rt/{source}", t, qos=qos), qos=qos)
-        writer = DataWriter(dp, Topic(dp, f"rt/{sink}", t, qos=qos), qos=qos)
+        reader = DataReader(dp, Topic(dp, f"rt/{source}", t, qos=q), qos=q)
+        writer = DataWriter(dp, Topic(dp, f"rt/{sink}", t, qos=q), qos=q)
         pairs.append((reader, writer, t))
     print("ready", flush=True)
-    end = time.time() + seconds
-    while time.time() < end:
-        moved = 0
-        for reader, writer, t in pairs:
-            for sample in reader.take(N=16):
-                # A writer that went away leaves an invalid sample (no data): not relayed.
-                if isinstance(sample, t):
-                    writer.write(sample)
-                    moved += 1
-        if moved == 0:
-            time.sleep(0.0005)
+    forward(pairs, seconds)
 
 
 if __name__ == "__main__":

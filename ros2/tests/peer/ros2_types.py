@@ -1,9 +1,12 @@
 """The ROS 2 (Jazzy) message types argus exchanges, as Cyclone DDS IDL structs with ROS 2's
-DDS type names (`pkg::msg::dds_::Type_`), for the test peers."""
+DDS type names (`pkg::msg::dds_::Type_`), and the loop the test peers share: QoS, and
+forwarding what each reader takes to its writer."""
 
+import time
 from dataclasses import dataclass
 
 import cyclonedds.idl.annotations as annotate
+from cyclonedds.core import Policy, Qos
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import array, float64, int32, sequence, uint8, uint32
 
@@ -169,3 +172,34 @@ class TransformStamped(IdlStruct, typename="geometry_msgs::msg::dds_::TransformS
 @annotate.final
 class TFMessage(IdlStruct, typename="tf2_msgs::msg::dds_::TFMessage_"):
     transforms: sequence[TransformStamped]
+
+
+def qos(transient_local=False):
+    """Reliable, the last 8 (volatile), or the last 1 (transient-local, as static broadcasters)."""
+    if transient_local:
+        return Qos(
+            Policy.Reliability.Reliable(max_blocking_time=1_000_000_000),
+            Policy.Durability.TransientLocal,
+            Policy.History.KeepLast(1),
+        )
+    return Qos(
+        Policy.Reliability.Reliable(max_blocking_time=1_000_000_000),
+        Policy.Durability.Volatile,
+        Policy.History.KeepLast(8),
+    )
+
+
+def forward(pairs, seconds):
+    """Writes every sample each reader of `pairs` ((reader, writer, type)) takes to its
+    writer, for `seconds` seconds."""
+    end = time.time() + seconds
+    while time.time() < end:
+        moved = 0
+        for reader, writer, t in pairs:
+            for sample in reader.take(N=16):
+                # A writer that went away leaves an invalid sample (no data): not forwarded.
+                if isinstance(sample, t):
+                    writer.write(sample)
+                    moved += 1
+        if moved == 0:
+            time.sleep(0.0005)

@@ -57,7 +57,7 @@ pub struct Ros2Section {
     /// (`world_frame`, default `"world"`).
     pub world_frame: String,
     /// How long the node waits at start for the `/tf_static` transforms of the cameras with a
-    /// `tf_frame`, seconds (`tf_timeout`, default 10, > 0).
+    /// `tf_frame`, seconds (`tf_timeout`, default 10, > 0, at most 3600).
     pub tf_timeout: f64,
     /// One entry per `[[camera]]` (`[[ros2.camera]]`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -186,6 +186,9 @@ impl Ros2Section {
         r.positive("ros2.trajectory_period", self.trajectory_period)?;
         frame_name(r, "ros2.world_frame", &self.world_frame)?;
         r.positive("ros2.tf_timeout", self.tf_timeout)?;
+        r.ensure(self.tf_timeout <= 3600.0, "ros2.tf_timeout", || {
+            format!("{} s is over an hour", self.tf_timeout)
+        })?;
         r.unique(
             self.camera.iter().map(|c| c.name.as_str()).enumerate(),
             |i| format!("ros2.camera[{i}].name"),

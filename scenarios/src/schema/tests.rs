@@ -589,6 +589,8 @@ fn a_camera_pose_may_come_from_tf_static_only_with_a_tf_frame() {
     assert!(e.contains("ros2.world_frame"), "{e}");
     let e = err(&with_ros2("tf_timeout = 0", ROS2_CAMERAS));
     assert!(e.contains("ros2.tf_timeout"), "{e}");
+    let e = err(&with_ros2("tf_timeout = 1e20", ROS2_CAMERAS));
+    assert!(e.contains("ros2.tf_timeout") && e.contains("hour"), "{e}");
     let e = err(&with_ros2("", &tf.replace("cam0_optical_frame", "cam 0")));
     assert!(e.contains("ros2.camera[0].tf_frame"), "{e}");
 }
