@@ -8,7 +8,7 @@
 //! camera that stops publishing stops the arm; killing argus mid-motion leaves the arm at rest
 //! on its last trajectory. The node's copy of the cell leaves camera 1's pose out: argus reads
 //! it from `/tf_static`, which this test broadcasts (through a mount frame) before argus
-//! starts.
+//! starts, along with the robot's base, which argus checks against the cell.
 
 #[path = "../ros2/tests/common/mod.rs"]
 mod node_common;
@@ -20,7 +20,7 @@ use argus_ros2::node::wall_seconds;
 use argus_scenarios::load;
 use argus_scenarios::run::{joint_limits, run_section};
 use node_common::cell::{spinning_node, tf_static_writer};
-use node_common::messages::static_transforms;
+use node_common::messages::{static_transforms, transform};
 use ros2_cell::{Argus, Cell, LAG, Topics, cell_path, cell_with_camera1_on_tf};
 
 const DOMAIN: u16 = 88;
@@ -36,10 +36,14 @@ fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
     let mut node = spinning_node(DOMAIN, "cell_sim");
     let cam1 = *loaded.checker.cameras()[1].world_from_optical();
     let tf = tf_static_writer(&mut node, "/tf_static");
-    tf.publish(TfMessage {
-        transforms: static_transforms("world", "cam1_optical", cam1),
-    })
-    .unwrap();
+    // The robot's base on /tf_static too, where the cell puts it: argus checks it.
+    let mut transforms = static_transforms("world", "cam1_optical", cam1);
+    transforms.push(transform(
+        "world",
+        "base_link",
+        *loaded.checker.robot().base(),
+    ));
+    tf.publish(TfMessage { transforms }).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let argus = Argus::start(&cell_with_camera1_on_tf(dir.path()), DOMAIN);
     let mut cell = Cell::new(&loaded, &mut node, &Topics::plain(), &start);
@@ -126,6 +130,10 @@ fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
         has("camera 'cam1': pose from /tf_static (cam1_optical → cam1_optical_mount → world)"),
         "{log:?}"
     );
+    assert!(
+        has("'base_link' on /tf_static agrees with the cell's base"),
+        "{log:?}"
+    );
     assert!(has("camera_info disagrees with the cell: fx"), "{log:?}");
     assert!(has("agrees with the cell again"), "{log:?}");
     assert!(has("image encoding 'yuv422' is not read"), "{log:?}");
@@ -134,5 +142,40 @@ fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
         cell.camera_notes.iter().any(|n| n.contains("cam1")),
         "camera 1's loss in /diagnostics: {:?}",
         cell.camera_notes
+    );
+}
+
+#[test]
+fn a_robot_base_on_tf_static_where_the_cell_does_not_put_it_is_refused() {
+    const DOMAIN: u16 = 81;
+    let loaded = load(&cell_path()).unwrap();
+    let mut node = spinning_node(DOMAIN, "broadcaster");
+    let tf = tf_static_writer(&mut node, "/tf_static");
+    let cam1 = *loaded.checker.cameras()[1].world_from_optical();
+    let mut transforms = static_transforms("world", "cam1_optical", cam1);
+    let moved = nalgebra::Isometry3::translation(0.0, 0.02, 0.0) * loaded.checker.robot().base();
+    transforms.push(transform("world", "base_link", moved));
+    tf.publish(TfMessage { transforms }).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_argus"))
+        .args([
+            "ros2",
+            cell_with_camera1_on_tf(dir.path()).to_str().unwrap(),
+        ])
+        .args([
+            "--domain",
+            &DOMAIN.to_string(),
+            "--duration",
+            "30",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("root link 'base_link' 20.0 mm and 0.00°") && err.contains("different worlds"),
+        "{err}"
     );
 }

@@ -56,6 +56,31 @@ pub enum TfError {
     },
 }
 
+/// How far a frame on `/tf_static` may be from where the cell puts it, metres and degrees
+/// ([`StaticTransforms::compare`]).
+pub const PLACEMENT_TOLERANCE: (f64, f64) = (0.005, 0.5);
+
+/// A frame on `/tf_static` against where the cell puts it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Placement {
+    /// The frame is not joined to the world frame on `/tf_static`: nothing to compare.
+    Absent,
+    /// Within [`PLACEMENT_TOLERANCE`].
+    Agrees {
+        /// Distance, millimetres.
+        mm: f64,
+        /// Rotation angle, degrees.
+        deg: f64,
+    },
+    /// Beyond [`PLACEMENT_TOLERANCE`].
+    Disagrees {
+        /// Distance, millimetres.
+        mm: f64,
+        /// Rotation angle, degrees.
+        deg: f64,
+    },
+}
+
 /// A frame's pose and the chain it was composed along.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FramePose {
@@ -151,6 +176,25 @@ impl StaticTransforms {
             }
         }
         lines
+    }
+
+    /// Where `/tf_static` puts `frame` in `world` against `cell` (`world_from_frame` as the
+    /// cell has it): the robot's root link, say, whose placement must agree with the
+    /// cameras' for the checker to judge the robot where it is.
+    pub fn compare(&self, world: &str, frame: &str, cell: &Isometry3<f64>) -> Placement {
+        let Ok(found) = self.pose(world, frame) else {
+            return Placement::Absent;
+        };
+        let d = cell.inverse() * found.pose;
+        let (mm, deg) = (
+            d.translation.vector.norm() * 1e3,
+            d.rotation.angle().to_degrees(),
+        );
+        if mm > PLACEMENT_TOLERANCE.0 * 1e3 || deg > PLACEMENT_TOLERANCE.1 {
+            Placement::Disagrees { mm, deg }
+        } else {
+            Placement::Agrees { mm, deg }
+        }
     }
 
     /// `frame` and its ancestors, each with `ancestor_from_frame`, nearest first.
@@ -390,5 +434,36 @@ mod tests {
             TfError::Cycle { frame: "a".into() }
         );
         assert!(!tf.add(&msg(vec![t("c", "c", [0.0; 3], ID)])).is_empty());
+    }
+
+    #[test]
+    fn a_frame_is_compared_with_where_the_cell_puts_it() {
+        let mut tf = StaticTransforms::new();
+        tf.add(&msg(vec![t("world", "base_link", [-0.2, 0.0, 0.6], QZ90)]));
+        let cell = Isometry3::from_parts(
+            Translation3::new(-0.2, 0.0, 0.6),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        assert!(matches!(
+            tf.compare("world", "base_link", &cell),
+            Placement::Agrees { mm, deg } if mm < 1e-9 && deg < 1e-6
+        ));
+        let off = Isometry3::translation(0.004, 0.0, 0.0) * cell;
+        assert!(matches!(
+            tf.compare("world", "base_link", &off),
+            Placement::Agrees { .. }
+        ));
+        let off = Isometry3::translation(0.006, 0.0, 0.0) * cell;
+        assert!(matches!(
+            tf.compare("world", "base_link", &off),
+            Placement::Disagrees { mm, .. } if (mm - 6.0).abs() < 1e-6
+        ));
+        let turned =
+            cell * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.6f64.to_radians());
+        assert!(matches!(
+            tf.compare("world", "base_link", &turned),
+            Placement::Disagrees { .. }
+        ));
+        assert_eq!(tf.compare("world", "tool0", &cell), Placement::Absent);
     }
 }

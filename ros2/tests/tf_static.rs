@@ -39,7 +39,8 @@ fn camera_poses_come_from_static_transforms_published_before_argus_listens() {
     let mut lines = Vec::new();
     let stop = AtomicBool::new(false);
     let poses = wait_for_static_transforms(&wait, &stop, &mut |l| lines.push(l.to_string()))
-        .unwrap_or_else(|e| panic!("{e}"));
+        .unwrap_or_else(|e| panic!("{e}"))
+        .poses;
     assert!(lines.is_empty(), "{lines:?}");
     for (found, want) in poses.iter().zip([cam1, cam0]) {
         let d = want.inverse() * found.pose;
@@ -100,7 +101,7 @@ fn camera_poses_come_from_static_transforms_published_before_argus_listens() {
         std::thread::sleep(Duration::from_millis(120));
     }
     let (poses, lines) = listening.join().unwrap();
-    let found = poses.unwrap_or_else(|e| panic!("{e}"))[0].pose;
+    let found = poses.unwrap_or_else(|e| panic!("{e}")).poses[0].pose;
     let d = cam0.inverse() * found;
     assert!(
         d.translation.vector.norm() < 1e-9,

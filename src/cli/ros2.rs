@@ -13,6 +13,7 @@ use argus_ros2::node::{
     CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, Recorder, TfWait,
     wait_for_static_transforms,
 };
+use argus_ros2::tf::{PLACEMENT_TOLERANCE, Placement, StaticTransforms};
 use argus_scenarios::Scenario;
 use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
 use argus_scenarios::schema::{CameraOrientation, CameraPose, Reliability, Ros2Section, Stream};
@@ -83,8 +84,11 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
         }
     };
     let shutdown = super::interrupt::graceful();
-    poses_from_tf(&mut scenario, &section, domain, &shutdown, &mut log)?;
+    let tf = poses_from_tf(&mut scenario, &section, domain, &shutdown, &mut log)?;
     let loaded = argus_scenarios::load_parsed(scenario, dir, &args.cell)?;
+    if let Some(tf) = &tf {
+        check_base_on_tf(loaded.checker.robot(), tf, &section.world_frame, &mut log)?;
+    }
     if !quiet {
         super::warn_loaded(&loaded);
     }
@@ -175,15 +179,49 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// With camera poses from `/tf_static`, the robot's root link there (when it is there) must
+/// be where the cell puts it: else the cameras and the robot are placed in different worlds,
+/// and the checker would judge a robot that is not where the real one is.
+fn check_base_on_tf(
+    robot: &argus_checker::RobotModel,
+    tf: &StaticTransforms,
+    world: &str,
+    log: &mut dyn FnMut(&str),
+) -> Result<()> {
+    let Some(root) = robot.links().first().map(|l| l.name.as_str()) else {
+        return Ok(());
+    };
+    match tf.compare(world, root, robot.base()) {
+        Placement::Absent => log(&format!(
+            "argus ros2: the robot's root link '{root}' is not on /tf_static: its pose in \
+             '{world}' is not checked against [robot] base_position and base_rpy"
+        )),
+        Placement::Agrees { mm, deg } => log(&format!(
+            "argus ros2: the robot's root link '{root}' on /tf_static agrees with the cell's \
+             base ({mm:.1} mm, {deg:.2}°)"
+        )),
+        Placement::Disagrees { mm, deg } => bail!(
+            "/tf_static puts the robot's root link '{root}' {mm:.1} mm and {deg:.2}° from where \
+             [robot] base_position and base_rpy put it (at most {} mm and {}°): the cameras \
+             from /tf_static and the robot would be in different worlds; correct the cell's \
+             base or [ros2] world_frame",
+            PLACEMENT_TOLERANCE.0 * 1e3,
+            PLACEMENT_TOLERANCE.1
+        ),
+    }
+    Ok(())
+}
+
 /// Replaces the pose of every camera with a `tf_frame` by its pose on `/tf_static`, waiting
-/// up to `[ros2] tf_timeout`; logs each pose and how far it is from the cell's.
+/// up to `[ros2] tf_timeout`; logs each pose and how far it is from the cell's. The
+/// transforms received, when any camera asked for them.
 fn poses_from_tf(
     scenario: &mut Scenario,
     section: &Ros2Section,
     domain: u16,
     shutdown: &AtomicBool,
     log: &mut dyn FnMut(&str),
-) -> Result<()> {
+) -> Result<Option<StaticTransforms>> {
     let wanted: Vec<(usize, String)> = scenario
         .camera
         .iter()
@@ -194,7 +232,7 @@ fn poses_from_tf(
         })
         .collect();
     if wanted.is_empty() {
-        return Ok(());
+        return Ok(None);
     }
     let wait = TfWait {
         domain,
@@ -209,8 +247,8 @@ fn poses_from_tf(
         wait.frames.join(", "),
         wait.world
     ));
-    let poses = wait_for_static_transforms(&wait, shutdown, log)?;
-    for ((k, _), found) in wanted.iter().zip(poses) {
+    let found_all = wait_for_static_transforms(&wait, shutdown, log)?;
+    for ((k, _), found) in wanted.iter().zip(found_all.poses) {
         let camera = &mut scenario.camera[*k];
         let t = found.pose.translation.vector;
         let q = found.pose.rotation.coords;
@@ -251,5 +289,5 @@ fn poses_from_tf(
             orientation: CameraOrientation::Quaternion([q[0], q[1], q[2], q[3]]),
         });
     }
-    Ok(())
+    Ok(Some(found_all.transforms))
 }

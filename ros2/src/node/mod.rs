@@ -35,4 +35,4 @@ pub use core::{CellParts, NodeCore, NodeError, NodeSettings};
 pub use dds::{CameraTopics, DdsConfig, DdsError, RunCounts, run, wall_seconds};
 pub use outputs::{Output, hold_trajectory};
 pub use record::{RecordError, Recorder};
-pub use tf_static::{TfWait, TfWaitError, wait_for_static_transforms};
+pub use tf_static::{TfFound, TfWait, TfWaitError, wait_for_static_transforms};

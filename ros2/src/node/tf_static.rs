@@ -54,8 +54,17 @@ pub struct TfWait {
     pub timeout: StdDuration,
 }
 
+/// What was found on `/tf_static`.
+#[derive(Clone, Debug)]
+pub struct TfFound {
+    /// The pose of every frame asked for, in the order asked.
+    pub poses: Vec<FramePose>,
+    /// Every transform received, for looking up other frames (the robot's base, say).
+    pub transforms: StaticTransforms,
+}
+
 /// The pose of every frame of `wait.frames` in `wait.world`, in that order, with a line for
-/// each transform refused on the way (`log`).
+/// each transform refused or replaced on the way (`log`).
 ///
 /// # Errors
 ///
@@ -65,7 +74,7 @@ pub fn wait_for_static_transforms(
     wait: &TfWait,
     shutdown: &AtomicBool,
     log: &mut dyn FnMut(&str),
-) -> Result<Vec<FramePose>, TfWaitError> {
+) -> Result<TfFound, TfWaitError> {
     let ctx = create(
         format!("DDS participant on domain {}", wait.domain),
         Context::with_options(ContextOptions::new().domain_id(wait.domain)),
@@ -112,7 +121,10 @@ pub fn wait_for_static_transforms(
             // samples, a correction), so that the newest word on each frame is the one used.
             let since = *resolved.get_or_insert_with(Instant::now);
             if since.elapsed() >= SETTLE {
-                return Ok(poses.into_iter().flatten().collect());
+                return Ok(TfFound {
+                    poses: poses.into_iter().flatten().collect(),
+                    transforms: tf,
+                });
             }
         } else {
             resolved = None;

@@ -67,6 +67,33 @@ pub fn trajectory(header: Header) -> JointTrajectory {
     }
 }
 
+/// One transform: `child` at `parent_from_child` in `parent`.
+pub fn transform(
+    parent: &str,
+    child: &str,
+    parent_from_child: nalgebra::Isometry3<f64>,
+) -> TransformStamped {
+    let t = parent_from_child.translation.vector;
+    let q = parent_from_child.rotation.coords;
+    TransformStamped {
+        header: Header::new(Time::ZERO, parent),
+        child_frame_id: child.into(),
+        transform: Transform {
+            translation: Vector3 {
+                x: t.x,
+                y: t.y,
+                z: t.z,
+            },
+            rotation: Quaternion {
+                x: q[0],
+                y: q[1],
+                z: q[2],
+                w: q[3],
+            },
+        },
+    }
+}
+
 /// `/tf_static` transforms putting `frame` at `world_from_frame` in `world`, through a rig
 /// frame between them (a turned, shifted mount), so that composing a chain is exercised.
 pub fn static_transforms(
@@ -79,30 +106,9 @@ pub fn static_transforms(
         nalgebra::Vector3::new(0.2, -0.4, 1.3),
     );
     let rig = format!("{frame}_mount");
-    let stamped = |parent: &str, child: &str, iso: nalgebra::Isometry3<f64>| {
-        let t = iso.translation.vector;
-        let q = iso.rotation.coords;
-        TransformStamped {
-            header: Header::new(Time::ZERO, parent),
-            child_frame_id: child.into(),
-            transform: Transform {
-                translation: Vector3 {
-                    x: t.x,
-                    y: t.y,
-                    z: t.z,
-                },
-                rotation: Quaternion {
-                    x: q[0],
-                    y: q[1],
-                    z: q[2],
-                    w: q[3],
-                },
-            },
-        }
-    };
     vec![
-        stamped(world, &rig, world_from_rig),
-        stamped(&rig, frame, world_from_rig.inverse() * world_from_frame),
+        transform(world, &rig, world_from_rig),
+        transform(&rig, frame, world_from_rig.inverse() * world_from_frame),
     ]
 }
 
