@@ -131,7 +131,7 @@ fn argus_drives_a_simulated_arm_over_dds_and_stops_it_when_it_must() {
         "{log:?}"
     );
     assert!(
-        has("'base_link' on /tf_static agrees with the cell's base"),
+        has("the robot's base on /tf_static agrees with the cell's: 'base_link' (0.0 mm, 0.00°)"),
         "{log:?}"
     );
     assert!(has("camera_info disagrees with the cell: fx"), "{log:?}");
@@ -175,7 +175,7 @@ fn a_robot_base_on_tf_static_where_the_cell_does_not_put_it_is_refused() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(
-        err.contains("root link 'base_link' 20.0 mm and 0.00°") && err.contains("different worlds"),
+        err.contains("link 'base_link' 20.0 mm and 0.00°") && err.contains("different worlds"),
         "{err}"
     );
 }

@@ -61,10 +61,14 @@ pub enum TfError {
 pub const PLACEMENT_TOLERANCE: (f64, f64) = (0.005, 0.5);
 
 /// A frame on `/tf_static` against where the cell puts it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Placement {
-    /// The frame is not joined to the world frame on `/tf_static`: nothing to compare.
+    /// The frame is not joined to the world frame on `/tf_static` (not there, or under
+    /// another root): nothing to compare.
     Absent,
+    /// The frame's chain is there but cannot be used: a transform on it was refused, or it
+    /// is a cycle.
+    Unplaced(TfError),
     /// Within [`PLACEMENT_TOLERANCE`].
     Agrees {
         /// Distance, millimetres.
@@ -182,8 +186,12 @@ impl StaticTransforms {
     /// cell has it): the robot's root link, say, whose placement must agree with the
     /// cameras' for the checker to judge the robot where it is.
     pub fn compare(&self, world: &str, frame: &str, cell: &Isometry3<f64>) -> Placement {
-        let Ok(found) = self.pose(world, frame) else {
-            return Placement::Absent;
+        let found = match self.pose(world, frame) {
+            Ok(found) => found,
+            Err(
+                TfError::NoParent { ref refused, .. } | TfError::Unconnected { ref refused, .. },
+            ) if refused.is_empty() => return Placement::Absent,
+            Err(e) => return Placement::Unplaced(e),
         };
         let d = cell.inverse() * found.pose;
         let (mm, deg) = (
@@ -465,5 +473,26 @@ mod tests {
             Placement::Disagrees { .. }
         ));
         assert_eq!(tf.compare("world", "tool0", &cell), Placement::Absent);
+        // Under another root: absent; a refused transform on the chain: unplaced.
+        tf.add(&msg(vec![t(
+            "base_footprint",
+            "base_inertia",
+            [0.0; 3],
+            ID,
+        )]));
+        assert_eq!(
+            tf.compare("world", "base_inertia", &cell),
+            Placement::Absent
+        );
+        tf.add(&msg(vec![t(
+            "world",
+            "base_link",
+            [0.0; 3],
+            [0.1, 0.2, 0.3, 0.0],
+        )]));
+        assert!(matches!(
+            tf.compare("world", "base_link", &cell),
+            Placement::Unplaced(TfError::NoParent { .. })
+        ));
     }
 }

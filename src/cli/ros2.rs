@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, anyhow, bail};
 use argus_checker::Camera;
 use argus_checker::camera::ImageStream;
+use argus_checker::robot::JointKind;
 use argus_ros2::node::{
     CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, Recorder, TfWait,
     wait_for_static_transforms,
@@ -17,6 +18,7 @@ use argus_ros2::tf::{PLACEMENT_TOLERANCE, Placement, StaticTransforms};
 use argus_scenarios::Scenario;
 use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
 use argus_scenarios::schema::{CameraOrientation, CameraPose, Reliability, Ros2Section, Stream};
+use nalgebra::Isometry3;
 
 /// Frame sets a reference capture (`~/capture_reference`) takes: a second at 30 Hz.
 const REFERENCE_SETS: usize = 30;
@@ -179,35 +181,73 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// With camera poses from `/tf_static`, the robot's root link there (when it is there) must
-/// be where the cell puts it: else the cameras and the robot are placed in different worlds,
-/// and the checker would judge a robot that is not where the real one is.
+/// The robot's root link and every link fixed to it (through fixed joints only), with their
+/// poses in the cell's world: where the cell puts the robot, whatever its configuration.
+fn fixed_links(robot: &argus_checker::RobotModel) -> Vec<(&str, Isometry3<f64>)> {
+    let links = robot.links();
+    let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; links.len()];
+    for (i, link) in links.iter().enumerate() {
+        pose[i] = match link.parent_joint.map(|j| &robot.joints()[j]) {
+            None => Some(*robot.base()),
+            Some(j) if j.kind == JointKind::Fixed => pose[j.parent_link].map(|p| p * j.origin),
+            Some(_) => None,
+        };
+    }
+    links
+        .iter()
+        .zip(pose)
+        .filter_map(|(l, p)| p.map(|p| (l.name.as_str(), p)))
+        .collect()
+}
+
+/// With camera poses from `/tf_static`, the robot's links fixed to its root that are there too
+/// must be where the cell puts them: else the cameras and the robot are placed in different
+/// worlds, and the checker would judge a robot that is not where the real one is. A link named
+/// like the world frame (a URDF rooted at `world`) is the world itself and is not compared.
 fn check_base_on_tf(
     robot: &argus_checker::RobotModel,
     tf: &StaticTransforms,
     world: &str,
     log: &mut dyn FnMut(&str),
 ) -> Result<()> {
-    let Some(root) = robot.links().first().map(|l| l.name.as_str()) else {
-        return Ok(());
-    };
-    match tf.compare(world, root, robot.base()) {
-        Placement::Absent => log(&format!(
-            "argus ros2: the robot's root link '{root}' is not on /tf_static: its pose in \
-             '{world}' is not checked against [robot] base_position and base_rpy"
-        )),
-        Placement::Agrees { mm, deg } => log(&format!(
-            "argus ros2: the robot's root link '{root}' on /tf_static agrees with the cell's \
-             base ({mm:.1} mm, {deg:.2}°)"
-        )),
-        Placement::Disagrees { mm, deg } => bail!(
-            "/tf_static puts the robot's root link '{root}' {mm:.1} mm and {deg:.2}° from where \
-             [robot] base_position and base_rpy put it (at most {} mm and {}°): the cameras \
-             from /tf_static and the robot would be in different worlds; correct the cell's \
-             base or [ros2] world_frame",
-            PLACEMENT_TOLERANCE.0 * 1e3,
-            PLACEMENT_TOLERANCE.1
-        ),
+    let bare = |s: &str| s.trim_start_matches('/').to_string();
+    let mut agreed = Vec::new();
+    let mut considered = Vec::new();
+    for (name, cell) in fixed_links(robot) {
+        if bare(name) == bare(world) {
+            continue;
+        }
+        considered.push(name);
+        match tf.compare(world, name, &cell) {
+            Placement::Absent => {}
+            Placement::Agrees { mm, deg } => {
+                agreed.push(format!("'{name}' ({mm:.1} mm, {deg:.2}°)"))
+            }
+            Placement::Disagrees { mm, deg } => bail!(
+                "/tf_static puts the robot's link '{name}' {mm:.1} mm and {deg:.2}° from where \
+                 [robot] base_position and base_rpy put it (at most {} mm and {}°): the cameras \
+                 from /tf_static and the robot would be in different worlds; correct the cell's \
+                 base or [ros2] world_frame",
+                PLACEMENT_TOLERANCE.0 * 1e3,
+                PLACEMENT_TOLERANCE.1
+            ),
+            Placement::Unplaced(e) => bail!(
+                "/tf_static has the robot's link '{name}' but cannot place it in '{world}': {e}"
+            ),
+        }
+    }
+    if agreed.is_empty() {
+        log(&format!(
+            "argus ros2: none of the robot's links fixed to its base ({}) is joined to '{world}' \
+             on /tf_static: the base's pose is not checked against [robot] base_position and \
+             base_rpy",
+            considered.join(", ")
+        ));
+    } else {
+        log(&format!(
+            "argus ros2: the robot's base on /tf_static agrees with the cell's: {}",
+            agreed.join(", ")
+        ));
     }
     Ok(())
 }
@@ -290,4 +330,101 @@ fn poses_from_tf(
         });
     }
     Ok(Some(found_all.transforms))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use argus_checker::robot::LoadOptions;
+    use argus_ros2::msgs::{
+        Header, Quaternion, TfMessage, Time, Transform, TransformStamped, Vector3,
+    };
+    use std::path::Path;
+
+    /// A URDF rooted at `world`, with `base_link` fixed 0.1 m above it and one revolute joint.
+    const URDF: &str = r#"<robot name="r">
+      <link name="world"/>
+      <link name="base_link"/>
+      <link name="arm"/>
+      <joint name="base_joint" type="fixed"><parent link="world"/><child link="base_link"/>
+        <origin xyz="0 0 0.1" rpy="0 0 0.5"/></joint>
+      <joint name="j1" type="revolute"><parent link="base_link"/><child link="arm"/>
+        <origin xyz="0 0 0.2"/><axis xyz="0 0 1"/>
+        <limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+    </robot>"#;
+
+    fn robot() -> argus_checker::RobotModel {
+        let opts = LoadOptions {
+            base: Isometry3::translation(-0.2, 0.0, 0.6),
+            ..LoadOptions::default()
+        };
+        argus_checker::RobotModel::from_urdf_str(URDF, Path::new("."), &opts).unwrap()
+    }
+
+    fn on_tf(child: &str, pose: Isometry3<f64>) -> StaticTransforms {
+        let (t, q) = (pose.translation.vector, pose.rotation.coords);
+        let mut tf = StaticTransforms::new();
+        tf.add(&TfMessage {
+            transforms: vec![TransformStamped {
+                header: Header::new(Time::ZERO, "world"),
+                child_frame_id: child.into(),
+                transform: Transform {
+                    translation: Vector3 {
+                        x: t.x,
+                        y: t.y,
+                        z: t.z,
+                    },
+                    rotation: Quaternion {
+                        x: q[0],
+                        y: q[1],
+                        z: q[2],
+                        w: q[3],
+                    },
+                },
+            }],
+        });
+        tf
+    }
+
+    #[test]
+    fn the_base_is_checked_through_the_links_fixed_to_the_root_but_not_the_world_itself() {
+        let robot = robot();
+        let fixed = fixed_links(&robot);
+        let names: Vec<&str> = fixed.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, ["world", "base_link"]);
+        let base_link = fixed[1].1;
+        let want = Isometry3::translation(-0.2, 0.0, 0.7)
+            * nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), 0.5);
+        assert!((base_link.inverse() * want).translation.vector.norm() < 1e-12);
+        // The root is named like the world frame: not compared, so no refusal although the
+        // cell puts it 0.63 m from the origin; base_link on tf where the cell has it agrees.
+        let mut lines = Vec::new();
+        check_base_on_tf(&robot, &on_tf("base_link", base_link), "/world", &mut |l| {
+            lines.push(l.to_string())
+        })
+        .unwrap();
+        assert!(
+            lines[0].contains("agrees") && lines[0].contains("'base_link'"),
+            "{lines:?}"
+        );
+        // base_link 2 cm elsewhere: refused.
+        let moved = Isometry3::translation(0.02, 0.0, 0.0) * base_link;
+        let e = check_base_on_tf(&robot, &on_tf("base_link", moved), "world", &mut |_| {})
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("'base_link' 20.0 mm") && e.contains("different worlds"),
+            "{e}"
+        );
+        // Nothing of the robot on tf: said, not refused.
+        let mut lines = Vec::new();
+        check_base_on_tf(&robot, &on_tf("cam0", moved), "world", &mut |l| {
+            lines.push(l.to_string())
+        })
+        .unwrap();
+        assert!(
+            lines[0].contains("none of the robot's links fixed to its base (base_link)"),
+            "{lines:?}"
+        );
+    }
 }
