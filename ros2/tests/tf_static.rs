@@ -1,7 +1,7 @@
 //! Camera poses from `/tf_static` over DDS (domain 84): transforms broadcast before argus
 //! listens arrive (transient-local), chains through a mount frame compose to the published
 //! pose, a frame nobody publishes is a timeout naming it, and a correction that comes just
-//! after a frame was first placed is the pose used.
+//! after a frame was first placed is the pose used; a shutdown ends the wait.
 
 mod common;
 
@@ -108,4 +108,19 @@ fn camera_poses_come_from_static_transforms_published_before_argus_listens() {
         "the first word was used: {d}"
     );
     assert!(lines.iter().any(|l| l.contains("replaces")), "{lines:?}");
+}
+
+#[test]
+fn a_shutdown_while_waiting_ends_the_wait() {
+    let wait = TfWait {
+        domain: DOMAIN,
+        world: "world".into(),
+        frames: vec!["nowhere_optical".into()],
+        timeout: Duration::from_secs(60),
+    };
+    let stop = AtomicBool::new(true);
+    let started = Instant::now();
+    let e = wait_for_static_transforms(&wait, &stop, &mut |_| {}).unwrap_err();
+    assert!(matches!(e, TfWaitError::Interrupted), "{e}");
+    assert!(started.elapsed() < Duration::from_secs(10));
 }
