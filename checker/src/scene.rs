@@ -239,7 +239,8 @@ impl SceneCamera {
     /// Grows obstacle and pseudo-obstacle pixels by `px` pixels (square structuring element)
     /// for motion between frames; `None` means unbounded (any pixel may be reached), which
     /// turns a non-empty mask into the whole image. The grown pseudo-obstacles may leave the
-    /// robot image: a hidden object can come out from behind the robot.
+    /// robot image: a hidden object can come out from behind the robot, or from where the
+    /// camera cannot vouch (the unseen pixels grow with them, into the pseudo-obstacles).
     pub fn grow(&mut self, px: Option<u32>) {
         let grow = |m: &Mask| match px {
             _ if m.bbox().is_none() => m.clone(),
@@ -249,7 +250,7 @@ impl SceneCamera {
         if px == Some(0) {
             return;
         }
-        let (o, p) = (grow(&self.obstacle), grow(&self.pseudo));
+        let (o, p) = (grow(&self.obstacle), grow(&self.pseudo_or_unseen));
         self.set_grown(o, p);
     }
 

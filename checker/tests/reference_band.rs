@@ -176,3 +176,61 @@ fn pixels_a_built_reference_never_saw_free_are_unseen_not_obstacles() {
         .unwrap();
     assert!(band.with_blind(Mask::new(10, 10)).is_err());
 }
+
+#[test]
+fn under_the_paper_method_blind_pixels_grow_with_the_reach() {
+    use argus_checker::mask::Mask;
+    use argus_checker::{
+        BuiltReference, HealthConfig, HealthMonitor, LiveFrame, Method, PeopleMotion,
+    };
+    let cameras = vec![
+        camera("a", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 160, 120, 150.0),
+        camera("b", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 160, 120, 150.0),
+    ];
+    let config = CheckerConfig {
+        theta: 1,
+        method: Method::Paper,
+        ..CheckerConfig::default()
+    };
+    let mut checker = planar_checker(cameras, config);
+    // A gradient: frames with contrast, as the health checks want.
+    let plain = RgbImage::from_fn(160, 120, |x, y| Rgb([40 + x as u8, 60 + y as u8, 120]));
+    checker
+        .set_reference(1, std::slice::from_ref(&plain))
+        .unwrap();
+    let mut image = plain.clone();
+    let mut never_free = Mask::new(160, 120);
+    for y in 50..60 {
+        for x in 70..90 {
+            image.put_pixel(x, y, Rgb([220, 220, 220]));
+            never_free.set(x, y, true);
+        }
+    }
+    never_free.update_bbox();
+    checker
+        .set_built_reference(0, &BuiltReference { image, never_free })
+        .unwrap();
+    // A person hidden in the blind block may walk out of it: with a reach, the pixels next to
+    // the block are no longer vouched for (they were free without one).
+    let frames = [LiveFrame::new(&plain, 1.0), LiveFrame::new(&plain, 1.0)];
+    let q = [1.0, 1.0, 0.0];
+    let scene = |reach: f64| {
+        checker
+            .live_scene(
+                &frames,
+                1.0,
+                &q,
+                PeopleMotion::reach(reach),
+                &HealthConfig::default(),
+                &mut HealthMonitor::new(2),
+            )
+            .unwrap()
+    };
+    let still = scene(0.0);
+    assert!(still.health.iter().all(|h| h.is_ok()), "{:?}", still.health);
+    let still = still.scene;
+    assert!(!still.cameras()[0].pseudo_or_unseen().get(95, 55));
+    assert!(still.cameras()[0].pseudo_or_unseen().get(80, 55));
+    let moving = scene(0.5).scene;
+    assert!(moving.cameras()[0].pseudo_or_unseen().get(95, 55));
+}

@@ -275,7 +275,9 @@ impl Checker {
             };
             let depth = &self.depth_maps()[k];
             let (o, ro) = g.apply(cam.obstacle(), depth);
-            let (p, rp) = g.apply(cam.pseudo(), depth);
+            // What the camera cannot vouch for grows like what the robot hides: a person in a
+            // blind patch of the reference may have walked out of it.
+            let (p, rp) = g.apply(cam.pseudo_or_unseen(), depth);
             cam.set_grown(o, p);
             growth[k] = ro.zip(rp).map(|(a, b)| a.max(b));
         }
