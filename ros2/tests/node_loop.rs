@@ -135,6 +135,7 @@ fn run_with(
         }
         if i == steps && alive {
             out.extend(node.shutdown(t));
+            out.extend(node.finish_recording());
         }
         for o in out {
             match o {

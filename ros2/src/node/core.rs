@@ -258,12 +258,13 @@ impl CaptureTarget<'_> {
             }
         }
         let checker = Arc::new(checker);
-        self.parts.checker = checker.clone();
         if let Some(rp) = self.replanner.as_mut()
-            && let Err(e) = rp.set_checker(checker)
+            && let Err(e) = rp.set_checker(checker.clone())
         {
             out.push(Output::Log(format!("reference not installed: {e}")));
+            return out;
         }
+        self.parts.checker = checker;
         out
     }
 }
@@ -406,18 +407,23 @@ impl NodeCore {
         vec![Output::Log("resume requested".into())]
     }
 
-    /// On shutdown at `now`: the arm brakes along its published motion.
+    /// On shutdown at `now`: the arm brakes along its published motion. Publish this before
+    /// [`NodeCore::finish_recording`], which may wait for the writer.
     pub fn shutdown(&mut self, now: f64) -> Vec<Output> {
         let mut out = vec![Output::Log("shutting down: stopping the arm".into())];
         out.extend(self.brake_now(now));
-        if let Some(r) = self.recorder.take() {
-            out.extend(
-                r.finish()
-                    .into_iter()
-                    .map(|e| Output::Log(format!("recording: cannot write {e}"))),
-            );
-        }
         out
+    }
+
+    /// Writes what the recorder still holds and stops it (waiting for its writer); a line
+    /// for each file it could not write.
+    pub fn finish_recording(&mut self) -> Vec<Output> {
+        self.recorder.take().map_or_else(Vec::new, |r| {
+            r.finish()
+                .into_iter()
+                .map(|e| Output::Log(format!("recording: cannot write {e}")))
+                .collect()
+        })
     }
 
     /// Decides on a frame set when one is due at `now` (see the module docs). `clock` is read

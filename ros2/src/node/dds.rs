@@ -414,6 +414,8 @@ pub fn run(
         .unwrap_or_else(wall_seconds);
     let out = core.shutdown(now);
     publish(&ep, out, &mut counts, log);
+    let out = core.finish_recording();
+    publish(&ep, out, &mut counts, log);
     Ok(counts)
 }
 

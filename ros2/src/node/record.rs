@@ -45,6 +45,8 @@ pub struct Recorder {
     tx: SyncSender<Job>,
     dropped: usize,
     dropped_rows: usize,
+    /// Goals not queued because the writer was behind.
+    dropped_goals: usize,
     thread: Option<JoinHandle<Vec<String>>>,
     origin: Option<f64>,
     cameras: Vec<String>,
@@ -91,6 +93,7 @@ impl Recorder {
             tx,
             dropped: 0,
             dropped_rows: 0,
+            dropped_goals: 0,
             thread: Some(thread),
             origin: None,
             cameras: cameras.to_vec(),
@@ -139,7 +142,10 @@ impl Recorder {
             millis(t, origin) as f64 / 1000.0,
             q
         );
-        let _ = self.tx.send(Job::Goal(entry));
+        // Never wait on the writer: a goal dropped is missing from goals.toml.
+        if self.tx.try_send(Job::Goal(entry)).is_err() {
+            self.dropped_goals += 1;
+        }
     }
 
     /// Writes what is queued and stops the writer; the files it could not write, and the
@@ -155,6 +161,12 @@ impl Recorder {
             failed.push(format!(
                 "{} joints.csv rows (the writer fell behind; those frame sets are not in the replay)",
                 self.dropped_rows
+            ));
+        }
+        if self.dropped_goals > 0 {
+            failed.push(format!(
+                "{} goals in goals.toml (the writer fell behind)",
+                self.dropped_goals
             ));
         }
         if self.dropped > 0 {
