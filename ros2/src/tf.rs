@@ -17,7 +17,7 @@ use std::collections::HashMap;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use thiserror::Error;
 
-use crate::msgs::{TfMessage, TransformStamped};
+use crate::msgs::{self, Header, TfMessage, Time, Transform, TransformStamped};
 
 /// Why one frame's pose could not be composed.
 #[derive(Clone, Debug, PartialEq, Error)]
@@ -107,8 +107,37 @@ pub struct StaticTransforms {
 /// How far from 1 a quaternion's squared norm may be (tf2's own bound).
 pub const QUATERNION_TOLERANCE: f64 = 1e-2;
 
-fn frame_name(s: &str) -> &str {
+/// A tf frame name as tf2 compares it: without a leading `/`.
+pub fn frame_name(s: &str) -> &str {
     s.strip_prefix('/').unwrap_or(s)
+}
+
+/// The transform putting `child` at `parent_from_child` in `parent` (stamped zero, as static
+/// transforms may be).
+pub fn transform_stamped(
+    parent: &str,
+    child: &str,
+    parent_from_child: &Isometry3<f64>,
+) -> TransformStamped {
+    let t = parent_from_child.translation.vector;
+    let q = parent_from_child.rotation.coords;
+    TransformStamped {
+        header: Header::new(Time::ZERO, parent),
+        child_frame_id: child.into(),
+        transform: Transform {
+            translation: msgs::Vector3 {
+                x: t.x,
+                y: t.y,
+                z: t.z,
+            },
+            rotation: msgs::Quaternion {
+                x: q[0],
+                y: q[1],
+                z: q[2],
+                w: q[3],
+            },
+        },
+    }
 }
 
 /// `parent_from_child` of one transform, or why it cannot be used.

@@ -20,8 +20,8 @@ use argus_checker::{
 use crate::error::{Result, ScenarioError};
 use crate::render::{Canvas, Lens, RenderObject, add_noise, tessellate};
 use crate::schema::{
-    CameraFrames, CameraOrientation, CameraSection, Config, ConfigError, GeometryKind, Intrinsics,
-    ObjectSection, Scenario, ShapeSpec, Stream,
+    CameraFrames, CameraOrientation, CameraPose, CameraSection, Config, ConfigError, GeometryKind,
+    Intrinsics, ObjectSection, Scenario, ShapeSpec, Stream,
 };
 use crate::truth;
 
@@ -150,6 +150,14 @@ pub fn load_robot(
     Ok(robot)
 }
 
+/// A camera section's pose as the checker's `world_from_optical`.
+pub fn world_from_optical(p: &CameraPose) -> argus_checker::Result<Isometry3<f64>> {
+    match p.orientation {
+        CameraOrientation::Quaternion(q) => Camera::pose_from_position_quaternion(p.position, q),
+        CameraOrientation::LookAt { target, up } => Camera::pose_look_at(p.position, target, up),
+    }
+}
+
 /// Builds camera `k` of the scenario.
 pub fn load_camera(
     scenario: &Scenario,
@@ -169,11 +177,7 @@ pub fn load_camera(
                 .into(),
         });
     };
-    let pose = match p.orientation {
-        CameraOrientation::Quaternion(q) => Camera::pose_from_position_quaternion(p.position, q),
-        CameraOrientation::LookAt { target, up } => Camera::pose_look_at(p.position, target, up),
-    }
-    .map_err(checker_err(path, &field))?;
+    let pose = world_from_optical(&p).map_err(checker_err(path, &field))?;
     match &c.intrinsics {
         Intrinsics::Inline(p) => {
             let intrinsics = CamIntrinsics {

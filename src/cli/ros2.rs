@@ -7,14 +7,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, anyhow, bail};
-use argus_checker::Camera;
 use argus_checker::camera::ImageStream;
-use argus_checker::robot::JointKind;
 use argus_ros2::node::{
     CameraTopics, CellParts, DdsConfig, NodeCore, NodeSettings, Recorder, TfWait,
     wait_for_static_transforms,
 };
-use argus_ros2::tf::{PLACEMENT_TOLERANCE, Placement, StaticTransforms};
+use argus_ros2::tf::{PLACEMENT_TOLERANCE, Placement, StaticTransforms, frame_name};
 use argus_scenarios::Scenario;
 use argus_scenarios::run::{RunOptions, joint_limits, replan_parameters};
 use argus_scenarios::schema::{CameraOrientation, CameraPose, Reliability, Ros2Section, Stream};
@@ -184,19 +182,22 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
 /// The robot's root link and every link fixed to it (through fixed joints only), with their
 /// poses in the cell's world: where the cell puts the robot, whatever its configuration.
 fn fixed_links(robot: &argus_checker::RobotModel) -> Vec<(&str, Isometry3<f64>)> {
-    let links = robot.links();
-    let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; links.len()];
-    for (i, link) in links.iter().enumerate() {
-        pose[i] = match link.parent_joint.map(|j| &robot.joints()[j]) {
-            None => Some(*robot.base()),
-            Some(j) if j.kind == JointKind::Fixed => pose[j.parent_link].map(|p| p * j.origin),
-            Some(_) => None,
-        };
-    }
-    links
+    // Any configuration places them alike.
+    let q: Vec<f64> = (0..robot.dof())
+        .map(|k| {
+            let l = &robot.active_joint(k).limits;
+            0.0f64.max(l.lower).min(l.upper)
+        })
+        .collect();
+    let mut poses = Vec::new();
+    robot.link_poses(&q, &mut poses);
+    robot
+        .links()
         .iter()
-        .zip(pose)
-        .filter_map(|(l, p)| p.map(|p| (l.name.as_str(), p)))
+        .zip(poses)
+        .enumerate()
+        .filter(|(i, _)| robot.link_is_fixed(*i))
+        .map(|(_, (l, p))| (l.name.as_str(), p))
         .collect()
 }
 
@@ -210,11 +211,10 @@ fn check_base_on_tf(
     world: &str,
     log: &mut dyn FnMut(&str),
 ) -> Result<()> {
-    let bare = |s: &str| s.trim_start_matches('/').to_string();
     let mut agreed = Vec::new();
     let mut considered = Vec::new();
     for (name, cell) in fixed_links(robot) {
-        if bare(name) == bare(world) {
+        if frame_name(name) == frame_name(world) {
             continue;
         }
         considered.push(name);
@@ -294,27 +294,17 @@ fn poses_from_tf(
         let q = found.pose.rotation.coords;
         let from_cell = match &camera.pose {
             None => String::new(),
-            Some(p) => {
-                let cell = match p.orientation {
-                    CameraOrientation::Quaternion(q) => {
-                        Camera::pose_from_position_quaternion(p.position, q)
-                    }
-                    CameraOrientation::LookAt { target, up } => {
-                        Camera::pose_look_at(p.position, target, up)
-                    }
-                };
-                match cell {
-                    Ok(cell) => {
-                        let d = cell.inverse() * found.pose;
-                        format!(
-                            "; {:.1} mm and {:.2}° from the cell file's",
-                            d.translation.vector.norm() * 1e3,
-                            d.rotation.angle().to_degrees()
-                        )
-                    }
-                    Err(_) => String::new(),
+            Some(p) => match argus_scenarios::load::world_from_optical(p) {
+                Ok(cell) => {
+                    let d = cell.inverse() * found.pose;
+                    format!(
+                        "; {:.1} mm and {:.2}° from the cell file's",
+                        d.translation.vector.norm() * 1e3,
+                        d.rotation.angle().to_degrees()
+                    )
                 }
-            }
+                Err(e) => format!("; the cell file's pose is not usable: {e}"),
+            },
         };
         log(&format!(
             "camera '{}': pose from /tf_static ({}): position [{:.4}, {:.4}, {:.4}] m{from_cell}",
@@ -336,9 +326,7 @@ fn poses_from_tf(
 mod tests {
     use super::*;
     use argus_checker::robot::LoadOptions;
-    use argus_ros2::msgs::{
-        Header, Quaternion, TfMessage, Time, Transform, TransformStamped, Vector3,
-    };
+    use argus_ros2::msgs::TfMessage;
     use std::path::Path;
 
     /// A URDF rooted at `world`, with `base_link` fixed 0.1 m above it and one revolute joint.
@@ -362,26 +350,9 @@ mod tests {
     }
 
     fn on_tf(child: &str, pose: Isometry3<f64>) -> StaticTransforms {
-        let (t, q) = (pose.translation.vector, pose.rotation.coords);
         let mut tf = StaticTransforms::new();
         tf.add(&TfMessage {
-            transforms: vec![TransformStamped {
-                header: Header::new(Time::ZERO, "world"),
-                child_frame_id: child.into(),
-                transform: Transform {
-                    translation: Vector3 {
-                        x: t.x,
-                        y: t.y,
-                        z: t.z,
-                    },
-                    rotation: Quaternion {
-                        x: q[0],
-                        y: q[1],
-                        z: q[2],
-                        w: q[3],
-                    },
-                },
-            }],
+            transforms: vec![argus_ros2::tf::transform_stamped("world", child, &pose)],
         });
         tf
     }

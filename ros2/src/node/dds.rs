@@ -183,6 +183,39 @@ struct Graph<'a> {
     config: &'a DdsConfig,
 }
 
+/// A participant on `domain` with node `namespace`/`name`, spinning on its own thread.
+pub(crate) fn join(domain: u16, namespace: &str, name: &str) -> Result<Node, DdsError> {
+    let ctx = create(
+        format!("DDS participant on domain {domain}"),
+        Context::with_options(ContextOptions::new().domain_id(domain)),
+    )?;
+    let node_name = NodeName::new(namespace, name).map_err(|e| DdsError::Name {
+        name: format!("{namespace}/{name}"),
+        reason: format!("{e:?}"),
+    })?;
+    let mut node = create("node", ctx.new_node(node_name, NodeOptions::new()))?;
+    let spinner = create("node spinner", node.spinner())?;
+    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    Ok(node)
+}
+
+/// A reader of `M` on the resolved topic `name` (`topic` as written, for errors).
+pub(crate) fn subscribe<M: RosMessage>(
+    node: &mut Node,
+    name: &Name,
+    topic: &str,
+    qos: QosProfile,
+) -> Result<Subscription<M>, DdsError> {
+    let t = create(
+        format!("topic {topic}"),
+        node.create_topic(name, M::type_name(), &qos),
+    )?;
+    create(
+        format!("reader of {topic}"),
+        node.create_subscription::<M>(&t, Some(qos)),
+    )
+}
+
 impl Graph<'_> {
     fn reader<M: RosMessage>(
         &mut self,
@@ -190,14 +223,7 @@ impl Graph<'_> {
         qos: QosProfile,
     ) -> Result<Subscription<M>, DdsError> {
         let name = resolve(topic, &self.config.namespace, &self.config.node)?;
-        let t = create(
-            format!("topic {topic}"),
-            self.node.create_topic(&name, M::type_name(), &qos),
-        )?;
-        create(
-            format!("reader of {topic}"),
-            self.node.create_subscription::<M>(&t, Some(qos)),
-        )
+        subscribe(self.node, &name, topic, qos)
     }
 
     fn writer<M: RosMessage>(&mut self, topic: &str) -> Result<Publisher<M>, DdsError> {
@@ -269,17 +295,7 @@ pub fn run(
     shutdown: &AtomicBool,
     log: &mut dyn FnMut(&str),
 ) -> Result<RunCounts, DdsError> {
-    let ctx = create(
-        format!("DDS participant on domain {}", config.domain),
-        Context::with_options(ContextOptions::new().domain_id(config.domain)),
-    )?;
-    let name = NodeName::new(&config.namespace, &config.node).map_err(|e| DdsError::Name {
-        name: format!("{}/{}", config.namespace, config.node),
-        reason: format!("{e:?}"),
-    })?;
-    let mut node = create("node", ctx.new_node(name, NodeOptions::new()))?;
-    let spinner = create("node spinner", node.spinner())?;
-    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    let mut node = join(config.domain, &config.namespace, &config.node)?;
     let ep = Graph {
         node: &mut node,
         config,

@@ -12,11 +12,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration as StdDuration, Instant};
 
 use ros2_client::qos::{Durability, History, WhenFull};
-use ros2_client::{Context, ContextOptions, Name, NodeName, NodeOptions, QosProfile};
+use ros2_client::{Name, QosProfile};
 use thiserror::Error;
 
-use super::dds::{DdsError, create};
-use crate::msgs::{RosMessage, TfMessage};
+use super::dds::{DdsError, join, subscribe};
+use crate::msgs::TfMessage;
 use crate::tf::{FramePose, StaticTransforms, TfError};
 
 /// How long the transforms keep being read once every frame is placed.
@@ -75,17 +75,7 @@ pub fn wait_for_static_transforms(
     shutdown: &AtomicBool,
     log: &mut dyn FnMut(&str),
 ) -> Result<TfFound, TfWaitError> {
-    let ctx = create(
-        format!("DDS participant on domain {}", wait.domain),
-        Context::with_options(ContextOptions::new().domain_id(wait.domain)),
-    )?;
-    let name = NodeName::new("/", "argus_tf_static").map_err(|e| DdsError::Name {
-        name: "argus_tf_static".into(),
-        reason: format!("{e:?}"),
-    })?;
-    let mut node = create("node", ctx.new_node(name, NodeOptions::new()))?;
-    let spinner = create("node spinner", node.spinner())?;
-    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    let mut node = join(wait.domain, "/", "argus_tf_static")?;
     let qos = QosProfile::subscription_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::TransientLocal)
@@ -94,14 +84,7 @@ pub fn wait_for_static_transforms(
         name: "/tf_static".into(),
         reason: format!("{e:?}"),
     })?;
-    let topic = create(
-        "topic /tf_static",
-        node.create_topic(&topic_name, TfMessage::type_name(), &qos),
-    )?;
-    let reader = create(
-        "reader of /tf_static",
-        node.create_subscription::<TfMessage>(&topic, Some(qos)),
-    )?;
+    let reader = subscribe::<TfMessage>(&mut node, &topic_name, "/tf_static", qos)?;
     let start = Instant::now();
     let mut tf = StaticTransforms::new();
     let mut resolved: Option<Instant> = None;

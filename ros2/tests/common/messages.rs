@@ -73,25 +73,7 @@ pub fn transform(
     child: &str,
     parent_from_child: nalgebra::Isometry3<f64>,
 ) -> TransformStamped {
-    let t = parent_from_child.translation.vector;
-    let q = parent_from_child.rotation.coords;
-    TransformStamped {
-        header: Header::new(Time::ZERO, parent),
-        child_frame_id: child.into(),
-        transform: Transform {
-            translation: Vector3 {
-                x: t.x,
-                y: t.y,
-                z: t.z,
-            },
-            rotation: Quaternion {
-                x: q[0],
-                y: q[1],
-                z: q[2],
-                w: q[3],
-            },
-        },
-    }
+    argus_ros2::tf::transform_stamped(parent, child, &parent_from_child)
 }
 
 /// `/tf_static` transforms putting `frame` at `world_from_frame` in `world`, through a rig
