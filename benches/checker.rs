@@ -190,5 +190,36 @@ fn hull(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, predicate, scene_update, hull);
+/// Loading the default cell, and the static-occlusion bound inside it.
+fn load_stages(c: &mut Criterion) {
+    let l = setup();
+    let statics: Vec<argus_checker::geometry::PlacedShape> = l
+        .scenario
+        .static_objects
+        .iter()
+        .map(argus_scenarios::load::placed)
+        .collect();
+    let geometry = argus_checker::StaticGeometry::new(&statics).unwrap();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/library/default_cell/scenario.toml");
+    let mut g = c.benchmark_group("load");
+    g.sample_size(20);
+    g.bench_function("static occlusion bound 4 cameras, 1 thread", |b| {
+        b.iter(|| {
+            for cam in l.checker.cameras() {
+                black_box(geometry.hidden_depth(cam));
+            }
+        })
+    });
+    g.bench_function("default cell, 1 thread", |b| {
+        b.iter(|| one.install(|| black_box(argus_scenarios::load(&path).unwrap())))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, predicate, scene_update, hull, load_stages);
 criterion_main!(benches);

@@ -111,7 +111,7 @@ impl ConvexPiece {
     pub fn face_polygon(&self, face: usize) -> Vec<Point3<f64>> {
         let f = self.faces[face];
         let scale = self.bounding_sphere.1.max(1e-9);
-        let mut pts: Vec<Point3<f64>> = self
+        let pts: Vec<Point3<f64>> = self
             .vertices
             .iter()
             .copied()
@@ -126,12 +126,15 @@ impl ConvexPiece {
             .try_normalize(0.0)
             .unwrap_or_else(|| f.normal.cross(&Vector3::x()).normalize());
         let e2 = f.normal.cross(&e1);
-        let angle = |p: &Point3<f64>| {
-            let d = p - centre;
-            d.dot(&e2).atan2(d.dot(&e1))
-        };
-        pts.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
-        pts
+        let mut by_angle: Vec<(f64, Point3<f64>)> = pts
+            .into_iter()
+            .map(|p| {
+                let d = p - centre;
+                (d.dot(&e2).atan2(d.dot(&e1)), p)
+            })
+            .collect();
+        by_angle.sort_by(|a, b| a.0.total_cmp(&b.0));
+        by_angle.into_iter().map(|(_, p)| p).collect()
     }
 
     /// This piece moved by `iso`.

@@ -25,10 +25,14 @@
 //! form a convex cone). Per pixel, each face is clipped to the pyramid (its four side planes
 //! pass through `c`) and the distance from `c` to the clipped polygon is taken; the minimum
 //! over faces and objects, less 1 µm for rounding and rounded down to `f32`, is the bound.
+//! Pixels whose square lies inside a face's image take the distance to the corner rays'
+//! quadrilateral instead of four clips (module `interior`, 2 µm less): the same set, and a
+//! bound never above the clipped one (tested).
 
 use nalgebra::{Point3, Vector3};
 
 use super::hidden::{HiddenDepth, f32_down};
+use super::interior::Interior;
 use super::{StaticGeometry, StaticObject};
 use crate::camera::{Camera, Intrinsics};
 use crate::geometry::ConvexPiece;
@@ -48,6 +52,25 @@ struct Face {
 }
 
 pub(super) fn hidden_depth(statics: &StaticGeometry, camera: &Camera) -> Option<HiddenDepth> {
+    hidden_depth_with(statics, camera, Path::Fast)
+}
+
+/// Which way pixels inside a face's image are bounded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Path {
+    /// By clipping the face to every pixel's pyramid (the reference the tests compare with).
+    #[cfg(test)]
+    Clip,
+    /// By the corner rays' quadrilateral (module `interior`) where a pixel lies inside.
+    Fast,
+}
+
+/// [`hidden_depth`] by `path`.
+pub(super) fn hidden_depth_with(
+    statics: &StaticGeometry,
+    camera: &Camera,
+    path: Path,
+) -> Option<HiddenDepth> {
     if statics.is_empty() {
         return None;
     }
@@ -56,7 +79,7 @@ pub(super) fn hidden_depth(statics: &StaticGeometry, camera: &Camera) -> Option<
     let mut depth = vec![f32::INFINITY; w as usize * h as usize];
     let to_optical = camera.optical_from_world();
     for o in statics.objects() {
-        object_bound(o, to_optical, k, w, h, &mut depth);
+        object_bound(o, to_optical, k, w, h, path, &mut depth);
     }
     HiddenDepth::from_depth(w, h, depth)
 }
@@ -67,6 +90,7 @@ fn object_bound(
     k: &Intrinsics,
     w: u32,
     h: u32,
+    path: Path,
     depth: &mut [f32],
 ) {
     let outer = o.outer.transformed(to_optical);
@@ -74,21 +98,32 @@ fn object_bound(
     // Back faces of the inscribed piece: the exit of every ray that meets it.
     if let Some(inner) = &inner {
         for f in faces(inner, |offset| offset >= -1e-12) {
-            raster_face(&f, k, w, h, depth, &|_, _| true);
+            raster_face(&f, k, w, h, path, depth, &|_, _| true);
         }
     }
     if o.exact_polytope {
         return;
     }
     // Rays that miss the inscribed piece: the entry into the circumscribed one.
+    // Each pixel corner's ray is asked once (a corner is shared by four pixels): 0 not yet
+    // asked, 1 meets the inscribed piece, 2 misses it.
+    let corners: Vec<std::cell::Cell<u8>> = match &inner {
+        None => Vec::new(),
+        Some(_) => vec![std::cell::Cell::new(0); (w as usize + 1) * (h as usize + 1)],
+    };
+    let misses = |p: &ConvexPiece, cx: u32, cy: u32| {
+        let slot = &corners[cy as usize * (w as usize + 1) + cx as usize];
+        if slot.get() == 0 {
+            let ray = k.ray(f64::from(cx) - 0.5, f64::from(cy) - 0.5);
+            slot.set(if ray_meets(p, &ray) { 1 } else { 2 });
+        }
+        slot.get() == 2
+    };
     let rim = |x: u32, y: u32| match &inner {
         None => true,
-        Some(p) => {
-            let (u, v) = (x as f64, y as f64);
-            [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
-                .iter()
-                .any(|(du, dv)| !ray_meets(p, &k.ray(u + du, v + dv)))
-        }
+        Some(p) => [(0, 0), (1, 0), (1, 1), (0, 1)]
+            .iter()
+            .any(|&(dx, dy)| misses(p, x + dx, y + dy)),
     };
     let inside_outer = outer.faces.iter().all(|f| f.offset >= 0.0);
     if inside_outer {
@@ -102,7 +137,7 @@ fn object_bound(
         return;
     }
     for f in faces(&outer, |offset| offset <= 1e-12) {
-        raster_face(&f, k, w, h, depth, &rim);
+        raster_face(&f, k, w, h, path, depth, &rim);
     }
 }
 
@@ -232,9 +267,15 @@ fn raster_face(
     k: &Intrinsics,
     w: u32,
     h: u32,
+    path: Path,
     depth: &mut [f32],
     want: &dyn Fn(u32, u32) -> bool,
 ) {
+    let interior = match path {
+        Path::Fast => Interior::new(&f.poly, k, &f.normal, f.offset),
+        #[cfg(test)]
+        Path::Clip => None,
+    };
     let mut front = Vec::with_capacity(f.poly.len() + 1);
     clip(&f.poly, &Vector3::new(0.0, 0.0, 1.0), &mut front);
     // Points on the camera plane (crossings computed there may round to a tiny negative Z)
@@ -253,6 +294,7 @@ fn raster_face(
         return;
     };
     let (mut strip, mut tmp, mut cell) = (Vec::new(), Vec::new(), Vec::new());
+    let mut fast = Vec::new();
     for x in x0..=x1 {
         let (u0, u1) = (x as f64 - 0.5, x as f64 + 0.5);
         // u >= u0: fx X − (u0 − cx) Z >= 0;  u <= u1: (u1 − cx) Z − fx X >= 0.
@@ -264,7 +306,24 @@ fn raster_face(
         let Some((y0, y1)) = pixel_range(strip.iter().map(v_of), h) else {
             continue;
         };
+        let inside = interior.as_ref().and_then(|i| i.rows(x));
+        if let (Some(i), Some(rows)) = (&interior, inside) {
+            i.column_distances(k, &f.normal, f.offset, x, rows, &mut fast);
+        }
         for y in y0..=y1 {
+            if let Some((a, b)) = inside
+                && (a..=b).contains(&y)
+                && let Some(d) = fast[(y - a) as usize]
+            {
+                if want(x, y) {
+                    let d = f32_down(d - 2.0 * SLACK);
+                    let slot = &mut depth[(y * w + x) as usize];
+                    if d < *slot {
+                        *slot = d;
+                    }
+                }
+                continue;
+            }
             let (v0, v1) = (y as f64 - 0.5, y as f64 + 0.5);
             clip(&strip, &Vector3::new(0.0, k.fy, -(v0 - k.cy)), &mut tmp);
             clip(&tmp, &Vector3::new(0.0, -k.fy, v1 - k.cy), &mut cell);

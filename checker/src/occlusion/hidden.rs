@@ -76,13 +76,17 @@ impl HiddenDepth {
         let (bw, bh) = (width.div_ceil(ROI_BLOCK), height.div_ceil(ROI_BLOCK));
         let mut block_min = vec![f32::INFINITY; (bw * bh) as usize];
         let mut blocks = Mask::new(bw, bh);
-        let mut fine = Mask::new(width, height);
         let mut min = f32::INFINITY;
+        // The finite bounds' rectangle: (x0, y0, x1, y1).
+        let mut rect: Option<(u32, u32, u32, u32)> = None;
         for y in 0..height {
-            for x in 0..width {
-                let d = depth[(y * width + x) as usize];
+            let row = &depth[(y * width) as usize..((y + 1) * width) as usize];
+            for (x, &d) in (0..width).zip(row) {
                 if d < f32::INFINITY {
-                    fine.set(x, y, true);
+                    rect = Some(match rect {
+                        None => (x, y, x, y),
+                        Some((x0, y0, x1, y1)) => (x0.min(x), y0, x1.max(x), y1.max(y)),
+                    });
                     let b = ((y / ROI_BLOCK) * bw + x / ROI_BLOCK) as usize;
                     block_min[b] = block_min[b].min(d);
                     blocks.set(x / ROI_BLOCK, y / ROI_BLOCK, true);
@@ -90,9 +94,9 @@ impl HiddenDepth {
                 }
             }
         }
-        fine.update_bbox();
         blocks.update_bbox();
-        let bbox = fine.bbox()?;
+        let (x0, y0, x1, y1) = rect?;
+        let bbox = PixelRect { x0, y0, x1, y1 };
         Some(HiddenDepth {
             width,
             height,

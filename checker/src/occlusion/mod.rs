@@ -18,6 +18,7 @@
 
 mod build;
 mod hidden;
+mod interior;
 mod window;
 
 use std::sync::Arc;

@@ -130,6 +130,71 @@ fn the_bound_holds_for_every_hidden_point_and_is_tight_in_front() {
     );
 }
 
+/// The fast path for pixels inside a face's image (module `interior`) against clipping every
+/// pixel (the reference): on random static objects and cameras — some of them close, so that
+/// faces reach the camera plane — its bound is never above the reference's, never more than
+/// 3 µm below it, and finite on exactly the same pixels.
+#[test]
+fn the_interior_fast_path_is_the_clipped_bound_or_below_it_by_microns() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+    let (mut finite, mut lowered) = (0usize, 0usize);
+    for case in 0..60 {
+        let n = rng.random_range(1..=3);
+        let mut shapes: Vec<PlacedShape> = (0..n).map(|_| random_shape(&mut rng)).collect();
+        let a = rng.random_range(0.0..std::f64::consts::TAU);
+        let r = if case % 4 == 0 { 0.6 } else { 2.5 };
+        let (eye, target) = if case % 6 == 5 {
+            // Head-on to a box's back face, whose plane's nearest point is in view.
+            shapes = vec![PlacedShape {
+                shape: Shape::Box {
+                    size: Vector3::new(0.4, 0.5, 0.6),
+                },
+                origin: Isometry3::translation(0.0, 0.0, 0.3),
+            }];
+            ([2.0, 0.01 * a.cos(), 0.3 + 0.01 * a.sin()], [0.0, 0.0, 0.3])
+        } else {
+            (
+                [r * a.cos(), r * a.sin(), rng.random_range(0.2..2.0)],
+                [0.0, 0.0, 0.3],
+            )
+        };
+        let statics = StaticGeometry::new(&shapes).unwrap();
+        let cam = camera(eye, target, 96, 72, rng.random_range(60.0..140.0));
+        let clip = build::hidden_depth_with(&statics, &cam, build::Path::Clip);
+        let fast = build::hidden_depth_with(&statics, &cam, build::Path::Fast);
+        let (Some(clip), Some(fast)) = (&clip, &fast) else {
+            assert_eq!(clip.is_some(), fast.is_some(), "case {case}");
+            continue;
+        };
+        for y in 0..72 {
+            for x in 0..96 {
+                let (c, f) = (clip.get(x, y), fast.get(x, y));
+                assert!(f <= c, "case {case} ({x}, {y}): fast {f} above clipped {c}");
+                if c.is_finite() {
+                    finite += 1;
+                    lowered += usize::from(f < c);
+                    assert!(
+                        f64::from(c) - f64::from(f) <= 3e-6,
+                        "case {case} ({x}, {y}): fast {f}, clipped {c}"
+                    );
+                } else {
+                    assert!(
+                        f.is_infinite(),
+                        "case {case} ({x}, {y}): fast {f}, clipped {c}"
+                    );
+                }
+            }
+        }
+    }
+    println!("{lowered} of {finite} bounded pixels by the fast path");
+    // The fast path ran: its extra micron shows on the pixels inside faces' images (a
+    // quarter and more of these small objects' pixels; the rest are on their outlines).
+    assert!(
+        finite > 20_000 && lowered * 4 > finite,
+        "{lowered} of {finite}"
+    );
+}
+
 /// A point on the back face of a box, straight behind its front face, is hidden and on the
 /// bound; one just in front of the box is seen and nearer than the bound.
 #[test]
