@@ -18,7 +18,7 @@ use argus_checker::{
 };
 
 use crate::error::{Result, ScenarioError};
-use crate::render::{Canvas, Lens, RenderObject, add_noise, tessellate};
+use crate::render::{Canvas, Lens, RenderObject, add_noise};
 use crate::schema::{
     CameraFrames, CameraOrientation, CameraPose, CameraSection, Config, ConfigError, GeometryKind,
     Intrinsics, ObjectSection, Scenario, ShapeSpec, Stream,
@@ -352,20 +352,17 @@ pub fn world_source(robot: &RobotModel) -> GeometrySource {
 pub fn robot_object(robot: &RobotModel, q: &[f64]) -> RenderObject {
     let mut poses = Vec::new();
     robot.link_poses(q, &mut poses);
-    let mut triangles = Vec::new();
+    let mut object = RenderObject::new(ROBOT_COLOR);
     for (link, s) in robot.shapes(world_source(robot)) {
-        tessellate(&s.shape, &(poses[link] * s.origin), &mut triangles);
+        object.push_shape(&s.shape, &(poses[link] * s.origin));
     }
-    RenderObject {
-        triangles,
-        color: ROBOT_COLOR,
-    }
+    object
 }
 
 fn object(p: &PlacedShape, color: [u8; 3]) -> RenderObject {
-    let mut triangles = Vec::new();
-    tessellate(&p.shape, &p.origin, &mut triangles);
-    RenderObject { triangles, color }
+    let mut object = RenderObject::new(color);
+    object.push_shape(&p.shape, &p.origin);
+    object
 }
 
 /// Obstacles may touch static objects (a box on a table) but not reach into them (1 mm of

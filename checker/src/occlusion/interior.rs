@@ -44,7 +44,11 @@ impl Interior {
         n: &Vector3<f64>,
         offset: f64,
     ) -> Option<Self> {
-        if poly.len() < 3 || offset.abs() < 1e-9 || poly.iter().any(|p| !(p.z >= MIN_Z)) {
+        if poly.len() < 3
+            || !offset.is_finite()
+            || offset.abs() < 1e-9
+            || poly.iter().any(|p| p.z.is_nan() || p.z < MIN_Z)
+        {
             return None;
         }
         let image: Vec<(f64, f64)> = poly

@@ -3,7 +3,7 @@
 //! conservative silhouettes.
 
 use super::*;
-use argus_checker::camera::{Camera, Distortion, Intrinsics};
+use argus_checker::camera::{Camera, Distortion, Intrinsics, NEAR_PLANE};
 use argus_checker::geometry::{ConvexPiece, PlacedShape, Shape};
 use argus_checker::silhouette::{LinkPiece, RobotGeometry};
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -14,9 +14,9 @@ fn cam(distortion: Option<Distortion>) -> Camera {
 }
 
 fn object(shape: Shape, pose: Isometry3<f64>, color: [u8; 3]) -> RenderObject {
-    let mut triangles = Vec::new();
-    tessellate(&shape, &pose, &mut triangles);
-    RenderObject { triangles, color }
+    let mut o = RenderObject::new(color);
+    o.push_shape(&shape, &pose);
+    o
 }
 
 #[test]
@@ -124,4 +124,86 @@ fn noise_is_seeded() {
     let mut d = render_view(&c, &[], [100, 100, 100]);
     add_noise(&mut d, 3.0, 8);
     assert_ne!(a, d);
+}
+
+/// Skipping the back faces of convex runs changes no pixel: random primitives (overlapping,
+/// some cameras inside one, some cut into one by the near plane), rendered with the runs
+/// and with them forgotten.
+#[test]
+fn skipping_back_faces_of_convex_solids_changes_no_pixel() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let (mut differing, mut drawn, mut inside, mut near) = (0usize, 0usize, 0usize, 0usize);
+    for case in 0..40 {
+        let mut objects = Vec::new();
+        for k in 0..rng.random_range(1..5) {
+            let s = |rng: &mut rand_chacha::ChaCha8Rng| rng.random_range(0.05..0.5);
+            let shape = match k % 4 {
+                0 => Shape::Box {
+                    size: Vector3::new(s(&mut rng), s(&mut rng), s(&mut rng)),
+                },
+                1 => Shape::Sphere {
+                    radius: s(&mut rng),
+                },
+                2 => Shape::Cylinder {
+                    radius: s(&mut rng),
+                    length: s(&mut rng),
+                },
+                _ => Shape::Capsule {
+                    radius: s(&mut rng),
+                    length: s(&mut rng),
+                },
+            };
+            let mut v = || rng.random_range(-0.6..0.6);
+            let pose = Isometry3::new(
+                Vector3::new(v(), v(), v() + 0.5),
+                Vector3::new(v(), v(), v()),
+            );
+            objects.push(object(shape, pose, [40 * k as u8 + 10, 200, 30]));
+        }
+        // The first object's vertices' mean lies inside it.
+        let first = &objects[0].triangles;
+        let centroid = first
+            .iter()
+            .flatten()
+            .fold(Vector3::zeros(), |a, p| a + p.coords)
+            / (3 * first.len()) as f64;
+        let (eye, target) = match case % 5 {
+            // Inside the first object.
+            0 => {
+                inside += 1;
+                (centroid, Vector3::new(0.01, 0.02, 0.5))
+            }
+            // Just outside a vertex of it, looking at it: the near plane cuts it open.
+            1 => {
+                near += 1;
+                let v = first[first.len() / 2][0].coords;
+                let out = (v - centroid).normalize();
+                (v + out * (NEAR_PLANE / 2.0), centroid)
+            }
+            _ => {
+                let a = rng.random_range(0.0..std::f64::consts::TAU);
+                let eye = Vector3::new(2.0 * a.cos(), 2.0 * a.sin(), rng.random_range(0.2..2.0));
+                (eye, Vector3::new(0.01, 0.02, 0.5))
+            }
+        };
+        let pose = Camera::pose_look_at(eye.into(), target.into(), [0.0, 0.0, 1.0]).unwrap();
+        let c = Camera::new("c", Intrinsics::centred(250.0, 160, 120), None, pose).unwrap();
+        let culled = render_view(&c, &objects, [50, 50, 50]);
+        for o in &mut objects {
+            o.convex_runs.clear();
+        }
+        let all = render_view(&c, &objects, [50, 50, 50]);
+        differing += culled
+            .pixels()
+            .zip(all.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        drawn += all.pixels().filter(|p| p.0 != [50, 50, 50]).count();
+    }
+    assert!(
+        drawn > 50_000 && inside > 0 && near > 0,
+        "{drawn} pixels drawn"
+    );
+    assert_eq!(differing, 0, "pixels differing, of {drawn} drawn");
 }

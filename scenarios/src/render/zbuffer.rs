@@ -5,10 +5,15 @@
 //! at its undistorted position: the frames look like a real distorted camera's, so the
 //! checker's rectification is exercised.
 
+use std::ops::Range;
+
 use image::{Rgb, RgbImage};
-use nalgebra::{Point2, Point3};
+use nalgebra::{Isometry3, Point2, Point3};
 
 use argus_checker::camera::{Camera, NEAR_PLANE};
+use argus_checker::geometry::Shape;
+
+use super::tessellate;
 
 /// Triangles of one object with its flat colour.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,6 +22,53 @@ pub struct RenderObject {
     pub triangles: Vec<[Point3<f64>; 3]>,
     /// RGB colour.
     pub color: [u8; 3],
+    /// Runs of `triangles` that bound a convex solid (the tessellated primitives): a camera
+    /// outside such a solid, and clear of it by the near plane, sees none of its back faces,
+    /// which are skipped.
+    pub convex_runs: Vec<ConvexRun>,
+}
+
+/// Triangles of a [`RenderObject`] that bound one convex solid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvexRun {
+    /// The triangles, as indices into the object's.
+    pub triangles: Range<usize>,
+    /// A point inside the solid.
+    pub centre: Point3<f64>,
+    /// The radius about `centre` of a ball holding every vertex.
+    pub radius: f64,
+}
+
+impl RenderObject {
+    /// An object of `color` with no triangles yet.
+    pub fn new(color: [u8; 3]) -> Self {
+        RenderObject {
+            triangles: Vec::new(),
+            color,
+            convex_runs: Vec::new(),
+        }
+    }
+
+    /// Appends the triangles of `shape` at `pose` (world); a primitive's are a convex run.
+    pub fn push_shape(&mut self, shape: &Shape, pose: &Isometry3<f64>) {
+        let start = self.triangles.len();
+        tessellate(shape, pose, &mut self.triangles);
+        if matches!(shape, Shape::Mesh(_)) {
+            return;
+        }
+        // Primitives are tessellated about their origin, which lies inside them.
+        let centre = Point3::from(pose.translation.vector);
+        let radius = self.triangles[start..]
+            .iter()
+            .flatten()
+            .map(|p| (p - centre).norm())
+            .fold(0.0, f64::max);
+        self.convex_runs.push(ConvexRun {
+            triangles: start..self.triangles.len(),
+            centre,
+            radius,
+        });
+    }
 }
 
 /// A depth and colour buffer for one camera, drawn on object by object: the reference and
@@ -59,8 +111,26 @@ impl Canvas {
 
     /// Draws `objects` (nearest surface wins; on a tie the one drawn first).
     pub fn draw(&mut self, cam: &Camera, objects: &[RenderObject]) {
+        let eye = cam.center();
+        let ofw = cam.optical_from_world();
         for o in objects {
-            for t in &o.triangles {
+            let mut next = 0;
+            for run in &o.convex_runs {
+                for t in &o.triangles[next..run.triangles.start] {
+                    draw_triangle(self, cam, t, o.color);
+                }
+                let tris = &o.triangles[run.triangles.clone()];
+                // Only a solid wholly beyond the near plane: clipping opens one reaching
+                // through it, and a camera inside one (inside its ball) sees it from inside.
+                let cull = (ofw * run.centre).z - run.radius > NEAR_PLANE;
+                for t in tris {
+                    if !cull || side(t, &eye, &run.centre) != Side::Back {
+                        draw_triangle(self, cam, t, o.color);
+                    }
+                }
+                next = run.triangles.end;
+            }
+            for t in &o.triangles[next..] {
                 draw_triangle(self, cam, t, o.color);
             }
         }
@@ -198,6 +268,30 @@ fn distortion_margin(cam: &Camera) -> usize {
     (m.max(0.0).ceil() as usize + 2).min(4 * cam.width().max(cam.height()) as usize)
 }
 
+/// Which way a triangle of a convex solid turns to an eye.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    /// The eye is strictly on the outer side of its plane (`centre`, inside, on the other).
+    Front,
+    /// The eye is strictly on the inner side, with `centre`: seen from outside the solid,
+    /// every pixel it covers is covered by a nearer front face.
+    Back,
+    /// Neither (edge-on, or degenerate).
+    Edge,
+}
+
+fn side(t: &[Point3<f64>; 3], eye: &Point3<f64>, centre: &Point3<f64>) -> Side {
+    let n = (t[1] - t[0]).cross(&(t[2] - t[0]));
+    let (e, c) = (n.dot(&(eye - t[0])), n.dot(&(centre - t[0])));
+    if e * c < 0.0 {
+        Side::Front
+    } else if e * c > 0.0 {
+        Side::Back
+    } else {
+        Side::Edge
+    }
+}
+
 fn draw_triangle(canvas: &mut Canvas, cam: &Camera, tri: &[Point3<f64>; 3], color: [u8; 3]) {
     let ofw = cam.optical_from_world();
     let p: [Point3<f64>; 3] = tri.map(|v| ofw * v);
@@ -239,9 +333,13 @@ type ScreenPoint = (f64, f64, f64);
 
 /// Fills a screen-space triangle (x, y, 1/z), sampling pixel centres.
 ///
-/// A pixel is inside when every edge value has the sign of the area (or is zero). Each row
-/// tests only the pixels within a pixel of the span the edges bound, so it fills exactly the
-/// pixels a test of every pixel of the bounding box would (a test compares the two).
+/// A pixel is inside when every edge value has the sign of the area (or is zero). Along a row
+/// each computed edge value is monotone in `x` (every rounding step is), so the inside pixels
+/// of a row are one run: its ends are found by testing inwards from a span that bounds it (each
+/// edge's crossing of the row, widened), and the pixels between are filled untested. It fills
+/// exactly the pixels a test of every pixel of the bounding box would (a test compares the
+/// two). Inverse depth is interpolated as the affine function it is over the triangle, kept
+/// within the corners' range.
 fn fill(
     canvas: &mut Canvas,
     a: (f64, f64, f64),
@@ -262,21 +360,33 @@ fn fill(
     }
     let positive = area > 0.0;
     let inside = |e: f64| if positive { e >= 0.0 } else { e <= 0.0 };
+    let covers = |x: usize, y: f64| {
+        let x = x as f64;
+        inside(edge(b, c, x, y)) && inside(edge(c, a, x, y)) && inside(edge(a, b, x, y))
+    };
+    // 1/z = a.2 + dzdx (x − a.0) + dzdy (y − a.1).
+    let dzdx = -((c.1 - b.1) * a.2 + (a.1 - c.1) * b.2 + (b.1 - a.1) * c.2) / area;
+    let dzdy = ((c.0 - b.0) * a.2 + (a.0 - c.0) * b.2 + (b.0 - a.0) * c.2) / area;
+    let (zlo, zhi) = (a.2.min(b.2).min(c.2), a.2.max(b.2).max(c.2));
     let edges = [(b, c), (c, a), (a, b)];
     for y in y0 as usize..=y1 as usize {
         let yf = y as f64;
-        let Some((lo, hi)) = row_span(&edges, positive, yf, x0, x1) else {
+        let Some((mut lo, mut hi)) = row_span(&edges, positive, yf, x0, x1) else {
             continue;
         };
+        while lo <= hi && !covers(lo, yf) {
+            lo += 1;
+        }
+        if lo > hi {
+            continue;
+        }
+        while hi > lo && !covers(hi, yf) {
+            hi -= 1;
+        }
+        let row_z = a.2 + dzdy * (yf - a.1);
         let row = y * canvas.width;
         for x in lo..=hi {
-            let xf = x as f64;
-            let (e0, e1, e2) = (edge(b, c, xf, yf), edge(c, a, xf, yf), edge(a, b, xf, yf));
-            if !(inside(e0) && inside(e1) && inside(e2)) {
-                continue;
-            }
-            let (w0, w1, w2) = (e0 / area, e1 / area, e2 / area);
-            let inv_z = (w0 * a.2 + w1 * b.2 + w2 * c.2) as f32;
+            let inv_z = (row_z + dzdx * (x as f64 - a.0)).clamp(zlo, zhi) as f32;
             let i = row + x;
             if inv_z > canvas.inv_depth[i] {
                 canvas.inv_depth[i] = inv_z;
@@ -316,11 +426,13 @@ fn row_span(
         if !root.is_finite() {
             continue;
         }
-        // Inside for x ≥ root when e grows with x in the area's sign, else x ≤ root.
+        // Inside for x ≥ root when e grows with x in the area's sign, else x ≤ root; the
+        // crossing is widened by more than a pixel against rounding (a truncating cast,
+        // cheaper than floor and ceil, is within a pixel of them and saturates far out).
         if (d < 0.0) == positive {
-            lo = lo.max(root.floor() - 1.0);
+            lo = lo.max((root - 2.0) as i64 as f64);
         } else {
-            hi = hi.min(root.ceil() + 1.0);
+            hi = hi.min((root + 2.0) as i64 as f64);
         }
     }
     (lo <= hi).then_some((lo as usize, hi as usize))
@@ -349,10 +461,11 @@ mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
 
-    /// The plain rule: every pixel centre of the bounding box tested against the three edges.
-    fn covered_reference(w: usize, h: usize, t: [(f64, f64, f64); 3]) -> Vec<bool> {
+    /// The plain rule: every pixel centre of the bounding box tested against the three edges,
+    /// with its inverse depth by barycentric weights (`None`: not covered).
+    fn covered_reference(w: usize, h: usize, t: [(f64, f64, f64); 3]) -> Vec<Option<f64>> {
         let [a, b, c] = t;
-        let mut out = vec![false; w * h];
+        let mut out = vec![None; w * h];
         let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
         if area.abs() < 1e-12 {
             return out;
@@ -361,9 +474,10 @@ mod tests {
         for y in 0..h {
             for x in 0..w {
                 let (xf, yf) = (x as f64, y as f64);
-                out[y * w + x] = inside(edge(b, c, xf, yf))
-                    && inside(edge(c, a, xf, yf))
-                    && inside(edge(a, b, xf, yf));
+                let (e0, e1, e2) = (edge(b, c, xf, yf), edge(c, a, xf, yf), edge(a, b, xf, yf));
+                if inside(e0) && inside(e1) && inside(e2) {
+                    out[y * w + x] = Some((e0 * a.2 + e1 * b.2 + e2 * c.2) / area);
+                }
             }
         }
         out
@@ -373,7 +487,7 @@ mod tests {
     fn row_spans_fill_exactly_the_pixels_of_the_plain_rule() {
         let (w, h) = (64usize, 48usize);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let mut filled = 0;
+        let (mut filled, mut worst) = (0, 0.0f64);
         for k in 0..4000 {
             let mut v = || {
                 // Mostly inside, some far outside, some on pixel centres exactly, slivers.
@@ -403,12 +517,20 @@ mod tests {
             fill(&mut canvas, t[0], t[1], t[2], [255, 1, 1]);
             let got: Vec<bool> = canvas.inv_depth.iter().map(|&d| d > 0.0).collect();
             let want = covered_reference(w, h, t);
-            assert_eq!(got, want, "triangle {k}: {t:?}");
+            let covered: Vec<bool> = want.iter().map(Option::is_some).collect();
+            assert_eq!(got, covered, "triangle {k}: {t:?}");
             filled += got.iter().filter(|&&f| f).count();
+            for (&d, z) in canvas.inv_depth.iter().zip(&want) {
+                if let Some(z) = z {
+                    worst = worst.max((f64::from(d) - z).abs() / z);
+                }
+            }
         }
         assert!(
             filled > 100_000,
             "the triangles must cover pixels: {filled}"
         );
+        // The affine interpolation agrees with the barycentric one to within f32 rounding.
+        assert!(worst < 1e-6, "relative inverse-depth error {worst}");
     }
 }
