@@ -7,6 +7,13 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 
+/// mimalloc keeps the memory it gets from the system and reuses it: the frames, masks and
+/// tables of a frame set are fresh megabytes, and under glibc's allocator every one of them
+/// was first touched page by page (about 6 000 page faults, a third of `argus plan`'s load
+/// stage on this project's machine; 290 with mimalloc).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Multi-camera image-space collision checking and planning for robot work cells.
 #[derive(Parser, Debug)]
 #[command(name = "argus", version, about)]
