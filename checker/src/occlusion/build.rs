@@ -306,7 +306,7 @@ fn raster_face(
         let Some((y0, y1)) = pixel_range(strip.iter().map(v_of), h) else {
             continue;
         };
-        let inside = interior.as_ref().and_then(|i| i.rows(x));
+        let inside = interior.as_ref().and_then(|i| i.rows(x, (y0, y1)));
         if let (Some(i), Some(rows)) = (&interior, inside) {
             i.column_distances(k, &f.normal, f.offset, x, rows, &mut fast);
         }

@@ -138,19 +138,23 @@ impl Interior {
         (lo <= hi).then_some((lo, hi))
     }
 
-    /// The rows `y` of column `x` whose pixel squares lie inside the image (every corner at
-    /// least [`MARGIN`] inside along the column), if any.
-    pub(super) fn rows(&self, x: u32) -> Option<(u32, u32)> {
+    /// The rows `y` within `span` (the column's rows in the image that may meet the face) of
+    /// column `x` whose pixel squares lie inside the face's image (every corner at least
+    /// [`MARGIN`] inside along the column), if any.
+    pub(super) fn rows(&self, x: u32, span: (u32, u32)) -> Option<(u32, u32)> {
         let (u0, u1) = (f64::from(x) - 0.5, f64::from(x) + 0.5);
         if !(u0 >= self.u_range.0 + MARGIN && u1 <= self.u_range.1 - MARGIN) {
             return None;
         }
         let (a, b) = (self.column(u0)?, self.column(u1)?);
         let (top, bottom) = (a.0.max(b.0) + MARGIN, a.1.min(b.1) - MARGIN);
-        // Rows with y − ½ >= top and y + ½ <= bottom.
-        let first = (top + 0.5).ceil().max(0.0);
-        let last = (bottom - 0.5).floor();
-        (first <= last && last < f64::from(u32::MAX)).then_some((first as u32, last as u32))
+        if !(top.is_finite() && bottom.is_finite()) {
+            return None;
+        }
+        // Rows with y − ½ >= top and y + ½ <= bottom, within the span.
+        let first = (top + 0.5).ceil().max(f64::from(span.0));
+        let last = (bottom - 0.5).floor().min(f64::from(span.1));
+        (first <= last).then_some((first as u32, last as u32))
     }
 }
 
@@ -164,4 +168,41 @@ fn segment_distance2(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
         0.0
     };
     (a.coords + e * t).norm_squared()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A face whose image reaches far beyond the image (a camera nearly flush with it) gives
+    /// only rows within the span asked for, and only rows whose squares are inside it.
+    #[test]
+    fn rows_stay_within_the_span_and_inside_the_image_of_the_face() {
+        let k = Intrinsics {
+            fx: 100.0,
+            fy: 100.0,
+            cx: 47.5,
+            cy: 35.5,
+            width: 96,
+            height: 72,
+        };
+        // The plane z = 1 − 0.999 y, reaching down to 1e-3 m in front of the camera.
+        let n = Vector3::new(0.0, 0.999, 1.0).normalize();
+        let offset = n.z;
+        let at = |x: f64, y: f64| Point3::new(x, y, 1.0 - 0.999 * y);
+        let poly = [at(-5.0, -5.0), at(5.0, -5.0), at(5.0, 1.0), at(-5.0, 1.0)];
+        let face = Interior::new(&poly, &k, &n, offset).unwrap();
+        let (mut out, mut seen) = (Vec::new(), 0);
+        for x in 0..96 {
+            if let Some((a, b)) = face.rows(x, (0, 71)) {
+                assert!(a <= b && b <= 71, "column {x}: rows {a}..={b}");
+                face.column_distances(&k, &n, offset, x, (a, b), &mut out);
+                assert_eq!(out.len(), (b - a + 1) as usize);
+                seen += out.len();
+            }
+        }
+        assert!(seen > 1000, "{seen} pixels inside");
+        // Below the image's bottom row nothing is asked for.
+        assert_eq!(face.rows(50, (72, 71)), None);
+    }
 }
