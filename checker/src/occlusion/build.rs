@@ -32,7 +32,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::hidden::{HiddenDepth, f32_down};
-use super::interior::Interior;
+use super::interior::{Interior, segment_distance2};
 use super::{StaticGeometry, StaticObject};
 use crate::camera::{Camera, Intrinsics};
 use crate::geometry::ConvexPiece;
@@ -233,21 +233,10 @@ fn distance(poly: &[Point3<f64>], n: &Vector3<f64>, offset: f64) -> f64 {
                 return offset.abs();
             }
             (0..m)
-                .map(|i| segment_distance(&poly[i], &poly[(i + 1) % m]))
+                .map(|i| segment_distance2(&poly[i], &poly[(i + 1) % m]).sqrt())
                 .fold(f64::INFINITY, f64::min)
         }
     }
-}
-
-fn segment_distance(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
-    let e = b - a;
-    let l2 = e.norm_squared();
-    let t = if l2 > 0.0 {
-        (-a.coords.dot(&e) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a.coords + e * t).norm()
 }
 
 /// The pixels `0..n` whose square `[i − ½, i + ½]` meets the range of `coords`, if any.

@@ -159,7 +159,7 @@ impl Interior {
 }
 
 /// The squared distance from the origin to the segment `[a, b]`.
-fn segment_distance2(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+pub(super) fn segment_distance2(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
     let e = b - a;
     let l2 = e.norm_squared();
     let t = if l2 > 0.0 {
