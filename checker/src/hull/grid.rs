@@ -331,6 +331,9 @@ impl VoxelGrid {
         for k in lo[2]..=hi[2] {
             for j in lo[1]..=hi[1] {
                 for i in lo[0]..=hi[0] {
+                    if !self.reaches(level, [i, j, k], c, r2) {
+                        continue;
+                    }
                     let n = Node {
                         level: level as u8,
                         index: [i, j, k],
@@ -344,21 +347,13 @@ impl VoxelGrid {
         None
     }
 
-    fn descend<T>(
-        &self,
-        node: Node,
-        c: &Point3<f64>,
-        r2: f64,
-        f: &mut impl FnMut([u32; 3]) -> Option<T>,
-    ) -> Option<T> {
-        let [i, j, k] = node.index;
-        if !self.levels[node.level as usize].get(i, j, k) {
-            return None;
-        }
-        let span = (1u64 << node.level) as f64 * self.size;
+    /// The squared distance from `c` to the box of the level-`level` cell `index`, whose
+    /// edge is `span`.
+    #[inline]
+    fn cell_distance2(&self, index: [u32; 3], span: f64, c: &Point3<f64>) -> f64 {
         let mut d2 = 0.0;
         for a in 0..3 {
-            let lo = self.origin[a] + node.index[a] as f64 * span;
+            let lo = self.origin[a] + index[a] as f64 * span;
             let hi = lo + span;
             let e = if c[a] < lo {
                 lo - c[a]
@@ -369,9 +364,26 @@ impl VoxelGrid {
             };
             d2 += e * e;
         }
-        if d2 > r2 {
-            return None;
-        }
+        d2
+    }
+
+    /// Whether cell `index` of `level` is set and its box lies within `√r2` of `c`.
+    #[inline]
+    fn reaches(&self, level: usize, index: [u32; 3], c: &Point3<f64>, r2: f64) -> bool {
+        let [i, j, k] = index;
+        self.levels[level].get(i, j, k)
+            && self.cell_distance2(index, (1u64 << level) as f64 * self.size, c) <= r2
+    }
+
+    /// The first `f(leaf)` that is `Some` below `node` (a cell that [`Self::reaches`] the
+    /// sphere), children in order; a child is entered only when it reaches the sphere too.
+    fn descend<T>(
+        &self,
+        node: Node,
+        c: &Point3<f64>,
+        r2: f64,
+        f: &mut impl FnMut([u32; 3]) -> Option<T>,
+    ) -> Option<T> {
         if node.level == 0 {
             return f(node.index);
         }
@@ -379,7 +391,7 @@ impl VoxelGrid {
         let dl = self.levels[l].dims;
         for ch in 0..8u32 {
             let ci = [0, 1, 2].map(|a| node.index[a] * 2 + (ch >> a & 1));
-            if ci[0] < dl[0] && ci[1] < dl[1] && ci[2] < dl[2] {
+            if ci[0] < dl[0] && ci[1] < dl[1] && ci[2] < dl[2] && self.reaches(l, ci, c, r2) {
                 let n = Node {
                     level: l as u8,
                     index: ci,
