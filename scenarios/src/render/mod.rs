@@ -4,7 +4,7 @@ mod tessellate;
 mod zbuffer;
 
 pub use tessellate::tessellate;
-pub use zbuffer::{Canvas, ConvexRun, Lens, RenderObject, add_noise, render_view};
+pub use zbuffer::{Canvas, Lens, RenderObject, add_noise, render_view};
 
 #[cfg(test)]
 mod tests;

@@ -162,7 +162,7 @@ fn skipping_back_faces_of_convex_solids_changes_no_pixel() {
             objects.push(object(shape, pose, [40 * k as u8 + 10, 200, 30]));
         }
         // The first object's vertices' mean lies inside it.
-        let first = &objects[0].triangles;
+        let first = objects[0].triangles();
         let centroid = first
             .iter()
             .flatten()
@@ -190,9 +190,14 @@ fn skipping_back_faces_of_convex_solids_changes_no_pixel() {
         let pose = Camera::pose_look_at(eye.into(), target.into(), [0.0, 0.0, 1.0]).unwrap();
         let c = Camera::new("c", Intrinsics::centred(250.0, 160, 120), None, pose).unwrap();
         let culled = render_view(&c, &objects, [50, 50, 50]);
-        for o in &mut objects {
-            o.convex_runs.clear();
-        }
+        let objects: Vec<RenderObject> = objects
+            .iter()
+            .map(|o| {
+                let mut plain = RenderObject::new(o.color());
+                plain.push_triangles(o.triangles().iter().copied());
+                plain
+            })
+            .collect();
         let all = render_view(&c, &objects, [50, 50, 50]);
         differing += culled
             .pixels()

@@ -15,28 +15,29 @@ use argus_checker::geometry::Shape;
 
 use super::tessellate;
 
-/// Triangles of one object with its flat colour.
+/// Triangles of one object with its flat colour, built by [`RenderObject::push_shape`] and
+/// [`RenderObject::push_triangles`] (which record which triangles bound a convex solid).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderObject {
     /// World-space triangles.
-    pub triangles: Vec<[Point3<f64>; 3]>,
+    triangles: Vec<[Point3<f64>; 3]>,
     /// RGB colour.
-    pub color: [u8; 3],
-    /// Runs of `triangles` that bound a convex solid (the tessellated primitives): a camera
-    /// outside such a solid, and clear of it by the near plane, sees none of its back faces,
-    /// which are skipped.
-    pub convex_runs: Vec<ConvexRun>,
+    color: [u8; 3],
+    /// Runs of `triangles`, in order and disjoint, that bound a convex solid (the tessellated
+    /// primitives): a camera outside such a solid, and clear of it by the near plane, sees
+    /// none of its back faces, which are skipped.
+    convex_runs: Vec<ConvexRun>,
 }
 
 /// Triangles of a [`RenderObject`] that bound one convex solid.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ConvexRun {
+struct ConvexRun {
     /// The triangles, as indices into the object's.
-    pub triangles: Range<usize>,
+    triangles: Range<usize>,
     /// A point inside the solid.
-    pub centre: Point3<f64>,
+    centre: Point3<f64>,
     /// The radius about `centre` of a ball holding every vertex.
-    pub radius: f64,
+    radius: f64,
 }
 
 impl RenderObject {
@@ -68,6 +69,21 @@ impl RenderObject {
             centre,
             radius,
         });
+    }
+
+    /// Appends world-space triangles, all drawn (no solid known).
+    pub fn push_triangles(&mut self, triangles: impl IntoIterator<Item = [Point3<f64>; 3]>) {
+        self.triangles.extend(triangles);
+    }
+
+    /// The world-space triangles.
+    pub fn triangles(&self) -> &[[Point3<f64>; 3]] {
+        &self.triangles
+    }
+
+    /// The RGB colour.
+    pub fn color(&self) -> [u8; 3] {
+        self.color
     }
 }
 
