@@ -117,27 +117,19 @@ fn a_background_is_refreshed_whole_and_clones_share_the_rig() {
     assert_eq!(checker.foreground(0, &frame).unwrap().count(), 0);
 }
 
-#[test]
-fn pixels_a_built_reference_never_saw_free_are_unseen_not_obstacles() {
-    use argus_checker::BuiltReference;
-    use argus_checker::hull::PixelSet;
-    use argus_checker::mask::Mask;
-    let cameras = vec![
+/// The two 160×120 cameras of the blind-block tests.
+fn two_small_cameras() -> Vec<argus_checker::Camera> {
+    vec![
         camera("a", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 160, 120, 150.0),
         camera("b", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 160, 120, 150.0),
-    ];
-    let config = CheckerConfig {
-        theta: 0,
-        ..CheckerConfig::default()
-    };
-    let mut checker = planar_checker(cameras, config);
-    let plain_b = RgbImage::from_pixel(160, 120, Rgb([40, 50, 60]));
-    checker
-        .set_reference(1, std::slice::from_ref(&plain_b))
-        .unwrap();
-    // The reference holds the robot's colour in a block no frame saw free.
-    let mut image = RgbImage::from_pixel(160, 120, Rgb([40, 50, 60]));
-    let mut never_free = Mask::new(160, 120);
+    ]
+}
+
+/// `background` with the robot's colour in the block x 70..90, y 50..60, which no frame saw
+/// free of the robot.
+fn blind_block_reference(background: &RgbImage) -> argus_checker::BuiltReference {
+    let mut image = background.clone();
+    let mut never_free = argus_checker::mask::Mask::new(160, 120);
     for y in 50..60 {
         for x in 70..90 {
             image.put_pixel(x, y, Rgb([220, 220, 220]));
@@ -145,7 +137,24 @@ fn pixels_a_built_reference_never_saw_free_are_unseen_not_obstacles() {
         }
     }
     never_free.update_bbox();
-    let built = BuiltReference { image, never_free };
+    argus_checker::BuiltReference { image, never_free }
+}
+
+#[test]
+fn pixels_a_built_reference_never_saw_free_are_unseen_not_obstacles() {
+    use argus_checker::hull::PixelSet;
+    use argus_checker::mask::Mask;
+    let config = CheckerConfig {
+        theta: 0,
+        ..CheckerConfig::default()
+    };
+    let mut checker = planar_checker(two_small_cameras(), config);
+    let plain_b = RgbImage::from_pixel(160, 120, Rgb([40, 50, 60]));
+    checker
+        .set_reference(1, std::slice::from_ref(&plain_b))
+        .unwrap();
+    // The reference holds the robot's colour in a block no frame saw free.
+    let built = blind_block_reference(&plain_b);
     checker.set_built_reference(0, &built).unwrap();
     assert!(checker.background().band(0).unwrap().blind().is_some());
     // The robot has left: the block shows the background, which differs from the reference.
@@ -179,36 +188,20 @@ fn pixels_a_built_reference_never_saw_free_are_unseen_not_obstacles() {
 
 #[test]
 fn under_the_paper_method_blind_pixels_grow_with_the_reach() {
-    use argus_checker::mask::Mask;
-    use argus_checker::{
-        BuiltReference, HealthConfig, HealthMonitor, LiveFrame, Method, PeopleMotion,
-    };
-    let cameras = vec![
-        camera("a", [-2.0, 0.5, 1.0], [0.0, 0.3, 0.4], 160, 120, 150.0),
-        camera("b", [0.0, -4.0, 2.0], [0.0, 0.0, 0.4], 160, 120, 150.0),
-    ];
+    use argus_checker::{HealthConfig, HealthMonitor, LiveFrame, Method, PeopleMotion};
     let config = CheckerConfig {
         theta: 1,
         method: Method::Paper,
         ..CheckerConfig::default()
     };
-    let mut checker = planar_checker(cameras, config);
+    let mut checker = planar_checker(two_small_cameras(), config);
     // A gradient: frames with contrast, as the health checks want.
     let plain = RgbImage::from_fn(160, 120, |x, y| Rgb([40 + x as u8, 60 + y as u8, 120]));
     checker
         .set_reference(1, std::slice::from_ref(&plain))
         .unwrap();
-    let mut image = plain.clone();
-    let mut never_free = Mask::new(160, 120);
-    for y in 50..60 {
-        for x in 70..90 {
-            image.put_pixel(x, y, Rgb([220, 220, 220]));
-            never_free.set(x, y, true);
-        }
-    }
-    never_free.update_bbox();
     checker
-        .set_built_reference(0, &BuiltReference { image, never_free })
+        .set_built_reference(0, &blind_block_reference(&plain))
         .unwrap();
     // A person hidden in the blind block may walk out of it: with a reach, the pixels next to
     // the block are no longer vouched for (they were free without one).
