@@ -76,14 +76,9 @@ impl Checker {
             .collect();
         self.statics = statics;
         // The fixed links are where they are in every configuration: decided once per camera.
-        let q: Vec<f64> = (0..self.robot.dof())
-            .map(|k| {
-                let l = &self.robot.active_joint(k).limits;
-                0.0f64.max(l.lower).min(l.upper)
-            })
-            .collect();
         let mut poses = Vec::new();
-        self.robot.link_poses(&q, &mut poses);
+        self.robot
+            .link_poses(&self.robot.zero_within_limits(), &mut poses);
         let mut scratch = self.scratch();
         self.fixed_hidden = (0..self.cameras().len())
             .map(|k| {

@@ -183,14 +183,8 @@ pub fn run(args: Ros2Args) -> Result<ExitCode> {
 /// poses in the cell's world: where the cell puts the robot, whatever its configuration.
 fn fixed_links(robot: &argus_checker::RobotModel) -> Vec<(&str, Isometry3<f64>)> {
     // Any configuration places them alike.
-    let q: Vec<f64> = (0..robot.dof())
-        .map(|k| {
-            let l = &robot.active_joint(k).limits;
-            0.0f64.max(l.lower).min(l.upper)
-        })
-        .collect();
     let mut poses = Vec::new();
-    robot.link_poses(&q, &mut poses);
+    robot.link_poses(&robot.zero_within_limits(), &mut poses);
     robot
         .links()
         .iter()

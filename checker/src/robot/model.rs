@@ -204,6 +204,17 @@ impl RobotModel {
         self.active.len()
     }
 
+    /// A valid configuration: every joint at 0, clamped to its limits (for what does not
+    /// depend on the configuration, such as the poses of the links fixed to the root).
+    pub fn zero_within_limits(&self) -> Vec<f64> {
+        (0..self.dof())
+            .map(|k| {
+                let l = &self.active_joint(k).limits;
+                0.0f64.max(l.lower).min(l.upper)
+            })
+            .collect()
+    }
+
     /// Names of the configuration's joints, in configuration order.
     pub fn joint_names(&self) -> Vec<&str> {
         self.active
