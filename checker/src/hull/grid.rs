@@ -3,7 +3,10 @@
 //! Level 0 holds one bit per leaf voxel; level ℓ one bit per 2^ℓ × 2^ℓ × 2^ℓ block of leaves,
 //! set when any leaf of the block is. A sphere query starts at the level whose cells are about
 //! the sphere's diameter and descends only into set cells the sphere reaches, so empty space
-//! costs a handful of bit tests.
+//! costs a handful of bit tests. Cells of the middle levels also keep the box of their
+//! occupied leaves, and "reaches" is measured to that box: it contains every occupied leaf
+//! below and is computed with the leaves' own products, so only cells with no occupied leaf
+//! within reach are skipped, and every query returns the leaf it would return without it.
 
 use nalgebra::{Point3, Vector3};
 
@@ -12,7 +15,17 @@ use nalgebra::{Point3, Vector3};
 struct Level {
     dims: [u32; 3],
     bits: Vec<u64>,
+    /// Levels [`TIGHT_LEVELS`]: per cell, the box of its occupied leaves, in leaves from the
+    /// cell's first leaf (`[lo; 3]`, `[hi; 3]`, inclusive; meaningful where the bit is set).
+    /// Empty on other levels.
+    tight: Vec<[u8; 6]>,
 }
+
+/// The levels whose cells keep the box of their occupied leaves: a sphere that reaches a
+/// cell but not that box is not descended into. Level 0 is the leaves themselves, level 1
+/// would gain little for its memory, and from level 9 a cell spans more leaves than a `u8`
+/// counts.
+const TIGHT_LEVELS: std::ops::RangeInclusive<usize> = 2..=8;
 
 impl Level {
     fn new(dims: [u32; 3]) -> Self {
@@ -20,7 +33,30 @@ impl Level {
         Level {
             dims,
             bits: vec![0; n.div_ceil(64)],
+            tight: Vec::new(),
         }
+    }
+
+    /// The cell indices of bit `n` of the linear order.
+    #[inline]
+    fn cell_of(&self, n: usize) -> [u32; 3] {
+        let [nx, ny, _] = self.dims.map(|d| d as usize);
+        [n % nx, (n / nx) % ny, n / (nx * ny)].map(|v| v as u32)
+    }
+
+    /// The set cells, in linear order, with their bit numbers.
+    fn set_cells(&self) -> impl Iterator<Item = (usize, [u32; 3])> + '_ {
+        self.bits.iter().enumerate().flat_map(move |(wi, &w)| {
+            let mut w = w;
+            std::iter::from_fn(move || {
+                if w == 0 {
+                    return None;
+                }
+                let n = wi * 64 + w.trailing_zeros() as usize;
+                w &= w - 1;
+                Some((n, self.cell_of(n)))
+            })
+        })
     }
 
     #[inline]
@@ -195,20 +231,51 @@ impl VoxelGrid {
             let (below, above) = self.levels.split_at_mut(l);
             let (src, dst) = (&below[l - 1], &mut above[0]);
             dst.bits.iter_mut().for_each(|w| *w = 0);
-            let [nx, ny, _] = src.dims;
-            for (wi, &w) in src.bits.iter().enumerate() {
-                let mut w = w;
-                while w != 0 {
-                    let n = wi * 64 + w.trailing_zeros() as usize;
-                    w &= w - 1;
-                    let i = (n % nx as usize) as u32;
-                    let j = ((n / nx as usize) % ny as usize) as u32;
-                    let k = (n / (nx as usize * ny as usize)) as u32;
+            if l == 1 {
+                // Runs of leaves, not leaves: an aligned block of four leaves holds two
+                // level-1 cells, those of the run's first and last leaves.
+                for ([i, j, k], len) in leaf_runs(src, 4) {
                     dst.set(i / 2, j / 2, k / 2);
+                    dst.set((i + len - 1) / 2, j / 2, k / 2);
                 }
+                continue;
+            }
+            for (_, [i, j, k]) in src.set_cells() {
+                dst.set(i / 2, j / 2, k / 2);
             }
         }
+        self.tighten();
         self.finished = true;
+    }
+
+    /// Fills the boxes of occupied leaves of levels [`TIGHT_LEVELS`]: the first from the
+    /// leaves, each next one from the level below (a child's box shifted by its place in the
+    /// parent).
+    fn tighten(&mut self) {
+        for l in TIGHT_LEVELS {
+            if l >= self.levels.len() {
+                break;
+            }
+            let (below, above) = self.levels.split_at_mut(l);
+            let dst = &mut above[0];
+            let cells = dst.dims.iter().map(|&d| d as usize).product::<usize>();
+            dst.tight.clear();
+            dst.tight
+                .resize(cells, [u8::MAX, u8::MAX, u8::MAX, 0, 0, 0]);
+            if l == *TIGHT_LEVELS.start() {
+                tighten_from_leaves(&below[0], l, dst);
+                continue;
+            }
+            let src = &below[l - 1];
+            for (n, c) in src.set_cells() {
+                let t = src.tight[n];
+                let base = c.map(|v| ((v & 1) << (l - 1)) as u8);
+                let at = dst.index(c[0] >> 1, c[1] >> 1, c[2] >> 1);
+                let lo = [0, 1, 2].map(|a| base[a] + t[a]);
+                let hi = [0, 1, 2].map(|a| base[a] + t[3 + a]);
+                widen(&mut dst.tight[at], lo, hi);
+            }
+        }
     }
 
     /// Whether leaf `(i, j, k)` is occupied (false outside the grid).
@@ -275,19 +342,7 @@ impl VoxelGrid {
 
     /// Occupied leaves, in linear order.
     pub fn leaves(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
-        let l = &self.levels[0];
-        let [nx, ny, _] = l.dims.map(|d| d as usize);
-        l.bits.iter().enumerate().flat_map(move |(wi, &w)| {
-            let mut w = w;
-            std::iter::from_fn(move || {
-                if w == 0 {
-                    return None;
-                }
-                let n = wi * 64 + w.trailing_zeros() as usize;
-                w &= w - 1;
-                Some([n % nx, (n / nx) % ny, n / (nx * ny)].map(|v| v as u32))
-            })
-        })
+        self.levels[0].set_cells().map(|(_, c)| c)
     }
 
     /// An occupied leaf whose box lies within `r` of `c` (closed: touching counts), if any.
@@ -371,8 +426,31 @@ impl VoxelGrid {
     #[inline]
     fn reaches(&self, level: usize, index: [u32; 3], c: &Point3<f64>, r2: f64) -> bool {
         let [i, j, k] = index;
-        self.levels[level].get(i, j, k)
-            && self.cell_distance2(index, (1u64 << level) as f64 * self.size, c) <= r2
+        let l = &self.levels[level];
+        if !l.get(i, j, k) {
+            return false;
+        }
+        if l.tight.is_empty() {
+            return self.cell_distance2(index, (1u64 << level) as f64 * self.size, c) <= r2;
+        }
+        let t = &l.tight[l.index(i, j, k)];
+        let mut d2 = 0.0;
+        for a in 0..3 {
+            // Leaf indices, exact in f64: the same products as the leaves' own boxes, so the
+            // box is never outside theirs by rounding.
+            let first = (index[a] as u64) << level;
+            let lo = self.origin[a] + (first + u64::from(t[a])) as f64 * self.size;
+            let hi = self.origin[a] + (first + u64::from(t[3 + a]) + 1) as f64 * self.size;
+            let e = if c[a] < lo {
+                lo - c[a]
+            } else if c[a] > hi {
+                c[a] - hi
+            } else {
+                0.0
+            };
+            d2 += e * e;
+        }
+        d2 <= r2
     }
 
     /// The first `f(leaf)` that is `Some` below `node` (a cell that [`Self::reaches`] the
@@ -410,6 +488,55 @@ impl VoxelGrid {
             self.origin[a] + leaf[a] as f64 * self.size
         }));
         (lo, lo + Vector3::repeat(self.size))
+    }
+}
+
+/// Widens box `b` (`[lo; 3]`, `[hi; 3]`) to contain `lo..=hi`.
+#[inline]
+fn widen(b: &mut [u8; 6], lo: [u8; 3], hi: [u8; 3]) {
+    for a in 0..3 {
+        b[a] = b[a].min(lo[a]);
+        b[3 + a] = b[3 + a].max(hi[a]);
+    }
+}
+
+/// The runs of occupied leaves that lie in one word, one row and one aligned block of `side`
+/// leaves along the row (`side` a power of two ≤ 64): their first leaf and their length.
+fn leaf_runs(leaves: &Level, side: usize) -> impl Iterator<Item = ([u32; 3], u32)> + '_ {
+    let nx = leaves.dims[0] as usize;
+    leaves.bits.iter().enumerate().flat_map(move |(wi, &word)| {
+        let mut w = word;
+        std::iter::from_fn(move || {
+            if w == 0 {
+                return None;
+            }
+            let bit = w.trailing_zeros() as usize;
+            let c = leaves.cell_of(wi * 64 + bit);
+            let i = c[0] as usize;
+            // The rest of this block's leaves along the row, cut at the word's end.
+            let span = (side - (i & (side - 1))).min(nx - i).min(64 - bit);
+            let mask = if span == 64 {
+                u64::MAX
+            } else {
+                ((1u64 << span) - 1) << bit
+            };
+            let run = w & mask;
+            w &= !mask;
+            let last = 63 - run.leading_zeros() as usize;
+            Some((c, (last - bit + 1) as u32))
+        })
+    })
+}
+
+/// The boxes of level `l`'s cells (`dst`) from the occupied leaves, one step per
+/// [`leaf_runs`] run (a run can have gaps: its first and last leaves are occupied).
+fn tighten_from_leaves(leaves: &Level, l: usize, dst: &mut Level) {
+    let side = 1usize << l;
+    for (c, len) in leaf_runs(leaves, side) {
+        let o = c.map(|v| (v as usize & (side - 1)) as u8);
+        let hi = [o[0] + (len - 1) as u8, o[1], o[2]];
+        let at = dst.index(c[0] >> l, c[1] >> l, c[2] >> l);
+        widen(&mut dst.tight[at], o, hi);
     }
 }
 
@@ -477,6 +604,82 @@ mod tests {
             if let Some(l) = fast {
                 assert!(g.leaf(l[0], l[1], l[2]));
             }
+        }
+    }
+
+    /// Leaves at random, some whole blocks at random levels, over a grid with more levels
+    /// than [`TIGHT_LEVELS`] reaches.
+    fn clustered_grid(seed: u64) -> VoxelGrid {
+        let mut g = VoxelGrid::new(
+            Point3::new(-3.0, -0.5, 0.0),
+            Point3::new(3.0, 0.52, 0.45),
+            0.02,
+        );
+        let d = g.dims();
+        let mut rng = crate::lcg::Lcg(seed);
+        let mut rnd = || rng.next();
+        for _ in 0..80 {
+            let level = if rnd() < 0.7 { 0 } else { (rnd() * 4.0) as u8 };
+            let index = [0, 1, 2].map(|a| ((rnd() * d[a] as f64) as u32) >> level);
+            g.fill(Node { level, index }, false);
+        }
+        g.finish();
+        g
+    }
+
+    #[test]
+    fn pyramid_bits_and_tight_boxes_match_the_occupied_leaves() {
+        for seed in [1, 2, 3] {
+            let g = clustered_grid(seed);
+            assert!(
+                g.levels.len() > *TIGHT_LEVELS.end() + 1,
+                "{}",
+                g.levels.len()
+            );
+            for (l, level) in g.levels.iter().enumerate() {
+                // The pyramid itself: a cell is set exactly when a leaf below it is.
+                let want: std::collections::BTreeSet<[u32; 3]> =
+                    g.leaves().map(|f| f.map(|v| v >> l)).collect();
+                let got: std::collections::BTreeSet<[u32; 3]> =
+                    level.set_cells().map(|(_, c)| c).collect();
+                assert_eq!(got, want, "level {l}");
+                assert_eq!(
+                    level.tight.is_empty(),
+                    !TIGHT_LEVELS.contains(&l),
+                    "level {l}"
+                );
+                for (n, c) in level.set_cells().filter(|_| !level.tight.is_empty()) {
+                    let mut want = [u8::MAX, u8::MAX, u8::MAX, 0, 0, 0];
+                    for leaf in g.leaves().filter(|f| (0..3).all(|a| f[a] >> l == c[a])) {
+                        for a in 0..3 {
+                            let o = (leaf[a] - (c[a] << l)) as u8;
+                            want[a] = want[a].min(o);
+                            want[3 + a] = want[3 + a].max(o);
+                        }
+                    }
+                    assert_eq!(level.tight[n], want, "level {l} cell {c:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn tight_boxes_change_no_sphere_answer() {
+        for seed in [4, 5] {
+            let g = clustered_grid(seed);
+            let mut loose = g.clone();
+            loose.levels.iter_mut().for_each(|l| l.tight.clear());
+            let mut rng = crate::lcg::Lcg(seed + 10);
+            let mut rnd = || rng.next();
+            let mut hits = 0;
+            for _ in 0..4000 {
+                let c = Point3::new(rnd() * 6.4 - 3.2, rnd() * 1.4 - 0.7, rnd() * 0.8 - 0.15);
+                let r = rnd() * rnd() * 1.5;
+                let fast = g.sphere_hit(&c, r);
+                assert_eq!(fast, loose.sphere_hit(&c, r), "c {c:?} r {r}");
+                hits += usize::from(fast.is_some());
+            }
+            assert!((400..3600).contains(&hits), "{hits}");
         }
     }
 
