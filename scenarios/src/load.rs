@@ -584,15 +584,25 @@ pub fn load_parsed(mut scenario: Scenario, dir: PathBuf, path: &Path) -> Result<
     check_cameras_outside_statics(&scenario, &cameras, path)?;
     let statics: Vec<PlacedShape> = scenario.static_objects.iter().map(placed).collect();
     let deviations = geometry_warnings(&robot, selected, &world);
-    let (checker, mut warnings) = Checker::new(robot, cameras, ws, checker_config(&scenario))
-        .map_err(checker_err(path, "camera"))?;
-    warnings.extend(deviations);
-    let mut checker = checker
-        .with_static_geometry(&statics)
-        .map_err(checker_err(path, "static"))?;
-    warnings.extend(checker.static_view_warnings());
+    // The checker and its static-occlusion bound, and beside them the tessellated scene
+    // that rendered frames are drawn from (its set-up is serial work, as is the checker's).
+    let renders = (scenario.camera.iter()).any(|c| matches!(c.frames, CameraFrames::Rendered));
+    let (checker, rendered) = rayon::join(
+        || -> Result<(Checker, Vec<Warning>)> {
+            let (checker, mut warnings) =
+                Checker::new(robot, cameras, ws, checker_config(&scenario))
+                    .map_err(checker_err(path, "camera"))?;
+            warnings.extend(deviations);
+            let checker = checker
+                .with_static_geometry(&statics)
+                .map_err(checker_err(path, "static"))?;
+            warnings.extend(checker.static_view_warnings());
+            Ok((checker, warnings))
+        },
+        || renders.then(|| SceneObjects::new(&scenario, &world)),
+    );
+    let (mut checker, warnings) = checker?;
     // Every camera's frames at once (read, or rendered).
-    let rendered = std::sync::OnceLock::new();
     let frames: Vec<(Vec<RgbImage>, RgbImage)> = scenario
         .camera
         .par_iter()
@@ -620,7 +630,15 @@ pub fn load_parsed(mut scenario: Scenario, dir: PathBuf, path: &Path) -> Result<
                     (refs, cur)
                 }
                 CameraFrames::Rendered => {
-                    let objects = rendered.get_or_init(|| SceneObjects::new(&scenario, &world));
+                    // Built above whenever a camera renders; built here otherwise.
+                    let built;
+                    let objects = match &rendered {
+                        Some(o) => o,
+                        None => {
+                            built = SceneObjects::new(&scenario, &world);
+                            &built
+                        }
+                    };
                     let (r, c) = render_scene_frames(&scenario, objects, &checker, k);
                     (vec![r], c)
                 }
