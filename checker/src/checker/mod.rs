@@ -100,7 +100,16 @@ impl Checker {
             }
         }
         let mut warnings = Vec::new();
-        let rig = CameraRig::new(cameras, &workspace);
+        // The cameras' views and the robot's cover are independent set-up work.
+        let (rig, robot_parts) = rayon::join(
+            || CameraRig::new(cameras, &workspace),
+            || -> Result<_> {
+                let geometry = RobotGeometry::new(&robot, config.geometry)?;
+                let image_geometry = RobotGeometry::exact(&robot, config.geometry)?;
+                let cover = RobotCover::new(&geometry, robot.links().len(), config.hull_voxel_m);
+                Ok((geometry, image_geometry, cover))
+            },
+        );
         for (c, v) in rig.cameras().iter().zip(rig.views()) {
             if v.fraction_seen <= 0.0 {
                 return Err(CheckerError::CameraSeesNoWorkspace {
@@ -114,8 +123,7 @@ impl Checker {
                 });
             }
         }
-        let geometry = RobotGeometry::new(&robot, config.geometry)?;
-        let image_geometry = RobotGeometry::exact(&robot, config.geometry)?;
+        let (geometry, image_geometry, cover) = robot_parts?;
         let motion_bounds = robot.motion_bounds(config.geometry);
         let background = Background::new(rig.len());
         let hidden = vec![None; rig.len()];
@@ -125,7 +133,6 @@ impl Checker {
             .iter()
             .map(|p| !robot.link_is_fixed(p.link))
             .collect();
-        let cover = RobotCover::new(&geometry, robot.links().len(), config.hull_voxel_m);
         let levers = (0..robot.links().len())
             .map(|l| robot.link_levers(l))
             .collect();

@@ -29,12 +29,14 @@ impl CameraRig {
     /// The rig of `cameras` watching `workspace`. What a camera sees counts only where its
     /// rectified image has a raw source.
     pub fn new(cameras: Vec<Camera>, workspace: &WorkspaceBox) -> Self {
-        let rectifiers: Vec<Rectifier> = cameras.iter().map(Rectifier::new).collect();
-        let views = cameras
-            .iter()
-            .zip(&rectifiers)
-            .map(|(c, r)| c.workspace_view_within(workspace, Some(r.valid())))
-            .collect();
+        let (rectifiers, views): (Vec<Rectifier>, Vec<WorkspaceView>) = cameras
+            .par_iter()
+            .map(|c| {
+                let r = Rectifier::new(c);
+                let v = c.workspace_view_within(workspace, Some(r.valid()));
+                (r, v)
+            })
+            .unzip();
         let unseen = rectifiers.iter().map(|r| r.valid().complement()).collect();
         CameraRig {
             cameras,

@@ -11,6 +11,7 @@
 //! clear of the hull skips its subtree; a piece is clear when every leaf is.
 
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
+use rayon::prelude::*;
 
 use crate::silhouette::RobotGeometry;
 
@@ -115,10 +116,9 @@ impl RobotCover {
     /// when larger) for every piece of `geometry` (`links`:
     /// number of robot links).
     pub fn new(geometry: &RobotGeometry, links: usize, leaf: f64) -> Self {
-        let mut reach = vec![0.0f64; links];
-        let pieces = geometry
+        let pieces: Vec<PieceCover> = geometry
             .pieces()
-            .iter()
+            .par_iter()
             .map(|lp| {
                 let p = &lp.piece;
                 let obb = principal_box(&p.vertices);
@@ -134,15 +134,18 @@ impl RobotCover {
                     leaf: false,
                 }];
                 split(p, obb, leaf, 0, &mut nodes);
-                for n in &nodes {
-                    reach[lp.link] = reach[lp.link].max(n.centre.coords.norm());
-                }
                 PieceCover {
                     link: lp.link,
                     nodes,
                 }
             })
             .collect();
+        let mut reach = vec![0.0f64; links];
+        for pc in &pieces {
+            for n in &pc.nodes {
+                reach[pc.link] = reach[pc.link].max(n.centre.coords.norm());
+            }
+        }
         RobotCover {
             pieces,
             reach,
