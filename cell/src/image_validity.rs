@@ -64,10 +64,14 @@ impl<'a> ImageValidity<'a> {
     }
 }
 
-/// Runs `f` with this thread's query scratch, (re)built to fit `checker`.
+/// Runs `f` with this thread's query scratch, (re)built to fit `checker`; with fresh buffers
+/// when this thread's are in use: a long motion check waits for its other half, and rayon may
+/// run another check on the waiting thread meanwhile.
 fn with_scratch<R>(checker: &Checker, f: impl FnOnce(&mut QueryScratch) -> R) -> R {
     SCRATCH.with(|cell| {
-        let mut slot = cell.borrow_mut();
+        let Ok(mut slot) = cell.try_borrow_mut() else {
+            return f(&mut checker.scratch());
+        };
         if !slot.as_ref().is_some_and(|s| checker.scratch_fits(s)) {
             *slot = Some(checker.scratch());
         }

@@ -90,6 +90,12 @@ impl Checker {
     /// docs). A motion reported free has no colliding configuration on it. A check still
     /// undecided at the scratch's deadline ([`QueryScratch::set_deadline`]) is reported not
     /// free.
+    ///
+    /// Under the θ-hull a long motion's two halves are checked side by side on rayon's pool
+    /// (the verdict is the one-thread verdict). While the calling thread waits for the other
+    /// half, rayon may run other queued work on it: per-thread buffers kept in a
+    /// `thread_local!` `RefCell` around this call must tolerate being asked for again
+    /// (`try_borrow_mut`, fresh buffers when in use), as `argus_cell`'s validity checkers do.
     pub fn check_motion(
         &self,
         scene: &Scene,
@@ -276,12 +282,26 @@ impl Checker {
         path: &P,
         first: usize,
         scratch: &mut QueryScratch,
+        test: impl FnMut(&mut QueryScratch, f64, f64) -> Interval,
+    ) -> Option<f64> {
+        self.halve_part(path, first, 0..first, None, scratch, test)
+    }
+
+    /// [`Checker::halve`] of the first intervals `part` only (of `first`), stopping (with the
+    /// interval's midpoint, as if blocked) once `stop` is set.
+    pub(crate) fn halve_part<P: MotionPath>(
+        &self,
+        path: &P,
+        first: usize,
+        part: std::ops::Range<usize>,
+        stop: Option<&std::sync::atomic::AtomicBool>,
+        scratch: &mut QueryScratch,
         mut test: impl FnMut(&mut QueryScratch, f64, f64) -> Interval,
     ) -> Option<f64> {
         let mut level = std::mem::take(&mut scratch.intervals);
         let mut next = std::mem::take(&mut scratch.next_intervals);
         level.clear();
-        level.extend((0..first).map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)));
+        level.extend(part.map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)));
         let mut outcome = None;
         scratch.cut_short = false;
         let deadline = scratch.deadline;
@@ -292,6 +312,10 @@ impl Checker {
                 // Past the deadline the motion is not certified: not free.
                 if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
                     scratch.cut_short = true;
+                    outcome = Some(mid);
+                    break 'levels;
+                }
+                if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
                     outcome = Some(mid);
                     break 'levels;
                 }

@@ -7,8 +7,9 @@
 //! on a segment the two agree (`|Δq_k|·w`), on a curve a joint can turn inside an interval and
 //! return with no net change.
 
-/// A joint-space motion parameterised over `[0, 1]` (see the module docs).
-pub trait MotionPath {
+/// A joint-space motion parameterised over `[0, 1]` (see the module docs). `Sync`: a long
+/// motion's halves are checked on two threads.
+pub trait MotionPath: Sync {
     /// The configuration at `t`, into `q` (the robot's length). `pose(0)` and `pose(1)` are
     /// the motion's ends exactly.
     fn pose(&self, t: f64, q: &mut [f64]);

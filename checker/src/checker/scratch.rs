@@ -31,6 +31,8 @@ pub struct QueryScratch {
     pub(crate) deadline: Option<std::time::Instant>,
     /// Whether the last motion check stopped at the deadline.
     pub(crate) cut_short: bool,
+    /// The buffers of the second half of a long θ-hull motion check, made on first use.
+    pub(crate) spare: Option<Box<QueryScratch>>,
 }
 
 impl QueryScratch {
@@ -71,6 +73,7 @@ impl Checker {
             piece_order: (0..self.geometry.pieces().len()).collect(),
             deadline: None,
             cut_short: false,
+            spare: None,
         }
     }
 

@@ -17,6 +17,9 @@
 //! or the bound is too loose there), or a motion needing more than [`MAX_SAMPLES`] queries,
 //! is reported not free: never free without a proof.
 
+use std::ops::Range;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
 use super::ThetaHull;
 use super::query::cover_hit;
 use crate::checker::{Checker, QueryScratch};
@@ -33,6 +36,11 @@ pub(super) const FIRST_GROWTH: f64 = 0.1;
 
 /// Most cover queries one motion check makes.
 pub(super) const MAX_SAMPLES: usize = 100_000;
+
+/// First intervals from which a motion's two halves are swept side by side: long motions
+/// (the shortcut's and smoothing's, 0.5–1.5 ms each on the default cell), not the planners'
+/// short steps, where starting a second thread would cost more than it saves.
+pub(super) const PARALLEL_FIRST: usize = 4;
 
 impl Checker {
     /// Per link, `S_L` of the motion `a → b` (see the module docs) times `scale` (1 except
@@ -84,16 +92,18 @@ impl Checker {
         b: &[f64],
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
-        self.hull_motion_scaled(hull, a, b, 1.0, scratch)
+        self.hull_motion_scaled(hull, a, b, 1.0, PARALLEL_FIRST, scratch)
     }
 
-    /// [`Checker::hull_motion`] with the speed bounds multiplied by `scale`.
+    /// [`Checker::hull_motion`] with the speed bounds multiplied by `scale`, halves swept
+    /// side by side from `parallel_from` first intervals.
     pub(crate) fn hull_motion_scaled(
         &self,
         hull: &ThetaHull,
         a: &[f64],
         b: &[f64],
         scale: f64,
+        parallel_from: usize,
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
         let (_, metres) = self.motion_travel(a, b);
@@ -105,7 +115,7 @@ impl Checker {
             hull,
             &Segment { a, b },
             finite,
-            first,
+            (first, parallel_from),
             scratch,
             |s, t0, t1| {
                 let w = t1 - t0;
@@ -141,15 +151,17 @@ impl Checker {
         path: &P,
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
-        self.hull_path_scaled(hull, path, 1.0, scratch)
+        self.hull_path_scaled(hull, path, 1.0, PARALLEL_FIRST, scratch)
     }
 
-    /// [`Checker::hull_path`] with the link travel bounds multiplied by `scale`.
+    /// [`Checker::hull_path`] with the link travel bounds multiplied by `scale`, halves
+    /// swept side by side from `parallel_from` first intervals.
     pub(crate) fn hull_path_scaled<P: MotionPath>(
         &self,
         hull: &ThetaHull,
         path: &P,
         scale: f64,
+        parallel_from: usize,
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
         path.variation(0.0, 1.0, &mut scratch.tv);
@@ -159,37 +171,47 @@ impl Checker {
         let finite = speed.iter().all(|s| s.is_finite()) && self.travel_of(&scratch.tv).is_finite();
         scratch.speed = speed;
         let first = (0.5 * max_speed / FIRST_GROWTH).ceil().clamp(1.0, 1e4) as usize;
-        self.hull_sweep(hull, path, finite, first, scratch, |s, t0, t1| {
-            let mid = 0.5 * (t0 + t1);
-            let (mut grow, mut speed) = (std::mem::take(&mut s.grow), std::mem::take(&mut s.speed));
-            path.variation(t0, mid, &mut s.tv);
-            self.link_travel(&s.tv, scale, &mut grow);
-            let first_metres = self.travel_of(&s.tv);
-            path.variation(mid, t1, &mut s.tv);
-            self.link_travel(&s.tv, scale, &mut speed);
-            let second_metres = self.travel_of(&s.tv);
-            for (g, v) in grow.iter_mut().zip(&speed) {
-                *g = g.max(*v);
-            }
-            let largest = grow.iter().copied().fold(0.0, f64::max);
-            s.grow = grow;
-            s.speed = speed;
-            (-first_metres.max(second_metres), largest)
-        })
+        self.hull_sweep(
+            hull,
+            path,
+            finite,
+            (first, parallel_from),
+            scratch,
+            |s, t0, t1| {
+                let mid = 0.5 * (t0 + t1);
+                let (mut grow, mut speed) =
+                    (std::mem::take(&mut s.grow), std::mem::take(&mut s.speed));
+                path.variation(t0, mid, &mut s.tv);
+                self.link_travel(&s.tv, scale, &mut grow);
+                let first_metres = self.travel_of(&s.tv);
+                path.variation(mid, t1, &mut s.tv);
+                self.link_travel(&s.tv, scale, &mut speed);
+                let second_metres = self.travel_of(&s.tv);
+                for (g, v) in grow.iter_mut().zip(&speed) {
+                    *g = g.max(*v);
+                }
+                let largest = grow.iter().copied().fold(0.0, f64::max);
+                s.grow = grow;
+                s.speed = speed;
+                (-first_metres.max(second_metres), largest)
+            },
+        )
     }
 
     /// The sweep of `path` against the θ-hull (module docs), from `first` intervals; `grow(
     /// scratch, t0, t1)` writes each link's growth over the interval into `scratch.grow` and
     /// returns the workspace box's change (minus the 3-D half travel) and the largest growth.
-    /// `finite`: the bounds exist (else the motion is not certified).
+    /// `finite`: the bounds exist (else the motion is not certified). From `parallel_from`
+    /// first intervals ([`PARALLEL_FIRST`] outside tests) the two halves of the motion are
+    /// swept side by side (see [`Checker::hull_sweep_halves`]).
     fn hull_sweep<P: MotionPath>(
         &self,
         hull: &ThetaHull,
         path: &P,
         finite: bool,
-        first: usize,
+        (first, parallel_from): (usize, usize),
         scratch: &mut QueryScratch,
-        mut grow: impl FnMut(&mut QueryScratch, f64, f64) -> (f64, f64),
+        grow: impl Fn(&mut QueryScratch, f64, f64) -> (f64, f64) + Sync,
     ) -> MotionCheck {
         let mut checked = 0;
         let result = |free: bool, at: Option<f64>, checked: usize| MotionCheck {
@@ -207,22 +229,78 @@ impl Checker {
         if !finite {
             return result(false, None, checked);
         }
-        let outcome = self.halve(path, first, scratch, |s, t0, t1| {
-            let (box_extra, largest) = grow(s, t0, t1);
-            checked += 1;
-            if self.hull_free_at_poses(hull, true, box_extra, s) {
-                return Interval::Certified;
-            }
-            checked += 1;
-            if largest <= MIN_GROWTH
-                || checked >= MAX_SAMPLES
-                || !self.hull_free_at_poses(hull, false, 0.0, s)
-            {
-                Interval::Blocked
-            } else {
-                Interval::Split
-            }
-        });
-        result(outcome.is_none(), outcome, checked)
+        // Queries made by every part of the sweep, against MAX_SAMPLES.
+        let total = AtomicUsize::new(checked);
+        // One part's halving: its outcome and the queries it made.
+        let sweep = |s: &mut QueryScratch, part: Range<usize>, stop: Option<&AtomicBool>| {
+            let mut made = 0;
+            let outcome = self.halve_part(path, first, part, stop, s, |s, t0, t1| {
+                let (box_extra, largest) = grow(s, t0, t1);
+                made += 1;
+                total.fetch_add(1, Ordering::Relaxed);
+                if self.hull_free_at_poses(hull, true, box_extra, s) {
+                    return Interval::Certified;
+                }
+                made += 1;
+                let n = total.fetch_add(1, Ordering::Relaxed) + 1;
+                if largest <= MIN_GROWTH
+                    || n >= MAX_SAMPLES
+                    || !self.hull_free_at_poses(hull, false, 0.0, s)
+                {
+                    Interval::Blocked
+                } else {
+                    Interval::Split
+                }
+            });
+            (outcome, made)
+        };
+        if first < parallel_from.max(2) {
+            let (outcome, made) = sweep(scratch, 0..first, None);
+            return result(outcome.is_none(), outcome, checked + made);
+        }
+        let (outcome, made) = self.hull_sweep_halves(first, scratch, &sweep);
+        result(outcome.is_none(), outcome, checked + made)
+    }
+
+    /// The first intervals `0..first/2` swept with `scratch` and the rest with its spare
+    /// buffers, side by side (`rayon::join`). The first half's outcome counts first: when it
+    /// is blocked the second half is told to stop and its queries are not counted; when it
+    /// is free the second half ran to its own end. So the verdict, the blocked parameter and
+    /// the count do not depend on timing (except past `MAX_SAMPLES`, which blocks either
+    /// way), and the verdict is the serial sweep's: both sweep the same intervals.
+    fn hull_sweep_halves(
+        &self,
+        first: usize,
+        scratch: &mut QueryScratch,
+        sweep: &(
+             impl Fn(&mut QueryScratch, Range<usize>, Option<&AtomicBool>) -> (Option<f64>, usize) + Sync
+         ),
+    ) -> (Option<f64>, usize) {
+        let mut spare = match scratch.spare.take() {
+            Some(s) if self.scratch_fits(&s) => s,
+            _ => Box::new(self.scratch()),
+        };
+        spare.deadline = scratch.deadline;
+        spare.speed.copy_from_slice(&scratch.speed);
+        let half = first / 2;
+        let stop = AtomicBool::new(false);
+        let ((lo, lo_made), (hi, hi_made)) = rayon::join(
+            || {
+                let r = sweep(scratch, 0..half, None);
+                if r.0.is_some() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+                r
+            },
+            || sweep(&mut spare, half..first, Some(&stop)),
+        );
+        let out = if lo.is_some() {
+            (lo, lo_made)
+        } else {
+            scratch.cut_short = spare.cut_short;
+            (hi, lo_made + hi_made)
+        };
+        scratch.spare = Some(spare);
+        out
     }
 }

@@ -7,6 +7,7 @@ use nalgebra::Point3;
 use super::ThetaHull;
 use super::build::BuildStats;
 use super::grid::Node;
+use super::motion::PARALLEL_FIRST;
 use super::tests::samples;
 use crate::camera::{Camera, Intrinsics};
 use crate::geometry::WorkspaceBox;
@@ -163,12 +164,39 @@ fn motions_reported_free_have_no_dense_sample_in_the_hull_and_a_broken_bound_is_
             }
             // The same check with the speed bound cut to a twentieth must let some motion
             // through that the dense samples refute (the test can fail).
-            let broken = ch.hull_motion_scaled(&hull, &a, &b, 0.05, &mut s);
+            let broken = ch.hull_motion_scaled(&hull, &a, &b, 0.05, PARALLEL_FIRST, &mut s);
             caught += usize::from(broken.free && brute);
         }
     }
     assert!(free > 50 && blocked > 50, "free {free}, blocked {blocked}");
     assert!(caught > 0, "a bound too small by 20x went unnoticed");
+}
+
+#[test]
+fn motion_halves_side_by_side_give_the_serial_verdict_and_the_same_answer_every_time() {
+    let ch = checker();
+    let mut rng = Lcg(23);
+    let (mut s, mut t) = (ch.scratch(), ch.scratch());
+    let (mut split, mut free, mut blocked) = (0, 0, 0);
+    for h in 0..20 {
+        let hull = random_hull(&ch, &mut rng, 4 + h % 8);
+        for _ in 0..20 {
+            let (a, b) = (random_q(&mut rng), random_q(&mut rng));
+            let serial = ch.hull_motion_scaled(&hull, &a, &b, 1.0, usize::MAX, &mut s);
+            let halves = ch.hull_motion_scaled(&hull, &a, &b, 1.0, 2, &mut s);
+            assert_eq!(halves.free, serial.free, "{a:?} -> {b:?}");
+            // Another scratch (and its spare) gives the same outcome, blocked parameter and
+            // count: nothing depends on which half finishes first.
+            let again = ch.hull_motion_scaled(&hull, &a, &b, 1.0, 2, &mut t);
+            assert_eq!(again, halves, "{a:?} -> {b:?}");
+            split += usize::from(halves.samples_checked != serial.samples_checked);
+            free += usize::from(halves.free);
+            blocked += usize::from(!halves.free);
+        }
+    }
+    assert!(free > 50 && blocked > 50, "free {free}, blocked {blocked}");
+    // Blocked motions stop at a different interval when halved: the halves really ran.
+    assert!(split > 10, "{split}");
 }
 
 #[test]
