@@ -7,6 +7,7 @@ use argus_checker::RobotModel;
 use nalgebra::Isometry3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 use argus_planner::PlannerError;
 
@@ -52,13 +53,57 @@ impl ContactSampling {
         Ok(())
     }
 
-    /// Calls `visit(poses)` with the world-from-link poses of each random configuration, in
-    /// order, until it returns `false` (nothing left to decide) or the samples run out.
-    pub(crate) fn for_each_pose_set(
+    /// The candidates that `hits` in every random configuration, in their order. A candidate
+    /// that is `constant` (its answer does not depend on the configuration: its links are
+    /// fixed) is asked once; the others are asked over the samples in parallel chunks, each
+    /// chunk stopping when none is left. The answer is the same set whatever the chunks.
+    pub(crate) fn always_hit<T: Copy + PartialEq + Send + Sync>(
         &self,
         robot: &RobotModel,
-        mut visit: impl FnMut(&[Isometry3<f64>]) -> bool,
-    ) {
+        candidates: &[T],
+        constant: impl Fn(&T) -> bool,
+        hits: impl Fn(&[Isometry3<f64>], &T) -> bool + Sync,
+    ) -> Vec<T> {
+        if candidates.is_empty() || self.samples == 0 {
+            return Vec::new();
+        }
+        let samples = self.configurations(robot);
+        let dof = robot.dof().max(1);
+        let mut poses = Vec::new();
+        robot.link_poses(&samples[..robot.dof()], &mut poses);
+        let (fixed, moving): (Vec<T>, Vec<T>) = candidates.iter().partition(|c| constant(c));
+        let fixed_hit: Vec<T> = fixed.into_iter().filter(|c| hits(&poses, c)).collect();
+        let chunk = self.samples.div_ceil(rayon::current_num_threads().max(1)) * robot.dof();
+        let per_chunk: Vec<Vec<T>> = if moving.is_empty() || robot.dof() == 0 {
+            // Without joints every sample is the first.
+            vec![moving.iter().copied().filter(|c| hits(&poses, c)).collect()]
+        } else {
+            samples
+                .par_chunks(chunk.max(dof))
+                .map(|qs| {
+                    let mut left = moving.clone();
+                    let mut poses = Vec::new();
+                    for q in qs.chunks_exact(dof) {
+                        robot.link_poses(q, &mut poses);
+                        left.retain(|c| hits(&poses, c));
+                        if left.is_empty() {
+                            break;
+                        }
+                    }
+                    left
+                })
+                .collect()
+        };
+        candidates
+            .iter()
+            .copied()
+            .filter(|c| fixed_hit.contains(c) || per_chunk.iter().all(|p| p.contains(c)))
+            .collect()
+    }
+
+    /// The random configurations, one after another (`samples × dof` values): each joint
+    /// uniform within its limits, in order, from the seeded generator.
+    fn configurations(&self, robot: &RobotModel) -> Vec<f64> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let ranges: Vec<(f64, f64)> = (0..robot.dof())
             .map(|k| {
@@ -71,21 +116,17 @@ impl ContactSampling {
                 }
             })
             .collect();
-        let mut q = vec![0.0; robot.dof()];
-        let mut poses = Vec::new();
+        let mut out = Vec::with_capacity(self.samples * robot.dof());
         for _ in 0..self.samples {
-            for (x, &(lo, hi)) in q.iter_mut().zip(&ranges) {
-                *x = if hi > lo {
+            for &(lo, hi) in &ranges {
+                out.push(if hi > lo {
                     rng.random_range(lo..hi)
                 } else {
                     lo
-                };
-            }
-            robot.link_poses(&q, &mut poses);
-            if !visit(&poses) {
-                return;
+                });
             }
         }
+        out
     }
 }
 
@@ -120,4 +161,65 @@ pub(crate) fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
         Ok(mut scratch) => f(&mut scratch),
         Err(_) => f(&mut Scratch::default()),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use argus_checker::robot::LoadOptions;
+
+    use super::*;
+
+    const ARM: &str = r#"<robot name="arm">
+      <link name="base"/><link name="a"/><link name="b"/>
+      <joint name="j0" type="revolute"><parent link="base"/><child link="a"/>
+        <origin xyz="0 0 0.5"/><axis xyz="0 1 0"/>
+        <limit lower="-2" upper="2" velocity="1" effort="1"/></joint>
+      <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+        <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/>
+        <limit lower="-2.5" upper="2.5" velocity="1" effort="1"/></joint>
+    </robot>"#;
+
+    #[test]
+    fn always_hit_is_the_plain_loop_over_every_sample() {
+        let robot = RobotModel::from_urdf_str(ARM, Path::new("."), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"));
+        // Candidate (link, h): "hits" when the link's origin is above h cm, or (h < 0) when
+        // it is below -h cm. Base: constant; `a`: constant too (its origin is on the axis);
+        // `b`: moves.
+        let hits = |poses: &[Isometry3<f64>], &(l, h): &(usize, i32)| {
+            let z = poses[l].translation.z * 100.0;
+            if h >= 0 {
+                z > f64::from(h)
+            } else {
+                z < f64::from(-h)
+            }
+        };
+        let candidates: Vec<(usize, i32)> = (0..3)
+            .flat_map(|l| [-95, -60, -10, 0, 10, 20, 40, 49, 60, 95].map(|h| (l, h)))
+            .collect();
+        for (samples, seed) in [(1, 0), (7, 1), (1000, 2), (1001, 3)] {
+            let sampling = ContactSampling { samples, seed };
+            let configs = sampling.configurations(&robot);
+            let mut want = candidates.clone();
+            let mut poses = Vec::new();
+            for q in configs.chunks_exact(robot.dof()) {
+                robot.link_poses(q, &mut poses);
+                want.retain(|c| hits(&poses, c));
+            }
+            let got = sampling.always_hit(&robot, &candidates, |c| c.0 < 2, hits);
+            assert_eq!(got, want, "{samples} samples");
+            // Without the constant shortcut too.
+            assert_eq!(
+                sampling.always_hit(&robot, &candidates, |_| false, hits),
+                want
+            );
+            if samples >= 1000 {
+                // Some of each kind are kept and some dropped: the test can fail.
+                assert!(want.iter().any(|c| c.0 == 2) && want.iter().any(|c| c.0 < 2));
+                assert!(want.len() < candidates.len() / 2, "{want:?}");
+            }
+        }
+    }
 }

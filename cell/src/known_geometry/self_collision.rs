@@ -96,13 +96,12 @@ impl SelfCollision {
             }
         }
         // Always colliding: keep the candidates that intersect in every sample.
-        let mut always = candidates.clone();
-        sampling.for_each_pose_set(robot, |poses| {
-            always.retain(|&(a, b)| {
-                bodies.links[a].hits(&poses[a], &bodies.links[b], &poses[b], 0.0)
-            });
-            !always.is_empty()
-        });
+        let always = sampling.always_hit(
+            robot,
+            &candidates,
+            |&(a, b)| robot.link_is_fixed(a) && robot.link_is_fixed(b),
+            |poses, &(a, b)| bodies.links[a].hits(&poses[a], &bodies.links[b], &poses[b], 0.0),
+        );
         candidates.retain(|p| !always.contains(p));
         reasons.extend(
             always

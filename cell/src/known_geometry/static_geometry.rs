@@ -137,20 +137,22 @@ impl StaticGeometry {
                 reasons.push((link, object, DisableReason::User));
             }
         }
-        let mut always: Vec<(usize, usize)> = (0..bodies.len())
+        let candidates: Vec<(usize, usize)> = (0..bodies.len())
             .filter(|&l| bodies.has_geometry(l))
             .flat_map(|l| (0..n_obj).map(move |o| (l, o)))
             .filter(|&(l, o)| !mask[l * n_obj + o])
             .collect();
         let identity = Isometry3::identity();
-        sampling.for_each_pose_set(robot, |poses| {
-            always.retain(|&(l, o)| {
+        let always = sampling.always_hit(
+            robot,
+            &candidates,
+            |&(l, _)| robot.link_is_fixed(l),
+            |poses, &(l, o)| {
                 poses
                     .get(l)
                     .is_some_and(|pose| bodies.links[l].hits(pose, &self.bodies[o], &identity, 0.0))
-            });
-            !always.is_empty()
-        });
+            },
+        );
         for &(l, o) in &always {
             mask[l * n_obj + o] = true;
             reasons.push((l, o, DisableReason::AlwaysColliding));
