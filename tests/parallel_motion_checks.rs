@@ -45,7 +45,9 @@ fn long_motions_checked_in_parallel_loops_give_the_serial_verdicts() {
         .num_threads(6)
         .build()
         .unwrap();
-    for _ in 0..4 {
+    // Rounds enough that a check finding its thread's buffers in use happens (with
+    // `borrow_mut` in `with_scratch` instead of `try_borrow_mut` this test panicked).
+    for _ in 0..12 {
         let parallel: Vec<bool> = pool.install(|| {
             motions
                 .par_iter()

@@ -284,48 +284,52 @@ impl Checker {
         scratch: &mut QueryScratch,
         test: impl FnMut(&mut QueryScratch, f64, f64) -> Interval,
     ) -> Option<f64> {
-        self.halve_part(path, first, 0..first, None, scratch, test)
+        first_intervals(first, scratch);
+        match self.halve_levels(path, |_| false, None, scratch, test) {
+            Halving::Free => None,
+            Halving::Blocked(t) => Some(t),
+            // Not certified (a halving that never pauses does not get here).
+            Halving::Paused => Some(0.5),
+        }
     }
 
-    /// [`Checker::halve`] of the first intervals `part` only (of `first`), stopping (with the
-    /// interval's midpoint, as if blocked) once `stop` is set.
-    pub(crate) fn halve_part<P: MotionPath>(
+    /// [`Checker::halve`] from the level in `scratch.intervals`, pausing before a level
+    /// when `pause(its length)` (that level left in `scratch.intervals`), and stopping (with
+    /// the interval's midpoint, as if blocked) once `stop` is set.
+    pub(crate) fn halve_levels<P: MotionPath>(
         &self,
         path: &P,
-        first: usize,
-        part: std::ops::Range<usize>,
+        pause: impl Fn(usize) -> bool,
         stop: Option<&std::sync::atomic::AtomicBool>,
         scratch: &mut QueryScratch,
         mut test: impl FnMut(&mut QueryScratch, f64, f64) -> Interval,
-    ) -> Option<f64> {
+    ) -> Halving {
         let mut level = std::mem::take(&mut scratch.intervals);
         let mut next = std::mem::take(&mut scratch.next_intervals);
-        level.clear();
-        level.extend(part.map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)));
-        let mut outcome = None;
         scratch.cut_short = false;
         let deadline = scratch.deadline;
-        'levels: while !level.is_empty() {
+        let outcome = 'levels: loop {
+            if level.is_empty() {
+                break Halving::Free;
+            }
+            if pause(level.len()) {
+                break Halving::Paused;
+            }
             next.clear();
             for &(t0, t1) in &level {
                 let mid = 0.5 * (t0 + t1);
                 // Past the deadline the motion is not certified: not free.
                 if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
                     scratch.cut_short = true;
-                    outcome = Some(mid);
-                    break 'levels;
+                    break 'levels Halving::Blocked(mid);
                 }
                 if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
-                    outcome = Some(mid);
-                    break 'levels;
+                    break 'levels Halving::Blocked(mid);
                 }
                 self.pose_robot(path, mid, scratch);
                 match test(scratch, t0, t1) {
                     Interval::Certified => {}
-                    Interval::Blocked => {
-                        outcome = Some(mid);
-                        break 'levels;
-                    }
+                    Interval::Blocked => break 'levels Halving::Blocked(mid),
                     Interval::Split => {
                         next.push((t0, mid));
                         next.push((mid, t1));
@@ -333,9 +337,29 @@ impl Checker {
                 }
             }
             std::mem::swap(&mut level, &mut next);
-        }
+        };
         scratch.intervals = level;
         scratch.next_intervals = next;
         outcome
     }
+}
+
+/// Where a breadth-first halving stopped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Halving {
+    /// Every interval certified.
+    Free,
+    /// At the midpoint of an interval that is blocked (or was being tested at the deadline,
+    /// or when told to stop).
+    Blocked(f64),
+    /// Before a level, left in the scratch's intervals.
+    Paused,
+}
+
+/// `first` equal parameter intervals of `[0, 1]` as the level a halving starts from.
+pub(crate) fn first_intervals(first: usize, scratch: &mut QueryScratch) {
+    scratch.intervals.clear();
+    scratch
+        .intervals
+        .extend((0..first).map(|k| (k as f64 / first as f64, (k + 1) as f64 / first as f64)));
 }

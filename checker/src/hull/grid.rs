@@ -402,27 +402,45 @@ impl VoxelGrid {
         None
     }
 
-    /// The squared distance from `c` to the box of the level-`level` cell `index`, whose
-    /// edge is `span`.
-    #[inline]
-    fn cell_distance2(&self, index: [u32; 3], span: f64, c: &Point3<f64>) -> f64 {
-        let mut d2 = 0.0;
+    /// The box a sphere must reach for set cell `index` of `level` to be searched: the box
+    /// of its occupied leaves on [`TIGHT_LEVELS`], else the cell's. Its faces are computed
+    /// with `leaf_box`'s arithmetic for the first and last leaf along each axis, so it holds
+    /// every occupied leaf's box below exactly, rounding included. (The tests' view of what
+    /// [`Self::reaches`] measures.)
+    #[cfg(test)]
+    fn search_box(&self, level: usize, index: [u32; 3]) -> ([f64; 3], [f64; 3]) {
+        let l = &self.levels[level];
+        let tight = l.tight.get(l.index(index[0], index[1], index[2]));
+        let (mut lo, mut hi) = ([0.0; 3], [0.0; 3]);
         for a in 0..3 {
-            let lo = self.origin[a] + index[a] as f64 * span;
-            let hi = lo + span;
-            let e = if c[a] < lo {
-                lo - c[a]
-            } else if c[a] > hi {
-                c[a] - hi
-            } else {
-                0.0
-            };
-            d2 += e * e;
+            (lo[a], hi[a]) = self.search_faces(level, index, tight, a);
         }
-        d2
+        (lo, hi)
     }
 
-    /// Whether cell `index` of `level` is set and its box lies within `√r2` of `c`.
+    /// Along axis `a`, the faces of the search box of cell `index` of `level`, whose box of
+    /// occupied leaves is `tight` (`None`: the whole cell). See `search_box`.
+    #[inline(always)]
+    fn search_faces(
+        &self,
+        level: usize,
+        index: [u32; 3],
+        tight: Option<&[u8; 6]>,
+        a: usize,
+    ) -> (f64, f64) {
+        let first = u64::from(index[a]) << level;
+        let (lo_off, hi_off) = match tight {
+            Some(t) => (u64::from(t[a]), u64::from(t[3 + a])),
+            None => (0, (1u64 << level) - 1),
+        };
+        let lo = self.origin[a] + (first + lo_off) as f64 * self.size;
+        let hi = self.origin[a] + (first + hi_off) as f64 * self.size + self.size;
+        (lo, hi)
+    }
+
+    /// Whether cell `index` of `level` is set and its search box (the box of its occupied
+    /// leaves on [`TIGHT_LEVELS`], else the cell's, faces as `leaf_box` computes them) lies
+    /// within `√r2` of `c`.
     #[inline]
     fn reaches(&self, level: usize, index: [u32; 3], c: &Point3<f64>, r2: f64) -> bool {
         let [i, j, k] = index;
@@ -430,17 +448,10 @@ impl VoxelGrid {
         if !l.get(i, j, k) {
             return false;
         }
-        if l.tight.is_empty() {
-            return self.cell_distance2(index, (1u64 << level) as f64 * self.size, c) <= r2;
-        }
-        let t = &l.tight[l.index(i, j, k)];
+        let tight = l.tight.get(l.index(i, j, k));
         let mut d2 = 0.0;
         for a in 0..3 {
-            // Leaf indices, exact in f64: the same products as the leaves' own boxes, so the
-            // box is never outside theirs by rounding.
-            let first = (index[a] as u64) << level;
-            let lo = self.origin[a] + (first + u64::from(t[a])) as f64 * self.size;
-            let hi = self.origin[a] + (first + u64::from(t[3 + a]) + 1) as f64 * self.size;
+            let (lo, hi) = self.search_faces(level, index, tight, a);
             let e = if c[a] < lo {
                 lo - c[a]
             } else if c[a] > hi {
@@ -610,11 +621,12 @@ mod tests {
     /// Leaves at random, some whole blocks at random levels, over a grid with more levels
     /// than [`TIGHT_LEVELS`] reaches.
     fn clustered_grid(seed: u64) -> VoxelGrid {
-        let mut g = VoxelGrid::new(
-            Point3::new(-3.0, -0.5, 0.0),
-            Point3::new(3.0, 0.52, 0.45),
-            0.02,
-        );
+        // Rows of 301 leaves: not a multiple of a block or a word.
+        clustered_grid_over(seed, Point3::new(3.02, 0.52, 0.45))
+    }
+
+    fn clustered_grid_over(seed: u64, max: Point3<f64>) -> VoxelGrid {
+        let mut g = VoxelGrid::new(Point3::new(-3.0, -0.5, 0.0), max, 0.02);
         let d = g.dims();
         let mut rng = crate::lcg::Lcg(seed);
         let mut rnd = || rng.next();
@@ -661,6 +673,41 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn search_boxes_hold_every_occupied_leaf_exactly() {
+        let grids = [
+            clustered_grid(6),
+            // Two levels only: no tight level.
+            clustered_grid_over(7, Point3::new(-2.97, -0.47, 0.03)),
+        ];
+        for g in &grids {
+            for (l, level) in g.levels.iter().enumerate() {
+                for (_, c) in level.set_cells() {
+                    let (lo, hi) = g.search_box(l, c);
+                    let below: Vec<_> = g
+                        .leaves()
+                        .filter(|f| (0..3).all(|a| f[a] >> l == c[a]))
+                        .map(|f| g.leaf_box(f))
+                        .collect();
+                    assert!(!below.is_empty(), "level {l} cell {c:?}");
+                    for (flo, fhi) in &below {
+                        for a in 0..3 {
+                            assert!(lo[a] <= flo[a] && hi[a] >= fhi[a], "level {l} {c:?}");
+                        }
+                    }
+                    if !level.tight.is_empty() {
+                        // And no larger: its faces are faces of occupied leaves.
+                        for a in 0..3 {
+                            assert!(below.iter().any(|(f, _)| f[a] == lo[a]), "level {l}");
+                            assert!(below.iter().any(|(_, f)| f[a] == hi[a]), "level {l}");
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(grids[1].levels.len(), 2);
     }
 
     #[test]

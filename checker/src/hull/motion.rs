@@ -17,13 +17,13 @@
 //! or the bound is too loose there), or a motion needing more than [`MAX_SAMPLES`] queries,
 //! is reported not free: never free without a proof.
 
-use std::ops::Range;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::ThetaHull;
 use super::query::cover_hit;
 use crate::checker::{Checker, QueryScratch};
-use crate::motion::{Interval, MotionCheck};
+use crate::motion::{Halving, Interval, MotionCheck, first_intervals};
 use crate::motion_path::{MotionPath, Segment};
 
 /// Growth (metres) below which an interval is no longer halved.
@@ -37,10 +37,11 @@ pub(super) const FIRST_GROWTH: f64 = 0.1;
 /// Most cover queries one motion check makes.
 pub(super) const MAX_SAMPLES: usize = 100_000;
 
-/// First intervals from which a motion's two halves are swept side by side: long motions
-/// (the shortcut's and smoothing's, 0.5–1.5 ms each on the default cell), not the planners'
-/// short steps, where starting a second thread would cost more than it saves.
-pub(super) const PARALLEL_FIRST: usize = 4;
+/// Cover queries after which a motion check still undecided sweeps the rest in two halves
+/// side by side: the long motions of shortcutting and smoothing (40–90 queries, 0.5–1.5 ms
+/// each on the default cell), not the planners' steps of a few queries, where handing work
+/// to another thread costs more than it saves.
+pub(super) const PARALLEL_AFTER: usize = 12;
 
 impl Checker {
     /// Per link, `S_L` of the motion `a → b` (see the module docs) times `scale` (1 except
@@ -92,18 +93,18 @@ impl Checker {
         b: &[f64],
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
-        self.hull_motion_scaled(hull, a, b, 1.0, PARALLEL_FIRST, scratch)
+        self.hull_motion_scaled(hull, a, b, 1.0, PARALLEL_AFTER, scratch)
     }
 
-    /// [`Checker::hull_motion`] with the speed bounds multiplied by `scale`, halves swept
-    /// side by side from `parallel_from` first intervals.
+    /// [`Checker::hull_motion`] with the speed bounds multiplied by `scale`, the rest swept
+    /// in two halves side by side after `parallel_after` queries.
     pub(crate) fn hull_motion_scaled(
         &self,
         hull: &ThetaHull,
         a: &[f64],
         b: &[f64],
         scale: f64,
-        parallel_from: usize,
+        parallel_after: usize,
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
         let (_, metres) = self.motion_travel(a, b);
@@ -115,7 +116,7 @@ impl Checker {
             hull,
             &Segment { a, b },
             finite,
-            (first, parallel_from),
+            (first, parallel_after),
             scratch,
             |s, t0, t1| {
                 let w = t1 - t0;
@@ -151,17 +152,17 @@ impl Checker {
         path: &P,
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
-        self.hull_path_scaled(hull, path, 1.0, PARALLEL_FIRST, scratch)
+        self.hull_path_scaled(hull, path, 1.0, PARALLEL_AFTER, scratch)
     }
 
-    /// [`Checker::hull_path`] with the link travel bounds multiplied by `scale`, halves
-    /// swept side by side from `parallel_from` first intervals.
+    /// [`Checker::hull_path`] with the link travel bounds multiplied by `scale`, the rest
+    /// swept in two halves side by side after `parallel_after` queries.
     pub(crate) fn hull_path_scaled<P: MotionPath>(
         &self,
         hull: &ThetaHull,
         path: &P,
         scale: f64,
-        parallel_from: usize,
+        parallel_after: usize,
         scratch: &mut QueryScratch,
     ) -> MotionCheck {
         path.variation(0.0, 1.0, &mut scratch.tv);
@@ -175,7 +176,7 @@ impl Checker {
             hull,
             path,
             finite,
-            (first, parallel_from),
+            (first, parallel_after),
             scratch,
             |s, t0, t1| {
                 let mid = 0.5 * (t0 + t1);
@@ -201,15 +202,15 @@ impl Checker {
     /// The sweep of `path` against the θ-hull (module docs), from `first` intervals; `grow(
     /// scratch, t0, t1)` writes each link's growth over the interval into `scratch.grow` and
     /// returns the workspace box's change (minus the 3-D half travel) and the largest growth.
-    /// `finite`: the bounds exist (else the motion is not certified). From `parallel_from`
-    /// first intervals ([`PARALLEL_FIRST`] outside tests) the two halves of the motion are
-    /// swept side by side (see [`Checker::hull_sweep_halves`]).
+    /// `finite`: the bounds exist (else the motion is not certified). A motion still
+    /// undecided after `parallel_after` queries ([`PARALLEL_AFTER`] outside tests) is swept
+    /// on in two halves side by side (see [`Checker::hull_sweep_halves`]).
     fn hull_sweep<P: MotionPath>(
         &self,
         hull: &ThetaHull,
         path: &P,
         finite: bool,
-        (first, parallel_from): (usize, usize),
+        (first, parallel_after): (usize, usize),
         scratch: &mut QueryScratch,
         grow: impl Fn(&mut QueryScratch, f64, f64) -> (f64, f64) + Sync,
     ) -> MotionCheck {
@@ -229,51 +230,73 @@ impl Checker {
         if !finite {
             return result(false, None, checked);
         }
-        // Queries made by every part of the sweep, against MAX_SAMPLES.
-        let total = AtomicUsize::new(checked);
-        // One part's halving: its outcome and the queries it made.
-        let sweep = |s: &mut QueryScratch, part: Range<usize>, stop: Option<&AtomicBool>| {
-            let mut made = 0;
-            let outcome = self.halve_part(path, first, part, stop, s, |s, t0, t1| {
-                let (box_extra, largest) = grow(s, t0, t1);
-                made += 1;
-                total.fetch_add(1, Ordering::Relaxed);
-                if self.hull_free_at_poses(hull, true, box_extra, s) {
-                    return Interval::Certified;
-                }
-                made += 1;
-                let n = total.fetch_add(1, Ordering::Relaxed) + 1;
-                if largest <= MIN_GROWTH
-                    || n >= MAX_SAMPLES
-                    || !self.hull_free_at_poses(hull, false, 0.0, s)
-                {
-                    Interval::Blocked
-                } else {
-                    Interval::Split
-                }
-            });
-            (outcome, made)
+        // One part's halving from the level in its scratch, blocking once the queries made
+        // before it (`base`) and by it reach `cap`, pausing as `pause` says: the outcome and
+        // the queries it made.
+        let sweep = |s: &mut QueryScratch,
+                     (base, cap): (usize, usize),
+                     pause: &dyn Fn(usize, usize) -> bool,
+                     stop: Option<&AtomicBool>| {
+            let made = Cell::new(0);
+            let outcome = self.halve_levels(
+                path,
+                |len| pause(made.get(), len),
+                stop,
+                s,
+                |s, t0, t1| {
+                    let (box_extra, largest) = grow(s, t0, t1);
+                    made.set(made.get() + 1);
+                    if self.hull_free_at_poses(hull, true, box_extra, s) {
+                        return Interval::Certified;
+                    }
+                    made.set(made.get() + 1);
+                    if largest <= MIN_GROWTH
+                        || base + made.get() >= cap
+                        || !self.hull_free_at_poses(hull, false, 0.0, s)
+                    {
+                        Interval::Blocked
+                    } else {
+                        Interval::Split
+                    }
+                },
+            );
+            (outcome, made.get())
         };
-        if first < parallel_from.max(2) {
-            let (outcome, made) = sweep(scratch, 0..first, None);
-            return result(outcome.is_none(), outcome, checked + made);
+        first_intervals(first, scratch);
+        // A motion that has cost `parallel_after` queries and still has two intervals to go
+        // is swept on from there in two halves.
+        let pause = |made: usize, len: usize| made >= parallel_after && len >= 2;
+        let (outcome, made) = sweep(scratch, (checked, MAX_SAMPLES), &pause, None);
+        let checked = checked + made;
+        match outcome {
+            Halving::Free => result(true, None, checked),
+            Halving::Blocked(t) => result(false, Some(t), checked),
+            Halving::Paused => {
+                let (outcome, made) = self.hull_sweep_halves(checked, scratch, &sweep);
+                result(outcome.is_none(), outcome, checked + made)
+            }
         }
-        let (outcome, made) = self.hull_sweep_halves(first, scratch, &sweep);
-        result(outcome.is_none(), outcome, checked + made)
     }
 
-    /// The first intervals `0..first/2` swept with `scratch` and the rest with its spare
-    /// buffers, side by side (`rayon::join`). The first half's outcome counts first: when it
-    /// is blocked the second half is told to stop and its queries are not counted; when it
-    /// is free the second half ran to its own end. So the verdict, the blocked parameter and
-    /// the count do not depend on timing (except past `MAX_SAMPLES`, which blocks either
-    /// way), and the verdict is the serial sweep's: both sweep the same intervals.
+    /// The rest of a paused sweep (its level in `scratch.intervals`): the first half of the
+    /// level swept on with `scratch`, the second with its spare buffers, side by side
+    /// (`rayon::join`), each within half the queries left. The first half's outcome counts
+    /// first: when it is blocked the second half is told to stop and its queries are not
+    /// counted; when it is free the second half ran to its own end. So the outcome and the
+    /// count do not depend on timing, and the verdict is the one-part sweep's (the same
+    /// intervals are tested) except that a half running out of its share of queries blocks.
     fn hull_sweep_halves(
         &self,
-        first: usize,
+        checked: usize,
         scratch: &mut QueryScratch,
         sweep: &(
-             impl Fn(&mut QueryScratch, Range<usize>, Option<&AtomicBool>) -> (Option<f64>, usize) + Sync
+             impl Fn(
+            &mut QueryScratch,
+            (usize, usize),
+            &dyn Fn(usize, usize) -> bool,
+            Option<&AtomicBool>,
+        ) -> (Halving, usize)
+             + Sync
          ),
     ) -> (Option<f64>, usize) {
         let mut spare = match scratch.spare.take() {
@@ -282,23 +305,33 @@ impl Checker {
         };
         spare.deadline = scratch.deadline;
         spare.speed.copy_from_slice(&scratch.speed);
-        let half = first / 2;
+        let half = scratch.intervals.len() / 2;
+        spare.intervals.clear();
+        spare.intervals.extend(scratch.intervals.drain(half..));
+        let cap = checked + MAX_SAMPLES.saturating_sub(checked) / 2;
+        let never = |_: usize, _: usize| false;
         let stop = AtomicBool::new(false);
         let ((lo, lo_made), (hi, hi_made)) = rayon::join(
             || {
-                let r = sweep(scratch, 0..half, None);
-                if r.0.is_some() {
+                let r = sweep(scratch, (checked, cap), &never, None);
+                if r.0 != Halving::Free {
                     stop.store(true, Ordering::Relaxed);
                 }
                 r
             },
-            || sweep(&mut spare, half..first, Some(&stop)),
+            || sweep(&mut spare, (checked, cap), &never, Some(&stop)),
         );
-        let out = if lo.is_some() {
-            (lo, lo_made)
+        let blocked = |h: Halving| match h {
+            Halving::Free => None,
+            Halving::Blocked(t) => Some(t),
+            // Not certified (these halves never pause).
+            Halving::Paused => Some(0.5),
+        };
+        let out = if lo != Halving::Free {
+            (blocked(lo), lo_made)
         } else {
             scratch.cut_short = spare.cut_short;
-            (hi, lo_made + hi_made)
+            (blocked(hi), lo_made + hi_made)
         };
         scratch.spare = Some(spare);
         out

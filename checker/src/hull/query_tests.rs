@@ -7,7 +7,7 @@ use nalgebra::Point3;
 use super::ThetaHull;
 use super::build::BuildStats;
 use super::grid::Node;
-use super::motion::PARALLEL_FIRST;
+use super::motion::PARALLEL_AFTER;
 use super::tests::samples;
 use crate::camera::{Camera, Intrinsics};
 use crate::geometry::WorkspaceBox;
@@ -164,7 +164,7 @@ fn motions_reported_free_have_no_dense_sample_in_the_hull_and_a_broken_bound_is_
             }
             // The same check with the speed bound cut to a twentieth must let some motion
             // through that the dense samples refute (the test can fail).
-            let broken = ch.hull_motion_scaled(&hull, &a, &b, 0.05, PARALLEL_FIRST, &mut s);
+            let broken = ch.hull_motion_scaled(&hull, &a, &b, 0.05, PARALLEL_AFTER, &mut s);
             caught += usize::from(broken.free && brute);
         }
     }
@@ -183,13 +183,16 @@ fn motion_halves_side_by_side_give_the_serial_verdict_and_the_same_answer_every_
         for _ in 0..20 {
             let (a, b) = (random_q(&mut rng), random_q(&mut rng));
             let serial = ch.hull_motion_scaled(&hull, &a, &b, 1.0, usize::MAX, &mut s);
-            let halves = ch.hull_motion_scaled(&hull, &a, &b, 1.0, 2, &mut s);
-            assert_eq!(halves.free, serial.free, "{a:?} -> {b:?}");
-            // Another scratch (and its spare) gives the same outcome, blocked parameter and
-            // count: nothing depends on which half finishes first.
-            let again = ch.hull_motion_scaled(&hull, &a, &b, 1.0, 2, &mut t);
-            assert_eq!(again, halves, "{a:?} -> {b:?}");
-            split += usize::from(halves.samples_checked != serial.samples_checked);
+            for after in [0, 3] {
+                let halves = ch.hull_motion_scaled(&hull, &a, &b, 1.0, after, &mut s);
+                assert_eq!(halves.free, serial.free, "{a:?} -> {b:?}");
+                // Another scratch (and its spare) gives the same outcome, blocked parameter
+                // and count: nothing depends on which half finishes first.
+                let again = ch.hull_motion_scaled(&hull, &a, &b, 1.0, after, &mut t);
+                assert_eq!(again, halves, "{a:?} -> {b:?}");
+                split += usize::from(halves.samples_checked != serial.samples_checked);
+            }
+            let halves = ch.hull_motion_scaled(&hull, &a, &b, 1.0, 0, &mut s);
             free += usize::from(halves.free);
             blocked += usize::from(!halves.free);
         }
@@ -197,6 +200,68 @@ fn motion_halves_side_by_side_give_the_serial_verdict_and_the_same_answer_every_
     assert!(free > 50 && blocked > 50, "free {free}, blocked {blocked}");
     // Blocked motions stop at a different interval when halved: the halves really ran.
     assert!(split > 10, "{split}");
+}
+
+/// `a → m → b` at constant speed in the parameter: a corner, each joint's variation the sum
+/// over the two legs.
+struct Corner {
+    a: [f64; 2],
+    m: [f64; 2],
+    b: [f64; 2],
+}
+
+impl Corner {
+    fn at(&self, t: f64, k: usize) -> f64 {
+        if t <= 0.5 {
+            self.a[k] + 2.0 * t * (self.m[k] - self.a[k])
+        } else {
+            self.m[k] + (2.0 * t - 1.0) * (self.b[k] - self.m[k])
+        }
+    }
+}
+
+impl crate::MotionPath for Corner {
+    fn pose(&self, t: f64, q: &mut [f64]) {
+        for (k, x) in q.iter_mut().enumerate() {
+            *x = self.at(t, k);
+        }
+    }
+
+    fn variation(&self, t0: f64, t1: f64, out: &mut [f64]) {
+        let c = 0.5f64.clamp(t0, t1);
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = (self.at(c, k) - self.at(t0, k)).abs() + (self.at(t1, k) - self.at(c, k)).abs();
+        }
+    }
+
+    fn control_points(&self) -> [&[f64]; 3] {
+        [&self.a, &self.m, &self.b]
+    }
+}
+
+#[test]
+fn path_halves_side_by_side_give_the_serial_verdict() {
+    let ch = checker();
+    let mut rng = Lcg(24);
+    let (mut s, mut t) = (ch.scratch(), ch.scratch());
+    let (mut free, mut blocked) = (0, 0);
+    for h in 0..15 {
+        let hull = random_hull(&ch, &mut rng, 4 + h % 8);
+        for _ in 0..15 {
+            let path = Corner {
+                a: random_q(&mut rng),
+                m: random_q(&mut rng),
+                b: random_q(&mut rng),
+            };
+            let serial = ch.hull_path_scaled(&hull, &path, 1.0, usize::MAX, &mut s);
+            let halves = ch.hull_path_scaled(&hull, &path, 1.0, 0, &mut s);
+            assert_eq!(halves.free, serial.free);
+            assert_eq!(ch.hull_path_scaled(&hull, &path, 1.0, 0, &mut t), halves);
+            free += usize::from(halves.free);
+            blocked += usize::from(!halves.free);
+        }
+    }
+    assert!(free > 20 && blocked > 20, "free {free}, blocked {blocked}");
 }
 
 #[test]
