@@ -153,13 +153,14 @@ fn accepted_motions(
 }
 
 /// The θ-hull: construction per frame set (one thread), queries and accepted motion checks,
-/// on the default cell (primitive UR5), the generated mesh UR5 and the eight-camera cell.
+/// on the default cell (primitive UR5), the generated mesh UR5, the vendor UR5e by its
+/// collision meshes and the eight-camera cell.
 fn hull(c: &mut Criterion) {
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
-    for name in ["default_cell", "ur5_mesh", "eight_cameras"] {
+    for name in ["default_cell", "ur5_mesh", "ur5e_collision", "eight_cameras"] {
         let l = load(name);
         assert_eq!(l.checker.config().method, argus_checker::Method::Hull);
         let scene = l.scene().unwrap();
