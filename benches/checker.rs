@@ -160,7 +160,12 @@ fn hull(c: &mut Criterion) {
         .num_threads(1)
         .build()
         .unwrap();
-    for name in ["default_cell", "ur5_mesh", "ur5e_collision", "eight_cameras"] {
+    for name in [
+        "default_cell",
+        "ur5_mesh",
+        "ur5e_collision",
+        "eight_cameras",
+    ] {
         let l = load(name);
         assert_eq!(l.checker.config().method, argus_checker::Method::Hull);
         let scene = l.scene().unwrap();
