@@ -10,4 +10,20 @@
 //!   (`hull/point.rs`); they stay on the checker because pictures and explanations use them
 //!   too. The voxel hull and its queries are tested against them (`checker/tests/theta_hull.rs`).
 
+//! * [`theta_hull_cameras_in_turn`] — the voxel θ-hull built asking each camera in turn at
+//!   every node; the build asks the camera that dropped the last node first, which must
+//!   change no voxel (`checker/tests/theta_hull.rs`).
+
 pub use crate::reconstruct::oracle::pseudo_obstacles_naive;
+
+/// The θ-hull of `scene` (no reach) built with the cameras asked in their order at every
+/// node: the reference of [`crate::Checker::theta_hull`]'s camera order.
+///
+/// # Errors
+/// As [`crate::Checker::theta_hull`].
+pub fn theta_hull_cameras_in_turn(
+    checker: &crate::Checker,
+    scene: &crate::Scene,
+) -> crate::Result<crate::ThetaHull> {
+    checker.theta_hull_built(scene, 0.0, false)
+}

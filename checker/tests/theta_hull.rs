@@ -96,6 +96,26 @@ fn the_voxel_hull_contains_every_point_of_the_definition() {
 }
 
 #[test]
+fn asking_the_last_dropping_camera_first_changes_no_voxel() {
+    let mut voxels = 0;
+    for seed in 0..16 {
+        let sc = random_scene_with(5200 + seed, 1, Method::Hull);
+        let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
+        let scene = sc.checker.scene_from_foreground(fg, &sc.current).unwrap();
+        let built = scene.hull().expect("a hull scene has a hull");
+        let reference = argus_checker::testing::theta_hull_cameras_in_turn(&sc.checker, &scene)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            built.grid() == reference.grid(),
+            "seed {seed}: the voxels differ"
+        );
+        assert_eq!(built.stats(), reference.stats(), "seed {seed}");
+        voxels += built.grid().count();
+    }
+    assert!(voxels > 1000, "{voxels}");
+}
+
+#[test]
 fn refined_queries_keep_every_point_the_tolerance_allows_and_drop_some_voxel_points() {
     let mut rng = ChaCha8Rng::seed_from_u64(35);
     let (mut allowed, mut refined_out) = (0usize, 0usize);

@@ -301,21 +301,39 @@ pub(crate) fn decide(
     parent: &[u8],
     out: &mut [u8],
 ) -> Decision {
+    decide_in(cams, needed, (lo, hi), tol, parent, out, None)
+}
+
+/// [`decide`], asking the cameras in `order` (all of them, a permutation; `None`: in turn)
+/// and moving the camera at which a node is dropped to the front. The order changes no
+/// decision: a node is dropped when some camera's footprint misses `O ∪ R ∪ U` or too few
+/// touch `O`, kept when all hold everywhere, and otherwise split, whichever camera is asked
+/// first; a dropped node's states are not used, the others' are all written.
+fn decide_in(
+    cams: &[CameraSets],
+    needed: usize,
+    (lo, hi): (&Point3<f64>, &Point3<f64>),
+    tol: f64,
+    parent: &[u8],
+    out: &mut [u8],
+    mut order: Option<&mut [u32]>,
+) -> Decision {
     let c = cams.len();
     let (mut obstacle, mut all_obstacle, mut all_masked) = (0, 0, true);
-    for (n, cam) in cams.iter().enumerate() {
+    for k in 0..c {
+        let n = order.as_ref().map_or(k, |o| o[k] as usize);
         let t = match known(parent[n]) {
             Some(t) => t,
-            None => touch(cam, lo, hi, tol),
+            None => touch(&cams[n], lo, hi, tol),
         };
         out[n] = parent[n] | state_of(&t);
-        if !t.masked {
-            return Decision::Drop;
-        }
         obstacle += t.obstacle as usize;
         all_obstacle += t.all_obstacle as usize;
         all_masked &= t.all_masked;
-        if obstacle + (c - n - 1) < needed {
+        if !t.masked || obstacle + (c - k - 1) < needed {
+            if let Some(o) = order.as_mut() {
+                o[..=k].rotate_right(1);
+            }
             return Decision::Drop;
         }
     }
@@ -340,7 +358,7 @@ fn refine(
     job: &Job<'_>,
     node: Node,
     parent: &[u8],
-    states: &mut [Vec<u8>],
+    (states, mut order): (&mut [Vec<u8>], Option<&mut [u32]>),
     kept: &mut Vec<(Node, bool)>,
     stats: &mut BuildStats,
 ) {
@@ -348,7 +366,15 @@ fn refine(
     stats.nodes += 1;
     let level = node.level as usize;
     let mut mine = std::mem::take(&mut states[level]);
-    let d = decide(job.cams, job.needed, &lo, &hi, job.tol, parent, &mut mine);
+    let d = decide_in(
+        job.cams,
+        job.needed,
+        (&lo, &hi),
+        job.tol,
+        parent,
+        &mut mine,
+        order.as_deref_mut(),
+    );
     match d {
         Decision::Drop => {}
         Decision::Keep => {
@@ -358,7 +384,7 @@ fn refine(
         Decision::Split if node.level == 0 => kept.push((node, true)),
         Decision::Split => {
             for ch in job.grid.children(node) {
-                refine(job, ch, &mine, states, kept, stats);
+                refine(job, ch, &mine, (states, order.as_deref_mut()), kept, stats);
             }
         }
     }
@@ -368,11 +394,14 @@ fn refine(
 /// Fills `grid` with the θ-hull of `cams` (`needed` = C − θ) at pixel tolerance `tol`. Leaves
 /// kept undecided (some of their points may be outside H) are marked partial, for
 /// [`super::refine::Refiner`].
+/// `reorder`: below the first levels, ask the camera that dropped the last node first (no
+/// decision changes, see `decide_in`; `false` is the reference order).
 pub(crate) fn build(
     grid: &mut VoxelGrid,
     cams: &[CameraSets],
     needed: usize,
     tol: f64,
+    reorder: bool,
 ) -> BuildStats {
     // A millionth of a pixel more: the corners here and `Camera::project` round differently.
     let tol = tol + 1e-6;
@@ -411,7 +440,10 @@ pub(crate) fn build(
             let mut k = Vec::new();
             let mut s = BuildStats::default();
             let mut states = vec![vec![0u8; c]; levels];
-            refine(&job, *n, parent, &mut states, &mut k, &mut s);
+            // Neighbouring nodes tend to be dropped by the same camera: it is asked first.
+            let mut order: Vec<u32> = (0..c as u32).collect();
+            let order = reorder.then_some(&mut order[..]);
+            refine(&job, *n, parent, (&mut states, order), &mut k, &mut s);
             (k, s)
         })
         .collect();

@@ -32,6 +32,17 @@ impl Checker {
     /// A scene for other cameras, a reach that is negative or not finite, or a box grown so
     /// much that the voxels exceed [`ThetaHull::MAX_LEAVES`].
     pub fn theta_hull_with_reach(&self, scene: &Scene, reach: f64) -> Result<ThetaHull> {
+        self.theta_hull_built(scene, reach, true)
+    }
+
+    /// [`Checker::theta_hull_with_reach`]; `reorder`: whether the build asks the camera
+    /// that dropped the last node first (`false`: each camera in turn, the reference).
+    pub(crate) fn theta_hull_built(
+        &self,
+        scene: &Scene,
+        reach: f64,
+        reorder: bool,
+    ) -> Result<ThetaHull> {
         self.validate_scene(scene)?;
         if !(reach.is_finite() && reach >= 0.0) {
             return Err(CheckerError::InvalidParameter {
@@ -77,7 +88,7 @@ impl Checker {
             .collect();
         let tolerance_px = self.config.hull_tolerance();
         let needed = self.config.min_obstacle_cameras(self.cameras().len());
-        let stats = build(&mut grid, &cams, needed, tolerance_px);
+        let stats = build(&mut grid, &cams, needed, tolerance_px, reorder);
         let partial = grid.partial_count();
         Ok(ThetaHull {
             grid,
