@@ -6,8 +6,6 @@
 
 mod common;
 
-use std::path::Path;
-
 use argus_cell::ImageValidity;
 use argus_planner::MotionValidity;
 use rand::{RngExt, SeedableRng};
@@ -15,9 +13,7 @@ use rayon::prelude::*;
 
 #[test]
 fn long_motions_checked_in_parallel_loops_give_the_serial_verdicts() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/library/default_cell/scenario.toml");
-    let l = argus_scenarios::load(&path).unwrap();
+    let l = argus_scenarios::load(&common::library("default_cell")).unwrap();
     let scene = l.scene().unwrap();
     let image = ImageValidity::new(&l.checker, &scene);
     let (lo, hi) = common::joint_box(l.checker.robot());

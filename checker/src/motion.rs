@@ -285,12 +285,8 @@ impl Checker {
         test: impl FnMut(&mut QueryScratch, f64, f64) -> Interval,
     ) -> Option<f64> {
         first_intervals(first, scratch);
-        match self.halve_levels(path, |_| false, None, scratch, test) {
-            Halving::Free => None,
-            Halving::Blocked(t) => Some(t),
-            // Not certified (a halving that never pauses does not get here).
-            Halving::Paused => Some(0.5),
-        }
+        self.halve_levels(path, |_| false, None, scratch, test)
+            .blocked_at()
     }
 
     /// [`Checker::halve`] from the level in `scratch.intervals`, pausing before a level
@@ -354,6 +350,18 @@ pub(crate) enum Halving {
     Blocked(f64),
     /// Before a level, left in the scratch's intervals.
     Paused,
+}
+
+impl Halving {
+    /// Where the motion is not certified: `None` when free. A paused halving is not
+    /// certified either (at the middle, for want of a blocked interval).
+    pub(crate) fn blocked_at(self) -> Option<f64> {
+        match self {
+            Halving::Free => None,
+            Halving::Blocked(t) => Some(t),
+            Halving::Paused => Some(0.5),
+        }
+    }
 }
 
 /// `first` equal parameter intervals of `[0, 1]` as the level a halving starts from.

@@ -587,7 +587,8 @@ pub fn load_parsed(mut scenario: Scenario, dir: PathBuf, path: &Path) -> Result<
     // The checker and its static-occlusion bound, and beside them the tessellated scene
     // that rendered frames are drawn from (its set-up is serial work, as is the checker's).
     let renders = (scenario.camera.iter()).any(|c| matches!(c.frames, CameraFrames::Rendered));
-    let (checker, rendered) = rayon::join(
+    let rendered = std::sync::OnceLock::new();
+    let (checker, ()) = rayon::join(
         || -> Result<(Checker, Vec<Warning>)> {
             let (checker, mut warnings) =
                 Checker::new(robot, cameras, ws, checker_config(&scenario))
@@ -599,7 +600,11 @@ pub fn load_parsed(mut scenario: Scenario, dir: PathBuf, path: &Path) -> Result<
             warnings.extend(checker.static_view_warnings());
             Ok((checker, warnings))
         },
-        || renders.then(|| SceneObjects::new(&scenario, &world)),
+        || {
+            if renders {
+                rendered.get_or_init(|| SceneObjects::new(&scenario, &world));
+            }
+        },
     );
     let (mut checker, warnings) = checker?;
     // Every camera's frames at once (read, or rendered).
@@ -630,15 +635,8 @@ pub fn load_parsed(mut scenario: Scenario, dir: PathBuf, path: &Path) -> Result<
                     (refs, cur)
                 }
                 CameraFrames::Rendered => {
-                    // Built above whenever a camera renders; built here otherwise.
-                    let built;
-                    let objects = match &rendered {
-                        Some(o) => o,
-                        None => {
-                            built = SceneObjects::new(&scenario, &world);
-                            &built
-                        }
-                    };
+                    // Built above, beside the checker, whenever a camera renders.
+                    let objects = rendered.get_or_init(|| SceneObjects::new(&scenario, &world));
                     let (r, c) = render_scene_frames(&scenario, objects, &checker, k);
                     (vec![r], c)
                 }

@@ -68,18 +68,19 @@ impl ContactSampling {
             return Vec::new();
         }
         let samples = self.configurations(robot);
-        let dof = robot.dof().max(1);
+        let dof = robot.dof();
         let mut poses = Vec::new();
-        robot.link_poses(&samples[..robot.dof()], &mut poses);
+        robot.link_poses(&samples[..dof], &mut poses);
         let (fixed, moving): (Vec<T>, Vec<T>) = candidates.iter().partition(|c| constant(c));
         let fixed_hit: Vec<T> = fixed.into_iter().filter(|c| hits(&poses, c)).collect();
-        let chunk = self.samples.div_ceil(rayon::current_num_threads().max(1)) * robot.dof();
-        let per_chunk: Vec<Vec<T>> = if moving.is_empty() || robot.dof() == 0 {
+        let moving_hit: Vec<T> = if moving.is_empty() || dof == 0 {
             // Without joints every sample is the first.
-            vec![moving.iter().copied().filter(|c| hits(&poses, c)).collect()]
+            moving.into_iter().filter(|c| hits(&poses, c)).collect()
         } else {
-            samples
-                .par_chunks(chunk.max(dof))
+            // At least one chunk: there are samples and joints.
+            let chunk = self.samples.div_ceil(rayon::current_num_threads().max(1)) * dof;
+            let per_chunk: Vec<Vec<T>> = samples
+                .par_chunks(chunk)
                 .map(|qs| {
                     let mut left = moving.clone();
                     let mut poses = Vec::new();
@@ -92,12 +93,16 @@ impl ContactSampling {
                     }
                     left
                 })
+                .collect();
+            moving
+                .into_iter()
+                .filter(|c| per_chunk.iter().all(|p| p.contains(c)))
                 .collect()
         };
         candidates
             .iter()
             .copied()
-            .filter(|c| fixed_hit.contains(c) || per_chunk.iter().all(|p| p.contains(c)))
+            .filter(|c| fixed_hit.contains(c) || moving_hit.contains(c))
             .collect()
     }
 

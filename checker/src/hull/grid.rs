@@ -403,9 +403,9 @@ impl VoxelGrid {
     }
 
     /// The box a sphere must reach for set cell `index` of `level` to be searched: the box
-    /// of its occupied leaves on [`TIGHT_LEVELS`], else the cell's. Its faces are computed
-    /// with `leaf_box`'s arithmetic for the first and last leaf along each axis, so it holds
-    /// every occupied leaf's box below exactly, rounding included. (The tests' view of what
+    /// of its occupied leaves on [`TIGHT_LEVELS`], else the cell's. Its faces are those of
+    /// the first and last leaf's `leaf_box` along each axis (`leaf_box` is `search_faces` at
+    /// level 0), so it holds every occupied leaf's box below exactly, rounding included. (The tests' view of what
     /// [`Self::reaches`] measures.)
     #[cfg(test)]
     fn search_box(&self, level: usize, index: [u32; 3]) -> ([f64; 3], [f64; 3]) {
@@ -495,10 +495,12 @@ impl VoxelGrid {
 
     /// The box of leaf `(i, j, k)`.
     pub fn leaf_box(&self, leaf: [u32; 3]) -> (Point3<f64>, Point3<f64>) {
-        let lo = Point3::from(Vector3::from_fn(|a, _| {
-            self.origin[a] + leaf[a] as f64 * self.size
-        }));
-        (lo, lo + Vector3::repeat(self.size))
+        // The search boxes' own arithmetic, so theirs hold this box exactly.
+        let faces = [0, 1, 2].map(|a| self.search_faces(0, leaf, None, a));
+        (
+            Point3::new(faces[0].0, faces[1].0, faces[2].0),
+            Point3::new(faces[0].1, faces[1].1, faces[2].1),
+        )
     }
 }
 

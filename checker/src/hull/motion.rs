@@ -267,15 +267,15 @@ impl Checker {
         // is swept on from there in two halves.
         let pause = |made: usize, len: usize| made >= parallel_after && len >= 2;
         let (outcome, made) = sweep(scratch, (checked, MAX_SAMPLES), &pause, None);
-        let checked = checked + made;
-        match outcome {
-            Halving::Free => result(true, None, checked),
-            Halving::Blocked(t) => result(false, Some(t), checked),
+        let (outcome, checked) = match outcome {
             Halving::Paused => {
-                let (outcome, made) = self.hull_sweep_halves(checked, scratch, &sweep);
-                result(outcome.is_none(), outcome, checked + made)
+                let (outcome, more) = self.hull_sweep_halves(checked + made, scratch, &sweep);
+                (outcome, checked + made + more)
             }
-        }
+            done => (done, checked + made),
+        };
+        let at = outcome.blocked_at();
+        result(at.is_none(), at, checked)
     }
 
     /// The rest of a paused sweep (its level in `scratch.intervals`): the first half of the
@@ -285,20 +285,21 @@ impl Checker {
     /// counted; when it is free the second half ran to its own end. So the outcome and the
     /// count do not depend on timing, and the verdict is the one-part sweep's (the same
     /// intervals are tested) except that a half running out of its share of queries blocks.
-    fn hull_sweep_halves(
+    fn hull_sweep_halves<S>(
         &self,
         checked: usize,
         scratch: &mut QueryScratch,
-        sweep: &(
-             impl Fn(
-            &mut QueryScratch,
-            (usize, usize),
-            &dyn Fn(usize, usize) -> bool,
-            Option<&AtomicBool>,
-        ) -> (Halving, usize)
-             + Sync
-         ),
-    ) -> (Option<f64>, usize) {
+        sweep: &S,
+    ) -> (Halving, usize)
+    where
+        S: Fn(
+                &mut QueryScratch,
+                (usize, usize),
+                &dyn Fn(usize, usize) -> bool,
+                Option<&AtomicBool>,
+            ) -> (Halving, usize)
+            + Sync,
+    {
         let mut spare = match scratch.spare.take() {
             Some(s) if self.scratch_fits(&s) => s,
             _ => Box::new(self.scratch()),
@@ -321,17 +322,11 @@ impl Checker {
             },
             || sweep(&mut spare, (checked, cap), &never, Some(&stop)),
         );
-        let blocked = |h: Halving| match h {
-            Halving::Free => None,
-            Halving::Blocked(t) => Some(t),
-            // Not certified (these halves never pause).
-            Halving::Paused => Some(0.5),
-        };
         let out = if lo != Halving::Free {
-            (blocked(lo), lo_made)
+            (lo, lo_made)
         } else {
             scratch.cut_short = spare.cut_short;
-            (blocked(hi), lo_made + hi_made)
+            (hi, lo_made + hi_made)
         };
         scratch.spare = Some(spare);
         out
