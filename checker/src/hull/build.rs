@@ -31,10 +31,9 @@ use crate::occlusion::HiddenDepth;
 /// One camera's inputs to the build (kept by the hull for refining its queries).
 #[derive(Clone)]
 pub(crate) struct CameraSets {
-    /// Obstacle pixels O.
-    obstacle: AreaTable,
-    /// Pixels it cannot vouch are empty: O ∪ R ∪ U.
-    masked: AreaTable,
+    /// Counts of the obstacle pixels O and of the pixels it cannot vouch are empty,
+    /// A = O ∪ R ∪ U.
+    areas: AreaTable,
     /// O fills the image: an obstacle is seen at every point, inside the image or not.
     everywhere: bool,
     /// Static occlusion bound, if static geometry can hide points from this camera.
@@ -68,8 +67,7 @@ impl PartialEq for CameraSets {
             _ => false,
         };
         hidden
-            && self.obstacle == o.obstacle
-            && self.masked == o.masked
+            && self.areas == o.areas
             && self.everywhere == o.everywhere
             && self.lag == o.lag
             && self.rot == o.rot
@@ -82,8 +80,7 @@ impl PartialEq for CameraSets {
 impl CameraSets {
     pub(crate) fn new(
         camera: &Camera,
-        obstacle: AreaTable,
-        masked: AreaTable,
+        areas: AreaTable,
         everywhere: bool,
         hidden: Option<Arc<HiddenDepth>>,
         lag: Lag,
@@ -91,8 +88,7 @@ impl CameraSets {
         let iso = camera.optical_from_world();
         let i = camera.intrinsics();
         CameraSets {
-            obstacle,
-            masked,
+            areas,
             everywhere,
             hidden,
             lag,
@@ -141,6 +137,104 @@ fn pixels(a: f64, b: f64) -> (f64, f64) {
     (floor(a + 0.5), floor(b + 0.5))
 }
 
+/// Which corner of a box, per axis: −1 (low face) or +1 (high face); corner `s` takes bit `a`
+/// of `s` on axis `a`.
+const SIGNS: [[f64; 8]; 3] = {
+    let mut t = [[0.0; 8]; 3];
+    let mut s = 0;
+    while s < 8 {
+        let mut a = 0;
+        while a < 3 {
+            t[a][s] = if s >> a & 1 == 1 { 1.0 } else { -1.0 };
+            a += 1;
+        }
+        s += 1;
+    }
+    t
+};
+
+/// `if b < a { b } else { a }` (`minsd`'s rule: a NaN `b` is skipped, a NaN `a` kept).
+#[inline]
+fn lesser(a: f64, b: f64) -> f64 {
+    if b < a { b } else { a }
+}
+
+/// `if b > a { b } else { a }`.
+#[inline]
+fn greater(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
+}
+
+/// `f` folded over `w` by a halving tree (four pairs, two, one): with [`lesser`] the least
+/// value, with [`greater`] the greatest, when no value is NaN (a NaN may or may not come
+/// through: callers decide NaN apart).
+#[inline]
+fn reduce(w: &[f64; 8], f: fn(f64, f64) -> f64) -> f64 {
+    let four: [f64; 4] = std::array::from_fn(|i| f(w[i], w[i + 4]));
+    let two: [f64; 2] = std::array::from_fn(|i| f(four[i], four[i + 2]));
+    f(two[0], two[1])
+}
+
+/// The eight corners of a box in a camera's optical frame, coordinate by coordinate (so that
+/// the eight corners' arithmetic runs side by side).
+struct Corners {
+    x: [f64; 8],
+    y: [f64; 8],
+    z: [f64; 8],
+}
+
+impl Corners {
+    /// Corner `s` = `o + ±e[0] ± e[1] ± e[2]` (signs from [`SIGNS`]), summed in that order.
+    #[inline]
+    fn new(o: &Vector3<f64>, e: [&Vector3<f64>; 3]) -> Self {
+        let coord = |i: usize| {
+            std::array::from_fn(|s| {
+                o[i] + SIGNS[0][s] * e[0][i] + SIGNS[1][s] * e[1][i] + SIGNS[2][s] * e[2][i]
+            })
+        };
+        Corners {
+            x: coord(0),
+            y: coord(1),
+            z: coord(2),
+        }
+    }
+
+    /// `[u0, v0, u1, v1]`, the bounds of the corners' images under intrinsics `[fx, fy, cx,
+    /// cy]` (every corner in front of the camera). A NaN image coordinate makes every bound
+    /// NaN, an infinite one reaches a bound: the caller checks the four are finite.
+    #[inline]
+    fn image(&self, [fx, fy, kcx, kcy]: [f64; 4]) -> [f64; 4] {
+        let inv: [f64; 8] = std::array::from_fn(|s| 1.0 / self.z[s]);
+        let u: [f64; 8] = std::array::from_fn(|s| fx * self.x[s] * inv[s] + kcx);
+        let v: [f64; 8] = std::array::from_fn(|s| fy * self.y[s] * inv[s] + kcy);
+        let nan = u.iter().chain(&v).fold(false, |n, &x| n | x.is_nan());
+        if nan {
+            return [f64::NAN; 4];
+        }
+        [
+            reduce(&u, lesser),
+            reduce(&v, lesser),
+            reduce(&u, greater),
+            reduce(&v, greater),
+        ]
+    }
+
+    /// The largest distance from the camera centre to a corner (infinite when it overflows
+    /// or is NaN).
+    #[inline]
+    fn farthest(&self) -> f64 {
+        let mut far2: f64 = 0.0;
+        for s in 0..8 {
+            let d2 = self.x[s] * self.x[s] + self.y[s] * self.y[s] + self.z[s] * self.z[s];
+            if d2.is_nan() {
+                return f64::INFINITY;
+            }
+            far2 = greater(far2, d2);
+        }
+        far2.sqrt()
+    }
+}
+
 fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touch {
     if cam.everywhere {
         return Touch {
@@ -159,52 +253,11 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
         rot.column(1) * h.y,
         rot.column(2) * h.z,
     );
-    let [fx, fy, kcx, kcy] = cam.k;
-    let (mut u0, mut v0, mut u1, mut v1) = (
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    );
-    let mut behind = 0;
-    let mut far2: f64 = 0.0;
-    // The corners first, then their images: the eight divisions are independent.
-    let corners: [Vector3<f64>; 8] = std::array::from_fn(|s| {
-        let sg = |b: usize| if s >> b & 1 == 1 { 1.0 } else { -1.0 };
-        o + ex * sg(0) + ey * sg(1) + ez * sg(2)
-    });
-    for p in &corners {
-        // Comparisons that a NaN fails take the NaN (caught below), unlike `f64::max`.
-        let d2 = p.norm_squared();
-        if d2.is_nan() || d2 > far2 {
-            far2 = d2;
-        }
-        // A hair in front of the near plane counts as behind it (`Camera::project` rounds);
-        // NaN fails the comparison and counts as behind too.
-        if p.z.is_nan() || p.z < NEAR_PLANE * (1.0 + 1e-9) {
-            behind += 1;
-        }
-    }
-    if behind == 0 {
-        for p in &corners {
-            let inv = 1.0 / p.z;
-            let (u, v) = (fx * p.x * inv + kcx, fy * p.y * inv + kcy);
-            if u.is_nan() || u < u0 {
-                u0 = u;
-            }
-            if u.is_nan() || u > u1 {
-                u1 = u;
-            }
-            if v.is_nan() || v < v0 {
-                v0 = v;
-            }
-            if v.is_nan() || v > v1 {
-                v1 = v;
-            }
-        }
-    }
-    // A NaN or infinite image coordinate reaches one of these (NaN is taken, not dropped).
-    let check = u0 + u1 + v0 + v1;
+    let c = Corners::new(&o, [&ex, &ey, &ez]);
+    // A hair in front of the near plane counts as behind it (`Camera::project` rounds);
+    // a NaN depth counts as behind too.
+    let near = NEAR_PLANE * (1.0 + 1e-9);
+    let behind = c.z.iter().filter(|&&z| z < near || z.is_nan()).count();
     if behind == 8 {
         // Wholly behind the near plane: unseen, no obstacle seen.
         return Touch {
@@ -214,7 +267,8 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
             all_masked: true,
         };
     }
-    if behind > 0 || !check.is_finite() || !far2.is_finite() {
+    let image = (behind == 0).then(|| c.image(cam.k));
+    let Some([u0, v0, u1, v1]) = image.filter(|b| b.iter().all(|x| x.is_finite())) else {
         // Across the near plane, or numbers without meaning: assume everything.
         return Touch {
             obstacle: true,
@@ -222,7 +276,7 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
             all_obstacle: false,
             all_masked: false,
         };
-    }
+    };
     let (w, hgt) = cam.size;
     let tol = tol + cam.lag.px;
     let (x0, x1) = pixels(u0 - tol, u1 + tol);
@@ -241,13 +295,15 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
     }
     let (a, b, cc, d) = (cx0 as u32, cy0 as u32, cx1 as u32, cy1 as u32);
     let area = (cc - a + 1) * (d - b + 1);
-    let n_o = cam.obstacle.count(a, b, cc, d);
-    let n_a = cam.masked.count(a, b, cc, d);
+    let n = cam.areas.count(a, b, cc, d);
+    let (n_a, n_o) = (n.masked, n.obstacle);
     let mut masked = outside || n_a > 0;
     if let Some(hidden) = cam.hidden.as_deref().filter(|_| !masked) {
-        // Points static geometry may hide count as unseen.
-        let far = far2.sqrt() + cam.lag.m;
-        masked = f64::from(hidden.min_in_rect(u0 - tol, v0 - tol, u1 + tol, v1 + tol)) <= far;
+        // Points static geometry may hide count as unseen. The farthest corner bounds the
+        // node's distance; one too far for a number (or NaN) is unseen.
+        let far = c.farthest() + cam.lag.m;
+        masked = !far.is_finite()
+            || f64::from(hidden.min_in_rect(u0 - tol, v0 - tol, u1 + tol, v1 + tol)) <= far;
     }
     Touch {
         obstacle: n_o > 0,
@@ -460,3 +516,7 @@ pub(crate) fn build(
     grid.finish();
     stats
 }
+
+#[cfg(test)]
+#[path = "build_tests.rs"]
+mod tests;

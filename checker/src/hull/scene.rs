@@ -52,30 +52,23 @@ impl Checker {
             });
         }
         let mut grid = self.empty_hull_grid(reach)?;
-        let tables: Vec<(AreaTable, AreaTable, bool)> = scene
+        let tables: Vec<(AreaTable, bool)> = scene
             .cameras()
             .par_iter()
             .map(|sc| {
-                let mut masked = sc.obstacle().clone();
-                masked.or_assign(sc.robot());
-                masked.or_assign(sc.pseudo_or_unseen());
-                (
-                    AreaTable::new(sc.obstacle()),
-                    AreaTable::new(&masked),
-                    everywhere(sc),
-                )
+                let rest = [sc.robot(), sc.pseudo_or_unseen()];
+                (AreaTable::new(sc.obstacle(), &rest), everywhere(sc))
             })
             .collect();
         let cams: Vec<CameraSets> = tables
             .into_iter()
             .enumerate()
-            .map(|(k, (obstacle, masked, everywhere))| {
+            .map(|(k, (areas, everywhere))| {
                 let lag = scene.lags()[k];
                 let lag_px = self.lag_px(k, lag, reach);
                 CameraSets::new(
                     &self.cameras()[k],
-                    obstacle,
-                    masked,
+                    areas,
                     // A lag without a finite image bound: the camera vouches for nothing.
                     everywhere || lag_px.is_none(),
                     self.hidden[k].clone(),
