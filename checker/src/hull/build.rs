@@ -137,22 +137,6 @@ fn pixels(a: f64, b: f64) -> (f64, f64) {
     (floor(a + 0.5), floor(b + 0.5))
 }
 
-/// Which corner of a box, per axis: −1 (low face) or +1 (high face); corner `s` takes bit `a`
-/// of `s` on axis `a`.
-const SIGNS: [[f64; 8]; 3] = {
-    let mut t = [[0.0; 8]; 3];
-    let mut s = 0;
-    while s < 8 {
-        let mut a = 0;
-        while a < 3 {
-            t[a][s] = if s >> a & 1 == 1 { 1.0 } else { -1.0 };
-            a += 1;
-        }
-        s += 1;
-    }
-    t
-};
-
 /// `if b < a { b } else { a }` (`minsd`'s rule: a NaN `b` is skipped, a NaN `a` kept).
 #[inline]
 fn lesser(a: f64, b: f64) -> f64 {
@@ -184,13 +168,16 @@ struct Corners {
 }
 
 impl Corners {
-    /// Corner `s` = `o + ±e[0] ± e[1] ± e[2]` (signs from [`SIGNS`]), summed in that order.
+    /// Corner `s` = `o + ±e[0] ± e[1] ± e[2]` with `+` on axis `a` where bit `a` of
+    /// `s` is set, summed in that order
+    /// (the two sums of the first axis, the four of the second, the eight of the third).
     #[inline]
     fn new(o: &Vector3<f64>, e: [&Vector3<f64>; 3]) -> Self {
         let coord = |i: usize| {
-            std::array::from_fn(|s| {
-                o[i] + SIGNS[0][s] * e[0][i] + SIGNS[1][s] * e[1][i] + SIGNS[2][s] * e[2][i]
-            })
+            let (e0, e1, e2) = (e[0][i], e[1][i], e[2][i]);
+            let a = [o[i] - e0, o[i] + e0];
+            let b = [a[0] - e1, a[1] - e1, a[0] + e1, a[1] + e1];
+            std::array::from_fn(|s| if s < 4 { b[s] - e2 } else { b[s - 4] + e2 })
         };
         Corners {
             x: coord(0),
