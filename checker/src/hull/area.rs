@@ -49,6 +49,10 @@ fn set_rect(first: &Mask, rest: &[&Mask], row: &mut Vec<u64>) -> Option<[u32; 4]
         let last = row.iter().rposition(|&w| w != 0).unwrap_or(first);
         let x0 = first as u32 * 64 + row[first].trailing_zeros();
         let x1 = (last as u32 * 64 + 63 - row[last].leading_zeros()).min(width - 1);
+        if x0 > x1 {
+            // Only bits past the image's width (a mask never sets them): nothing here.
+            continue;
+        }
         r = Some(match r {
             None => [x0, y, x1, y],
             Some([a, b, c, _]) => [a.min(x0), b, c.max(x1), y],

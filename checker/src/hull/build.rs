@@ -241,10 +241,11 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
         rot.column(2) * h.z,
     );
     let c = Corners::new(&o, [&ex, &ey, &ez]);
-    // A hair in front of the near plane counts as behind it (`Camera::project` rounds);
-    // a NaN depth counts as behind too.
+    // A hair in front of the near plane counts as behind it (`Camera::project` rounds). A
+    // NaN depth is not behind: it leaves `behind` below 8 and is caught as not in front.
     let near = NEAR_PLANE * (1.0 + 1e-9);
-    let behind = c.z.iter().filter(|&&z| z < near || z.is_nan()).count();
+    let behind = c.z.iter().filter(|&&z| z < near).count();
+    let in_front = c.z.iter().filter(|&&z| z >= near).count();
     if behind == 8 {
         // Wholly behind the near plane: unseen, no obstacle seen.
         return Touch {
@@ -254,9 +255,11 @@ fn touch(cam: &CameraSets, lo: &Point3<f64>, hi: &Point3<f64>, tol: f64) -> Touc
             all_masked: true,
         };
     }
-    let image = (behind == 0).then(|| c.image(cam.k));
+    let image = (in_front == 8).then(|| c.image(cam.k));
+    // Finite bounds are the exact least and greatest corner images (the footprint holds the
+    // node's image whatever its distance from the camera).
     let Some([u0, v0, u1, v1]) = image.filter(|b| b.iter().all(|x| x.is_finite())) else {
-        // Across the near plane, or numbers without meaning: assume everything.
+        // Across the near plane, a NaN depth, or numbers without meaning: assume everything.
         return Touch {
             obstacle: true,
             masked: true,
