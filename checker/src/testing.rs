@@ -9,7 +9,6 @@
 //!   and, with the pixel tolerance, [`Checker::in_tolerance_hull`](crate::Checker::in_tolerance_hull)
 //!   (`hull/point.rs`); they stay on the checker because pictures and explanations use them
 //!   too. The voxel hull and its queries are tested against them (`checker/tests/theta_hull.rs`).
-
 //! * [`theta_hull_cameras_in_turn`] — the voxel θ-hull built asking each camera in turn at
 //!   every node; the build asks the camera that dropped the last node first, which must
 //!   change no voxel (`checker/tests/theta_hull.rs`).

@@ -405,8 +405,8 @@ impl VoxelGrid {
     /// The box a sphere must reach for set cell `index` of `level` to be searched: the box
     /// of its occupied leaves on [`TIGHT_LEVELS`], else the cell's. Its faces are those of
     /// the first and last leaf's `leaf_box` along each axis (`leaf_box` is `search_faces` at
-    /// level 0), so it holds every occupied leaf's box below exactly, rounding included. (The tests' view of what
-    /// [`Self::reaches`] measures.)
+    /// level 0), so it holds every occupied leaf's box below exactly, rounding included.
+    /// (The tests' view of what [`Self::reaches`] measures.)
     #[cfg(test)]
     fn search_box(&self, level: usize, index: [u32; 3]) -> ([f64; 3], [f64; 3]) {
         let l = &self.levels[level];
