@@ -12,9 +12,10 @@ pub struct ReferenceBand {
     camera: String,
     width: u32,
     height: u32,
-    lo: Vec<[u8; 3]>,
+    /// The lower bounds, RGB bytes row-major (the layout of an `RgbImage`).
+    lo: Vec<u8>,
     /// The upper bounds; `None` when they equal `lo` (a single reference frame).
-    hi: Option<Vec<[u8; 3]>>,
+    hi: Option<Vec<u8>>,
     /// Pixels without a valid reference (hidden by the robot in every frame it was built
     /// from): they show no foreground and count as unseen.
     blind: Option<Mask>,
@@ -29,9 +30,32 @@ impl ReferenceBand {
             .ok_or_else(|| CheckerError::MissingReference {
                 camera: camera.into(),
             })?;
-        let (width, height) = first.dimensions();
-        let mut lo: Vec<[u8; 3]> = first.pixels().map(|p| p.0).collect();
-        if images.len() == 1 {
+        Self::build(
+            camera,
+            first.dimensions(),
+            first.as_raw().clone(),
+            &images[1..],
+        )
+    }
+
+    /// [`ReferenceBand::new`] taking the frames: a single frame becomes the band without a
+    /// copy.
+    pub fn from_frames(camera: &str, mut images: Vec<RgbImage>) -> Result<Self> {
+        if images.is_empty() {
+            return Err(CheckerError::MissingReference {
+                camera: camera.into(),
+            });
+        }
+        let first = images.remove(0);
+        let size = first.dimensions();
+        Self::build(camera, size, first.into_raw(), &images)
+    }
+
+    /// The band of a first frame of `size` (its bytes `lo`) and the `rest`.
+    fn build(camera: &str, size: (u32, u32), lo: Vec<u8>, rest: &[RgbImage]) -> Result<Self> {
+        let (width, height) = size;
+        let mut lo = lo;
+        if rest.is_empty() {
             return Ok(ReferenceBand {
                 camera: camera.into(),
                 width,
@@ -42,20 +66,18 @@ impl ReferenceBand {
             });
         }
         let mut hi = lo.clone();
-        for (k, img) in images.iter().enumerate().skip(1) {
+        for (k, img) in rest.iter().enumerate() {
             if img.dimensions() != (width, height) {
                 return Err(CheckerError::image_size(
-                    format!("reference frame {k}"),
+                    format!("reference frame {}", k + 1),
                     camera,
                     img.dimensions(),
                     (width, height),
                 ));
             }
-            for ((l, h), p) in lo.iter_mut().zip(hi.iter_mut()).zip(img.pixels()) {
-                for c in 0..3 {
-                    l[c] = l[c].min(p.0[c]);
-                    h[c] = h[c].max(p.0[c]);
-                }
+            for ((l, h), &p) in lo.iter_mut().zip(hi.iter_mut()).zip(img.as_raw()) {
+                *l = (*l).min(p);
+                *h = (*h).max(p);
             }
         }
         Ok(ReferenceBand {
@@ -115,10 +137,8 @@ impl ReferenceBand {
         let mut out = vec![0u8; 3 * w];
         let upper = self.hi.as_deref().unwrap_or(&self.lo);
         for y in 0..self.height as usize {
-            let (lo, hi) = (&self.lo[y * w..(y + 1) * w], &upper[y * w..(y + 1) * w]);
-            let px = &raw[3 * y * w..3 * (y + 1) * w];
-            let lo = lo.as_flattened();
-            let hi = hi.as_flattened();
+            let rows = 3 * y * w..3 * (y + 1) * w;
+            let (lo, hi, px) = (&self.lo[rows.clone()], &upper[rows.clone()], &raw[rows]);
             for (((o, &p), &l), &h) in out.iter_mut().zip(px).zip(lo).zip(hi) {
                 *o = u8::from(p < l.saturating_sub(threshold))
                     | u8::from(p > h.saturating_add(threshold));
@@ -247,6 +267,39 @@ mod tests {
         assert!(e.to_string().contains("cam1"), "{e}");
         assert!(matches!(
             ReferenceBand::new("c", &[]),
+            Err(CheckerError::MissingReference { .. })
+        ));
+    }
+
+    /// Taking the frames builds the band borrowing them builds: the same foreground for every
+    /// threshold and frame count, and the same errors.
+    #[test]
+    fn a_band_from_owned_frames_is_the_band_from_borrowed_ones() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let frame = |rng: &mut rand_chacha::ChaCha8Rng| {
+            RgbImage::from_fn(67, 5, |_, _| {
+                Rgb([rng.random(), rng.random(), rng.random()])
+            })
+        };
+        for n in 1..4 {
+            let frames: Vec<RgbImage> = (0..n).map(|_| frame(&mut rng)).collect();
+            let (borrowed, owned) = (
+                ReferenceBand::new("cam", &frames).unwrap(),
+                ReferenceBand::from_frames("cam", frames.clone()).unwrap(),
+            );
+            let cur = frame(&mut rng);
+            for t in [0, 25, 100, 255] {
+                let (a, b) = (borrowed.foreground(&cur, t), owned.foreground(&cur, t));
+                assert!((0..5).all(|y| (0..67).all(|x| a.get(x, y) == b.get(x, y))));
+                assert_eq!(a.count(), b.count());
+            }
+            assert!(n > 1 || borrowed.foreground(&frames[0], 0).count() == 0);
+        }
+        let e = ReferenceBand::from_frames("cam1", vec![RgbImage::new(4, 2), RgbImage::new(4, 3)]);
+        assert!(e.unwrap_err().to_string().contains("reference frame 1"));
+        assert!(matches!(
+            ReferenceBand::from_frames("c", Vec::new()),
             Err(CheckerError::MissingReference { .. })
         ));
     }

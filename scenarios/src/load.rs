@@ -645,22 +645,22 @@ pub fn load_parsed(mut scenario: Scenario, dir: PathBuf, path: &Path) -> Result<
         .collect::<Vec<Result<_>>>()
         .into_iter()
         .collect::<Result<_>>()?;
-    // Every camera's reference band at once, then installed in order.
-    let bands = frames
-        .par_iter()
+    // Every camera's reference band at once (taking the reference frames), then installed
+    // in order.
+    let (refs, current_frames): (Vec<_>, Vec<_>) = frames.into_iter().unzip();
+    let bands = refs
+        .into_par_iter()
         .enumerate()
-        .map(|(k, (refs, _))| {
+        .map(|(k, refs)| {
             checker
-                .reference_band(k, refs)
+                .reference_band_from(k, refs)
                 .map_err(checker_err(path, format!("camera[{k}].reference")))
         })
         .collect::<Vec<Result<_>>>();
-    let mut current_frames = Vec::with_capacity(frames.len());
-    for (k, (band, (_, cur))) in bands.into_iter().zip(frames).enumerate() {
+    for (k, band) in bands.into_iter().enumerate() {
         checker
             .set_reference_band(k, band?)
             .map_err(checker_err(path, format!("camera[{k}].reference")))?;
-        current_frames.push(cur);
     }
     Ok(LoadedScenario {
         scenario,

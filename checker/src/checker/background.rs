@@ -114,6 +114,23 @@ impl Checker {
         ReferenceBand::new(name, &rect)
     }
 
+    /// [`Checker::reference_band`] taking the frames: with an identity rectification a
+    /// single frame becomes the band without a copy.
+    pub fn reference_band_from(&self, cam: usize, raw: Vec<RgbImage>) -> Result<ReferenceBand> {
+        for (k, r) in raw.iter().enumerate() {
+            self.check_image(cam, &format!("reference frame {k}"), r)?;
+        }
+        let name = self.cameras()[cam].name();
+        if self.rig.rectifier(cam).is_identity() {
+            return ReferenceBand::from_frames(name, raw);
+        }
+        let rect: Vec<RgbImage> = raw
+            .iter()
+            .map(|r| self.rig.rectifier(cam).rectify(r))
+            .collect();
+        ReferenceBand::from_frames(name, rect)
+    }
+
     /// Installs a reference built from frames with the robot in view
     /// ([`Checker::build_reference`]) as camera `cam`'s: the pixels no frame saw free of the
     /// robot have no valid reference, so they show no foreground and count as unseen (the
