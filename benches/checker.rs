@@ -221,6 +221,13 @@ fn load_stages(c: &mut Criterion) {
             }
         })
     });
+    g.bench_function("static occlusion block bound 4 cameras, 1 thread", |b| {
+        b.iter(|| {
+            for cam in l.checker.cameras() {
+                black_box(geometry.hidden_blocks(cam));
+            }
+        })
+    });
     g.bench_function("default cell, 1 thread", |b| {
         b.iter(|| one.install(|| black_box(argus_scenarios::load(&path).unwrap())))
     });

@@ -119,7 +119,7 @@ pub use live::health::{CameraHealth, HealthConfig, HealthMonitor, LiveFrame};
 pub use live::{LiveScene, PeopleMotion};
 pub use motion::MotionCheck;
 pub use motion_path::{MotionPath, Segment};
-pub use occlusion::{HiddenDepth, StaticGeometry};
+pub use occlusion::{HiddenBlocks, HiddenDepth, StaticGeometry};
 pub use predicate::{CameraHit, Case, Reason, Verdict};
 pub use robot::{GeometrySource, RobotModel};
 pub use robot_free_reference::BuiltReference;

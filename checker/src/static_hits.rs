@@ -15,6 +15,8 @@
 //! bounding sphere's far side (plus the 3-D slack of a motion interval). So the test is, piece
 //! by piece over the piece's own image: some pixel with bound ≤ the piece's far distance.
 
+use std::sync::{Arc, OnceLock};
+
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 
@@ -22,39 +24,61 @@ use crate::Result;
 use crate::camera::{Camera, Intrinsics};
 use crate::checker::{Checker, QueryScratch};
 use crate::geometry::PlacedShape;
-use crate::occlusion::{HiddenDepth, OpticalPiece, StaticGeometry, far_in_window, reach_bound};
+use crate::occlusion::{
+    HiddenBlocks, HiddenDepth, OpticalPiece, StaticGeometry, far_in_window, reach_bound,
+};
 use crate::silhouette::{RobotGeometry, Roi, SilhouetteScratch, sphere_image_rect};
 
 /// A camera that sees less than this fraction of the workspace box past the static objects
 /// gets [`crate::Warning::HiddenByStatics`].
 pub const STATIC_VIEW_WARNING: f64 = 0.5;
 
+/// One camera's per-pixel static-occlusion bound, and whether the robot's fixed links (never
+/// moved by a joint) have a point static geometry may hide from it (then every query of the
+/// paper predicate is hit there).
+#[derive(Clone, Debug)]
+pub(crate) struct PixelOcclusion {
+    pub(crate) depth: Option<Arc<HiddenDepth>>,
+    pub(crate) fixed: bool,
+}
+
 impl Checker {
     /// One warning per camera whose view of the workspace box the static objects hide for the
     /// most part (it sees less than [`STATIC_VIEW_WARNING`] of the box's sample points, counted
     /// as [`crate::camera::WorkspaceView::fraction_seen`] is, past the static objects). A point
-    /// counts as hidden where the camera's per-pixel hidden-depth bound says it may be (a
-    /// lookup per point, not a ray cast).
+    /// counts as hidden when static geometry hides it ([`StaticGeometry::hides`]) and it is
+    /// not inside it. The camera's bound for the block of each point's pixel counts first (a
+    /// lookup per point, never fewer hidden than the ray test); only a camera that count
+    /// would warn about is counted again by the ray test, for the points the bound does not
+    /// clear.
     pub fn static_view_warnings(&self) -> Vec<crate::Warning> {
         if self.statics.is_empty() {
             return Vec::new();
         }
         self.cameras()
             .iter()
-            .zip(&self.hidden)
+            .zip(&self.hidden_blocks)
             .enumerate()
             .filter_map(|(k, (c, hidden))| {
                 let r = self.rig.rectifier(k);
                 let eye = c.center();
-                let accept = |p: &nalgebra::Point3<f64>, (u, v): (u32, u32)| {
-                    r.valid().get(u, v)
-                        && hidden
-                            .as_deref()
-                            .is_none_or(|h| (p - eye).norm() < f64::from(h.get(u, v)))
+                let seen = |exact: bool| {
+                    let accept = |p: &nalgebra::Point3<f64>, (u, v): (u32, u32)| {
+                        r.valid().get(u, v)
+                            && hidden.as_deref().is_none_or(|h| {
+                                (p - eye).norm() < f64::from(h.at_pixel(u, v))
+                                    || exact
+                                        && (!self.statics.hides(&eye, p)
+                                            || self.statics.is_solid(p))
+                            })
+                    };
+                    c.workspace_view_where(self.workspace(), &accept)
+                        .fraction_seen
                 };
-                let fraction = c
-                    .workspace_view_where(self.workspace(), &accept)
-                    .fraction_seen;
+                if seen(false) >= STATIC_VIEW_WARNING {
+                    return None;
+                }
+                let fraction = seen(true);
                 (fraction < STATIC_VIEW_WARNING).then(|| crate::Warning::HiddenByStatics {
                     camera: c.name().into(),
                     fraction,
@@ -67,38 +91,53 @@ impl Checker {
     /// they hide from a camera count, for that camera, as points it cannot vouch for. A
     /// checker of a cell with static objects must be given them: without them an obstacle
     /// behind a table is reported free.
+    ///
+    /// The bound per block of pixels (the θ-hull's) is built here; the bound per pixel (the
+    /// paper predicate's) too when that is the method, else on first use.
     pub fn with_static_geometry(mut self, shapes: &[PlacedShape]) -> Result<Self> {
         let statics = StaticGeometry::new(shapes)?;
-        self.hidden = self
+        self.hidden_blocks = self
             .cameras()
             .par_iter()
-            .map(|c| statics.hidden_depth(c))
+            .map(|c| statics.hidden_blocks(c))
             .collect();
         self.statics = statics;
-        // The fixed links are where they are in every configuration: decided once per camera.
-        let mut poses = Vec::new();
-        self.robot
-            .link_poses(&self.robot.zero_within_limits(), &mut poses);
-        let mut scratch = self.scratch();
-        self.fixed_hidden = (0..self.cameras().len())
-            .map(|k| {
-                self.hidden[k].as_deref().is_some_and(|hidden| {
-                    statically_hidden(
-                        &self.geometry,
-                        &self.cameras()[k],
-                        &poses,
-                        0.5,
-                        0.0,
-                        hidden,
-                        &|pi| !self.piece_moves[pi],
-                        &mut scratch.silhouette,
-                        &mut scratch.far,
-                        &mut scratch.optical,
-                    )
-                })
-            })
-            .collect();
+        self.pixel_occlusion = (0..self.cameras().len()).map(|_| OnceLock::new()).collect();
+        if self.config.method == crate::Method::Paper {
+            (0..self.cameras().len()).into_par_iter().for_each(|k| {
+                self.pixel_occlusion(k);
+            });
+        }
         Ok(self)
+    }
+
+    /// Camera `k`'s per-pixel bound and fixed-link verdict, built on first use (serially: a
+    /// parallel build inside the lock could wait on work that waits on the lock).
+    pub(crate) fn pixel_occlusion(&self, k: usize) -> &PixelOcclusion {
+        self.pixel_occlusion[k].get_or_init(|| {
+            let camera = &self.cameras()[k];
+            let depth = self.statics.hidden_depth(camera);
+            // The fixed links are where they are in every configuration: decided once.
+            let fixed = depth.as_deref().is_some_and(|hidden| {
+                let mut poses = Vec::new();
+                self.robot
+                    .link_poses(&self.robot.zero_within_limits(), &mut poses);
+                let mut scratch = self.scratch();
+                statically_hidden(
+                    &self.geometry,
+                    camera,
+                    &poses,
+                    0.5,
+                    0.0,
+                    hidden,
+                    &|pi| !self.piece_moves[pi],
+                    &mut scratch.silhouette,
+                    &mut scratch.far,
+                    &mut scratch.optical,
+                )
+            });
+            PixelOcclusion { depth, fixed }
+        })
     }
 
     /// Whether static geometry may hide from camera `k` a point of the robot at
@@ -113,10 +152,11 @@ impl Checker {
         slack: f64,
         scratch: &mut QueryScratch,
     ) -> bool {
-        let Some(hidden) = self.hidden[k].as_deref() else {
+        let occlusion = self.pixel_occlusion(k);
+        let Some(hidden) = occlusion.depth.as_deref() else {
             return false;
         };
-        self.fixed_hidden[k]
+        occlusion.fixed
             || crate::static_hits::statically_hidden(
                 &self.geometry,
                 &self.cameras()[k],
@@ -136,9 +176,16 @@ impl Checker {
         &self.statics
     }
 
-    /// The static-occlusion bound of camera `cam` (`None`: static geometry hides nothing there).
+    /// The static-occlusion bound per pixel of camera `cam` (`None`: static geometry hides
+    /// nothing there); built on first use.
     pub fn hidden_depth(&self, cam: usize) -> Option<&HiddenDepth> {
-        self.hidden[cam].as_deref()
+        self.pixel_occlusion(cam).depth.as_deref()
+    }
+
+    /// The static-occlusion bound per block of pixels of camera `cam` (`None`: static
+    /// geometry hides nothing there).
+    pub fn hidden_blocks(&self, cam: usize) -> Option<&HiddenBlocks> {
+        self.hidden_blocks[cam].as_deref()
     }
 }
 

@@ -193,7 +193,8 @@ fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
     let (mut inside, mut hidden_points) = (0usize, 0usize);
     for seed in 0..8 {
         let sc = random_scene_with(5500 + seed, 1, Method::Hull);
-        // Static boxes between cameras and obstacles: hiding part of them from some camera.
+        // Static boxes and a cylinder between cameras and obstacles: hiding part of them
+        // from some camera (the cylinder's outline is where its bound is rasterized per pixel).
         let statics: Vec<PlacedShape> = (0..3)
             .map(|k| {
                 let cam = &sc.checker.cameras()[k % sc.checker.cameras().len()];
@@ -201,13 +202,19 @@ fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
                 let c = cam.center().coords;
                 let t = rng.random_range(0.2..0.6);
                 let at = o + (c - o) * t * 0.5;
+                let size = Vector3::new(
+                    rng.random_range(0.05..0.4),
+                    rng.random_range(0.05..0.4),
+                    rng.random_range(0.05..0.4),
+                );
                 PlacedShape {
-                    shape: Shape::Box {
-                        size: Vector3::new(
-                            rng.random_range(0.05..0.4),
-                            rng.random_range(0.05..0.4),
-                            rng.random_range(0.05..0.4),
-                        ),
+                    shape: if k == 1 {
+                        Shape::Cylinder {
+                            radius: size.x / 2.0,
+                            length: size.z,
+                        }
+                    } else {
+                        Shape::Box { size }
                     },
                     origin: Isometry3::translation(at.x, at.y, at.z.max(0.0)),
                 }

@@ -174,7 +174,7 @@ impl Checker {
                     pseudo |= sc.pseudo_or_unseen().any_in_span(y, a, b);
                     obstacle
                 });
-                if let Some(hidden) = self.hidden[k].as_deref().filter(|_| !obstacle && !pseudo) {
+                if let Some(hidden) = self.hidden_depth(k).filter(|_| !obstacle && !pseudo) {
                     pseudo = crate::static_hits::statically_hidden(
                         &g,
                         cam,

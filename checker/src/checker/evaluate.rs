@@ -127,7 +127,7 @@ impl Checker {
             let h = self.image_hit(scene, k, half, true, scratch);
             if !h.any() {
                 scratch.order[..=n].rotate_right(1);
-                if self.hidden[k].is_none() {
+                if self.pixel_occlusion(k).depth.is_none() {
                     return true;
                 }
                 scratch.clean.push(k);

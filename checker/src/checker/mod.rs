@@ -8,11 +8,12 @@ use crate::config::CheckerConfig;
 use crate::geometry::WorkspaceBox;
 use crate::hull::RobotCover;
 use crate::mask::Mask;
-use crate::occlusion::{HiddenDepth, StaticGeometry};
+use crate::occlusion::{HiddenBlocks, StaticGeometry};
 use crate::reconstruct::{DepthMap, Reconstructor};
 use crate::robot::RobotModel;
 use crate::scene::Scene;
 use crate::silhouette::RobotGeometry;
+use crate::static_hits::PixelOcclusion;
 use crate::{CheckerError, Result};
 
 mod background;
@@ -44,10 +45,11 @@ pub struct Checker {
     pub(crate) config: CheckerConfig,
     pub(crate) motion_bounds: Vec<f64>,
     pub(crate) statics: StaticGeometry,
-    pub(crate) hidden: Vec<Option<Arc<HiddenDepth>>>,
-    /// Per camera: whether the robot's fixed links (never moved by a joint) have a point static
-    /// geometry may hide from it (then every query is hit there).
-    pub(crate) fixed_hidden: Vec<bool>,
+    /// Per camera, the static-occlusion bound per block of pixels (the θ-hull's).
+    pub(crate) hidden_blocks: Vec<Option<Arc<HiddenBlocks>>>,
+    /// Per camera, the bound per pixel and what it says of the fixed links (the paper
+    /// predicate's), built on first use and shared by clones.
+    pub(crate) pixel_occlusion: Arc<[OnceLock<PixelOcclusion>]>,
     /// Per piece: whether its link moves with the configuration.
     pub(crate) piece_moves: Vec<bool>,
     /// Sphere trees covering the pieces (θ-hull queries).
@@ -126,8 +128,8 @@ impl Checker {
         let (geometry, image_geometry, cover) = robot_parts?;
         let motion_bounds = robot.motion_bounds(config.geometry);
         let background = Background::new(rig.len());
-        let hidden = vec![None; rig.len()];
-        let fixed_hidden = vec![false; rig.len()];
+        let hidden_blocks = vec![None; rig.len()];
+        let pixel_occlusion = (0..rig.len()).map(|_| OnceLock::new()).collect();
         let piece_moves = geometry
             .pieces()
             .iter()
@@ -146,8 +148,8 @@ impl Checker {
             config,
             motion_bounds,
             statics: StaticGeometry::default(),
-            hidden,
-            fixed_hidden,
+            hidden_blocks,
+            pixel_occlusion,
             piece_moves,
             cover,
             levers,

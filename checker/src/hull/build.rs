@@ -26,7 +26,7 @@ use rayon::prelude::*;
 use super::area::AreaTable;
 use super::grid::{Node, VoxelGrid};
 use crate::camera::{Camera, NEAR_PLANE};
-use crate::occlusion::HiddenDepth;
+use crate::occlusion::HiddenBlocks;
 
 /// One camera's inputs to the build (kept by the hull for refining its queries).
 #[derive(Clone)]
@@ -37,7 +37,7 @@ pub(crate) struct CameraSets {
     /// O fills the image: an obstacle is seen at every point, inside the image or not.
     everywhere: bool,
     /// Static occlusion bound, if static geometry can hide points from this camera.
-    hidden: Option<Arc<HiddenDepth>>,
+    hidden: Option<Arc<HiddenBlocks>>,
     /// How far what the camera saw may be from where it is at the scene's instant.
     lag: Lag,
     /// Optical-from-world rotation and translation.
@@ -82,7 +82,7 @@ impl CameraSets {
         camera: &Camera,
         areas: AreaTable,
         everywhere: bool,
-        hidden: Option<Arc<HiddenDepth>>,
+        hidden: Option<Arc<HiddenBlocks>>,
         lag: Lag,
     ) -> Self {
         let iso = camera.optical_from_world();

@@ -165,6 +165,7 @@ fn footprints_meet_what_the_plain_projection_meets() {
         let bound = depth
             .clone()
             .and_then(|d| crate::occlusion::HiddenDepth::from_depth(w, h, d))
+            .map(|d| d.block_bounds().clone())
             .map(std::sync::Arc::new);
         let sets = CameraSets::new(&cam, AreaTable::new(&o, &[&r]), false, bound, lag);
         for _ in 0..500 {

@@ -71,7 +71,7 @@ impl Checker {
                     areas,
                     // A lag without a finite image bound: the camera vouches for nothing.
                     everywhere || lag_px.is_none(),
-                    self.hidden[k].clone(),
+                    self.hidden_blocks[k].clone(),
                     Lag {
                         px: lag_px.unwrap_or(0.0),
                         m: lag,

@@ -1,4 +1,5 @@
-//! Building the [`HiddenDepth`] bound of one camera from the static objects' convex pieces.
+//! Building the [`HiddenDepth`] and [`HiddenBlocks`] bounds of one camera from the static
+//! objects' convex pieces.
 //!
 //! **Why it is a bound.** Let `x` be a point of an obstacle the guarantee covers (masked in at
 //! most θ cameras), hidden by a static object `S` from the optical centre `c`, and let `r` be
@@ -28,14 +29,25 @@
 //! Pixels whose square lies inside a face's image take the distance to the corner rays'
 //! quadrilateral instead of four clips (module `interior`, 2 µm less): the same set, and a
 //! bound never above the clipped one (tested).
+//!
+//! **Blocks.** [`HiddenBlocks`] applies the same rule with a block of pixels' square for a
+//! pixel's. The block's pyramid is the union of its pixels' pyramids, so the distance to a
+//! face's part in it is the least of theirs. The rim (the pixels with a corner ray missing
+//! `S_in`) is still rasterized per pixel, each pixel's bound folded into its block, so that a
+//! block does not take `S_out`'s nearer front faces for all its pixels because one of them
+//! is on the rim. So a block's bound is the least pixel bound in it but for rounding: its
+//! `S_in` part is taken three times the slack lower, since the pixels' fast path takes two
+//! (tested against the per-pixel bounds and against [`super::StaticGeometry::hides`]).
 
 use nalgebra::{Point3, Vector3};
 
+use super::blocks::HiddenBlocks;
 use super::hidden::{HiddenDepth, f32_down};
 use super::interior::{Interior, segment_distance2};
 use super::{StaticGeometry, StaticObject};
 use crate::camera::{Camera, Intrinsics};
 use crate::geometry::ConvexPiece;
+use crate::silhouette::ROI_BLOCK;
 
 /// Subtracted from every distance: rounding of the clipping arithmetic.
 const SLACK: f64 = 1e-6;
@@ -75,38 +87,140 @@ pub(super) fn hidden_depth_with(
         return None;
     }
     let (w, h) = (camera.width(), camera.height());
-    let k = camera.intrinsics();
-    let mut depth = vec![f32::INFINITY; w as usize * h as usize];
-    let to_optical = camera.optical_from_world();
-    for o in statics.objects() {
-        object_bound(o, to_optical, k, w, h, path, &mut depth);
-    }
+    let depth = bounds(statics, camera, Cells::new(w, h, 1), path);
     HiddenDepth::from_depth(w, h, depth)
 }
 
+/// The bound per [`ROI_BLOCK`]² block of `camera` (module docs, with the block's square for
+/// the pixel's), or `None` when static geometry hides nothing there.
+pub(super) fn hidden_blocks(statics: &StaticGeometry, camera: &Camera) -> Option<HiddenBlocks> {
+    if statics.is_empty() {
+        return None;
+    }
+    let (w, h) = (camera.width(), camera.height());
+    let bound = bounds(statics, camera, Cells::new(w, h, ROI_BLOCK), Path::Fast);
+    HiddenBlocks::new(w, h, bound)
+}
+
+/// Every cell's bound, row-major (`+∞` where nothing is hidden).
+fn bounds(statics: &StaticGeometry, camera: &Camera, cells: Cells, path: Path) -> Vec<f32> {
+    let mut depth = vec![f32::INFINITY; cells.nx as usize * cells.ny as usize];
+    let to_optical = camera.optical_from_world();
+    for o in statics.objects() {
+        object_bound(o, to_optical, camera.intrinsics(), cells, path, &mut depth);
+    }
+    depth
+}
+
+/// Where bounds computed on one grid of cells go: the cell of an output grid `div` times
+/// coarser (1: the same grid), `stride` cells per row.
+struct Sink<'a> {
+    depth: &'a mut [f32],
+    div: u32,
+    stride: u32,
+}
+
+impl Sink<'_> {
+    /// Lowers the output cell holding cell `(x, y)` to `d`.
+    fn lower(&mut self, x: u32, y: u32, d: f32) {
+        let slot = &mut self.depth[((y / self.div) * self.stride + x / self.div) as usize];
+        if d < *slot {
+            *slot = d;
+        }
+    }
+}
+
+/// The cells bounds are kept for: pixels (`size` 1) or square blocks of `size`² pixels, the
+/// last ones of a row or column cut by the image's edge. Cell `i` spans `[edge(i), edge(i + 1)]`.
+#[derive(Clone, Copy, Debug)]
+struct Cells {
+    /// Image size, pixels.
+    w: u32,
+    h: u32,
+    size: u32,
+    /// Cells per row and per column.
+    nx: u32,
+    ny: u32,
+}
+
+impl Cells {
+    fn new(w: u32, h: u32, size: u32) -> Self {
+        Cells {
+            w,
+            h,
+            size,
+            nx: w.div_ceil(size),
+            ny: h.div_ceil(size),
+        }
+    }
+
+    /// The left edge of cell column `i` (`i <= nx`: the image's right edge at `nx`).
+    fn u_edge(&self, i: u32) -> f64 {
+        f64::from((i * self.size).min(self.w)) - 0.5
+    }
+
+    /// The top edge of cell row `j`.
+    fn v_edge(&self, j: u32) -> f64 {
+        f64::from((j * self.size).min(self.h)) - 0.5
+    }
+
+    /// The cell columns whose span meets the range of `coords` (pixel columns, then theirs).
+    fn columns(&self, coords: impl Iterator<Item = f64>) -> Option<(u32, u32)> {
+        pixel_range(coords, self.w).map(|(a, b)| (a / self.size, b / self.size))
+    }
+
+    /// The cell rows whose span meets the range of `coords`.
+    fn rows(&self, coords: impl Iterator<Item = f64>) -> Option<(u32, u32)> {
+        pixel_range(coords, self.h).map(|(a, b)| (a / self.size, b / self.size))
+    }
+
+    /// Subtracted from a clipped distance: [`SLACK`] for pixels; three times that for blocks,
+    /// so that a block's bound stays at or below every pixel bound in it (the pixels' fast
+    /// path takes twice [`SLACK`], and the two roundings differ).
+    fn slack(&self) -> f64 {
+        if self.size == 1 { SLACK } else { 3.0 * SLACK }
+    }
+}
+
+/// Lowers `depth` (per cell of `cells`) by object `o`'s bound. The inscribed piece's back
+/// faces are rasterized on `cells`; the rim, where rays miss the inscribed piece, always per
+/// pixel (then folded into the cells): a block holding one rim pixel does not take the
+/// circumscribed piece's nearer front faces for all its pixels.
 fn object_bound(
     o: &StaticObject,
     to_optical: &nalgebra::Isometry3<f64>,
     k: &Intrinsics,
-    w: u32,
-    h: u32,
+    cells: Cells,
     path: Path,
     depth: &mut [f32],
 ) {
     let outer = o.outer.transformed(to_optical);
     let inner = o.inner.as_ref().map(|p| p.transformed(to_optical));
+    let stride = cells.nx;
     // Back faces of the inscribed piece: the exit of every ray that meets it.
     if let Some(inner) = &inner {
+        let mut sink = Sink {
+            depth: &mut *depth,
+            div: 1,
+            stride,
+        };
         for f in faces(inner, |offset| offset >= -1e-12) {
-            raster_face(&f, k, w, h, path, depth, &|_, _| true);
+            raster_face(&f, k, cells, path, &mut sink, &|_, _| true);
         }
     }
     if o.exact_polytope {
         return;
     }
-    // Rays that miss the inscribed piece: the entry into the circumscribed one.
-    // Each pixel corner's ray is asked once (a corner is shared by four pixels): 0 not yet
-    // asked, 1 meets the inscribed piece, 2 misses it.
+    // Rays that miss the inscribed piece: the entry into the circumscribed one. Each pixel
+    // corner's ray is asked once (a corner is shared by four pixels): 0 not yet asked, 1
+    // meets the inscribed piece, 2 misses it.
+    let pixels = Cells::new(cells.w, cells.h, 1);
+    let (w, h) = (cells.w, cells.h);
+    let mut sink = Sink {
+        depth,
+        div: cells.size,
+        stride,
+    };
     let corners: Vec<std::cell::Cell<u8>> = match &inner {
         None => Vec::new(),
         Some(_) => vec![std::cell::Cell::new(0); (w as usize + 1) * (h as usize + 1)],
@@ -130,14 +244,14 @@ fn object_bound(
         for y in 0..h {
             for x in 0..w {
                 if rim(x, y) {
-                    depth[(y * w + x) as usize] = 0.0;
+                    sink.lower(x, y, 0.0);
                 }
             }
         }
         return;
     }
     for f in faces(&outer, |offset| offset <= 1e-12) {
-        raster_face(&f, k, w, h, path, depth, &rim);
+        raster_face(&f, k, pixels, path, &mut sink, &rim);
     }
 }
 
@@ -249,21 +363,19 @@ fn pixel_range(coords: impl Iterator<Item = f64>, n: u32) -> Option<(u32, u32)> 
     (last >= 0.0 && first < n).then_some((first, last as u32))
 }
 
-/// Lowers `depth` over every pixel (passing `want`) whose pyramid meets face `f`, to the
-/// distance from the origin to the part of `f` in the pyramid.
+/// Lowers `sink` over every cell of `cells` (passing `want`) whose pyramid meets face `f`,
+/// to the distance from the origin to the part of `f` in the pyramid.
 fn raster_face(
     f: &Face,
     k: &Intrinsics,
-    w: u32,
-    h: u32,
+    cells: Cells,
     path: Path,
-    depth: &mut [f32],
+    sink: &mut Sink,
     want: &dyn Fn(u32, u32) -> bool,
 ) {
     let interior = match path {
-        Path::Fast => Interior::new(&f.poly, k, &f.normal, f.offset),
-        #[cfg(test)]
-        Path::Clip => None,
+        Path::Fast if cells.size == 1 => Interior::new(&f.poly, k, &f.normal, f.offset),
+        _ => None,
     };
     let mut front = Vec::with_capacity(f.poly.len() + 1);
     clip(&f.poly, &Vector3::new(0.0, 0.0, 1.0), &mut front);
@@ -279,20 +391,21 @@ fn raster_face(
     }
     let u_of = |p: &Point3<f64>| k.fx * p.x / p.z + k.cx;
     let v_of = |p: &Point3<f64>| k.fy * p.y / p.z + k.cy;
-    let Some((x0, x1)) = pixel_range(front.iter().map(u_of), w) else {
+    let Some((x0, x1)) = cells.columns(front.iter().map(u_of)) else {
         return;
     };
+    let slack = cells.slack();
     let (mut strip, mut tmp, mut cell) = (Vec::new(), Vec::new(), Vec::new());
     let mut fast = Vec::new();
     for x in x0..=x1 {
-        let (u0, u1) = (x as f64 - 0.5, x as f64 + 0.5);
+        let (u0, u1) = (cells.u_edge(x), cells.u_edge(x + 1));
         // u >= u0: fx X − (u0 − cx) Z >= 0;  u <= u1: (u1 − cx) Z − fx X >= 0.
         clip(&front, &Vector3::new(k.fx, 0.0, -(u0 - k.cx)), &mut tmp);
         clip(&tmp, &Vector3::new(-k.fx, 0.0, u1 - k.cx), &mut strip);
         if strip.is_empty() {
             continue;
         }
-        let Some((y0, y1)) = pixel_range(strip.iter().map(v_of), h) else {
+        let Some((y0, y1)) = cells.rows(strip.iter().map(v_of)) else {
             continue;
         };
         let inside = interior.as_ref().and_then(|i| i.rows(x, (y0, y1)));
@@ -305,25 +418,17 @@ fn raster_face(
                 && let Some(d) = fast[(y - a) as usize]
             {
                 if want(x, y) {
-                    let d = f32_down(d - 2.0 * SLACK);
-                    let slot = &mut depth[(y * w + x) as usize];
-                    if d < *slot {
-                        *slot = d;
-                    }
+                    sink.lower(x, y, f32_down(d - 2.0 * SLACK));
                 }
                 continue;
             }
-            let (v0, v1) = (y as f64 - 0.5, y as f64 + 0.5);
+            let (v0, v1) = (cells.v_edge(y), cells.v_edge(y + 1));
             clip(&strip, &Vector3::new(0.0, k.fy, -(v0 - k.cy)), &mut tmp);
             clip(&tmp, &Vector3::new(0.0, -k.fy, v1 - k.cy), &mut cell);
             if cell.is_empty() || !want(x, y) {
                 continue;
             }
-            let d = f32_down(distance(&cell, &f.normal, f.offset) - SLACK);
-            let slot = &mut depth[(y * w + x) as usize];
-            if d < *slot {
-                *slot = d;
-            }
+            sink.lower(x, y, f32_down(distance(&cell, &f.normal, f.offset) - slack));
         }
     }
 }

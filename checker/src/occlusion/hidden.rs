@@ -1,5 +1,6 @@
 //! The per-pixel distance bound of points static geometry hides from one camera.
 
+use super::blocks::HiddenBlocks;
 use crate::mask::{Mask, PixelRect};
 use crate::silhouette::ROI_BLOCK;
 
@@ -13,7 +14,7 @@ pub struct HiddenDepth {
     /// Row-major bounds, metres (rounded down to `f32`).
     depth: Vec<f32>,
     /// Smallest bound per [`ROI_BLOCK`]² block.
-    block_min: Vec<f32>,
+    block_min: HiddenBlocks,
     /// Blocks holding a finite bound.
     blocks: Mask,
     /// Pixels holding a finite bound.
@@ -101,7 +102,7 @@ impl HiddenDepth {
             width,
             height,
             depth,
-            block_min,
+            block_min: HiddenBlocks::new(width, height, block_min)?,
             blocks,
             bbox: Some(bbox),
             min,
@@ -142,35 +143,19 @@ impl HiddenDepth {
     /// `[u0, u1] × [v0, v1]` (clipped to the image; `+∞` if it misses the image): no pixel
     /// there has a smaller bound.
     pub fn min_in_rect(&self, u0: f64, v0: f64, u1: f64, v1: f64) -> f32 {
-        let (w, h) = (f64::from(self.width), f64::from(self.height));
-        if !(u1 >= -0.5 && v1 >= -0.5 && u0 <= w - 0.5 && v0 <= h - 0.5) {
-            return f32::INFINITY;
-        }
-        // `u + ½` is finite here (NaN failed the test above): the cast floors it for
-        // non-negative values, and negative ones clamp to 0 either way.
-        let px = |u: f64, n: f64| ((u + 0.5).max(0.0) as u32).min(n as u32 - 1);
-        let (bx0, bx1) = (px(u0, w) / ROI_BLOCK, px(u1, w) / ROI_BLOCK);
-        let (by0, by1) = (px(v0, h) / ROI_BLOCK, px(v1, h) / ROI_BLOCK);
-        let bw = self.width.div_ceil(ROI_BLOCK);
-        let mut m = f32::INFINITY;
-        for by in by0..=by1 {
-            for bx in bx0..=bx1 {
-                m = m.min(self.block_min[(by * bw + bx) as usize]);
-            }
-        }
-        m
+        self.block_min.min_in_rect(u0, v0, u1, v1)
+    }
+
+    /// The least bound of each [`ROI_BLOCK`]² block.
+    pub fn block_bounds(&self) -> &HiddenBlocks {
+        &self.block_min
     }
 
     /// Whether some [`ROI_BLOCK`]² block of block row `by`, block columns `bx0..=bx1`, has a
     /// bound at most `far`.
     #[inline]
     pub fn any_block_within(&self, by: u32, bx0: u32, bx1: u32, far: f32) -> bool {
-        let bw = self.width.div_ceil(ROI_BLOCK);
-        debug_assert!(bx0 <= bx1 && bx1 < bw, "block span {bx0}..={bx1} of {bw}");
-        let row = &self.block_min[(by * bw) as usize..((by + 1) * bw) as usize];
-        row[bx0 as usize..=(bx1.min(bw - 1)) as usize]
-            .iter()
-            .any(|&d| d <= far)
+        self.block_min.any_within(by, bx0, bx1, far)
     }
 
     /// Whether some pixel of row `y`, columns `x0..=x1`, has a bound at most `far`.
@@ -179,11 +164,10 @@ impl HiddenDepth {
         if far < self.min {
             return false;
         }
-        let bw = self.width.div_ceil(ROI_BLOCK);
         let row = &self.depth[(y * self.width) as usize..((y + 1) * self.width) as usize];
-        let by = y / ROI_BLOCK;
+        let blocks = self.block_min.row(y / ROI_BLOCK);
         for bx in x0 / ROI_BLOCK..=x1 / ROI_BLOCK {
-            if self.block_min[(by * bw + bx) as usize] > far {
+            if blocks[bx as usize] > far {
                 continue;
             }
             let a = x0.max(bx * ROI_BLOCK) as usize;

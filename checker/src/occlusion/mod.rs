@@ -14,8 +14,12 @@
 //!   centre that every hidden point whose image lies in the pixel's square is at least as far
 //!   as. A robot piece all of whose points are nearer than the bound in every pixel it covers
 //!   has no hidden point (module `build` gives the argument, and the tests check the bound
-//!   against [`StaticGeometry::hides`] on dense random points).
+//!   against [`StaticGeometry::hides`] on dense random points);
+//! - the θ-hull asks whether a voxel's footprint, a rectangle of pixels, may hold a hidden
+//!   point: the [`HiddenBlocks`] bound, one distance per block of pixels, answers that
+//!   without a bound per pixel.
 
+mod blocks;
 mod build;
 mod hidden;
 mod interior;
@@ -31,6 +35,7 @@ use crate::Result;
 use crate::camera::Camera;
 use crate::geometry::{ConvexPiece, PlacedShape, Shape, to_parry};
 
+pub use blocks::HiddenBlocks;
 pub use hidden::HiddenDepth;
 pub use window::{OpticalPiece, far_in_window, reach_bound};
 
@@ -137,6 +142,13 @@ impl StaticGeometry {
     pub fn hidden_depth(&self, camera: &Camera) -> Option<Arc<HiddenDepth>> {
         build::hidden_depth(self, camera).map(Arc::new)
     }
+
+    /// The bound of hidden points in `camera` per block of pixels (at or below every pixel
+    /// bound of the block), `None` when no static geometry hides anything there: far cheaper
+    /// than [`StaticGeometry::hidden_depth`] for tests of whole rectangles.
+    pub fn hidden_blocks(&self, camera: &Camera) -> Option<Arc<HiddenBlocks>> {
+        build::hidden_blocks(self, camera).map(Arc::new)
+    }
 }
 
 /// Whether the segment `a + t (b − a)`, `0 <= t <= t_max`, meets the convex `piece`.
@@ -162,5 +174,7 @@ fn segment_meets_piece(piece: &ConvexPiece, a: &Point3<f64>, b: &Point3<f64>, t_
     true
 }
 
+#[cfg(test)]
+mod block_tests;
 #[cfg(test)]
 mod tests;

@@ -9,7 +9,7 @@ use super::*;
 use crate::camera::{Camera, Intrinsics};
 use crate::geometry::TriMesh;
 
-fn camera(position: [f64; 3], target: [f64; 3], w: u32, h: u32, f: f64) -> Camera {
+pub(super) fn camera(position: [f64; 3], target: [f64; 3], w: u32, h: u32, f: f64) -> Camera {
     let pose = Camera::pose_look_at(position, target, [0.0, 0.0, 1.0]).unwrap();
     let k = Intrinsics {
         fx: f,
@@ -22,7 +22,7 @@ fn camera(position: [f64; 3], target: [f64; 3], w: u32, h: u32, f: f64) -> Camer
     Camera::new("cam", k, None, pose).unwrap()
 }
 
-fn random_shape(rng: &mut impl RngExt) -> PlacedShape {
+pub(super) fn random_shape(rng: &mut impl RngExt) -> PlacedShape {
     let s = |rng: &mut dyn FnMut() -> f64| 0.05 + 0.4 * rng();
     let mut u = || rng.random_range(0.0..1.0);
     let shape = match (u() * 5.0) as usize {
