@@ -367,10 +367,16 @@ fn fill(
     if area.abs() < 1e-12 {
         return;
     }
-    let x0 = a.0.min(b.0).min(c.0).floor().max(0.0);
-    let x1 = a.0.max(b.0).max(c.0).ceil().min(canvas.width as f64 - 1.0);
-    let y0 = a.1.min(b.1).min(c.1).floor().max(0.0);
-    let y1 = a.1.max(b.1).max(c.1).ceil().min(canvas.height as f64 - 1.0);
+    // The pixel centres (integer coordinates) within the corners' range: only they can be
+    // inside. A sliver of a far-away mesh often holds none.
+    let x0 = a.0.min(b.0).min(c.0).ceil().max(0.0);
+    let x1 = a.0.max(b.0).max(c.0).floor().min(canvas.width as f64 - 1.0);
+    let y0 = a.1.min(b.1).min(c.1).ceil().max(0.0);
+    let y1 =
+        a.1.max(b.1)
+            .max(c.1)
+            .floor()
+            .min(canvas.height as f64 - 1.0);
     if !(x0 <= x1 && y0 <= y1) {
         return;
     }
