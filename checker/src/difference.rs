@@ -135,6 +135,8 @@ impl ReferenceBand {
         let raw = current.as_raw();
         // Per byte: outside [lo − t, hi + t]? (saturating bounds make impossible sides false.)
         let mut out = vec![0u8; 3 * w];
+        // Per pixel: some channel outside, as 0 or 1, padded to whole words of 64 pixels.
+        let mut flags = vec![0u8; w.div_ceil(64) * 64];
         let upper = self.hi.as_deref().unwrap_or(&self.lo);
         for y in 0..self.height as usize {
             let rows = 3 * y * w..3 * (y + 1) * w;
@@ -143,22 +145,30 @@ impl ReferenceBand {
                 *o = u8::from(p < l.saturating_sub(threshold))
                     | u8::from(p > h.saturating_add(threshold));
             }
+            for (f, t) in flags.iter_mut().zip(out.chunks_exact(3)) {
+                *f = t[0] | t[1] | t[2];
+            }
             let row = m.row_mut(y as u32);
-            for (k, word) in row.iter_mut().enumerate() {
-                let mut bits = 0u64;
-                let n = 64.min(w - 64 * k);
-                for (b, t) in out[3 * 64 * k..3 * (64 * k + n)]
-                    .chunks_exact(3)
-                    .enumerate()
-                {
-                    bits |= u64::from(t[0] | t[1] | t[2]) << b;
-                }
-                *word = bits;
+            for (word, chunk) in row.iter_mut().zip(flags.chunks_exact(64)) {
+                *word = pack_flags(chunk);
             }
         }
         m.update_bbox();
         m
     }
+}
+
+/// The 64 flags `f` (each 0 or 1) as the bits of a word, flag `k` at bit `k`: eight at a time,
+/// by a multiplication that gathers byte `k`'s low bit of a word into bit `56 + k` (the other
+/// products fall below bit 56 without carrying into it, or past bit 63).
+#[inline]
+fn pack_flags(f: &[u8]) -> u64 {
+    let mut bits = 0u64;
+    for (g, eight) in f.chunks_exact(8).enumerate() {
+        let x = u64::from_le_bytes(eight.try_into().unwrap_or([0; 8]));
+        bits |= (x.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * g);
+    }
+    bits
 }
 
 /// Noise suppression: opening with a (2r+1)² square, then removal of 8-connected blobs
@@ -269,6 +279,53 @@ mod tests {
             ReferenceBand::new("c", &[]),
             Err(CheckerError::MissingReference { .. })
         ));
+    }
+
+    /// Packing flags by multiplication sets exactly the bits of the flags, for every pattern
+    /// of a byte's flags and random words.
+    #[test]
+    fn packed_flags_are_the_flags() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let plain = |f: &[u8]| (0..64).fold(0u64, |b, k| b | (u64::from(f[k]) << k));
+        for pattern in 0..=255u32 {
+            let f: Vec<u8> = (0..64).map(|k| ((pattern >> (k % 8)) & 1) as u8).collect();
+            assert_eq!(pack_flags(&f), plain(&f), "{pattern:08b}");
+        }
+        for _ in 0..2000 {
+            let f: Vec<u8> = (0..64).map(|_| u8::from(rng.random_bool(0.3))).collect();
+            assert_eq!(pack_flags(&f), plain(&f));
+        }
+    }
+
+    /// The foreground is the plain per-pixel rule on random frames and bands of widths that
+    /// are and are not whole words.
+    #[test]
+    fn the_foreground_is_the_plain_rule() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(10);
+        for w in [1u32, 63, 64, 65, 130, 200] {
+            let mut frame = |rng: &mut rand_chacha::ChaCha8Rng| {
+                RgbImage::from_fn(w, 3, |_, _| Rgb([rng.random(), rng.random(), rng.random()]))
+            };
+            let refs = [frame(&mut rng), frame(&mut rng)];
+            let band = ReferenceBand::new("cam", &refs).unwrap();
+            let cur = frame(&mut rng);
+            for t in [0u8, 40, 255] {
+                let fg = band.foreground(&cur, t);
+                for y in 0..3 {
+                    for x in 0..w {
+                        let outside = (0..3).any(|c| {
+                            let (a, b) = (refs[0].get_pixel(x, y)[c], refs[1].get_pixel(x, y)[c]);
+                            let p = i32::from(cur.get_pixel(x, y)[c]);
+                            p < i32::from(a.min(b)) - i32::from(t)
+                                || p > i32::from(a.max(b)) + i32::from(t)
+                        });
+                        assert_eq!(fg.get(x, y), outside, "w {w} t {t} ({x}, {y})");
+                    }
+                }
+            }
+        }
     }
 
     /// Taking the frames builds the band borrowing them builds: the same foreground for every

@@ -212,3 +212,18 @@ fn skipping_back_faces_of_convex_solids_changes_no_pixel() {
     );
     assert_eq!(differing, 0, "pixels differing, of {drawn} drawn");
 }
+
+/// An empty view is the background in every pixel, for every background and camera size
+/// (the canvas fills one row and copies it).
+#[test]
+fn an_empty_view_is_the_background_everywhere() {
+    for (w, h) in [(1u32, 1u32), (7, 3), (320, 240)] {
+        let pose = Camera::pose_look_at([3.0, 0.5, 1.5], [0.0, 0.0, 0.5], [0.0, 0.0, 1.0]).unwrap();
+        let c = Camera::new("c", Intrinsics::centred(300.0, w, h), None, pose).unwrap();
+        for bg in [[0, 0, 0], [50, 60, 70], [255, 0, 1]] {
+            let img = render_view(&c, &[], bg);
+            assert_eq!(img.dimensions(), (w, h));
+            assert!(img.pixels().all(|p| p.0 == bg), "{w}x{h} {bg:?}");
+        }
+    }
+}

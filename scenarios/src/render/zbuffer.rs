@@ -110,9 +110,14 @@ impl Canvas {
         let cw = cam.width() as usize + 2 * margin;
         let ch = cam.height() as usize + 2 * margin;
         let mut color = vec![0u8; 3 * cw * ch];
-        if background != [0, 0, 0] {
-            for px in color.chunks_exact_mut(3) {
+        if background != [0, 0, 0] && cw > 0 {
+            // One row pixel by pixel, the others copied from it.
+            let (first, rest) = color.split_at_mut(3 * cw);
+            for px in first.chunks_exact_mut(3) {
                 px.copy_from_slice(&background);
+            }
+            for row in rest.chunks_exact_mut(3 * cw) {
+                row.copy_from_slice(first);
             }
         }
         Canvas {
