@@ -305,7 +305,7 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(10);
         for w in [1u32, 63, 64, 65, 130, 200] {
-            let mut frame = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let frame = |rng: &mut rand_chacha::ChaCha8Rng| {
                 RgbImage::from_fn(w, 3, |_, _| Rgb([rng.random(), rng.random(), rng.random()]))
             };
             let refs = [frame(&mut rng), frame(&mut rng)];
