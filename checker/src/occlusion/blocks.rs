@@ -10,7 +10,7 @@ use crate::silhouette::ROI_BLOCK;
 ///
 /// Built directly from the static objects ([`super::StaticGeometry::hidden_blocks`]: each
 /// face clipped to the block's pyramid of rays, at or below every pixel bound of the block),
-/// or from per-pixel bounds ([`super::HiddenDepth::blocks`]: their minimum per block).
+/// or from per-pixel bounds ([`super::HiddenDepth::block_bounds`]: their minimum per block).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HiddenBlocks {
     width: u32,
