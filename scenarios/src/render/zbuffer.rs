@@ -395,7 +395,7 @@ fn fill(
     let dzdx = -((c.1 - b.1) * a.2 + (a.1 - c.1) * b.2 + (b.1 - a.1) * c.2) / area;
     let dzdy = ((c.0 - b.0) * a.2 + (a.0 - c.0) * b.2 + (b.0 - a.0) * c.2) / area;
     let (zlo, zhi) = (a.2.min(b.2).min(c.2), a.2.max(b.2).max(c.2));
-    let edges = [(b, c), (c, a), (a, b)];
+    let edges = [(b, c), (c, a), (a, b)].map(|(p, q)| Edge::new(p, q, positive));
     for y in y0 as usize..=y1 as usize {
         let yf = y as f64;
         let Some((mut lo, mut hi)) = row_span(&edges, positive, yf, x0, x1) else {
@@ -428,42 +428,67 @@ fn edge(p: (f64, f64, f64), q: (f64, f64, f64), x: f64, y: f64) -> f64 {
     (q.0 - p.0) * (y - p.1) - (q.1 - p.1) * (x - p.0)
 }
 
+/// One edge `p → q` of a triangle, for finding its crossing of each row: the crossing's `x`
+/// moves by `slope` per row.
+#[derive(Clone, Copy)]
+struct Edge {
+    p: ScreenPoint,
+    q: ScreenPoint,
+    /// `dx/dy` along the edge (not finite for a horizontal one, or an overflow).
+    slope: f64,
+    /// Whether the inside lies at or right of the crossing (else at or left of it).
+    lower: bool,
+}
+
+impl Edge {
+    fn new(p: ScreenPoint, q: ScreenPoint, positive: bool) -> Self {
+        let d = q.1 - p.1;
+        Edge {
+            p,
+            q,
+            slope: (q.0 - p.0) / d,
+            lower: (d < 0.0) == positive,
+        }
+    }
+}
+
 /// The pixel columns of row `y` (within `x0..=x1`) that may lie inside every edge: each
-/// edge's crossing of the row, widened by a pixel either side against rounding. `None` when
-/// an edge excludes the whole row.
-fn row_span(
-    edges: &[(ScreenPoint, ScreenPoint); 3],
-    positive: bool,
-    y: f64,
-    x0: f64,
-    x1: f64,
-) -> Option<(usize, usize)> {
+/// edge's crossing of the row, widened by more than a pixel either side against rounding.
+/// `None` when an edge excludes the whole row.
+fn row_span(edges: &[Edge; 3], positive: bool, y: f64, x0: f64, x1: f64) -> Option<(usize, usize)> {
     let (mut lo, mut hi) = (x0, x1);
-    for &(p, q) in edges {
+    for e in edges {
+        let (p, q) = (e.p, e.q);
         // e(x) = c − d·(x − p.x), inside where its sign is the area's.
-        let (c, d) = ((q.0 - p.0) * (y - p.1), q.1 - p.1);
-        if d == 0.0 {
-            let e = c;
-            if positive && e < 0.0 || !positive && e > 0.0 {
+        if q.1 == p.1 {
+            let c = (q.0 - p.0) * (y - p.1);
+            if positive && c < 0.0 || !positive && c > 0.0 {
                 return None;
             }
             continue;
         }
-        let root = p.0 + c / d;
+        let root = p.0 + (y - p.1) * e.slope;
         if !root.is_finite() {
             continue;
         }
         // Inside for x ≥ root when e grows with x in the area's sign, else x ≤ root; the
-        // crossing is widened by more than a pixel against rounding (a truncating cast,
-        // cheaper than floor and ceil, is within a pixel of them and saturates far out).
-        if (d < 0.0) == positive {
-            lo = lo.max((root - 2.0) as i64 as f64);
+        // crossing is widened against rounding (a truncating cast, cheaper than floor and
+        // ceil, saturates far out).
+        if e.lower {
+            lo = lo.max((root - WIDEN) as i64 as f64);
         } else {
-            hi = hi.min((root + 2.0) as i64 as f64);
+            hi = hi.min((root + WIDEN) as i64 as f64);
         }
     }
     (lo <= hi).then_some((lo as usize, hi as usize))
 }
+
+/// How far (pixels) a row's span reaches past each edge's computed crossing before the
+/// truncating cast (a floor or ceiling outwards for a crossing at or right of column 0, and
+/// rounding towards column 0 left of it, where the span starts at 0 anyway): every pixel
+/// less than a pixel inside the computed crossing is in the span, far more than the
+/// crossing's rounding.
+const WIDEN: f64 = 1.0;
 
 /// Adds Gaussian noise of standard deviation `sigma` (grey levels) to every channel,
 /// deterministically for `seed`.
