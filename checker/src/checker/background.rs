@@ -100,35 +100,29 @@ impl Checker {
     /// The reference band of camera `cam` from its raw reference frames (static environment
     /// only), without installing it: bands of several cameras can be built in parallel.
     pub fn reference_band(&self, cam: usize, raw: &[RgbImage]) -> Result<ReferenceBand> {
-        for (k, r) in raw.iter().enumerate() {
-            self.check_image(cam, &format!("reference frame {k}"), r)?;
-        }
         let name = self.cameras()[cam].name();
-        if self.rig.rectifier(cam).is_identity() {
-            return ReferenceBand::new(name, raw);
+        match self.rectified_references(cam, raw)? {
+            None => ReferenceBand::new(name, raw),
+            Some(rect) => ReferenceBand::from_frames(name, rect),
         }
-        let rect: Vec<RgbImage> = raw
-            .iter()
-            .map(|r| self.rig.rectifier(cam).rectify(r))
-            .collect();
-        ReferenceBand::new(name, &rect)
     }
 
     /// [`Checker::reference_band`] taking the frames: with an identity rectification a
     /// single frame becomes the band without a copy.
     pub fn reference_band_from(&self, cam: usize, raw: Vec<RgbImage>) -> Result<ReferenceBand> {
+        let name = self.cameras()[cam].name();
+        let frames = self.rectified_references(cam, &raw)?.unwrap_or(raw);
+        ReferenceBand::from_frames(name, frames)
+    }
+
+    /// Checks camera `cam`'s raw reference frames and rectifies them (`None`: its
+    /// rectification is the identity, the frames are the band's as they are).
+    fn rectified_references(&self, cam: usize, raw: &[RgbImage]) -> Result<Option<Vec<RgbImage>>> {
         for (k, r) in raw.iter().enumerate() {
             self.check_image(cam, &format!("reference frame {k}"), r)?;
         }
-        let name = self.cameras()[cam].name();
-        if self.rig.rectifier(cam).is_identity() {
-            return ReferenceBand::from_frames(name, raw);
-        }
-        let rect: Vec<RgbImage> = raw
-            .iter()
-            .map(|r| self.rig.rectifier(cam).rectify(r))
-            .collect();
-        ReferenceBand::from_frames(name, rect)
+        let rectifier = self.rig.rectifier(cam);
+        Ok((!rectifier.is_identity()).then(|| raw.iter().map(|r| rectifier.rectify(r)).collect()))
     }
 
     /// Installs a reference built from frames with the robot in view

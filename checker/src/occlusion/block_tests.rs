@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 
-use super::tests::{camera, random_shape};
+use super::tests::{InView, camera, point_in_view, random_shape};
 use super::*;
 use crate::silhouette::ROI_BLOCK;
 
@@ -42,6 +42,14 @@ fn random_case(rng: &mut impl RngExt, case: usize) -> (StaticGeometry, Camera, b
     (statics, cam, boxes_only)
 }
 
+/// The least pixel bound of block `(bx, by)` (cut by the image's edge).
+fn least_in_block(pixels: &HiddenDepth, bx: u32, by: u32) -> f32 {
+    let rows = by * ROI_BLOCK..((by + 1) * ROI_BLOCK).min(pixels.height());
+    let columns = bx * ROI_BLOCK..((bx + 1) * ROI_BLOCK).min(pixels.width());
+    rows.flat_map(|y| columns.clone().map(move |x| pixels.get(x, y)))
+        .fold(f32::INFINITY, f32::min)
+}
+
 /// Every block's bound is at or below every pixel bound in it (both pixel paths), so a test
 /// of a rectangle by blocks never clears what the pixels would not; and it is within 5 µm of
 /// the least of them (the same distance in exact arithmetic, rims included), on boxes alone
@@ -65,12 +73,7 @@ fn block_bounds_are_at_or_below_every_pixel_bound_in_the_block() {
             assert_eq!((nx, ny), (7, 5));
             for by in 0..ny {
                 for bx in 0..nx {
-                    let least = (by * ROI_BLOCK..((by + 1) * ROI_BLOCK).min(72))
-                        .flat_map(|y| {
-                            (bx * ROI_BLOCK..((bx + 1) * ROI_BLOCK).min(100)).map(move |x| (x, y))
-                        })
-                        .map(|(x, y)| pixels.get(x, y))
-                        .fold(f32::INFINITY, f32::min);
+                    let least = least_in_block(pixels, bx, by);
                     let b = blocks.get(bx, by);
                     assert!(
                         b <= least,
@@ -123,20 +126,16 @@ fn the_block_bound_holds_for_every_hidden_point() {
         };
         let c = cam.center();
         for _ in 0..4000 {
-            let x = Point3::new(
-                rng.random_range(-1.2..1.2),
-                rng.random_range(-1.2..1.2),
-                rng.random_range(-0.4..1.6),
-            );
-            let Some(px) = cam.project(&x) else {
+            let Some(InView {
+                x,
+                image: px,
+                pixel: (u, v),
+            }) = point_in_view(&mut rng, &cam)
+            else {
                 continue;
             };
-            let (u, v) = (px.x.round(), px.y.round());
-            if !(u >= 0.0 && v >= 0.0 && u < 100.0 && v < 72.0) {
-                continue;
-            }
             let d = (x - c).norm();
-            let b = f64::from(blocks.at_pixel(u as u32, v as u32));
+            let b = f64::from(blocks.at_pixel(u, v));
             // The block of the pixel a point images in, whatever its rounding: the point's
             // rectangle of a pixel's width.
             let r = f64::from(blocks.min_in_rect(px.x - 0.5, px.y - 0.5, px.x + 0.5, px.y + 0.5));
@@ -179,10 +178,7 @@ fn a_box_bounds_its_blocks_by_its_back_faces() {
     let px = cam.project(&behind).unwrap();
     let (u, v) = (px.x.round() as u32, px.y.round() as u32);
     let (bx, by) = (u / ROI_BLOCK, v / ROI_BLOCK);
-    let least = (by * ROI_BLOCK..(by + 1) * ROI_BLOCK)
-        .flat_map(|y| (bx * ROI_BLOCK..(bx + 1) * ROI_BLOCK).map(move |x| (x, y)))
-        .map(|(x, y)| pixels.get(x, y))
-        .fold(f32::INFINITY, f32::min);
+    let least = least_in_block(&pixels, bx, by);
     let b = blocks.at_pixel(u, v);
     assert!(b <= least && f64::from(least - b) < 5e-6, "{b} {least}");
     assert!(

@@ -66,6 +66,32 @@ pub(super) fn random_shape(rng: &mut impl RngExt) -> PlacedShape {
     PlacedShape { shape, origin }
 }
 
+/// A sample point that a camera images.
+pub(super) struct InView {
+    pub(super) x: Point3<f64>,
+    /// Its image.
+    pub(super) image: nalgebra::Point2<f64>,
+    /// The pixel nearest to its image.
+    pub(super) pixel: (u32, u32),
+}
+
+/// A random point of the region around the objects that `cam` images (`None`: behind the
+/// camera or outside the image).
+pub(super) fn point_in_view(rng: &mut impl RngExt, cam: &Camera) -> Option<InView> {
+    let x = Point3::new(
+        rng.random_range(-1.2..1.2),
+        rng.random_range(-1.2..1.2),
+        rng.random_range(-0.4..1.6),
+    );
+    let image = cam.project(&x)?;
+    let (u, v) = (image.x.round(), image.y.round());
+    (u >= 0.0 && v >= 0.0 && u < cam.width() as f64 && v < cam.height() as f64).then_some(InView {
+        x,
+        image,
+        pixel: (u as u32, v as u32),
+    })
+}
+
 /// Every point the exact test calls hidden (and not solid) lies at least the bound away from
 /// the camera, in the pixel it projects to; and the bound is not vacuous: most visible points
 /// in front of static geometry are nearer than it.
@@ -90,20 +116,14 @@ fn the_bound_holds_for_every_hidden_point_and_is_tight_in_front() {
         };
         let c = cam.center();
         for _ in 0..6000 {
-            let x = Point3::new(
-                rng.random_range(-1.2..1.2),
-                rng.random_range(-1.2..1.2),
-                rng.random_range(-0.4..1.6),
-            );
-            let Some(px) = cam.project(&x) else {
+            let Some(InView {
+                x, pixel: (u, v), ..
+            }) = point_in_view(&mut rng, &cam)
+            else {
                 continue;
             };
-            let (u, v) = (px.x.round(), px.y.round());
-            if !(u >= 0.0 && v >= 0.0 && u < cam.width() as f64 && v < cam.height() as f64) {
-                continue;
-            }
             let d = (x - c).norm();
-            let b = f64::from(bound.get(u as u32, v as u32));
+            let b = f64::from(bound.get(u, v));
             if statics.hides(&c, &x) {
                 if statics.is_solid(&x) {
                     continue;
