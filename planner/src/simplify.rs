@@ -55,36 +55,85 @@ pub fn shortcut_until<M: MotionValidity, R: Rng + ?Sized>(
     rng: &mut R,
     term: &Termination,
 ) -> Vec<Vec<f64>> {
-    let mut out = path.to_vec();
-    // Each waypoint's index in `path`, and the pairs of them refused so far.
-    let mut ids: Vec<usize> = (0..out.len()).collect();
-    let mut refused: HashSet<(usize, usize)> = HashSet::new();
-    for _ in 0..attempts {
-        let n = out.len();
-        if n < 3 || term.interrupted() {
-            break;
-        }
-        let draw = |rng: &mut R| {
-            let i = rng.random_range(0..n - 2);
-            (i, rng.random_range(i + 2..n))
-        };
-        // A few redraws past refused pairs; an attempt that keeps drawing them is spent, and
-        // shortcutting ends when every pair of the path has been refused.
-        let fresh = |&(i, j): &(usize, usize)| !refused.contains(&(ids[i], ids[j]));
-        let Some((i, j)) = (0..8).map(|_| draw(rng)).find(fresh) else {
-            if (0..n - 2).all(|i| (i + 2..n).all(|j| !fresh(&(i, j)))) {
-                break;
-            }
-            continue;
-        };
-        if validity.is_motion_valid(&out[i], &out[j]) {
-            out.drain(i + 1..j);
-            ids.drain(i + 1..j);
-        } else {
-            refused.insert((ids[i], ids[j]));
+    let mut walk = Shortcuts::new(path);
+    walk.run(validity, attempts, rng, term);
+    walk.path
+}
+
+/// A path being shortcut: each waypoint's identity, and the pairs of identities refused so
+/// far, kept across passes so that no pair of unchanged waypoints is checked twice.
+struct Shortcuts {
+    path: Vec<Vec<f64>>,
+    /// Each waypoint's identity: equal identities are equal configurations.
+    ids: Vec<usize>,
+    /// The next unused identity.
+    next: usize,
+    refused: HashSet<(usize, usize)>,
+}
+
+impl Shortcuts {
+    fn new(path: &[Vec<f64>]) -> Self {
+        Self {
+            path: path.to_vec(),
+            ids: (0..path.len()).collect(),
+            next: path.len(),
+            refused: HashSet::new(),
         }
     }
-    out
+
+    /// Takes `moved`, the path with some waypoints moved (same length): a moved waypoint is a
+    /// new one, so the pairs refused with it before say nothing about it now.
+    fn replace(&mut self, moved: Vec<Vec<f64>>) {
+        debug_assert_eq!(moved.len(), self.path.len());
+        for ((old, new), id) in self.path.iter().zip(&moved).zip(&mut self.ids) {
+            if old != new {
+                *id = self.next;
+                self.next += 1;
+            }
+        }
+        self.path = moved;
+    }
+
+    /// `attempts` random shortcuts (see [`shortcut`]).
+    fn run<M: MotionValidity, R: Rng + ?Sized>(
+        &mut self,
+        validity: &M,
+        attempts: usize,
+        rng: &mut R,
+        term: &Termination,
+    ) {
+        let Self {
+            path: out,
+            ids,
+            refused,
+            ..
+        } = self;
+        for _ in 0..attempts {
+            let n = out.len();
+            if n < 3 || term.interrupted() {
+                break;
+            }
+            let draw = |rng: &mut R| {
+                let i = rng.random_range(0..n - 2);
+                (i, rng.random_range(i + 2..n))
+            };
+            // A few redraws past refused pairs; an attempt that keeps drawing them is spent,
+            // and shortcutting ends when every pair of the path has been refused.
+            let fresh = |&(i, j): &(usize, usize)| !refused.contains(&(ids[i], ids[j]));
+            let Some((i, j)) = (0..8).map(|_| draw(rng)).find(fresh) else {
+                if (0..n - 2).all(|i| (i + 2..n).all(|j| !fresh(&(i, j)))) {
+                    break;
+                }
+                continue;
+            };
+            if validity.is_motion_valid(&out[i], &out[j]) {
+                out.drain(i + 1..j);
+                ids.drain(i + 1..j);
+            } else {
+                refused.insert((ids[i], ids[j]));
+            }
+        }
+    }
 }
 
 /// Smoothing: for `passes` sweeps over the interior waypoints, move each waypoint `q_i` toward
@@ -149,7 +198,9 @@ pub fn smooth_until<M: MotionValidity>(
     out
 }
 
-/// Shortcutting followed by smoothing and a final shortcut sweep, with the given budgets.
+/// Shortcutting followed by smoothing and a final shortcut sweep, with the given budgets. A
+/// pair of waypoints refused by the first sweep is not checked again by the last unless
+/// smoothing moved one of them.
 ///
 /// Never returns a path longer than the input; every modified segment was checked.
 pub fn simplify<M: MotionValidity, R: Rng + ?Sized>(
@@ -182,7 +233,38 @@ pub fn simplify_until<M: MotionValidity, R: Rng + ?Sized>(
     rng: &mut R,
     term: &Termination,
 ) -> Vec<Vec<f64>> {
-    let p = shortcut_until(validity, path, shortcut_attempts, rng, term);
-    let p = smooth_until(space, validity, &p, smooth_passes, 0.5, term);
-    shortcut_until(validity, &p, shortcut_attempts / 4 + 1, rng, term)
+    let mut walk = Shortcuts::new(path);
+    walk.run(validity, shortcut_attempts, rng, term);
+    walk.replace(smooth_until(
+        space,
+        validity,
+        &walk.path,
+        smooth_passes,
+        0.5,
+        term,
+    ));
+    // Pairs refused before smoothing whose waypoints it left in place are not asked again.
+    walk.run(validity, shortcut_attempts / 4 + 1, rng, term);
+    walk.path
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Shortcuts;
+
+    #[test]
+    fn a_moved_waypoint_is_a_new_one() {
+        let path: Vec<Vec<f64>> = (0..4).map(|k| vec![k as f64]).collect();
+        let mut walk = Shortcuts::new(&path);
+        walk.refused.insert((0, 2));
+        walk.refused.insert((1, 3));
+        let mut moved = path.clone();
+        moved[2][0] = 2.5;
+        walk.replace(moved.clone());
+        assert_eq!(walk.path, moved);
+        assert_eq!(walk.ids, vec![0, 1, 4, 3]);
+        // (1, 3) still stands for the same two configurations; (0, 2) no longer names one.
+        assert!(walk.refused.contains(&(walk.ids[1], walk.ids[3])));
+        assert!(!walk.refused.contains(&(walk.ids[0], walk.ids[2])));
+    }
 }

@@ -90,3 +90,24 @@ fn shortcut_checks_each_refused_pair_once() {
     assert!(out.len() < path.len());
     assert!(v.0.get() <= 11 * 10 / 2, "{} checks", v.0.get());
 }
+
+#[test]
+fn simplify_does_not_ask_again_about_a_pair_smoothing_left_in_place() {
+    // The corner (1, 1) cannot be cut (the shortcut spans two units) but is smoothed toward
+    // (1, 0.5); the final sweep would ask about the same two end points again.
+    let path = vec![vec![0.0, 0.0], vec![1.0, 1.0], vec![2.0, 0.0]];
+    let space = argus_planner::JointSpace::new(vec![-5.0; 2], vec![5.0; 2], vec![]).unwrap();
+    let v = ShortOnly(std::cell::Cell::new(0));
+    let out = simplify(&space, &v, &path, 30, 2, &mut ChaCha8Rng::seed_from_u64(3));
+    assert_eq!(out.len(), 3);
+    assert_eq!(out[0], path[0]);
+    assert_eq!(out[2], path[2]);
+    assert_eq!(
+        out[1],
+        vec![1.0, 0.25],
+        "two smoothing passes halve the corner twice"
+    );
+    // One refused shortcut, two segments for each of the two smoothing moves, and nothing
+    // more: the refused pair of unchanged end points is not asked again.
+    assert_eq!(v.0.get(), 5);
+}
