@@ -27,10 +27,22 @@ pub struct HullWitness {
     pub point: Point3<f64>,
 }
 
+/// A grown query (a motion interval's) takes an inner sphere of a tree that is smaller than
+/// twice its growth for its leaves: the sphere holds every sphere below it, so when it,
+/// grown, meets H, some of them may, and the interval is split rather than certified. Below
+/// that size the leaves would tighten a test by little next to the growth it carries, at the
+/// price of many more lookups. Instructions of 400 random motions of up to 0.3 rad per joint
+/// (1 rad), against exact leaves: default cell −38 % (−45 %), generated mesh UR5 −17 % (−20 %),
+/// vendor UR5e −21 % (−22 %), with up to 18 % more queries and the same verdicts; the default
+/// cell's whole `argus plan` −8 %.
+const GROWN_LEAF_RATIO: f64 = 2.0;
+
 /// The first piece (in `order`, moved to the front when it hits) whose cover at `poses`,
 /// each sphere grown by its link's `grow` (metres) and by the hull's reach, meets an occupied
-/// voxel of `hull` (inside a partial leaf, a kept sub-box of it). `scratch` is reused (no
-/// allocation once grown).
+/// voxel of `hull` (inside a partial leaf, a kept sub-box of it). With `grow`, a sphere of
+/// the tree smaller than twice its growth counts as a leaf ([`GROWN_LEAF_RATIO`]): `None` still
+/// proves every grown leaf sphere misses H, but a witness may be one's inner sphere.
+/// `scratch` is reused (no allocation once grown).
 pub(crate) fn cover_hit(
     cover: &RobotCover,
     hull: &ThetaHull,
@@ -53,7 +65,11 @@ pub(crate) fn cover_hit(
         let k = order[n];
         let pc = &cover.pieces()[k];
         let pose = &poses[pc.link];
-        let g = grow.map_or(0.0, |g| g[pc.link]) + reach;
+        let grown = grow.map_or(0.0, |g| g[pc.link]);
+        let g = grown + reach;
+        // Inner spheres this small stand for their subtrees (see GROWN_LEAF_RATIO); an inner
+        // sphere without children covers nothing and never does.
+        let small = GROWN_LEAF_RATIO * grown;
         stack.clear();
         stack.push(0);
         while let Some(i) = stack.pop() {
@@ -62,7 +78,7 @@ pub(crate) fn cover_hit(
             let Some((voxel, point)) = hull.sphere_hit(&c, s.radius + g, states) else {
                 continue;
             };
-            if s.is_leaf() {
+            if s.is_leaf() || (s.radius < small && !s.children().is_empty()) {
                 order[..=n].rotate_right(1);
                 return Some(HullWitness {
                     link: pc.link,

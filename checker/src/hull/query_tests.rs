@@ -317,3 +317,51 @@ fn the_reach_dilates_the_hull_also_outside_the_box() {
     ch.robot().link_poses(&q, &mut s.poses);
     assert!(ch.hull_free_at_poses(&hull, false, 0.0, &mut s));
 }
+
+#[test]
+fn a_grown_cover_reported_clear_has_every_grown_leaf_sphere_clear() {
+    // Grown queries take small inner spheres for their leaves; a clear answer must still
+    // mean that no leaf sphere, grown by its link's growth, reaches an occupied leaf.
+    let ch = checker();
+    let mut rng = Lcg(23);
+    let mut s = ch.scratch();
+    let (mut clear, mut met) = (0, 0);
+    for h in 0..20 {
+        let hull = random_hull(&ch, &mut rng, 6 + h % 10);
+        let grid = hull.grid();
+        let boxes: Vec<_> = grid.leaves().map(|l| grid.leaf_box(l)).collect();
+        for _ in 0..40 {
+            let q = random_q(&mut rng);
+            ch.robot().link_poses(&q, &mut s.poses);
+            let grow: Vec<f64> = (0..s.poses.len()).map(|_| rng.range(0.0, 0.3)).collect();
+            let mut order: Vec<usize> = (0..ch.cover.pieces().len()).collect();
+            let answer = super::query::cover_hit(
+                &ch.cover,
+                &hull,
+                &s.poses,
+                Some(&grow),
+                &mut order,
+                &mut s.hull,
+            );
+            let brute = ch.cover.pieces().iter().enumerate().any(|(k, pc)| {
+                ch.cover.leaves(k).any(|sphere| {
+                    let c = s.poses[pc.link] * sphere.centre;
+                    let r = sphere.radius + grow[pc.link];
+                    boxes
+                        .iter()
+                        .any(|(lo, hi)| super::refine::box_distance2(lo, hi, &c) <= r * r)
+                })
+            });
+            if answer.is_none() {
+                clear += 1;
+                assert!(
+                    !brute,
+                    "q {q:?}, growth {grow:?}: a grown leaf sphere meets H"
+                );
+            } else {
+                met += 1;
+            }
+        }
+    }
+    assert!(clear > 50 && met > 50, "clear {clear}, met {met}");
+}
