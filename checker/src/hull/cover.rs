@@ -6,9 +6,11 @@
 //! boxes no longer than the leaf edge; a box is dropped only when one face plane of the piece
 //! has the whole box outside, which proves it disjoint from the piece. The kept leaf boxes
 //! therefore cover the whole solid piece, surface and interior, and each leaf sphere (the box's
-//! circumscribed sphere) contains its box. An inner node's sphere contains its box, hence its
-//! subtree; the root is the piece's own bounding sphere. A query that finds an inner sphere
-//! clear of the hull skips its subtree; a piece is clear when every leaf is.
+//! circumscribed sphere) contains its box. An inner node's sphere contains its box, hence the
+//! piece's points in every box below it (not necessarily the spheres below it: a child's
+//! sphere may reach out of its parent's); the root is the piece's own bounding sphere. A query
+//! that finds an inner sphere clear of the hull skips its subtree; a piece is clear when every
+//! leaf is.
 
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 use rayon::prelude::*;

@@ -28,21 +28,21 @@ pub struct HullWitness {
 }
 
 /// A grown query (a motion interval's) takes an inner sphere of a tree that is smaller than
-/// twice its growth for its leaves: the sphere holds every sphere below it, so when it,
-/// grown, meets H, some of them may, and the interval is split rather than certified. Below
-/// that size the leaves would tighten a test by little next to the growth it carries, at the
-/// price of many more lookups. Instructions of 400 random motions of up to 0.3 rad per joint
-/// (1 rad), against exact leaves: default cell −38 % (−45 %), generated mesh UR5 −17 % (−20 %),
-/// vendor UR5e −21 % (−22 %), with up to 18 % more queries and the same verdicts; the default
-/// cell's whole `argus plan` −8 %.
+/// twice its growth for its leaves: the sphere holds every point of the piece in its box, so
+/// when it, grown, misses H so do they, and when it meets H the interval is split rather than
+/// certified. Below that size the leaves would tighten a test by little next to the growth it
+/// carries, at the price of many more lookups. Instructions of 400 random motions of up to
+/// 0.3 rad per joint (1 rad), against exact leaves: default cell −38 % (−45 %), generated mesh
+/// UR5 −17 % (−20 %), vendor UR5e −21 % (−22 %), with up to 18 % more queries and the same
+/// verdicts; the default cell's whole `argus plan` −8 %.
 const GROWN_LEAF_RATIO: f64 = 2.0;
 
 /// The first piece (in `order`, moved to the front when it hits) whose cover at `poses`,
 /// each sphere grown by its link's `grow` (metres) and by the hull's reach, meets an occupied
 /// voxel of `hull` (inside a partial leaf, a kept sub-box of it). With `grow`, a sphere of
 /// the tree smaller than twice its growth counts as a leaf ([`GROWN_LEAF_RATIO`]): `None` still
-/// proves every grown leaf sphere misses H, but a witness may be one's inner sphere.
-/// `scratch` is reused (no allocation once grown).
+/// proves that no point of the robot's pieces, grown, meets H, but a witness may be an inner
+/// sphere's. `scratch` is reused (no allocation once grown).
 pub(crate) fn cover_hit(
     cover: &RobotCover,
     hull: &ThetaHull,

@@ -318,19 +318,49 @@ fn the_reach_dilates_the_hull_also_outside_the_box() {
     assert!(ch.hull_free_at_poses(&hull, false, 0.0, &mut s));
 }
 
+/// The exact descent (every inner sphere that meets H opened down to the leaves): the
+/// reference the grown query's shortcut is compared with.
+fn exact_grown_hit(
+    ch: &Checker,
+    hull: &ThetaHull,
+    poses: &[nalgebra::Isometry3<f64>],
+    grow: &[f64],
+) -> bool {
+    let mut states = vec![0u8; ThetaHull::scratch_len(hull.refiner_cameras())];
+    ch.cover.pieces().iter().any(|pc| {
+        let g = grow[pc.link] + hull.reach();
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let s = &pc.nodes[i];
+            let c = poses[pc.link] * s.centre;
+            if hull.sphere_hit(&c, s.radius + g, &mut states).is_none() {
+                continue;
+            }
+            if s.is_leaf() {
+                return true;
+            }
+            stack.extend(s.children());
+        }
+        false
+    })
+}
+
 #[test]
-fn a_grown_cover_reported_clear_has_every_grown_leaf_sphere_clear() {
-    // Grown queries take small inner spheres for their leaves; a clear answer must still
-    // mean that no leaf sphere, grown by its link's growth, reaches an occupied leaf.
+fn a_grown_cover_reported_clear_keeps_every_piece_point_its_growth_from_the_hull() {
+    // Grown queries take small inner spheres for their leaves. A clear answer must still
+    // mean that no point of any piece, grown by its link's growth, reaches an occupied leaf
+    // (sampled points, surface and interior), and must be clear under the exact descent too.
     let ch = checker();
     let mut rng = Lcg(23);
+    let pts = robot_points(&ch, &mut rng);
     let mut s = ch.scratch();
-    let (mut clear, mut met) = (0, 0);
-    for h in 0..20 {
-        let hull = random_hull(&ch, &mut rng, 6 + h % 10);
+    let (mut clear, mut met, mut shortcut_only) = (0, 0, 0);
+    for h in 0..40 {
+        let hull = random_hull(&ch, &mut rng, 6 + h % 20);
+        assert_eq!(hull.reach(), 0.0);
         let grid = hull.grid();
         let boxes: Vec<_> = grid.leaves().map(|l| grid.leaf_box(l)).collect();
-        for _ in 0..40 {
+        for _ in 0..50 {
             let q = random_q(&mut rng);
             ch.robot().link_poses(&q, &mut s.poses);
             let grow: Vec<f64> = (0..s.poses.len()).map(|_| rng.range(0.0, 0.3)).collect();
@@ -343,25 +373,31 @@ fn a_grown_cover_reported_clear_has_every_grown_leaf_sphere_clear() {
                 &mut order,
                 &mut s.hull,
             );
-            let brute = ch.cover.pieces().iter().enumerate().any(|(k, pc)| {
-                ch.cover.leaves(k).any(|sphere| {
-                    let c = s.poses[pc.link] * sphere.centre;
-                    let r = sphere.radius + grow[pc.link];
-                    boxes
-                        .iter()
-                        .any(|(lo, hi)| super::refine::box_distance2(lo, hi, &c) <= r * r)
-                })
-            });
-            if answer.is_none() {
+            let exact = exact_grown_hit(&ch, &hull, &s.poses, &grow);
+            let Some(_) = answer else {
                 clear += 1;
+                assert!(!exact, "q {q:?}: clear, but the exact descent meets H");
+                let near = pts.iter().any(|(l, ps)| {
+                    let g2 = grow[*l] * grow[*l];
+                    ps.iter().any(|p| {
+                        let w = s.poses[*l] * p;
+                        boxes
+                            .iter()
+                            .any(|(lo, hi)| super::refine::box_distance2(lo, hi, &w) <= g2)
+                    })
+                });
                 assert!(
-                    !brute,
-                    "q {q:?}, growth {grow:?}: a grown leaf sphere meets H"
+                    !near,
+                    "q {q:?}, growth {grow:?}: a grown piece point meets H"
                 );
-            } else {
-                met += 1;
-            }
+                continue;
+            };
+            met += 1;
+            shortcut_only += usize::from(!exact);
         }
     }
-    assert!(clear > 50 && met > 50, "clear {clear}, met {met}");
+    // Both answers occur, and the shortcut does report hits the exact descent clears (it is
+    // looser, never tighter).
+    assert!(clear > 100 && met > 100, "clear {clear}, met {met}");
+    assert!(shortcut_only > 0, "the inner-sphere shortcut never fired");
 }
