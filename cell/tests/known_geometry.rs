@@ -765,3 +765,107 @@ fn moving_obstacles_keep_their_clearance() {
         );
     }
 }
+
+/// An arm whose `link1` has two parts: a hub sphere on the pitch axis, 15 mm above a plate,
+/// and a capsule reaching out to 0.54 m. Each part is held only to its own travel bound, the
+/// hub's far smaller than the capsule's.
+const TWO_PART_ARM: &str = r#"
+<robot name="two_parts">
+  <link name="base">
+    <collision><origin xyz="0 0 0.05"/><geometry><box size="0.2 0.2 0.1"/></geometry></collision>
+  </link>
+  <link name="link0">
+    <collision><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.03" length="0.3"/></geometry></collision>
+  </link>
+  <link name="link1">
+    <collision><geometry><sphere radius="0.06"/></geometry></collision>
+    <collision><origin xyz="0.3 0 0" rpy="0 1.5707963267948966 0"/><geometry><capsule radius="0.04" length="0.4"/></geometry></collision>
+  </link>
+  <joint name="j0" type="revolute">
+    <parent link="base"/><child link="link0"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14159" upper="3.14159" velocity="1" effort="1"/>
+  </joint>
+  <joint name="j1" type="revolute">
+    <parent link="link0"/><child link="link1"/><origin xyz="0 0 0.5"/><axis xyz="0 1 0"/>
+    <limit lower="-1.2" upper="1.2" velocity="1" effort="1"/>
+  </joint>
+</robot>
+"#;
+
+/// A plate under the hub (the hub's bottom is at z = 0.54) and a thin bar across the path
+/// of the capsule pitching down at yaw 0: it meets the bar at pitch 0.33 ± 0.1 rad.
+fn plate_and_bar() -> Vec<(String, Shape, Isometry3<f64>)> {
+    let pitch: f64 = 0.33;
+    vec![
+        (
+            "plate".into(),
+            Shape::Box {
+                size: Vector3::new(0.06, 0.06, 0.02),
+            },
+            Isometry3::translation(0.0, 0.0, 0.515),
+        ),
+        (
+            "bar".into(),
+            Shape::Box {
+                size: Vector3::new(0.005, 0.4, 0.005),
+            },
+            Isometry3::translation(0.45 * pitch.cos(), 0.0, 0.6 - 0.45 * pitch.sin()),
+        ),
+    ]
+}
+
+#[test]
+fn motions_of_a_link_with_parts_reported_free_are_free_when_sampled_densely() {
+    use rand::{RngExt, SeedableRng};
+    let robot = RobotModel::from_urdf_str(TWO_PART_ARM, Path::new("."), &LoadOptions::default())
+        .unwrap_or_else(|e| panic!("test URDF does not load: {e}"));
+    let k = with_objects(&Arc::new(robot), plate_and_bar()).unwrap();
+    let dense_hit = |a: &[f64], b: &[f64]| {
+        (0..=2000).any(|i| {
+            let t = (i as f64 + 0.5) / 2001.0;
+            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
+            !k.is_valid(&q)
+        })
+    };
+    // Pitching from -0.2 to 0.6 at yaw 0 sweeps the capsule through the bar between the
+    // first intervals' midpoints (pitch -0.07, 0.2, 0.47): only margins as large as the
+    // capsule's travel find it. Margins too small (or the hub's) let it through.
+    let (a, b) = ([0.0, -0.2], [0.0, 0.6]);
+    assert!(k.is_valid(&a) && k.is_valid(&b) && dense_hit(&a, &b));
+    assert!(
+        !k.is_motion_valid(&a, &b),
+        "a swing through the bar is certified"
+    );
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(22);
+    let (mut free, mut blocked) = (0, 0);
+    for n in 0..400 {
+        let (a, b): (Vec<f64>, Vec<f64>) = if n % 2 == 0 {
+            let a = vec![rng.random_range(-3.0..3.0), rng.random_range(-1.2..1.2)];
+            let b = vec![
+                (a[0] + rng.random_range(-2.0..2.0f64)).clamp(-3.1, 3.1),
+                (a[1] + rng.random_range(-1.0..1.0f64)).clamp(-1.2, 1.2),
+            ];
+            (a, b)
+        } else {
+            // Pitch swings past the bar near yaw 0: some through it, some beside it.
+            let yaw = rng.random_range(-0.6..0.6);
+            (
+                vec![yaw, rng.random_range(-0.6..0.1)],
+                vec![
+                    yaw + rng.random_range(-0.3..0.3),
+                    rng.random_range(0.5..1.0),
+                ],
+            )
+        };
+        if !(k.is_valid(&a) && k.is_valid(&b)) {
+            continue;
+        }
+        if !k.is_motion_valid(&a, &b) {
+            blocked += 1;
+            continue;
+        }
+        free += 1;
+        assert!(!dense_hit(&a, &b), "free motion {a:?} -> {b:?} collides");
+    }
+    assert!(free > 50 && blocked > 30, "free {free}, blocked {blocked}");
+}

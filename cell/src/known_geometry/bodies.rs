@@ -161,35 +161,51 @@ impl Body {
         pb: &Isometry3<f64>,
         margin: f64,
     ) -> bool {
+        self.hits_each(pa, other, pb, margin, |_| margin)
+    }
+
+    /// [`Body::hits`] with part `i` of this body held to `margin(i)` from `other`; `widest`
+    /// is at least every `margin(i)` (the bounding spheres' test).
+    #[inline]
+    pub(crate) fn hits_each(
+        &self,
+        pa: &Isometry3<f64>,
+        other: &Body,
+        pb: &Isometry3<f64>,
+        widest: f64,
+        margin: impl Fn(usize) -> f64,
+    ) -> bool {
         if self.is_empty() || other.is_empty() {
             return false;
         }
-        let reach = self.radius + other.radius + margin;
+        let reach = self.radius + other.radius + widest;
         if (pa * self.center - pb * other.center).norm_squared() > reach * reach {
             return false;
         }
-        self.parts
-            .iter()
-            .any(|a| other.parts.iter().any(|b| parts_hit(a, pa, b, pb, margin)))
+        self.parts.iter().enumerate().any(|(i, a)| {
+            let m = margin(i);
+            other.parts.iter().any(|b| parts_hit(a, pa, b, pb, m))
+        })
     }
 }
 
 /// The clearance a check demands: one margin for everything, or, in a motion check, one per
-/// robot link (index = [`RobotModel::links`] index) against static objects and one per
-/// checked link pair (index in [`SelfCollision::checked_pairs`](super::SelfCollision::checked_pairs)).
+/// robot part against static objects (index = the part's place in
+/// [`RobotBodies::part_index`]) and one per checked link pair (index in
+/// [`SelfCollision::checked_pairs`](super::SelfCollision::checked_pairs)).
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Margins<'a> {
     Uniform(f64),
-    Motion { links: &'a [f64], pairs: &'a [f64] },
+    Motion { parts: &'a [f64], pairs: &'a [f64] },
 }
 
 impl Margins<'_> {
-    /// The clearance between `link` and a static object.
+    /// The clearance between part `part` (a [`RobotBodies::part_index`]) and a static object.
     #[inline]
-    pub(crate) fn link(&self, link: usize) -> f64 {
+    pub(crate) fn part(&self, part: usize) -> f64 {
         match self {
             Margins::Uniform(m) => *m,
-            Margins::Motion { links, .. } => links[link],
+            Margins::Motion { parts, .. } => parts[part],
         }
     }
 
@@ -211,6 +227,9 @@ impl Margins<'_> {
 pub struct RobotBodies {
     pub(crate) links: Vec<Body>,
     pub(crate) names: Vec<String>,
+    /// Per link, the index of its first part among all links' parts in order (one more entry
+    /// at the end: the number of parts).
+    first_part: Vec<usize>,
 }
 
 impl RobotBodies {
@@ -222,10 +241,27 @@ impl RobotBodies {
             let owner = format!("link '{}'", robot.links()[link].name);
             parts[link].push(Part::new(&placed.shape, &placed.origin, &owner)?);
         }
+        let mut first_part = vec![0];
+        for p in &parts {
+            first_part.push(first_part.last().copied().unwrap_or(0) + p.len());
+        }
         Ok(Self {
             links: parts.into_iter().map(Body::new).collect(),
             names: robot.links().iter().map(|l| l.name.clone()).collect(),
+            first_part,
         })
+    }
+
+    /// The index of part `part` of link `link` among all links' parts, in link order and, per
+    /// link, in [`RobotModel::shapes`] order (the order of
+    /// [`RobotModel::shape_motion_bounds`]).
+    pub(crate) fn part_index(&self, link: usize, part: usize) -> usize {
+        self.first_part[link] + part
+    }
+
+    /// Number of parts of all links.
+    pub(crate) fn part_count(&self) -> usize {
+        self.first_part.last().copied().unwrap_or(0)
     }
 
     /// Number of links (with or without geometry).

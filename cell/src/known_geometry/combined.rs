@@ -100,13 +100,13 @@ enum Hit {
 /// ([`RobotModel::body_source`]).
 ///
 /// As a [`MotionValidity`] it certifies the straight joint-space segment interval by
-/// interval from per-link travel bounds ([`RobotModel::link_motion_bounds`]: over a step `Δq`
-/// no point of link L moves more than `τ_L = Σ_k |Δq_k| r_{L,k}`). An interval is certified by
-/// its midpoint configuration when every link keeps half its travel over the interval from
-/// the static objects and every checked pair the sum of both halves from each other: every
-/// configuration of the interval then lies within those distances of the midpoint's, so none
-/// collides. Intervals that are not certified are halved until the largest link travel over
-/// one is at most `max_step_m`; a midpoint that collides, or an interval that small still not
+/// interval from per-shape travel bounds ([`RobotModel::shape_motion_bounds`]: over a step
+/// `Δq` no point of shape S moves more than `τ_S = Σ_k |Δq_k| r_{S,k}`). An interval is
+/// certified by its midpoint configuration when every shape keeps half its travel over the
+/// interval from the static objects and every checked pair the sum of both halves from each
+/// other: every configuration of the interval then lies within those distances of the
+/// midpoint's, so none collides. Intervals that are not certified are halved until the
+/// largest travel over one is at most `max_step_m`; a midpoint that collides, or an interval that small still not
 /// certified, makes the motion invalid. The price: motions passing closer than about
 /// `max_step_m / 2` to an obstacle are rejected. Joint limits are checked at the end points
 /// (the box is convex).
@@ -124,9 +124,9 @@ pub struct KnownGeometry {
     bodies: RobotBodies,
     self_collision: Option<SelfCollision>,
     statics: Option<StaticGeometry>,
-    /// Per link, then per checked self pair, per configuration index: how far a step moves
-    /// the link ([`RobotModel::link_motion_bounds`]) or changes the pair's distances
-    /// ([`RobotModel::pair_motion_bounds`]).
+    /// Per robot part (one per shape, [`RobotBodies`] order), then per checked self pair, per
+    /// configuration index: how far a step moves the part ([`RobotModel::shape_motion_bounds`])
+    /// or changes the pair's distances ([`RobotModel::pair_motion_bounds`]).
     travel_bounds: Vec<Vec<f64>>,
     max_step_m: f64,
     /// Every link keeps at least this distance from the static objects (0: touching is a hit
@@ -156,13 +156,24 @@ impl KnownGeometry {
             });
         }
         let bodies = RobotBodies::new(&robot)?;
-        let link_bounds = robot.link_motion_bounds(robot.body_source());
+        // One bound per part, in `RobotBodies::part_index` order.
+        let part_bounds: Vec<Vec<f64>> = robot
+            .shape_motion_bounds(robot.body_source())
+            .into_iter()
+            .flatten()
+            .collect();
+        if part_bounds.len() != bodies.part_count() {
+            return Err(crate::CellError::InvalidGeometry {
+                owner: format!("robot '{}'", robot.name()),
+                reason: "its collision parts do not match its shapes one to one".into(),
+            });
+        }
         Ok(Self {
             robot,
             bodies,
             self_collision: None,
             statics: None,
-            travel_bounds: link_bounds,
+            travel_bounds: part_bounds,
             max_step_m: DEFAULT_MAX_STEP_M,
             clearance_m: 0.0,
             memo: MotionMemo::default(),
@@ -177,7 +188,7 @@ impl KnownGeometry {
         sampling: &ContactSampling,
     ) -> Result<Self> {
         let pairs = SelfCollision::with_sampling(&self.robot, disabled, sampling)?;
-        self.travel_bounds.truncate(self.robot.links().len());
+        self.travel_bounds.truncate(self.bodies.part_count());
         let source = self.robot.body_source();
         self.travel_bounds.extend(
             self.robot
@@ -364,7 +375,7 @@ impl KnownGeometry {
     ) -> bool {
         sweep.pose(t, &mut s.q);
         self.robot.link_poses(&s.q, &mut s.poses);
-        let n_links = self.robot.links().len();
+        let n_parts = self.bodies.part_count();
         let clearance = self.clearance_m;
         match interval {
             Some((t0, t1)) => {
@@ -372,17 +383,17 @@ impl KnownGeometry {
                 sweep.half_margins(bounds, travel, (t0, t1), &mut s.tv, &mut s.margins);
                 s.margins
                     .iter_mut()
-                    .take(n_links)
+                    .take(n_parts)
                     .for_each(|m| *m += clearance);
             }
             None => {
                 s.margins.clear();
                 s.margins
-                    .extend((0..s.travel.len()).map(|k| if k < n_links { clearance } else { 0.0 }));
+                    .extend((0..s.travel.len()).map(|k| if k < n_parts { clearance } else { 0.0 }));
             }
         }
-        let (links, pairs) = s.margins.split_at(n_links);
-        let m = Margins::Motion { links, pairs };
+        let (parts, pairs) = s.margins.split_at(n_parts);
+        let m = Margins::Motion { parts, pairs };
         self.first_hit(&s.poses, m, m).is_none()
     }
 }
@@ -462,7 +473,7 @@ impl KnownGeometry {
             if !self.clear_at(s, sweep, 1.0, None) || !self.clear_at(s, sweep, 0.0, None) {
                 return false;
             }
-            // An interval is certified by its midpoint when every link keeps its travel over
+            // An interval is certified by its midpoint when every shape keeps its travel over
             // either half from the static objects, and every pair its own from each other (no
             // configuration of the interval is farther from the midpoint's); intervals that
             // are not are halved, down to a largest travel <= max_step (the flat sampling's

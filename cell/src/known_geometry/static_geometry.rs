@@ -194,7 +194,7 @@ impl StaticGeometry {
         self.colliding_with(poses, robot, Margins::Uniform(margin))
     }
 
-    /// As [`StaticGeometry::colliding_within`], with each link's margin from `margins`.
+    /// As [`StaticGeometry::colliding_within`], with each robot part's margin from `margins`.
     pub(crate) fn colliding_with(
         &self,
         poses: &[Isometry3<f64>],
@@ -207,6 +207,8 @@ impl StaticGeometry {
             if body.is_empty() {
                 continue;
             }
+            let part = |i: usize| margins.part(robot.part_index(link, i));
+            let widest = (0..body.parts.len()).map(part).fold(0.0, f64::max);
             for (object, obstacle) in self.bodies.iter().enumerate() {
                 if self
                     .mask
@@ -216,7 +218,7 @@ impl StaticGeometry {
                 {
                     continue;
                 }
-                if body.hits(pose, obstacle, &identity, margins.link(link)) {
+                if body.hits_each(pose, obstacle, &identity, widest, part) {
                     return Some((link, object));
                 }
             }

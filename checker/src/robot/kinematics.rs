@@ -70,21 +70,43 @@ impl RobotModel {
     /// move less than the hand: per-link margins certify their motions sooner.
     pub fn link_motion_bounds(&self, source: GeometrySource) -> Vec<Vec<f64>> {
         let n = self.dof();
-        (0..self.links.len())
-            .map(|li| {
+        self.shape_motion_bounds(source)
+            .into_iter()
+            .map(|shapes| {
                 let mut bounds = vec![0.0; n];
-                let shapes = link_shapes(&self.links[li], source);
-                if shapes.is_empty() {
-                    return bounds;
-                }
-                let levers = self.link_levers(li);
                 for shape in shapes {
-                    let b = shape_bound(shape);
-                    for (k, (fixed, per_radius)) in levers.iter().enumerate() {
-                        bounds[k] = f64::max(bounds[k], fixed + per_radius * b);
+                    for (b, s) in bounds.iter_mut().zip(shape) {
+                        *b = f64::max(*b, s);
                     }
                 }
                 bounds
+            })
+            .collect()
+    }
+
+    /// [`RobotModel::link_motion_bounds`] shape by shape: per link, per `source` shape of it
+    /// (in [`RobotModel::shapes`] order), per configuration index `k`, `r_{S,k}` such that a
+    /// straight step `Δq` moves every point of shape S by at most `Σ_k |Δq_k| r_{S,k}`. A
+    /// shape near a joint's axis moves less than the link's far end: a check with a margin
+    /// per shape certifies its motions sooner.
+    pub fn shape_motion_bounds(&self, source: GeometrySource) -> Vec<Vec<Vec<f64>>> {
+        (0..self.links.len())
+            .map(|li| {
+                let shapes = link_shapes(&self.links[li], source);
+                if shapes.is_empty() {
+                    return Vec::new();
+                }
+                let levers = self.link_levers(li);
+                shapes
+                    .iter()
+                    .map(|shape| {
+                        let b = shape_bound(shape);
+                        levers
+                            .iter()
+                            .map(|(fixed, per_radius)| fixed + per_radius * b)
+                            .collect()
+                    })
+                    .collect()
             })
             .collect()
     }

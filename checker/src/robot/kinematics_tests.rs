@@ -317,3 +317,78 @@ fn link_and_pair_motion_bounds_hold_on_random_steps() {
     }
     assert!(worst > 0.2, "pair bounds suspiciously loose: {worst}");
 }
+
+/// Shape bounds hold for every vertex of their own shape on random steps, a link's bound is
+/// the largest of its shapes', and a shape on a joint's axis gets a far smaller lever than
+/// one at the end of the link.
+#[test]
+fn shape_motion_bounds_hold_per_shape_and_are_tighter_near_the_axis() {
+    const TWO_SHAPES: &str = r#"<robot name="two_shapes">
+  <link name="base"/>
+  <link name="l1">
+    <collision><geometry><sphere radius="0.05"/></geometry></collision>
+    <collision><origin xyz="0.5 0 0" rpy="0.3 0 0.2"/><geometry><box size="0.1 0.1 0.2"/></geometry></collision>
+  </link>
+  <link name="l2">
+    <collision><origin xyz="0.2 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.03" length="0.4"/></geometry></collision>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.5 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="1"/></joint>
+</robot>"#;
+    let robot = load_str(TWO_SHAPES, &LoadOptions::default());
+    let source = GeometrySource::Collision;
+    let per_shape = robot.shape_motion_bounds(source);
+    let per_link = robot.link_motion_bounds(source);
+    assert_eq!(per_shape.len(), robot.links().len());
+    for (shapes, link) in per_shape.iter().zip(&per_link) {
+        for k in 0..robot.dof() {
+            let most = shapes.iter().map(|s| s[k]).fold(0.0, f64::max);
+            assert_eq!(most, link[k]);
+        }
+    }
+    let l1 = robot.links().iter().position(|l| l.name == "l1").unwrap();
+    assert_eq!(per_shape[l1].len(), 2);
+    assert!(
+        per_shape[l1][0][0] < 0.2 * per_shape[l1][1][0],
+        "{:?}",
+        per_shape[l1]
+    );
+    // Every vertex of each shape moves no more than its own bound allows.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+    let limits: Vec<_> = (0..robot.dof())
+        .map(|k| robot.active_joint(k).limits)
+        .collect();
+    let (mut pa, mut pb) = (Vec::new(), Vec::new());
+    let mut worst: f64 = 0.0;
+    for _ in 0..300 {
+        let q: Vec<f64> = limits
+            .iter()
+            .map(|l| rng.random_range(l.lower..l.upper))
+            .collect();
+        let q2: Vec<f64> = q
+            .iter()
+            .zip(&limits)
+            .map(|(v, l)| (v + rng.random_range(-0.5..0.5)).clamp(l.lower, l.upper))
+            .collect();
+        robot.link_poses(&q, &mut pa);
+        robot.link_poses(&q2, &mut pb);
+        let mut index = vec![0usize; robot.links().len()];
+        for (link, shape) in robot.shapes(source) {
+            let r = &per_shape[link][index[link]];
+            index[link] += 1;
+            let allowed: f64 = (0..robot.dof()).map(|k| (q2[k] - q[k]).abs() * r[k]).sum();
+            for piece in ConvexPiece::from_placed(shape).unwrap() {
+                for v in &piece.vertices {
+                    let moved = (pb[link] * v - pa[link] * v).norm();
+                    assert!(moved <= allowed + 1e-9, "link {link}: {moved} > {allowed}");
+                    if allowed > 0.0 {
+                        worst = worst.max(moved / allowed);
+                    }
+                }
+            }
+        }
+    }
+    assert!(worst > 0.3, "shape bounds suspiciously loose: {worst}");
+}
