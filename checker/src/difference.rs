@@ -134,9 +134,8 @@ impl ReferenceBand {
         let w = self.width as usize;
         let raw = current.as_raw();
         // Per byte: outside [lo − t, hi + t]? (saturating bounds make impossible sides false.)
-        let mut out = vec![0u8; 3 * w];
-        // Per pixel: some channel outside, as 0 or 1, padded to whole words of 64 pixels.
-        let mut flags = vec![0u8; w.div_ceil(64) * 64];
+        // Padded with zeros to whole words of 64 pixels (192 bytes), never written.
+        let mut out = vec![0u8; 3 * w.div_ceil(64) * 64];
         let upper = self.hi.as_deref().unwrap_or(&self.lo);
         for y in 0..self.height as usize {
             let rows = 3 * y * w..3 * (y + 1) * w;
@@ -145,12 +144,9 @@ impl ReferenceBand {
                 *o = u8::from(p < l.saturating_sub(threshold))
                     | u8::from(p > h.saturating_add(threshold));
             }
-            for (f, t) in flags.iter_mut().zip(out.chunks_exact(3)) {
-                *f = t[0] | t[1] | t[2];
-            }
             let row = m.row_mut(y as u32);
-            for (word, chunk) in row.iter_mut().zip(flags.chunks_exact(64)) {
-                *word = pack_flags(chunk);
+            for (word, chunk) in row.iter_mut().zip(out.chunks_exact(192)) {
+                *word = pack_pixels(chunk);
             }
         }
         m.update_bbox();
@@ -158,15 +154,51 @@ impl ReferenceBand {
     }
 }
 
-/// The 64 flags `f` (each 0 or 1) as the bits of a word, flag `k` at bit `k`: eight at a time,
-/// by a multiplication that gathers byte `k`'s low bit of a word into bit `56 + k` (the other
-/// products fall below bit 56 without carrying into it, or past bit 63).
-#[inline]
+/// The 64 flags `f` (each 0 or 1) as the bits of a word, flag `k` at bit `k`, eight at a time
+/// (the tests' check of the multiplication).
+#[cfg(test)]
 fn pack_flags(f: &[u8]) -> u64 {
     let mut bits = 0u64;
     for (g, eight) in f.chunks_exact(8).enumerate() {
-        let x = u64::from_le_bytes(eight.try_into().unwrap_or([0; 8]));
-        bits |= (x.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * g);
+        bits |= pack_eight(eight) << (8 * g);
+    }
+    bits
+}
+
+/// Eight flags (bytes 0 or 1) as the low eight bits, flag `k` at bit `k`: one multiplication
+/// gathers byte `k`'s low bit into bit `56 + k` (the other products fall below bit 56 without
+/// carrying into it, or past bit 63).
+#[inline]
+fn pack_eight(eight: &[u8]) -> u64 {
+    let x = u64::from_le_bytes(eight.try_into().unwrap_or([0; 8]));
+    x.wrapping_mul(0x0102_0408_1020_4080) >> 56
+}
+
+/// Bit `k` (k < 4) of entry `i` is bit `3k` of `i`: gathers every third bit of 12.
+const EVERY_THIRD: [u8; 4096] = {
+    let mut t = [0u8; 4096];
+    let mut i = 0;
+    while i < 4096 {
+        t[i] = ((i & 1) | (i >> 2 & 2) | (i >> 4 & 4) | (i >> 6 & 8)) as u8;
+        i += 1;
+    }
+    t
+};
+
+/// 64 pixels' flags from their 192 per-channel flags `f` (bytes 0 or 1, three per pixel): bit
+/// `k` is set when some channel of pixel `k` is. Per eight pixels the 24 channel flags are
+/// packed into bits, each pixel's three ORed into its first, and every third bit gathered.
+#[inline]
+fn pack_pixels(f: &[u8]) -> u64 {
+    let mut bits = 0u64;
+    for (g, group) in f.chunks_exact(24).enumerate() {
+        let p = pack_eight(&group[..8])
+            | pack_eight(&group[8..16]) << 8
+            | pack_eight(&group[16..]) << 16;
+        let q = p | p >> 1 | p >> 2;
+        let eight = u64::from(EVERY_THIRD[(q & 0xfff) as usize])
+            | u64::from(EVERY_THIRD[(q >> 12 & 0xfff) as usize]) << 4;
+        bits |= eight << (8 * g);
     }
     bits
 }
@@ -295,6 +327,32 @@ mod tests {
         for _ in 0..2000 {
             let f: Vec<u8> = (0..64).map(|_| u8::from(rng.random_bool(0.3))).collect();
             assert_eq!(pack_flags(&f), plain(&f));
+        }
+    }
+
+    /// Packing pixels ORs each pixel's three channel flags into its bit, for random flags and
+    /// for each channel alone.
+    #[test]
+    fn packed_pixels_are_the_pixels_flags() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(10);
+        let plain = |f: &[u8]| {
+            (0..64).fold(0u64, |b, k| {
+                b | (u64::from(f[3 * k] | f[3 * k + 1] | f[3 * k + 2]) << k)
+            })
+        };
+        for channel in 0..3 {
+            for k in 0..64 {
+                let mut f = vec![0u8; 192];
+                f[3 * k + channel] = 1;
+                assert_eq!(pack_pixels(&f), 1u64 << k, "pixel {k}, channel {channel}");
+            }
+        }
+        for p in [0.02, 0.1, 0.3, 0.7] {
+            for _ in 0..2000 {
+                let f: Vec<u8> = (0..192).map(|_| u8::from(rng.random_bool(p))).collect();
+                assert_eq!(pack_pixels(&f), plain(&f));
+            }
         }
     }
 
