@@ -814,6 +814,24 @@ fn plate_and_bar() -> Vec<(String, Shape, Isometry3<f64>)> {
     ]
 }
 
+/// Each part is held to its own bound: the swing through the bar alone (no plate to stop the
+/// hub) is refused only when the capsule gets the capsule's margin, not the hub's.
+#[test]
+fn each_part_is_held_to_its_own_margin() {
+    let robot = RobotModel::from_urdf_str(TWO_PART_ARM, Path::new("."), &LoadOptions::default())
+        .unwrap_or_else(|e| panic!("test URDF does not load: {e}"));
+    let bar_only = plate_and_bar().split_off(1);
+    let k = with_objects(&Arc::new(robot), bar_only).unwrap();
+    let (a, b) = ([0.0, -0.2], [0.0, 0.6]);
+    assert!(k.is_valid(&a) && k.is_valid(&b) && !k.is_valid(&[0.0, 0.33]));
+    assert!(
+        !k.is_motion_valid(&a, &b),
+        "a swing through the bar is certified"
+    );
+    // Beside the bar (yaw 1 rad) the same swing is free.
+    assert!(k.is_motion_valid(&[1.0, -0.2], &[1.0, 0.6]));
+}
+
 #[test]
 fn motions_of_a_link_with_parts_reported_free_are_free_when_sampled_densely() {
     use rand::{RngExt, SeedableRng};

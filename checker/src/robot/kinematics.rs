@@ -57,7 +57,7 @@ impl RobotModel {
         let mut bounds = vec![0.0; self.dof()];
         for link in self.link_motion_bounds(source) {
             for (b, l) in bounds.iter_mut().zip(link) {
-                *b = f64::max(*b, l);
+                *b = larger_bound(*b, l);
             }
         }
         bounds
@@ -76,7 +76,7 @@ impl RobotModel {
                 let mut bounds = vec![0.0; n];
                 for shape in shapes {
                     for (b, s) in bounds.iter_mut().zip(shape) {
-                        *b = f64::max(*b, s);
+                        *b = larger_bound(*b, s);
                     }
                 }
                 bounds
@@ -132,7 +132,8 @@ impl RobotModel {
             };
             let joint = &self.joints[j];
             let rule = &self.rules[j];
-            if let Some(k) = rule.config {
+            // A joint driven with multiplier 0 never moves (and 0 · ∞ must not become NaN).
+            if let Some(k) = rule.config.filter(|_| rule.coeff != 0.0) {
                 let c = rule.coeff.abs();
                 match joint.kind {
                     JointKind::Revolute | JointKind::Continuous => {
@@ -205,7 +206,7 @@ impl RobotModel {
                     let mut own = vec![0.0f64; self.dof()];
                     for r in radii_of(link) {
                         for (o, (fixed, per_radius)) in own.iter_mut().zip(&levers) {
-                            *o = o.max(fixed + per_radius * r);
+                            *o = larger_bound(*o, fixed + per_radius * r);
                         }
                     }
                     for (b, o) in bounds.iter_mut().zip(own) {
@@ -232,6 +233,16 @@ impl RobotModel {
 }
 
 /// Radius about the link origin containing the shape and its convex pieces.
+/// The larger of two travel bounds, a NaN counting as infinite: a bound that is not a number
+/// bounds nothing (`f64::max` would drop it and keep the other).
+fn larger_bound(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::INFINITY
+    } else {
+        a.max(b)
+    }
+}
+
 fn shape_bound(shape: &PlacedShape) -> f64 {
     let analytic = shape.origin.translation.vector.norm() + shape.shape.bounding_radius();
     let pieces = ConvexPiece::from_placed(shape).unwrap_or_default();

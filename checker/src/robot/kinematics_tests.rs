@@ -392,3 +392,41 @@ fn shape_motion_bounds_hold_per_shape_and_are_tighter_near_the_axis() {
     }
     assert!(worst > 0.3, "shape bounds suspiciously loose: {worst}");
 }
+
+/// A joint driven with multiplier 0 above a prismatic slide of unbounded travel: its lever
+/// would be 0 · ∞ = NaN, which a maximum would drop to 0. It never moves, so it adds
+/// nothing, and the slide's own travel per unit of the wheel stays in every bound.
+#[test]
+fn a_joint_driven_by_zero_adds_nothing_and_no_bound_drops_to_zero() {
+    let urdf = r#"<robot name="zero_mimic">
+      <link name="base"/><link name="wheel_link"/><link name="arm"/>
+      <link name="slider"><collision><geometry><box size="0.05 0.05 0.05"/></geometry></collision></link>
+      <joint name="wheel" type="continuous"><parent link="base"/><child link="wheel_link"/><axis xyz="0 0 1"/></joint>
+      <joint name="hinge" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/><mimic joint="wheel" multiplier="0"/></joint>
+      <joint name="slide" type="prismatic"><parent link="arm"/><child link="slider"/><axis xyz="1 0 0"/>
+        <origin xyz="0.2 0 0"/><limit lower="-10" upper="10" velocity="1" effort="1"/>
+        <mimic joint="wheel" multiplier="0.1"/></joint>
+    </robot>"#;
+    let robot = load_str(urdf, &LoadOptions::default());
+    let source = GeometrySource::Collision;
+    let slider = robot
+        .links()
+        .iter()
+        .position(|l| l.name == "slider")
+        .unwrap();
+    let levers = robot.link_levers(slider);
+    assert!(
+        levers.iter().all(|(a, b)| !a.is_nan() && !b.is_nan()),
+        "{levers:?}"
+    );
+    let whole = robot.motion_bounds(source);
+    assert_eq!(whole.len(), 1);
+    assert!(whole[0] >= 0.1 - 1e-12, "{whole:?}");
+    assert!(robot.link_motion_bounds(source)[slider][0] >= 0.1 - 1e-12);
+    assert!(robot.shape_motion_bounds(source)[slider][0][0] >= 0.1 - 1e-12);
+    // The maximum that folds bounds keeps a NaN as an infinite bound.
+    assert_eq!(super::larger_bound(0.3, f64::NAN), f64::INFINITY);
+    assert_eq!(super::larger_bound(f64::NAN, 0.3), f64::INFINITY);
+    assert_eq!(super::larger_bound(0.3, 0.5), 0.5);
+}
