@@ -230,16 +230,21 @@ pub struct RobotBodies {
     /// Per link, the index of its first part among all links' parts in order (one more entry
     /// at the end: the number of parts).
     first_part: Vec<usize>,
+    /// Per part, in that order, its travel bound per configuration index.
+    travel: Vec<Vec<f64>>,
 }
 
 impl RobotBodies {
     /// Converts `robot`'s collision geometry; a shape that cannot be converted (a degenerate
     /// mesh hull, invalid sizes) is an error naming its link.
     pub fn new(robot: &RobotModel) -> Result<Self> {
-        let mut parts: Vec<Vec<Part>> = vec![Vec::new(); robot.links().len()];
+        let n = robot.links().len();
+        let mut parts: Vec<Vec<Part>> = vec![Vec::new(); n];
+        let mut travel: Vec<Vec<Vec<f64>>> = vec![Vec::new(); n];
         for (link, placed) in robot.shapes(robot.body_source()) {
             let owner = format!("link '{}'", robot.links()[link].name);
             parts[link].push(Part::new(&placed.shape, &placed.origin, &owner)?);
+            travel[link].push(robot.shape_motion_bound(link, placed));
         }
         let mut first_part = vec![0];
         for p in &parts {
@@ -249,14 +254,20 @@ impl RobotBodies {
             links: parts.into_iter().map(Body::new).collect(),
             names: robot.links().iter().map(|l| l.name.clone()).collect(),
             first_part,
+            travel: travel.into_iter().flatten().collect(),
         })
     }
 
     /// The index of part `part` of link `link` among all links' parts, in link order and, per
-    /// link, in [`RobotModel::shapes`] order (the order of
-    /// [`RobotModel::shape_motion_bounds`]).
+    /// link, in [`RobotModel::shapes`] order.
     pub(crate) fn part_index(&self, link: usize, part: usize) -> usize {
         self.first_part[link] + part
+    }
+
+    /// Per part ([`RobotBodies::part_index`] order), per configuration index, its travel bound
+    /// ([`RobotModel::shape_motion_bound`]), computed with the part itself.
+    pub(crate) fn part_travel_bounds(&self) -> &[Vec<f64>] {
+        &self.travel
     }
 
     /// Number of parts of all links.

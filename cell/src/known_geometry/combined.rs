@@ -125,7 +125,7 @@ pub struct KnownGeometry {
     self_collision: Option<SelfCollision>,
     statics: Option<StaticGeometry>,
     /// Per robot part (one per shape, [`RobotBodies`] order), then per checked self pair, per
-    /// configuration index: how far a step moves the part ([`RobotModel::shape_motion_bounds`])
+    /// configuration index: how far a step moves the part ([`RobotModel::shape_motion_bound`])
     /// or changes the pair's distances ([`RobotModel::pair_motion_bounds`]).
     travel_bounds: Vec<Vec<f64>>,
     max_step_m: f64,
@@ -156,18 +156,8 @@ impl KnownGeometry {
             });
         }
         let bodies = RobotBodies::new(&robot)?;
-        // One bound per part, in `RobotBodies::part_index` order.
-        let part_bounds: Vec<Vec<f64>> = robot
-            .shape_motion_bounds(robot.body_source())
-            .into_iter()
-            .flatten()
-            .collect();
-        if part_bounds.len() != bodies.part_count() {
-            return Err(crate::CellError::InvalidGeometry {
-                owner: format!("robot '{}'", robot.name()),
-                reason: "its collision parts do not match its shapes one to one".into(),
-            });
-        }
+        // One bound per part, in `RobotBodies::part_index` order (built with the parts).
+        let part_bounds = bodies.part_travel_bounds().to_vec();
         Ok(Self {
             robot,
             bodies,

@@ -99,16 +99,16 @@ impl RobotModel {
                 let levers = self.link_levers(li);
                 shapes
                     .iter()
-                    .map(|shape| {
-                        let b = shape_bound(shape);
-                        levers
-                            .iter()
-                            .map(|(fixed, per_radius)| fixed + per_radius * b)
-                            .collect()
-                    })
+                    .map(|shape| shape_levers(&levers, shape))
                     .collect()
             })
             .collect()
+    }
+
+    /// [`RobotModel::shape_motion_bounds`] of one shape placed on link `link` (any shape
+    /// carried by it, e.g. one of its own read from [`RobotModel::shapes`]).
+    pub fn shape_motion_bound(&self, link: usize, shape: &PlacedShape) -> Vec<f64> {
+        shape_levers(&self.link_levers(link), shape)
     }
 
     /// Lever arms of link `link`: per configuration index `k`, `(a_k, b_k)` such that along
@@ -233,6 +233,16 @@ impl RobotModel {
 }
 
 /// Radius about the link origin containing the shape and its convex pieces.
+/// Per configuration index, `a_k + b_k ρ_S` for a shape S of a link with lever arms `levers`
+/// (`ρ_S`: [`shape_bound`]).
+fn shape_levers(levers: &[(f64, f64)], shape: &PlacedShape) -> Vec<f64> {
+    let b = shape_bound(shape);
+    levers
+        .iter()
+        .map(|(fixed, per_radius)| fixed + per_radius * b)
+        .collect()
+}
+
 /// The larger of two travel bounds, a NaN counting as infinite: a bound that is not a number
 /// bounds nothing (`f64::max` would drop it and keep the other).
 fn larger_bound(a: f64, b: f64) -> f64 {

@@ -348,6 +348,15 @@ fn shape_motion_bounds_hold_per_shape_and_are_tighter_near_the_axis() {
             assert_eq!(most, link[k]);
         }
     }
+    // One shape at a time gives the same bounds, in `shapes` order.
+    let mut index = vec![0usize; robot.links().len()];
+    for (link, shape) in robot.shapes(source) {
+        assert_eq!(
+            robot.shape_motion_bound(link, shape),
+            per_shape[link][index[link]]
+        );
+        index[link] += 1;
+    }
     let l1 = robot.links().iter().position(|l| l.name == "l1").unwrap();
     assert_eq!(per_shape[l1].len(), 2);
     assert!(
