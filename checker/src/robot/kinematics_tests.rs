@@ -5,7 +5,23 @@ use rand::{RngExt, SeedableRng};
 
 use crate::geometry::ConvexPiece;
 use crate::robot::fixtures::{TWO_LINK_ARM, load_str};
-use crate::robot::{GeometrySource, JointKind, LoadOptions, RobotModel};
+use crate::robot::{GeometrySource, JointKind, JointLimits, LoadOptions, RobotModel};
+
+/// A configuration drawn uniformly within `limits`.
+fn random_within(limits: &[JointLimits], rng: &mut impl RngExt) -> Vec<f64> {
+    limits
+        .iter()
+        .map(|l| rng.random_range(l.lower..l.upper))
+        .collect()
+}
+
+/// `q` moved by up to `step` per joint, clamped to `limits`.
+fn step_within(q: &[f64], limits: &[JointLimits], step: f64, rng: &mut impl RngExt) -> Vec<f64> {
+    q.iter()
+        .zip(limits)
+        .map(|(v, l)| (v + rng.random_range(-step..step)).clamp(l.lower, l.upper))
+        .collect()
+}
 
 fn close(a: &Isometry3<f64>, b: &Isometry3<f64>) -> bool {
     (a.translation.vector - b.translation.vector).norm() < 1e-12
@@ -212,16 +228,9 @@ fn motion_bounds_cover_every_piece_vertex() {
         let (mut pa, mut pb) = (Vec::new(), Vec::new());
         let mut worst: f64 = 0.0;
         for _ in 0..300 {
-            let q: Vec<f64> = limits
-                .iter()
-                .map(|l| rng.random_range(l.lower..l.upper))
-                .collect();
+            let q = random_within(&limits, &mut rng);
             let step = if rng.random_bool(0.5) { 0.01 } else { 0.3 };
-            let q2: Vec<f64> = q
-                .iter()
-                .zip(&limits)
-                .map(|(v, l)| (v + rng.random_range(-step..step)).clamp(l.lower, l.upper))
-                .collect();
+            let q2 = step_within(&q, &limits, step, &mut rng);
             robot.validate_config(&q2).unwrap();
             robot.link_poses(&q, &mut pa);
             robot.link_poses(&q2, &mut pb);
@@ -279,15 +288,8 @@ fn link_and_pair_motion_bounds_hold_on_random_steps() {
     let (mut pa, mut pb) = (Vec::new(), Vec::new());
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
-        let q: Vec<f64> = limits
-            .iter()
-            .map(|l| rng.random_range(l.lower..l.upper))
-            .collect();
-        let q2: Vec<f64> = q
-            .iter()
-            .zip(&limits)
-            .map(|(v, l)| (v + rng.random_range(-0.3..0.3)).clamp(l.lower, l.upper))
-            .collect();
+        let q = random_within(&limits, &mut rng);
+        let q2 = step_within(&q, &limits, 0.3, &mut rng);
         robot.link_poses(&q, &mut pa);
         robot.link_poses(&q2, &mut pb);
         let allowed = |r: &[f64]| (0..3).map(|k| (q2[k] - q[k]).abs() * r[k]).sum::<f64>();
@@ -372,15 +374,8 @@ fn shape_motion_bounds_hold_per_shape_and_are_tighter_near_the_axis() {
     let (mut pa, mut pb) = (Vec::new(), Vec::new());
     let mut worst: f64 = 0.0;
     for _ in 0..300 {
-        let q: Vec<f64> = limits
-            .iter()
-            .map(|l| rng.random_range(l.lower..l.upper))
-            .collect();
-        let q2: Vec<f64> = q
-            .iter()
-            .zip(&limits)
-            .map(|(v, l)| (v + rng.random_range(-0.5..0.5)).clamp(l.lower, l.upper))
-            .collect();
+        let q = random_within(&limits, &mut rng);
+        let q2 = step_within(&q, &limits, 0.5, &mut rng);
         robot.link_poses(&q, &mut pa);
         robot.link_poses(&q2, &mut pb);
         let mut index = vec![0usize; robot.links().len()];
