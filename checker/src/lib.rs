@@ -102,6 +102,7 @@ pub mod reconstruct;
 pub mod robot;
 mod robot_free_reference;
 pub mod scene;
+mod shorter_window;
 pub mod silhouette;
 mod static_hits;
 pub mod testing;

@@ -103,15 +103,7 @@ impl Checker {
         b: &[f64],
         scratch: &mut QueryScratch,
     ) -> Result<MotionCheck> {
-        self.prepare(scene, scratch)?;
-        self.robot.validate_config(a)?;
-        self.robot.validate_config(b)?;
-        if a.len() != b.len() {
-            return Err(CheckerError::DofMismatch {
-                input: b.len(),
-                required: a.len(),
-            });
-        }
+        self.prepare_motion(scene, a, b, scratch)?;
         if let Some(hull) = self.scene_hull(scene)? {
             return Ok(self.hull_motion(hull, a, b, scratch));
         }
@@ -124,6 +116,27 @@ impl Checker {
                 (0.5 * lp, 0.5 * lm, lp, lm)
             }),
         )
+    }
+
+    /// What every motion check of `a → b` in `scene` verifies first: a scene of this
+    /// checker, both ends valid configurations of the same length.
+    pub(crate) fn prepare_motion(
+        &self,
+        scene: &Scene,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut QueryScratch,
+    ) -> Result<()> {
+        self.prepare(scene, scratch)?;
+        self.robot.validate_config(a)?;
+        self.robot.validate_config(b)?;
+        if a.len() != b.len() {
+            return Err(CheckerError::DofMismatch {
+                input: b.len(),
+                required: a.len(),
+            });
+        }
+        Ok(())
     }
 
     /// Checks `path` against `scene` like [`Checker::check_motion`] a segment: each parameter

@@ -5,7 +5,6 @@
 
 mod common;
 
-use argus_checker::geometry::ConvexPiece;
 use argus_checker::{Checker, Method, Scene};
 use common::*;
 use nalgebra::{Point3, Vector3};
@@ -17,39 +16,6 @@ fn hull_scene(seed: u64) -> (RandomScene, Scene) {
     let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
     let scene = sc.checker.scene_from_foreground(fg, &sc.current).unwrap();
     (sc, scene)
-}
-
-fn random_q(rng: &mut ChaCha8Rng) -> [f64; 3] {
-    [
-        rng.random_range(-1.2..1.2),
-        rng.random_range(-1.2..1.2),
-        rng.random_range(-3.0..3.0),
-    ]
-}
-
-/// Points of the robot's pieces at `q` (vertices and random interior points).
-fn robot_points(ch: &Checker, q: &[f64], rng: &mut ChaCha8Rng) -> Vec<Point3<f64>> {
-    let mut poses = Vec::new();
-    ch.robot().link_poses(q, &mut poses);
-    let mut out = Vec::new();
-    for lp in ch.geometry().pieces() {
-        let p: &ConvexPiece = &lp.piece;
-        out.extend(p.vertices.iter().map(|v| poses[lp.link] * v));
-        let (c, r) = p.bounding_sphere;
-        let mut n = 0;
-        while n < 150 {
-            let x = c + Vector3::new(
-                rng.random_range(-r..r),
-                rng.random_range(-r..r),
-                rng.random_range(-r..r),
-            );
-            if p.contains(&x, 0.0) {
-                out.push(poses[lp.link] * x);
-                n += 1;
-            }
-        }
-    }
-    out
 }
 
 /// Sample `k` of a scene's space: even ones uniform in the grown box, odd ones within
@@ -246,53 +212,9 @@ fn with_static_geometry_the_voxel_hull_still_contains_the_definition() {
 
 #[test]
 fn a_live_scene_carries_the_hull_dilated_by_the_reach() {
-    use argus_checker::{HealthConfig, HealthMonitor, LiveFrame, PeopleMotion};
     let (sc, still) = hull_scene(5600);
-    // Frames as images whose difference images give the same foreground.
-    let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
-    let frames: Vec<image::RgbImage> = fg
-        .iter()
-        .map(|m| {
-            image::RgbImage::from_fn(m.width(), m.height(), |x, y| {
-                if m.get(x, y) {
-                    image::Rgb([200, 200, 200])
-                } else {
-                    image::Rgb([90, 90, 90])
-                }
-            })
-        })
-        .collect();
-    let mut ch = sc.checker.clone();
-    for (k, f) in frames.iter().enumerate() {
-        let (w, h) = f.dimensions();
-        let plain = image::RgbImage::from_pixel(w, h, image::Rgb([90, 90, 90]));
-        ch.set_reference(k, &[plain]).unwrap();
-    }
-    let live_frames: Vec<LiveFrame<'_>> = frames
-        .iter()
-        .map(|f| LiveFrame {
-            image: Some(f),
-            stamp: 0.0,
-            joints: None,
-        })
-        .collect();
-    let health = HealthConfig {
-        frozen_tolerance: None,
-        min_contrast: 0,
-        ..HealthConfig::default()
-    };
-    let mut monitor = HealthMonitor::new(frames.len());
     let reach = 0.25;
-    let live = ch
-        .live_scene(
-            &live_frames,
-            0.0,
-            &sc.current,
-            PeopleMotion::reach(reach),
-            &health,
-            &mut monitor,
-        )
-        .unwrap();
+    let (ch, live) = live_hull_scene(&sc, reach);
     let grown = live.scene.hull().unwrap();
     let hull = still.hull().unwrap();
     assert_eq!(grown.reach(), reach);

@@ -52,6 +52,8 @@ pub use grid::VoxelGrid;
 pub use point::PixelSet;
 pub use query::HullWitness;
 
+use std::sync::Arc;
+
 use nalgebra::Point3;
 
 /// The θ-hull of one frame set, as occupied voxels, dilated by a reach.
@@ -63,13 +65,14 @@ use nalgebra::Point3;
 /// box that may walk in is kept.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ThetaHull {
-    grid: VoxelGrid,
+    /// Shared with the hull's views of a smaller reach ([`ThetaHull::with_reach`]).
+    grid: Arc<VoxelGrid>,
     tolerance_px: f64,
     stats: BuildStats,
     reach: f64,
     /// The build's per-camera tables, for refining queries inside partial leaves (`None`: no
     /// refinement, every occupied leaf counts whole).
-    refiner: Option<refine::Refiner>,
+    refiner: Option<Arc<refine::Refiner>>,
 }
 
 impl ThetaHull {
@@ -94,10 +97,10 @@ impl ThetaHull {
         r: f64,
         states: &mut [u8],
     ) -> Option<([u32; 3], Point3<f64>)> {
-        let grid = &self.grid;
+        let grid: &VoxelGrid = &self.grid;
         let refiner = self
             .refiner
-            .as_ref()
+            .as_deref()
             .filter(|_| r <= Self::REFINE_MAX_RADIUS * grid.leaf_size());
         // The grid's rounding allowance, for the sub-boxes too.
         let rr = r + 1e-9 * (1.0 + r);
@@ -148,6 +151,17 @@ impl ThetaHull {
     /// The 3-D dilation, metres.
     pub fn reach(&self) -> f64 {
         self.reach
+    }
+
+    /// The same voxels dilated by `reach` instead, when `0 ≤ reach ≤` [`ThetaHull::reach`]
+    /// (`None` otherwise): the hull for a shorter window, what the obstacles of the frame set
+    /// can occupy by an earlier instant. Shares the voxels (no copy). A larger reach is
+    /// refused, since the voxels cover the box grown by this hull's reach only.
+    pub fn with_reach(&self, reach: f64) -> Option<ThetaHull> {
+        (reach >= 0.0 && reach <= self.reach).then(|| ThetaHull {
+            reach,
+            ..self.clone()
+        })
     }
 
     /// Counters of the build.

@@ -60,7 +60,7 @@ fn random_hull(ch: &Checker, rng: &mut Lcg, clusters: usize) -> ThetaHull {
     }
     grid.finish();
     ThetaHull {
-        grid,
+        grid: std::sync::Arc::new(grid),
         tolerance_px: 0.0,
         stats: BuildStats::default(),
         reach: 0.0,
@@ -297,7 +297,7 @@ fn the_reach_dilates_the_hull_also_outside_the_box() {
     );
     grid.finish();
     let mut hull = ThetaHull {
-        grid,
+        grid: std::sync::Arc::new(grid),
         tolerance_px: 0.0,
         stats: BuildStats::default(),
         reach,

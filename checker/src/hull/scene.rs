@@ -84,11 +84,16 @@ impl Checker {
         let stats = build(&mut grid, &cams, needed, tolerance_px, reorder);
         let partial = grid.partial_count();
         Ok(ThetaHull {
-            grid,
+            grid: std::sync::Arc::new(grid),
             tolerance_px,
             stats,
             reach,
-            refiner: Some(Refiner::new(cams, needed, tolerance_px, partial)),
+            refiner: Some(std::sync::Arc::new(Refiner::new(
+                cams,
+                needed,
+                tolerance_px,
+                partial,
+            ))),
         })
     }
 

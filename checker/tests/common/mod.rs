@@ -339,3 +339,90 @@ pub fn dense_collision(
             !checker.is_free(scene, &q, &mut s).unwrap()
         })
 }
+
+/// The live scene of `sc`'s obstacles grown by `reach` (every camera captured at its instant,
+/// 0 s), built from frames whose difference images give `sc`'s foreground, with the checker
+/// holding those frames' references.
+pub fn live_hull_scene(sc: &RandomScene, reach: f64) -> (Checker, argus_checker::LiveScene) {
+    use argus_checker::{HealthConfig, HealthMonitor, LiveFrame, PeopleMotion};
+    let fg = foreground(&sc.checker, &sc.current, &sc.obstacles);
+    let frames: Vec<image::RgbImage> = fg
+        .iter()
+        .map(|m| {
+            image::RgbImage::from_fn(m.width(), m.height(), |x, y| {
+                if m.get(x, y) {
+                    image::Rgb([200, 200, 200])
+                } else {
+                    image::Rgb([90, 90, 90])
+                }
+            })
+        })
+        .collect();
+    let mut ch = sc.checker.clone();
+    for (k, f) in frames.iter().enumerate() {
+        let (w, h) = f.dimensions();
+        let plain = image::RgbImage::from_pixel(w, h, image::Rgb([90, 90, 90]));
+        ch.set_reference(k, &[plain]).unwrap();
+    }
+    let live_frames: Vec<LiveFrame<'_>> = frames
+        .iter()
+        .map(|f| LiveFrame {
+            image: Some(f),
+            stamp: 0.0,
+            joints: None,
+        })
+        .collect();
+    let health = HealthConfig {
+        frozen_tolerance: None,
+        min_contrast: 0,
+        ..HealthConfig::default()
+    };
+    let mut monitor = HealthMonitor::new(frames.len());
+    let live = ch
+        .live_scene(
+            &live_frames,
+            0.0,
+            &sc.current,
+            PeopleMotion::reach(reach),
+            &health,
+            &mut monitor,
+        )
+        .unwrap();
+    (ch, live)
+}
+
+/// A random configuration of the planar test robot.
+pub fn random_q(rng: &mut impl rand::Rng) -> [f64; 3] {
+    use rand::RngExt;
+    [
+        rng.random_range(-1.2..1.2),
+        rng.random_range(-1.2..1.2),
+        rng.random_range(-3.0..3.0),
+    ]
+}
+
+/// Points of the robot's pieces at `q` (vertices and random interior points).
+pub fn robot_points(ch: &Checker, q: &[f64], rng: &mut impl rand::Rng) -> Vec<Point3<f64>> {
+    use rand::RngExt;
+    let mut poses = Vec::new();
+    ch.robot().link_poses(q, &mut poses);
+    let mut out = Vec::new();
+    for lp in ch.geometry().pieces() {
+        let p: &argus_checker::geometry::ConvexPiece = &lp.piece;
+        out.extend(p.vertices.iter().map(|v| poses[lp.link] * v));
+        let (c, r) = p.bounding_sphere;
+        let mut n = 0;
+        while n < 150 {
+            let x = c + Vector3::new(
+                rng.random_range(-r..r),
+                rng.random_range(-r..r),
+                rng.random_range(-r..r),
+            );
+            if p.contains(&x, 0.0) {
+                out.push(poses[lp.link] * x);
+                n += 1;
+            }
+        }
+    }
+    out
+}
