@@ -43,6 +43,19 @@ pub trait MotionValidity {
         let _ = (blend, u0, u1);
         false
     }
+
+    /// `true` if the straight motion from `a` to `b` is free of the world as it can be at
+    /// every instant up to `age` seconds after the instant the world describes, for a robot
+    /// that is at rest again by then. A world grown for motion between frames over a longer
+    /// window may answer with the growth for `age` only (it must refuse an `age` longer than
+    /// its window); the default answers with the whole growth, [`is_motion_valid`], which is
+    /// never less conservative.
+    ///
+    /// [`is_motion_valid`]: MotionValidity::is_motion_valid
+    fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
+        let _ = age;
+        self.is_motion_valid(a, b)
+    }
 }
 
 /// Everything a planner needs: state and motion validity together (blanket-implemented).
@@ -68,6 +81,10 @@ impl<T: MotionValidity + ?Sized> MotionValidity for &T {
     fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
         (**self).is_curve_valid(blend, u0, u1)
     }
+
+    fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
+        (**self).is_motion_valid_by(a, b, age)
+    }
 }
 
 impl<T: StateValidity + ?Sized> StateValidity for std::sync::Arc<T> {
@@ -87,6 +104,10 @@ impl<T: MotionValidity + ?Sized> MotionValidity for std::sync::Arc<T> {
 
     fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
         (**self).is_curve_valid(blend, u0, u1)
+    }
+
+    fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
+        (**self).is_motion_valid_by(a, b, age)
     }
 }
 
@@ -302,6 +323,11 @@ impl<V: MotionValidity> MotionValidity for Counted<V> {
         self.motions.fetch_add(1, Ordering::Relaxed);
         self.inner.is_curve_valid(blend, u0, u1)
     }
+    /// Counted as a motion check.
+    fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
+        self.motions.fetch_add(1, Ordering::Relaxed);
+        self.inner.is_motion_valid_by(a, b, age)
+    }
 }
 
 #[cfg(test)]
@@ -408,5 +434,9 @@ impl<A: MotionValidity, B: MotionValidity> MotionValidity for And<A, B> {
 
     fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
         self.0.is_curve_valid(blend, u0, u1) && self.1.is_curve_valid(blend, u0, u1)
+    }
+
+    fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
+        self.0.is_motion_valid_by(a, b, age) && self.1.is_motion_valid_by(a, b, age)
     }
 }

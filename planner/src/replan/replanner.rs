@@ -39,6 +39,7 @@
 
 use rand::SeedableRng;
 
+use super::creep::{CreepWindow, creep};
 use super::motion::{Ahead, TimedMotion};
 use crate::error::{PlannerError, Result};
 use crate::planner::{AnyPlanner, Planner, PlannerKind};
@@ -107,6 +108,13 @@ pub struct ReplanConfig {
     /// [`stopping_time`](TimingLimits::stopping_time)); whoever grows the world for motion
     /// between frames must grow it for this long a stop.
     pub stop_budget: Option<f64>,
+    /// Creeping (docs/replanning.md, "Creeping out of the growth"): a robot at rest where the
+    /// frame set's world refuses it, with no plan, may make a straight move that starts at
+    /// the reaction instant and is at rest again within this many seconds, certified against
+    /// the world as it can be by then
+    /// ([`MotionValidity::is_motion_valid_by`](crate::MotionValidity::is_motion_valid_by)).
+    /// The cell's loops set it to the frame period. `None`: such a robot waits.
+    pub creep: Option<f64>,
 }
 
 impl Default for ReplanConfig {
@@ -126,6 +134,7 @@ impl Default for ReplanConfig {
             shorten_kept: true,
             blend_tolerance: DEFAULT_BLEND_TOLERANCE,
             stop_budget: None,
+            creep: None,
         }
     }
 }
@@ -143,12 +152,17 @@ pub enum Action {
     Waiting,
     /// The robot was stopped and a plan was found: it moves again.
     Resumed,
+    /// The robot rests where this frame set's world refuses it and no plan was found: it
+    /// makes a short move, over before the next frame set's decision acts, toward a
+    /// configuration the world accepts ([`ReplanConfig::creep`]).
+    Creeping,
     /// The robot is at the goal.
     Arrived,
 }
 
 impl Action {
-    /// Lower-case name for logs: `kept`, `replanned`, `stopped`, `waiting`, `resumed`, `arrived`.
+    /// Lower-case name for logs: `kept`, `replanned`, `stopped`, `waiting`, `resumed`,
+    /// `creeping`, `arrived`.
     pub fn as_str(&self) -> &'static str {
         match self {
             Action::Kept => "kept",
@@ -156,6 +170,7 @@ impl Action {
             Action::Stopped => "stopped",
             Action::Waiting => "waiting",
             Action::Resumed => "resumed",
+            Action::Creeping => "creeping",
             Action::Arrived => "arrived",
         }
     }
@@ -224,6 +239,9 @@ impl<V: Validity + Sync> Replanner<V> {
         crate::error::require_positive("latency", config.latency)?;
         if let Some(b) = config.stop_budget {
             crate::error::require_positive("stop_budget", b)?;
+        }
+        if let Some(w) = config.creep {
+            crate::error::require_positive("creep", w)?;
         }
         if !(config.blend_tolerance.is_finite() && config.blend_tolerance >= 0.0) {
             return Err(PlannerError::InvalidParameter {
@@ -465,13 +483,18 @@ impl<V: Validity + Sync> Replanner<V> {
                 };
             }
             None => {
-                self.motion = prefix;
-                self.moving = false;
-                decision.action = if was_moving {
-                    Action::Stopped
+                let crept = if status == PlannerStatus::StartInCollision {
+                    self.creep(t, &prefix, search.validity())?
                 } else {
-                    Action::Waiting
+                    None
                 };
+                self.moving = false;
+                decision.action = match crept {
+                    Some(_) => Action::Creeping,
+                    None if was_moving => Action::Stopped,
+                    None => Action::Waiting,
+                };
+                self.motion = crept.unwrap_or(prefix);
             }
         }
         Ok(decision)
@@ -520,6 +543,32 @@ impl<V: Validity + Sync> Replanner<V> {
                 Ok(true)
             }
             None => Ok(false),
+        }
+    }
+
+    /// `prefix` followed by a creep (see [`ReplanConfig::creep`]), when the robot is at rest
+    /// at the end of `prefix` by the reaction instant and a creep is certified.
+    fn creep(&self, t: f64, prefix: &TimedMotion, v: &V) -> Result<Option<TimedMotion>> {
+        let Some(window) = self.config.creep else {
+            return Ok(None);
+        };
+        let t_react = t + self.config.latency;
+        // From rest only (a hair of rounding aside): a robot still braking creeps next time.
+        if prefix.t_end() > t_react + 1e-9 {
+            return Ok(None);
+        }
+        let here = prefix.end();
+        let t_start = prefix.t_end().max(t_react);
+        let w = CreepWindow {
+            here: &here,
+            t_start,
+            t_end: t_react + window,
+            age: t_react + window - t,
+        };
+        let seed = self.config.seed;
+        match creep(w, &self.goal, &self.space, &self.limits, seed, v)? {
+            Some(step) => Ok(Some(prefix.clone().then(step)?)),
+            None => Ok(None),
         }
     }
 
