@@ -181,6 +181,9 @@ pub struct SharedImageValidity {
     checker: Arc<Checker>,
     scene: Arc<Scene>,
     failure: FirstError,
+    /// Fastest speed of people, m/s, when the scene's reach is their walk over its window:
+    /// [`MotionValidity::is_motion_valid_by`] then answers with the reach for its age.
+    people_speed: Option<f64>,
 }
 
 impl SharedImageValidity {
@@ -190,7 +193,17 @@ impl SharedImageValidity {
             checker,
             scene,
             failure: FirstError::default(),
+            people_speed: None,
         }
+    }
+
+    /// The same, for a live scene whose reach is what people walking at `speed` (m/s) cover
+    /// over its window from the scene's instant: a motion over by `age` seconds after that
+    /// instant is checked against the hull dilated by `speed · age` only, and an `age` whose
+    /// walk exceeds the scene's reach is refused ([`MotionValidity::is_motion_valid_by`]).
+    pub fn with_people_speed(mut self, speed: f64) -> Self {
+        self.people_speed = Some(speed);
+        self
     }
 
     /// The checker.
@@ -217,6 +230,24 @@ impl StateValidity for SharedImageValidity {
 impl MotionValidity for SharedImageValidity {
     fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
         motion_free(&self.checker, &self.scene, (a, b), None, &self.failure)
+    }
+
+    /// With a people speed ([`SharedImageValidity::with_people_speed`]): against the hull
+    /// dilated by `speed · age` ([`Checker::check_motion_within`]); an age that is negative,
+    /// not finite or longer than the scene's window is not valid. Without one, as
+    /// [`is_motion_valid`](MotionValidity::is_motion_valid).
+    fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
+        let Some(speed) = self.people_speed else {
+            return self.is_motion_valid(a, b);
+        };
+        let reach = speed * age;
+        if !(age >= 0.0 && reach.is_finite() && reach <= self.scene.reach()) {
+            return false;
+        }
+        swept_free(&self.checker, None, &self.failure, |s| {
+            self.checker
+                .check_motion_within(&self.scene, a, b, reach, s)
+        })
     }
 
     fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {

@@ -41,5 +41,5 @@ pub use known_geometry::{KnownGeometry, SelfCollision, StaticGeometry};
 pub use live_replan::{
     FrameReport, FrameValidity, ImageReplanner, ReplanTask, SafetyConfig, stopping_time,
 };
-pub use obstacle_replan::{ObstacleReplanner, ObstacleValidity, PlacedObstacle};
+pub use obstacle_replan::{ObstacleReplanner, ObstacleValidity, ObstacleWorld, PlacedObstacle};
 pub use space::joint_space;

@@ -70,6 +70,10 @@ pub(crate) fn replanner_core<V: argus_planner::Validity + Sync>(
     if config.blend_tolerance > 0.0 && config.stop_budget.is_none() {
         config.stop_budget = Some(blend_stop_budget(&task.limits));
     }
+    // A creep is over before the next frame set's decision acts.
+    if config.creep.is_none() {
+        config.creep = Some(safety.frame_period);
+    }
     let core = Replanner::new(space, task.limits, &task.start, &task.goal, task.t0, config)?;
     let stop_time = core.stop_budget();
     Ok((core, stop_time))
@@ -259,7 +263,8 @@ impl ImageReplanner {
         let scene_s = t_scene.elapsed().as_secs_f64();
         let t_decide = Instant::now();
         let validity = And(
-            SharedImageValidity::new(self.checker.clone(), Arc::new(live.scene)),
+            SharedImageValidity::new(self.checker.clone(), Arc::new(live.scene))
+                .with_people_speed(self.safety.v_max),
             self.known.clone(),
         );
         self.last = Some(validity.clone());

@@ -10,11 +10,11 @@
 //! frames. The known geometry (limits, self-collision, static objects) is checked as in the
 //! image loop.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use argus_checker::geometry::Shape;
-use argus_planner::And;
 use argus_planner::replan::{Decision, ReplanConfig, Replanner};
+use argus_planner::{And, Blend, MotionValidity, StateValidity, ValidityError};
 use nalgebra::Isometry3;
 
 use crate::error::Result;
@@ -23,7 +23,88 @@ use crate::live_replan::{ReplanTask, SafetyConfig, replanner_core};
 
 /// The validity of one frame set of the baseline: the obstacles grown by the reach ∧ the known
 /// geometry (the frame's world first, as in the image loop).
-pub type ObstacleValidity = And<Arc<KnownGeometry>, Arc<KnownGeometry>>;
+pub type ObstacleValidity = And<ObstacleWorld, Arc<KnownGeometry>>;
+
+/// The obstacles of one frame set, where they are at its instant, each grown by the reach; a
+/// motion over by an earlier age ([`MotionValidity::is_motion_valid_by`]) is checked against
+/// them grown by what people cover until then, as the image loop's hull is, so that both
+/// loops creep alike.
+#[derive(Debug, Clone)]
+pub struct ObstacleWorld {
+    /// Grown by the whole reach.
+    whole: Arc<KnownGeometry>,
+    /// The robot alone, the obstacles and the people's speed, to build a smaller growth.
+    bare: KnownGeometry,
+    obstacles: Vec<PlacedObstacle>,
+    speed: f64,
+    /// Grown for one age (the first asked; the replanner asks for one per frame set).
+    sooner: Arc<OnceLock<Option<(f64, KnownGeometry)>>>,
+}
+
+impl ObstacleWorld {
+    /// The obstacles grown by `reach` for people walking at `speed`.
+    fn new(
+        bare: &KnownGeometry,
+        obstacles: Vec<PlacedObstacle>,
+        reach: f64,
+        speed: f64,
+    ) -> Result<Self> {
+        let whole = bare
+            .clone()
+            .with_moving_obstacles(obstacles.clone(), reach)?;
+        Ok(ObstacleWorld {
+            whole: Arc::new(whole),
+            bare: bare.clone(),
+            obstacles,
+            speed,
+            sooner: Arc::default(),
+        })
+    }
+}
+
+impl StateValidity for ObstacleWorld {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.whole.is_valid(q)
+    }
+
+    fn failure(&self) -> Option<ValidityError> {
+        let sooner = self.sooner.get().and_then(|s| s.as_ref());
+        self.whole
+            .failure()
+            .or_else(|| sooner.and_then(|(_, k)| k.failure()))
+    }
+}
+
+impl MotionValidity for ObstacleWorld {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.whole.is_motion_valid(a, b)
+    }
+
+    fn is_curve_valid(&self, blend: &Blend, u0: f64, u1: f64) -> bool {
+        self.whole.is_curve_valid(blend, u0, u1)
+    }
+
+    /// Against the obstacles grown by `speed · age` (built once, for the first age asked;
+    /// a later, longer age is answered with the whole reach); an age longer than the window
+    /// is not valid.
+    fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
+        let reach = self.speed * age;
+        if !(age >= 0.0 && reach.is_finite() && reach <= self.whole.clearance_m()) {
+            return false;
+        }
+        let sooner = self.sooner.get_or_init(|| {
+            let grown = self
+                .bare
+                .clone()
+                .with_moving_obstacles(self.obstacles.clone(), reach);
+            grown.ok().map(|k| (reach, k))
+        });
+        match sooner {
+            Some((r, k)) if reach <= *r => k.is_motion_valid(a, b),
+            _ => self.whole.is_motion_valid(a, b),
+        }
+    }
+}
 
 /// One obstacle as placed at a frame's instant: name, shape, world-from-shape pose.
 pub type PlacedObstacle = (String, Shape, Isometry3<f64>);
@@ -97,18 +178,15 @@ impl ObstacleReplanner {
     /// An obstacle that cannot be converted (the robot is then commanded to stop), frame
     /// times that are not finite or run back, planner parameter errors.
     pub fn on_obstacles(&mut self, t: f64, obstacles: Vec<PlacedObstacle>) -> Result<Decision> {
-        let world = match self
-            .bare
-            .clone()
-            .with_moving_obstacles(obstacles, self.reach_m())
-        {
-            Ok(world) => world,
-            Err(e) => {
-                self.core.stop(t);
-                return Err(e);
-            }
-        };
-        let validity = And(Arc::new(world), self.known.clone());
+        let world =
+            match ObstacleWorld::new(&self.bare, obstacles, self.reach_m(), self.safety.v_max) {
+                Ok(world) => world,
+                Err(e) => {
+                    self.core.stop(t);
+                    return Err(e);
+                }
+            };
+        let validity = And(world, self.known.clone());
         Ok(self.core.step(t, validity)?)
     }
 }
