@@ -77,6 +77,10 @@ fn no_dynamic_scenario_touches_an_obstacle_with_or_without_seeing() {
             b.truth_collision_at
         );
         assert!(log.truth_min_distance.is_some_and(|d| d > 0.0), "{name}");
+        assert!(
+            b.arrived_at.is_none() || log.arrived_at.is_some(),
+            "{name}: the baseline arrives, so must the image loop"
+        );
     }
 }
 
@@ -131,32 +135,39 @@ fn seeds_one_to_five_touch_nothing_and_price_seeing() {
     }
 }
 
-/// `box_put_down`'s image loop waits because the way past the box keeps less than the reach
-/// plus the hull's tolerance shell from it (docs/replanning.md): the truth-knowing baseline
-/// with the shell added to its reach (0.291 m instead of 0.261 m, `v_max` scaled) does not
-/// arrive in seeds 1–5, while with 0.286 m it does. If a layout change or a planner change
-/// widens that way, this test says the stall needs a new explanation.
+/// The way past `box_put_down`'s box is wide enough for the image loop: with the box on the
+/// table from the start (no keyframes), it arrives in seeds 1–5 without creeping, so what
+/// held it before creeping was its own rest within the growth of the box, not the corridor
+/// (docs/replanning.md, "Creeping out of the growth").
 #[test]
-#[ignore = "ten runs of box_put_down (minutes): cargo test --release --test run_dynamic_library -- --ignored --nocapture"]
-fn box_put_down_leaves_no_way_wider_than_the_reach_plus_the_tolerance_shell() {
-    let window = 1.0 / 30.0 + 0.03 + 0.1; // frame period + latency + stopping time
+#[ignore = "five runs of box_put_down (a minute): cargo test --release --test run_dynamic_library -- --ignored --nocapture"]
+fn box_put_down_has_a_way_past_the_box_wider_than_the_reach_plus_the_tolerance_shell() {
     let dir = tempfile::tempdir().unwrap();
-    for (reach, arrives) in [(0.286, true), (0.291, false)] {
-        let v_max = reach / window;
-        let path = common::library_edited("box_put_down", dir.path(), |t| {
-            t.replace("v_max = 1.6", &format!("v_max = {v_max}"))
-        });
-        let loaded = argus_scenarios::load(&path).unwrap();
-        for seed in 1..=5 {
-            let opts = RunOptions {
-                seed: Some(seed),
-                ..RunOptions::default()
-            };
-            let log = argus_scenarios::run::run(&loaded, &opts, &mut |_, _| {}).unwrap();
-            let b = log.baseline.as_ref().unwrap();
-            assert!((log.events[0].report.reach_m - reach).abs() < 1e-9);
-            assert_eq!(b.arrived_at.is_some(), arrives, "reach {reach} seed {seed}");
-            assert!(b.truth_collision_at.is_none() && log.truth_collision_at.is_none());
-        }
+    let path = common::library_edited("box_put_down", dir.path(), |t| {
+        let still = t.split("[[keyframe]]").next().unwrap_or(&t);
+        still.replace("position = [0.6, 1.1, 1.0]", "position = [0.6, 0.3, 0.776]")
+    });
+    let loaded = argus_scenarios::load(&path).unwrap();
+    assert!(loaded.scenario.keyframe.is_empty());
+    for seed in 1..=5 {
+        let opts = RunOptions {
+            seed: Some(seed),
+            ..RunOptions::default()
+        };
+        let log = argus_scenarios::run::run(&loaded, &opts, &mut |_, _| {}).unwrap();
+        let crept = log
+            .events
+            .iter()
+            .any(|e| e.report.decision.action == argus_planner::replan::Action::Creeping);
+        println!(
+            "seed {seed}: arrived {:?}, closest {:?}",
+            log.arrived_at, log.truth_min_distance
+        );
+        assert!(log.arrived_at.is_some() && !crept, "seed {seed}");
+        assert!(
+            log.truth_min_distance.is_some_and(|d| d > 0.291),
+            "seed {seed}"
+        );
+        assert!(log.truth_collision_at.is_none());
     }
 }

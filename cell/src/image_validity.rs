@@ -198,9 +198,11 @@ impl SharedImageValidity {
     }
 
     /// The same, for a live scene whose reach is what people walking at `speed` (m/s) cover
-    /// over its window from the scene's instant: a motion over by `age` seconds after that
-    /// instant is checked against the hull dilated by `speed · age` only, and an `age` whose
-    /// walk exceeds the scene's reach is refused ([`MotionValidity::is_motion_valid_by`]).
+    /// over its window from the scene's instant: under the θ-hull a motion over by `age`
+    /// seconds after that instant is checked against the hull dilated by `speed · age` only,
+    /// and an `age` whose walk exceeds the scene's reach is refused
+    /// ([`MotionValidity::is_motion_valid_by`]). Under the paper's predicate, whose growth is
+    /// in the pixels, such a motion is checked with the whole growth.
     pub fn with_people_speed(mut self, speed: f64) -> Self {
         self.people_speed = Some(speed);
         self
@@ -232,12 +234,13 @@ impl MotionValidity for SharedImageValidity {
         motion_free(&self.checker, &self.scene, (a, b), None, &self.failure)
     }
 
-    /// With a people speed ([`SharedImageValidity::with_people_speed`]): against the hull
-    /// dilated by `speed · age` ([`Checker::check_motion_within`]); an age that is negative,
-    /// not finite or longer than the scene's window is not valid. Without one, as
-    /// [`is_motion_valid`](MotionValidity::is_motion_valid).
+    /// With a people speed ([`SharedImageValidity::with_people_speed`]) and a θ-hull: against
+    /// the hull dilated by `speed · age` ([`Checker::check_motion_within`]); an age that is
+    /// negative, not finite or longer than the scene's window is not valid. Without either
+    /// (the paper's predicate grows its pixels, not a hull), as
+    /// [`is_motion_valid`](MotionValidity::is_motion_valid), with the whole growth.
     fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {
-        let Some(speed) = self.people_speed else {
+        let Some(speed) = self.people_speed.filter(|_| self.scene.hull().is_some()) else {
             return self.is_motion_valid(a, b);
         };
         let reach = speed * age;

@@ -42,8 +42,13 @@ pub struct ObstacleWorld {
 }
 
 impl ObstacleWorld {
-    /// The obstacles grown by `reach` for people walking at `speed`.
-    fn new(
+    /// `obstacles` (placed where they are at the frame set's instant) around the robot of
+    /// `bare` (its other checks kept), each grown by `reach`, for people walking at `speed`.
+    ///
+    /// # Errors
+    ///
+    /// An obstacle that cannot be converted, a reach that is negative or not finite.
+    pub fn new(
         bare: &KnownGeometry,
         obstacles: Vec<PlacedObstacle>,
         reach: f64,

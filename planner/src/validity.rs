@@ -47,9 +47,11 @@ pub trait MotionValidity {
     /// `true` if the straight motion from `a` to `b` is free of the world as it can be at
     /// every instant up to `age` seconds after the instant the world describes, for a robot
     /// that is at rest again by then. A world grown for motion between frames over a longer
-    /// window may answer with the growth for `age` only (it must refuse an `age` longer than
-    /// its window); the default answers with the whole growth, [`is_motion_valid`], which is
-    /// never less conservative.
+    /// window may answer with the growth for `age` only, and must refuse an `age` longer than
+    /// its window. The default answers with the whole growth, [`is_motion_valid`]: never less
+    /// conservative for an `age` within the window, and for a longer one it still refuses
+    /// every motion from a configuration the world refuses, the only motions the replanner
+    /// asks about (a creep starts where the robot's rest is refused).
     ///
     /// [`is_motion_valid`]: MotionValidity::is_motion_valid
     fn is_motion_valid_by(&self, a: &[f64], b: &[f64], age: f64) -> bool {

@@ -34,18 +34,20 @@ pub fn action_color(action: &str) -> [u8; 3] {
         "stopped" => [220, 30, 30],
         "waiting" => [240, 150, 0],
         "resumed" => [150, 60, 210],
+        "creeping" => [190, 170, 30],
         "arrived" => [0, 140, 150],
         _ => [120, 120, 120],
     }
 }
 
 /// The actions in legend order.
-pub const ACTIONS: [&str; 6] = [
+pub const ACTIONS: [&str; 7] = [
     "kept",
     "replanned",
     "stopped",
     "waiting",
     "resumed",
+    "creeping",
     "arrived",
 ];
 

@@ -391,7 +391,12 @@ impl TimedMotion {
                     (brake, stop, stop_length.max(0.0))
                 } else {
                     let harder = v * v / (2.0 * room.max(f64::MIN_POSITIVE));
-                    debug_assert!(harder <= brake * (1.0 + 1e-6), "{harder} vs {brake}");
+                    // A stop commanded within rounding of the rest (a nanometre or less
+                    // left, at a speed of rounding size) ends there at once.
+                    debug_assert!(
+                        harder <= brake * (1.0 + 1e-6) || room <= 1e-9,
+                        "{harder} vs {brake}, room {room}"
+                    );
                     (harder, v / harder, room)
                 };
                 out.pieces.push(Piece {
