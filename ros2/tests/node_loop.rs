@@ -208,6 +208,29 @@ fn the_arm_reaches_the_goal_around_the_person_and_every_trajectory_ends_at_rest_
 }
 
 #[test]
+fn a_creep_is_over_before_the_soonest_next_frame_set() {
+    let loaded = cell();
+    let period = common::cell::parts(&loaded).safety.frame_period;
+    for jitter in [0.0, 0.01] {
+        let settings = NodeSettings {
+            frame_jitter: jitter,
+            ..common::cell::settings()
+        };
+        let core = NodeCore::new(common::cell::parts(&loaded), settings).unwrap();
+        assert!((core.frame_period() - (period + jitter)).abs() < 1e-12);
+        let creep = core.creep_window().unwrap();
+        assert!((creep - (period - jitter)).abs() < 1e-12, "{creep}");
+    }
+    // A jitter as long as the period leaves the grown period (braked by the next set).
+    let settings = NodeSettings {
+        frame_jitter: period,
+        ..common::cell::settings()
+    };
+    let core = NodeCore::new(common::cell::parts(&loaded), settings).unwrap();
+    assert_eq!(core.creep_window(), Some(core.frame_period()));
+}
+
+#[test]
 fn an_arm_whose_node_dies_stops_on_its_last_trajectory() {
     let loaded = cell();
     let (config, safety) = replan_parameters(&loaded, &RunOptions::default());

@@ -134,6 +134,17 @@ impl NodeCore {
         if !(j.is_finite() && j >= 0.0) {
             return Err(NodeError::FrameJitter(j));
         }
+        // A creep must be at rest before the next set's decision acts: sets come at least
+        // `period − jitter` apart, so a creep that long is never braked by the next one
+        // (its certificate is its own, so any window up to the grown period is safe).
+        if parts.config.creep.is_none() {
+            let shortest = parts.safety.frame_period - j;
+            parts.config.creep = Some(if shortest > 0.0 {
+                shortest
+            } else {
+                parts.safety.frame_period + j
+            });
+        }
         parts.safety.frame_period += j;
         let cameras = parts.checker.cameras().len();
         let dof = parts.checker.robot().dof();
@@ -172,6 +183,13 @@ impl NodeCore {
     /// plus the jitter, seconds.
     pub fn frame_period(&self) -> f64 {
         self.parts.safety.frame_period
+    }
+
+    /// How long a creep out of the growth may take, seconds ([`ReplanConfig::creep`]): the
+    /// shortest time between frame sets, the frame period less the jitter (the grown period
+    /// when the jitter is not shorter than the period).
+    pub fn creep_window(&self) -> Option<f64> {
+        self.parts.config.creep
     }
 
     /// The robot's named states (SRDF `<group_state>`s) for [`on_named_goal`](Self::on_named_goal).
