@@ -113,7 +113,8 @@ pub struct ReplanConfig {
     /// the reaction instant and is at rest again within this many seconds, certified against
     /// the world as it can be by then
     /// ([`MotionValidity::is_motion_valid_by`](crate::MotionValidity::is_motion_valid_by)).
-    /// The cell's loops set it to the frame period. `None`: such a robot waits.
+    /// The cell's loops set it to the frame period (the ROS 2 node to the period less the frame
+    /// jitter, the shortest time between frame sets). `None`: such a robot waits.
     pub creep: Option<f64>,
 }
 
@@ -154,7 +155,7 @@ pub enum Action {
     Resumed,
     /// The robot rests where this frame set's world refuses it and no plan was found: it
     /// makes a short move, over before the next frame set's decision acts, toward a
-    /// configuration the world accepts ([`ReplanConfig::creep`]).
+    /// configuration nearer the goal that the world accepts ([`ReplanConfig::creep`]).
     Creeping,
     /// The robot is at the goal.
     Arrived,
