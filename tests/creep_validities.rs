@@ -95,7 +95,7 @@ fn the_image_side_answers_for_the_age_asked_and_refuses_beyond_the_window() {
 fn the_baseline_world_is_never_less_conservative_than_its_obstacles_grown_for_the_age() {
     let l = argus_scenarios::load(&common::library("box_put_down")).unwrap();
     let robot = Arc::new(l.checker.robot().clone());
-    let bare = KnownGeometry::new(robot).unwrap();
+    let bare = Arc::new(KnownGeometry::new(robot).unwrap());
     let boxed = || {
         vec![(
             "box".to_string(),
@@ -107,7 +107,7 @@ fn the_baseline_world_is_never_less_conservative_than_its_obstacles_grown_for_th
     };
     let reach = V_MAX * (1.0 / 30.0 + 0.03 + 0.1);
     let grown = |age: f64| {
-        bare.clone()
+        KnownGeometry::clone(&bare)
             .with_moving_obstacles(boxed(), V_MAX * age)
             .unwrap()
     };

@@ -34,8 +34,8 @@ pub struct ObstacleWorld {
     /// Grown by the whole reach.
     whole: Arc<KnownGeometry>,
     /// The robot alone, the obstacles and the people's speed, to build a smaller growth.
-    bare: KnownGeometry,
-    obstacles: Vec<PlacedObstacle>,
+    bare: Arc<KnownGeometry>,
+    obstacles: Arc<Vec<PlacedObstacle>>,
     speed: f64,
     /// Grown for one age (the first asked; the replanner asks for one per frame set).
     sooner: Arc<OnceLock<Option<(f64, KnownGeometry)>>>,
@@ -49,18 +49,16 @@ impl ObstacleWorld {
     ///
     /// An obstacle that cannot be converted, a reach that is negative or not finite.
     pub fn new(
-        bare: &KnownGeometry,
+        bare: &Arc<KnownGeometry>,
         obstacles: Vec<PlacedObstacle>,
         reach: f64,
         speed: f64,
     ) -> Result<Self> {
-        let whole = bare
-            .clone()
-            .with_moving_obstacles(obstacles.clone(), reach)?;
+        let whole = KnownGeometry::clone(bare).with_moving_obstacles(obstacles.clone(), reach)?;
         Ok(ObstacleWorld {
             whole: Arc::new(whole),
             bare: bare.clone(),
-            obstacles,
+            obstacles: Arc::new(obstacles),
             speed,
             sooner: Arc::default(),
         })
@@ -98,10 +96,8 @@ impl MotionValidity for ObstacleWorld {
             return false;
         }
         let sooner = self.sooner.get_or_init(|| {
-            let grown = self
-                .bare
-                .clone()
-                .with_moving_obstacles(self.obstacles.clone(), reach);
+            let grown = KnownGeometry::clone(&self.bare)
+                .with_moving_obstacles(self.obstacles.to_vec(), reach);
             grown.ok().map(|k| (reach, k))
         });
         match sooner {
@@ -119,7 +115,7 @@ pub struct ObstacleReplanner {
     known: Arc<KnownGeometry>,
     /// The robot alone (no self-collision, no statics): each frame set's obstacles are added
     /// to a copy of it.
-    bare: KnownGeometry,
+    bare: Arc<KnownGeometry>,
     core: Replanner<ObstacleValidity>,
     safety: SafetyConfig,
     stop_time: f64,
@@ -140,7 +136,7 @@ impl ObstacleReplanner {
         safety: SafetyConfig,
     ) -> Result<Self> {
         let (core, stop_time) = replanner_core(known.robot(), task, config, &safety)?;
-        let bare = KnownGeometry::new(known.robot().clone())?;
+        let bare = Arc::new(KnownGeometry::new(known.robot().clone())?);
         Ok(ObstacleReplanner {
             known,
             bare,

@@ -45,9 +45,7 @@ impl Checker {
         let Some(hull) = self.hull_within(scene, reach)? else {
             return self.is_free(scene, q, scratch);
         };
-        self.prepare(scene, scratch)?;
-        self.robot.validate_config(q)?;
-        self.robot.link_poses(q, &mut scratch.poses);
+        self.prepare_state(scene, q, scratch)?;
         Ok(self.hull_free_at_poses(&hull, false, 0.0, scratch))
     }
 

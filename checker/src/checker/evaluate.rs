@@ -17,9 +17,7 @@ impl Checker {
     /// Full verdict for configuration `q` under the configured method: every camera evaluated
     /// with the Table 1 case (paper), or where the robot meets the θ-hull (hull).
     pub fn check(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<Verdict> {
-        self.prepare(scene, scratch)?;
-        self.robot.validate_config(q)?;
-        self.robot.link_poses(q, &mut scratch.poses);
+        self.prepare_state(scene, q, scratch)?;
         let inside = self
             .geometry
             .inside_box(&scratch.poses, self.workspace(), 0.0);
@@ -77,15 +75,27 @@ impl Checker {
     /// Whether configuration `q` is free; stops at the first camera (paper) or the first
     /// piece (hull) that decides.
     pub fn is_free(&self, scene: &Scene, q: &[f64], scratch: &mut QueryScratch) -> Result<bool> {
-        self.prepare(scene, scratch)?;
-        self.robot.validate_config(q)?;
-        self.robot.link_poses(q, &mut scratch.poses);
+        self.prepare_state(scene, q, scratch)?;
         if let Some(hull) = self.scene_hull(scene)? {
             return Ok(self.hull_free_at_poses(hull, false, 0.0, scratch));
         }
         scratch.forced.iter_mut().for_each(|f| *f = false);
         let half = self.config.robot_half_px();
         Ok(self.free_at_poses(scene, half, 0.0, scratch))
+    }
+
+    /// What every query of configuration `q` in `scene` does first: checks a scene of this
+    /// checker and a valid `q`, and puts the robot's link poses at `q` into `scratch.poses`.
+    pub(crate) fn prepare_state(
+        &self,
+        scene: &Scene,
+        q: &[f64],
+        scratch: &mut QueryScratch,
+    ) -> Result<()> {
+        self.prepare(scene, scratch)?;
+        self.robot.validate_config(q)?;
+        self.robot.link_poses(q, &mut scratch.poses);
+        Ok(())
     }
 
     /// The hot path on poses already in `scratch.poses`: box rule, then cameras in order with

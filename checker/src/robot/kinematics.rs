@@ -232,7 +232,6 @@ impl RobotModel {
     }
 }
 
-/// Radius about the link origin containing the shape and its convex pieces.
 /// Per configuration index, `a_k + b_k ρ_S` for a shape S of a link with lever arms `levers`
 /// (`ρ_S`: [`shape_bound`]).
 fn shape_levers(levers: &[(f64, f64)], shape: &PlacedShape) -> Vec<f64> {
@@ -253,6 +252,7 @@ fn larger_bound(a: f64, b: f64) -> f64 {
     }
 }
 
+/// Radius about the link origin containing the shape and its convex pieces.
 fn shape_bound(shape: &PlacedShape) -> f64 {
     let analytic = shape.origin.translation.vector.norm() + shape.shape.bounding_radius();
     let pieces = ConvexPiece::from_placed(shape).unwrap_or_default();

@@ -7,6 +7,27 @@ use crate::geometry::ConvexPiece;
 use crate::robot::fixtures::{TWO_LINK_ARM, load_str};
 use crate::robot::{GeometrySource, JointKind, JointLimits, LoadOptions, RobotModel};
 
+/// Asserts that no point of `verts` moves more than `allowed` from pose `pa` to pose `pb`
+/// (`what` names them in the message); the largest ratio of a move to `allowed` (0 when
+/// nothing is allowed).
+fn moved_within(
+    pa: &Isometry3<f64>,
+    pb: &Isometry3<f64>,
+    verts: &[Point3<f64>],
+    allowed: f64,
+    what: &str,
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for v in verts {
+        let moved = (pb * v - pa * v).norm();
+        assert!(moved <= allowed + 1e-9, "{what}: {moved} > {allowed}");
+        if allowed > 0.0 {
+            worst = worst.max(moved / allowed);
+        }
+    }
+    worst
+}
+
 /// A configuration drawn uniformly within `limits`.
 fn random_within(limits: &[JointLimits], rng: &mut impl RngExt) -> Vec<f64> {
     limits
@@ -227,6 +248,7 @@ fn motion_bounds_cover_every_piece_vertex() {
         let limits: Vec<_> = (0..3).map(|k| robot.active_joint(k).limits).collect();
         let (mut pa, mut pb) = (Vec::new(), Vec::new());
         let mut worst: f64 = 0.0;
+        let what = format!("{source:?}");
         for _ in 0..300 {
             let q = random_within(&limits, &mut rng);
             let step = if rng.random_bool(0.5) { 0.01 } else { 0.3 };
@@ -236,13 +258,7 @@ fn motion_bounds_cover_every_piece_vertex() {
             robot.link_poses(&q2, &mut pb);
             let allowed: f64 = (0..3).map(|k| (q2[k] - q[k]).abs() * r[k]).sum();
             for (l, verts) in &pieces {
-                for v in verts {
-                    let moved = (pb[*l] * v - pa[*l] * v).norm();
-                    assert!(moved <= allowed + 1e-9, "{moved} > {allowed} ({source:?})");
-                    if allowed > 0.0 {
-                        worst = worst.max(moved / allowed);
-                    }
-                }
+                worst = worst.max(moved_within(&pa[*l], &pb[*l], verts, allowed, &what));
             }
         }
         // The bound is not vacuous.
@@ -384,13 +400,9 @@ fn shape_motion_bounds_hold_per_shape_and_are_tighter_near_the_axis() {
             index[link] += 1;
             let allowed: f64 = (0..robot.dof()).map(|k| (q2[k] - q[k]).abs() * r[k]).sum();
             for piece in ConvexPiece::from_placed(shape).unwrap() {
-                for v in &piece.vertices {
-                    let moved = (pb[link] * v - pa[link] * v).norm();
-                    assert!(moved <= allowed + 1e-9, "link {link}: {moved} > {allowed}");
-                    if allowed > 0.0 {
-                        worst = worst.max(moved / allowed);
-                    }
-                }
+                let what = format!("link {link}");
+                let ratio = moved_within(&pa[link], &pb[link], &piece.vertices, allowed, &what);
+                worst = worst.max(ratio);
             }
         }
     }

@@ -484,18 +484,21 @@ impl<V: Validity + Sync> Replanner<V> {
                 };
             }
             None => {
-                let crept = if status == PlannerStatus::StartInCollision {
+                let step = if status == PlannerStatus::StartInCollision {
                     self.creep(t, &prefix, search.validity())?
                 } else {
                     None
                 };
                 self.moving = false;
-                decision.action = match crept {
+                decision.action = match step {
                     Some(_) => Action::Creeping,
                     None if was_moving => Action::Stopped,
                     None => Action::Waiting,
                 };
-                self.motion = crept.unwrap_or(prefix);
+                self.motion = match step {
+                    Some(step) => prefix.then(step)?,
+                    None => prefix,
+                };
             }
         }
         Ok(decision)
@@ -547,7 +550,7 @@ impl<V: Validity + Sync> Replanner<V> {
         }
     }
 
-    /// `prefix` followed by a creep (see [`ReplanConfig::creep`]), when the robot is at rest
+    /// The creep to follow `prefix` (see [`ReplanConfig::creep`]), when the robot is at rest
     /// at the end of `prefix` by the reaction instant and a creep is certified.
     fn creep(&self, t: f64, prefix: &TimedMotion, v: &V) -> Result<Option<TimedMotion>> {
         let Some(window) = self.config.creep else {
@@ -566,11 +569,14 @@ impl<V: Validity + Sync> Replanner<V> {
             t_end: t_react + window,
             age: t_react + window - t,
         };
-        let seed = self.config.seed;
-        match creep(w, &self.goal, &self.space, &self.limits, seed, v)? {
-            Some(step) => Ok(Some(prefix.clone().then(step)?)),
-            None => Ok(None),
-        }
+        creep(
+            w,
+            &self.goal,
+            &self.space,
+            &self.limits,
+            self.config.seed,
+            v,
+        )
     }
 
     /// The motion along a new `path` from rest at `t0` ([`TimedMotion::through_corners`]).
